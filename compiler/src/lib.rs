@@ -1,0 +1,6 @@
+//! The FrameScript compiler: parsing, checking, formatting and the reference interpreter.
+
+pub mod diagnostic;
+pub mod format;
+pub mod span;
+pub mod syntax;

@@ -1,0 +1,130 @@
+//! Conditions (LANGUAGE.md 4.4): `or` below `and` below `not`; `exists F(X) and ...` takes the
+//! rest of its conjunction as its body.
+
+use super::{atom, ctrl, kw, number, value_atom, var, Error, TokenInput};
+use crate::span::Span;
+use crate::syntax::ast::{CmpOp, Cond, InSet, Operand};
+use crate::syntax::lexer::MAX_NESTING;
+use crate::syntax::token::{Keyword, Op, Token};
+use chumsky::prelude::*;
+
+use super::terms::term;
+
+fn operand<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Operand, Error<'src>> + Clone {
+    let this = kw(Keyword::This)
+        .ignore_then(atom())
+        .map_with(|slot, e| Operand::This(slot, Span::from(e.span())));
+    let slot_of = atom()
+        .then(var().delimited_by(ctrl('('), ctrl(')')))
+        .map_with(|(slot, x), e| Operand::SlotOf(slot, x, Span::from(e.span())));
+    let base = choice((
+        this,
+        slot_of,
+        var().map(Operand::Var),
+        value_atom().map(Operand::Atom),
+        number().map(|(n, s)| Operand::Number(n, s)),
+    ));
+    // `a of b of X` is read right to left; a loop, not recursion, so long chains are safe.
+    atom()
+        .then_ignore(kw(Keyword::Of))
+        .repeated()
+        .collect::<Vec<_>>()
+        .then(base)
+        .validate(|(slots, base), e, emitter| {
+            if slots.len() > MAX_NESTING {
+                emitter.emit(Rich::custom(e.span(), format!("more than {MAX_NESTING} `of` in a row")));
+            }
+            slots.into_iter().rev().fold(base, |inner, slot| {
+                let span = slot.span.to(inner.span());
+                Operand::Of(slot, Box::new(inner), span)
+            })
+        })
+        .labelled("an operand")
+}
+
+#[derive(Clone)]
+enum Tail {
+    Cmp(CmpOp, Operand),
+    In(InSet),
+}
+
+fn comparison<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Cond, Error<'src>> + Clone {
+    let op = select! {
+        Token::Op(Op::Eq) => CmpOp::Eq,
+        Token::Op(Op::Ne) => CmpOp::Ne,
+        Token::Op(Op::Lt) => CmpOp::Lt,
+        Token::Op(Op::Le) => CmpOp::Le,
+        Token::Op(Op::Gt) => CmpOp::Gt,
+        Token::Op(Op::Ge) => CmpOp::Ge,
+    }
+    .labelled("a comparison");
+    let set = choice((
+        term().separated_by(ctrl(',')).allow_trailing().collect::<Vec<_>>().delimited_by(ctrl('['), ctrl(']')).map(InSet::List),
+        number()
+            .then_ignore(just(Token::Op(Op::DotDot)))
+            .then(number())
+            .map(|((lo, _), (hi, _))| InSet::Interval { lo, hi }),
+    ));
+    let tail = choice((op.then(operand()).map(|(op, rhs)| Tail::Cmp(op, rhs)), kw(Keyword::In).ignore_then(set).map(Tail::In)));
+    operand().then(tail.or_not()).try_map(|(lhs, tail), span| {
+        let span = Span::from(span);
+        match (lhs, tail) {
+            (lhs, Some(Tail::Cmp(op, rhs))) => Ok(Cond::Cmp { lhs, op, rhs, span }),
+            (operand, Some(Tail::In(set))) => Ok(Cond::In { operand, set, span }),
+            (Operand::SlotOf(functor, arg, span), None) => Ok(Cond::Test { functor, arg, span }),
+            (other, None) => Err(Rich::custom(
+                other.span().range().into(),
+                "expected a condition, found a value alone\nhelp: compare it with `==`, `!=`, `<`, ... or test a variable with `NAME(X)`",
+            )),
+        }
+    })
+}
+
+pub(crate) fn condition<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Cond, Error<'src>> + Clone {
+    recursive(|cond| {
+        let conjunction = recursive(|conjunction| {
+            let exists = kw(Keyword::Exists)
+                .ignore_then(atom())
+                .then(var().delimited_by(ctrl('('), ctrl(')')))
+                .then(kw(Keyword::And).ignore_then(conjunction).or_not())
+                .map_with(|((frame, var), body), e| Cond::Exists {
+                    frame,
+                    var,
+                    body: body.map(Box::new),
+                    span: Span::from(e.span()),
+                });
+            let primary = choice((
+                kw(Keyword::True).map_with(|_, e| Cond::True(Span::from(e.span()))),
+                kw(Keyword::False).map_with(|_, e| Cond::False(Span::from(e.span()))),
+                exists,
+                cond.delimited_by(ctrl('('), ctrl(')')),
+                comparison(),
+            ));
+            let unary = kw(Keyword::Not)
+                .map_with(|_, e| Span::from(e.span()))
+                .repeated()
+                .collect::<Vec<_>>()
+                .then(primary)
+                .validate(|(nots, c), e, emitter| {
+                    if nots.len() > MAX_NESTING {
+                        emitter.emit(Rich::custom(e.span(), format!("more than {MAX_NESTING} `not` in a row")));
+                    }
+                    nots.into_iter().rev().fold(c, |inner, s| {
+                        let span = s.to(inner.span());
+                        Cond::Not(Box::new(inner), span)
+                    })
+                });
+            unary
+                .separated_by(kw(Keyword::And))
+                .at_least(1)
+                .collect::<Vec<_>>()
+                .map(|mut cs| if cs.len() == 1 { cs.remove(0) } else { Cond::And(cs) })
+        });
+        conjunction
+            .separated_by(kw(Keyword::Or))
+            .at_least(1)
+            .collect::<Vec<_>>()
+            .map(|mut cs| if cs.len() == 1 { cs.remove(0) } else { Cond::Or(cs) })
+    })
+    .labelled("a condition")
+}
