@@ -2,5 +2,8 @@
 
 pub mod diagnostic;
 pub mod format;
+pub mod kb;
+pub mod check;
+pub mod interp;
 pub mod span;
 pub mod syntax;

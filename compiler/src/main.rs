@@ -1,1 +1,450 @@
-fn main() {}
+//! `fsc`, the FrameScript compiler's command line.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use framescript::check::{check_source, Checked};
+use framescript::diagnostic::{Diagnostic, SourceFile};
+use framescript::kb::{Instance, KnowledgeBase, Value};
+use framescript::{format, interp};
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "fsc", version, about = "The FrameScript compiler: check, format and evaluate knowledge bases of frames and Ripple-Down Rules")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq)]
+enum MessageFormat {
+    Human,
+    Json,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq)]
+enum Backend {
+    /// The reference interpreter.
+    Interp,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check files: every error and warning at once. Exit 0 without errors, 1 with.
+    Check {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// `human` (rustc-style, on stderr) or `json` (one object per diagnostic, on stdout).
+        #[arg(long, value_enum, default_value = "human")]
+        message_format: MessageFormat,
+    },
+    /// Print a file in the canonical layout.
+    Fmt {
+        file: PathBuf,
+        /// Exit 1 if the file is not in canonical layout; print nothing else on success.
+        #[arg(long, conflicts_with = "write")]
+        check: bool,
+        /// Rewrite the file in place.
+        #[arg(long)]
+        write: bool,
+    },
+    /// Ask a slot of an instance; prints its value alone.
+    Query {
+        file: PathBuf,
+        /// The instance (`frame(...)`) or cornerstone case (`case(...)`) to ask.
+        #[arg(long)]
+        instance: String,
+        /// The slot, with arguments for a relation slot: `goal`, `before(g1, g2)`.
+        #[arg(long)]
+        slot: String,
+        /// Also print the rules tried, the rule that fired and its cornerstone case.
+        #[arg(long)]
+        explain: bool,
+    },
+    /// Decide a slot for a batch of cases, one JSON object of slot values per input line.
+    Eval {
+        file: PathBuf,
+        /// The generic frame the cases are instances of.
+        #[arg(long)]
+        frame: String,
+        #[arg(long)]
+        slot: String,
+        /// A JSON Lines file; a missing key is a missing value; `-` reads standard input.
+        #[arg(long)]
+        cases: PathBuf,
+        #[arg(long, value_enum, default_value = "interp")]
+        backend: Backend,
+    },
+    /// Check, and query the built-in rescue knowledge base (LANGUAGE.md 9.1 to 9.6).
+    Demo,
+}
+
+/// A failure that is the user's invocation or the file system, not the program: exit 2.
+struct UsageError(String);
+
+type Outcome = Result<ExitCode, UsageError>;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Check { files, message_format } => check(&files, message_format),
+        Command::Fmt { file, check, write } => fmt(&file, check, write),
+        Command::Query { file, instance, slot, explain } => query(&file, &instance, &slot, explain),
+        Command::Eval { file, frame, slot, cases, backend: Backend::Interp } => eval(&file, &frame, &slot, &cases),
+        Command::Demo => demo(),
+    };
+    match outcome {
+        Ok(code) => code,
+        Err(UsageError(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn read(path: &Path) -> Result<SourceFile, UsageError> {
+    let text = if path == Path::new("-") {
+        let mut s = String::new();
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s).map_err(|e| UsageError(format!("cannot read standard input: {e}")))?;
+        s
+    } else {
+        std::fs::read_to_string(path).map_err(|e| UsageError(format!("cannot read `{}`: {e}", path.display())))?
+    };
+    Ok(SourceFile::new(path.display().to_string(), text))
+}
+
+fn print_human(file: &SourceFile, diagnostics: &[Diagnostic]) {
+    let color = std::io::stderr().is_terminal();
+    eprint!("{}", file.render_all(diagnostics, color));
+}
+
+fn summary(name: &str, diagnostics: &[Diagnostic]) {
+    let errors = diagnostics.iter().filter(|d| d.is_error()).count();
+    let warnings = diagnostics.len() - errors;
+    let plural = |n: usize, w: &str| if n == 1 { format!("1 {w}") } else { format!("{n} {w}s") };
+    if errors > 0 {
+        eprintln!("error: `{name}` has {}{}", plural(errors, "error"), if warnings > 0 { format!(" and {}", plural(warnings, "warning")) } else { String::new() });
+    } else if warnings > 0 {
+        eprintln!("warning: `{name}` has {}", plural(warnings, "warning"));
+    }
+}
+
+/// Reads and checks a file; on errors prints them and gives `Err(exit 1)`.
+fn load(path: &Path) -> Result<Result<(SourceFile, Checked), ExitCode>, UsageError> {
+    let file = read(path)?;
+    let (_, checked) = check_source(&file.text);
+    if checked.has_errors() {
+        print_human(&file, &checked.diagnostics);
+        summary(&file.name, &checked.diagnostics);
+        return Ok(Err(ExitCode::from(1)));
+    }
+    let warnings: Vec<Diagnostic> = checked.diagnostics.clone();
+    if !warnings.is_empty() {
+        print_human(&file, &warnings);
+    }
+    Ok(Ok((file, checked)))
+}
+
+fn check(files: &[PathBuf], message_format: MessageFormat) -> Outcome {
+    let mut failed = false;
+    let mut sources = Vec::new();
+    for path in files {
+        sources.push(read(path)?);
+    }
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    for file in &sources {
+        let (_, checked) = check_source(&file.text);
+        failed |= checked.has_errors();
+        match message_format {
+            MessageFormat::Human => {
+                print_human(file, &checked.diagnostics);
+                summary(&file.name, &checked.diagnostics);
+            }
+            MessageFormat::Json => {
+                for d in &checked.diagnostics {
+                    let line = serde_json::to_string(&file.to_json(d)).expect("diagnostics serialise");
+                    let _ = writeln!(out, "{line}");
+                }
+            }
+        }
+    }
+    Ok(ExitCode::from(u8::from(failed)))
+}
+
+fn fmt(path: &Path, check: bool, write: bool) -> Outcome {
+    let file = read(path)?;
+    let (program, diagnostics) = framescript::syntax::parse(&file.text);
+    if diagnostics.iter().any(Diagnostic::is_error) {
+        print_human(&file, &diagnostics);
+        eprintln!("error: `{}` cannot be formatted until it parses", file.name);
+        return Ok(ExitCode::from(1));
+    }
+    let formatted = format::format_program(&program);
+    if check {
+        if formatted != file.text {
+            let line = first_difference(&file.text, &formatted);
+            eprintln!("`{}` is not in canonical layout (first difference at line {line}); run `fsc fmt --write {}`", file.name, file.name);
+            return Ok(ExitCode::from(1));
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    if write {
+        if formatted != file.text {
+            std::fs::write(path, &formatted).map_err(|e| UsageError(format!("cannot write `{}`: {e}", path.display())))?;
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    print!("{formatted}");
+    Ok(ExitCode::SUCCESS)
+}
+
+fn first_difference(a: &str, b: &str) -> usize {
+    a.lines().zip(b.lines()).position(|(x, y)| x != y).unwrap_or_else(|| a.lines().count().min(b.lines().count())) + 1
+}
+
+/// `goal` or `before(g1, g2)`.
+fn parse_slot(text: &str) -> Result<(String, Vec<String>), UsageError> {
+    let text = text.trim();
+    let Some(open) = text.find('(') else { return Ok((text.to_string(), Vec::new())) };
+    let Some(inner) = text[open + 1..].strip_suffix(')') else {
+        return Err(UsageError(format!("`{text}`: a relation slot is written `NAME(ARG, ...)`")));
+    };
+    let args = inner.split(',').map(|a| a.trim().to_string()).filter(|a| !a.is_empty()).collect();
+    Ok((text[..open].trim().to_string(), args))
+}
+
+fn find_instance<'k>(kb: &'k KnowledgeBase, name: &str) -> Result<&'k Instance, UsageError> {
+    kb.instance(name).or_else(|| kb.case(name)).ok_or_else(|| {
+        let names: Vec<&str> = kb.instances.iter().chain(&kb.cases).map(|i| i.name.as_str()).collect();
+        let hint = framescript::check::suggest::did_you_mean(name, names.iter().copied()).map(|h| format!("; {h}")).unwrap_or_default();
+        UsageError(format!("no instance or case named `{name}`{hint}"))
+    })
+}
+
+fn query(path: &Path, instance: &str, slot: &str, explain: bool) -> Outcome {
+    let (_, checked) = match load(path)? {
+        Ok(ok) => ok,
+        Err(code) => return Ok(code),
+    };
+    let kb = &checked.kb;
+    let this = find_instance(kb, instance)?;
+    let (slot, arg_names) = parse_slot(slot)?;
+    let interpreter = interp::Interpreter::new(kb);
+    let args = arg_names.iter().map(|a| interpreter.argument(a)).collect::<Result<Vec<_>, _>>().map_err(|e| UsageError(e.to_string()))?;
+    let decision = interpreter.query(this, &slot, &args).map_err(|e| UsageError(e.to_string()))?;
+    match &decision.value {
+        Some(v) => println!("{v}"),
+        None => eprintln!("note: `{slot}` of `{instance}` has no value"),
+    }
+    if explain {
+        print!("{}", explanation(kb, this, &slot, &decision));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn explanation(kb: &KnowledgeBase, this: &Instance, slot: &str, d: &interp::Decision) -> String {
+    let mut out = String::new();
+    let rules = kb.instance_slot(this, slot).and_then(|(_, s)| s.rule.as_ref());
+    match (d.source, &d.trace, rules) {
+        (interp::Source::Stored, _, _) => out.push_str("  stored in the instance\n"),
+        (_, Some(trace), Some(rules)) => {
+            out.push_str("  rules tried:\n");
+            for step in &trace.tried {
+                let r = &rules.rules[step.rule];
+                out.push_str(&format!("    {:>3}. {}  [{}]\n", r.number, r.text, if step.held { "true" } else { "false" }));
+            }
+            if let Some(last) = trace.last() {
+                out.push_str(&format!("  last rule evaluated: {} ({})\n", rules.rules[last.rule].number, if last.held { "true" } else { "false" }));
+            }
+            match trace.fired {
+                Some(f) => out.push_str(&format!("  fired: rule {}: {}\n", rules.rules[f].number, rules.rules[f].text)),
+                None => out.push_str("  fired: no rule\n"),
+            }
+            match &trace.cornerstone {
+                Some(c) => match kb.case(c) {
+                    Some(case) => {
+                        let values: Vec<String> = case.values.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+                        out.push_str(&format!("  cornerstone case: {c} [{}]\n", values.join(", ")));
+                    }
+                    None => out.push_str(&format!("  cornerstone case: {c} (empty)\n")),
+                },
+                None => out.push_str("  cornerstone case: none\n"),
+            }
+            if d.source == interp::Source::Default {
+                out.push_str("  no rule concluded, so the default applies\n");
+            }
+        }
+        (interp::Source::Default, _, _) => out.push_str("  the slot's default\n"),
+        _ => out.push_str("  no stored value, no rule and no default\n"),
+    }
+    out
+}
+
+/// A JSON value as a slot value of a case, checked against the slot's range.
+fn json_value(kb: &KnowledgeBase, frame: usize, key: &str, v: &serde_json::Value) -> Result<Option<Value>, String> {
+    let Some((_, slot)) = kb.slot(frame, key) else {
+        return Err(format!("`{}` has no slot `{key}`", kb.frames[frame].name));
+    };
+    use framescript::kb::Range;
+    let value = match v {
+        serde_json::Value::Null => return Ok(None),
+        serde_json::Value::Number(n) => Value::Number(n.as_f64().unwrap_or(f64::NAN)),
+        serde_json::Value::String(s) => match &slot.range {
+            Range::Frame(_) => Value::Ref(s.clone()),
+            _ => Value::Atom(s.clone()),
+        },
+        serde_json::Value::Bool(b) => Value::Atom(b.to_string()),
+        other => return Err(format!("slot `{key}`: cannot use {other} as a value")),
+    };
+    let ok = match (&slot.range, &value) {
+        (Range::Any, _) => true,
+        (Range::Enum(vs), Value::Atom(a)) => vs.contains(a),
+        (Range::Number, Value::Number(_)) => true,
+        (Range::Integer, Value::Number(n)) => n.fract() == 0.0,
+        (Range::Interval(lo, hi), Value::Number(n)) => n >= lo && n <= hi,
+        (Range::Frame(f), Value::Ref(r)) => kb.instance(r).is_some_and(|i| kb.instance_is_a(i, *f)),
+        _ => false,
+    };
+    if !ok {
+        let range = match &slot.range {
+            Range::Enum(vs) => format!("one of [{}]", vs.join(", ")),
+            Range::Frame(f) => format!("an instance of `{}`", kb.frames[*f].name),
+            _ => "a number in its range".to_string(),
+        };
+        return Err(format!("slot `{key}` must be {range}, not {v}"));
+    }
+    Ok(Some(value))
+}
+
+fn json_of(v: &Value) -> serde_json::Value {
+    match v {
+        Value::Number(n) => serde_json::json!(n),
+        other => serde_json::Value::String(other.to_string()),
+    }
+}
+
+fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path) -> Outcome {
+    let (_, checked) = match load(path)? {
+        Ok(ok) => ok,
+        Err(code) => return Ok(code),
+    };
+    let kb = &checked.kb;
+    let frame = kb.frame(frame_name).ok_or_else(|| UsageError(format!("no generic frame named `{frame_name}`")))?;
+    let Some((_, decl)) = kb.slot(frame, slot) else {
+        return Err(UsageError(format!("`{frame_name}` has no slot `{slot}`")));
+    };
+    let params = decl.params.clone();
+    let input = if cases == Path::new("-") {
+        let mut s = String::new();
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s).map_err(|e| UsageError(format!("cannot read standard input: {e}")))?;
+        s
+    } else {
+        std::fs::read_to_string(cases).map_err(|e| UsageError(format!("cannot read `{}`: {e}", cases.display())))?
+    };
+    let interpreter = interp::Interpreter::new(kb);
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    let mut failed = false;
+    for (n, line) in input.lines().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let result = (|| -> Result<serde_json::Value, String> {
+            let object: serde_json::Map<String, serde_json::Value> =
+                serde_json::from_str(line).map_err(|e| format!("not a JSON object: {e}"))?;
+            let mut instance = Instance { name: format!("case {}", n + 1), frames: vec![frame], values: Vec::new(), span: Default::default() };
+            let mut args = vec![None; params.len()];
+            for (key, v) in &object {
+                if let Some(i) = params.iter().position(|(p, _)| p == key) {
+                    let name = v.as_str().ok_or_else(|| format!("argument `{key}` must name an instance or frame"))?;
+                    args[i] = Some(interpreter.argument(name).map_err(|e| e.to_string())?);
+                    continue;
+                }
+                if let Some(value) = json_value(kb, frame, key, v)? {
+                    instance.values.push((key.clone(), value));
+                }
+            }
+            let args: Vec<Value> = args
+                .into_iter()
+                .zip(&params)
+                .map(|(a, (p, _))| a.ok_or_else(|| format!("argument `{p}` of `{slot}` is missing")))
+                .collect::<Result<_, _>>()?;
+            let decision = interpreter.query(&instance, slot, &args).map_err(|e| e.to_string())?;
+            let mut obj = serde_json::Map::new();
+            obj.insert("case".into(), serde_json::json!(n + 1));
+            obj.insert("conclusion".into(), decision.value.as_ref().map_or(serde_json::Value::Null, json_of));
+            obj.insert("source".into(), serde_json::to_value(decision.source).expect("serialises"));
+            if let Some(trace) = &decision.trace {
+                let rules = decl.rule.as_ref().expect("a trace comes from rules");
+                obj.insert("rule".into(), trace.fired.map_or(serde_json::Value::Null, |r| serde_json::json!(rules.rules[r].number)));
+                obj.insert("cornerstone".into(), trace.cornerstone.clone().map_or(serde_json::Value::Null, serde_json::Value::String));
+            }
+            Ok(serde_json::Value::Object(obj))
+        })();
+        let line_out = match result {
+            Ok(v) => v,
+            Err(e) => {
+                failed = true;
+                eprintln!("error: {}:{}: {e}", cases.display(), n + 1);
+                serde_json::json!({"case": n + 1, "error": e})
+            }
+        };
+        let _ = writeln!(out, "{line_out}");
+    }
+    Ok(ExitCode::from(u8::from(failed)))
+}
+
+const DEMO: &[(&str, &str)] = &[
+    ("rescue_goals.fs", include_str!("../../tests/golden/rescue_goals.fs")),
+    ("buildings.fs", include_str!("../../tests/golden/buildings.fs")),
+    ("roads.fs", include_str!("../../tests/golden/roads.fs")),
+    ("goal_order.fs", include_str!("../../tests/golden/goal_order.fs")),
+    ("cylinder.fs", include_str!("../../tests/golden/cylinder.fs")),
+];
+
+fn demo() -> Outcome {
+    let mut failed = false;
+    for (name, text) in DEMO {
+        let file = SourceFile::new(*name, *text);
+        let (_, checked) = check_source(text);
+        println!("== {name}: {} diagnostics", checked.diagnostics.len());
+        if checked.has_errors() {
+            print_human(&file, &checked.diagnostics);
+            failed = true;
+            continue;
+        }
+        let kb = &checked.kb;
+        let interpreter = interp::Interpreter::new(kb);
+        for instance in &kb.instances {
+            for &f in &instance.frames {
+                for (_, slot) in kb.visible_slots(f) {
+                    if slot.rule.is_none() {
+                        continue;
+                    }
+                    if !slot.params.is_empty() {
+                        // The goal order: every pair of goal instances.
+                        for a in &kb.instances {
+                            for b in &kb.instances {
+                                let (Some(pa), Some(pb)) = (slot.params.first(), slot.params.get(1)) else { continue };
+                                if a.name == b.name || !kb.instance_is_a(a, pa.1) || !kb.instance_is_a(b, pb.1) {
+                                    continue;
+                                }
+                                let args = [Value::Ref(a.name.clone()), Value::Ref(b.name.clone())];
+                                if let Ok(d) = interpreter.query(instance, &slot.name, &args) {
+                                    println!("{}({}, {}) = {}", slot.name, a.name, b.name, d.value.map_or("-".into(), |v| v.to_string()));
+                                }
+                            }
+                        }
+                        continue;
+                    }
+                    if let Ok(d) = interpreter.query(instance, &slot.name, &[]) {
+                        let why = d.trace.as_ref().and_then(|t| t.cornerstone.clone()).map(|c| format!("  (because {c})")).unwrap_or_default();
+                        println!("{}.{} = {}{why}", instance.name, slot.name, d.value.map_or("-".into(), |v| v.to_string()));
+                    }
+                }
+            }
+        }
+    }
+    Ok(ExitCode::from(u8::from(failed)))
+}

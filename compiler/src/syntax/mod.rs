@@ -1,6 +1,7 @@
 //! Syntax: tokens, the tree, the parser, the layout rule of `else`, and comments.
 
 pub mod ast;
+pub mod erase;
 mod comments;
 pub mod layout;
 pub mod lexer;

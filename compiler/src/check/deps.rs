@@ -1,0 +1,83 @@
+//! Slots decided by rules may feed other rules; a cycle of such slots is an error.
+
+use super::Checker;
+use crate::diagnostic::Diagnostic;
+use crate::kb::FrameId;
+
+impl Checker<'_> {
+    pub(crate) fn check_dependencies(&mut self) {
+        // Nodes: slots with an `if_needed`, as (declaring frame, slot index).
+        let mut nodes: Vec<(FrameId, usize)> = Vec::new();
+        for (f, frame) in self.kb.frames.iter().enumerate() {
+            for (i, s) in frame.slots.iter().enumerate() {
+                if s.rule.is_some() {
+                    nodes.push((f, i));
+                }
+            }
+        }
+        let index = |f: FrameId, name: &str, kb: &crate::kb::KnowledgeBase| {
+            nodes.iter().position(|&(nf, i)| nf == f && kb.frames[nf].slots[i].name == name)
+        };
+        let edges: Vec<Vec<usize>> = nodes
+            .iter()
+            .map(|&(f, i)| {
+                let rule = self.kb.frames[f].slots[i].rule.as_ref().expect("nodes have rules");
+                rule.reads.iter().filter_map(|(rf, name)| index(*rf, name, &self.kb)).collect()
+            })
+            .collect();
+        #[derive(Clone, Copy, PartialEq)]
+        enum Mark {
+            New,
+            Open,
+            Done,
+        }
+        let mut mark = vec![Mark::New; nodes.len()];
+        let mut found = Vec::new();
+        for start in 0..nodes.len() {
+            if mark[start] != Mark::New {
+                continue;
+            }
+            let mut stack = vec![(start, 0usize)];
+            mark[start] = Mark::Open;
+            while let Some(&mut (n, ref mut next)) = stack.last_mut() {
+                if *next >= edges[n].len() {
+                    mark[n] = Mark::Done;
+                    stack.pop();
+                    continue;
+                }
+                let m = edges[n][*next];
+                *next += 1;
+                match mark[m] {
+                    Mark::New => {
+                        mark[m] = Mark::Open;
+                        stack.push((m, 0));
+                    }
+                    Mark::Open => {
+                        let from = stack.iter().position(|(g, _)| *g == m).unwrap_or(0);
+                        let cycle: Vec<usize> = stack[from..].iter().map(|(g, _)| *g).collect();
+                        found.push(cycle);
+                    }
+                    Mark::Done => {}
+                }
+            }
+        }
+        for cycle in found {
+            let name = |n: usize| {
+                let (f, i) = nodes[n];
+                format!("{}.{}", self.kb.frames[f].name, self.kb.frames[f].slots[i].name)
+            };
+            let mut path: Vec<String> = cycle.iter().map(|&n| name(n)).collect();
+            path.push(name(cycle[0]));
+            let (f, i) = nodes[cycle[0]];
+            let span = self.kb.frames[f].slots[i].span;
+            let mut d = Diagnostic::error("E0240", format!("slots decided by rules depend on each other in a cycle: {}", path.join(" -> ")), span)
+                .with_label("deciding this slot needs its own value")
+                .with_help("break the cycle: one of these slots must not read the next one in its `if_needed` rules");
+            for &n in &cycle[1..] {
+                let (g, j) = nodes[n];
+                d = d.with_secondary(self.kb.frames[g].slots[j].span, "part of the cycle");
+            }
+            self.report(d);
+        }
+    }
+}

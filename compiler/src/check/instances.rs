@@ -1,0 +1,99 @@
+//! Instance frames and cornerstone cases: names, frames, and every value against its range.
+
+use super::suggest::did_you_mean;
+use super::Checker;
+use crate::diagnostic::Diagnostic;
+use crate::kb::Instance;
+use crate::syntax::ast::{InstanceKind, Item};
+
+impl Checker<'_> {
+    /// Names of live instances first, so values and rules may refer to any of them.
+    pub(crate) fn declare_instances(&mut self) {
+        let program = self.program;
+        for item in &program.items {
+            let Item::Instance(i) = item else { continue };
+            if i.kind != InstanceKind::Frame {
+                continue;
+            }
+            if let Some(&first) = self.kb.instance_ids.get(&i.id.text) {
+                let first_span = self.kb.instances[first].span;
+                self.report(
+                    Diagnostic::error("E0250", format!("instance `{}` is declared twice", i.id.text), i.id.span)
+                        .with_label("declared again here")
+                        .with_secondary(first_span, "first declared here")
+                        .with_help("give each instance its own name"),
+                );
+                continue;
+            }
+            self.kb.instance_ids.insert(i.id.text.clone(), self.kb.instances.len());
+            self.kb.instances.push(Instance { name: i.id.text.clone(), frames: Vec::new(), values: Vec::new(), span: i.id.span });
+        }
+    }
+
+    pub(crate) fn check_instances(&mut self) {
+        let program = self.program;
+        for item in &program.items {
+            let Item::Instance(decl) = item else { continue };
+            let mut frames = Vec::new();
+            for p in &decl.parents {
+                if let Some(f) = self.resolve_frame(p, "the frame of an instance") {
+                    frames.push(f);
+                }
+            }
+            let mut instance = Instance { name: decl.id.text.clone(), frames, values: Vec::new(), span: decl.id.span };
+            if decl.kind == InstanceKind::Case && self.kb.cases.iter().any(|c| c.name == decl.id.text) {
+                self.report(
+                    Diagnostic::error("E0250", format!("case `{}` is declared twice", decl.id.text), decl.id.span)
+                        .with_label("declared again here")
+                        .with_help("give each cornerstone case its own name"),
+                );
+                continue;
+            }
+            for (key, term) in &decl.values {
+                if let Some((first, _)) = decl.values.iter().find(|(k, _)| k.text == key.text) {
+                    if first.span != key.span {
+                        self.report(
+                            Diagnostic::error("E0252", format!("slot `{}` is given twice", key.text), key.span)
+                                .with_label("given again here")
+                                .with_secondary(first.span, "first given here")
+                                .with_help("keep one value"),
+                        );
+                        continue;
+                    }
+                }
+                if instance.frames.is_empty() {
+                    continue;
+                }
+                let Some((_, slot)) = self.kb.instance_slot(&instance, &key.text) else {
+                    let mut names = Vec::new();
+                    for &f in &instance.frames {
+                        names.extend(self.kb.visible_slots(f).into_iter().map(|(_, s)| s.name.clone()));
+                    }
+                    let help = did_you_mean(&key.text, names.iter().map(String::as_str));
+                    let frames: Vec<&str> = instance.frames.iter().map(|&f| self.kb.frames[f].name.as_str()).collect();
+                    self.report(
+                        Diagnostic::error("E0210", format!("`{}` has no slot `{}`", frames.join(", "), key.text), key.span)
+                            .with_label("unknown slot")
+                            .with_help_opt(help),
+                    );
+                    continue;
+                };
+                let slot = slot.clone();
+                let what = format!("the value of `{}`", key.text);
+                if let Some(v) = self.value(term, &slot, &what) {
+                    instance.values.push((key.text.clone(), v));
+                }
+            }
+            match decl.kind {
+                InstanceKind::Frame => {
+                    if let Some(&id) = self.kb.instance_ids.get(&decl.id.text) {
+                        if self.kb.instances[id].span == decl.id.span {
+                            self.kb.instances[id] = instance;
+                        }
+                    }
+                }
+                InstanceKind::Case => self.kb.cases.push(instance),
+            }
+        }
+    }
+}

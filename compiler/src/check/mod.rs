@@ -1,0 +1,65 @@
+//! The checker (LANGUAGE.md 4.5): names, inheritance, ranges, types of conditions and
+//! conclusions, dependencies between decided slots, and unreachable rules. It reports every
+//! problem it finds and builds the [`KnowledgeBase`] that the back ends read.
+
+mod deps;
+mod frames;
+mod instances;
+mod reach;
+mod rules;
+pub mod suggest;
+
+use crate::diagnostic::Diagnostic;
+use crate::kb::KnowledgeBase;
+use crate::syntax::ast::Program;
+
+/// The result of checking: the knowledge base (complete only when there are no errors) and
+/// every diagnostic, in source order.
+pub struct Checked {
+    pub kb: KnowledgeBase,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Checked {
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(Diagnostic::is_error)
+    }
+}
+
+pub(crate) struct Checker<'p> {
+    pub program: &'p Program,
+    pub kb: KnowledgeBase,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Checker<'_> {
+    pub fn report(&mut self, d: Diagnostic) {
+        self.diagnostics.push(d);
+    }
+}
+
+/// Checks a parsed program.
+pub fn check(program: &Program) -> Checked {
+    let mut checker = Checker { program, kb: KnowledgeBase::default(), diagnostics: Vec::new() };
+    checker.declare_frames();
+    checker.declare_instances();
+    checker.declare_slots();
+    checker.resolve_rules();
+    checker.check_instances();
+    checker.check_dependencies();
+    checker.check_reachability();
+    let mut diagnostics = checker.diagnostics;
+    diagnostics.sort_by_key(|d| (d.span.start, d.span.end, d.code));
+    diagnostics.dedup();
+    Checked { kb: checker.kb, diagnostics }
+}
+
+/// Parses and checks a text: syntax errors and checker findings together.
+pub fn check_source(src: &str) -> (crate::syntax::ast::Program, Checked) {
+    let (program, mut syntax) = crate::syntax::parse(src);
+    let mut checked = check(&program);
+    syntax.append(&mut checked.diagnostics);
+    syntax.sort_by_key(|d| (d.span.start, d.span.end, d.code));
+    checked.diagnostics = syntax;
+    (program, checked)
+}

@@ -1,0 +1,583 @@
+//! `if_needed` rules: every name in conditions and conclusions resolved, comparisons typed
+//! against slot ranges, variables scoped, conclusions checked against the slot's range.
+
+use super::suggest::did_you_mean;
+use super::Checker;
+use crate::diagnostic::Diagnostic;
+use crate::format;
+use crate::kb::{self, Concl, FrameId, Operand, Range, RuleInfo, RuleSet, Value};
+use crate::span::Span;
+use crate::syntax::ast::{self, CmpOp, FacetKind, InSet, Item, Term};
+
+/// What an operand denotes, for type checking.
+#[derive(Debug, Clone)]
+enum Ty {
+    /// A slot with this range.
+    Slot { name: String, range: Range },
+    /// A variable bound to an instance (or frame) of this frame.
+    Var(FrameId),
+    Atom(String),
+    Number,
+}
+
+struct Scope {
+    /// Visible variables: name, id, frame.
+    vars: Vec<(String, kb::VarId, FrameId)>,
+    next: kb::VarId,
+    frame: FrameId,
+    /// Slots read, as (declaring frame, slot name).
+    reads: Vec<(FrameId, String)>,
+}
+
+impl Scope {
+    fn lookup(&self, name: &str) -> Option<(kb::VarId, FrameId)> {
+        self.vars.iter().rev().find(|(n, _, _)| n == name).map(|(_, id, f)| (*id, *f))
+    }
+}
+
+struct Typed {
+    op: Operand,
+    ty: Ty,
+    span: Span,
+}
+
+impl Checker<'_> {
+    pub(crate) fn resolve_rules(&mut self) {
+        let program = self.program;
+        for item in &program.items {
+            let Item::Frame(f) = item else { continue };
+            let Some(&frame) = self.kb.frame_ids.get(&f.name.text) else { continue };
+            if self.kb.frames[frame].span != f.name.span {
+                continue;
+            }
+            for decl in &f.slots {
+                let Some(index) = self.kb.frames[frame].slots.iter().position(|s| s.span == decl.name.span) else {
+                    continue;
+                };
+                let Some(chain) = decl.facets.iter().find_map(|fc| match &fc.kind {
+                    FacetKind::IfNeeded(c) => Some(c),
+                    _ => None,
+                }) else {
+                    continue;
+                };
+                let slot = self.kb.frames[frame].slots[index].clone();
+                let mut scope = Scope { vars: Vec::new(), next: 0, frame, reads: Vec::new() };
+                for (name, pf) in &slot.params {
+                    let id = scope.next;
+                    scope.next += 1;
+                    scope.vars.push((name.clone(), id, *pf));
+                }
+                let mut infos = Vec::new();
+                let resolved = self.chain(chain, &slot, &mut scope, &mut infos);
+                let mut reads = scope.reads;
+                reads.sort();
+                reads.dedup();
+                self.kb.frames[frame].slots[index].rule =
+                    Some(RuleSet { chain: resolved, vars: scope.next, rules: infos, reads });
+            }
+        }
+    }
+
+    fn chain(&mut self, chain: &ast::Chain, slot: &kb::Slot, scope: &mut Scope, infos: &mut Vec<RuleInfo>) -> kb::Chain {
+        let mut rules = Vec::with_capacity(chain.rules.len());
+        for rule in &chain.rules {
+            let id = infos.len();
+            infos.push(RuleInfo {
+                number: id + 1,
+                text: rule_text(rule),
+                span: rule.span,
+                cornerstone: match &rule.because {
+                    Some(Term::Atom(n)) => Some(n.text.clone()),
+                    _ => None,
+                },
+            });
+            if rule.broken {
+                rules.push(kb::Rule { id, cond: kb::Cond::False, concl: Concl::Value(Value::Atom("?".into())), except: None });
+                continue;
+            }
+            let depth = scope.vars.len();
+            let cond = self.cond(&rule.cond, scope, true).unwrap_or(kb::Cond::False);
+            let concl = self.conclusion(&rule.concl, slot, scope).unwrap_or(Concl::Value(Value::Atom("?".into())));
+            if let Some(b) = &rule.because {
+                self.check_vars_bound(b, scope);
+            }
+            scope.vars.truncate(depth);
+            let except = rule.except.as_ref().map(|c| self.chain(c, slot, scope, infos));
+            rules.push(kb::Rule { id, cond, concl, except });
+        }
+        kb::Chain { rules }
+    }
+
+    fn check_vars_bound(&mut self, t: &Term, scope: &Scope) {
+        match t {
+            Term::Var(v) if scope.lookup(&v.text).is_none() => self.unknown_var(v, scope),
+            Term::Compound { args, .. } | Term::List(args, _) => {
+                for a in args {
+                    self.check_vars_bound(a, scope);
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn unknown_var(&mut self, v: &ast::Name, scope: &Scope) {
+        let help = did_you_mean(&v.text, scope.vars.iter().map(|(n, _, _)| n.as_str()))
+            .unwrap_or_else(|| format!("bind it with `exists FRAME({}) and ...`, or declare it as a parameter of the slot", v.text));
+        self.report(
+            Diagnostic::error("E0230", format!("unknown variable `{}`", v.text), v.span)
+                .with_label("not bound here")
+                .with_help(help),
+        );
+    }
+
+    /// `top`: the condition is on the path to the conclusion, so variables that `exists` binds
+    /// stay visible for the conclusion.
+    fn cond(&mut self, c: &ast::Cond, scope: &mut Scope, top: bool) -> Option<kb::Cond> {
+        Some(match c {
+            ast::Cond::True(_) => kb::Cond::True,
+            ast::Cond::False(_) => kb::Cond::False,
+            ast::Cond::And(cs) => {
+                let mut out = Vec::new();
+                let mut ok = true;
+                for c in cs {
+                    match self.cond(c, scope, top) {
+                        Some(c) => out.push(c),
+                        None => ok = false,
+                    }
+                }
+                if !ok {
+                    return None;
+                }
+                kb::Cond::And(out)
+            }
+            ast::Cond::Or(cs) => {
+                let out: Vec<Option<kb::Cond>> = cs.iter().map(|c| self.scoped(c, scope)).collect();
+                kb::Cond::Or(out.into_iter().collect::<Option<Vec<_>>>()?)
+            }
+            ast::Cond::Not(inner, _) => kb::Cond::Not(Box::new(self.scoped(inner, scope)?)),
+            ast::Cond::Cmp { lhs, op, rhs, span } => {
+                let l = self.operand(lhs, scope);
+                let r = self.operand(rhs, scope);
+                self.comparison(l?, *op, r?, *span)?
+            }
+            ast::Cond::In { operand, set, span } => {
+                let o = self.operand(operand, scope)?;
+                match set {
+                    InSet::List(items) => {
+                        let mut values = Vec::new();
+                        for item in items {
+                            let rhs = self.const_operand(item)?;
+                            if let kb::Cond::Cmp(_, _, Operand::Const(v)) = self.comparison(
+                                Typed { op: o.op.clone(), ty: o.ty.clone(), span: o.span },
+                                CmpOp::Eq,
+                                rhs,
+                                *span,
+                            )? {
+                                values.push(v);
+                            }
+                        }
+                        kb::Cond::InList(o.op, values)
+                    }
+                    InSet::Interval { lo, hi } => {
+                        if !self.numeric(&o.ty) {
+                            self.report(
+                                Diagnostic::error("E0221", format!("`in {lo} .. {hi}` needs a number, but {} is not numeric", what(&o.ty)), o.span)
+                                    .with_label("not a number")
+                                    .with_help("an interval test needs a slot whose range is `number`, `integer` or `LO .. HI`"),
+                            );
+                            return None;
+                        }
+                        kb::Cond::InInterval(o.op, *lo, *hi)
+                    }
+                }
+            }
+            ast::Cond::Exists { frame, var, body, .. } => {
+                let f = self.resolve_frame(frame, "`exists` ranges over its instances")?;
+                if scope.lookup(&var.text).is_some() {
+                    self.report(
+                        Diagnostic::error("E0234", format!("variable `{}` is already bound", var.text), var.span)
+                            .with_label("bound again here")
+                            .with_help("use a new variable name"),
+                    );
+                    return None;
+                }
+                let id = scope.next;
+                scope.next += 1;
+                let depth = scope.vars.len();
+                scope.vars.push((var.text.clone(), id, f));
+                let body = match body {
+                    Some(b) => Some(Box::new(self.cond(b, scope, top)?)),
+                    None => None,
+                };
+                if !top {
+                    scope.vars.truncate(depth);
+                }
+                kb::Cond::Exists(f, id, body)
+            }
+            ast::Cond::Test { functor, arg, span } => {
+                let Some((var, vf)) = scope.lookup(&arg.text) else {
+                    self.unknown_var(arg, scope);
+                    return None;
+                };
+                if let Some(f) = self.kb.frame(&functor.text) {
+                    return Some(kb::Cond::IsA(var, f));
+                }
+                let holders: Vec<(FrameId, String)> = self
+                    .kb
+                    .visible_slots(vf)
+                    .into_iter()
+                    .filter(|(_, s)| matches!(&s.range, Range::Enum(vs) if vs.contains(&functor.text)))
+                    .map(|(f, s)| (f, s.name.clone()))
+                    .collect();
+                match holders.len() {
+                    1 => {
+                        let (decl, slot) = holders.into_iter().next().expect("one");
+                        scope.reads.push((decl, slot.clone()));
+                        kb::Cond::Cmp(
+                            Operand::SlotOf(Box::new(Operand::Var(var)), slot),
+                            CmpOp::Eq,
+                            Operand::Const(Value::Atom(functor.text.clone())),
+                        )
+                    }
+                    0 => {
+                        let mut candidates: Vec<String> = self.kb.frames.iter().map(|f| f.name.clone()).collect();
+                        for (_, s) in self.kb.visible_slots(vf) {
+                            if let Range::Enum(vs) = &s.range {
+                                candidates.extend(vs.iter().cloned());
+                            }
+                        }
+                        let help = did_you_mean(&functor.text, candidates.iter().map(String::as_str));
+                        self.report(
+                            Diagnostic::error("E0231", format!("`{}({})` is neither a frame test nor a slot value of `{}`", functor.text, arg.text, self.kb.frames[vf].name), *span)
+                                .with_label(format!("`{}` is no frame and in no range of `{}`'s slots", functor.text, self.kb.frames[vf].name))
+                                .with_help_opt(help),
+                        );
+                        return None;
+                    }
+                    _ => {
+                        let names: Vec<String> = holders.iter().map(|(_, s)| format!("`{s}`")).collect();
+                        self.report(
+                            Diagnostic::error("E0232", format!("`{}` is in the range of several slots of `{}`: {}", functor.text, self.kb.frames[vf].name, names.join(", ")), functor.span)
+                                .with_label("ambiguous")
+                                .with_help(format!("say which slot you mean: `{} of {} == {}`", holders[0].1, arg.text, functor.text)),
+                        );
+                        return None;
+                    }
+                }
+            }
+        })
+    }
+
+    /// A condition whose bindings do not reach the conclusion (under `or` and `not`).
+    fn scoped(&mut self, c: &ast::Cond, scope: &mut Scope) -> Option<kb::Cond> {
+        let depth = scope.vars.len();
+        let out = self.cond(c, scope, false);
+        scope.vars.truncate(depth);
+        out
+    }
+
+    fn slot_of_frame(&mut self, frame: FrameId, name: &ast::Name, scope: &mut Scope) -> Option<kb::Slot> {
+        match self.kb.slot(frame, &name.text) {
+            Some((decl, slot)) => {
+                let slot = slot.clone();
+                scope.reads.push((decl, slot.name.clone()));
+                Some(slot)
+            }
+            None => {
+                let names: Vec<String> = self.kb.visible_slots(frame).iter().map(|(_, s)| s.name.clone()).collect();
+                let help = did_you_mean(&name.text, names.iter().map(String::as_str)).or_else(|| {
+                    (!names.is_empty()).then(|| format!("the slots of `{}` are {}", self.kb.frames[frame].name, names.join(", ")))
+                });
+                self.report(
+                    Diagnostic::error("E0210", format!("frame `{}` has no slot `{}`", self.kb.frames[frame].name, name.text), name.span)
+                        .with_label("unknown slot")
+                        .with_help_opt(help),
+                );
+                None
+            }
+        }
+    }
+
+    fn operand(&mut self, o: &ast::Operand, scope: &mut Scope) -> Option<Typed> {
+        let span = o.span();
+        Some(match o {
+            ast::Operand::This(slot, _) => {
+                let s = self.slot_of_frame(scope.frame, slot, scope)?;
+                Typed { op: Operand::This(s.name.clone()), ty: Ty::Slot { name: s.name, range: s.range }, span }
+            }
+            ast::Operand::SlotOf(slot, var, _) => {
+                let Some((id, f)) = scope.lookup(&var.text) else {
+                    self.unknown_var(var, scope);
+                    return None;
+                };
+                let s = self.slot_of_frame(f, slot, scope)?;
+                Typed {
+                    op: Operand::SlotOf(Box::new(Operand::Var(id)), s.name.clone()),
+                    ty: Ty::Slot { name: s.name, range: s.range },
+                    span,
+                }
+            }
+            ast::Operand::Of(slot, inner, _) => {
+                let inner = self.operand(inner, scope)?;
+                let frame = match &inner.ty {
+                    Ty::Var(f) => *f,
+                    Ty::Slot { range: Range::Frame(f), .. } => *f,
+                    other => {
+                        self.report(
+                            Diagnostic::error("E0216", format!("`{} of ...` needs an instance, but {} is not one", slot.text, what(other)), inner.span)
+                                .with_label("not an instance")
+                                .with_help("`SLOT of X` reads a slot of the instance X; X must be a variable or a slot whose range is a frame"),
+                        );
+                        return None;
+                    }
+                };
+                let s = self.slot_of_frame(frame, slot, scope)?;
+                Typed { op: Operand::SlotOf(Box::new(inner.op), s.name.clone()), ty: Ty::Slot { name: s.name, range: s.range }, span }
+            }
+            ast::Operand::Var(v) => {
+                let Some((id, f)) = scope.lookup(&v.text) else {
+                    self.unknown_var(v, scope);
+                    return None;
+                };
+                Typed { op: Operand::Var(id), ty: Ty::Var(f), span }
+            }
+            ast::Operand::Atom(a) => Typed { op: Operand::Const(Value::Atom(a.text.clone())), ty: Ty::Atom(a.text.clone()), span },
+            ast::Operand::Number(n, _) => Typed { op: Operand::Const(Value::Number(*n)), ty: Ty::Number, span },
+        })
+    }
+
+    fn const_operand(&mut self, t: &Term) -> Option<Typed> {
+        match t {
+            Term::Atom(a) => Some(Typed { op: Operand::Const(Value::Atom(a.text.clone())), ty: Ty::Atom(a.text.clone()), span: a.span }),
+            Term::Number(n, s) => Some(Typed { op: Operand::Const(Value::Number(*n)), ty: Ty::Number, span: *s }),
+            other => {
+                self.report(
+                    Diagnostic::error("E0217", "`in [...]` lists names or numbers", other.span())
+                        .with_label(format!("{} cannot be compared", super::frames::describe(other)))
+                        .with_help("write the values the slot may hold"),
+                );
+                None
+            }
+        }
+    }
+
+    fn numeric(&self, ty: &Ty) -> bool {
+        matches!(ty, Ty::Number | Ty::Slot { range: Range::Number | Range::Integer | Range::Interval(..) | Range::Any, .. })
+    }
+
+    /// Types a comparison, and resolves what it means (a value test, an instance test).
+    fn comparison(&mut self, l: Typed, op: CmpOp, r: Typed, span: Span) -> Option<kb::Cond> {
+        if op.is_ordering() && !(self.numeric(&l.ty) && self.numeric(&r.ty)) {
+            let bad = if self.numeric(&l.ty) { &r } else { &l };
+            self.report(
+                Diagnostic::error("E0221", format!("`{}` compares numbers, but {} is not numeric", op.symbol(), what(&bad.ty)), bad.span)
+                    .with_label("not a number")
+                    .with_help(match &bad.ty {
+                        Ty::Slot { range: Range::Enum(_), .. } => "an enumerated slot can only be compared with `==`, `!=` or `in`".to_string(),
+                        _ => "ordering comparisons need numeric slots or numbers".to_string(),
+                    }),
+            );
+            return None;
+        }
+        // Put the more informative side on the left; the meaning is symmetric for == and !=.
+        let swap = matches!((&l.ty, &r.ty), (Ty::Atom(_) | Ty::Number, Ty::Slot { .. } | Ty::Var(_)));
+        let (l, r, op) = if swap { (r, l, flip(op)) } else { (l, r, op) };
+        match (&l.ty, &r.ty) {
+            (Ty::Slot { name, range: Range::Enum(values) }, Ty::Atom(a)) => {
+                if !values.contains(a) {
+                    let help = did_you_mean(a, values.iter().map(String::as_str));
+                    self.report(
+                        Diagnostic::error("E0211", format!("`{a}` is not in the range of slot `{name}`"), r.span)
+                            .with_label(format!("`{name}` is one of [{}]", values.join(", ")))
+                            .with_help_opt(help.or_else(|| Some(format!("compare with one of [{}]", values.join(", "))))),
+                    );
+                    return None;
+                }
+            }
+            (Ty::Slot { name, range: Range::Enum(a) }, Ty::Slot { name: other, range: Range::Enum(b) }) => {
+                let same = a.len() == b.len() && a.iter().all(|v| b.contains(v));
+                if !same {
+                    self.report(
+                        Diagnostic::error("E0222", format!("slots `{name}` and `{other}` have different ranges"), span)
+                            .with_label(format!("[{}] against [{}]", a.join(", "), b.join(", ")))
+                            .with_help("an enumerated slot compares only with atoms of its range or a slot of the same range"),
+                    );
+                    return None;
+                }
+            }
+            (Ty::Slot { name, range: Range::Enum(values) }, Ty::Number) => {
+                self.report(
+                    Diagnostic::error("E0223", format!("slot `{name}` holds names, not numbers"), r.span)
+                        .with_label(format!("`{name}` is one of [{}]", values.join(", ")))
+                        .with_help("compare it with one of the names of its range"),
+                );
+                return None;
+            }
+            (Ty::Slot { name, range: Range::Number | Range::Integer | Range::Interval(..) }, Ty::Atom(a)) => {
+                self.report(
+                    Diagnostic::error("E0223", format!("slot `{name}` holds numbers, not names like `{a}`"), r.span)
+                        .with_label("a name, not a number")
+                        .with_help("compare it with a number"),
+                );
+                return None;
+            }
+            (Ty::Slot { name, range: Range::Enum(_) }, Ty::Slot { name: other, range }) | (Ty::Slot { name: other, range }, Ty::Slot { name, range: Range::Enum(_) })
+                if range.is_numeric() =>
+            {
+                self.report(
+                    Diagnostic::error("E0222", format!("slots `{name}` and `{other}` have different ranges"), span)
+                        .with_label("names against numbers")
+                        .with_help("an enumerated slot compares only with atoms of its range or a slot of the same range"),
+                );
+                return None;
+            }
+            (Ty::Var(_) | Ty::Slot { range: Range::Frame(_), .. }, Ty::Atom(a)) => {
+                let a = a.clone();
+                let frame_of = |ty: &Ty| match ty {
+                    Ty::Var(f) | Ty::Slot { range: Range::Frame(f), .. } => *f,
+                    _ => 0,
+                };
+                if let (Operand::Var(v), Some(f)) = (&l.op, self.kb.frame(&a)) {
+                    // `GoalA == rescueGoal`: GoalA is a rescueGoal.
+                    if !matches!(op, CmpOp::Eq | CmpOp::Ne) {
+                        return None;
+                    }
+                    let isa = kb::Cond::IsA(*v, f);
+                    return Some(if op == CmpOp::Eq { isa } else { kb::Cond::Not(Box::new(isa)) });
+                }
+                match self.kb.instance(&a) {
+                    Some(_) => {
+                        return Some(kb::Cond::Cmp(l.op, op, Operand::Const(Value::Ref(a))));
+                    }
+                    None => {
+                        let frame = frame_of(&l.ty);
+                        let mut names: Vec<String> = self.kb.instance_ids.keys().cloned().collect();
+                        names.extend(self.kb.frames.iter().filter(|g| self.kb.is_a(self.kb.frame(&g.name).unwrap_or(0), frame)).map(|g| g.name.clone()));
+                        let help = did_you_mean(&a, names.iter().map(String::as_str));
+                        self.report(
+                            Diagnostic::error("E0218", format!("`{a}` is neither an instance nor a frame"), r.span)
+                                .with_label(format!("{} refers to a `{}`", what(&l.ty), self.kb.frames[frame].name))
+                                .with_help_opt(help.or_else(|| Some("compare with an instance name, or with a frame to test what the variable is".to_string()))),
+                        );
+                        return None;
+                    }
+                }
+            }
+            _ => {}
+        }
+        Some(kb::Cond::Cmp(l.op, op, r.op))
+    }
+
+    fn conclusion(&mut self, t: &Term, slot: &kb::Slot, scope: &Scope) -> Option<Concl> {
+        let range_text = range_text(&slot.range, &self.kb);
+        let bad = |this: &mut Self, message: String, help: Option<String>| {
+            this.report(
+                Diagnostic::error("E0220", message, t.span())
+                    .with_label(format!("`{}` is {range_text}", slot.name))
+                    .with_help_opt(help),
+            );
+            None
+        };
+        match (&slot.range, t) {
+            (Range::Enum(values), Term::Atom(a) | Term::Compound { functor: a, .. }) => {
+                if !values.contains(&a.text) {
+                    let help = did_you_mean(&a.text, values.iter().map(String::as_str));
+                    return bad(self, format!("conclusion `{}` is not in the range of slot `{}`", a.text, slot.name), help.or_else(|| Some(format!("add `{}` to the range, or conclude one of [{}]", a.text, values.join(", ")))));
+                }
+                if let Term::Compound { args, .. } = t {
+                    let args: Option<Vec<Concl>> = args.iter().map(|a| self.concl_arg(a, scope)).collect();
+                    return Some(Concl::Term(a.text.clone(), args?));
+                }
+                Some(Concl::Value(Value::Atom(a.text.clone())))
+            }
+            (Range::Number | Range::Integer | Range::Interval(..), Term::Number(n, _)) => {
+                let ok = match slot.range {
+                    Range::Integer => n.fract() == 0.0,
+                    Range::Interval(lo, hi) => *n >= lo && *n <= hi,
+                    _ => true,
+                };
+                if !ok {
+                    return bad(self, format!("conclusion {n} is not in the range of slot `{}`", slot.name), None);
+                }
+                Some(Concl::Value(Value::Number(*n)))
+            }
+            (Range::Frame(f), Term::Var(v)) => {
+                let Some((id, vf)) = scope.lookup(&v.text) else {
+                    self.unknown_var(v, scope);
+                    return None;
+                };
+                if !self.kb.is_a(vf, *f) {
+                    return bad(self, format!("`{}` is a `{}`, not a `{}`", v.text, self.kb.frames[vf].name, self.kb.frames[*f].name), None);
+                }
+                Some(Concl::Var(id))
+            }
+            (Range::Frame(f), Term::Atom(a)) => match self.kb.instance(&a.text) {
+                Some(i) if self.kb.instance_is_a(i, *f) => Some(Concl::Value(Value::Ref(a.text.clone()))),
+                _ => bad(self, format!("`{}` is not an instance of `{}`", a.text, self.kb.frames[*f].name), None),
+            },
+            (Range::Any, t) => self.concl_arg(t, scope),
+            (_, other) => bad(self, format!("conclusion {} does not fit slot `{}`", super::frames::describe(other), slot.name), None),
+        }
+    }
+
+    fn concl_arg(&mut self, t: &Term, scope: &Scope) -> Option<Concl> {
+        match t {
+            Term::Var(v) => match scope.lookup(&v.text) {
+                Some((id, _)) => Some(Concl::Var(id)),
+                None => {
+                    self.report(
+                        Diagnostic::error("E0233", format!("variable `{}` is not bound where the conclusion is drawn", v.text), v.span)
+                            .with_label("unbound in the conclusion")
+                            .with_help(format!("bind it in the rule's condition: `exists FRAME({}) and ...` (not under `or` or `not`)", v.text)),
+                    );
+                    None
+                }
+            },
+            Term::Compound { functor, args, .. } => {
+                let args: Option<Vec<Concl>> = args.iter().map(|a| self.concl_arg(a, scope)).collect();
+                Some(Concl::Term(functor.text.clone(), args?))
+            }
+            other => Some(Concl::Value(super::frames::term_value(other))),
+        }
+    }
+}
+
+fn flip(op: CmpOp) -> CmpOp {
+    match op {
+        CmpOp::Lt => CmpOp::Gt,
+        CmpOp::Le => CmpOp::Ge,
+        CmpOp::Gt => CmpOp::Lt,
+        CmpOp::Ge => CmpOp::Le,
+        other => other,
+    }
+}
+
+fn what(ty: &Ty) -> String {
+    match ty {
+        Ty::Slot { name, .. } => format!("slot `{name}`"),
+        Ty::Var(_) => "a variable".to_string(),
+        Ty::Atom(a) => format!("`{a}`"),
+        Ty::Number => "a number".to_string(),
+    }
+}
+
+pub(crate) fn range_text(r: &Range, kb: &kb::KnowledgeBase) -> String {
+    match r {
+        Range::Any => "untyped".to_string(),
+        Range::Enum(vs) => format!("one of [{}]", vs.join(", ")),
+        Range::Number => "a number".to_string(),
+        Range::Integer => "an integer".to_string(),
+        Range::Interval(lo, hi) => format!("a number in {lo} .. {hi}"),
+        Range::Frame(f) => format!("an instance of `{}`", kb.frames[*f].name),
+    }
+}
+
+/// A rule as one line: `if COND then CONCL because TERM`.
+pub(crate) fn rule_text(rule: &ast::Rule) -> String {
+    let mut s = format!("if {} then {}", format::condition(&rule.cond), format::term(&rule.concl));
+    if let Some(b) = &rule.because {
+        s.push_str(" because ");
+        s.push_str(&format::term(b));
+    }
+    s
+}

@@ -1,0 +1,288 @@
+//! The checked knowledge base: generic frames with resolved inheritance and typed slots, rules
+//! with every name resolved, instances and cornerstone cases. The checker builds it; the
+//! interpreter (and later back ends) read it.
+
+use crate::span::Span;
+use crate::syntax::ast::CmpOp;
+use serde::Serialize;
+use std::collections::HashMap;
+use std::fmt;
+
+pub type FrameId = usize;
+pub type InstanceId = usize;
+/// A variable of one rule set (`P`, `GoalA`), numbered per slot.
+pub type VarId = usize;
+
+/// A value a slot can hold or a rule can conclude.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Value {
+    Atom(String),
+    Number(f64),
+    /// A reference to a live instance (by its name).
+    Ref(String),
+    /// A generic frame given where a frame is expected (a parameter such as `GoalA`).
+    Frame(String),
+    /// A compound conclusion such as `unbury(human_1)`.
+    Term(String, Vec<Value>),
+    List(Vec<Value>),
+    Str(String),
+}
+
+impl fmt::Display for Value {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Value::Atom(s) | Value::Ref(s) | Value::Frame(s) => f.write_str(s),
+            Value::Number(n) => write!(f, "{n}"),
+            Value::Str(s) => write!(f, "{s:?}"),
+            Value::Term(functor, args) => {
+                write!(f, "{functor}(")?;
+                for (i, a) in args.iter().enumerate() {
+                    if i > 0 {
+                        f.write_str(", ")?;
+                    }
+                    write!(f, "{a}")?;
+                }
+                f.write_str(")")
+            }
+            Value::List(items) => {
+                f.write_str("[")?;
+                for (i, a) in items.iter().enumerate() {
+                    if i > 0 {
+                        f.write_str(", ")?;
+                    }
+                    write!(f, "{a}")?;
+                }
+                f.write_str("]")
+            }
+        }
+    }
+}
+
+/// What a slot may hold.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Range {
+    /// No `range` facet: anything.
+    Any,
+    Enum(Vec<String>),
+    Number,
+    Integer,
+    Interval(f64, f64),
+    Frame(FrameId),
+}
+
+impl Range {
+    pub fn is_numeric(&self) -> bool {
+        matches!(self, Range::Number | Range::Integer | Range::Interval(..))
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct Slot {
+    pub name: String,
+    pub params: Vec<(String, FrameId)>,
+    pub range: Range,
+    pub default: Option<Value>,
+    pub rule: Option<RuleSet>,
+    pub cache: bool,
+    pub multivalued: bool,
+    pub help: Option<String>,
+    /// The slots `rdr_frame` offers as differences; `None` when all are offered.
+    pub rdr_slots: Option<Vec<String>>,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone)]
+pub struct Frame {
+    pub name: String,
+    pub parents: Vec<FrameId>,
+    /// Slots declared by this frame itself.
+    pub slots: Vec<Slot>,
+    /// This frame and its ancestors, depth first, left to right, each once.
+    pub ancestry: Vec<FrameId>,
+    pub span: Span,
+}
+
+/// The `if_needed` RDR of one slot, resolved.
+#[derive(Debug, Clone)]
+pub struct RuleSet {
+    pub chain: Chain,
+    /// How many variables the rules use; they are numbered `0..vars`.
+    pub vars: usize,
+    /// Every rule, in pre-order (the order of the source), for traces.
+    pub rules: Vec<RuleInfo>,
+    /// The slots the rules read, as (declaring frame, slot name): what a decision depends on.
+    pub reads: Vec<(FrameId, String)>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct RuleInfo {
+    /// 1-based number in source order within the slot.
+    pub number: usize,
+    /// The rule as the formatter prints it (`if ... then ... because ...`).
+    pub text: String,
+    #[serde(skip)]
+    pub span: Span,
+    /// The cornerstone case named by `because`, if it names one (an atom).
+    pub cornerstone: Option<String>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Chain {
+    pub rules: Vec<Rule>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Rule {
+    /// Index into [`RuleSet::rules`].
+    pub id: usize,
+    pub cond: Cond,
+    pub concl: Concl,
+    pub except: Option<Chain>,
+}
+
+/// A conclusion: a constant, or a term over variables bound by the condition.
+#[derive(Debug, Clone)]
+pub enum Concl {
+    Value(Value),
+    Var(VarId),
+    Term(String, Vec<Concl>),
+}
+
+#[derive(Debug, Clone)]
+pub enum Cond {
+    True,
+    False,
+    And(Vec<Cond>),
+    Or(Vec<Cond>),
+    Not(Box<Cond>),
+    Cmp(Operand, CmpOp, Operand),
+    /// The operand's value is one of these.
+    InList(Operand, Vec<Value>),
+    /// The operand is a number in `lo..=hi`.
+    InInterval(Operand, f64, f64),
+    /// Binds the variable to the first live instance of the frame (in creation order) for
+    /// which the body holds.
+    Exists(FrameId, VarId, Option<Box<Cond>>),
+    /// The variable's value is an instance of the frame, or the frame itself or a descendant.
+    IsA(VarId, FrameId),
+}
+
+#[derive(Debug, Clone)]
+pub enum Operand {
+    /// `this SLOT`
+    This(String),
+    /// A slot of the instance that the inner operand refers to.
+    SlotOf(Box<Operand>, String),
+    Var(VarId),
+    Const(Value),
+}
+
+/// A live instance or a cornerstone case, with the values stated for it.
+#[derive(Debug, Clone)]
+pub struct Instance {
+    pub name: String,
+    pub frames: Vec<FrameId>,
+    pub values: Vec<(String, Value)>,
+    pub span: Span,
+}
+
+impl Instance {
+    pub fn value(&self, slot: &str) -> Option<&Value> {
+        self.values.iter().find(|(s, _)| s == slot).map(|(_, v)| v)
+    }
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct KnowledgeBase {
+    pub frames: Vec<Frame>,
+    pub frame_ids: HashMap<String, FrameId>,
+    /// `frame(...)` instances in creation order.
+    pub instances: Vec<Instance>,
+    pub instance_ids: HashMap<String, InstanceId>,
+    /// `case(...)` cornerstone cases, by name.
+    pub cases: Vec<Instance>,
+}
+
+impl KnowledgeBase {
+    pub fn frame(&self, name: &str) -> Option<FrameId> {
+        self.frame_ids.get(name).copied()
+    }
+
+    /// The declaration of a slot visible from a frame: the first ancestor that declares it.
+    pub fn slot(&self, frame: FrameId, name: &str) -> Option<(FrameId, &Slot)> {
+        self.frames[frame]
+            .ancestry
+            .iter()
+            .find_map(|&f| self.frames[f].slots.iter().find(|s| s.name == name).map(|s| (f, s)))
+    }
+
+    /// Every slot visible from a frame, each name once, nearest declaration first.
+    pub fn visible_slots(&self, frame: FrameId) -> Vec<(FrameId, &Slot)> {
+        let mut seen = Vec::new();
+        let mut out = Vec::new();
+        for &f in &self.frames[frame].ancestry {
+            for s in &self.frames[f].slots {
+                if !seen.contains(&s.name.as_str()) {
+                    seen.push(s.name.as_str());
+                    out.push((f, s));
+                }
+            }
+        }
+        out
+    }
+
+    pub fn is_a(&self, frame: FrameId, ancestor: FrameId) -> bool {
+        self.frames[frame].ancestry.contains(&ancestor)
+    }
+
+    /// A slot visible from any of an instance's frames.
+    pub fn instance_slot(&self, instance: &Instance, name: &str) -> Option<(FrameId, &Slot)> {
+        instance.frames.iter().find_map(|&f| self.slot(f, name))
+    }
+
+    pub fn instance(&self, name: &str) -> Option<&Instance> {
+        self.instance_ids.get(name).map(|&i| &self.instances[i])
+    }
+
+    pub fn case(&self, name: &str) -> Option<&Instance> {
+        self.cases.iter().find(|c| c.name == name)
+    }
+
+    pub fn instance_is_a(&self, instance: &Instance, frame: FrameId) -> bool {
+        instance.frames.iter().any(|&f| self.is_a(f, frame))
+    }
+}
+
+impl Value {
+    fn text(&self) -> Option<&str> {
+        match self {
+            Value::Atom(s) | Value::Ref(s) | Value::Frame(s) => Some(s),
+            _ => None,
+        }
+    }
+
+    /// The comparison every back end uses: names by their text, numbers numerically, other
+    /// values by equality; an ordering between non-numbers is false.
+    pub fn compare(&self, op: CmpOp, other: &Value) -> bool {
+        if let (Value::Number(a), Value::Number(b)) = (self, other) {
+            return match op {
+                CmpOp::Eq => a == b,
+                CmpOp::Ne => a != b,
+                CmpOp::Lt => a < b,
+                CmpOp::Le => a <= b,
+                CmpOp::Gt => a > b,
+                CmpOp::Ge => a >= b,
+            };
+        }
+        let equal = match (self.text(), other.text()) {
+            (Some(a), Some(b)) => a == b,
+            _ => self == other,
+        };
+        match op {
+            CmpOp::Eq => equal,
+            CmpOp::Ne => !equal,
+            _ => false,
+        }
+    }
+}
