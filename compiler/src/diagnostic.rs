@@ -50,7 +50,10 @@ impl Diagnostic {
     }
 
     pub fn warning(code: &'static str, message: impl Into<String>, span: Span) -> Diagnostic {
-        Diagnostic { severity: Severity::Warning, ..Diagnostic::error(code, message, span) }
+        Diagnostic {
+            severity: Severity::Warning,
+            ..Diagnostic::error(code, message, span)
+        }
     }
 
     pub fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
@@ -59,7 +62,10 @@ impl Diagnostic {
     }
 
     pub fn with_secondary(mut self, span: Span, message: impl Into<String>) -> Diagnostic {
-        self.secondary.push(Label { span, message: message.into() });
+        self.secondary.push(Label {
+            span,
+            message: message.into(),
+        });
         self
     }
 
@@ -96,7 +102,11 @@ impl SourceFile {
     pub fn new(name: impl Into<String>, text: impl Into<String>) -> SourceFile {
         let text = text.into();
         let lines = LineIndex::new(&text);
-        SourceFile { name: name.into(), text, lines }
+        SourceFile {
+            name: name.into(),
+            text,
+            lines,
+        }
     }
 
     pub fn lines(&self) -> &LineIndex {
@@ -130,7 +140,9 @@ impl SourceFile {
         report = report.with_label(primary);
         for (i, l) in diagnostic.secondary.iter().enumerate() {
             report = report.with_label(
-                AriadneLabel::new((name, clamp(l.span))).with_message(&l.message).with_order(i as i32 + 1),
+                AriadneLabel::new((name, clamp(l.span)))
+                    .with_message(&l.message)
+                    .with_order(i as i32 + 1),
             );
         }
         if let Some(help) = &diagnostic.help {

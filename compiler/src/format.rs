@@ -45,8 +45,10 @@ fn compact(item: &Item) -> bool {
 }
 
 fn same_kind(a: &Item, b: &Item) -> bool {
-    matches!((a, b), (Item::Frame(_), Item::Frame(_)) | (Item::Instance(_), Item::Instance(_)))
-        && b.comments_is_empty()
+    matches!(
+        (a, b),
+        (Item::Frame(_), Item::Frame(_)) | (Item::Instance(_), Item::Instance(_))
+    ) && b.comments_is_empty()
 }
 
 impl Item {
@@ -71,7 +73,11 @@ fn comments(out: &mut String, comments: &[String], indent: usize) {
 }
 
 fn names(names: &[Name]) -> String {
-    names.iter().map(|n| n.text.as_str()).collect::<Vec<_>>().join(", ")
+    names
+        .iter()
+        .map(|n| n.text.as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn frame(out: &mut String, f: &FrameDecl) {
@@ -86,7 +92,11 @@ fn frame(out: &mut String, f: &FrameDecl) {
         comments(out, &slot.comments, INDENT);
         let _ = write!(out, "{:INDENT$}{}", "", slot.name);
         if !slot.params.is_empty() {
-            let params: Vec<String> = slot.params.iter().map(|p| format!("{}: {}", p.var, p.frame)).collect();
+            let params: Vec<String> = slot
+                .params
+                .iter()
+                .map(|p| format!("{}: {}", p.var, p.frame))
+                .collect();
             let _ = write!(out, "({})", params.join(", "));
         }
         out.push_str(":\n");
@@ -144,7 +154,13 @@ pub fn format_chain(out: &mut String, chain: &Chain, indent: usize) {
             out.push('\n');
         }
         comments(out, &rule.comments, indent);
-        let _ = writeln!(out, "{:indent$}if {} then {}", "", condition(&rule.cond), conclusion(rule));
+        let _ = writeln!(
+            out,
+            "{:indent$}if {} then {}",
+            "",
+            condition(&rule.cond),
+            conclusion(rule)
+        );
         comments_then_except(out, rule, indent);
     }
 }
@@ -199,9 +215,16 @@ pub fn term(t: &Term) -> String {
         Term::Number(n, _) => number(*n),
         Term::Str(s, _) => string(s),
         Term::Compound { functor, args, .. } => {
-            format!("{}({})", functor, args.iter().map(term).collect::<Vec<_>>().join(", "))
+            format!(
+                "{}({})",
+                functor,
+                args.iter().map(term).collect::<Vec<_>>().join(", ")
+            )
         }
-        Term::List(items, _) => format!("[{}]", items.iter().map(term).collect::<Vec<_>>().join(", ")),
+        Term::List(items, _) => format!(
+            "[{}]",
+            items.iter().map(term).collect::<Vec<_>>().join(", ")
+        ),
     }
 }
 
@@ -210,8 +233,17 @@ fn instance(i: &InstanceDecl) -> String {
         InstanceKind::Frame => "frame",
         InstanceKind::Case => "case",
     };
-    let values: Vec<String> = i.values.iter().map(|(k, v)| format!("{}: {}", k, term(v))).collect();
-    format!("{word}({}, [{}], [{}]);", i.id, names(&i.parents), values.join(", "))
+    let values: Vec<String> = i
+        .values
+        .iter()
+        .map(|(k, v)| format!("{}: {}", k, term(v)))
+        .collect();
+    format!(
+        "{word}({}, [{}], [{}]);",
+        i.id,
+        names(&i.parents),
+        values.join(", ")
+    )
 }
 
 pub fn operand(o: &Operand) -> String {
@@ -234,26 +266,61 @@ pub fn condition(c: &Cond) -> String {
             cs.iter()
                 .enumerate()
                 .map(|(i, c)| {
-                    let wrap = matches!(c, Cond::And(_) | Cond::Or(_)) || (i < last && matches!(c, Cond::Exists { .. }));
+                    let wrap =
+                        matches!(c, Cond::And(_) | Cond::Or(_)) || (i < last && ends_in_exists(c));
                     paren(c, wrap)
                 })
                 .collect::<Vec<_>>()
                 .join(" and ")
         }
-        Cond::Or(cs) => cs.iter().map(|c| paren(c, matches!(c, Cond::Or(_)))).collect::<Vec<_>>().join(" or "),
-        Cond::Not(inner, _) => format!("not {}", paren(inner, matches!(**inner, Cond::And(_) | Cond::Or(_)))),
-        Cond::Cmp { lhs, op, rhs, .. } => format!("{} {} {}", operand(lhs), op.symbol(), operand(rhs)),
-        Cond::In { operand: o, set, .. } => match set {
+        Cond::Or(cs) => cs
+            .iter()
+            .map(|c| paren(c, matches!(c, Cond::Or(_))))
+            .collect::<Vec<_>>()
+            .join(" or "),
+        Cond::Not(inner, _) => format!(
+            "not {}",
+            paren(inner, matches!(**inner, Cond::And(_) | Cond::Or(_)))
+        ),
+        Cond::Cmp { lhs, op, rhs, .. } => {
+            format!("{} {} {}", operand(lhs), op.symbol(), operand(rhs))
+        }
+        Cond::In {
+            operand: o, set, ..
+        } => match set {
             InSet::List(items) => {
-                format!("{} in [{}]", operand(o), items.iter().map(term).collect::<Vec<_>>().join(", "))
+                format!(
+                    "{} in [{}]",
+                    operand(o),
+                    items.iter().map(term).collect::<Vec<_>>().join(", ")
+                )
             }
-            InSet::Interval { lo, hi } => format!("{} in {} .. {}", operand(o), number(*lo), number(*hi)),
+            InSet::Interval { lo, hi } => {
+                format!("{} in {} .. {}", operand(o), number(*lo), number(*hi))
+            }
         },
-        Cond::Exists { frame, var, body, .. } => match body {
-            Some(body) => format!("exists {frame}({var}) and {}", paren(body, matches!(**body, Cond::Or(_)))),
+        Cond::Exists {
+            frame, var, body, ..
+        } => match body {
+            Some(body) => format!(
+                "exists {frame}({var}) and {}",
+                paren(body, matches!(**body, Cond::Or(_)))
+            ),
             None => format!("exists {frame}({var})"),
         },
         Cond::Test { functor, arg, .. } => format!("{functor}({arg})"),
+    }
+}
+
+/// Whether the printed condition ends in an `exists` whose body would take in whatever `and`
+/// follows it: `exists F(X)`, and also `not exists F(X)`, `not not exists F(X) and B`, ...
+fn ends_in_exists(mut c: &Cond) -> bool {
+    loop {
+        match c {
+            Cond::Exists { .. } => return true,
+            Cond::Not(inner, _) if !matches!(**inner, Cond::And(_) | Cond::Or(_)) => c = inner,
+            _ => return false,
+        }
     }
 }
 

@@ -1,9 +1,9 @@
 //! The FrameScript compiler: parsing, checking, formatting and the reference interpreter.
 
+pub mod check;
 pub mod diagnostic;
 pub mod format;
-pub mod kb;
-pub mod check;
 pub mod interp;
+pub mod kb;
 pub mod span;
 pub mod syntax;

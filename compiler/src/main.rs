@@ -10,7 +10,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "fsc", version, about = "The FrameScript compiler: check, format and evaluate knowledge bases of frames and Ripple-Down Rules")]
+#[command(
+    name = "fsc",
+    version,
+    about = "The FrameScript compiler: check, format and evaluate knowledge bases of frames and Ripple-Down Rules"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -87,10 +91,24 @@ type Outcome = Result<ExitCode, UsageError>;
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match cli.command {
-        Command::Check { files, message_format } => check(&files, message_format),
+        Command::Check {
+            files,
+            message_format,
+        } => check(&files, message_format),
         Command::Fmt { file, check, write } => fmt(&file, check, write),
-        Command::Query { file, instance, slot, explain } => query(&file, &instance, &slot, explain),
-        Command::Eval { file, frame, slot, cases, backend: Backend::Interp } => eval(&file, &frame, &slot, &cases),
+        Command::Query {
+            file,
+            instance,
+            slot,
+            explain,
+        } => query(&file, &instance, &slot, explain),
+        Command::Eval {
+            file,
+            frame,
+            slot,
+            cases,
+            backend: Backend::Interp,
+        } => eval(&file, &frame, &slot, &cases),
         Command::Demo => demo(),
     };
     match outcome {
@@ -105,10 +123,12 @@ fn main() -> ExitCode {
 fn read(path: &Path) -> Result<SourceFile, UsageError> {
     let text = if path == Path::new("-") {
         let mut s = String::new();
-        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s).map_err(|e| UsageError(format!("cannot read standard input: {e}")))?;
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s)
+            .map_err(|e| UsageError(format!("cannot read standard input: {e}")))?;
         s
     } else {
-        std::fs::read_to_string(path).map_err(|e| UsageError(format!("cannot read `{}`: {e}", path.display())))?
+        std::fs::read_to_string(path)
+            .map_err(|e| UsageError(format!("cannot read `{}`: {e}", path.display())))?
     };
     Ok(SourceFile::new(path.display().to_string(), text))
 }
@@ -121,9 +141,23 @@ fn print_human(file: &SourceFile, diagnostics: &[Diagnostic]) {
 fn summary(name: &str, diagnostics: &[Diagnostic]) {
     let errors = diagnostics.iter().filter(|d| d.is_error()).count();
     let warnings = diagnostics.len() - errors;
-    let plural = |n: usize, w: &str| if n == 1 { format!("1 {w}") } else { format!("{n} {w}s") };
+    let plural = |n: usize, w: &str| {
+        if n == 1 {
+            format!("1 {w}")
+        } else {
+            format!("{n} {w}s")
+        }
+    };
     if errors > 0 {
-        eprintln!("error: `{name}` has {}{}", plural(errors, "error"), if warnings > 0 { format!(" and {}", plural(warnings, "warning")) } else { String::new() });
+        eprintln!(
+            "error: `{name}` has {}{}",
+            plural(errors, "error"),
+            if warnings > 0 {
+                format!(" and {}", plural(warnings, "warning"))
+            } else {
+                String::new()
+            }
+        );
     } else if warnings > 0 {
         eprintln!("warning: `{name}` has {}", plural(warnings, "warning"));
     }
@@ -163,7 +197,8 @@ fn check(files: &[PathBuf], message_format: MessageFormat) -> Outcome {
             }
             MessageFormat::Json => {
                 for d in &checked.diagnostics {
-                    let line = serde_json::to_string(&file.to_json(d)).expect("diagnostics serialise");
+                    let line =
+                        serde_json::to_string(&file.to_json(d)).expect("diagnostics serialise");
                     let _ = writeln!(out, "{line}");
                 }
             }
@@ -191,7 +226,8 @@ fn fmt(path: &Path, check: bool, write: bool) -> Outcome {
     }
     if write {
         if formatted != file.text {
-            std::fs::write(path, &formatted).map_err(|e| UsageError(format!("cannot write `{}`: {e}", path.display())))?;
+            std::fs::write(path, &formatted)
+                .map_err(|e| UsageError(format!("cannot write `{}`: {e}", path.display())))?;
         }
         return Ok(ExitCode::SUCCESS);
     }
@@ -200,24 +236,43 @@ fn fmt(path: &Path, check: bool, write: bool) -> Outcome {
 }
 
 fn first_difference(a: &str, b: &str) -> usize {
-    a.lines().zip(b.lines()).position(|(x, y)| x != y).unwrap_or_else(|| a.lines().count().min(b.lines().count())) + 1
+    a.lines()
+        .zip(b.lines())
+        .position(|(x, y)| x != y)
+        .unwrap_or_else(|| a.lines().count().min(b.lines().count()))
+        + 1
 }
 
 /// `goal` or `before(g1, g2)`.
 fn parse_slot(text: &str) -> Result<(String, Vec<String>), UsageError> {
     let text = text.trim();
-    let Some(open) = text.find('(') else { return Ok((text.to_string(), Vec::new())) };
-    let Some(inner) = text[open + 1..].strip_suffix(')') else {
-        return Err(UsageError(format!("`{text}`: a relation slot is written `NAME(ARG, ...)`")));
+    let Some(open) = text.find('(') else {
+        return Ok((text.to_string(), Vec::new()));
     };
-    let args = inner.split(',').map(|a| a.trim().to_string()).filter(|a| !a.is_empty()).collect();
+    let Some(inner) = text[open + 1..].strip_suffix(')') else {
+        return Err(UsageError(format!(
+            "`{text}`: a relation slot is written `NAME(ARG, ...)`"
+        )));
+    };
+    let args = inner
+        .split(',')
+        .map(|a| a.trim().to_string())
+        .filter(|a| !a.is_empty())
+        .collect();
     Ok((text[..open].trim().to_string(), args))
 }
 
 fn find_instance<'k>(kb: &'k KnowledgeBase, name: &str) -> Result<&'k Instance, UsageError> {
     kb.instance(name).or_else(|| kb.case(name)).ok_or_else(|| {
-        let names: Vec<&str> = kb.instances.iter().chain(&kb.cases).map(|i| i.name.as_str()).collect();
-        let hint = framescript::check::suggest::did_you_mean(name, names.iter().copied()).map(|h| format!("; {h}")).unwrap_or_default();
+        let names: Vec<&str> = kb
+            .instances
+            .iter()
+            .chain(&kb.cases)
+            .map(|i| i.name.as_str())
+            .collect();
+        let hint = framescript::check::suggest::did_you_mean(name, names.iter().copied())
+            .map(|h| format!("; {h}"))
+            .unwrap_or_default();
         UsageError(format!("no instance or case named `{name}`{hint}"))
     })
 }
@@ -231,8 +286,14 @@ fn query(path: &Path, instance: &str, slot: &str, explain: bool) -> Outcome {
     let this = find_instance(kb, instance)?;
     let (slot, arg_names) = parse_slot(slot)?;
     let interpreter = interp::Interpreter::new(kb);
-    let args = arg_names.iter().map(|a| interpreter.argument(a)).collect::<Result<Vec<_>, _>>().map_err(|e| UsageError(e.to_string()))?;
-    let decision = interpreter.query(this, &slot, &args).map_err(|e| UsageError(e.to_string()))?;
+    let args = arg_names
+        .iter()
+        .map(|a| interpreter.argument(a))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| UsageError(e.to_string()))?;
+    let decision = interpreter
+        .query(this, &slot, &args)
+        .map_err(|e| UsageError(e.to_string()))?;
     match &decision.value {
         Some(v) => println!("{v}"),
         None => eprintln!("note: `{slot}` of `{instance}` has no value"),
@@ -245,27 +306,48 @@ fn query(path: &Path, instance: &str, slot: &str, explain: bool) -> Outcome {
 
 fn explanation(kb: &KnowledgeBase, this: &Instance, slot: &str, d: &interp::Decision) -> String {
     let mut out = String::new();
-    let rules = kb.instance_slot(this, slot).and_then(|(_, s)| s.rule.as_ref());
+    let rules = kb
+        .instance_slot(this, slot)
+        .and_then(|(_, s)| s.rule.as_ref());
     match (d.source, &d.trace, rules) {
         (interp::Source::Stored, _, _) => out.push_str("  stored in the instance\n"),
         (_, Some(trace), Some(rules)) => {
             out.push_str("  rules tried:\n");
             for step in &trace.tried {
                 let r = &rules.rules[step.rule];
-                out.push_str(&format!("    {:>3}. {}  [{}]\n", r.number, r.text, if step.held { "true" } else { "false" }));
+                out.push_str(&format!(
+                    "    {:>3}. {}  [{}]\n",
+                    r.number,
+                    r.text,
+                    if step.held { "true" } else { "false" }
+                ));
             }
             if let Some(last) = trace.last() {
-                out.push_str(&format!("  last rule evaluated: {} ({})\n", rules.rules[last.rule].number, if last.held { "true" } else { "false" }));
+                out.push_str(&format!(
+                    "  last rule evaluated: {} ({})\n",
+                    rules.rules[last.rule].number,
+                    if last.held { "true" } else { "false" }
+                ));
             }
             match trace.fired {
-                Some(f) => out.push_str(&format!("  fired: rule {}: {}\n", rules.rules[f].number, rules.rules[f].text)),
+                Some(f) => out.push_str(&format!(
+                    "  fired: rule {}: {}\n",
+                    rules.rules[f].number, rules.rules[f].text
+                )),
                 None => out.push_str("  fired: no rule\n"),
             }
             match &trace.cornerstone {
                 Some(c) => match kb.case(c) {
                     Some(case) => {
-                        let values: Vec<String> = case.values.iter().map(|(k, v)| format!("{k}: {v}")).collect();
-                        out.push_str(&format!("  cornerstone case: {c} [{}]\n", values.join(", ")));
+                        let values: Vec<String> = case
+                            .values
+                            .iter()
+                            .map(|(k, v)| format!("{k}: {v}"))
+                            .collect();
+                        out.push_str(&format!(
+                            "  cornerstone case: {c} [{}]\n",
+                            values.join(", ")
+                        ));
                     }
                     None => out.push_str(&format!("  cornerstone case: {c} (empty)\n")),
                 },
@@ -282,7 +364,12 @@ fn explanation(kb: &KnowledgeBase, this: &Instance, slot: &str, d: &interp::Deci
 }
 
 /// A JSON value as a slot value of a case, checked against the slot's range.
-fn json_value(kb: &KnowledgeBase, frame: usize, key: &str, v: &serde_json::Value) -> Result<Option<Value>, String> {
+fn json_value(
+    kb: &KnowledgeBase,
+    frame: usize,
+    key: &str,
+    v: &serde_json::Value,
+) -> Result<Option<Value>, String> {
     let Some((_, slot)) = kb.slot(frame, key) else {
         return Err(format!("`{}` has no slot `{key}`", kb.frames[frame].name));
     };
@@ -330,17 +417,21 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path) -> Outcome {
         Err(code) => return Ok(code),
     };
     let kb = &checked.kb;
-    let frame = kb.frame(frame_name).ok_or_else(|| UsageError(format!("no generic frame named `{frame_name}`")))?;
+    let frame = kb
+        .frame(frame_name)
+        .ok_or_else(|| UsageError(format!("no generic frame named `{frame_name}`")))?;
     let Some((_, decl)) = kb.slot(frame, slot) else {
         return Err(UsageError(format!("`{frame_name}` has no slot `{slot}`")));
     };
     let params = decl.params.clone();
     let input = if cases == Path::new("-") {
         let mut s = String::new();
-        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s).map_err(|e| UsageError(format!("cannot read standard input: {e}")))?;
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s)
+            .map_err(|e| UsageError(format!("cannot read standard input: {e}")))?;
         s
     } else {
-        std::fs::read_to_string(cases).map_err(|e| UsageError(format!("cannot read `{}`: {e}", cases.display())))?
+        std::fs::read_to_string(cases)
+            .map_err(|e| UsageError(format!("cannot read `{}`: {e}", cases.display())))?
     };
     let interpreter = interp::Interpreter::new(kb);
     let stdout = std::io::stdout();
@@ -353,11 +444,18 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path) -> Outcome {
         let result = (|| -> Result<serde_json::Value, String> {
             let object: serde_json::Map<String, serde_json::Value> =
                 serde_json::from_str(line).map_err(|e| format!("not a JSON object: {e}"))?;
-            let mut instance = Instance { name: format!("case {}", n + 1), frames: vec![frame], values: Vec::new(), span: Default::default() };
+            let mut instance = Instance {
+                name: format!("case {}", n + 1),
+                frames: vec![frame],
+                values: Vec::new(),
+                span: Default::default(),
+            };
             let mut args = vec![None; params.len()];
             for (key, v) in &object {
                 if let Some(i) = params.iter().position(|(p, _)| p == key) {
-                    let name = v.as_str().ok_or_else(|| format!("argument `{key}` must name an instance or frame"))?;
+                    let name = v.as_str().ok_or_else(|| {
+                        format!("argument `{key}` must name an instance or frame")
+                    })?;
                     args[i] = Some(interpreter.argument(name).map_err(|e| e.to_string())?);
                     continue;
                 }
@@ -368,17 +466,41 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path) -> Outcome {
             let args: Vec<Value> = args
                 .into_iter()
                 .zip(&params)
-                .map(|(a, (p, _))| a.ok_or_else(|| format!("argument `{p}` of `{slot}` is missing")))
+                .map(|(a, (p, _))| {
+                    a.ok_or_else(|| format!("argument `{p}` of `{slot}` is missing"))
+                })
                 .collect::<Result<_, _>>()?;
-            let decision = interpreter.query(&instance, slot, &args).map_err(|e| e.to_string())?;
+            let decision = interpreter
+                .query(&instance, slot, &args)
+                .map_err(|e| e.to_string())?;
             let mut obj = serde_json::Map::new();
             obj.insert("case".into(), serde_json::json!(n + 1));
-            obj.insert("conclusion".into(), decision.value.as_ref().map_or(serde_json::Value::Null, json_of));
-            obj.insert("source".into(), serde_json::to_value(decision.source).expect("serialises"));
+            obj.insert(
+                "conclusion".into(),
+                decision
+                    .value
+                    .as_ref()
+                    .map_or(serde_json::Value::Null, json_of),
+            );
+            obj.insert(
+                "source".into(),
+                serde_json::to_value(decision.source).expect("serialises"),
+            );
             if let Some(trace) = &decision.trace {
                 let rules = decl.rule.as_ref().expect("a trace comes from rules");
-                obj.insert("rule".into(), trace.fired.map_or(serde_json::Value::Null, |r| serde_json::json!(rules.rules[r].number)));
-                obj.insert("cornerstone".into(), trace.cornerstone.clone().map_or(serde_json::Value::Null, serde_json::Value::String));
+                obj.insert(
+                    "rule".into(),
+                    trace.fired.map_or(serde_json::Value::Null, |r| {
+                        serde_json::json!(rules.rules[r].number)
+                    }),
+                );
+                obj.insert(
+                    "cornerstone".into(),
+                    trace
+                        .cornerstone
+                        .clone()
+                        .map_or(serde_json::Value::Null, serde_json::Value::String),
+                );
             }
             Ok(serde_json::Value::Object(obj))
         })();
@@ -396,11 +518,23 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path) -> Outcome {
 }
 
 const DEMO: &[(&str, &str)] = &[
-    ("rescue_goals.fs", include_str!("../../tests/golden/rescue_goals.fs")),
-    ("buildings.fs", include_str!("../../tests/golden/buildings.fs")),
+    (
+        "rescue_goals.fs",
+        include_str!("../../tests/golden/rescue_goals.fs"),
+    ),
+    (
+        "buildings.fs",
+        include_str!("../../tests/golden/buildings.fs"),
+    ),
     ("roads.fs", include_str!("../../tests/golden/roads.fs")),
-    ("goal_order.fs", include_str!("../../tests/golden/goal_order.fs")),
-    ("cylinder.fs", include_str!("../../tests/golden/cylinder.fs")),
+    (
+        "goal_order.fs",
+        include_str!("../../tests/golden/goal_order.fs"),
+    ),
+    (
+        "cylinder.fs",
+        include_str!("../../tests/golden/cylinder.fs"),
+    ),
 ];
 
 fn demo() -> Outcome {
@@ -426,21 +560,44 @@ fn demo() -> Outcome {
                         // The goal order: every pair of goal instances.
                         for a in &kb.instances {
                             for b in &kb.instances {
-                                let (Some(pa), Some(pb)) = (slot.params.first(), slot.params.get(1)) else { continue };
-                                if a.name == b.name || !kb.instance_is_a(a, pa.1) || !kb.instance_is_a(b, pb.1) {
+                                let (Some(pa), Some(pb)) =
+                                    (slot.params.first(), slot.params.get(1))
+                                else {
+                                    continue;
+                                };
+                                if a.name == b.name
+                                    || !kb.instance_is_a(a, pa.1)
+                                    || !kb.instance_is_a(b, pb.1)
+                                {
                                     continue;
                                 }
                                 let args = [Value::Ref(a.name.clone()), Value::Ref(b.name.clone())];
                                 if let Ok(d) = interpreter.query(instance, &slot.name, &args) {
-                                    println!("{}({}, {}) = {}", slot.name, a.name, b.name, d.value.map_or("-".into(), |v| v.to_string()));
+                                    println!(
+                                        "{}({}, {}) = {}",
+                                        slot.name,
+                                        a.name,
+                                        b.name,
+                                        d.value.map_or("-".into(), |v| v.to_string())
+                                    );
                                 }
                             }
                         }
                         continue;
                     }
                     if let Ok(d) = interpreter.query(instance, &slot.name, &[]) {
-                        let why = d.trace.as_ref().and_then(|t| t.cornerstone.clone()).map(|c| format!("  (because {c})")).unwrap_or_default();
-                        println!("{}.{} = {}{why}", instance.name, slot.name, d.value.map_or("-".into(), |v| v.to_string()));
+                        let why = d
+                            .trace
+                            .as_ref()
+                            .and_then(|t| t.cornerstone.clone())
+                            .map(|c| format!("  (because {c})"))
+                            .unwrap_or_default();
+                        println!(
+                            "{}.{} = {}{why}",
+                            instance.name,
+                            slot.name,
+                            d.value.map_or("-".into(), |v| v.to_string())
+                        );
                     }
                 }
             }

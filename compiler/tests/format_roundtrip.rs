@@ -18,9 +18,34 @@ const S: Span = Span { start: 0, end: 0 };
 
 /// Words the lexer turns into keywords or facet names (compiler/src/syntax/token.rs).
 const RESERVED: &[&str] = &[
-    "ako", "with", "frame", "case", "if", "then", "because", "except", "else", "this", "of", "and", "or", "not",
-    "exists", "in", "true", "false", "range", "default", "if_needed", "cache", "if_new", "if_added", "if_replaced",
-    "if_removed", "help", "multivalued",
+    "ako",
+    "with",
+    "frame",
+    "case",
+    "if",
+    "then",
+    "because",
+    "except",
+    "else",
+    "this",
+    "of",
+    "and",
+    "or",
+    "not",
+    "exists",
+    "in",
+    "true",
+    "false",
+    "range",
+    "default",
+    "if_needed",
+    "cache",
+    "if_new",
+    "if_added",
+    "if_replaced",
+    "if_removed",
+    "help",
+    "multivalued",
 ];
 
 fn n(text: impl Into<String>) -> Name {
@@ -87,7 +112,11 @@ fn term() -> impl Strategy<Value = Term> {
     ];
     leaf.prop_recursive(4, 24, 4, |inner| {
         prop_oneof![
-            (value_atom(), vec(inner.clone(), 0..4)).prop_map(|(functor, args)| Term::Compound { functor, args, span: S }),
+            (value_atom(), vec(inner.clone(), 0..4)).prop_map(|(functor, args)| Term::Compound {
+                functor,
+                args,
+                span: S
+            }),
             vec(inner, 0..4).prop_map(|items| Term::List(items, S)),
         ]
     })
@@ -104,12 +133,17 @@ fn operand(lhs: bool) -> impl Strategy<Value = Operand> {
     ];
     (vec(atom(), 0..4), base).prop_map(move |(slots, base)| {
         let base = match base {
-            Operand::Atom(a) if lhs && slots.is_empty() && (a.text == "true" || a.text == "false") => {
+            Operand::Atom(a)
+                if lhs && slots.is_empty() && (a.text == "true" || a.text == "false") =>
+            {
                 Operand::Atom(n(format!("{}_", a.text)))
             }
             other => other,
         };
-        slots.into_iter().rev().fold(base, |inner, slot| Operand::Of(slot, Box::new(inner), S))
+        slots
+            .into_iter()
+            .rev()
+            .fold(base, |inner, slot| Operand::Of(slot, Box::new(inner), S))
     })
 }
 
@@ -117,7 +151,16 @@ fn operand(lhs: bool) -> impl Strategy<Value = Operand> {
 // Conditions
 
 fn cmp_op() -> impl Strategy<Value = CmpOp> {
-    prop::sample::select(&[CmpOp::Eq, CmpOp::Ne, CmpOp::Lt, CmpOp::Le, CmpOp::Gt, CmpOp::Ge][..])
+    prop::sample::select(
+        &[
+            CmpOp::Eq,
+            CmpOp::Ne,
+            CmpOp::Lt,
+            CmpOp::Le,
+            CmpOp::Gt,
+            CmpOp::Ge,
+        ][..],
+    )
 }
 
 fn cond() -> impl Strategy<Value = Cond> {
@@ -150,14 +193,16 @@ fn cond() -> impl Strategy<Value = Cond> {
 fn rule_with(except: BoxedStrategy<Option<Chain>>) -> impl Strategy<Value = Rule> {
     // One rule in three is `if true then ...`, printed as `else CONCL` when it is not first.
     let cond = prop_oneof![1 => Just(Cond::True(S)), 2 => cond()];
-    (cond, term(), prop::option::of(term()), except).prop_map(|(cond, concl, because, except)| Rule {
-        comments: Vec::new(),
-        cond,
-        concl,
-        because,
-        except,
-        span: S,
-        broken: false,
+    (cond, term(), prop::option::of(term()), except).prop_map(|(cond, concl, because, except)| {
+        Rule {
+            comments: Vec::new(),
+            cond,
+            concl,
+            because,
+            except,
+            span: S,
+            broken: false,
+        }
     })
 }
 
@@ -168,7 +213,9 @@ fn chain(depth: u32) -> BoxedStrategy<Chain> {
     } else {
         prop_oneof![2 => Just(None), 1 => chain(depth - 1).prop_map(Some)].boxed()
     };
-    vec(rule_with(except), 1..5).prop_map(|rules| Chain { rules }).boxed()
+    vec(rule_with(except), 1..5)
+        .prop_map(|rules| Chain { rules })
+        .boxed()
 }
 
 /// A chain with at least one path of except chains exactly `depth` deep below it, hung from a
@@ -215,7 +262,12 @@ fn range_spec() -> impl Strategy<Value = RangeSpec> {
 
 fn facet() -> impl Strategy<Value = Facet> {
     let daemon = prop::sample::select(
-        &[DaemonKind::IfNew, DaemonKind::IfAdded, DaemonKind::IfReplaced, DaemonKind::IfRemoved][..],
+        &[
+            DaemonKind::IfNew,
+            DaemonKind::IfAdded,
+            DaemonKind::IfReplaced,
+            DaemonKind::IfRemoved,
+        ][..],
     );
     let kind = prop_oneof![
         3 => range_spec().prop_map(FacetKind::Range),
@@ -226,7 +278,12 @@ fn facet() -> impl Strategy<Value = Facet> {
         2 => (daemon, term()).prop_map(|(k, t)| FacetKind::Daemon(k, t)),
         1 => text().prop_map(FacetKind::Help),
     ];
-    kind.prop_map(|kind| Facet { comments: Vec::new(), kind, keyword: S, span: S })
+    kind.prop_map(|kind| Facet {
+        comments: Vec::new(),
+        kind,
+        keyword: S,
+        span: S,
+    })
 }
 
 fn slot() -> impl Strategy<Value = SlotDecl> {
@@ -253,14 +310,24 @@ fn frame_decl() -> impl Strategy<Value = FrameDecl> {
 fn instance_decl() -> impl Strategy<Value = InstanceDecl> {
     let kind = prop_oneof![Just(InstanceKind::Frame), Just(InstanceKind::Case)];
     let key = prop_oneof![3 => atom(), 1 => var()];
-    (kind, atom(), vec(atom(), 1..4), vec((key, term()), 0..4)).prop_map(|(kind, id, parents, values)| {
-        InstanceDecl { comments: Vec::new(), kind, id, parents, values, span: S }
-    })
+    (kind, atom(), vec(atom(), 1..4), vec((key, term()), 0..4)).prop_map(
+        |(kind, id, parents, values)| InstanceDecl {
+            comments: Vec::new(),
+            kind,
+            id,
+            parents,
+            values,
+            span: S,
+        },
+    )
 }
 
 pub fn program() -> impl Strategy<Value = Program> {
     let item = prop_oneof![2 => frame_decl().prop_map(Item::Frame), 1 => instance_decl().prop_map(Item::Instance)];
-    vec(item, 0..5).prop_map(|items| Program { items, trailing_comments: Vec::new() })
+    vec(item, 0..5).prop_map(|items| Program {
+        items,
+        trailing_comments: Vec::new(),
+    })
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -273,11 +340,29 @@ fn erased(mut p: Program) -> Program {
 
 /// Depth of the deepest except chain (0 for a flat chain), for the coverage check below.
 fn except_depth(chain: &Chain) -> usize {
-    chain.rules.iter().filter_map(|r| r.except.as_ref()).map(|c| 1 + except_depth(c)).max().unwrap_or(0)
+    chain
+        .rules
+        .iter()
+        .filter_map(|r| r.except.as_ref())
+        .map(|c| 1 + except_depth(c))
+        .max()
+        .unwrap_or(0)
+}
+
+/// 2000 cases per property, or `PROPTEST_CASES` when it is set.
+fn config() -> ProptestConfig {
+    let cases = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2000);
+    ProptestConfig {
+        failure_persistence: None,
+        ..ProptestConfig::with_cases(cases)
+    }
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2000))]
+    #![proptest_config(config())]
 
     /// (a) `parse(format(x))` has no diagnostics and equals `x`.
     #[test]
@@ -345,6 +430,11 @@ fn known_tricky_trees_round_trip() {
         "h ako o with s: if_needed if (exists f(X)) and a == b then x",
         "h ako o with s: if_needed if exists f(X) and (a == b or c == d) then x",
         "h ako o with s: if_needed if not exists f(X) and a(X) then x",
+        // `not exists` that is not last in its conjunction (the formatter used to drop these
+        // parentheses, so the `exists` took in the rest of the conjunction).
+        "h ako o with s: if_needed if (not exists f(X)) and a == b then x",
+        "h ako o with s: if_needed if (not not exists f(X) and g(X)) and h(X) and a == b then x",
+        "h ako o with s: if_needed if exists f(X) and (not exists g(Y)) and a == b then x",
     ];
     for src in cases {
         let (tree, diagnostics) = parse(src);

@@ -16,13 +16,21 @@ impl Checker<'_> {
             }
         }
         let index = |f: FrameId, name: &str, kb: &crate::kb::KnowledgeBase| {
-            nodes.iter().position(|&(nf, i)| nf == f && kb.frames[nf].slots[i].name == name)
+            nodes
+                .iter()
+                .position(|&(nf, i)| nf == f && kb.frames[nf].slots[i].name == name)
         };
         let edges: Vec<Vec<usize>> = nodes
             .iter()
             .map(|&(f, i)| {
-                let rule = self.kb.frames[f].slots[i].rule.as_ref().expect("nodes have rules");
-                rule.reads.iter().filter_map(|(rf, name)| index(*rf, name, &self.kb)).collect()
+                let rule = self.kb.frames[f].slots[i]
+                    .rule
+                    .as_ref()
+                    .expect("nodes have rules");
+                rule.reads
+                    .iter()
+                    .filter_map(|(rf, name)| index(*rf, name, &self.kb))
+                    .collect()
             })
             .collect();
         #[derive(Clone, Copy, PartialEq)]
@@ -64,7 +72,10 @@ impl Checker<'_> {
         for cycle in found {
             let name = |n: usize| {
                 let (f, i) = nodes[n];
-                format!("{}.{}", self.kb.frames[f].name, self.kb.frames[f].slots[i].name)
+                format!(
+                    "{}.{}",
+                    self.kb.frames[f].name, self.kb.frames[f].slots[i].name
+                )
             };
             let mut path: Vec<String> = cycle.iter().map(|&n| name(n)).collect();
             path.push(name(cycle[0]));

@@ -40,24 +40,39 @@ impl Checker<'_> {
 
 /// Checks a parsed program.
 pub fn check(program: &Program) -> Checked {
-    let mut checker = Checker { program, kb: KnowledgeBase::default(), diagnostics: Vec::new() };
+    check_program(program, false)
+}
+
+/// `prior_errors`: the parser already found errors, so lints would only add noise.
+fn check_program(program: &Program, prior_errors: bool) -> Checked {
+    let mut checker = Checker {
+        program,
+        kb: KnowledgeBase::default(),
+        diagnostics: Vec::new(),
+    };
     checker.declare_frames();
     checker.declare_instances();
     checker.declare_slots();
     checker.resolve_rules();
     checker.check_instances();
     checker.check_dependencies();
-    checker.check_reachability();
+    // Unreachable rules are only worth reporting in a program without errors.
+    if !prior_errors && !checker.diagnostics.iter().any(Diagnostic::is_error) {
+        checker.check_reachability();
+    }
     let mut diagnostics = checker.diagnostics;
     diagnostics.sort_by_key(|d| (d.span.start, d.span.end, d.code));
     diagnostics.dedup();
-    Checked { kb: checker.kb, diagnostics }
+    Checked {
+        kb: checker.kb,
+        diagnostics,
+    }
 }
 
 /// Parses and checks a text: syntax errors and checker findings together.
 pub fn check_source(src: &str) -> (crate::syntax::ast::Program, Checked) {
     let (program, mut syntax) = crate::syntax::parse(src);
-    let mut checked = check(&program);
+    let mut checked = check_program(&program, syntax.iter().any(Diagnostic::is_error));
     syntax.append(&mut checked.diagnostics);
     syntax.sort_by_key(|d| (d.span.start, d.span.end, d.code));
     checked.diagnostics = syntax;

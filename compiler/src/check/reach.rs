@@ -41,13 +41,18 @@ impl Checker<'_> {
             self.report(
                 Diagnostic::warning("W0300", "this rule can never fire", span)
                     .with_label("its condition contradicts the rules above it on its path")
-                    .with_help(format!("no value of {slot} reaches it past the earlier rules; remove it or reorder the chain")),
+                    .with_help(format!("no combination of values of {slot} reaches it past the earlier rules; remove it or reorder the chain")),
             );
         }
     }
 }
 
-fn unreachable_rules(kb: &KnowledgeBase, frame: FrameId, rules: &RuleSet, out: &mut Vec<(String, crate::span::Span)>) {
+fn unreachable_rules(
+    kb: &KnowledgeBase,
+    frame: FrameId,
+    rules: &RuleSet,
+    out: &mut Vec<(String, crate::span::Span)>,
+) {
     let mut domains = Domains::default();
     collect_chain(&rules.chain, &mut domains);
     for (name, values) in domains.slots.iter_mut() {
@@ -90,14 +95,25 @@ fn unreachable_rules(kb: &KnowledgeBase, frame: FrameId, rules: &RuleSet, out: &
     let live = vec![true; worlds.len()];
     let mut stack = vec![(&rules.chain, live)];
     let names: Vec<&str> = domains.slots.keys().map(String::as_str).collect();
-    let slot_text = if names.is_empty() { "the slots".to_string() } else { names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ") };
+    let slot_text = if names.is_empty() {
+        "the conditions".to_string()
+    } else {
+        names
+            .iter()
+            .map(|n| format!("`{n}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     while let Some((chain, mut live)) = stack.pop() {
         for rule in &chain.rules {
             work += worlds.len() * 2;
             if work > MAX_WORK {
                 return;
             }
-            let holds: Vec<bool> = worlds.iter().map(|w| eval(&rule.cond, w, &domains)).collect();
+            let holds: Vec<bool> = worlds
+                .iter()
+                .map(|w| eval(&rule.cond, w, &domains))
+                .collect();
             let reach: Vec<bool> = live.iter().zip(&holds).map(|(l, h)| *l && *h).collect();
             if !reach.iter().any(|r| *r) && live.iter().any(|l| *l) {
                 out.push((slot_text.clone(), rules.rules[rule.id].span));
@@ -179,7 +195,10 @@ fn collect(c: &Cond, d: &mut Domains) {
         }
         Cond::InInterval(o, lo, hi) if this_slot(o).is_some() => {
             note(o, d);
-            d.numbers.entry(this_slot(o).unwrap_or_default().to_string()).or_default().extend([*lo, *hi]);
+            d.numbers
+                .entry(this_slot(o).unwrap_or_default().to_string())
+                .or_default()
+                .extend([*lo, *hi]);
         }
         other => {
             let key = format!("{other:?}");
@@ -209,15 +228,19 @@ fn eval(c: &Cond, w: &World, d: &Domains) -> bool {
             (Some(a), Some(b)) => a.compare(*op, b),
             _ => false,
         },
-        Cond::InList(o, vs) if this_slot(o).is_some() => {
-            value(o, w).is_some_and(|v| vs.iter().any(|x| v.compare(crate::syntax::ast::CmpOp::Eq, x)))
-        }
+        Cond::InList(o, vs) if this_slot(o).is_some() => value(o, w).is_some_and(|v| {
+            vs.iter()
+                .any(|x| v.compare(crate::syntax::ast::CmpOp::Eq, x))
+        }),
         Cond::InInterval(o, lo, hi) if this_slot(o).is_some() => {
             matches!(value(o, w), Some(Value::Number(n)) if n >= lo && n <= hi)
         }
         other => {
             let key = format!("{other:?}");
-            d.opaque.iter().position(|k| *k == key).is_some_and(|i| w.opaque[i])
+            d.opaque
+                .iter()
+                .position(|k| *k == key)
+                .is_some_and(|i| w.opaque[i])
         }
     }
 }

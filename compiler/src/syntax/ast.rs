@@ -13,7 +13,10 @@ pub struct Name {
 
 impl Name {
     pub fn new(text: impl Into<String>, span: Span) -> Name {
-        Name { text: text.into(), span }
+        Name {
+            text: text.into(),
+            span,
+        }
     }
 }
 
@@ -212,23 +215,46 @@ pub enum Cond {
     /// Two or more conditions of which one must hold.
     Or(Vec<Cond>),
     Not(Box<Cond>, Span),
-    Cmp { lhs: Operand, op: CmpOp, rhs: Operand, span: Span },
-    In { operand: Operand, set: InSet, span: Span },
+    Cmp {
+        lhs: Operand,
+        op: CmpOp,
+        rhs: Operand,
+        span: Span,
+    },
+    In {
+        operand: Operand,
+        set: InSet,
+        span: Span,
+    },
     /// `exists F(X) and BODY`: the first live instance X of F, in creation order, for which
     /// BODY holds. BODY reaches to the end of the enclosing conjunction.
-    Exists { frame: Name, var: Name, body: Option<Box<Cond>>, span: Span },
+    Exists {
+        frame: Name,
+        var: Name,
+        body: Option<Box<Cond>>,
+        span: Span,
+    },
     /// `F(X)` (X is an instance of frame F) or `V(X)` (X's slot whose range holds V has value V).
-    Test { functor: Name, arg: Name, span: Span },
+    Test {
+        functor: Name,
+        arg: Name,
+        span: Span,
+    },
 }
 
 impl Cond {
     pub fn span(&self) -> Span {
         match self {
             Cond::True(s) | Cond::False(s) | Cond::Not(_, s) => *s,
-            Cond::And(cs) | Cond::Or(cs) => {
-                cs.first().map(Cond::span).unwrap_or_default().to(cs.last().map(Cond::span).unwrap_or_default())
-            }
-            Cond::Cmp { span, .. } | Cond::In { span, .. } | Cond::Exists { span, .. } | Cond::Test { span, .. } => *span,
+            Cond::And(cs) | Cond::Or(cs) => cs
+                .first()
+                .map(Cond::span)
+                .unwrap_or_default()
+                .to(cs.last().map(Cond::span).unwrap_or_default()),
+            Cond::Cmp { span, .. }
+            | Cond::In { span, .. }
+            | Cond::Exists { span, .. }
+            | Cond::Test { span, .. } => *span,
         }
     }
 }
@@ -255,7 +281,10 @@ pub enum Operand {
 impl Operand {
     pub fn span(&self) -> Span {
         match self {
-            Operand::This(_, s) | Operand::Of(_, _, s) | Operand::SlotOf(_, _, s) | Operand::Number(_, s) => *s,
+            Operand::This(_, s)
+            | Operand::Of(_, _, s)
+            | Operand::SlotOf(_, _, s)
+            | Operand::Number(_, s) => *s,
             Operand::Var(n) | Operand::Atom(n) => n.span,
         }
     }
@@ -268,7 +297,11 @@ pub enum Term {
     Var(Name),
     Number(f64, Span),
     Str(String, Span),
-    Compound { functor: Name, args: Vec<Term>, span: Span },
+    Compound {
+        functor: Name,
+        args: Vec<Term>,
+        span: Span,
+    },
     List(Vec<Term>, Span),
 }
 

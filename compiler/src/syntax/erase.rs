@@ -38,10 +38,15 @@ pub fn erase_spans(program: &mut Program) {
                         erase(&mut facet.keyword);
                         match &mut facet.kind {
                             FacetKind::Range(r) => range(r),
-                            FacetKind::Default(t) | FacetKind::Daemon(_, t) => work.push(Node::Term(t)),
+                            FacetKind::Default(t) | FacetKind::Daemon(_, t) => {
+                                work.push(Node::Term(t))
+                            }
                             FacetKind::IfNeeded(chain) => work.push(Node::Chain(chain)),
                             FacetKind::Unknown(n) => name(n),
-                            FacetKind::Cache(_) | FacetKind::Multivalued(_) | FacetKind::Help(_) | FacetKind::Error => {}
+                            FacetKind::Cache(_)
+                            | FacetKind::Multivalued(_)
+                            | FacetKind::Help(_)
+                            | FacetKind::Error => {}
                         }
                         drain(&mut work);
                     }
@@ -75,7 +80,9 @@ fn range(r: &mut RangeSpec) {
             values.iter_mut().for_each(name);
             erase(span);
         }
-        RangeSpec::Number(span) | RangeSpec::Integer(span) | RangeSpec::Interval { span, .. } => erase(span),
+        RangeSpec::Number(span) | RangeSpec::Integer(span) | RangeSpec::Interval { span, .. } => {
+            erase(span)
+        }
         RangeSpec::Frame(n) => name(n),
     }
 }
@@ -116,7 +123,12 @@ fn drain<'a>(work: &mut Vec<Node<'a>>) {
                         work.extend(items.iter_mut().map(Node::Term));
                     }
                 }
-                Cond::Exists { frame, var, body, span } => {
+                Cond::Exists {
+                    frame,
+                    var,
+                    body,
+                    span,
+                } => {
                     erase(span);
                     name(frame);
                     name(var);
@@ -151,7 +163,11 @@ fn drain<'a>(work: &mut Vec<Node<'a>>) {
             Node::Term(term) => match term {
                 Term::Atom(n) | Term::Var(n) => name(n),
                 Term::Number(_, span) | Term::Str(_, span) => erase(span),
-                Term::Compound { functor, args, span } => {
+                Term::Compound {
+                    functor,
+                    args,
+                    span,
+                } => {
                     name(functor);
                     erase(span);
                     work.extend(args.iter_mut().map(Node::Term));

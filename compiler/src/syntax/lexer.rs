@@ -39,7 +39,8 @@ fn word(s: &str) -> Token<'_> {
     }
 }
 
-fn lexer<'src>() -> impl Parser<'src, &'src str, Vec<Spanned<Lexeme<'src>>>, extra::Err<Rich<'src, char>>> {
+fn lexer<'src>(
+) -> impl Parser<'src, &'src str, Vec<Spanned<Lexeme<'src>>>, extra::Err<Rich<'src, char>>> {
     let number = one_of("+-")
         .or_not()
         .then(text::digits(10))
@@ -49,7 +50,13 @@ fn lexer<'src>() -> impl Parser<'src, &'src str, Vec<Spanned<Lexeme<'src>>>, ext
 
     let escape = just('\\').then(any());
     let string = just('"')
-        .ignore_then(escape.ignored().or(none_of("\\\"").ignored()).repeated().to_slice())
+        .ignore_then(
+            escape
+                .ignored()
+                .or(none_of("\\\"").ignored())
+                .repeated()
+                .to_slice(),
+        )
         .then_ignore(just('"').labelled("closing `\"`"))
         .map(Token::Str);
 
@@ -112,7 +119,11 @@ pub fn lex(src: &str) -> Lexed<'_> {
         errors.push(e);
         tokens.clear();
     }
-    Lexed { tokens, comments, errors }
+    Lexed {
+        tokens,
+        comments,
+        errors,
+    }
 }
 
 fn lex_error(src: &str, e: &Rich<'_, char>) -> Diagnostic {
@@ -129,9 +140,13 @@ fn lex_error(src: &str, e: &Rich<'_, char>) -> Diagnostic {
             .with_help("close it with `*/`");
     }
     match e.found() {
-        Some(c) => Diagnostic::error("E0001", format!("unexpected character `{}`", c.escape_debug()), span)
-            .with_label("not part of any FrameScript token")
-            .with_help_opt(char_help(*c)),
+        Some(c) => Diagnostic::error(
+            "E0001",
+            format!("unexpected character `{}`", c.escape_debug()),
+            span,
+        )
+        .with_label("not part of any FrameScript token")
+        .with_help_opt(char_help(*c)),
         None => Diagnostic::error("E0001", "unexpected end of file", span),
     }
 }
@@ -139,7 +154,9 @@ fn lex_error(src: &str, e: &Rich<'_, char>) -> Diagnostic {
 fn char_help(c: char) -> Option<String> {
     match c {
         '.' => Some("FrameScript declarations end with `;` (or nothing), not `.`".into()),
-        '{' | '}' => Some("frames list their slots after `with`; chains can be grouped with `(` and `)`".into()),
+        '{' | '}' => Some(
+            "frames list their slots after `with`; chains can be grouped with `(` and `)`".into(),
+        ),
         '!' => Some("write `!=` or `not`".into()),
         '&' => Some("write `and`".into()),
         '|' => Some("write `or`".into()),
@@ -157,7 +174,9 @@ fn check_nesting(tokens: &[Spanned<Token<'_>>]) -> Option<Diagnostic> {
                 if depth > MAX_NESTING {
                     return Some(
                         Diagnostic::error("E0004", "brackets nested too deeply", Span::from(*span))
-                            .with_label(format!("this bracket is more than {MAX_NESTING} levels deep"))
+                            .with_label(format!(
+                                "this bracket is more than {MAX_NESTING} levels deep"
+                            ))
                             .with_help("split the condition or term into simpler parts"),
                     );
                 }
@@ -195,14 +214,25 @@ mod tests {
     fn numbers_ranges_and_signs() {
         assert_eq!(
             kinds("0 .. 1000 -2 0.5 +3"),
-            vec![Token::Num(0.0), Token::Op(Op::DotDot), Token::Num(1000.0), Token::Num(-2.0), Token::Num(0.5), Token::Num(3.0)]
+            vec![
+                Token::Num(0.0),
+                Token::Op(Op::DotDot),
+                Token::Num(1000.0),
+                Token::Num(-2.0),
+                Token::Num(0.5),
+                Token::Num(3.0)
+            ]
         );
-        assert_eq!(kinds("0..10"), vec![Token::Num(0.0), Token::Op(Op::DotDot), Token::Num(10.0)]);
+        assert_eq!(
+            kinds("0..10"),
+            vec![Token::Num(0.0), Token::Op(Op::DotDot), Token::Num(10.0)]
+        );
     }
 
     #[test]
     fn words_comments_and_strings() {
-        let lexed = lex("human ako object % a comment\n /* block */ GoalA \"a \\\"q\\\"\" if_needed");
+        let lexed =
+            lex("human ako object % a comment\n /* block */ GoalA \"a \\\"q\\\"\" if_needed");
         let toks: Vec<_> = lexed.tokens.into_iter().map(|(t, _)| t).collect();
         assert_eq!(
             toks,

@@ -1,8 +1,8 @@
 //! Syntax: tokens, the tree, the parser, the layout rule of `else`, and comments.
 
 pub mod ast;
-pub mod erase;
 mod comments;
+pub mod erase;
 pub mod layout;
 pub mod lexer;
 pub mod parser;

@@ -32,14 +32,16 @@ fn operand<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Operand, Error<'
         .then(base)
         .validate(|(slots, base), e, emitter| {
             if slots.len() > MAX_NESTING {
-                emitter.emit(Rich::custom(e.span(), format!("more than {MAX_NESTING} `of` in a row")));
+                emitter.emit(Rich::custom(
+                    e.span(),
+                    format!("more than {MAX_NESTING} `of` in a row"),
+                ));
             }
             slots.into_iter().rev().fold(base, |inner, slot| {
                 let span = slot.span.to(inner.span());
                 Operand::Of(slot, Box::new(inner), span)
             })
         })
-        .labelled("an operand")
 }
 
 #[derive(Clone)]
@@ -59,28 +61,45 @@ fn comparison<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Cond, Error<'
     }
     .labelled("a comparison");
     let set = choice((
-        term().separated_by(ctrl(',')).allow_trailing().collect::<Vec<_>>().delimited_by(ctrl('['), ctrl(']')).map(InSet::List),
+        term()
+            .separated_by(ctrl(','))
+            .allow_trailing()
+            .collect::<Vec<_>>()
+            .delimited_by(ctrl('['), ctrl(']'))
+            .map(InSet::List),
         number()
             .then_ignore(just(Token::Op(Op::DotDot)))
             .then(number())
             .map(|((lo, _), (hi, _))| InSet::Interval { lo, hi }),
     ));
-    let tail = choice((op.then(operand()).map(|(op, rhs)| Tail::Cmp(op, rhs)), kw(Keyword::In).ignore_then(set).map(Tail::In)));
-    operand().then(tail.or_not()).try_map(|(lhs, tail), span| {
-        let span = Span::from(span);
-        match (lhs, tail) {
-            (lhs, Some(Tail::Cmp(op, rhs))) => Ok(Cond::Cmp { lhs, op, rhs, span }),
-            (operand, Some(Tail::In(set))) => Ok(Cond::In { operand, set, span }),
-            (Operand::SlotOf(functor, arg, span), None) => Ok(Cond::Test { functor, arg, span }),
-            (other, None) => Err(Rich::custom(
-                other.span().range().into(),
-                "expected a condition, found a value alone\nhelp: compare it with `==`, `!=`, `<`, ... or test a variable with `NAME(X)`",
-            )),
+    let tail = choice((
+        op.then(operand()).map(|(op, rhs)| Tail::Cmp(op, rhs)),
+        kw(Keyword::In).ignore_then(set).map(Tail::In),
+    ));
+    let compared = operand().then(tail).map_with(|(lhs, tail), e| {
+        let span = Span::from(e.span());
+        match tail {
+            Tail::Cmp(op, rhs) => Cond::Cmp { lhs, op, rhs, span },
+            Tail::In(set) => Cond::In {
+                operand: lhs,
+                set,
+                span,
+            },
         }
-    })
+    });
+    // `F(X)` / `V(X)` alone: a frame test or a slot-value test, resolved by the checker.
+    let test = atom()
+        .then(var().delimited_by(ctrl('('), ctrl(')')))
+        .map_with(|(functor, arg), e| Cond::Test {
+            functor,
+            arg,
+            span: Span::from(e.span()),
+        });
+    compared.or(test)
 }
 
-pub(crate) fn condition<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Cond, Error<'src>> + Clone {
+pub(crate) fn condition<'src, I: TokenInput<'src>>(
+) -> impl Parser<'src, I, Cond, Error<'src>> + Clone {
     recursive(|cond| {
         let conjunction = recursive(|conjunction| {
             let exists = kw(Keyword::Exists)
@@ -107,7 +126,10 @@ pub(crate) fn condition<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Con
                 .then(primary)
                 .validate(|(nots, c), e, emitter| {
                     if nots.len() > MAX_NESTING {
-                        emitter.emit(Rich::custom(e.span(), format!("more than {MAX_NESTING} `not` in a row")));
+                        emitter.emit(Rich::custom(
+                            e.span(),
+                            format!("more than {MAX_NESTING} `not` in a row"),
+                        ));
                     }
                     nots.into_iter().rev().fold(c, |inner, s| {
                         let span = s.to(inner.span());
@@ -118,13 +140,24 @@ pub(crate) fn condition<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Con
                 .separated_by(kw(Keyword::And))
                 .at_least(1)
                 .collect::<Vec<_>>()
-                .map(|mut cs| if cs.len() == 1 { cs.remove(0) } else { Cond::And(cs) })
+                .map(|mut cs| {
+                    if cs.len() == 1 {
+                        cs.remove(0)
+                    } else {
+                        Cond::And(cs)
+                    }
+                })
         });
         conjunction
             .separated_by(kw(Keyword::Or))
             .at_least(1)
             .collect::<Vec<_>>()
-            .map(|mut cs| if cs.len() == 1 { cs.remove(0) } else { Cond::Or(cs) })
+            .map(|mut cs| {
+                if cs.len() == 1 {
+                    cs.remove(0)
+                } else {
+                    Cond::Or(cs)
+                }
+            })
     })
-    .labelled("a condition")
 }

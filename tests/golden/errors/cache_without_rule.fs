@@ -1,0 +1,4 @@
+cylinder ako object with
+    size:
+        range [small, large]
+        cache true

@@ -1,0 +1,3 @@
+cylinder ako object with
+    radius:
+        range 1000 .. 0

@@ -1,0 +1,2 @@
+human ako object;
+human ako object;

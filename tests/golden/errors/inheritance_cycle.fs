@@ -1,0 +1,3 @@
+a ako c;
+b ako a;
+c ako b;

@@ -1,0 +1,3 @@
+human ako object;
+frame(h1, [human], []);
+frame(h1, [human], []);

@@ -1,0 +1,3 @@
+human ako object with
+    type:
+        range [agent, civilian] # not a comment

@@ -1,0 +1,4 @@
+cylinder ako object with
+    height:
+        range number
+        help "height must be positive

@@ -1,0 +1,5 @@
+human ako object with
+    health:
+        range [dead, alive]
+    health:
+        range number

@@ -1,0 +1,3 @@
+human ako object with
+    health:
+        rnage [dead, alive]

@@ -1,0 +1,5 @@
+human ako persn with
+    type:
+        range [agent, civilian]
+
+person ako object;

@@ -1,0 +1,9 @@
+person ako object with
+    buriedness:
+        range [non_buried, buried]
+
+commander ako object with
+    goal:
+        range [none, unbury]
+        if_needed
+            if buried(Q) then unbury(Q)

@@ -1,0 +1,13 @@
+building ako object with
+    scouted:
+        range [yes, no]
+    goal:
+        range [none, scout, douse]
+        if_needed
+            if true then none
+                except
+                if this scouted == no then scout
+                else
+                if this scouted == yes then douse
+                else
+                if this scouted == no then none
