@@ -1,0 +1,210 @@
+//! End-to-end runs of `fsc`: outputs, exit codes, JSON.
+
+use std::process::{Command, Output};
+
+fn fsc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fsc"))
+        .args(args)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .output()
+        .expect("fsc runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn check_clean_file_exits_zero() {
+    let o = fsc(&["check", "tests/golden/buildings.fs"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn check_errors_exit_one_and_json_has_positions() {
+    let o = fsc(&[
+        "check",
+        "--message-format",
+        "json",
+        "tests/golden/errors/value_not_in_range.fs",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let lines: Vec<serde_json::Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 1);
+    let d = &lines[0];
+    assert_eq!(d["severity"], "error");
+    assert_eq!(d["code"], "E0211");
+    assert_eq!(
+        d["message"],
+        "`burried` is not in the range of slot `buriedness`"
+    );
+    assert_eq!(d["file"], "tests/golden/errors/value_not_in_range.fs");
+    assert_eq!(d["line"], 9);
+    assert_eq!(d["column"], 39);
+    assert_eq!(d["help"], "did you mean `buried`?");
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/golden/errors/value_not_in_range.fs"
+    ))
+    .unwrap();
+    let span = [
+        d["span"][0].as_u64().unwrap() as usize,
+        d["span"][1].as_u64().unwrap() as usize,
+    ];
+    assert_eq!(&text[span[0]..span[1]], "burried");
+}
+
+#[test]
+fn usage_and_io_errors_exit_two() {
+    assert_eq!(fsc(&["check", "no/such/file.fs"]).status.code(), Some(2));
+    assert_eq!(
+        fsc(&[
+            "query",
+            "tests/golden/buildings.fs",
+            "--instance",
+            "nobody",
+            "--slot",
+            "goal"
+        ])
+        .status
+        .code(),
+        Some(2)
+    );
+    assert_eq!(fsc(&["frobnicate"]).status.code(), Some(2));
+}
+
+#[test]
+fn query_prints_the_value_alone() {
+    let o = fsc(&[
+        "query",
+        "tests/golden/buildings.fs",
+        "--instance",
+        "building_2",
+        "--slot",
+        "goal",
+    ]);
+    assert_eq!(stdout(&o), "douse\n");
+    let o = fsc(&[
+        "query",
+        "tests/golden/goal_order.fs",
+        "--instance",
+        "order",
+        "--slot",
+        "before(g3, g2)",
+    ]);
+    assert_eq!(stdout(&o), "true\n");
+    let o = fsc(&[
+        "query",
+        "tests/golden/cylinder.fs",
+        "--instance",
+        "cyl_1",
+        "--slot",
+        "size",
+    ]);
+    assert_eq!(stdout(&o), "large\n");
+}
+
+#[test]
+fn query_explains() {
+    let o = fsc(&[
+        "query",
+        "tests/golden/rescue_goals.fs",
+        "--instance",
+        "human_937073426",
+        "--slot",
+        "goal",
+        "--explain",
+    ]);
+    assert_eq!(
+        stdout(&o),
+        "unbury
+  rules tried:
+      1. if true then none because case0  [true]
+      2. if this buriedness == buried then unbury because case_brigade_1  [true]
+  last rule evaluated: 2 (true)
+  fired: rule 2: if this buriedness == buried then unbury because case_brigade_1
+  cornerstone case: case_brigade_1 [buriedness: buried, health: injured, type: agent]
+"
+    );
+}
+
+#[test]
+fn eval_decides_each_case() {
+    let dir = std::env::temp_dir().join(format!("fsc-eval-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases = dir.join("cases.jsonl");
+    std::fs::write(
+        &cases,
+        "{\"scouted\": \"no\"}\n{\"scouted\": \"yes\", \"fieryness\": \"burning\"}\n{\"scouted\": \"yes\"}\n{}\n{\"scouted\": \"maybe\"}\n",
+    )
+    .unwrap();
+    let o = fsc(&[
+        "eval",
+        "tests/golden/buildings.fs",
+        "--frame",
+        "building",
+        "--slot",
+        "goal",
+        "--cases",
+        cases.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "the last case is outside the range"
+    );
+    let got: Vec<serde_json::Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let conclusions: Vec<&serde_json::Value> = got.iter().map(|v| &v["conclusion"]).collect();
+    assert_eq!(
+        conclusions[..4],
+        [
+            &serde_json::json!("scout"),
+            &serde_json::json!("douse"),
+            &serde_json::json!("none"),
+            &serde_json::json!("none")
+        ]
+    );
+    assert_eq!(got[1]["cornerstone"], "case_building_2");
+    assert!(got[4]["error"]
+        .as_str()
+        .unwrap()
+        .contains("must be one of [yes, no]"));
+}
+
+#[test]
+fn fmt_check_and_write() {
+    let dir = std::env::temp_dir().join(format!("fsc-fmt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("roads.fs");
+    std::fs::copy(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/golden/roads.fs"),
+        &file,
+    )
+    .unwrap();
+    let f = file.to_str().unwrap();
+    assert_eq!(fsc(&["fmt", "--check", f]).status.code(), Some(1));
+    assert_eq!(fsc(&["fmt", "--write", f]).status.code(), Some(0));
+    assert_eq!(fsc(&["fmt", "--check", f]).status.code(), Some(0));
+    let printed = stdout(&fsc(&["fmt", f]));
+    assert_eq!(printed, std::fs::read_to_string(&file).unwrap());
+}
+
+#[test]
+fn every_subcommand_has_help() {
+    for sub in ["check", "fmt", "query", "eval", "demo"] {
+        let o = fsc(&[sub, "--help"]);
+        assert_eq!(o.status.code(), Some(0));
+        assert!(stdout(&o).contains("Usage: fsc"), "{sub}");
+    }
+}
