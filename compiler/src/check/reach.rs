@@ -9,7 +9,7 @@
 use super::Checker;
 use crate::diagnostic::Diagnostic;
 use crate::kb::{Chain, Cond, FrameId, KnowledgeBase, Operand, Range, RuleSet, Value};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
 const MAX_COMBINATIONS: usize = 4096;
 const MAX_WORK: usize = 5_000_000;
@@ -19,7 +19,12 @@ struct Domains {
     /// Candidate values of each `this` slot (None is "no value").
     slots: BTreeMap<String, Vec<Option<Value>>>,
     numbers: BTreeMap<String, Vec<f64>>,
+    /// Conditions treated as free booleans, grouped by their text so that the same
+    /// condition in two rules is the same boolean.
     opaque: Vec<String>,
+    /// Which boolean each opaque condition node is, by address (the rule set is not changed
+    /// while it is analysed).
+    opaque_nodes: HashMap<usize, usize>,
 }
 
 struct World {
@@ -202,9 +207,14 @@ fn collect(c: &Cond, d: &mut Domains) {
         }
         other => {
             let key = format!("{other:?}");
-            if !d.opaque.contains(&key) {
-                d.opaque.push(key);
-            }
+            let index = match d.opaque.iter().position(|k| *k == key) {
+                Some(i) => i,
+                None => {
+                    d.opaque.push(key);
+                    d.opaque.len() - 1
+                }
+            };
+            d.opaque_nodes.insert(other as *const Cond as usize, index);
         }
     }
 }
@@ -235,12 +245,9 @@ fn eval(c: &Cond, w: &World, d: &Domains) -> bool {
         Cond::InInterval(o, lo, hi) if this_slot(o).is_some() => {
             matches!(value(o, w), Some(Value::Number(n)) if n >= lo && n <= hi)
         }
-        other => {
-            let key = format!("{other:?}");
-            d.opaque
-                .iter()
-                .position(|k| *k == key)
-                .is_some_and(|i| w.opaque[i])
-        }
+        other => d
+            .opaque_nodes
+            .get(&(other as *const Cond as usize))
+            .is_some_and(|&i| w.opaque[i]),
     }
 }
