@@ -161,6 +161,10 @@ fn char_help(c: char) -> Option<String> {
         '&' => Some("write `and`".into()),
         '|' => Some("write `or`".into()),
         '\'' => Some("strings use double quotes: \"...\"".into()),
+        c if !c.is_ascii() && c.is_alphanumeric() => Some(format!(
+            "names are ASCII; this is U+{:04X}, which may look like an ASCII letter",
+            c as u32
+        )),
         _ => None,
     }
 }
