@@ -1,9 +1,12 @@
 //! The FrameScript compiler: parsing, checking, formatting and the reference interpreter.
 
+pub mod batch;
 pub mod check;
 pub mod diagnostic;
 pub mod format;
 pub mod interp;
+pub mod ir;
+pub mod jit;
 pub mod kb;
 pub mod span;
 pub mod syntax;

@@ -30,6 +30,10 @@ enum MessageFormat {
 enum Backend {
     /// The reference interpreter.
     Interp,
+    /// Native code from the Cranelift JIT, one batch over columns.
+    Jit,
+    /// Every back end; any disagreement is an error naming the case.
+    All,
 }
 
 #[derive(Subcommand)]
@@ -107,8 +111,8 @@ fn main() -> ExitCode {
             frame,
             slot,
             cases,
-            backend: Backend::Interp,
-        } => eval(&file, &frame, &slot, &cases),
+            backend,
+        } => eval(&file, &frame, &slot, &cases, backend),
         Command::Demo => demo(),
     };
     match outcome {
@@ -411,7 +415,56 @@ fn json_of(v: &Value) -> serde_json::Value {
     }
 }
 
-fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path) -> Outcome {
+/// One input line of `fsc eval`: an instance of the frame and the arguments of the slot.
+struct Case {
+    line: usize,
+    instance: Instance,
+    args: Vec<Value>,
+}
+
+fn parse_case(
+    kb: &KnowledgeBase,
+    frame: usize,
+    slot: &str,
+    params: &[(String, usize)],
+    interpreter: &interp::Interpreter<'_>,
+    line: usize,
+    text: &str,
+) -> Result<Case, String> {
+    let object: serde_json::Map<String, serde_json::Value> =
+        serde_json::from_str(text).map_err(|e| format!("not a JSON object: {e}"))?;
+    let mut instance = Instance {
+        name: format!("case {line}"),
+        frames: vec![frame],
+        values: Vec::new(),
+        span: Default::default(),
+    };
+    let mut args = vec![None; params.len()];
+    for (key, v) in &object {
+        if let Some(i) = params.iter().position(|(p, _)| p == key) {
+            let name = v
+                .as_str()
+                .ok_or_else(|| format!("argument `{key}` must name an instance or frame"))?;
+            args[i] = Some(interpreter.argument(name).map_err(|e| e.to_string())?);
+            continue;
+        }
+        if let Some(value) = json_value(kb, frame, key, v)? {
+            instance.values.push((key.clone(), value));
+        }
+    }
+    let args = args
+        .into_iter()
+        .zip(params)
+        .map(|(a, (p, _))| a.ok_or_else(|| format!("argument `{p}` of `{slot}` is missing")))
+        .collect::<Result<_, _>>()?;
+    Ok(Case {
+        line,
+        instance,
+        args,
+    })
+}
+
+fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path, backend: Backend) -> Outcome {
     let (_, checked) = match load(path)? {
         Ok(ok) => ok,
         Err(code) => return Ok(code),
@@ -434,85 +487,105 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path) -> Outcome {
             .map_err(|e| UsageError(format!("cannot read `{}`: {e}", cases.display())))?
     };
     let interpreter = interp::Interpreter::new(kb);
+    let parsed: Vec<Result<Case, (usize, String)>> = input
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(n, l)| {
+            parse_case(kb, frame, slot, &params, &interpreter, n + 1, l).map_err(|e| (n + 1, e))
+        })
+        .collect();
+    let good: Vec<&Case> = parsed.iter().filter_map(|c| c.as_ref().ok()).collect();
+    let native = if backend == Backend::Interp {
+        None
+    } else {
+        let plan = framescript::batch::Plan::new(kb, frame, slot, None)
+            .map_err(|e| UsageError(format!("`{frame_name}.{slot}` cannot run on the JIT: {e}")))?;
+        let rows: Vec<Vec<(String, Value)>> =
+            good.iter().map(|c| c.instance.values.clone()).collect();
+        Some(plan.decide(&rows).map_err(|e| UsageError(e.to_string()))?)
+    };
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     let mut failed = false;
-    for (n, line) in input.lines().enumerate() {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let result = (|| -> Result<serde_json::Value, String> {
-            let object: serde_json::Map<String, serde_json::Value> =
-                serde_json::from_str(line).map_err(|e| format!("not a JSON object: {e}"))?;
-            let mut instance = Instance {
-                name: format!("case {}", n + 1),
-                frames: vec![frame],
-                values: Vec::new(),
-                span: Default::default(),
-            };
-            let mut args = vec![None; params.len()];
-            for (key, v) in &object {
-                if let Some(i) = params.iter().position(|(p, _)| p == key) {
-                    let name = v.as_str().ok_or_else(|| {
-                        format!("argument `{key}` must name an instance or frame")
-                    })?;
-                    args[i] = Some(interpreter.argument(name).map_err(|e| e.to_string())?);
-                    continue;
-                }
-                if let Some(value) = json_value(kb, frame, key, v)? {
-                    instance.values.push((key.clone(), value));
-                }
+    let mut k = 0;
+    for case in &parsed {
+        let case = match case {
+            Ok(case) => case,
+            Err((line, e)) => {
+                failed = true;
+                eprintln!("error: {}:{line}: {e}", cases.display());
+                let _ = writeln!(out, "{}", serde_json::json!({"case": line, "error": e}));
+                continue;
             }
-            let args: Vec<Value> = args
-                .into_iter()
-                .zip(&params)
-                .map(|(a, (p, _))| {
-                    a.ok_or_else(|| format!("argument `{p}` of `{slot}` is missing"))
-                })
-                .collect::<Result<_, _>>()?;
-            let decision = interpreter
-                .query(&instance, slot, &args)
-                .map_err(|e| e.to_string())?;
-            let mut obj = serde_json::Map::new();
-            obj.insert("case".into(), serde_json::json!(n + 1));
+        };
+        let jit_value = native.as_ref().map(|v| v[k].clone());
+        k += 1;
+        let mut obj = serde_json::Map::new();
+        obj.insert("case".into(), serde_json::json!(case.line));
+        if backend == Backend::Jit {
             obj.insert(
                 "conclusion".into(),
-                decision
-                    .value
+                jit_value
+                    .flatten()
                     .as_ref()
                     .map_or(serde_json::Value::Null, json_of),
             );
-            obj.insert(
-                "source".into(),
-                serde_json::to_value(decision.source).expect("serialises"),
-            );
-            if let Some(trace) = &decision.trace {
-                let rules = decl.rule.as_ref().expect("a trace comes from rules");
-                obj.insert(
-                    "rule".into(),
-                    trace.fired.map_or(serde_json::Value::Null, |r| {
-                        serde_json::json!(rules.rules[r].number)
-                    }),
-                );
-                obj.insert(
-                    "cornerstone".into(),
-                    trace
-                        .cornerstone
-                        .clone()
-                        .map_or(serde_json::Value::Null, serde_json::Value::String),
-                );
-            }
-            Ok(serde_json::Value::Object(obj))
-        })();
-        let line_out = match result {
-            Ok(v) => v,
+            let _ = writeln!(out, "{}", serde_json::Value::Object(obj));
+            continue;
+        }
+        let decision = match interpreter.query(&case.instance, slot, &case.args) {
+            Ok(d) => d,
             Err(e) => {
                 failed = true;
-                eprintln!("error: {}:{}: {e}", cases.display(), n + 1);
-                serde_json::json!({"case": n + 1, "error": e})
+                eprintln!("error: {}:{}: {e}", cases.display(), case.line);
+                continue;
             }
         };
-        let _ = writeln!(out, "{line_out}");
+        if let Some(jit) = jit_value {
+            if jit != decision.value {
+                let show = |v: &Option<Value>| {
+                    v.as_ref().map_or("no value".to_string(), |v| v.to_string())
+                };
+                eprintln!(
+                    "error: back ends disagree on case {} ({}:{}): interp gives {}, jit gives {}",
+                    case.line,
+                    cases.display(),
+                    case.line,
+                    show(&decision.value),
+                    show(&jit)
+                );
+                failed = true;
+            }
+        }
+        obj.insert(
+            "conclusion".into(),
+            decision
+                .value
+                .as_ref()
+                .map_or(serde_json::Value::Null, json_of),
+        );
+        obj.insert(
+            "source".into(),
+            serde_json::to_value(decision.source).expect("serialises"),
+        );
+        if let Some(trace) = &decision.trace {
+            let rules = decl.rule.as_ref().expect("a trace comes from rules");
+            obj.insert(
+                "rule".into(),
+                trace.fired.map_or(serde_json::Value::Null, |r| {
+                    serde_json::json!(rules.rules[r].number)
+                }),
+            );
+            obj.insert(
+                "cornerstone".into(),
+                trace
+                    .cornerstone
+                    .clone()
+                    .map_or(serde_json::Value::Null, serde_json::Value::String),
+            );
+        }
+        let _ = writeln!(out, "{}", serde_json::Value::Object(obj));
     }
     Ok(ExitCode::from(u8::from(failed)))
 }

@@ -114,7 +114,16 @@ fn query_prints_the_value_alone() {
 
 #[test]
 fn slots_decided_by_rules_feed_other_rules() {
-    let q = |i: &str, s: &str| stdout(&fsc(&["query", "tests/golden/slot_feeds_slot.fs", "--instance", i, "--slot", s]));
+    let q = |i: &str, s: &str| {
+        stdout(&fsc(&[
+            "query",
+            "tests/golden/slot_feeds_slot.fs",
+            "--instance",
+            i,
+            "--slot",
+            s,
+        ]))
+    };
     assert_eq!(q("b1", "danger"), "high\n");
     assert_eq!(q("b1", "goal"), "evacuate(c1)\n");
     // b2's danger comes from its default, and that value feeds the goal's rules.
@@ -124,17 +133,46 @@ fn slots_decided_by_rules_feed_other_rules() {
 
 #[test]
 fn a_because_naming_no_case_is_an_empty_case() {
-    let o = fsc(&["query", "tests/golden/buildings.fs", "--instance", "building_2", "--slot", "goal", "--explain"]);
-    assert!(stdout(&o).ends_with("  cornerstone case: case_building_2 (empty)\n"), "{}", stdout(&o));
+    let o = fsc(&[
+        "query",
+        "tests/golden/buildings.fs",
+        "--instance",
+        "building_2",
+        "--slot",
+        "goal",
+        "--explain",
+    ]);
+    assert!(
+        stdout(&o).ends_with("  cornerstone case: case_building_2 (empty)\n"),
+        "{}",
+        stdout(&o)
+    );
 }
 
 #[test]
 fn several_files_are_checked_together_and_fail_if_any_fails() {
-    let o = fsc(&["check", "tests/golden/buildings.fs", "tests/golden/errors/unknown_slot.fs", "tests/golden/roads.fs"]);
+    let o = fsc(&[
+        "check",
+        "tests/golden/buildings.fs",
+        "tests/golden/errors/unknown_slot.fs",
+        "tests/golden/roads.fs",
+    ]);
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("frame `human` has no slot `buriednes`"), "{err}");
-    assert_eq!(fsc(&["check", "tests/golden/buildings.fs", "tests/golden/roads.fs"]).status.code(), Some(0));
+    assert!(
+        err.contains("frame `human` has no slot `buriednes`"),
+        "{err}"
+    );
+    assert_eq!(
+        fsc(&[
+            "check",
+            "tests/golden/buildings.fs",
+            "tests/golden/roads.fs"
+        ])
+        .status
+        .code(),
+        Some(0)
+    );
 }
 
 #[test]

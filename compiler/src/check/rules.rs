@@ -552,7 +552,11 @@ impl Checker<'_> {
             (&l.ty, &r.ty),
             (Ty::Atom(_) | Ty::Number, Ty::Slot { .. } | Ty::Var(_))
         );
-        let (l, r, op) = if swap { (r, l, flip(op)) } else { (l, r, op) };
+        let (l, r, op) = if swap {
+            (r, l, op.flipped())
+        } else {
+            (l, r, op)
+        };
         match (&l.ty, &r.ty) {
             (
                 Ty::Slot {
@@ -828,16 +832,6 @@ impl Checker<'_> {
             }
             other => Some(Concl::Value(super::frames::term_value(other))),
         }
-    }
-}
-
-fn flip(op: CmpOp) -> CmpOp {
-    match op {
-        CmpOp::Lt => CmpOp::Gt,
-        CmpOp::Le => CmpOp::Ge,
-        CmpOp::Gt => CmpOp::Lt,
-        CmpOp::Ge => CmpOp::Le,
-        other => other,
     }
 }
 

@@ -1,0 +1,381 @@
+//! The decision IR: one `if_needed` rule set lowered to tests over columns, shared by every
+//! native back end. Each input is a column of the frame's table: an enumerated slot as `u8`
+//! codes (its range's index, [`MISSING`] for no value), a numeric slot as `f64` (NaN for no
+//! value). The output is the conclusion's code in the slot's range, or the default's code, or
+//! [`MISSING`].
+
+use crate::kb::{self, Concl, FrameId, KnowledgeBase, Operand, Range, RuleInfo, Value};
+use crate::syntax::ast::CmpOp;
+
+/// The code of "no value" in a code column.
+pub const MISSING: u8 = u8::MAX;
+/// Enumerated ranges up to this size fit a code column.
+pub const MAX_CODES: usize = MISSING as usize;
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum ColumnKind {
+    /// `u8` codes into these values.
+    Code(Vec<String>),
+    /// `f64`, NaN for no value.
+    Number,
+}
+
+/// One input column: a slot of `this`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Input {
+    pub slot: String,
+    pub kind: ColumnKind,
+    /// The slot has rules of its own: where an instance stores no value, the caller fills the
+    /// column by deciding that slot first (its decision is in [`Decision::needs`]).
+    pub decided: bool,
+}
+
+/// A test of one or two columns. Every test is false when a column it reads has no value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Test {
+    /// `column == code` (or `!=`).
+    Code {
+        input: usize,
+        negated: bool,
+        code: u8,
+    },
+    /// The column's code is one of these.
+    CodeIn {
+        input: usize,
+        codes: Vec<u8>,
+    },
+    /// The column has a value.
+    Present {
+        input: usize,
+    },
+    Number {
+        input: usize,
+        op: CmpOp,
+        value: f64,
+    },
+    NumberIn {
+        input: usize,
+        lo: f64,
+        hi: f64,
+    },
+    NumberColumns {
+        a: usize,
+        op: CmpOp,
+        b: usize,
+    },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Expr {
+    True,
+    False,
+    Test(Test),
+    Not(Box<Expr>),
+    And(Vec<Expr>),
+    Or(Vec<Expr>),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rule {
+    /// Index into [`Decision::rules`].
+    pub id: usize,
+    pub cond: Expr,
+    /// The conclusion's code in the output range.
+    pub concl: u8,
+    pub except: Option<Chain>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chain {
+    pub rules: Vec<Rule>,
+}
+
+/// One slot's rule set, lowered.
+#[derive(Debug, Clone)]
+pub struct Decision {
+    pub frame: FrameId,
+    pub slot: String,
+    pub inputs: Vec<Input>,
+    /// The slot's range: output codes index it.
+    pub outputs: Vec<String>,
+    /// The default's code, or [`MISSING`].
+    pub default: u8,
+    pub chain: Chain,
+    /// Number, text and cornerstone of every rule, for traces.
+    pub rules: Vec<RuleInfo>,
+    /// How many leaf tests the rules hold (the cost model's measure of work).
+    pub tests: usize,
+}
+
+/// Why a rule set has no native form (yet): the interpreter serves it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Unsupported(pub String);
+
+impl std::fmt::Display for Unsupported {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+struct Lowering<'k> {
+    kb: &'k KnowledgeBase,
+    frame: FrameId,
+    inputs: Vec<Input>,
+    tests: usize,
+}
+
+/// Lowers the rule set of slot `slot` as seen from frame `frame`.
+pub fn lower(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Decision, Unsupported> {
+    let (_, decl) = kb
+        .slot(frame, slot)
+        .ok_or_else(|| Unsupported(format!("no slot `{slot}`")))?;
+    let rules = decl
+        .rule
+        .as_ref()
+        .ok_or_else(|| Unsupported(format!("slot `{slot}` has no rules")))?;
+    if !decl.params.is_empty() {
+        return Err(Unsupported(format!("slot `{slot}` is a relation")));
+    }
+    let Range::Enum(outputs) = &decl.range else {
+        return Err(Unsupported(format!("slot `{slot}` is not enumerated")));
+    };
+    if outputs.len() > MAX_CODES {
+        return Err(Unsupported(format!(
+            "slot `{slot}` has more than {MAX_CODES} values"
+        )));
+    }
+    let code_of = |v: &Value| match v {
+        Value::Atom(a) => outputs.iter().position(|o| o == a).map(|p| p as u8),
+        _ => None,
+    };
+    let default = match &decl.default {
+        Some(v) => code_of(v).ok_or_else(|| Unsupported("a default outside the range".into()))?,
+        None => MISSING,
+    };
+    let mut lowering = Lowering {
+        kb,
+        frame,
+        inputs: Vec::new(),
+        tests: 0,
+    };
+    let chain = lowering.chain(&rules.chain, &code_of)?;
+    Ok(Decision {
+        frame,
+        slot: slot.to_string(),
+        inputs: lowering.inputs,
+        outputs: outputs.clone(),
+        default,
+        chain,
+        rules: rules.rules.clone(),
+        tests: lowering.tests,
+    })
+}
+
+impl Lowering<'_> {
+    fn chain(
+        &mut self,
+        chain: &kb::Chain,
+        code_of: &dyn Fn(&Value) -> Option<u8>,
+    ) -> Result<Chain, Unsupported> {
+        let mut rules = Vec::with_capacity(chain.rules.len());
+        for rule in &chain.rules {
+            let concl = match &rule.concl {
+                Concl::Value(v) => {
+                    code_of(v).ok_or_else(|| Unsupported(format!("conclusion `{v}`")))?
+                }
+                _ => return Err(Unsupported("a conclusion with variables".into())),
+            };
+            let cond = self.expr(&rule.cond)?;
+            let except = match &rule.except {
+                Some(e) => Some(self.chain(e, code_of)?),
+                None => None,
+            };
+            rules.push(Rule {
+                id: rule.id,
+                cond,
+                concl,
+                except,
+            });
+        }
+        Ok(Chain { rules })
+    }
+
+    fn input(&mut self, slot: &str) -> Result<usize, Unsupported> {
+        if let Some(i) = self.inputs.iter().position(|c| c.slot == slot) {
+            return Ok(i);
+        }
+        let (_, decl) = self
+            .kb
+            .slot(self.frame, slot)
+            .ok_or_else(|| Unsupported(format!("no slot `{slot}`")))?;
+        let kind = match &decl.range {
+            Range::Enum(vs) if vs.len() <= MAX_CODES => ColumnKind::Code(vs.clone()),
+            r if r.is_numeric() => ColumnKind::Number,
+            _ => {
+                return Err(Unsupported(format!(
+                    "slot `{slot}` is neither enumerated nor numeric"
+                )))
+            }
+        };
+        if decl.rule.is_some() && !decl.params.is_empty() {
+            return Err(Unsupported(format!("slot `{slot}` is a relation")));
+        }
+        self.inputs.push(Input {
+            slot: slot.to_string(),
+            kind,
+            decided: decl.rule.is_some(),
+        });
+        Ok(self.inputs.len() - 1)
+    }
+
+    fn code(&self, input: usize, v: &Value) -> Option<u8> {
+        match (&self.inputs[input].kind, v) {
+            (ColumnKind::Code(values), Value::Atom(a)) => {
+                values.iter().position(|x| x == a).map(|p| p as u8)
+            }
+            _ => None,
+        }
+    }
+
+    fn expr(&mut self, c: &kb::Cond) -> Result<Expr, Unsupported> {
+        Ok(match c {
+            kb::Cond::True => Expr::True,
+            kb::Cond::False => Expr::False,
+            kb::Cond::Not(c) => Expr::Not(Box::new(self.expr(c)?)),
+            kb::Cond::And(cs) => {
+                Expr::And(cs.iter().map(|c| self.expr(c)).collect::<Result<_, _>>()?)
+            }
+            kb::Cond::Or(cs) => {
+                Expr::Or(cs.iter().map(|c| self.expr(c)).collect::<Result<_, _>>()?)
+            }
+            kb::Cond::Cmp(l, op, r) => self.comparison(l, *op, r)?,
+            kb::Cond::InList(Operand::This(slot), values) => {
+                let input = self.input(slot)?;
+                self.tests += 1;
+                match self.inputs[input].kind {
+                    ColumnKind::Code(_) => {
+                        let mut codes: Vec<u8> =
+                            values.iter().filter_map(|v| self.code(input, v)).collect();
+                        codes.sort_unstable();
+                        codes.dedup();
+                        Expr::Test(Test::CodeIn { input, codes })
+                    }
+                    ColumnKind::Number => Expr::Or(
+                        values
+                            .iter()
+                            .filter_map(|v| match v {
+                                Value::Number(n) => Some(Expr::Test(Test::Number {
+                                    input,
+                                    op: CmpOp::Eq,
+                                    value: *n,
+                                })),
+                                _ => None,
+                            })
+                            .collect(),
+                    ),
+                }
+            }
+            kb::Cond::InInterval(Operand::This(slot), lo, hi) => {
+                let input = self.input(slot)?;
+                self.tests += 1;
+                Expr::Test(Test::NumberIn {
+                    input,
+                    lo: *lo,
+                    hi: *hi,
+                })
+            }
+            kb::Cond::InList(..) | kb::Cond::InInterval(..) => {
+                return Err(Unsupported("a test of another instance".into()))
+            }
+            kb::Cond::Exists(..) => return Err(Unsupported("`exists`".into())),
+            kb::Cond::IsA(..) => return Err(Unsupported("a frame test".into())),
+        })
+    }
+
+    fn comparison(&mut self, l: &Operand, op: CmpOp, r: &Operand) -> Result<Expr, Unsupported> {
+        self.tests += 1;
+        match (l, r) {
+            (Operand::This(a), Operand::This(b)) => {
+                let (a, b) = (self.input(a)?, self.input(b)?);
+                match (self.inputs[a].kind.clone(), self.inputs[b].kind.clone()) {
+                    (ColumnKind::Number, ColumnKind::Number) => {
+                        Ok(Expr::Test(Test::NumberColumns { a, op, b }))
+                    }
+                    (ColumnKind::Code(va), ColumnKind::Code(vb)) => {
+                        // Equal when both hold the same value, whatever its code in each range.
+                        let same = Expr::Or(
+                            va.iter()
+                                .enumerate()
+                                .filter_map(|(ca, v)| {
+                                    let cb = vb.iter().position(|x| x == v)?;
+                                    Some(Expr::And(vec![
+                                        Expr::Test(Test::Code {
+                                            input: a,
+                                            negated: false,
+                                            code: ca as u8,
+                                        }),
+                                        Expr::Test(Test::Code {
+                                            input: b,
+                                            negated: false,
+                                            code: cb as u8,
+                                        }),
+                                    ]))
+                                })
+                                .collect(),
+                        );
+                        let present = |input| Expr::Test(Test::Present { input });
+                        Ok(match op {
+                            CmpOp::Eq => same,
+                            _ => Expr::And(vec![present(a), present(b), Expr::Not(Box::new(same))]),
+                        })
+                    }
+                    _ => Err(Unsupported("a comparison of a name with a number".into())),
+                }
+            }
+            (Operand::This(slot), Operand::Const(v)) | (Operand::Const(v), Operand::This(slot)) => {
+                let op = if matches!(l, Operand::Const(_)) {
+                    op.flipped()
+                } else {
+                    op
+                };
+                let input = self.input(slot)?;
+                match (&self.inputs[input].kind, v) {
+                    (ColumnKind::Number, Value::Number(n)) => Ok(Expr::Test(Test::Number {
+                        input,
+                        op,
+                        value: *n,
+                    })),
+                    (ColumnKind::Code(_), _) => {
+                        let Some(code) = self.code(input, v) else {
+                            // A constant outside the range never equals the slot.
+                            return Ok(match op {
+                                CmpOp::Ne => Expr::Test(Test::Present { input }),
+                                _ => Expr::False,
+                            });
+                        };
+                        match op {
+                            CmpOp::Eq => Ok(Expr::Test(Test::Code {
+                                input,
+                                negated: false,
+                                code,
+                            })),
+                            CmpOp::Ne => Ok(Expr::Test(Test::Code {
+                                input,
+                                negated: true,
+                                code,
+                            })),
+                            _ => Err(Unsupported("an ordering of names".into())),
+                        }
+                    }
+                    _ => Err(Unsupported("a comparison of a number with a name".into())),
+                }
+            }
+            (Operand::Const(a), Operand::Const(b)) => Ok(if a.compare(op, b) {
+                Expr::True
+            } else {
+                Expr::False
+            }),
+            _ => Err(Unsupported("a slot of another instance".into())),
+        }
+    }
+}

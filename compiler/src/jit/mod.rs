@@ -1,0 +1,219 @@
+//! The Cranelift JIT back end: every lowered rule set ([`crate::ir::Decision`]) becomes two
+//! native functions, one deciding a whole batch of instances held in columns and one deciding
+//! a single instance. A [`RuleSetVersion`] owns the machine code of one version of a rule base;
+//! building a new version leaves the old one untouched, and dropping the last handle of a
+//! version frees its code.
+
+mod translate;
+
+use crate::ir::{ColumnKind, Decision, MISSING};
+use cranelift_jit::{JITBuilder, JITModule};
+use cranelift_module::{default_libcall_names, Linkage, Module};
+use std::fmt;
+
+pub use translate::Form;
+
+/// The batch entry point: input column base pointers, the number of instances, the output.
+type BatchFn = unsafe extern "C" fn(*const *const u8, u64, *mut u8);
+/// The per-instance entry point: input column base pointers, the instance's row.
+type SingleFn = unsafe extern "C" fn(*const *const u8, u64) -> u8;
+
+/// A column of input values for a batch.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Column {
+    /// Codes of an enumerated slot ([`MISSING`] for no value).
+    Codes(Vec<u8>),
+    /// Numbers (NaN for no value).
+    Numbers(Vec<f64>),
+}
+
+impl Column {
+    pub fn len(&self) -> usize {
+        match self {
+            Column::Codes(v) => v.len(),
+            Column::Numbers(v) => v.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn base(&self) -> *const u8 {
+        match self {
+            Column::Codes(v) => v.as_ptr(),
+            Column::Numbers(v) => v.as_ptr().cast(),
+        }
+    }
+
+    fn fits(&self, kind: &ColumnKind) -> bool {
+        matches!(
+            (self, kind),
+            (Column::Codes(_), ColumnKind::Code(_)) | (Column::Numbers(_), ColumnKind::Number)
+        )
+    }
+}
+
+#[derive(Debug)]
+pub enum JitError {
+    Codegen(String),
+    /// The columns given do not match the decision's inputs.
+    Columns(String),
+}
+
+impl fmt::Display for JitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            JitError::Codegen(m) => write!(f, "code generation failed: {m}"),
+            JitError::Columns(m) => write!(f, "wrong input columns: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for JitError {}
+
+/// One compiled decision function.
+pub struct Compiled {
+    pub decision: Decision,
+    pub form: Form,
+    batch: BatchFn,
+    single: SingleFn,
+}
+
+impl Compiled {
+    fn check(&self, columns: &[&Column], rows: usize) -> Result<(), JitError> {
+        if columns.len() != self.decision.inputs.len() {
+            return Err(JitError::Columns(format!(
+                "`{}` reads {} columns, {} given",
+                self.decision.slot,
+                self.decision.inputs.len(),
+                columns.len()
+            )));
+        }
+        for (c, input) in columns.iter().zip(&self.decision.inputs) {
+            if !c.fits(&input.kind) || c.len() < rows {
+                return Err(JitError::Columns(format!(
+                    "column `{}` has the wrong kind or too few rows",
+                    input.slot
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Decides `rows` instances; `out[i]` is the code of instance i's value ([`MISSING`] for none).
+    pub fn decide_batch(
+        &self,
+        columns: &[&Column],
+        rows: usize,
+        out: &mut [u8],
+    ) -> Result<(), JitError> {
+        self.check(columns, rows)?;
+        if out.len() < rows {
+            return Err(JitError::Columns(
+                "the output is shorter than the batch".into(),
+            ));
+        }
+        let bases: Vec<*const u8> = columns.iter().map(|c| c.base()).collect();
+        // SAFETY: the columns match the inputs in kind and hold at least `rows` rows, `out` has
+        // room for `rows` codes, and the code lives as long as `self` (owned by its version).
+        unsafe { (self.batch)(bases.as_ptr(), rows as u64, out.as_mut_ptr()) };
+        Ok(())
+    }
+
+    /// Decides the instance at `row`.
+    pub fn decide_one(&self, columns: &[&Column], row: usize) -> Result<u8, JitError> {
+        self.check(columns, row + 1)?;
+        let bases: Vec<*const u8> = columns.iter().map(|c| c.base()).collect();
+        // SAFETY: as in `decide_batch`, with `row` inside every column.
+        Ok(unsafe { (self.single)(bases.as_ptr(), row as u64) })
+    }
+
+    /// The value a code stands for.
+    pub fn value_of(&self, code: u8) -> Option<&str> {
+        (code != MISSING)
+            .then(|| self.decision.outputs.get(code as usize).map(String::as_str))
+            .flatten()
+    }
+}
+
+/// The compiled functions of one version of a rule base, with the memory that holds them.
+pub struct RuleSetVersion {
+    functions: Vec<Compiled>,
+    module: Option<JITModule>,
+}
+
+impl RuleSetVersion {
+    /// Compiles each decision, choosing its form by the cost model unless `force` says.
+    pub fn compile(
+        decisions: Vec<Decision>,
+        force: Option<Form>,
+    ) -> Result<RuleSetVersion, JitError> {
+        let builder = JITBuilder::with_flags(&[("opt_level", "speed")], default_libcall_names())
+            .map_err(|e| JitError::Codegen(e.to_string()))?;
+        let mut module = JITModule::new(builder);
+        let mut ctx = module.make_context();
+        let mut fctx = cranelift_frontend::FunctionBuilderContext::new();
+        let mut ids = Vec::new();
+        for (k, d) in decisions.iter().enumerate() {
+            let form = force.unwrap_or_else(|| Form::choose(d));
+            let mut pair = Vec::new();
+            for single in [false, true] {
+                translate::function(&mut module, &mut ctx, &mut fctx, d, form, single);
+                let name = format!("decide_{k}_{}", if single { "one" } else { "batch" });
+                let id = module
+                    .declare_function(&name, Linkage::Local, &ctx.func.signature)
+                    .map_err(|e| JitError::Codegen(e.to_string()))?;
+                module
+                    .define_function(id, &mut ctx)
+                    .map_err(|e| JitError::Codegen(format!("{e:?}")))?;
+                module.clear_context(&mut ctx);
+                pair.push(id);
+            }
+            ids.push((form, pair));
+        }
+        module
+            .finalize_definitions()
+            .map_err(|e| JitError::Codegen(e.to_string()))?;
+        let functions = decisions
+            .into_iter()
+            .zip(ids)
+            .map(|(decision, (form, pair))| {
+                let batch = module.get_finalized_function(pair[0]);
+                let single = module.get_finalized_function(pair[1]);
+                // SAFETY: the functions were built with exactly these signatures.
+                unsafe {
+                    Compiled {
+                        decision,
+                        form,
+                        batch: std::mem::transmute::<*const u8, BatchFn>(batch),
+                        single: std::mem::transmute::<*const u8, SingleFn>(single),
+                    }
+                }
+            })
+            .collect();
+        Ok(RuleSetVersion {
+            functions,
+            module: Some(module),
+        })
+    }
+
+    pub fn function(&self, slot: &str) -> Option<&Compiled> {
+        self.functions.iter().find(|c| c.decision.slot == slot)
+    }
+
+    pub fn functions(&self) -> &[Compiled] {
+        &self.functions
+    }
+}
+
+impl Drop for RuleSetVersion {
+    fn drop(&mut self) {
+        self.functions.clear();
+        if let Some(module) = self.module.take() {
+            // SAFETY: the only pointers into this module's code are in `functions`, cleared
+            // above, and `Compiled` values never leave the version (they are borrowed).
+            unsafe { module.free_memory() };
+        }
+    }
+}

@@ -1,0 +1,314 @@
+//! Translation of one decision into Cranelift IR, one method per construct. Two forms:
+//! `Branching` follows one path through the rules per instance, with short-circuit tests;
+//! `Selecting` evaluates every test and combines the answers with `select`, without branches,
+//! which pays off while the rule set is small.
+
+use crate::ir::{Chain, ColumnKind, Decision, Expr, Test, MISSING};
+use crate::syntax::ast::CmpOp;
+use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
+use cranelift_codegen::ir::{types, AbiParam, Block, BlockArg, InstBuilder, MemFlagsData, Value};
+use cranelift_codegen::Context;
+use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
+use cranelift_jit::JITModule;
+use cranelift_module::Module;
+
+/// How a decision function evaluates its rules.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Form {
+    Branching,
+    Selecting,
+}
+
+/// Above this many tests, evaluating every test costs more than following one path.
+const SELECT_MAX_TESTS: usize = 32;
+
+impl Form {
+    /// The cost model: small rule sets are decided without branches.
+    pub fn choose(d: &Decision) -> Form {
+        if d.tests <= SELECT_MAX_TESTS {
+            Form::Selecting
+        } else {
+            Form::Branching
+        }
+    }
+}
+
+/// Builds the batch function (`single == false`) or the per-instance function into `ctx`.
+pub(crate) fn function(
+    module: &mut JITModule,
+    ctx: &mut Context,
+    fctx: &mut FunctionBuilderContext,
+    d: &Decision,
+    form: Form,
+    single: bool,
+) {
+    let ptr = module.target_config().pointer_type();
+    ctx.func.signature = module.make_signature();
+    ctx.func.signature.params.push(AbiParam::new(ptr));
+    ctx.func.signature.params.push(AbiParam::new(types::I64));
+    if single {
+        ctx.func.signature.returns.push(AbiParam::new(types::I8));
+    } else {
+        ctx.func.signature.params.push(AbiParam::new(ptr));
+    }
+    let mut b = FunctionBuilder::new(&mut ctx.func, fctx);
+    let entry = b.create_block();
+    b.append_block_params_for_function_params(entry);
+    b.switch_to_block(entry);
+    let params = b.block_params(entry).to_vec();
+    let flags = MemFlagsData::trusted();
+    let bases: Vec<Value> = (0..d.inputs.len())
+        .map(|k| {
+            b.ins()
+                .load(ptr, flags, params[0], (k * ptr.bytes() as usize) as i32)
+        })
+        .collect();
+    let mut t = Translator {
+        b,
+        d,
+        bases,
+        values: Vec::new(),
+        ptr,
+    };
+    if single {
+        let v = t.decide(form, params[1]);
+        t.b.ins().return_(&[v]);
+    } else {
+        let header = t.b.create_block();
+        let body = t.b.create_block();
+        let exit = t.b.create_block();
+        t.b.append_block_param(header, types::I64);
+        let zero = t.b.ins().iconst(types::I64, 0);
+        t.b.ins().jump(header, &[BlockArg::Value(zero)]);
+        t.b.switch_to_block(header);
+        let i = t.b.block_params(header)[0];
+        let more = t.b.ins().icmp(IntCC::UnsignedLessThan, i, params[1]);
+        t.b.ins().brif(more, body, &[], exit, &[]);
+        t.b.switch_to_block(body);
+        let v = t.decide(form, i);
+        let at = t.b.ins().iadd(params[2], i);
+        t.b.ins().store(flags, v, at, 0);
+        let next = t.b.ins().iadd_imm_u(i, 1);
+        t.b.ins().jump(header, &[BlockArg::Value(next)]);
+        t.b.switch_to_block(exit);
+        t.b.ins().return_(&[]);
+    }
+    t.b.seal_all_blocks();
+    t.b.finalize(module.target_config());
+}
+
+struct Translator<'a> {
+    b: FunctionBuilder<'a>,
+    d: &'a Decision,
+    bases: Vec<Value>,
+    /// The current instance's value of each input.
+    values: Vec<Value>,
+    ptr: types::Type,
+}
+
+impl Translator<'_> {
+    /// Loads the instance's inputs and decides it; the result is an `i8` code.
+    fn decide(&mut self, form: Form, row: Value) -> Value {
+        let flags = MemFlagsData::trusted();
+        self.values = (0..self.d.inputs.len())
+            .map(|k| match self.d.inputs[k].kind {
+                ColumnKind::Code(_) => {
+                    let at = self.b.ins().iadd(self.bases[k], row);
+                    self.b.ins().load(types::I8, flags, at, 0)
+                }
+                ColumnKind::Number => {
+                    let offset = self.b.ins().ishl_imm_u(row, 3);
+                    let at = self.b.ins().iadd(self.bases[k], offset);
+                    self.b.ins().load(types::F64, flags, at, 0)
+                }
+            })
+            .collect();
+        let _ = self.ptr;
+        match form {
+            Form::Selecting => {
+                let default = self.b.ins().iconst(types::I8, self.d.default as i64);
+                self.select_chain(&self.d.chain, default)
+            }
+            Form::Branching => {
+                let done = self.b.create_block();
+                self.b.append_block_param(done, types::I8);
+                let nothing = self.b.create_block();
+                self.branch_chain(&self.d.chain, nothing, done);
+                self.b.switch_to_block(nothing);
+                let default = self.b.ins().iconst(types::I8, self.d.default as i64);
+                self.b.ins().jump(done, &[BlockArg::Value(default)]);
+                self.b.switch_to_block(done);
+                self.b.block_params(done)[0]
+            }
+        }
+    }
+
+    /// Tries the rules of a chain in order; jumps to `done` with a code, or to `nothing`.
+    fn branch_chain(&mut self, chain: &Chain, nothing: Block, done: Block) {
+        if chain.rules.is_empty() {
+            self.b.ins().jump(nothing, &[]);
+            return;
+        }
+        let last = chain.rules.len() - 1;
+        for (i, rule) in chain.rules.iter().enumerate() {
+            let fired = self.b.create_block();
+            let next = if i == last {
+                nothing
+            } else {
+                self.b.create_block()
+            };
+            self.branch(&rule.cond, fired, next);
+            self.b.switch_to_block(fired);
+            if let Some(except) = &rule.except {
+                let own = self.b.create_block();
+                self.branch_chain(except, own, done);
+                self.b.switch_to_block(own);
+            }
+            let v = self.b.ins().iconst(types::I8, rule.concl as i64);
+            self.b.ins().jump(done, &[BlockArg::Value(v)]);
+            if i != last {
+                self.b.switch_to_block(next);
+            }
+        }
+    }
+
+    /// Jumps to `t` when the condition holds, to `f` otherwise, testing no more than needed.
+    fn branch(&mut self, e: &Expr, t: Block, f: Block) {
+        match e {
+            Expr::True => {
+                self.b.ins().jump(t, &[]);
+            }
+            Expr::False => {
+                self.b.ins().jump(f, &[]);
+            }
+            Expr::Not(inner) => self.branch(inner, f, t),
+            Expr::And(es) | Expr::Or(es) if es.is_empty() => {
+                let to = if matches!(e, Expr::And(_)) { t } else { f };
+                self.b.ins().jump(to, &[]);
+            }
+            Expr::And(es) => {
+                for inner in &es[..es.len() - 1] {
+                    let mid = self.b.create_block();
+                    self.branch(inner, mid, f);
+                    self.b.switch_to_block(mid);
+                }
+                self.branch(&es[es.len() - 1], t, f);
+            }
+            Expr::Or(es) => {
+                for inner in &es[..es.len() - 1] {
+                    let mid = self.b.create_block();
+                    self.branch(inner, t, mid);
+                    self.b.switch_to_block(mid);
+                }
+                self.branch(&es[es.len() - 1], t, f);
+            }
+            Expr::Test(test) => {
+                let v = self.test(test);
+                self.b.ins().brif(v, t, &[], f, &[]);
+            }
+        }
+    }
+
+    /// The chain's code without branches: later rules first, each rule selecting its own
+    /// answer (or its except chain's) over the answer of the rules after it.
+    fn select_chain(&mut self, chain: &Chain, fallback: Value) -> Value {
+        let mut answer = fallback;
+        for rule in chain.rules.iter().rev() {
+            let holds = self.bool(&rule.cond);
+            let own = self.b.ins().iconst(types::I8, rule.concl as i64);
+            let own = match &rule.except {
+                Some(except) => self.select_chain(except, own),
+                None => own,
+            };
+            answer = self.b.ins().select(holds, own, answer);
+        }
+        answer
+    }
+
+    /// The condition as an `i8` 0 or 1, every part evaluated.
+    fn bool(&mut self, e: &Expr) -> Value {
+        match e {
+            Expr::True => self.b.ins().iconst(types::I8, 1),
+            Expr::False => self.b.ins().iconst(types::I8, 0),
+            Expr::Not(inner) => {
+                let v = self.bool(inner);
+                self.b.ins().bxor_imm_u(v, 1)
+            }
+            Expr::And(es) | Expr::Or(es) => {
+                let and = matches!(e, Expr::And(_));
+                let mut acc = self.b.ins().iconst(types::I8, i64::from(and));
+                for inner in es {
+                    let v = self.bool(inner);
+                    acc = if and {
+                        self.b.ins().band(acc, v)
+                    } else {
+                        self.b.ins().bor(acc, v)
+                    };
+                }
+                acc
+            }
+            Expr::Test(test) => self.test(test),
+        }
+    }
+
+    fn code_is(&mut self, input: usize, cc: IntCC, code: u8) -> Value {
+        let x = self.values[input];
+        self.b.ins().icmp_imm_u(cc, x, i64::from(code))
+    }
+
+    fn test(&mut self, test: &Test) -> Value {
+        match test {
+            Test::Code {
+                input,
+                negated: false,
+                code,
+            } => self.code_is(*input, IntCC::Equal, *code),
+            Test::Code {
+                input,
+                negated: true,
+                code,
+            } => {
+                let ne = self.code_is(*input, IntCC::NotEqual, *code);
+                let present = self.code_is(*input, IntCC::NotEqual, MISSING);
+                self.b.ins().band(ne, present)
+            }
+            Test::Present { input } => self.code_is(*input, IntCC::NotEqual, MISSING),
+            Test::CodeIn { input, codes } => {
+                let mut acc = self.b.ins().iconst(types::I8, 0);
+                for &code in codes {
+                    let eq = self.code_is(*input, IntCC::Equal, code);
+                    acc = self.b.ins().bor(acc, eq);
+                }
+                acc
+            }
+            Test::Number { input, op, value } => {
+                let c = self.b.ins().f64const(*value);
+                self.b.ins().fcmp(float_cc(*op), self.values[*input], c)
+            }
+            Test::NumberIn { input, lo, hi } => {
+                let (lo, hi) = (self.b.ins().f64const(*lo), self.b.ins().f64const(*hi));
+                let x = self.values[*input];
+                let above = self.b.ins().fcmp(FloatCC::GreaterThanOrEqual, x, lo);
+                let below = self.b.ins().fcmp(FloatCC::LessThanOrEqual, x, hi);
+                self.b.ins().band(above, below)
+            }
+            Test::NumberColumns { a, op, b } => {
+                self.b
+                    .ins()
+                    .fcmp(float_cc(*op), self.values[*a], self.values[*b])
+            }
+        }
+    }
+}
+
+/// Ordered comparisons: false when either side is NaN (no value).
+fn float_cc(op: CmpOp) -> FloatCC {
+    match op {
+        CmpOp::Eq => FloatCC::Equal,
+        CmpOp::Ne => FloatCC::OrderedNotEqual,
+        CmpOp::Lt => FloatCC::LessThan,
+        CmpOp::Le => FloatCC::LessThanOrEqual,
+        CmpOp::Gt => FloatCC::GreaterThan,
+        CmpOp::Ge => FloatCC::GreaterThanOrEqual,
+    }
+}
