@@ -1,6 +1,7 @@
 //! The FrameScript compiler: parsing, checking, formatting and the reference interpreter.
 
 pub mod batch;
+pub mod bench;
 pub mod check;
 pub mod diagnostic;
 pub mod format;

@@ -85,6 +85,23 @@ enum Command {
     },
     /// Check, and query the built-in rescue knowledge base (LANGUAGE.md 9.1 to 9.6).
     Demo,
+    /// Measure a slot's rule set on random instances: ns per entity for each back end, and
+    /// the compile time. Build with `--release` for meaningful figures.
+    Bench {
+        file: PathBuf,
+        #[arg(long)]
+        frame: String,
+        #[arg(long)]
+        slot: String,
+        /// How many random instances.
+        #[arg(long, default_value_t = 1_000_000)]
+        entities: usize,
+        /// Also print ns per entity for 10^3 to 10^7 instances.
+        #[arg(long)]
+        scaling: bool,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
 }
 
 /// A failure that is the user's invocation or the file system, not the program: exit 2.
@@ -114,6 +131,14 @@ fn main() -> ExitCode {
             backend,
         } => eval(&file, &frame, &slot, &cases, backend),
         Command::Demo => demo(),
+        Command::Bench {
+            file,
+            frame,
+            slot,
+            entities,
+            scaling,
+            seed,
+        } => bench(&file, &frame, &slot, entities, scaling, seed),
     };
     match outcome {
         Ok(code) => code,
@@ -588,6 +613,60 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path, backend: Backen
         let _ = writeln!(out, "{}", serde_json::Value::Object(obj));
     }
     Ok(ExitCode::from(u8::from(failed)))
+}
+
+fn bench(
+    path: &Path,
+    frame_name: &str,
+    slot: &str,
+    entities: usize,
+    scaling: bool,
+    seed: u64,
+) -> Outcome {
+    let (_, checked) = match load(path)? {
+        Ok(ok) => ok,
+        Err(code) => return Ok(code),
+    };
+    let kb = &checked.kb;
+    let frame = kb
+        .frame(frame_name)
+        .ok_or_else(|| UsageError(format!("no generic frame named `{frame_name}`")))?;
+    if entities == 0 {
+        return Err(UsageError("--entities must be at least 1".into()));
+    }
+    let r = framescript::bench::measure(kb, frame, slot, entities, seed).map_err(UsageError)?;
+    if cfg!(debug_assertions) {
+        println!("note: a debug build; build with --release for meaningful figures");
+    }
+    println!(
+        "{frame_name}.{slot}: {} rules, {} tests, {} entities, {:?} form chosen",
+        r.rules, r.tests, r.entities, r.form
+    );
+    println!(
+        "  compile          {:>10.3} ms (median of 15)",
+        r.compile.as_secs_f64() * 1e3
+    );
+    println!("  interpreter      {:>10.3} ns/entity", r.interp_ns);
+    println!(
+        "  jit batch        {:>10.3} ns/entity  ({:.0}x the interpreter)",
+        r.batch_ns,
+        r.interp_ns / r.batch_ns
+    );
+    println!(
+        "  jit batch, other form {:>5.3} ns/entity",
+        r.other_form_batch_ns
+    );
+    println!("  jit per instance {:>10.3} ns/entity", r.each_ns);
+    if scaling {
+        let sizes = [1_000, 10_000, 100_000, 1_000_000, 10_000_000];
+        println!("  {:>12}  {:>12}", "entities", "ns/entity");
+        for (n, ns) in
+            framescript::bench::scaling(kb, frame, slot, &sizes, seed).map_err(UsageError)?
+        {
+            println!("  {n:>12}  {ns:>12.3}");
+        }
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 const DEMO: &[(&str, &str)] = &[

@@ -129,6 +129,28 @@ impl Compiled {
         Ok(unsafe { (self.single)(bases.as_ptr(), row as u64) })
     }
 
+    /// Decides every row through the per-instance entry point, one call per row (what a
+    /// caller deciding instances one at a time pays).
+    pub fn decide_each(
+        &self,
+        columns: &[&Column],
+        rows: usize,
+        out: &mut [u8],
+    ) -> Result<(), JitError> {
+        self.check(columns, rows)?;
+        if out.len() < rows {
+            return Err(JitError::Columns(
+                "the output is shorter than the batch".into(),
+            ));
+        }
+        let bases: Vec<*const u8> = columns.iter().map(|c| c.base()).collect();
+        for (row, slot) in out[..rows].iter_mut().enumerate() {
+            // SAFETY: checked above: every column has `rows` rows.
+            *slot = unsafe { (self.single)(bases.as_ptr(), row as u64) };
+        }
+        Ok(())
+    }
+
     /// The value a code stands for.
     pub fn value_of(&self, code: u8) -> Option<&str> {
         (code != MISSING)

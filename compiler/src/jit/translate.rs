@@ -1,12 +1,17 @@
 //! Translation of one decision into Cranelift IR, one method per construct. Two forms:
 //! `Branching` follows one path through the rules per instance, with short-circuit tests;
 //! `Selecting` evaluates every test and combines the answers with `select`, without branches,
-//! which pays off while the rule set is small.
+//! which pays off while the rule set is small. The batch function of the selecting form decides
+//! 16 instances at a time with SIMD: code columns as `i8x16`, number columns as eight `f64x2`,
+//! every test a lane mask, every rule a `bitselect`; the rows left over go through the scalar
+//! loop.
 
 use crate::ir::{Chain, ColumnKind, Decision, Expr, Test, MISSING};
 use crate::syntax::ast::CmpOp;
 use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
-use cranelift_codegen::ir::{types, AbiParam, Block, BlockArg, InstBuilder, MemFlagsData, Value};
+use cranelift_codegen::ir::{
+    types, AbiParam, Block, BlockArg, ConstantData, Endianness, InstBuilder, MemFlagsData, Value,
+};
 use cranelift_codegen::Context;
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::JITModule;
@@ -68,7 +73,7 @@ pub(crate) fn function(
         d,
         bases,
         values: Vec::new(),
-        ptr,
+        lanes: Vec::new(),
     };
     if single {
         let v = t.decide(form, params[1]);
@@ -79,7 +84,27 @@ pub(crate) fn function(
         let exit = t.b.create_block();
         t.b.append_block_param(header, types::I64);
         let zero = t.b.ins().iconst(types::I64, 0);
-        t.b.ins().jump(header, &[BlockArg::Value(zero)]);
+        if form == Form::Selecting {
+            let vheader = t.b.create_block();
+            let vbody = t.b.create_block();
+            t.b.append_block_param(vheader, types::I64);
+            t.b.ins().jump(vheader, &[BlockArg::Value(zero)]);
+            t.b.switch_to_block(vheader);
+            let i = t.b.block_params(vheader)[0];
+            let end = t.b.ins().iadd_imm_u(i, LANES as i64);
+            let whole =
+                t.b.ins()
+                    .icmp(IntCC::UnsignedLessThanOrEqual, end, params[1]);
+            t.b.ins()
+                .brif(whole, vbody, &[], header, &[BlockArg::Value(i)]);
+            t.b.switch_to_block(vbody);
+            let v = t.vector_decide(i);
+            let at = t.b.ins().iadd(params[2], i);
+            t.b.ins().store(MemFlagsData::new().with_notrap(), v, at, 0);
+            t.b.ins().jump(vheader, &[BlockArg::Value(end)]);
+        } else {
+            t.b.ins().jump(header, &[BlockArg::Value(zero)]);
+        }
         t.b.switch_to_block(header);
         let i = t.b.block_params(header)[0];
         let more = t.b.ins().icmp(IntCC::UnsignedLessThan, i, params[1]);
@@ -103,7 +128,17 @@ struct Translator<'a> {
     bases: Vec<Value>,
     /// The current instance's value of each input.
     values: Vec<Value>,
-    ptr: types::Type,
+    /// The current 16 rows of each input, loaded when first used.
+    lanes: Vec<Option<Lanes>>,
+}
+
+/// Rows processed at once by the vector loop.
+const LANES: usize = 16;
+
+#[derive(Clone, Copy)]
+enum Lanes {
+    Codes(Value),
+    Numbers([Value; 8]),
 }
 
 impl Translator<'_> {
@@ -123,7 +158,6 @@ impl Translator<'_> {
                 }
             })
             .collect();
-        let _ = self.ptr;
         match form {
             Form::Selecting => {
                 let default = self.b.ins().iconst(types::I8, self.d.default as i64);
@@ -297,6 +331,185 @@ impl Translator<'_> {
                     .ins()
                     .fcmp(float_cc(*op), self.values[*a], self.values[*b])
             }
+        }
+    }
+}
+
+impl Translator<'_> {
+    /// Decides 16 rows starting at `row`; an `i8x16` of codes.
+    fn vector_decide(&mut self, row: Value) -> Value {
+        self.lanes = vec![None; self.d.inputs.len()];
+        self.values = vec![row];
+        let default = self.splat(self.d.default);
+        self.vector_chain(&self.d.chain, default)
+    }
+
+    fn splat(&mut self, code: u8) -> Value {
+        let c = self.b.ins().iconst(types::I8, i64::from(code));
+        self.b.ins().splat(types::I8X16, c)
+    }
+
+    fn vector_chain(&mut self, chain: &Chain, fallback: Value) -> Value {
+        let mut answer = fallback;
+        for rule in chain.rules.iter().rev() {
+            let holds = self.mask(&rule.cond);
+            let own = self.splat(rule.concl);
+            let own = match &rule.except {
+                Some(except) => self.vector_chain(except, own),
+                None => own,
+            };
+            answer = self.b.ins().bitselect(holds, own, answer);
+        }
+        answer
+    }
+
+    /// The input's 16 rows, loaded once per block of rows.
+    fn lanes(&mut self, input: usize) -> Lanes {
+        if let Some(l) = self.lanes[input] {
+            return l;
+        }
+        let row = self.values[0];
+        let flags = MemFlagsData::new().with_notrap();
+        let l = match self.d.inputs[input].kind {
+            ColumnKind::Code(_) => {
+                let at = self.b.ins().iadd(self.bases[input], row);
+                Lanes::Codes(self.b.ins().load(types::I8X16, flags, at, 0))
+            }
+            ColumnKind::Number => {
+                let offset = self.b.ins().ishl_imm_u(row, 3);
+                let at = self.b.ins().iadd(self.bases[input], offset);
+                let halves = std::array::from_fn(|j| {
+                    self.b.ins().load(types::F64X2, flags, at, (16 * j) as i32)
+                });
+                Lanes::Numbers(halves)
+            }
+        };
+        self.lanes[input] = Some(l);
+        l
+    }
+
+    fn codes(&mut self, input: usize) -> Value {
+        match self.lanes(input) {
+            Lanes::Codes(v) => v,
+            Lanes::Numbers(_) => unreachable!("the lowering types every test"),
+        }
+    }
+
+    fn numbers(&mut self, input: usize) -> [Value; 8] {
+        match self.lanes(input) {
+            Lanes::Numbers(v) => v,
+            Lanes::Codes(_) => unreachable!("the lowering types every test"),
+        }
+    }
+
+    fn codes_are(&mut self, input: usize, cc: IntCC, code: u8) -> Value {
+        let x = self.codes(input);
+        let c = self.splat(code);
+        self.b.ins().icmp(cc, x, c)
+    }
+
+    /// Eight `i64x2` lane masks (16 rows) narrowed to one `i8x16` mask.
+    fn pack(&mut self, m: [Value; 8]) -> Value {
+        let little = MemFlagsData::new().with_endianness(Endianness::Little);
+        let low_words: Vec<u8> = [0u8, 8, 16, 24].iter().flat_map(|&o| o..o + 4).collect();
+        let select = self
+            .b
+            .func
+            .dfg
+            .immediates
+            .push(ConstantData::from(low_words));
+        let mut words = Vec::with_capacity(4);
+        for pair in m.chunks(2) {
+            let a = self.b.ins().bitcast(types::I8X16, little, pair[0]);
+            let b = self.b.ins().bitcast(types::I8X16, little, pair[1]);
+            let picked = self.b.ins().shuffle(a, b, select);
+            words.push(self.b.ins().bitcast(types::I32X4, little, picked));
+        }
+        let q0 = self.b.ins().snarrow(words[0], words[1]);
+        let q1 = self.b.ins().snarrow(words[2], words[3]);
+        self.b.ins().snarrow(q0, q1)
+    }
+
+    fn numbers_compare(&mut self, input: usize, cc: FloatCC, value: f64) -> [Value; 8] {
+        let xs = self.numbers(input);
+        let c = self.b.ins().f64const(value);
+        let c = self.b.ins().splat(types::F64X2, c);
+        xs.map(|x| self.vfcmp(cc, x, c))
+    }
+
+    /// A lane-wise float comparison; "ordered and not equal" has no SIMD instruction on every
+    /// target, so it is `<` or `>`.
+    fn vfcmp(&mut self, cc: FloatCC, x: Value, y: Value) -> Value {
+        if cc == FloatCC::OrderedNotEqual {
+            let lt = self.b.ins().fcmp(FloatCC::LessThan, x, y);
+            let gt = self.b.ins().fcmp(FloatCC::GreaterThan, x, y);
+            return self.b.ins().bor(lt, gt);
+        }
+        self.b.ins().fcmp(cc, x, y)
+    }
+
+    /// The condition over 16 rows: an `i8x16` whose lanes are all ones where it holds.
+    fn mask(&mut self, e: &Expr) -> Value {
+        match e {
+            Expr::True => self.splat(MISSING),
+            Expr::False => self.splat(0),
+            Expr::Not(inner) => {
+                let m = self.mask(inner);
+                self.b.ins().bnot(m)
+            }
+            Expr::And(es) | Expr::Or(es) => {
+                let and = matches!(e, Expr::And(_));
+                let mut acc = self.splat(if and { MISSING } else { 0 });
+                for inner in es {
+                    let m = self.mask(inner);
+                    acc = if and {
+                        self.b.ins().band(acc, m)
+                    } else {
+                        self.b.ins().bor(acc, m)
+                    };
+                }
+                acc
+            }
+            Expr::Test(test) => match test {
+                Test::Code {
+                    input,
+                    negated: false,
+                    code,
+                } => self.codes_are(*input, IntCC::Equal, *code),
+                Test::Code {
+                    input,
+                    negated: true,
+                    code,
+                } => {
+                    let ne = self.codes_are(*input, IntCC::NotEqual, *code);
+                    let present = self.codes_are(*input, IntCC::NotEqual, MISSING);
+                    self.b.ins().band(ne, present)
+                }
+                Test::Present { input } => self.codes_are(*input, IntCC::NotEqual, MISSING),
+                Test::CodeIn { input, codes } => {
+                    let mut acc = self.splat(0);
+                    for &code in codes {
+                        let eq = self.codes_are(*input, IntCC::Equal, code);
+                        acc = self.b.ins().bor(acc, eq);
+                    }
+                    acc
+                }
+                Test::Number { input, op, value } => {
+                    let m = self.numbers_compare(*input, float_cc(*op), *value);
+                    self.pack(m)
+                }
+                Test::NumberIn { input, lo, hi } => {
+                    let above = self.numbers_compare(*input, FloatCC::GreaterThanOrEqual, *lo);
+                    let below = self.numbers_compare(*input, FloatCC::LessThanOrEqual, *hi);
+                    let both = std::array::from_fn(|j| self.b.ins().band(above[j], below[j]));
+                    self.pack(both)
+                }
+                Test::NumberColumns { a, op, b } => {
+                    let (xs, ys) = (self.numbers(*a), self.numbers(*b));
+                    let m = std::array::from_fn(|j| self.vfcmp(float_cc(*op), xs[j], ys[j]));
+                    self.pack(m)
+                }
+            },
         }
     }
 }
