@@ -9,5 +9,6 @@ pub mod interp;
 pub mod ir;
 pub mod jit;
 pub mod kb;
+pub mod object;
 pub mod span;
 pub mod syntax;

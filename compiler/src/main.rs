@@ -85,6 +85,16 @@ enum Command {
     },
     /// Check, and query the built-in rescue knowledge base (LANGUAGE.md 9.1 to 9.6).
     Demo,
+    /// Compile every rule set to C-ABI decision functions in an object file, with a C header.
+    Build {
+        file: PathBuf,
+        /// The object file to write.
+        #[arg(short = 'o', long = "output")]
+        output: Option<PathBuf>,
+        /// The C header to write.
+        #[arg(long)]
+        header: Option<PathBuf>,
+    },
     /// Measure a slot's rule set on random instances: ns per entity for each back end, and
     /// the compile time. Build with `--release` for meaningful figures.
     Bench {
@@ -131,6 +141,11 @@ fn main() -> ExitCode {
             backend,
         } => eval(&file, &frame, &slot, &cases, backend),
         Command::Demo => demo(),
+        Command::Build {
+            file,
+            output,
+            header,
+        } => build(&file, output.as_deref(), header.as_deref()),
         Command::Bench {
             file,
             frame,
@@ -613,6 +628,39 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path, backend: Backen
         let _ = writeln!(out, "{}", serde_json::Value::Object(obj));
     }
     Ok(ExitCode::from(u8::from(failed)))
+}
+
+fn build(path: &Path, output: Option<&Path>, header: Option<&Path>) -> Outcome {
+    if output.is_none() && header.is_none() {
+        return Err(UsageError(
+            "say what to write: `-o OUT.o`, `--header OUT.h`, or both".into(),
+        ));
+    }
+    let (file, checked) = match load(path)? {
+        Ok(ok) => ok,
+        Err(code) => return Ok(code),
+    };
+    let name = Path::new(&file.name)
+        .file_name()
+        .map_or("rules".into(), |n| n.to_string_lossy().into_owned());
+    let artifact = framescript::object::build(&checked.kb, &name)
+        .map_err(|e| UsageError(format!("cannot compile: {e}")))?;
+    for (slot, why) in &artifact.skipped {
+        eprintln!(
+            "warning: `{slot}` is left out of the object file: it has no native form yet ({why})"
+        );
+    }
+    let write = |p: &Path, bytes: &[u8]| {
+        std::fs::write(p, bytes)
+            .map_err(|e| UsageError(format!("cannot write `{}`: {e}", p.display())))
+    };
+    if let Some(o) = output {
+        write(o, &artifact.object)?;
+    }
+    if let Some(h) = header {
+        write(h, artifact.header.as_bytes())?;
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn bench(

@@ -4,7 +4,7 @@
 //! building a new version leaves the old one untouched, and dropping the last handle of a
 //! version frees its code.
 
-mod translate;
+pub(crate) mod translate;
 
 use crate::ir::{ColumnKind, Decision, MISSING};
 use cranelift_jit::{JITBuilder, JITModule};

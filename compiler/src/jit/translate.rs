@@ -14,7 +14,6 @@ use cranelift_codegen::ir::{
 };
 use cranelift_codegen::Context;
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
-use cranelift_jit::JITModule;
 use cranelift_module::Module;
 
 /// How a decision function evaluates its rules.
@@ -39,8 +38,8 @@ impl Form {
 }
 
 /// Builds the batch function (`single == false`) or the per-instance function into `ctx`.
-pub(crate) fn function(
-    module: &mut JITModule,
+pub(crate) fn function<M: Module>(
+    module: &mut M,
     ctx: &mut Context,
     fctx: &mut FunctionBuilderContext,
     d: &Decision,
