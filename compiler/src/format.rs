@@ -3,6 +3,7 @@
 //! its chain's column. Printing and parsing again gives the same tree, for every tree.
 
 use crate::syntax::ast::*;
+use crate::syntax::lexer::MAX_NESTING;
 use std::fmt::Write;
 
 const INDENT: usize = 4;
@@ -142,6 +143,10 @@ fn frame(out: &mut String, f: &FrameDecl) {
 pub fn format_chain(out: &mut String, chain: &Chain, indent: usize) {
     for (i, rule) in chain.rules.iter().enumerate() {
         if i > 0 {
+            if matches!(rule.cond, Cond::True(_)) {
+                // Its comments go above the `else`: they then still come before the rule.
+                comments(out, &rule.comments, indent);
+            }
             let _ = write!(out, "{:indent$}else", "");
             if matches!(rule.cond, Cond::True(_)) {
                 // `else CONCL` is short for `else if true then CONCL`.
@@ -278,10 +283,25 @@ pub fn condition(c: &Cond) -> String {
             .map(|c| paren(c, matches!(c, Cond::Or(_))))
             .collect::<Vec<_>>()
             .join(" or "),
-        Cond::Not(inner, _) => format!(
-            "not {}",
-            paren(inner, matches!(**inner, Cond::And(_) | Cond::Or(_)))
-        ),
+        Cond::Not(..) => {
+            // A run of `not` is printed in a loop, with a `(` after every MAX_NESTING of them:
+            // the parser refuses longer runs, and parentheses leave the tree as it is.
+            let (mut inner, mut run) = (c, 0);
+            while let Cond::Not(next, _) = inner {
+                inner = &**next;
+                run += 1;
+            }
+            let mut out = String::new();
+            for i in 0..run {
+                if i > 0 && i % MAX_NESTING == 0 {
+                    out.push('(');
+                }
+                out.push_str("not ");
+            }
+            out.push_str(&paren(inner, matches!(inner, Cond::And(_) | Cond::Or(_))));
+            out.push_str(&")".repeat((run - 1) / MAX_NESTING));
+            out
+        }
         Cond::Cmp { lhs, op, rhs, .. } => {
             format!("{} {} {}", operand(lhs), op.symbol(), operand(rhs))
         }

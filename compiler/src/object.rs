@@ -3,7 +3,8 @@
 //! of every enumerated value.
 
 use crate::ir::{self, ColumnKind, Decision};
-use crate::jit::{translate, Form};
+use crate::jit::translate::{self, Entry};
+use crate::jit::Form;
 use crate::kb::KnowledgeBase;
 use cranelift_codegen::settings::{self, Configurable};
 use cranelift_module::{default_libcall_names, Linkage, Module};
@@ -69,8 +70,11 @@ pub fn build(kb: &KnowledgeBase, source_name: &str) -> Result<Artifact, String> 
     let mut fctx = cranelift_frontend::FunctionBuilderContext::new();
     for d in &decisions {
         let (batch, one) = symbols(kb, d);
-        for (single, name) in [(false, batch), (true, one)] {
-            translate::function(&mut module, &mut ctx, &mut fctx, d, Form::choose(d), single);
+        for (entry, name) in [
+            (Entry::Batch { scalar_tail: true }, batch),
+            (Entry::One, one),
+        ] {
+            translate::function(&mut module, &mut ctx, &mut fctx, d, Form::choose(d), entry);
             let id = module
                 .declare_function(&name, Linkage::Export, &ctx.func.signature)
                 .map_err(|e| e.to_string())?;

@@ -7,11 +7,48 @@
 pub(crate) mod translate;
 
 use crate::ir::{ColumnKind, Decision, MISSING};
+use cranelift_codegen::isa::OwnedTargetIsa;
+use cranelift_codegen::settings::{self, Configurable};
 use cranelift_jit::{JITBuilder, JITModule};
 use cranelift_module::{default_libcall_names, Linkage, Module};
 use std::fmt;
+use std::sync::LazyLock;
 
-pub use translate::Form;
+use translate::Entry;
+pub use translate::{Form, LANES};
+
+/// The host's instruction set, configured once per process: for run speed, and for compile
+/// speed. `is_pic` is off and libcalls are not colocated, as the JIT's own constructors set.
+static FAST_ISA: LazyLock<Result<OwnedTargetIsa, String>> =
+    LazyLock::new(|| host_isa(&[("opt_level", "speed")]));
+static QUICK_ISA: LazyLock<Result<OwnedTargetIsa, String>> =
+    LazyLock::new(|| host_isa(&[("opt_level", "none"), ("regalloc_algorithm", "single_pass")]));
+
+fn host_isa(flags: &[(&str, &str)]) -> Result<OwnedTargetIsa, String> {
+    let mut b = settings::builder();
+    for (k, v) in flags.iter().chain(&[
+        ("use_colocated_libcalls", "false"),
+        ("is_pic", "false"),
+        // The IR is well-formed by construction; the tests run the verifier (debug builds).
+        (
+            "enable_verifier",
+            if cfg!(debug_assertions) {
+                "true"
+            } else {
+                "false"
+            },
+        ),
+    ]) {
+        b.set(k, v).map_err(|e| e.to_string())?;
+    }
+    cranelift_native::builder()
+        .map_err(|e| e.to_string())?
+        .finish(settings::Flags::new(b))
+        .map_err(|e| e.to_string())
+}
+
+/// Rule sets with more tests than this are compiled for compile speed rather than run speed.
+pub const HUGE_TESTS: usize = 4096;
 
 /// The batch entry point: input column base pointers, the number of instances, the output.
 type BatchFn = unsafe extern "C" fn(*const *const u8, u64, *mut u8);
@@ -43,6 +80,26 @@ impl Column {
         match self {
             Column::Codes(v) => v.as_ptr(),
             Column::Numbers(v) => v.as_ptr().cast(),
+        }
+    }
+
+    /// The rows from `start` on, as one block of [`LANES`] rows padded with "no value".
+    fn padded_block(&self, start: usize) -> Column {
+        match self {
+            Column::Codes(v) => {
+                let mut block = vec![MISSING; LANES];
+                let rest = &v[start.min(v.len())..];
+                let n = rest.len().min(LANES);
+                block[..n].copy_from_slice(&rest[..n]);
+                Column::Codes(block)
+            }
+            Column::Numbers(v) => {
+                let mut block = vec![f64::NAN; LANES];
+                let rest = &v[start.min(v.len())..];
+                let n = rest.len().min(LANES);
+                block[..n].copy_from_slice(&rest[..n]);
+                Column::Numbers(block)
+            }
         }
     }
 
@@ -114,10 +171,24 @@ impl Compiled {
                 "the output is shorter than the batch".into(),
             ));
         }
+        let whole = if self.form == Form::Selecting {
+            rows / LANES * LANES
+        } else {
+            rows
+        };
         let bases: Vec<*const u8> = columns.iter().map(|c| c.base()).collect();
         // SAFETY: the columns match the inputs in kind and hold at least `rows` rows, `out` has
         // room for `rows` codes, and the code lives as long as `self` (owned by its version).
-        unsafe { (self.batch)(bases.as_ptr(), rows as u64, out.as_mut_ptr()) };
+        unsafe { (self.batch)(bases.as_ptr(), whole as u64, out.as_mut_ptr()) };
+        if whole < rows {
+            // The last partial block of 16 rows, padded with "no value".
+            let padded: Vec<Column> = columns.iter().map(|c| c.padded_block(whole)).collect();
+            let bases: Vec<*const u8> = padded.iter().map(|c| c.base()).collect();
+            let mut block = [MISSING; LANES];
+            // SAFETY: every padded column holds exactly LANES rows, as does `block`.
+            unsafe { (self.batch)(bases.as_ptr(), LANES as u64, block.as_mut_ptr()) };
+            out[whole..rows].copy_from_slice(&block[..rows - whole]);
+        }
         Ok(())
     }
 
@@ -171,8 +242,20 @@ impl RuleSetVersion {
         decisions: Vec<Decision>,
         force: Option<Form>,
     ) -> Result<RuleSetVersion, JitError> {
-        let builder = JITBuilder::with_flags(&[("opt_level", "speed")], default_libcall_names())
-            .map_err(|e| JitError::Codegen(e.to_string()))?;
+        // Very large rule sets are compiled for compile speed: the optimiser and the
+        // backtracking register allocator cost more than quadratic time on functions of tens of
+        // thousands of blocks, while a long chain gains little from them.
+        let largest = decisions.iter().map(|d| d.tests).max().unwrap_or(0);
+        let isa = if largest > HUGE_TESTS {
+            &*QUICK_ISA
+        } else {
+            &*FAST_ISA
+        };
+        let isa = isa
+            .as_ref()
+            .map_err(|e| JitError::Codegen(e.clone()))?
+            .clone();
+        let builder = JITBuilder::with_isa(isa, default_libcall_names());
         let mut module = JITModule::new(builder);
         let mut ctx = module.make_context();
         let mut fctx = cranelift_frontend::FunctionBuilderContext::new();
@@ -180,9 +263,9 @@ impl RuleSetVersion {
         for (k, d) in decisions.iter().enumerate() {
             let form = force.unwrap_or_else(|| Form::choose(d));
             let mut pair = Vec::new();
-            for single in [false, true] {
-                translate::function(&mut module, &mut ctx, &mut fctx, d, form, single);
-                let name = format!("decide_{k}_{}", if single { "one" } else { "batch" });
+            for entry in [Entry::Batch { scalar_tail: false }, Entry::One] {
+                translate::function(&mut module, &mut ctx, &mut fctx, d, form, entry);
+                let name = format!("decide_{k}_{entry:?}");
                 let id = module
                     .declare_function(&name, Linkage::Local, &ctx.func.signature)
                     .map_err(|e| JitError::Codegen(e.to_string()))?;

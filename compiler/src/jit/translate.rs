@@ -37,15 +37,27 @@ impl Form {
     }
 }
 
-/// Builds the batch function (`single == false`) or the per-instance function into `ctx`.
+/// Which entry point to build.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Entry {
+    /// `(columns, row) -> code`
+    One,
+    /// `(columns, rows, out)`. Without `scalar_tail` the selecting form decides only whole
+    /// blocks of 16 rows, and the caller pads the last block; that halves the code to compile
+    /// where compile time matters (the JIT), while object files keep complete functions.
+    Batch { scalar_tail: bool },
+}
+
+/// Builds one entry point of a decision into `ctx`.
 pub(crate) fn function<M: Module>(
     module: &mut M,
     ctx: &mut Context,
     fctx: &mut FunctionBuilderContext,
     d: &Decision,
     form: Form,
-    single: bool,
+    entry_point: Entry,
 ) {
+    let single = entry_point == Entry::One;
     let ptr = module.target_config().pointer_type();
     ctx.func.signature = module.make_signature();
     ctx.func.signature.params.push(AbiParam::new(ptr));
@@ -94,8 +106,12 @@ pub(crate) fn function<M: Module>(
             let whole =
                 t.b.ins()
                     .icmp(IntCC::UnsignedLessThanOrEqual, end, params[1]);
-            t.b.ins()
-                .brif(whole, vbody, &[], header, &[BlockArg::Value(i)]);
+            if entry_point == (Entry::Batch { scalar_tail: false }) {
+                t.b.ins().brif(whole, vbody, &[], exit, &[]);
+            } else {
+                t.b.ins()
+                    .brif(whole, vbody, &[], header, &[BlockArg::Value(i)]);
+            }
             t.b.switch_to_block(vbody);
             let v = t.vector_decide(i);
             let at = t.b.ins().iadd(params[2], i);
@@ -132,7 +148,7 @@ struct Translator<'a> {
 }
 
 /// Rows processed at once by the vector loop.
-const LANES: usize = 16;
+pub const LANES: usize = 16;
 
 #[derive(Clone, Copy)]
 enum Lanes {

@@ -30,12 +30,14 @@ fn operand<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Operand, Error<'
         .repeated()
         .collect::<Vec<_>>()
         .then(base)
-        .validate(|(slots, base), e, emitter| {
+        .validate(|(mut slots, base), e, emitter| {
             if slots.len() > MAX_NESTING {
                 emitter.emit(Rich::custom(
                     e.span(),
                     format!("more than {MAX_NESTING} `of` in a row"),
                 ));
+                // Reported; keep the tree shallow so later phases cannot exhaust the stack.
+                slots.truncate(MAX_NESTING);
             }
             slots.into_iter().rev().fold(base, |inner, slot| {
                 let span = slot.span.to(inner.span());
@@ -124,12 +126,14 @@ pub(crate) fn condition<'src, I: TokenInput<'src>>(
                 .repeated()
                 .collect::<Vec<_>>()
                 .then(primary)
-                .validate(|(nots, c), e, emitter| {
+                .validate(|(mut nots, c), e, emitter| {
                     if nots.len() > MAX_NESTING {
                         emitter.emit(Rich::custom(
                             e.span(),
                             format!("more than {MAX_NESTING} `not` in a row"),
                         ));
+                        // Reported; keep the tree shallow so later phases cannot exhaust the stack.
+                        nots.truncate(MAX_NESTING);
                     }
                     nots.into_iter().rev().fold(c, |inner, s| {
                         let span = s.to(inner.span());
