@@ -71,7 +71,12 @@ fn main() {
         "building",
     );
     compile_time(
-        "generated 10 rules",
+        "10 rules, names",
+        &generated_rule_base(10, false, 5),
+        "thing",
+    );
+    compile_time(
+        "10 rules, names+numbers",
         &generated_rule_base(10, true, 5),
         "thing",
     );
