@@ -233,7 +233,9 @@ impl Compiled {
 /// The compiled functions of one version of a rule base, with the memory that holds them.
 pub struct RuleSetVersion {
     functions: Vec<Compiled>,
-    module: Option<JITModule>,
+    /// Only touched again to free it; the mutex makes a version shareable between threads
+    /// (the compiled functions are pure and safe to call from any thread).
+    module: std::sync::Mutex<Option<JITModule>>,
 }
 
 impl RuleSetVersion {
@@ -299,7 +301,7 @@ impl RuleSetVersion {
             .collect();
         Ok(RuleSetVersion {
             functions,
-            module: Some(module),
+            module: std::sync::Mutex::new(Some(module)),
         })
     }
 
@@ -315,7 +317,11 @@ impl RuleSetVersion {
 impl Drop for RuleSetVersion {
     fn drop(&mut self) {
         self.functions.clear();
-        if let Some(module) = self.module.take() {
+        let module = match self.module.get_mut() {
+            Ok(m) => m.take(),
+            Err(poisoned) => poisoned.into_inner().take(),
+        };
+        if let Some(module) = module {
             // SAFETY: the only pointers into this module's code are in `functions`, cleared
             // above, and `Compiled` values never leave the version (they are borrowed).
             unsafe { module.free_memory() };
