@@ -12,13 +12,7 @@ fn load(path: &str) -> framescript::kb::KnowledgeBase {
     checked.kb
 }
 
-fn report(
-    label: &str,
-    kb: &framescript::kb::KnowledgeBase,
-    frame: &str,
-    slot: &str,
-    entities: usize,
-) {
+fn report(label: &str, kb: &framescript::kb::KnowledgeBase, frame: &str, slot: &str, entities: usize) {
     let f = kb.frame(frame).expect("frame");
     let r = measure(kb, f, slot, entities, 1).expect("measures");
     println!(
@@ -36,68 +30,28 @@ fn compile_time(label: &str, text: &str, frame: &str) {
     let t = time(runs, || {
         RuleSetVersion::compile(vec![d.clone()], None).expect("compiles");
     });
-    println!(
-        "compile {label:<24} {:>7} rules {:>10.3} ms",
-        d.rules.len(),
-        t.as_secs_f64() * 1e3
-    );
+    println!("compile {label:<24} {:>7} rules {:>10.3} ms", d.rules.len(), t.as_secs_f64() * 1e3);
 }
 
 fn main() {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/golden");
     let buildings = load(&format!("{root}/buildings.fs"));
     let roads = load(&format!("{root}/roads.fs"));
-    report(
-        "9.3 buildings, 10^6",
-        &buildings,
-        "building",
-        "goal",
-        1_000_000,
-    );
+    report("9.3 buildings, 10^6", &buildings, "building", "goal", 1_000_000);
     report("9.4 roads, 10^6", &roads, "road", "goal", 1_000_000);
     let (_, generated) = check_source(&generated_rule_base(1000, true, 3));
     assert!(!generated.has_errors());
-    report(
-        "generated 1000 rules, 10^5",
-        &generated.kb,
-        "thing",
-        "goal",
-        100_000,
-    );
+    report("generated 1000 rules, 10^5", &generated.kb, "thing", "goal", 100_000);
 
-    compile_time(
-        "9.3 buildings",
-        &std::fs::read_to_string(format!("{root}/buildings.fs")).unwrap(),
-        "building",
-    );
-    compile_time(
-        "10 rules, names",
-        &generated_rule_base(10, false, 5),
-        "thing",
-    );
-    compile_time(
-        "10 rules, names+numbers",
-        &generated_rule_base(10, true, 5),
-        "thing",
-    );
-    compile_time(
-        "generated 1000 rules",
-        &generated_rule_base(1000, true, 3),
-        "thing",
-    );
+    compile_time("9.3 buildings", &std::fs::read_to_string(format!("{root}/buildings.fs")).unwrap(), "building");
+    compile_time("10 rules, names", &generated_rule_base(10, false, 5), "thing");
+    compile_time("10 rules, names+numbers", &generated_rule_base(10, true, 5), "thing");
+    compile_time("generated 1000 rules", &generated_rule_base(1000, true, 3), "thing");
     compile_time("chain of 100000 rules", &long_chain(100_000), "x");
 
     println!("scaling, 9.3 buildings, jit batch:");
     let f = buildings.frame("building").unwrap();
-    for (n, ns) in scaling(
-        &buildings,
-        f,
-        "goal",
-        &[1_000, 10_000, 100_000, 1_000_000, 10_000_000],
-        1,
-    )
-    .unwrap()
-    {
+    for (n, ns) in scaling(&buildings, f, "goal", &[1_000, 10_000, 100_000, 1_000_000, 10_000_000], 1).unwrap() {
         println!("  {n:>10} entities {ns:>8.3} ns/entity");
     }
 }

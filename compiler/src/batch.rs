@@ -1,15 +1,19 @@
 //! Deciding a slot for a batch of instances with native code: the slot's decision and, first,
 //! the decisions of the slots it reads that rules decide (in dependency order), each over
 //! columns built from the values the instances state. A stated value always wins over a
-//! decided one, as in the interpreter.
+//! decided one, as in the interpreter. The `exists` tests of a decision are decided over the
+//! other frame's live instances once per batch, by their own compiled tests.
 
-use crate::ir::{self, ColumnKind, Decision, Unsupported, MISSING};
-use crate::jit::{Column, JitError, RuleSetVersion};
-use crate::kb::{FrameId, KnowledgeBase, Value};
+use crate::interp::Interpreter;
+use crate::ir::{self, ColumnKind, Decision, Source, TermArg, Unsupported, MISSING};
+use crate::jit::{Column, Compiled, Form, JitError, RuleSetVersion};
+use crate::kb::{FrameId, Instance, KnowledgeBase, Value};
 
 /// A slot's decision with the decisions it depends on, compiled.
 pub struct Plan {
     version: RuleSetVersion,
+    /// The slots decided, dependencies first; the last is the plan's own slot.
+    order: Vec<String>,
 }
 
 #[derive(Debug)]
@@ -28,11 +32,7 @@ impl std::fmt::Display for PlanError {
 }
 
 /// Lowers `slot` and every rule-decided slot it reads, dependencies first.
-pub fn lower_with_dependencies(
-    kb: &KnowledgeBase,
-    frame: FrameId,
-    slot: &str,
-) -> Result<Vec<Decision>, Unsupported> {
+pub fn lower_with_dependencies(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Vec<Decision>, Unsupported> {
     let mut done: Vec<Decision> = Vec::new();
     // Iterative post-order: (slot, whether its dependencies are already queued).
     let mut stack = vec![(slot.to_string(), false)];
@@ -42,6 +42,9 @@ pub fn lower_with_dependencies(
         }
         let d = ir::lower(kb, frame, &s)?;
         if expanded {
+            if s != slot && !d.terms.is_empty() {
+                return Err(Unsupported(format!("slot `{s}`, read by other rules, concludes terms")));
+            }
             done.push(d);
             continue;
         }
@@ -55,71 +58,152 @@ pub fn lower_with_dependencies(
     Ok(done)
 }
 
+fn witness_name(slot: &str, k: usize) -> String {
+    format!("{slot}#exists{k}")
+}
+
+/// One instance to decide: the values it states and the arguments of a relation slot.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Row {
+    pub values: Vec<(String, Value)>,
+    pub args: Vec<Value>,
+}
+
 impl Plan {
-    pub fn new(
-        kb: &KnowledgeBase,
-        frame: FrameId,
-        slot: &str,
-        form: Option<crate::jit::Form>,
-    ) -> Result<Plan, PlanError> {
+    pub fn new(kb: &KnowledgeBase, frame: FrameId, slot: &str, form: Option<Form>) -> Result<Plan, PlanError> {
         let decisions = lower_with_dependencies(kb, frame, slot).map_err(PlanError::Unsupported)?;
-        let version = RuleSetVersion::compile(decisions, form).map_err(PlanError::Jit)?;
-        Ok(Plan { version })
+        let order: Vec<String> = decisions.iter().map(|d| d.slot.clone()).collect();
+        let mut all = Vec::new();
+        for d in decisions {
+            for (k, w) in d.witnesses.iter().enumerate() {
+                let mut test = (*w.test).clone();
+                test.slot = witness_name(&d.slot, k);
+                all.push(test);
+            }
+            all.push(d);
+        }
+        let version = RuleSetVersion::compile(all, form).map_err(PlanError::Jit)?;
+        Ok(Plan { version, order })
     }
 
     pub fn version(&self) -> &RuleSetVersion {
         &self.version
     }
 
-    /// Decides the last slot of the plan for every row; `rows[i]` holds instance i's stated
-    /// values. Gives each row's value (`None` for no value).
-    pub fn decide(&self, rows: &[Vec<(String, Value)>]) -> Result<Vec<Option<Value>>, JitError> {
+    fn function(&self, slot: &str) -> &Compiled {
+        self.version.function(slot).expect("the plan compiled every slot it names")
+    }
+
+    /// Decides the plan's slot for every row (`None` for no value). `kb` holds the live
+    /// instances that `exists` looks at.
+    pub fn decide(&self, kb: &KnowledgeBase, rows: &[Row]) -> Result<Vec<Option<Value>>, JitError> {
         let n = rows.len();
-        // Decided slots' codes, by slot, once computed.
         let mut decided: Vec<(String, Vec<u8>)> = Vec::new();
-        let functions = self.version.functions();
-        for f in functions {
-            let columns: Vec<Column> = f
-                .decision
+        let mut last = Vec::new();
+        for slot in &self.order {
+            let f = self.function(slot);
+            let d = &f.decision;
+            let found = self.witnesses(kb, d)?;
+            let columns: Vec<Column> = d
                 .inputs
                 .iter()
-                .map(|input| {
-                    let from_rules = decided
-                        .iter()
-                        .find(|(s, _)| *s == input.slot)
-                        .map(|(_, c)| c);
-                    column(rows, &input.slot, &input.kind, from_rules)
+                .map(|input| match &input.source {
+                    Source::Slot => {
+                        let from_rules = decided.iter().find(|(s, _)| *s == input.slot).map(|(_, c)| c);
+                        column(rows, &input.slot, &input.kind, from_rules)
+                    }
+                    Source::IsA { param, frame } => Column::Codes(
+                        rows.iter()
+                            .map(|r| u8::from(r.args.get(*param).is_some_and(|a| is_a(kb, a, *frame))))
+                            .collect(),
+                    ),
+                    Source::Exists(k) => Column::Codes(vec![u8::from(found[*k].is_some()); n]),
                 })
                 .collect();
             let refs: Vec<&Column> = columns.iter().collect();
             let mut out = vec![MISSING; n];
             f.decide_batch(&refs, n, &mut out)?;
-            decided.push((f.decision.slot.clone(), out));
+            // A stated value wins over the decided one, for the slots that read this one too.
+            for (code, row) in out.iter_mut().zip(rows) {
+                if let Some(Value::Atom(a)) = stated(&row.values, slot) {
+                    *code = d.outputs.iter().position(|v| v == a).map_or(MISSING, |p| p as u8);
+                }
+            }
+            last = rows
+                .iter()
+                .zip(&out)
+                .map(|(row, &code)| match stated(&row.values, slot) {
+                    Some(v) => Some(v.clone()),
+                    None => value_of(d, code, &found),
+                })
+                .collect();
+            decided.push((slot.clone(), out));
         }
-        let last = functions
-            .last()
-            .expect("a plan decides at least its own slot");
-        let (slot, codes) = decided.pop().expect("decided above");
-        Ok(rows
-            .iter()
-            .zip(codes)
-            .map(|(row, code)| match stated(row, &slot) {
-                Some(v) => Some(v.clone()),
-                None => last.value_of(code).map(|s| Value::Atom(s.to_string())),
-            })
-            .collect())
+        Ok(last)
+    }
+
+    /// The instance each `exists` of a decision finds, in creation order.
+    fn witnesses<'k>(&self, kb: &'k KnowledgeBase, d: &Decision) -> Result<Vec<Option<&'k Instance>>, JitError> {
+        let interp = Interpreter::new(kb);
+        let mut found = Vec::new();
+        for (k, w) in d.witnesses.iter().enumerate() {
+            let test = self.function(&witness_name(&d.slot, k));
+            let candidates: Vec<&Instance> = kb.instances.iter().filter(|i| kb.instance_is_a(i, w.frame)).collect();
+            let rows: Vec<Row> = candidates
+                .iter()
+                .map(|i| Row {
+                    values: test
+                        .decision
+                        .inputs
+                        .iter()
+                        .filter_map(|input| interp.value(i, &input.slot).map(|v| (input.slot.clone(), v)))
+                        .collect(),
+                    args: Vec::new(),
+                })
+                .collect();
+            let columns: Vec<Column> =
+                test.decision.inputs.iter().map(|input| column(&rows, &input.slot, &input.kind, None)).collect();
+            let refs: Vec<&Column> = columns.iter().collect();
+            let mut out = vec![0u8; rows.len()];
+            test.decide_batch(&refs, rows.len(), &mut out)?;
+            found.push(out.iter().position(|&c| c == 1).map(|i| candidates[i]));
+        }
+        Ok(found)
+    }
+
+    /// The input columns of one decision built from stated values alone.
+    pub fn columns_for(&self, decision: &Decision, rows: &[Row]) -> Vec<Column> {
+        decision.inputs.iter().map(|i| column(rows, &i.slot, &i.kind, None)).collect()
     }
 }
 
-impl Plan {
-    /// The input columns of one decision built from stated values alone.
-    pub fn columns_for(&self, decision: &Decision, rows: &[Vec<(String, Value)>]) -> Vec<Column> {
-        decision
-            .inputs
-            .iter()
-            .map(|i| column(rows, &i.slot, &i.kind, None))
-            .collect()
+fn is_a(kb: &KnowledgeBase, v: &Value, frame: FrameId) -> bool {
+    match v {
+        Value::Ref(name) => kb.instance(name).is_some_and(|i| kb.instance_is_a(i, frame)),
+        Value::Frame(name) => kb.frame(name).is_some_and(|f| kb.is_a(f, frame)),
+        _ => false,
     }
+}
+
+/// The value an output code stands for.
+fn value_of(d: &Decision, code: u8, found: &[Option<&Instance>]) -> Option<Value> {
+    if code == MISSING {
+        return None;
+    }
+    let code = code as usize;
+    if let Some(v) = d.outputs.get(code) {
+        return Some(Value::Atom(v.clone()));
+    }
+    let term = d.terms.get(code - d.outputs.len())?;
+    let args = term
+        .args
+        .iter()
+        .map(|a| match a {
+            TermArg::Value(v) => Some(v.clone()),
+            TermArg::Witness(k) => found.get(*k).copied().flatten().map(|i| Value::Ref(i.name.clone())),
+        })
+        .collect::<Option<Vec<_>>>()?;
+    Some(Value::Term(term.functor.clone(), args))
 }
 
 fn stated<'r>(row: &'r [(String, Value)], slot: &str) -> Option<&'r Value> {
@@ -127,21 +211,13 @@ fn stated<'r>(row: &'r [(String, Value)], slot: &str) -> Option<&'r Value> {
 }
 
 /// One input column: stated values, else the decided codes where rules decide the slot.
-fn column(
-    rows: &[Vec<(String, Value)>],
-    slot: &str,
-    kind: &ColumnKind,
-    from_rules: Option<&Vec<u8>>,
-) -> Column {
+fn column(rows: &[Row], slot: &str, kind: &ColumnKind, from_rules: Option<&Vec<u8>>) -> Column {
     match kind {
         ColumnKind::Code(values) => Column::Codes(
             rows.iter()
                 .enumerate()
-                .map(|(i, row)| match stated(row, slot) {
-                    Some(Value::Atom(a)) => values
-                        .iter()
-                        .position(|v| v == a)
-                        .map_or(MISSING, |p| p as u8),
+                .map(|(i, row)| match stated(&row.values, slot) {
+                    Some(Value::Atom(a)) => values.iter().position(|v| v == a).map_or(MISSING, |p| p as u8),
                     Some(_) => MISSING,
                     None => from_rules.map_or(MISSING, |c| c[i]),
                 })
@@ -149,7 +225,7 @@ fn column(
         ),
         ColumnKind::Number => Column::Numbers(
             rows.iter()
-                .map(|row| match stated(row, slot) {
+                .map(|row| match stated(&row.values, slot) {
                     Some(Value::Number(x)) => *x,
                     _ => f64::NAN,
                 })

@@ -37,24 +37,12 @@ pub fn random_columns(d: &Decision, rows: usize, rng: &mut Rng) -> Vec<Column> {
         .map(|input| match &input.kind {
             ColumnKind::Code(values) => Column::Codes(
                 (0..rows)
-                    .map(|_| {
-                        if rng.below(20) == 0 {
-                            MISSING
-                        } else {
-                            rng.below(values.len() as u64) as u8
-                        }
-                    })
+                    .map(|_| if rng.below(20) == 0 { MISSING } else { rng.below(values.len() as u64) as u8 })
                     .collect(),
             ),
             ColumnKind::Number => Column::Numbers(
                 (0..rows)
-                    .map(|_| {
-                        if rng.below(20) == 0 {
-                            f64::NAN
-                        } else {
-                            (rng.below(4001) as f64 - 2000.0) / 100.0
-                        }
-                    })
+                    .map(|_| if rng.below(20) == 0 { f64::NAN } else { (rng.below(4001) as f64 - 2000.0) / 100.0 })
                     .collect(),
             ),
         })
@@ -62,32 +50,19 @@ pub fn random_columns(d: &Decision, rows: usize, rng: &mut Rng) -> Vec<Column> {
 }
 
 /// The same rows as instances, for the interpreter.
-pub fn instances(
-    d: &Decision,
-    columns: &[Column],
-    frame: FrameId,
-    rows: std::ops::Range<usize>,
-) -> Vec<Instance> {
+pub fn instances(d: &Decision, columns: &[Column], frame: FrameId, rows: std::ops::Range<usize>) -> Vec<Instance> {
     rows.map(|i| {
         let mut values = Vec::new();
         for (input, column) in d.inputs.iter().zip(columns) {
             match (column, &input.kind) {
-                (Column::Codes(c), ColumnKind::Code(names)) if c[i] != MISSING => values.push((
-                    input.slot.clone(),
-                    Value::Atom(names[c[i] as usize].clone()),
-                )),
-                (Column::Numbers(c), _) if !c[i].is_nan() => {
-                    values.push((input.slot.clone(), Value::Number(c[i])))
+                (Column::Codes(c), ColumnKind::Code(names)) if c[i] != MISSING => {
+                    values.push((input.slot.clone(), Value::Atom(names[c[i] as usize].clone())))
                 }
+                (Column::Numbers(c), _) if !c[i].is_nan() => values.push((input.slot.clone(), Value::Number(c[i]))),
                 _ => {}
             }
         }
-        Instance {
-            name: format!("e{i}"),
-            frames: vec![frame],
-            values,
-            span: Default::default(),
-        }
+        Instance { name: format!("e{i}"), frames: vec![frame], values, span: Default::default() }
     })
     .collect()
 }
@@ -125,13 +100,7 @@ pub struct Report {
 }
 
 /// Measures one slot's rule set over `entities` random instances.
-pub fn measure(
-    kb: &KnowledgeBase,
-    frame: FrameId,
-    slot: &str,
-    entities: usize,
-    seed: u64,
-) -> Result<Report, String> {
+pub fn measure(kb: &KnowledgeBase, frame: FrameId, slot: &str, entities: usize, seed: u64) -> Result<Report, String> {
     let decisions = lower_with_dependencies(kb, frame, slot).map_err(|e| e.to_string())?;
     let target = decisions.last().expect("the slot itself").clone();
     let form = Form::choose(&target);
@@ -141,11 +110,7 @@ pub fn measure(
     let version = RuleSetVersion::compile(vec![target.clone()], None).map_err(|e| e.to_string())?;
     let other = RuleSetVersion::compile(
         vec![target.clone()],
-        Some(if form == Form::Selecting {
-            Form::Branching
-        } else {
-            Form::Selecting
-        }),
+        Some(if form == Form::Selecting { Form::Branching } else { Form::Selecting }),
     )
     .map_err(|e| e.to_string())?;
     let f = version.function(slot).expect("compiled");
@@ -155,18 +120,9 @@ pub fn measure(
     let refs: Vec<&Column> = columns.iter().collect();
     let mut out = vec![0u8; entities];
     let runs = if entities >= 1_000_000 { 5 } else { 11 };
-    let batch = time(runs, || {
-        f.decide_batch(&refs, entities, &mut out)
-            .expect("columns fit")
-    });
-    let other_batch = time(runs, || {
-        g.decide_batch(&refs, entities, &mut out)
-            .expect("columns fit")
-    });
-    let each = time(runs, || {
-        f.decide_each(&refs, entities, &mut out)
-            .expect("columns fit")
-    });
+    let batch = time(runs, || f.decide_batch(&refs, entities, &mut out).expect("columns fit"));
+    let other_batch = time(runs, || g.decide_batch(&refs, entities, &mut out).expect("columns fit"));
+    let each = time(runs, || f.decide_each(&refs, entities, &mut out).expect("columns fit"));
     // The interpreter is measured on a sample: it is thousands of times slower.
     let sample = entities.min(20_000);
     let rows = instances(&target, &columns, frame, 0..sample);
@@ -210,9 +166,7 @@ pub fn scaling(
         let refs: Vec<&Column> = columns.iter().collect();
         let mut result = vec![0u8; n];
         let runs = (10_000_000 / n.max(1)).clamp(3, 101);
-        let t = time(runs, || {
-            f.decide_batch(&refs, n, &mut result).expect("columns fit")
-        });
+        let t = time(runs, || f.decide_batch(&refs, n, &mut result).expect("columns fit"));
         out.push((n, t.as_secs_f64() * 1e9 / n as f64));
     }
     Ok(out)
@@ -243,11 +197,8 @@ pub fn generated_rule_base(rules: usize, numeric: bool, seed: u64) -> String {
                 format!("this e{} == v{}", rng.below(6), rng.below(4))
             }
         };
-        let cond = if rng.below(2) == 0 {
-            test(&mut rng)
-        } else {
-            format!("{} and {}", test(&mut rng), test(&mut rng))
-        };
+        let cond =
+            if rng.below(2) == 0 { test(&mut rng) } else { format!("{} and {}", test(&mut rng), test(&mut rng)) };
         let indent = 12 + 4 * depth;
         if first {
             s.push_str(&format!("{:indent$}except\n", "", indent = indent));
@@ -255,12 +206,7 @@ pub fn generated_rule_base(rules: usize, numeric: bool, seed: u64) -> String {
         } else {
             s.push_str(&format!("{:indent$}else\n", "", indent = indent));
         }
-        s.push_str(&format!(
-            "{:indent$}if {cond} then g{} because c{i}\n",
-            "",
-            rng.below(8),
-            indent = indent
-        ));
+        s.push_str(&format!("{:indent$}if {cond} then g{} because c{i}\n", "", rng.below(8), indent = indent));
         match rng.below(10) {
             0 if depth < 12 => {
                 depth += 1;
@@ -282,10 +228,7 @@ pub fn long_chain(n: usize) -> String {
         if i > 0 {
             s.push_str("                else\n");
         }
-        s.push_str(&format!(
-            "                if this v == {i} then hit because c{}\n",
-            i + 1
-        ));
+        s.push_str(&format!("                if this v == {i} then hit because c{}\n", i + 1));
     }
     s
 }

@@ -50,10 +50,7 @@ impl Diagnostic {
     }
 
     pub fn warning(code: &'static str, message: impl Into<String>, span: Span) -> Diagnostic {
-        Diagnostic {
-            severity: Severity::Warning,
-            ..Diagnostic::error(code, message, span)
-        }
+        Diagnostic { severity: Severity::Warning, ..Diagnostic::error(code, message, span) }
     }
 
     pub fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
@@ -62,10 +59,7 @@ impl Diagnostic {
     }
 
     pub fn with_secondary(mut self, span: Span, message: impl Into<String>) -> Diagnostic {
-        self.secondary.push(Label {
-            span,
-            message: message.into(),
-        });
+        self.secondary.push(Label { span, message: message.into() });
         self
     }
 
@@ -102,11 +96,7 @@ impl SourceFile {
     pub fn new(name: impl Into<String>, text: impl Into<String>) -> SourceFile {
         let text = text.into();
         let lines = LineIndex::new(&text);
-        SourceFile {
-            name: name.into(),
-            text,
-            lines,
-        }
+        SourceFile { name: name.into(), text, lines }
     }
 
     pub fn lines(&self) -> &LineIndex {
@@ -125,10 +115,8 @@ impl SourceFile {
             Severity::Error => ReportKind::Error,
             Severity::Warning => ReportKind::Warning,
         };
-        let config = Config::default()
-            .with_index_type(IndexType::Byte)
-            .with_color(color)
-            .with_tab_width(crate::span::TAB_WIDTH);
+        let config =
+            Config::default().with_index_type(IndexType::Byte).with_color(color).with_tab_width(crate::span::TAB_WIDTH);
         let mut report = Report::build(kind, (name, clamp(diagnostic.span)))
             .with_config(config)
             .with_code(diagnostic.code)
@@ -139,11 +127,8 @@ impl SourceFile {
         }
         report = report.with_label(primary);
         for (i, l) in diagnostic.secondary.iter().enumerate() {
-            report = report.with_label(
-                AriadneLabel::new((name, clamp(l.span)))
-                    .with_message(&l.message)
-                    .with_order(i as i32 + 1),
-            );
+            report = report
+                .with_label(AriadneLabel::new((name, clamp(l.span))).with_message(&l.message).with_order(i as i32 + 1));
         }
         if let Some(help) = &diagnostic.help {
             report = report.with_help(help);

@@ -46,10 +46,7 @@ fn compact(item: &Item) -> bool {
 }
 
 fn same_kind(a: &Item, b: &Item) -> bool {
-    matches!(
-        (a, b),
-        (Item::Frame(_), Item::Frame(_)) | (Item::Instance(_), Item::Instance(_))
-    ) && b.comments_is_empty()
+    matches!((a, b), (Item::Frame(_), Item::Frame(_)) | (Item::Instance(_), Item::Instance(_))) && b.comments_is_empty()
 }
 
 impl Item {
@@ -74,11 +71,7 @@ fn comments(out: &mut String, comments: &[String], indent: usize) {
 }
 
 fn names(names: &[Name]) -> String {
-    names
-        .iter()
-        .map(|n| n.text.as_str())
-        .collect::<Vec<_>>()
-        .join(", ")
+    names.iter().map(|n| n.text.as_str()).collect::<Vec<_>>().join(", ")
 }
 
 fn frame(out: &mut String, f: &FrameDecl) {
@@ -93,11 +86,7 @@ fn frame(out: &mut String, f: &FrameDecl) {
         comments(out, &slot.comments, INDENT);
         let _ = write!(out, "{:INDENT$}{}", "", slot.name);
         if !slot.params.is_empty() {
-            let params: Vec<String> = slot
-                .params
-                .iter()
-                .map(|p| format!("{}: {}", p.var, p.frame))
-                .collect();
+            let params: Vec<String> = slot.params.iter().map(|p| format!("{}: {}", p.var, p.frame)).collect();
             let _ = write!(out, "({})", params.join(", "));
         }
         out.push_str(":\n");
@@ -159,13 +148,7 @@ pub fn format_chain(out: &mut String, chain: &Chain, indent: usize) {
             out.push('\n');
         }
         comments(out, &rule.comments, indent);
-        let _ = writeln!(
-            out,
-            "{:indent$}if {} then {}",
-            "",
-            condition(&rule.cond),
-            conclusion(rule)
-        );
+        let _ = writeln!(out, "{:indent$}if {} then {}", "", condition(&rule.cond), conclusion(rule));
         comments_then_except(out, rule, indent);
     }
 }
@@ -220,16 +203,9 @@ pub fn term(t: &Term) -> String {
         Term::Number(n, _) => number(*n),
         Term::Str(s, _) => string(s),
         Term::Compound { functor, args, .. } => {
-            format!(
-                "{}({})",
-                functor,
-                args.iter().map(term).collect::<Vec<_>>().join(", ")
-            )
+            format!("{}({})", functor, args.iter().map(term).collect::<Vec<_>>().join(", "))
         }
-        Term::List(items, _) => format!(
-            "[{}]",
-            items.iter().map(term).collect::<Vec<_>>().join(", ")
-        ),
+        Term::List(items, _) => format!("[{}]", items.iter().map(term).collect::<Vec<_>>().join(", ")),
     }
 }
 
@@ -238,17 +214,8 @@ fn instance(i: &InstanceDecl) -> String {
         InstanceKind::Frame => "frame",
         InstanceKind::Case => "case",
     };
-    let values: Vec<String> = i
-        .values
-        .iter()
-        .map(|(k, v)| format!("{}: {}", k, term(v)))
-        .collect();
-    format!(
-        "{word}({}, [{}], [{}]);",
-        i.id,
-        names(&i.parents),
-        values.join(", ")
-    )
+    let values: Vec<String> = i.values.iter().map(|(k, v)| format!("{}: {}", k, term(v))).collect();
+    format!("{word}({}, [{}], [{}]);", i.id, names(&i.parents), values.join(", "))
 }
 
 pub fn operand(o: &Operand) -> String {
@@ -271,18 +238,13 @@ pub fn condition(c: &Cond) -> String {
             cs.iter()
                 .enumerate()
                 .map(|(i, c)| {
-                    let wrap =
-                        matches!(c, Cond::And(_) | Cond::Or(_)) || (i < last && ends_in_exists(c));
+                    let wrap = matches!(c, Cond::And(_) | Cond::Or(_)) || (i < last && ends_in_exists(c));
                     paren(c, wrap)
                 })
                 .collect::<Vec<_>>()
                 .join(" and ")
         }
-        Cond::Or(cs) => cs
-            .iter()
-            .map(|c| paren(c, matches!(c, Cond::Or(_))))
-            .collect::<Vec<_>>()
-            .join(" or "),
+        Cond::Or(cs) => cs.iter().map(|c| paren(c, matches!(c, Cond::Or(_)))).collect::<Vec<_>>().join(" or "),
         Cond::Not(..) => {
             // A run of `not` is printed in a loop, with a `(` after every MAX_NESTING of them:
             // the parser refuses longer runs, and parentheses leave the tree as it is.
@@ -305,27 +267,16 @@ pub fn condition(c: &Cond) -> String {
         Cond::Cmp { lhs, op, rhs, .. } => {
             format!("{} {} {}", operand(lhs), op.symbol(), operand(rhs))
         }
-        Cond::In {
-            operand: o, set, ..
-        } => match set {
+        Cond::In { operand: o, set, .. } => match set {
             InSet::List(items) => {
-                format!(
-                    "{} in [{}]",
-                    operand(o),
-                    items.iter().map(term).collect::<Vec<_>>().join(", ")
-                )
+                format!("{} in [{}]", operand(o), items.iter().map(term).collect::<Vec<_>>().join(", "))
             }
             InSet::Interval { lo, hi } => {
                 format!("{} in {} .. {}", operand(o), number(*lo), number(*hi))
             }
         },
-        Cond::Exists {
-            frame, var, body, ..
-        } => match body {
-            Some(body) => format!(
-                "exists {frame}({var}) and {}",
-                paren(body, matches!(**body, Cond::Or(_)))
-            ),
+        Cond::Exists { frame, var, body, .. } => match body {
+            Some(body) => format!("exists {frame}({var}) and {}", paren(body, matches!(**body, Cond::Or(_)))),
             None => format!("exists {frame}({var})"),
         },
         Cond::Test { functor, arg, .. } => format!("{functor}({arg})"),

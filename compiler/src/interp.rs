@@ -59,15 +59,8 @@ pub struct Decision {
 /// Errors of a query, before any rule runs.
 #[derive(Debug, Clone, PartialEq)]
 pub enum QueryError {
-    UnknownSlot {
-        slot: String,
-        frames: Vec<String>,
-    },
-    WrongArguments {
-        slot: String,
-        expected: usize,
-        given: usize,
-    },
+    UnknownSlot { slot: String, frames: Vec<String> },
+    WrongArguments { slot: String, expected: usize, given: usize },
     UnknownArgument(String),
 }
 
@@ -77,15 +70,8 @@ impl std::fmt::Display for QueryError {
             QueryError::UnknownSlot { slot, frames } => {
                 write!(f, "`{}` has no slot `{slot}`", frames.join(", "))
             }
-            QueryError::WrongArguments {
-                slot,
-                expected,
-                given,
-            } => {
-                write!(
-                    f,
-                    "slot `{slot}` takes {expected} argument(s), {given} given"
-                )
+            QueryError::WrongArguments { slot, expected, given } => {
+                write!(f, "slot `{slot}` takes {expected} argument(s), {given} given")
             }
             QueryError::UnknownArgument(a) => write!(f, "`{a}` is neither an instance nor a frame"),
         }
@@ -100,10 +86,7 @@ pub struct Interpreter<'kb> {
 
 impl<'kb> Interpreter<'kb> {
     pub fn new(kb: &'kb KnowledgeBase) -> Interpreter<'kb> {
-        Interpreter {
-            kb,
-            cache: RefCell::new(HashMap::new()),
-        }
+        Interpreter { kb, cache: RefCell::new(HashMap::new()) }
     }
 
     /// Turns the name of an instance or frame into an argument of a relation slot.
@@ -118,20 +101,11 @@ impl<'kb> Interpreter<'kb> {
     }
 
     /// Reads a slot of an instance, with arguments for a relation slot, and explains it.
-    pub fn query(
-        &self,
-        this: &Instance,
-        slot: &str,
-        args: &[Value],
-    ) -> Result<Decision, QueryError> {
+    pub fn query(&self, this: &Instance, slot: &str, args: &[Value]) -> Result<Decision, QueryError> {
         let Some((_, decl)) = self.kb.instance_slot(this, slot) else {
             return Err(QueryError::UnknownSlot {
                 slot: slot.to_string(),
-                frames: this
-                    .frames
-                    .iter()
-                    .map(|&f| self.kb.frames[f].name.clone())
-                    .collect(),
+                frames: this.frames.iter().map(|&f| self.kb.frames[f].name.clone()).collect(),
             });
         };
         if decl.params.len() != args.len() {
@@ -151,18 +125,10 @@ impl<'kb> Interpreter<'kb> {
 
     fn read(&self, this: &Instance, slot: &str, args: &[Value], explain: bool) -> Decision {
         if let Some(v) = this.value(slot) {
-            return Decision {
-                value: Some(v.clone()),
-                source: Source::Stored,
-                trace: None,
-            };
+            return Decision { value: Some(v.clone()), source: Source::Stored, trace: None };
         }
         let Some((_, decl)) = self.kb.instance_slot(this, slot) else {
-            return Decision {
-                value: None,
-                source: Source::Missing,
-                trace: None,
-            };
+            return Decision { value: None, source: Source::Missing, trace: None };
         };
         let mut trace = None;
         if let Some(rules) = &decl.rule {
@@ -171,11 +137,7 @@ impl<'kb> Interpreter<'kb> {
             if cached {
                 if let Some(v) = self.cache.borrow().get(&key) {
                     return match v {
-                        Some(v) => Decision {
-                            value: Some(v.clone()),
-                            source: Source::Rule,
-                            trace: None,
-                        },
+                        Some(v) => Decision { value: Some(v.clone()), source: Source::Rule, trace: None },
                         None => self.fallback(decl.default.clone(), None),
                     };
                 }
@@ -185,11 +147,7 @@ impl<'kb> Interpreter<'kb> {
                 self.cache.borrow_mut().insert(key, value.clone());
             }
             if value.is_some() {
-                return Decision {
-                    value,
-                    source: Source::Rule,
-                    trace: Some(t),
-                };
+                return Decision { value, source: Source::Rule, trace: Some(t) };
             }
             trace = Some(t);
         }
@@ -198,38 +156,20 @@ impl<'kb> Interpreter<'kb> {
 
     fn fallback(&self, default: Option<Value>, trace: Option<Trace>) -> Decision {
         match default {
-            Some(v) => Decision {
-                value: Some(v),
-                source: Source::Default,
-                trace,
-            },
-            None => Decision {
-                value: None,
-                source: Source::Missing,
-                trace,
-            },
+            Some(v) => Decision { value: Some(v), source: Source::Default, trace },
+            None => Decision { value: None, source: Source::Missing, trace },
         }
     }
 
     /// Runs a rule set for one instance: the conclusion (or nothing) and its trace.
-    pub fn decide(
-        &self,
-        rules: &RuleSet,
-        this: &Instance,
-        args: &[Value],
-    ) -> (Option<Value>, Trace) {
+    pub fn decide(&self, rules: &RuleSet, this: &Instance, args: &[Value]) -> (Option<Value>, Trace) {
         let mut env: Vec<Option<Value>> = vec![None; rules.vars];
         for (i, a) in args.iter().enumerate() {
             if i < env.len() {
                 env[i] = Some(a.clone());
             }
         }
-        let mut run = Run {
-            interp: self,
-            this,
-            env,
-            trace: Trace::default(),
-        };
+        let mut run = Run { interp: self, this, env, trace: Trace::default() };
         let value = run.chain(&rules.chain);
         let mut trace = run.trace;
         trace.cornerstone = trace.fired.and_then(|r| rules.rules[r].cornerstone.clone());
@@ -252,10 +192,7 @@ impl Run<'_, '_> {
     fn chain(&mut self, chain: &Chain) -> Option<Value> {
         for rule in &chain.rules {
             let held = self.cond(&rule.cond);
-            self.trace.tried.push(crate::interp::Step {
-                rule: rule.id,
-                held,
-            });
+            self.trace.tried.push(crate::interp::Step { rule: rule.id, held });
             if !held {
                 continue;
             }
@@ -303,13 +240,8 @@ impl Run<'_, '_> {
 
     fn is_a(&self, v: &Value, frame: FrameId) -> bool {
         match v {
-            Value::Ref(_) => self
-                .instance_of(v)
-                .is_some_and(|i| self.kb().instance_is_a(i, frame)),
-            Value::Frame(name) => self
-                .kb()
-                .frame(name)
-                .is_some_and(|f| self.kb().is_a(f, frame)),
+            Value::Ref(_) => self.instance_of(v).is_some_and(|i| self.kb().instance_is_a(i, frame)),
+            Value::Frame(name) => self.kb().frame(name).is_some_and(|f| self.kb().is_a(f, frame)),
             _ => false,
         }
     }
@@ -325,18 +257,11 @@ impl Run<'_, '_> {
                 (Some(a), Some(b)) => a.compare(*op, &b),
                 _ => false,
             },
-            Cond::InList(o, values) => self
-                .operand(o)
-                .is_some_and(|v| values.iter().any(|x| v.compare(CmpOp::Eq, x))),
+            Cond::InList(o, values) => self.operand(o).is_some_and(|v| values.iter().any(|x| v.compare(CmpOp::Eq, x))),
             Cond::InInterval(o, lo, hi) => {
                 matches!(self.operand(o), Some(Value::Number(n)) if n >= *lo && n <= *hi)
             }
-            Cond::IsA(var, frame) => self
-                .env
-                .get(*var)
-                .cloned()
-                .flatten()
-                .is_some_and(|v| self.is_a(&v, *frame)),
+            Cond::IsA(var, frame) => self.env.get(*var).cloned().flatten().is_some_and(|v| self.is_a(&v, *frame)),
             Cond::Exists(frame, var, body) => {
                 let kb = self.interp.kb;
                 for instance in &kb.instances {

@@ -20,10 +20,25 @@ pub enum ColumnKind {
     Number,
 }
 
-/// One input column: a slot of `this`.
+/// Where an input column's values come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Source {
+    /// A slot of `this`.
+    Slot,
+    /// For a relation slot: 1 where parameter `param` is (an instance of) `frame` or a
+    /// descendant, else 0.
+    IsA { param: usize, frame: FrameId },
+    /// 1 where `exists` [`Decision::witnesses`]`[k]` finds an instance, else 0; the same for
+    /// every row of a batch, since the witness's test reads only the other instance.
+    Exists(usize),
+}
+
+/// One input column.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Input {
+    /// The slot read, or a description of the test for other sources.
     pub slot: String,
+    pub source: Source,
     pub kind: ColumnKind,
     /// The slot has rules of its own: where an instance stores no value, the caller fills the
     /// column by deciding that slot first (its decision is in [`Decision::needs`]).
@@ -96,8 +111,13 @@ pub struct Decision {
     pub frame: FrameId,
     pub slot: String,
     pub inputs: Vec<Input>,
-    /// The slot's range: output codes index it.
+    /// The slot's range: output codes below its length index it.
     pub outputs: Vec<String>,
+    /// Conclusions with variables, `unbury(P)`: output code `outputs.len() + j` stands for
+    /// `terms[j]`.
+    pub terms: Vec<TermOutput>,
+    /// The `exists` tests whose answers (and first instance found) the rules use.
+    pub witnesses: Vec<Witness>,
     /// The default's code, or [`MISSING`].
     pub default: u8,
     pub chain: Chain,
@@ -105,6 +125,29 @@ pub struct Decision {
     pub rules: Vec<RuleInfo>,
     /// How many leaf tests the rules hold (the cost model's measure of work).
     pub tests: usize,
+}
+
+/// A conclusion term: the functor (a value of the range) and its arguments.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TermOutput {
+    pub functor: String,
+    pub args: Vec<TermArg>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum TermArg {
+    /// The instance that witness k found.
+    Witness(usize),
+    Value(Value),
+}
+
+/// `exists F(X) and BODY` where BODY reads only X: the first live instance of F (in creation
+/// order) for which `test` decides 1. `test` is itself a decision over F's table.
+#[derive(Debug, Clone)]
+pub struct Witness {
+    pub frame: FrameId,
+    pub var: kb::VarId,
+    pub test: Box<Decision>,
 }
 
 /// Why a rule set has no native form (yet): the interpreter serves it.
@@ -122,27 +165,22 @@ struct Lowering<'k> {
     frame: FrameId,
     inputs: Vec<Input>,
     tests: usize,
+    /// The frames of the slot's parameters (variables `0..params.len()`).
+    params: Vec<FrameId>,
+    outputs: Vec<String>,
+    terms: Vec<TermOutput>,
+    witnesses: Vec<Witness>,
 }
 
 /// Lowers the rule set of slot `slot` as seen from frame `frame`.
 pub fn lower(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Decision, Unsupported> {
-    let (_, decl) = kb
-        .slot(frame, slot)
-        .ok_or_else(|| Unsupported(format!("no slot `{slot}`")))?;
-    let rules = decl
-        .rule
-        .as_ref()
-        .ok_or_else(|| Unsupported(format!("slot `{slot}` has no rules")))?;
-    if !decl.params.is_empty() {
-        return Err(Unsupported(format!("slot `{slot}` is a relation")));
-    }
+    let (_, decl) = kb.slot(frame, slot).ok_or_else(|| Unsupported(format!("no slot `{slot}`")))?;
+    let rules = decl.rule.as_ref().ok_or_else(|| Unsupported(format!("slot `{slot}` has no rules")))?;
     let Range::Enum(outputs) = &decl.range else {
         return Err(Unsupported(format!("slot `{slot}` is not enumerated")));
     };
     if outputs.len() > MAX_CODES {
-        return Err(Unsupported(format!(
-            "slot `{slot}` has more than {MAX_CODES} values"
-        )));
+        return Err(Unsupported(format!("slot `{slot}` has more than {MAX_CODES} values")));
     }
     let code_of = |v: &Value| match v {
         Value::Atom(a) => outputs.iter().position(|o| o == a).map(|p| p as u8),
@@ -157,13 +195,22 @@ pub fn lower(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Decision,
         frame,
         inputs: Vec::new(),
         tests: 0,
+        params: decl.params.iter().map(|(_, f)| *f).collect(),
+        outputs: outputs.clone(),
+        terms: Vec::new(),
+        witnesses: Vec::new(),
     };
     let chain = lowering.chain(&rules.chain, &code_of)?;
+    if lowering.outputs.len() + lowering.terms.len() > MAX_CODES {
+        return Err(Unsupported("too many distinct conclusions".into()));
+    }
     Ok(Decision {
         frame,
         slot: slot.to_string(),
         inputs: lowering.inputs,
-        outputs: outputs.clone(),
+        outputs: lowering.outputs,
+        terms: lowering.terms,
+        witnesses: lowering.witnesses,
         default,
         chain,
         rules: rules.rules.clone(),
@@ -171,68 +218,140 @@ pub fn lower(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Decision,
     })
 }
 
+/// The test of an `exists` as a decision over the other frame's table: `var`'s slots become
+/// `this` slots. `None` when the body reads anything but `var` (the test is correlated).
+fn rebase(c: &kb::Cond, var: kb::VarId) -> Option<kb::Cond> {
+    let operand = |o: &Operand| -> Option<Operand> {
+        match o {
+            Operand::SlotOf(inner, slot) if matches!(**inner, Operand::Var(v) if v == var) => {
+                Some(Operand::This(slot.clone()))
+            }
+            Operand::Const(v) => Some(Operand::Const(v.clone())),
+            _ => None,
+        }
+    };
+    Some(match c {
+        kb::Cond::True => kb::Cond::True,
+        kb::Cond::False => kb::Cond::False,
+        kb::Cond::Not(c) => kb::Cond::Not(Box::new(rebase(c, var)?)),
+        kb::Cond::And(cs) => kb::Cond::And(cs.iter().map(|c| rebase(c, var)).collect::<Option<_>>()?),
+        kb::Cond::Or(cs) => kb::Cond::Or(cs.iter().map(|c| rebase(c, var)).collect::<Option<_>>()?),
+        kb::Cond::Cmp(l, op, r) => kb::Cond::Cmp(operand(l)?, *op, operand(r)?),
+        kb::Cond::InList(o, vs) => kb::Cond::InList(operand(o)?, vs.clone()),
+        kb::Cond::InInterval(o, lo, hi) => kb::Cond::InInterval(operand(o)?, *lo, *hi),
+        kb::Cond::Exists(..) | kb::Cond::IsA(..) => return None,
+    })
+}
+
+/// Lowers a rebased `exists` test as a one-rule decision: 1 when it holds, else 0.
+fn witness_test(kb: &KnowledgeBase, frame: FrameId, cond: &kb::Cond) -> Result<Decision, Unsupported> {
+    let mut lowering = Lowering {
+        kb,
+        frame,
+        inputs: Vec::new(),
+        tests: 0,
+        params: Vec::new(),
+        outputs: vec!["no".into(), "yes".into()],
+        terms: Vec::new(),
+        witnesses: Vec::new(),
+    };
+    let cond = lowering.expr(cond)?;
+    Ok(Decision {
+        frame,
+        slot: format!("exists {}", kb.frames[frame].name),
+        inputs: lowering.inputs,
+        outputs: lowering.outputs,
+        terms: Vec::new(),
+        witnesses: Vec::new(),
+        default: 0,
+        chain: Chain { rules: vec![Rule { id: 0, cond, concl: 1, except: None }] },
+        rules: vec![RuleInfo { number: 1, text: "exists".into(), span: Default::default(), cornerstone: None }],
+        tests: lowering.tests,
+    })
+}
+
 impl Lowering<'_> {
-    fn chain(
-        &mut self,
-        chain: &kb::Chain,
-        code_of: &dyn Fn(&Value) -> Option<u8>,
-    ) -> Result<Chain, Unsupported> {
+    fn chain(&mut self, chain: &kb::Chain, code_of: &dyn Fn(&Value) -> Option<u8>) -> Result<Chain, Unsupported> {
         let mut rules = Vec::with_capacity(chain.rules.len());
         for rule in &chain.rules {
-            let concl = match &rule.concl {
-                Concl::Value(v) => {
-                    code_of(v).ok_or_else(|| Unsupported(format!("conclusion `{v}`")))?
-                }
-                _ => return Err(Unsupported("a conclusion with variables".into())),
-            };
+            // The condition first: it binds the variables the conclusion uses.
             let cond = self.expr(&rule.cond)?;
+            let concl = match &rule.concl {
+                Concl::Value(v) => code_of(v).ok_or_else(|| Unsupported(format!("conclusion `{v}`")))?,
+                Concl::Term(functor, args) => self.term_output(functor, args)?,
+                Concl::Var(_) => return Err(Unsupported("a conclusion that is a variable".into())),
+            };
             let except = match &rule.except {
                 Some(e) => Some(self.chain(e, code_of)?),
                 None => None,
             };
-            rules.push(Rule {
-                id: rule.id,
-                cond,
-                concl,
-                except,
-            });
+            rules.push(Rule { id: rule.id, cond, concl, except });
         }
         Ok(Chain { rules })
     }
 
+    fn term_output(&mut self, functor: &str, args: &[Concl]) -> Result<u8, Unsupported> {
+        let args = args
+            .iter()
+            .map(|a| match a {
+                Concl::Value(v) => Ok(TermArg::Value(v.clone())),
+                Concl::Var(v) => self
+                    .witnesses
+                    .iter()
+                    .position(|w| w.var == *v)
+                    .map(TermArg::Witness)
+                    .ok_or_else(|| Unsupported("a conclusion with a variable no `exists` binds".into())),
+                Concl::Term(..) => Err(Unsupported("a nested conclusion term".into())),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let term = TermOutput { functor: functor.to_string(), args };
+        let j = match self.terms.iter().position(|t| *t == term) {
+            Some(j) => j,
+            None => {
+                self.terms.push(term);
+                self.terms.len() - 1
+            }
+        };
+        u8::try_from(self.outputs.len() + j)
+            .ok()
+            .filter(|c| *c != MISSING)
+            .ok_or_else(|| Unsupported("too many distinct conclusions".into()))
+    }
+
+    /// A 0/1 input column from a source other than a slot.
+    fn flag(&mut self, description: String, source: Source) -> usize {
+        if let Some(i) = self.inputs.iter().position(|c| c.source == source) {
+            return i;
+        }
+        self.inputs.push(Input {
+            slot: description,
+            source,
+            kind: ColumnKind::Code(vec!["no".into(), "yes".into()]),
+            decided: false,
+        });
+        self.inputs.len() - 1
+    }
+
     fn input(&mut self, slot: &str) -> Result<usize, Unsupported> {
-        if let Some(i) = self.inputs.iter().position(|c| c.slot == slot) {
+        if let Some(i) = self.inputs.iter().position(|c| c.slot == slot && c.source == Source::Slot) {
             return Ok(i);
         }
-        let (_, decl) = self
-            .kb
-            .slot(self.frame, slot)
-            .ok_or_else(|| Unsupported(format!("no slot `{slot}`")))?;
+        let (_, decl) = self.kb.slot(self.frame, slot).ok_or_else(|| Unsupported(format!("no slot `{slot}`")))?;
         let kind = match &decl.range {
             Range::Enum(vs) if vs.len() <= MAX_CODES => ColumnKind::Code(vs.clone()),
             r if r.is_numeric() => ColumnKind::Number,
-            _ => {
-                return Err(Unsupported(format!(
-                    "slot `{slot}` is neither enumerated nor numeric"
-                )))
-            }
+            _ => return Err(Unsupported(format!("slot `{slot}` is neither enumerated nor numeric"))),
         };
         if decl.rule.is_some() && !decl.params.is_empty() {
             return Err(Unsupported(format!("slot `{slot}` is a relation")));
         }
-        self.inputs.push(Input {
-            slot: slot.to_string(),
-            kind,
-            decided: decl.rule.is_some(),
-        });
+        self.inputs.push(Input { slot: slot.to_string(), source: Source::Slot, kind, decided: decl.rule.is_some() });
         Ok(self.inputs.len() - 1)
     }
 
     fn code(&self, input: usize, v: &Value) -> Option<u8> {
         match (&self.inputs[input].kind, v) {
-            (ColumnKind::Code(values), Value::Atom(a)) => {
-                values.iter().position(|x| x == a).map(|p| p as u8)
-            }
+            (ColumnKind::Code(values), Value::Atom(a)) => values.iter().position(|x| x == a).map(|p| p as u8),
             _ => None,
         }
     }
@@ -242,20 +361,15 @@ impl Lowering<'_> {
             kb::Cond::True => Expr::True,
             kb::Cond::False => Expr::False,
             kb::Cond::Not(c) => Expr::Not(Box::new(self.expr(c)?)),
-            kb::Cond::And(cs) => {
-                Expr::And(cs.iter().map(|c| self.expr(c)).collect::<Result<_, _>>()?)
-            }
-            kb::Cond::Or(cs) => {
-                Expr::Or(cs.iter().map(|c| self.expr(c)).collect::<Result<_, _>>()?)
-            }
+            kb::Cond::And(cs) => Expr::And(cs.iter().map(|c| self.expr(c)).collect::<Result<_, _>>()?),
+            kb::Cond::Or(cs) => Expr::Or(cs.iter().map(|c| self.expr(c)).collect::<Result<_, _>>()?),
             kb::Cond::Cmp(l, op, r) => self.comparison(l, *op, r)?,
             kb::Cond::InList(Operand::This(slot), values) => {
                 let input = self.input(slot)?;
                 self.tests += 1;
                 match self.inputs[input].kind {
                     ColumnKind::Code(_) => {
-                        let mut codes: Vec<u8> =
-                            values.iter().filter_map(|v| self.code(input, v)).collect();
+                        let mut codes: Vec<u8> = values.iter().filter_map(|v| self.code(input, v)).collect();
                         codes.sort_unstable();
                         codes.dedup();
                         Expr::Test(Test::CodeIn { input, codes })
@@ -264,11 +378,7 @@ impl Lowering<'_> {
                         values
                             .iter()
                             .filter_map(|v| match v {
-                                Value::Number(n) => Some(Expr::Test(Test::Number {
-                                    input,
-                                    op: CmpOp::Eq,
-                                    value: *n,
-                                })),
+                                Value::Number(n) => Some(Expr::Test(Test::Number { input, op: CmpOp::Eq, value: *n })),
                                 _ => None,
                             })
                             .collect(),
@@ -278,17 +388,34 @@ impl Lowering<'_> {
             kb::Cond::InInterval(Operand::This(slot), lo, hi) => {
                 let input = self.input(slot)?;
                 self.tests += 1;
-                Expr::Test(Test::NumberIn {
-                    input,
-                    lo: *lo,
-                    hi: *hi,
-                })
+                Expr::Test(Test::NumberIn { input, lo: *lo, hi: *hi })
             }
             kb::Cond::InList(..) | kb::Cond::InInterval(..) => {
                 return Err(Unsupported("a test of another instance".into()))
             }
-            kb::Cond::Exists(..) => return Err(Unsupported("`exists`".into())),
-            kb::Cond::IsA(..) => return Err(Unsupported("a frame test".into())),
+            kb::Cond::Exists(frame, var, body) => {
+                let rebased = match body {
+                    Some(b) => {
+                        rebase(b, *var).ok_or_else(|| Unsupported("an `exists` whose test reads `this`".into()))?
+                    }
+                    None => kb::Cond::True,
+                };
+                let test = witness_test(self.kb, *frame, &rebased)?;
+                self.tests += 1;
+                let k = self.witnesses.len();
+                self.witnesses.push(Witness { frame: *frame, var: *var, test: Box::new(test) });
+                let input = self.flag(format!("exists {}", self.kb.frames[*frame].name), Source::Exists(k));
+                Expr::Test(Test::Code { input, negated: false, code: 1 })
+            }
+            kb::Cond::IsA(var, frame) => {
+                if *var >= self.params.len() {
+                    return Err(Unsupported("a frame test of an `exists` variable".into()));
+                }
+                self.tests += 1;
+                let description = format!("parameter {} is a {}", var + 1, self.kb.frames[*frame].name);
+                let input = self.flag(description, Source::IsA { param: *var, frame: *frame });
+                Expr::Test(Test::Code { input, negated: false, code: 1 })
+            }
         })
     }
 
@@ -298,9 +425,7 @@ impl Lowering<'_> {
             (Operand::This(a), Operand::This(b)) => {
                 let (a, b) = (self.input(a)?, self.input(b)?);
                 match (self.inputs[a].kind.clone(), self.inputs[b].kind.clone()) {
-                    (ColumnKind::Number, ColumnKind::Number) => {
-                        Ok(Expr::Test(Test::NumberColumns { a, op, b }))
-                    }
+                    (ColumnKind::Number, ColumnKind::Number) => Ok(Expr::Test(Test::NumberColumns { a, op, b })),
                     (ColumnKind::Code(va), ColumnKind::Code(vb)) => {
                         // Equal when both hold the same value, whatever its code in each range.
                         let same = Expr::Or(
@@ -309,16 +434,8 @@ impl Lowering<'_> {
                                 .filter_map(|(ca, v)| {
                                     let cb = vb.iter().position(|x| x == v)?;
                                     Some(Expr::And(vec![
-                                        Expr::Test(Test::Code {
-                                            input: a,
-                                            negated: false,
-                                            code: ca as u8,
-                                        }),
-                                        Expr::Test(Test::Code {
-                                            input: b,
-                                            negated: false,
-                                            code: cb as u8,
-                                        }),
+                                        Expr::Test(Test::Code { input: a, negated: false, code: ca as u8 }),
+                                        Expr::Test(Test::Code { input: b, negated: false, code: cb as u8 }),
                                     ]))
                                 })
                                 .collect(),
@@ -333,18 +450,10 @@ impl Lowering<'_> {
                 }
             }
             (Operand::This(slot), Operand::Const(v)) | (Operand::Const(v), Operand::This(slot)) => {
-                let op = if matches!(l, Operand::Const(_)) {
-                    op.flipped()
-                } else {
-                    op
-                };
+                let op = if matches!(l, Operand::Const(_)) { op.flipped() } else { op };
                 let input = self.input(slot)?;
                 match (&self.inputs[input].kind, v) {
-                    (ColumnKind::Number, Value::Number(n)) => Ok(Expr::Test(Test::Number {
-                        input,
-                        op,
-                        value: *n,
-                    })),
+                    (ColumnKind::Number, Value::Number(n)) => Ok(Expr::Test(Test::Number { input, op, value: *n })),
                     (ColumnKind::Code(_), _) => {
                         let Some(code) = self.code(input, v) else {
                             // A constant outside the range never equals the slot.
@@ -354,27 +463,15 @@ impl Lowering<'_> {
                             });
                         };
                         match op {
-                            CmpOp::Eq => Ok(Expr::Test(Test::Code {
-                                input,
-                                negated: false,
-                                code,
-                            })),
-                            CmpOp::Ne => Ok(Expr::Test(Test::Code {
-                                input,
-                                negated: true,
-                                code,
-                            })),
+                            CmpOp::Eq => Ok(Expr::Test(Test::Code { input, negated: false, code })),
+                            CmpOp::Ne => Ok(Expr::Test(Test::Code { input, negated: true, code })),
                             _ => Err(Unsupported("an ordering of names".into())),
                         }
                     }
                     _ => Err(Unsupported("a comparison of a number with a name".into())),
                 }
             }
-            (Operand::Const(a), Operand::Const(b)) => Ok(if a.compare(op, b) {
-                Expr::True
-            } else {
-                Expr::False
-            }),
+            (Operand::Const(a), Operand::Const(b)) => Ok(if a.compare(op, b) { Expr::True } else { Expr::False }),
             _ => Err(Unsupported("a slot of another instance".into())),
         }
     }

@@ -211,13 +211,10 @@ impl KnowledgeBase {
 
     /// The declaration of a slot visible from a frame: the first ancestor that declares it.
     pub fn slot(&self, frame: FrameId, name: &str) -> Option<(FrameId, &Slot)> {
-        self.frames[frame].ancestry.iter().find_map(|&f| {
-            self.frames[f]
-                .slots
-                .iter()
-                .find(|s| s.name == name)
-                .map(|s| (f, s))
-        })
+        self.frames[frame]
+            .ancestry
+            .iter()
+            .find_map(|&f| self.frames[f].slots.iter().find(|s| s.name == name).map(|s| (f, s)))
     }
 
     /// Every slot visible from a frame, each name once, nearest declaration first.

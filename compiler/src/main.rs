@@ -122,38 +122,15 @@ type Outcome = Result<ExitCode, UsageError>;
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match cli.command {
-        Command::Check {
-            files,
-            message_format,
-        } => check(&files, message_format),
+        Command::Check { files, message_format } => check(&files, message_format),
         Command::Fmt { file, check, write } => fmt(&file, check, write),
-        Command::Query {
-            file,
-            instance,
-            slot,
-            explain,
-        } => query(&file, &instance, &slot, explain),
-        Command::Eval {
-            file,
-            frame,
-            slot,
-            cases,
-            backend,
-        } => eval(&file, &frame, &slot, &cases, backend),
+        Command::Query { file, instance, slot, explain } => query(&file, &instance, &slot, explain),
+        Command::Eval { file, frame, slot, cases, backend } => eval(&file, &frame, &slot, &cases, backend),
         Command::Demo => demo(),
-        Command::Build {
-            file,
-            output,
-            header,
-        } => build(&file, output.as_deref(), header.as_deref()),
-        Command::Bench {
-            file,
-            frame,
-            slot,
-            entities,
-            scaling,
-            seed,
-        } => bench(&file, &frame, &slot, entities, scaling, seed),
+        Command::Build { file, output, header } => build(&file, output.as_deref(), header.as_deref()),
+        Command::Bench { file, frame, slot, entities, scaling, seed } => {
+            bench(&file, &frame, &slot, entities, scaling, seed)
+        }
     };
     match outcome {
         Ok(code) => code,
@@ -171,8 +148,7 @@ fn read(path: &Path) -> Result<SourceFile, UsageError> {
             .map_err(|e| UsageError(format!("cannot read standard input: {e}")))?;
         s
     } else {
-        std::fs::read_to_string(path)
-            .map_err(|e| UsageError(format!("cannot read `{}`: {e}", path.display())))?
+        std::fs::read_to_string(path).map_err(|e| UsageError(format!("cannot read `{}`: {e}", path.display())))?
     };
     Ok(SourceFile::new(path.display().to_string(), text))
 }
@@ -196,11 +172,7 @@ fn summary(name: &str, diagnostics: &[Diagnostic]) {
         eprintln!(
             "error: `{name}` has {}{}",
             plural(errors, "error"),
-            if warnings > 0 {
-                format!(" and {}", plural(warnings, "warning"))
-            } else {
-                String::new()
-            }
+            if warnings > 0 { format!(" and {}", plural(warnings, "warning")) } else { String::new() }
         );
     } else if warnings > 0 {
         eprintln!("warning: `{name}` has {}", plural(warnings, "warning"));
@@ -241,8 +213,7 @@ fn check(files: &[PathBuf], message_format: MessageFormat) -> Outcome {
             }
             MessageFormat::Json => {
                 for d in &checked.diagnostics {
-                    let line =
-                        serde_json::to_string(&file.to_json(d)).expect("diagnostics serialise");
+                    let line = serde_json::to_string(&file.to_json(d)).expect("diagnostics serialise");
                     let _ = writeln!(out, "{line}");
                 }
             }
@@ -263,7 +234,10 @@ fn fmt(path: &Path, check: bool, write: bool) -> Outcome {
     if check {
         if formatted != file.text {
             let line = first_difference(&file.text, &formatted);
-            eprintln!("`{}` is not in canonical layout (first difference at line {line}); run `fsc fmt --write {}`", file.name, file.name);
+            eprintln!(
+                "`{}` is not in canonical layout (first difference at line {line}); run `fsc fmt --write {}`",
+                file.name, file.name
+            );
             return Ok(ExitCode::from(1));
         }
         return Ok(ExitCode::SUCCESS);
@@ -280,11 +254,7 @@ fn fmt(path: &Path, check: bool, write: bool) -> Outcome {
 }
 
 fn first_difference(a: &str, b: &str) -> usize {
-    a.lines()
-        .zip(b.lines())
-        .position(|(x, y)| x != y)
-        .unwrap_or_else(|| a.lines().count().min(b.lines().count()))
-        + 1
+    a.lines().zip(b.lines()).position(|(x, y)| x != y).unwrap_or_else(|| a.lines().count().min(b.lines().count())) + 1
 }
 
 /// `goal` or `before(g1, g2)`.
@@ -294,26 +264,15 @@ fn parse_slot(text: &str) -> Result<(String, Vec<String>), UsageError> {
         return Ok((text.to_string(), Vec::new()));
     };
     let Some(inner) = text[open + 1..].strip_suffix(')') else {
-        return Err(UsageError(format!(
-            "`{text}`: a relation slot is written `NAME(ARG, ...)`"
-        )));
+        return Err(UsageError(format!("`{text}`: a relation slot is written `NAME(ARG, ...)`")));
     };
-    let args = inner
-        .split(',')
-        .map(|a| a.trim().to_string())
-        .filter(|a| !a.is_empty())
-        .collect();
+    let args = inner.split(',').map(|a| a.trim().to_string()).filter(|a| !a.is_empty()).collect();
     Ok((text[..open].trim().to_string(), args))
 }
 
 fn find_instance<'k>(kb: &'k KnowledgeBase, name: &str) -> Result<&'k Instance, UsageError> {
     kb.instance(name).or_else(|| kb.case(name)).ok_or_else(|| {
-        let names: Vec<&str> = kb
-            .instances
-            .iter()
-            .chain(&kb.cases)
-            .map(|i| i.name.as_str())
-            .collect();
+        let names: Vec<&str> = kb.instances.iter().chain(&kb.cases).map(|i| i.name.as_str()).collect();
         let hint = framescript::check::suggest::did_you_mean(name, names.iter().copied())
             .map(|h| format!("; {h}"))
             .unwrap_or_default();
@@ -335,9 +294,7 @@ fn query(path: &Path, instance: &str, slot: &str, explain: bool) -> Outcome {
         .map(|a| interpreter.argument(a))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| UsageError(e.to_string()))?;
-    let decision = interpreter
-        .query(this, &slot, &args)
-        .map_err(|e| UsageError(e.to_string()))?;
+    let decision = interpreter.query(this, &slot, &args).map_err(|e| UsageError(e.to_string()))?;
     match &decision.value {
         Some(v) => println!("{v}"),
         None => eprintln!("note: `{slot}` of `{instance}` has no value"),
@@ -350,9 +307,7 @@ fn query(path: &Path, instance: &str, slot: &str, explain: bool) -> Outcome {
 
 fn explanation(kb: &KnowledgeBase, this: &Instance, slot: &str, d: &interp::Decision) -> String {
     let mut out = String::new();
-    let rules = kb
-        .instance_slot(this, slot)
-        .and_then(|(_, s)| s.rule.as_ref());
+    let rules = kb.instance_slot(this, slot).and_then(|(_, s)| s.rule.as_ref());
     match (d.source, &d.trace, rules) {
         (interp::Source::Stored, _, _) => out.push_str("  stored in the instance\n"),
         (_, Some(trace), Some(rules)) => {
@@ -374,24 +329,14 @@ fn explanation(kb: &KnowledgeBase, this: &Instance, slot: &str, d: &interp::Deci
                 ));
             }
             match trace.fired {
-                Some(f) => out.push_str(&format!(
-                    "  fired: rule {}: {}\n",
-                    rules.rules[f].number, rules.rules[f].text
-                )),
+                Some(f) => out.push_str(&format!("  fired: rule {}: {}\n", rules.rules[f].number, rules.rules[f].text)),
                 None => out.push_str("  fired: no rule\n"),
             }
             match &trace.cornerstone {
                 Some(c) => match kb.case(c) {
                     Some(case) => {
-                        let values: Vec<String> = case
-                            .values
-                            .iter()
-                            .map(|(k, v)| format!("{k}: {v}"))
-                            .collect();
-                        out.push_str(&format!(
-                            "  cornerstone case: {c} [{}]\n",
-                            values.join(", ")
-                        ));
+                        let values: Vec<String> = case.values.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+                        out.push_str(&format!("  cornerstone case: {c} [{}]\n", values.join(", ")));
                     }
                     None => out.push_str(&format!("  cornerstone case: {c} (empty)\n")),
                 },
@@ -408,12 +353,7 @@ fn explanation(kb: &KnowledgeBase, this: &Instance, slot: &str, d: &interp::Deci
 }
 
 /// A JSON value as a slot value of a case, checked against the slot's range.
-fn json_value(
-    kb: &KnowledgeBase,
-    frame: usize,
-    key: &str,
-    v: &serde_json::Value,
-) -> Result<Option<Value>, String> {
+fn json_value(kb: &KnowledgeBase, frame: usize, key: &str, v: &serde_json::Value) -> Result<Option<Value>, String> {
     let Some((_, slot)) = kb.slot(frame, key) else {
         return Err(format!("`{}` has no slot `{key}`", kb.frames[frame].name));
     };
@@ -473,18 +413,12 @@ fn parse_case(
 ) -> Result<Case, String> {
     let object: serde_json::Map<String, serde_json::Value> =
         serde_json::from_str(text).map_err(|e| format!("not a JSON object: {e}"))?;
-    let mut instance = Instance {
-        name: format!("case {line}"),
-        frames: vec![frame],
-        values: Vec::new(),
-        span: Default::default(),
-    };
+    let mut instance =
+        Instance { name: format!("case {line}"), frames: vec![frame], values: Vec::new(), span: Default::default() };
     let mut args = vec![None; params.len()];
     for (key, v) in &object {
         if let Some(i) = params.iter().position(|(p, _)| p == key) {
-            let name = v
-                .as_str()
-                .ok_or_else(|| format!("argument `{key}` must name an instance or frame"))?;
+            let name = v.as_str().ok_or_else(|| format!("argument `{key}` must name an instance or frame"))?;
             args[i] = Some(interpreter.argument(name).map_err(|e| e.to_string())?);
             continue;
         }
@@ -497,11 +431,7 @@ fn parse_case(
         .zip(params)
         .map(|(a, (p, _))| a.ok_or_else(|| format!("argument `{p}` of `{slot}` is missing")))
         .collect::<Result<_, _>>()?;
-    Ok(Case {
-        line,
-        instance,
-        args,
-    })
+    Ok(Case { line, instance, args })
 }
 
 fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path, backend: Backend) -> Outcome {
@@ -510,9 +440,7 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path, backend: Backen
         Err(code) => return Ok(code),
     };
     let kb = &checked.kb;
-    let frame = kb
-        .frame(frame_name)
-        .ok_or_else(|| UsageError(format!("no generic frame named `{frame_name}`")))?;
+    let frame = kb.frame(frame_name).ok_or_else(|| UsageError(format!("no generic frame named `{frame_name}`")))?;
     let Some((_, decl)) = kb.slot(frame, slot) else {
         return Err(UsageError(format!("`{frame_name}` has no slot `{slot}`")));
     };
@@ -523,17 +451,14 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path, backend: Backen
             .map_err(|e| UsageError(format!("cannot read standard input: {e}")))?;
         s
     } else {
-        std::fs::read_to_string(cases)
-            .map_err(|e| UsageError(format!("cannot read `{}`: {e}", cases.display())))?
+        std::fs::read_to_string(cases).map_err(|e| UsageError(format!("cannot read `{}`: {e}", cases.display())))?
     };
     let interpreter = interp::Interpreter::new(kb);
     let parsed: Vec<Result<Case, (usize, String)>> = input
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(n, l)| {
-            parse_case(kb, frame, slot, &params, &interpreter, n + 1, l).map_err(|e| (n + 1, e))
-        })
+        .map(|(n, l)| parse_case(kb, frame, slot, &params, &interpreter, n + 1, l).map_err(|e| (n + 1, e)))
         .collect();
     let good: Vec<&Case> = parsed.iter().filter_map(|c| c.as_ref().ok()).collect();
     let native = if backend == Backend::Interp {
@@ -541,9 +466,11 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path, backend: Backen
     } else {
         let plan = framescript::batch::Plan::new(kb, frame, slot, None)
             .map_err(|e| UsageError(format!("`{frame_name}.{slot}` cannot run on the JIT: {e}")))?;
-        let rows: Vec<Vec<(String, Value)>> =
-            good.iter().map(|c| c.instance.values.clone()).collect();
-        Some(plan.decide(&rows).map_err(|e| UsageError(e.to_string()))?)
+        let rows: Vec<framescript::batch::Row> = good
+            .iter()
+            .map(|c| framescript::batch::Row { values: c.instance.values.clone(), args: c.args.clone() })
+            .collect();
+        Some(plan.decide(kb, &rows).map_err(|e| UsageError(e.to_string()))?)
     };
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
@@ -564,13 +491,7 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path, backend: Backen
         let mut obj = serde_json::Map::new();
         obj.insert("case".into(), serde_json::json!(case.line));
         if backend == Backend::Jit {
-            obj.insert(
-                "conclusion".into(),
-                jit_value
-                    .flatten()
-                    .as_ref()
-                    .map_or(serde_json::Value::Null, json_of),
-            );
+            obj.insert("conclusion".into(), jit_value.flatten().as_ref().map_or(serde_json::Value::Null, json_of));
             let _ = writeln!(out, "{}", serde_json::Value::Object(obj));
             continue;
         }
@@ -584,9 +505,7 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path, backend: Backen
         };
         if let Some(jit) = jit_value {
             if jit != decision.value {
-                let show = |v: &Option<Value>| {
-                    v.as_ref().map_or("no value".to_string(), |v| v.to_string())
-                };
+                let show = |v: &Option<Value>| v.as_ref().map_or("no value".to_string(), |v| v.to_string());
                 eprintln!(
                     "error: back ends disagree on case {} ({}:{}): interp gives {}, jit gives {}",
                     case.line,
@@ -598,31 +517,17 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path, backend: Backen
                 failed = true;
             }
         }
-        obj.insert(
-            "conclusion".into(),
-            decision
-                .value
-                .as_ref()
-                .map_or(serde_json::Value::Null, json_of),
-        );
-        obj.insert(
-            "source".into(),
-            serde_json::to_value(decision.source).expect("serialises"),
-        );
+        obj.insert("conclusion".into(), decision.value.as_ref().map_or(serde_json::Value::Null, json_of));
+        obj.insert("source".into(), serde_json::to_value(decision.source).expect("serialises"));
         if let Some(trace) = &decision.trace {
             let rules = decl.rule.as_ref().expect("a trace comes from rules");
             obj.insert(
                 "rule".into(),
-                trace.fired.map_or(serde_json::Value::Null, |r| {
-                    serde_json::json!(rules.rules[r].number)
-                }),
+                trace.fired.map_or(serde_json::Value::Null, |r| serde_json::json!(rules.rules[r].number)),
             );
             obj.insert(
                 "cornerstone".into(),
-                trace
-                    .cornerstone
-                    .clone()
-                    .map_or(serde_json::Value::Null, serde_json::Value::String),
+                trace.cornerstone.clone().map_or(serde_json::Value::Null, serde_json::Value::String),
             );
         }
         let _ = writeln!(out, "{}", serde_json::Value::Object(obj));
@@ -632,27 +537,20 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path, backend: Backen
 
 fn build(path: &Path, output: Option<&Path>, header: Option<&Path>) -> Outcome {
     if output.is_none() && header.is_none() {
-        return Err(UsageError(
-            "say what to write: `-o OUT.o`, `--header OUT.h`, or both".into(),
-        ));
+        return Err(UsageError("say what to write: `-o OUT.o`, `--header OUT.h`, or both".into()));
     }
     let (file, checked) = match load(path)? {
         Ok(ok) => ok,
         Err(code) => return Ok(code),
     };
-    let name = Path::new(&file.name)
-        .file_name()
-        .map_or("rules".into(), |n| n.to_string_lossy().into_owned());
-    let artifact = framescript::object::build(&checked.kb, &name)
-        .map_err(|e| UsageError(format!("cannot compile: {e}")))?;
+    let name = Path::new(&file.name).file_name().map_or("rules".into(), |n| n.to_string_lossy().into_owned());
+    let artifact =
+        framescript::object::build(&checked.kb, &name).map_err(|e| UsageError(format!("cannot compile: {e}")))?;
     for (slot, why) in &artifact.skipped {
-        eprintln!(
-            "warning: `{slot}` is left out of the object file: it has no native form yet ({why})"
-        );
+        eprintln!("warning: `{slot}` is left out of the object file: it has no native form yet ({why})");
     }
     let write = |p: &Path, bytes: &[u8]| {
-        std::fs::write(p, bytes)
-            .map_err(|e| UsageError(format!("cannot write `{}`: {e}", p.display())))
+        std::fs::write(p, bytes).map_err(|e| UsageError(format!("cannot write `{}`: {e}", p.display())))
     };
     if let Some(o) = output {
         write(o, &artifact.object)?;
@@ -663,22 +561,13 @@ fn build(path: &Path, output: Option<&Path>, header: Option<&Path>) -> Outcome {
     Ok(ExitCode::SUCCESS)
 }
 
-fn bench(
-    path: &Path,
-    frame_name: &str,
-    slot: &str,
-    entities: usize,
-    scaling: bool,
-    seed: u64,
-) -> Outcome {
+fn bench(path: &Path, frame_name: &str, slot: &str, entities: usize, scaling: bool, seed: u64) -> Outcome {
     let (_, checked) = match load(path)? {
         Ok(ok) => ok,
         Err(code) => return Ok(code),
     };
     let kb = &checked.kb;
-    let frame = kb
-        .frame(frame_name)
-        .ok_or_else(|| UsageError(format!("no generic frame named `{frame_name}`")))?;
+    let frame = kb.frame(frame_name).ok_or_else(|| UsageError(format!("no generic frame named `{frame_name}`")))?;
     if entities == 0 {
         return Err(UsageError("--entities must be at least 1".into()));
     }
@@ -690,27 +579,15 @@ fn bench(
         "{frame_name}.{slot}: {} rules, {} tests, {} entities, {:?} form chosen",
         r.rules, r.tests, r.entities, r.form
     );
-    println!(
-        "  compile          {:>10.3} ms (median of 15)",
-        r.compile.as_secs_f64() * 1e3
-    );
+    println!("  compile          {:>10.3} ms (median of 15)", r.compile.as_secs_f64() * 1e3);
     println!("  interpreter      {:>10.3} ns/entity", r.interp_ns);
-    println!(
-        "  jit batch        {:>10.3} ns/entity  ({:.0}x the interpreter)",
-        r.batch_ns,
-        r.interp_ns / r.batch_ns
-    );
-    println!(
-        "  jit batch, other form {:>5.3} ns/entity",
-        r.other_form_batch_ns
-    );
+    println!("  jit batch        {:>10.3} ns/entity  ({:.0}x the interpreter)", r.batch_ns, r.interp_ns / r.batch_ns);
+    println!("  jit batch, other form {:>5.3} ns/entity", r.other_form_batch_ns);
     println!("  jit per instance {:>10.3} ns/entity", r.each_ns);
     if scaling {
         let sizes = [1_000, 10_000, 100_000, 1_000_000, 10_000_000];
         println!("  {:>12}  {:>12}", "entities", "ns/entity");
-        for (n, ns) in
-            framescript::bench::scaling(kb, frame, slot, &sizes, seed).map_err(UsageError)?
-        {
+        for (n, ns) in framescript::bench::scaling(kb, frame, slot, &sizes, seed).map_err(UsageError)? {
             println!("  {n:>12}  {ns:>12.3}");
         }
     }
@@ -718,23 +595,11 @@ fn bench(
 }
 
 const DEMO: &[(&str, &str)] = &[
-    (
-        "rescue_goals.fs",
-        include_str!("../../tests/golden/rescue_goals.fs"),
-    ),
-    (
-        "buildings.fs",
-        include_str!("../../tests/golden/buildings.fs"),
-    ),
+    ("rescue_goals.fs", include_str!("../../tests/golden/rescue_goals.fs")),
+    ("buildings.fs", include_str!("../../tests/golden/buildings.fs")),
     ("roads.fs", include_str!("../../tests/golden/roads.fs")),
-    (
-        "goal_order.fs",
-        include_str!("../../tests/golden/goal_order.fs"),
-    ),
-    (
-        "cylinder.fs",
-        include_str!("../../tests/golden/cylinder.fs"),
-    ),
+    ("goal_order.fs", include_str!("../../tests/golden/goal_order.fs")),
+    ("cylinder.fs", include_str!("../../tests/golden/cylinder.fs")),
 ];
 
 fn demo() -> Outcome {
@@ -760,15 +625,10 @@ fn demo() -> Outcome {
                         // The goal order: every pair of goal instances.
                         for a in &kb.instances {
                             for b in &kb.instances {
-                                let (Some(pa), Some(pb)) =
-                                    (slot.params.first(), slot.params.get(1))
-                                else {
+                                let (Some(pa), Some(pb)) = (slot.params.first(), slot.params.get(1)) else {
                                     continue;
                                 };
-                                if a.name == b.name
-                                    || !kb.instance_is_a(a, pa.1)
-                                    || !kb.instance_is_a(b, pb.1)
-                                {
+                                if a.name == b.name || !kb.instance_is_a(a, pa.1) || !kb.instance_is_a(b, pb.1) {
                                     continue;
                                 }
                                 let args = [Value::Ref(a.name.clone()), Value::Ref(b.name.clone())];

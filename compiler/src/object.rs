@@ -2,7 +2,7 @@
 //! a C header that describes them: the column layout of each function's inputs and the codes
 //! of every enumerated value.
 
-use crate::ir::{self, ColumnKind, Decision};
+use crate::ir::{self, ColumnKind, Decision, Source, TermArg};
 use crate::jit::translate::{self, Entry};
 use crate::jit::Form;
 use crate::kb::KnowledgeBase;
@@ -22,11 +22,7 @@ pub struct Artifact {
 
 /// A C identifier from FrameScript names.
 fn c_name(parts: &[&str]) -> String {
-    parts
-        .join("_")
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
-        .collect()
+    parts.join("_").chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect()
 }
 
 /// The names of the two functions of a decision.
@@ -35,7 +31,9 @@ pub fn symbols(kb: &KnowledgeBase, d: &Decision) -> (String, String) {
     (format!("{base}_batch"), format!("{base}_one"))
 }
 
-/// Every rule set of the knowledge base that has a native form, in frame order.
+/// Every rule set of the knowledge base that has a native form, in frame order, each followed
+/// by the tests of its `exists` (decisions over the other frame's table, named
+/// `for_FRAME_SLOT_existsK`).
 pub fn decisions(kb: &KnowledgeBase) -> (Vec<Decision>, Vec<(String, String)>) {
     let mut out = Vec::new();
     let mut skipped = Vec::new();
@@ -45,7 +43,14 @@ pub fn decisions(kb: &KnowledgeBase) -> (Vec<Decision>, Vec<(String, String)>) {
                 continue;
             }
             match ir::lower(kb, f, &slot.name) {
-                Ok(d) => out.push(d),
+                Ok(d) => {
+                    for (k, w) in d.witnesses.iter().enumerate() {
+                        let mut test = (*w.test).clone();
+                        test.slot = format!("for_{}_{}_exists{}", frame.name, slot.name, k + 1);
+                        out.push(test);
+                    }
+                    out.push(d);
+                }
                 Err(e) => skipped.push((format!("{}.{}", frame.name, slot.name), e.to_string())),
             }
         }
@@ -63,101 +68,98 @@ pub fn build(kb: &KnowledgeBase, source_name: &str) -> Result<Artifact, String> 
         .map_err(|e| e.to_string())?
         .finish(settings::Flags::new(flags))
         .map_err(|e| e.to_string())?;
-    let builder = ObjectBuilder::new(isa, "framescript", default_libcall_names())
-        .map_err(|e| e.to_string())?;
+    let builder = ObjectBuilder::new(isa, "framescript", default_libcall_names()).map_err(|e| e.to_string())?;
     let mut module = ObjectModule::new(builder);
     let mut ctx = module.make_context();
     let mut fctx = cranelift_frontend::FunctionBuilderContext::new();
     for d in &decisions {
         let (batch, one) = symbols(kb, d);
-        for (entry, name) in [
-            (Entry::Batch { scalar_tail: true }, batch),
-            (Entry::One, one),
-        ] {
+        for (entry, name) in [(Entry::Batch { scalar_tail: true }, batch), (Entry::One, one)] {
             translate::function(&mut module, &mut ctx, &mut fctx, d, Form::choose(d), entry);
-            let id = module
-                .declare_function(&name, Linkage::Export, &ctx.func.signature)
-                .map_err(|e| e.to_string())?;
-            module
-                .define_function(id, &mut ctx)
-                .map_err(|e| format!("{e:?}"))?;
+            let id = module.declare_function(&name, Linkage::Export, &ctx.func.signature).map_err(|e| e.to_string())?;
+            module.define_function(id, &mut ctx).map_err(|e| format!("{e:?}"))?;
             module.clear_context(&mut ctx);
         }
     }
     let object = module.finish().emit().map_err(|e| e.to_string())?;
     let header = header(kb, &decisions, source_name);
-    Ok(Artifact {
-        object,
-        header,
-        skipped,
-        decisions,
-    })
+    Ok(Artifact { object, header, skipped, decisions })
 }
 
 fn header(kb: &KnowledgeBase, decisions: &[Decision], source_name: &str) -> String {
     let guard = c_name(&["FRAMESCRIPT", source_name]).to_uppercase();
     let mut h = String::new();
-    let _ = writeln!(
-        h,
-        "/* Decision functions compiled by fsc from {source_name}. Do not edit. */"
-    );
-    let _ = writeln!(
-        h,
-        "#ifndef {guard}_H\n#define {guard}_H\n\n#include <stdint.h>\n"
-    );
+    let _ = writeln!(h, "/* Decision functions compiled by fsc from {source_name}. Do not edit. */");
+    let _ = writeln!(h, "#ifndef {guard}_H\n#define {guard}_H\n\n#include <stdint.h>\n");
     let _ = writeln!(h, "#ifdef __cplusplus\nextern \"C\" {{\n#endif\n");
-    let _ = writeln!(h, "/* The code of \"no value\" in a code column and in an output. A number column holds NaN for no value. */");
+    let _ = writeln!(
+        h,
+        "/* The code of \"no value\" in a code column and in an output. A number column holds NaN for no value. */"
+    );
     let _ = writeln!(h, "#define FS_MISSING {}\n", ir::MISSING);
     for d in decisions {
         let frame = &kb.frames[d.frame].name;
         let (batch, one) = symbols(kb, d);
-        let rules = if d.rules.len() == 1 {
-            "1 rule".to_string()
-        } else {
-            format!("{} rules", d.rules.len())
-        };
+        let rules = if d.rules.len() == 1 { "1 rule".to_string() } else { format!("{} rules", d.rules.len()) };
         let _ = writeln!(h, "/* {frame}.{slot}: {rules}. */", slot = d.slot);
         let _ = writeln!(h, "enum {} {{", c_name(&["fs", frame, &d.slot]));
         for (i, v) in d.outputs.iter().enumerate() {
+            let _ = writeln!(h, "    {} = {i},", c_name(&["FS", frame, &d.slot, v]).to_uppercase());
+        }
+        for (j, t) in d.terms.iter().enumerate() {
+            let args: Vec<String> = t
+                .args
+                .iter()
+                .map(|a| match a {
+                    TermArg::Witness(k) => format!("the instance `exists` number {} found", k + 1),
+                    TermArg::Value(v) => v.to_string(),
+                })
+                .collect();
             let _ = writeln!(
                 h,
-                "    {} = {i},",
-                c_name(&["FS", frame, &d.slot, v]).to_uppercase()
+                "    {} = {}, /* {}({}) */",
+                c_name(&["FS", frame, &d.slot, &t.functor, &format!("term{j}")]).to_uppercase(),
+                d.outputs.len() + j,
+                t.functor,
+                args.join(", ")
             );
         }
         let _ = writeln!(h, "}};");
         let _ = writeln!(h, "/* Inputs: `columns[k]` points at row 0 of column k.");
         for (k, input) in d.inputs.iter().enumerate() {
-            let what = match &input.kind {
-                ColumnKind::Code(values) => {
-                    let codes: Vec<String> = values
-                        .iter()
-                        .enumerate()
-                        .map(|(i, v)| format!("{v}={i}"))
-                        .collect();
+            let what = match (&input.source, &input.kind) {
+                (Source::IsA { param, frame: f }, _) => format!(
+                    "const uint8_t *, 1 where parameter {} is a `{}` (or an instance of one), else 0",
+                    param + 1,
+                    kb.frames[*f].name
+                ),
+                (Source::Exists(k), _) => format!(
+                    "const uint8_t *, 1 where some live `{}` passes fs_{}_for_{}_{}_exists{}, else 0",
+                    kb.frames[d.witnesses[*k].frame].name,
+                    kb.frames[d.witnesses[*k].frame].name,
+                    frame,
+                    d.slot,
+                    k + 1
+                ),
+                (Source::Slot, ColumnKind::Code(values)) => {
+                    let codes: Vec<String> = values.iter().enumerate().map(|(i, v)| format!("{v}={i}")).collect();
                     format!("const uint8_t *, codes {}", codes.join(" "))
                 }
-                ColumnKind::Number => "const double *".to_string(),
+                (Source::Slot, ColumnKind::Number) => "const double *".to_string(),
             };
             let decided = if input.decided {
-                format!(" (decided by rules: where no value is stated, fill it with fs_{frame}_{}_batch first)", input.slot)
+                format!(
+                    " (decided by rules: where no value is stated, fill it with fs_{frame}_{}_batch first)",
+                    input.slot
+                )
             } else {
                 String::new()
             };
             let _ = writeln!(h, " *   [{k}] {}: {what}{decided}", input.slot);
         }
-        let _ = writeln!(
-            h,
-            " * Output: the code of the value, FS_MISSING for none. */"
-        );
-        let _ = writeln!(
-            h,
-            "void {batch}(const void *const *columns, uint64_t rows, uint8_t *out);"
-        );
-        let _ = writeln!(
-            h,
-            "uint8_t {one}(const void *const *columns, uint64_t row);\n"
-        );
+        let _ = writeln!(h, " * Output: the code of the value, FS_MISSING for none. */");
+        let _ = writeln!(h, "void {batch}(const void *const *columns, uint64_t rows, uint8_t *out);");
+        let _ = writeln!(h, "uint8_t {one}(const void *const *columns, uint64_t row);\n");
     }
     let _ = writeln!(h, "#ifdef __cplusplus\n}}\n#endif\n\n#endif");
     h

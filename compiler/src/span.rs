@@ -65,11 +65,7 @@ impl LineIndex {
         let start = self.line_start(self.line(offset));
         let mut col = 0;
         for c in text[start..offset.min(text.len())].chars() {
-            col = if c == '\t' {
-                (col / TAB_WIDTH + 1) * TAB_WIDTH
-            } else {
-                col + 1
-            };
+            col = if c == '\t' { (col / TAB_WIDTH + 1) * TAB_WIDTH } else { col + 1 };
         }
         col
     }

@@ -17,48 +17,27 @@ fn stdout(o: &Output) -> String {
 #[test]
 fn check_clean_file_exits_zero() {
     let o = fsc(&["check", "tests/golden/buildings.fs"]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
 #[test]
 fn check_errors_exit_one_and_json_has_positions() {
-    let o = fsc(&[
-        "check",
-        "--message-format",
-        "json",
-        "tests/golden/errors/value_not_in_range.fs",
-    ]);
+    let o = fsc(&["check", "--message-format", "json", "tests/golden/errors/value_not_in_range.fs"]);
     assert_eq!(o.status.code(), Some(1));
-    let lines: Vec<serde_json::Value> = stdout(&o)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let lines: Vec<serde_json::Value> = stdout(&o).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     assert_eq!(lines.len(), 1);
     let d = &lines[0];
     assert_eq!(d["severity"], "error");
     assert_eq!(d["code"], "E0211");
-    assert_eq!(
-        d["message"],
-        "`burried` is not in the range of slot `buriedness`"
-    );
+    assert_eq!(d["message"], "`burried` is not in the range of slot `buriedness`");
     assert_eq!(d["file"], "tests/golden/errors/value_not_in_range.fs");
     assert_eq!(d["line"], 9);
     assert_eq!(d["column"], 39);
     assert_eq!(d["help"], "did you mean `buried`?");
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../tests/golden/errors/value_not_in_range.fs"
-    ))
-    .unwrap();
-    let span = [
-        d["span"][0].as_u64().unwrap() as usize,
-        d["span"][1].as_u64().unwrap() as usize,
-    ];
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/golden/errors/value_not_in_range.fs"))
+            .unwrap();
+    let span = [d["span"][0].as_u64().unwrap() as usize, d["span"][1].as_u64().unwrap() as usize];
     assert_eq!(&text[span[0]..span[1]], "burried");
 }
 
@@ -66,16 +45,7 @@ fn check_errors_exit_one_and_json_has_positions() {
 fn usage_and_io_errors_exit_two() {
     assert_eq!(fsc(&["check", "no/such/file.fs"]).status.code(), Some(2));
     assert_eq!(
-        fsc(&[
-            "query",
-            "tests/golden/buildings.fs",
-            "--instance",
-            "nobody",
-            "--slot",
-            "goal"
-        ])
-        .status
-        .code(),
+        fsc(&["query", "tests/golden/buildings.fs", "--instance", "nobody", "--slot", "goal"]).status.code(),
         Some(2)
     );
     assert_eq!(fsc(&["frobnicate"]).status.code(), Some(2));
@@ -83,47 +53,18 @@ fn usage_and_io_errors_exit_two() {
 
 #[test]
 fn query_prints_the_value_alone() {
-    let o = fsc(&[
-        "query",
-        "tests/golden/buildings.fs",
-        "--instance",
-        "building_2",
-        "--slot",
-        "goal",
-    ]);
+    let o = fsc(&["query", "tests/golden/buildings.fs", "--instance", "building_2", "--slot", "goal"]);
     assert_eq!(stdout(&o), "douse\n");
-    let o = fsc(&[
-        "query",
-        "tests/golden/goal_order.fs",
-        "--instance",
-        "order",
-        "--slot",
-        "before(g3, g2)",
-    ]);
+    let o = fsc(&["query", "tests/golden/goal_order.fs", "--instance", "order", "--slot", "before(g3, g2)"]);
     assert_eq!(stdout(&o), "true\n");
-    let o = fsc(&[
-        "query",
-        "tests/golden/cylinder.fs",
-        "--instance",
-        "cyl_1",
-        "--slot",
-        "size",
-    ]);
+    let o = fsc(&["query", "tests/golden/cylinder.fs", "--instance", "cyl_1", "--slot", "size"]);
     assert_eq!(stdout(&o), "large\n");
 }
 
 #[test]
 fn slots_decided_by_rules_feed_other_rules() {
-    let q = |i: &str, s: &str| {
-        stdout(&fsc(&[
-            "query",
-            "tests/golden/slot_feeds_slot.fs",
-            "--instance",
-            i,
-            "--slot",
-            s,
-        ]))
-    };
+    let q =
+        |i: &str, s: &str| stdout(&fsc(&["query", "tests/golden/slot_feeds_slot.fs", "--instance", i, "--slot", s]));
     assert_eq!(q("b1", "danger"), "high\n");
     assert_eq!(q("b1", "goal"), "evacuate(c1)\n");
     // b2's danger comes from its default, and that value feeds the goal's rules.
@@ -133,59 +74,24 @@ fn slots_decided_by_rules_feed_other_rules() {
 
 #[test]
 fn a_because_naming_no_case_is_an_empty_case() {
-    let o = fsc(&[
-        "query",
-        "tests/golden/buildings.fs",
-        "--instance",
-        "building_2",
-        "--slot",
-        "goal",
-        "--explain",
-    ]);
-    assert!(
-        stdout(&o).ends_with("  cornerstone case: case_building_2 (empty)\n"),
-        "{}",
-        stdout(&o)
-    );
+    let o = fsc(&["query", "tests/golden/buildings.fs", "--instance", "building_2", "--slot", "goal", "--explain"]);
+    assert!(stdout(&o).ends_with("  cornerstone case: case_building_2 (empty)\n"), "{}", stdout(&o));
 }
 
 #[test]
 fn several_files_are_checked_together_and_fail_if_any_fails() {
-    let o = fsc(&[
-        "check",
-        "tests/golden/buildings.fs",
-        "tests/golden/errors/unknown_slot.fs",
-        "tests/golden/roads.fs",
-    ]);
+    let o =
+        fsc(&["check", "tests/golden/buildings.fs", "tests/golden/errors/unknown_slot.fs", "tests/golden/roads.fs"]);
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        err.contains("frame `human` has no slot `buriednes`"),
-        "{err}"
-    );
-    assert_eq!(
-        fsc(&[
-            "check",
-            "tests/golden/buildings.fs",
-            "tests/golden/roads.fs"
-        ])
-        .status
-        .code(),
-        Some(0)
-    );
+    assert!(err.contains("frame `human` has no slot `buriednes`"), "{err}");
+    assert_eq!(fsc(&["check", "tests/golden/buildings.fs", "tests/golden/roads.fs"]).status.code(), Some(0));
 }
 
 #[test]
 fn query_explains() {
-    let o = fsc(&[
-        "query",
-        "tests/golden/rescue_goals.fs",
-        "--instance",
-        "human_937073426",
-        "--slot",
-        "goal",
-        "--explain",
-    ]);
+    let o =
+        fsc(&["query", "tests/golden/rescue_goals.fs", "--instance", "human_937073426", "--slot", "goal", "--explain"]);
     assert_eq!(
         stdout(&o),
         "unbury
@@ -219,15 +125,8 @@ fn eval_decides_each_case() {
         "--cases",
         cases.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(1),
-        "the last case is outside the range"
-    );
-    let got: Vec<serde_json::Value> = stdout(&o)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    assert_eq!(o.status.code(), Some(1), "the last case is outside the range");
+    let got: Vec<serde_json::Value> = stdout(&o).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     let conclusions: Vec<&serde_json::Value> = got.iter().map(|v| &v["conclusion"]).collect();
     assert_eq!(
         conclusions[..4],
@@ -239,10 +138,7 @@ fn eval_decides_each_case() {
         ]
     );
     assert_eq!(got[1]["cornerstone"], "case_building_2");
-    assert!(got[4]["error"]
-        .as_str()
-        .unwrap()
-        .contains("must be one of [yes, no]"));
+    assert!(got[4]["error"].as_str().unwrap().contains("must be one of [yes, no]"));
 }
 
 #[test]
@@ -250,11 +146,7 @@ fn fmt_check_and_write() {
     let dir = std::env::temp_dir().join(format!("fsc-fmt-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("roads.fs");
-    std::fs::copy(
-        concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/golden/roads.fs"),
-        &file,
-    )
-    .unwrap();
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/golden/roads.fs"), &file).unwrap();
     let f = file.to_str().unwrap();
     assert_eq!(fsc(&["fmt", "--check", f]).status.code(), Some(1));
     assert_eq!(fsc(&["fmt", "--write", f]).status.code(), Some(0));
@@ -270,4 +162,49 @@ fn every_subcommand_has_help() {
         assert_eq!(o.status.code(), Some(0));
         assert!(stdout(&o).contains("Usage: fsc"), "{sub}");
     }
+}
+
+fn eval_with(file: &str, frame: &str, slot: &str, cases: &str, backend: &str) -> (Option<i32>, Vec<serde_json::Value>) {
+    let dir = std::env::temp_dir().join(format!("fsc-eval-{}-{frame}-{slot}-{backend}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("cases.jsonl");
+    std::fs::write(&path, cases).unwrap();
+    let o =
+        fsc(&["eval", file, "--frame", frame, "--slot", slot, "--cases", path.to_str().unwrap(), "--backend", backend]);
+    (o.status.code(), stdout(&o).lines().map(|l| serde_json::from_str(l).unwrap()).collect())
+}
+
+#[test]
+fn every_back_end_agrees_on_the_goal_order_and_on_exists() {
+    let cases = "{\"GoalA\": \"g1\", \"GoalB\": \"g2\"}\n{\"GoalA\": \"g2\", \"GoalB\": \"g1\"}\n{\"GoalA\": \"douseGoal\", \"GoalB\": \"scoutGoal\"}\n";
+    for backend in ["interp", "jit", "all"] {
+        let (code, out) = eval_with("tests/golden/goal_order.fs", "goal_order", "before", cases, backend);
+        assert_eq!(code, Some(0), "{backend}");
+        let got: Vec<&str> = out.iter().map(|o| o["conclusion"].as_str().unwrap()).collect();
+        assert_eq!(got, ["true", "false", "true"], "{backend}");
+        let (code, out) = eval_with("tests/golden/rescue_goals.fs", "commander", "goal", "{}\n", backend);
+        assert_eq!(code, Some(0), "{backend}");
+        assert_eq!(out[0]["conclusion"], "unbury(human_937073426)", "{backend}");
+    }
+}
+
+#[test]
+fn a_rule_set_without_native_form_is_refused_clearly() {
+    let o = fsc(&[
+        "eval",
+        "tests/golden/slot_feeds_slot.fs",
+        "--frame",
+        "building",
+        "--slot",
+        "goal",
+        "--cases",
+        "-",
+        "--backend",
+        "jit",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr),
+        "error: `building.goal` cannot run on the JIT: no native form yet: an `exists` whose test reads `this`\n"
+    );
 }

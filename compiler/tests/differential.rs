@@ -4,7 +4,7 @@
 //! forms. The normal suite checks over 100,000 (rule set, case) pairs; with
 //! `FRAMESCRIPT_LONG=1` it checks 10^7.
 
-use framescript::batch::Plan;
+use framescript::batch::{Plan, Row};
 use framescript::check::check_source;
 use framescript::interp::Interpreter;
 use framescript::jit::Form;
@@ -12,30 +12,18 @@ use framescript::kb::{Instance, Value};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 
-const ENUMS: &[(&str, &[&str])] = &[
-    ("e0", &["a0", "a1", "a2"]),
-    ("e1", &["a0", "a1", "a2"]),
-    ("e2", &["b0", "b1"]),
-];
+const ENUMS: &[(&str, &[&str])] = &[("e0", &["a0", "a1", "a2"]), ("e1", &["a0", "a1", "a2"]), ("e2", &["b0", "b1"])];
 const NUMBERS: &[&str] = &["n0", "n1"];
 const DECIDED: (&str, &[&str]) = ("d0", &["x0", "x1", "x2"]);
 const GOALS: &[&str] = &["g0", "g1", "g2", "g3"];
 
 fn leaf(with_decided: bool) -> BoxedStrategy<String> {
-    let enum_slot = if with_decided {
-        0..ENUMS.len() + 1
-    } else {
-        0..ENUMS.len()
-    };
+    let enum_slot = if with_decided { 0..ENUMS.len() + 1 } else { 0..ENUMS.len() };
     let slot_values = move |i: usize| if i < ENUMS.len() { ENUMS[i] } else { DECIDED };
     prop_oneof![
         (enum_slot.clone(), 0..3usize, prop::bool::ANY).prop_map(move |(s, v, eq)| {
             let (name, values) = slot_values(s);
-            format!(
-                "this {name} {} {}",
-                if eq { "==" } else { "!=" },
-                values[v % values.len()]
-            )
+            format!("this {name} {} {}", if eq { "==" } else { "!=" }, values[v % values.len()])
         }),
         (enum_slot, prop::collection::vec(0..3usize, 1..3)).prop_map(move |(s, vs)| {
             let (name, values) = slot_values(s);
@@ -51,8 +39,7 @@ fn leaf(with_decided: bool) -> BoxedStrategy<String> {
             NUMBERS[s],
             lo + w
         )),
-        (0..6usize)
-            .prop_map(|op| format!("this n0 {} this n1", ["==", "!=", "<", "<=", ">", ">="][op])),
+        (0..6usize).prop_map(|op| format!("this n0 {} this n1", ["==", "!=", "<", "<=", ">", ">="][op])),
         prop::bool::ANY.prop_map(|eq| format!("this e0 {} this e1", if eq { "==" } else { "!=" })),
         Just("true".to_string()),
         Just("false".to_string()),
@@ -64,10 +51,8 @@ fn condition(with_decided: bool) -> BoxedStrategy<String> {
     leaf(with_decided)
         .prop_recursive(3, 12, 3, |inner| {
             prop_oneof![
-                prop::collection::vec(inner.clone(), 2..4)
-                    .prop_map(|cs| format!("({})", cs.join(" and "))),
-                prop::collection::vec(inner.clone(), 2..4)
-                    .prop_map(|cs| format!("({})", cs.join(" or "))),
+                prop::collection::vec(inner.clone(), 2..4).prop_map(|cs| format!("({})", cs.join(" and "))),
+                prop::collection::vec(inner.clone(), 2..4).prop_map(|cs| format!("({})", cs.join(" or "))),
                 inner.prop_map(|c| format!("not ({c})")),
             ]
         })
@@ -84,9 +69,7 @@ fn chain(values: &'static [&'static str], with_decided: bool, depth: u32) -> Box
                 .iter()
                 .map(|(_, e)| {
                     if e.is_some() && depth > 0 {
-                        chain(values, with_decided, depth - 1)
-                            .prop_map(Some)
-                            .boxed()
+                        chain(values, with_decided, depth - 1).prop_map(Some).boxed()
                     } else {
                         Just(None).boxed()
                     }
@@ -126,27 +109,18 @@ fn knowledge_base() -> impl Strategy<Value = String> {
         .prop_map(|(d, g, d_default, g_default)| {
             let mut s = String::from("thing ako object with\n");
             for (name, values) in ENUMS {
-                s.push_str(&format!(
-                    "    {name}:\n        range [{}]\n",
-                    values.join(", ")
-                ));
+                s.push_str(&format!("    {name}:\n        range [{}]\n", values.join(", ")));
             }
             for name in NUMBERS {
                 s.push_str(&format!("    {name}:\n        range number\n"));
             }
-            s.push_str(&format!(
-                "    d0:\n        range [{}]\n",
-                DECIDED.1.join(", ")
-            ));
+            s.push_str(&format!("    d0:\n        range [{}]\n", DECIDED.1.join(", ")));
             if let Some(v) = d_default {
                 s.push_str(&format!("        default {}\n", DECIDED.1[v]));
             }
             s.push_str("        if_needed\n");
             s.push_str(&indent(&d, 12));
-            s.push_str(&format!(
-                "    goal:\n        range [{}]\n",
-                GOALS.join(", ")
-            ));
+            s.push_str(&format!("    goal:\n        range [{}]\n", GOALS.join(", ")));
             if let Some(v) = g_default {
                 s.push_str(&format!("        default {}\n", GOALS[v]));
             }
@@ -157,7 +131,7 @@ fn knowledge_base() -> impl Strategy<Value = String> {
 }
 
 /// A random case: each slot stated or missing.
-fn case(rng: &mut proptest::test_runner::TestRng) -> Vec<(String, Value)> {
+fn case(rng: &mut proptest::test_runner::TestRng) -> Row {
     let mut row = Vec::new();
     for (name, values) in ENUMS.iter().chain(std::iter::once(&DECIDED)) {
         let k = rng.random_range(0..values.len() + 1 + usize::from(*name == "d0") * 3);
@@ -167,46 +141,28 @@ fn case(rng: &mut proptest::test_runner::TestRng) -> Vec<(String, Value)> {
     }
     for name in NUMBERS {
         if rng.random_range(0..5) > 0 {
-            row.push((
-                name.to_string(),
-                Value::Number(rng.random_range(-4i32..5) as f64 / 2.0),
-            ));
+            row.push((name.to_string(), Value::Number(rng.random_range(-4i32..5) as f64 / 2.0)));
         }
     }
-    row
+    Row { values: row, args: Vec::new() }
 }
 
 fn run(kbs: u32, cases_per_kb: usize) {
-    let mut runner = TestRunner::new(Config {
-        cases: kbs,
-        failure_persistence: None,
-        ..Config::default()
-    });
+    let mut runner = TestRunner::new(Config { cases: kbs, failure_persistence: None, ..Config::default() });
     let total = std::cell::Cell::new(0usize);
     runner
         .run(&(knowledge_base(), any::<u64>()), |(text, seed)| {
             let (_, checked) = check_source(&text);
-            let errors: Vec<_> = checked
-                .diagnostics
-                .iter()
-                .filter(|d| d.is_error())
-                .collect();
-            prop_assert!(
-                errors.is_empty(),
-                "generated knowledge base has errors: {errors:?}\n{text}"
-            );
+            let errors: Vec<_> = checked.diagnostics.iter().filter(|d| d.is_error()).collect();
+            prop_assert!(errors.is_empty(), "generated knowledge base has errors: {errors:?}\n{text}");
             let kb = &checked.kb;
             let frame = kb.frame("thing").unwrap();
-            let mut rng = proptest::test_runner::TestRng::from_seed(
-                proptest::test_runner::RngAlgorithm::ChaCha,
-                &{
-                    let mut s = [0u8; 32];
-                    s[..8].copy_from_slice(&seed.to_le_bytes());
-                    s
-                },
-            );
-            let rows: Vec<Vec<(String, Value)>> =
-                (0..cases_per_kb).map(|_| case(&mut rng)).collect();
+            let mut rng = proptest::test_runner::TestRng::from_seed(proptest::test_runner::RngAlgorithm::ChaCha, &{
+                let mut s = [0u8; 32];
+                s[..8].copy_from_slice(&seed.to_le_bytes());
+                s
+            });
+            let rows: Vec<Row> = (0..cases_per_kb).map(|_| case(&mut rng)).collect();
             let interp = Interpreter::new(kb);
             let expected: Vec<Option<Value>> = rows
                 .iter()
@@ -214,7 +170,7 @@ fn run(kbs: u32, cases_per_kb: usize) {
                     let instance = Instance {
                         name: "case".into(),
                         frames: vec![frame],
-                        values: row.clone(),
+                        values: row.values.clone(),
                         span: Default::default(),
                     };
                     interp.query(&instance, "goal", &[]).unwrap().value
@@ -222,7 +178,7 @@ fn run(kbs: u32, cases_per_kb: usize) {
                 .collect();
             for form in [Form::Selecting, Form::Branching] {
                 let plan = Plan::new(kb, frame, "goal", Some(form)).unwrap();
-                let got = plan.decide(&rows).unwrap();
+                let got = plan.decide(kb, &rows).unwrap();
                 for (i, (g, e)) in got.iter().zip(&expected).enumerate() {
                     prop_assert_eq!(g, e, "{:?} form, case {:?}\n{}", form, rows[i], text);
                 }
@@ -232,14 +188,11 @@ fn run(kbs: u32, cases_per_kb: usize) {
                     let columns = plan.columns_for(&single.decision, &rows);
                     let refs: Vec<&framescript::jit::Column> = columns.iter().collect();
                     for (i, e) in expected.iter().enumerate().take(50) {
-                        if rows[i].iter().any(|(s, _)| s == "goal") {
+                        if rows[i].values.iter().any(|(s, _)| s == "goal") {
                             continue;
                         }
                         let code = single.decide_one(&refs, i).unwrap();
-                        prop_assert_eq!(
-                            single.value_of(code).map(|s| Value::Atom(s.to_string())),
-                            e.clone()
-                        );
+                        prop_assert_eq!(single.value_of(code).map(|s| Value::Atom(s.to_string())), e.clone());
                     }
                 }
             }

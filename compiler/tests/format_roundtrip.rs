@@ -11,42 +11,16 @@ use framescript::span::Span;
 use framescript::syntax::ast::*;
 use framescript::syntax::erase::erase_spans;
 use framescript::syntax::parse;
+use framescript::syntax::token::{FACET_WORDS, KEYWORDS};
 use proptest::collection::vec;
 use proptest::prelude::*;
 
 const S: Span = Span { start: 0, end: 0 };
 
-/// Words the lexer turns into keywords or facet names (compiler/src/syntax/token.rs).
-const RESERVED: &[&str] = &[
-    "ako",
-    "with",
-    "frame",
-    "case",
-    "if",
-    "then",
-    "because",
-    "except",
-    "else",
-    "this",
-    "of",
-    "and",
-    "or",
-    "not",
-    "exists",
-    "in",
-    "true",
-    "false",
-    "range",
-    "default",
-    "if_needed",
-    "cache",
-    "if_new",
-    "if_added",
-    "if_replaced",
-    "if_removed",
-    "help",
-    "multivalued",
-];
+/// Whether the lexer turns `s` into a keyword or a facet name.
+fn reserved(s: &str) -> bool {
+    KEYWORDS.iter().any(|(w, _)| *w == s) || FACET_WORDS.iter().any(|(w, _)| *w == s)
+}
 
 fn n(text: impl Into<String>) -> Name {
     Name::new(text, S)
@@ -64,7 +38,7 @@ fn atom() -> impl Strategy<Value = Name> {
             "iff", "elsewhere", "notable", "of_x", "if_needed_x", "true_", "thisx", "e1", "case0",
         ][..])
         .prop_map(n),
-        2 => "[a-z][a-z0-9_]{0,6}".prop_filter("a keyword", |s| !RESERVED.contains(&s.as_str())).prop_map(n),
+        2 => "[a-z][a-z0-9_]{0,6}".prop_filter("a keyword", |s| !reserved(s)).prop_map(n),
     ]
 }
 
@@ -133,17 +107,12 @@ fn operand(lhs: bool) -> impl Strategy<Value = Operand> {
     ];
     (vec(atom(), 0..4), base).prop_map(move |(slots, base)| {
         let base = match base {
-            Operand::Atom(a)
-                if lhs && slots.is_empty() && (a.text == "true" || a.text == "false") =>
-            {
+            Operand::Atom(a) if lhs && slots.is_empty() && (a.text == "true" || a.text == "false") => {
                 Operand::Atom(n(format!("{}_", a.text)))
             }
             other => other,
         };
-        slots
-            .into_iter()
-            .rev()
-            .fold(base, |inner, slot| Operand::Of(slot, Box::new(inner), S))
+        slots.into_iter().rev().fold(base, |inner, slot| Operand::Of(slot, Box::new(inner), S))
     })
 }
 
@@ -151,16 +120,7 @@ fn operand(lhs: bool) -> impl Strategy<Value = Operand> {
 // Conditions
 
 fn cmp_op() -> impl Strategy<Value = CmpOp> {
-    prop::sample::select(
-        &[
-            CmpOp::Eq,
-            CmpOp::Ne,
-            CmpOp::Lt,
-            CmpOp::Le,
-            CmpOp::Gt,
-            CmpOp::Ge,
-        ][..],
-    )
+    prop::sample::select(&[CmpOp::Eq, CmpOp::Ne, CmpOp::Lt, CmpOp::Le, CmpOp::Gt, CmpOp::Ge][..])
 }
 
 fn cond() -> impl Strategy<Value = Cond> {
@@ -193,16 +153,14 @@ fn cond() -> impl Strategy<Value = Cond> {
 fn rule_with(except: BoxedStrategy<Option<Chain>>) -> impl Strategy<Value = Rule> {
     // One rule in three is `if true then ...`, printed as `else CONCL` when it is not first.
     let cond = prop_oneof![1 => Just(Cond::True(S)), 2 => cond()];
-    (cond, term(), prop::option::of(term()), except).prop_map(|(cond, concl, because, except)| {
-        Rule {
-            comments: Vec::new(),
-            cond,
-            concl,
-            because,
-            except,
-            span: S,
-            broken: false,
-        }
+    (cond, term(), prop::option::of(term()), except).prop_map(|(cond, concl, because, except)| Rule {
+        comments: Vec::new(),
+        cond,
+        concl,
+        because,
+        except,
+        span: S,
+        broken: false,
     })
 }
 
@@ -213,9 +171,7 @@ fn chain(depth: u32) -> BoxedStrategy<Chain> {
     } else {
         prop_oneof![2 => Just(None), 1 => chain(depth - 1).prop_map(Some)].boxed()
     };
-    vec(rule_with(except), 1..5)
-        .prop_map(|rules| Chain { rules })
-        .boxed()
+    vec(rule_with(except), 1..5).prop_map(|rules| Chain { rules }).boxed()
 }
 
 /// A chain with at least one path of except chains exactly `depth` deep below it, hung from a
@@ -262,12 +218,7 @@ fn range_spec() -> impl Strategy<Value = RangeSpec> {
 
 fn facet() -> impl Strategy<Value = Facet> {
     let daemon = prop::sample::select(
-        &[
-            DaemonKind::IfNew,
-            DaemonKind::IfAdded,
-            DaemonKind::IfReplaced,
-            DaemonKind::IfRemoved,
-        ][..],
+        &[DaemonKind::IfNew, DaemonKind::IfAdded, DaemonKind::IfReplaced, DaemonKind::IfRemoved][..],
     );
     let kind = prop_oneof![
         3 => range_spec().prop_map(FacetKind::Range),
@@ -278,12 +229,7 @@ fn facet() -> impl Strategy<Value = Facet> {
         2 => (daemon, term()).prop_map(|(k, t)| FacetKind::Daemon(k, t)),
         1 => text().prop_map(FacetKind::Help),
     ];
-    kind.prop_map(|kind| Facet {
-        comments: Vec::new(),
-        kind,
-        keyword: S,
-        span: S,
-    })
+    kind.prop_map(|kind| Facet { comments: Vec::new(), kind, keyword: S, span: S })
 }
 
 fn slot() -> impl Strategy<Value = SlotDecl> {
@@ -310,24 +256,19 @@ fn frame_decl() -> impl Strategy<Value = FrameDecl> {
 fn instance_decl() -> impl Strategy<Value = InstanceDecl> {
     let kind = prop_oneof![Just(InstanceKind::Frame), Just(InstanceKind::Case)];
     let key = prop_oneof![3 => atom(), 1 => var()];
-    (kind, atom(), vec(atom(), 1..4), vec((key, term()), 0..4)).prop_map(
-        |(kind, id, parents, values)| InstanceDecl {
-            comments: Vec::new(),
-            kind,
-            id,
-            parents,
-            values,
-            span: S,
-        },
-    )
+    (kind, atom(), vec(atom(), 1..4), vec((key, term()), 0..4)).prop_map(|(kind, id, parents, values)| InstanceDecl {
+        comments: Vec::new(),
+        kind,
+        id,
+        parents,
+        values,
+        span: S,
+    })
 }
 
-pub fn program() -> impl Strategy<Value = Program> {
+fn program() -> impl Strategy<Value = Program> {
     let item = prop_oneof![2 => frame_decl().prop_map(Item::Frame), 1 => instance_decl().prop_map(Item::Instance)];
-    vec(item, 0..5).prop_map(|items| Program {
-        items,
-        trailing_comments: Vec::new(),
-    })
+    vec(item, 0..5).prop_map(|items| Program { items, trailing_comments: Vec::new() })
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -340,25 +281,13 @@ fn erased(mut p: Program) -> Program {
 
 /// Depth of the deepest except chain (0 for a flat chain), for the coverage check below.
 fn except_depth(chain: &Chain) -> usize {
-    chain
-        .rules
-        .iter()
-        .filter_map(|r| r.except.as_ref())
-        .map(|c| 1 + except_depth(c))
-        .max()
-        .unwrap_or(0)
+    chain.rules.iter().filter_map(|r| r.except.as_ref()).map(|c| 1 + except_depth(c)).max().unwrap_or(0)
 }
 
 /// 2000 cases per property, or `PROPTEST_CASES` when it is set.
 fn config() -> ProptestConfig {
-    let cases = std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(2000);
-    ProptestConfig {
-        failure_persistence: None,
-        ..ProptestConfig::with_cases(cases)
-    }
+    let cases = std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(2000);
+    ProptestConfig { failure_persistence: None, ..ProptestConfig::with_cases(cases) }
 }
 
 proptest! {
@@ -444,4 +373,34 @@ fn known_tricky_trees_round_trip() {
         assert!(diagnostics.is_empty(), "{diagnostics:?}\n{text}");
         assert_eq!(erased(again), erased(tree), "{text}");
     }
+}
+
+/// Comments of a short `else CONCL` rule are printed (above its `else`), not dropped.
+#[test]
+fn comments_of_short_else_rules_are_kept() {
+    let src = "h ako o with s: if_needed if a == b then x\nelse % one\n y\nelse z % two\nelse if true then w\n";
+    let (tree, diagnostics) = parse(src);
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    let text = format_program(&tree);
+    assert!(text.contains("% one") && text.contains("% two"), "{text}");
+    let (again, _) = parse(&text);
+    assert_eq!(format_program(&again), text);
+    assert_eq!(again, parse(&format_program(&again)).0);
+}
+
+/// Runs of more than 64 `not` (through parentheses, which leave no trace in the tree) are printed
+/// with parentheses again, since the parser refuses a longer run.
+#[test]
+fn long_runs_of_not_round_trip() {
+    let mut c = "a(X)".to_string();
+    for _ in 0..3 {
+        c = format!("({}{c})", "not ".repeat(64));
+    }
+    let src = format!("h ako o with s: if_needed if {c} and b == c then x\n");
+    let (tree, diagnostics) = parse(&src);
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    let text = format_program(&tree);
+    let (again, diagnostics) = parse(&text);
+    assert!(diagnostics.is_empty(), "{diagnostics:?}\n{text}");
+    assert_eq!(erased(again), erased(tree));
 }

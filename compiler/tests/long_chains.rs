@@ -9,15 +9,9 @@ fn chain(n: usize) -> String {
         if i > 0 {
             s.push_str("                else\n");
         }
-        s.push_str(&format!(
-            "                if this v == {i} then hit because c{}\n",
-            i + 1
-        ));
+        s.push_str(&format!("                if this v == {i} then hit because c{}\n", i + 1));
     }
-    s.push_str(&format!(
-        "\nframe(last, [x], [v: {}]);\nframe(miss, [x], [v: -1]);\n",
-        n - 1
-    ));
+    s.push_str(&format!("\nframe(last, [x], [v: {}]);\nframe(miss, [x], [v: -1]);\n", n - 1));
     s
 }
 
@@ -29,11 +23,7 @@ fn hundred_thousand_rules_on_a_small_stack() {
             let n = 100_000;
             let src = chain(n);
             let (program, checked) = check_source(&src);
-            assert!(
-                checked.diagnostics.is_empty(),
-                "{:?}",
-                &checked.diagnostics[..1]
-            );
+            assert!(checked.diagnostics.is_empty(), "{:?}", &checked.diagnostics[..1]);
             let formatted = framescript::format::format_program(&program);
             assert!(formatted.lines().count() > 2 * n);
             let interp = Interpreter::new(&checked.kb);

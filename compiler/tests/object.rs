@@ -12,21 +12,11 @@ use std::process::Command;
 
 fn c_array(c: &Column) -> String {
     match c {
-        Column::Codes(v) => format!(
-            "{{{}}}",
-            v.iter()
-                .map(|x| x.to_string())
-                .collect::<Vec<_>>()
-                .join(",")
-        ),
+        Column::Codes(v) => format!("{{{}}}", v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",")),
         Column::Numbers(v) => format!(
             "{{{}}}",
             v.iter()
-                .map(|x| if x.is_nan() {
-                    "NAN".to_string()
-                } else {
-                    format!("{x:?}")
-                })
+                .map(|x| if x.is_nan() { "NAN".to_string() } else { format!("{x:?}") })
                 .collect::<Vec<_>>()
                 .join(",")
         ),
@@ -40,14 +30,7 @@ fn check_file(name: &str, frame_name: &str, slot: &str) {
     std::fs::create_dir_all(&dir).unwrap();
     let (object, header) = (dir.join("rules.o"), dir.join("rules.h"));
     let status = Command::new(env!("CARGO_BIN_EXE_fsc"))
-        .args([
-            "build",
-            source.to_str().unwrap(),
-            "-o",
-            object.to_str().unwrap(),
-            "--header",
-            header.to_str().unwrap(),
-        ])
+        .args(["build", source.to_str().unwrap(), "-o", object.to_str().unwrap(), "--header", header.to_str().unwrap()])
         .status()
         .unwrap();
     assert!(status.success());
@@ -71,18 +54,10 @@ fn check_file(name: &str, frame_name: &str, slot: &str) {
     let (batch, one) = framescript::object::symbols(kb, &d);
     let mut c = String::from("#include <math.h>\n#include <stdio.h>\n#include \"rules.h\"\n");
     for (k, col) in columns.iter().enumerate() {
-        let ty = if matches!(col, Column::Codes(_)) {
-            "uint8_t"
-        } else {
-            "double"
-        };
+        let ty = if matches!(col, Column::Codes(_)) { "uint8_t" } else { "double" };
         let _ = writeln!(c, "static const {ty} col{k}[{rows}] = {};", c_array(col));
     }
-    let _ = writeln!(
-        c,
-        "static const uint8_t expected[{rows}] = {};",
-        c_array(&Column::Codes(expected))
-    );
+    let _ = writeln!(c, "static const uint8_t expected[{rows}] = {};", c_array(&Column::Codes(expected)));
     let bases: Vec<String> = (0..columns.len()).map(|k| format!("col{k}")).collect();
     let _ = writeln!(
         c,
@@ -116,11 +91,7 @@ fn check_file(name: &str, frame_name: &str, slot: &str) {
         ])
         .output()
         .expect("a C compiler (cc) is needed for this test");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let run = Command::new(&exe).output().unwrap();
     let stdout = String::from_utf8_lossy(&run.stdout);
     assert!(run.status.success(), "{stdout}");

@@ -10,11 +10,7 @@ fn render(path: &std::path::Path) -> String {
     let name = format!("golden/{}", path.file_name().unwrap().to_string_lossy());
     let file = SourceFile::new(name, text.clone());
     let (_, checked) = check_source(&text);
-    assert!(
-        !checked.diagnostics.is_empty(),
-        "{} gives no diagnostic",
-        path.display()
-    );
+    assert!(!checked.diagnostics.is_empty(), "{} gives no diagnostic", path.display());
     file.render_all(&checked.diagnostics, false)
 }
 
@@ -31,18 +27,10 @@ fn valid_files_check_cleanly_and_format_canonically() {
         let text = std::fs::read_to_string(path).unwrap();
         let (program, checked) = check_source(&text);
         let file = SourceFile::new(path.display().to_string(), text.clone());
-        assert!(
-            checked.diagnostics.is_empty(),
-            "{}",
-            file.render_all(&checked.diagnostics, false)
-        );
+        assert!(checked.diagnostics.is_empty(), "{}", file.render_all(&checked.diagnostics, false));
         let formatted = format_program(&program);
         let (again, _) = check_source(&formatted);
-        assert_eq!(
-            format_program(&again),
-            formatted,
-            "formatting is idempotent"
-        );
+        assert_eq!(format_program(&again), formatted, "formatting is idempotent");
         insta::assert_snapshot!(formatted);
     });
 }
@@ -55,15 +43,8 @@ fn there_are_at_least_25_distinct_diagnostics() {
         let text = std::fs::read_to_string(&path).unwrap();
         let (_, checked) = check_source(&text);
         for d in checked.diagnostics {
-            codes.insert((
-                d.code,
-                d.message.split('`').next().unwrap_or_default().to_string(),
-            ));
+            codes.insert((d.code, d.message.split('`').next().unwrap_or_default().to_string()));
         }
     }
-    assert!(
-        codes.len() >= 25,
-        "only {} distinct diagnostics: {codes:?}",
-        codes.len()
-    );
+    assert!(codes.len() >= 25, "only {} distinct diagnostics: {codes:?}", codes.len());
 }

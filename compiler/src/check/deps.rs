@@ -16,21 +16,13 @@ impl Checker<'_> {
             }
         }
         let index = |f: FrameId, name: &str, kb: &crate::kb::KnowledgeBase| {
-            nodes
-                .iter()
-                .position(|&(nf, i)| nf == f && kb.frames[nf].slots[i].name == name)
+            nodes.iter().position(|&(nf, i)| nf == f && kb.frames[nf].slots[i].name == name)
         };
         let edges: Vec<Vec<usize>> = nodes
             .iter()
             .map(|&(f, i)| {
-                let rule = self.kb.frames[f].slots[i]
-                    .rule
-                    .as_ref()
-                    .expect("nodes have rules");
-                rule.reads
-                    .iter()
-                    .filter_map(|(rf, name)| index(*rf, name, &self.kb))
-                    .collect()
+                let rule = self.kb.frames[f].slots[i].rule.as_ref().expect("nodes have rules");
+                rule.reads.iter().filter_map(|(rf, name)| index(*rf, name, &self.kb)).collect()
             })
             .collect();
         #[derive(Clone, Copy, PartialEq)]
@@ -72,18 +64,19 @@ impl Checker<'_> {
         for cycle in found {
             let name = |n: usize| {
                 let (f, i) = nodes[n];
-                format!(
-                    "{}.{}",
-                    self.kb.frames[f].name, self.kb.frames[f].slots[i].name
-                )
+                format!("{}.{}", self.kb.frames[f].name, self.kb.frames[f].slots[i].name)
             };
             let mut path: Vec<String> = cycle.iter().map(|&n| name(n)).collect();
             path.push(name(cycle[0]));
             let (f, i) = nodes[cycle[0]];
             let span = self.kb.frames[f].slots[i].span;
-            let mut d = Diagnostic::error("E0240", format!("slots decided by rules depend on each other in a cycle: {}", path.join(" -> ")), span)
-                .with_label("deciding this slot needs its own value")
-                .with_help("break the cycle: one of these slots must not read the next one in its `if_needed` rules");
+            let mut d = Diagnostic::error(
+                "E0240",
+                format!("slots decided by rules depend on each other in a cycle: {}", path.join(" -> ")),
+                span,
+            )
+            .with_label("deciding this slot needs its own value")
+            .with_help("break the cycle: one of these slots must not read the next one in its `if_needed` rules");
             for &n in &cycle[1..] {
                 let (g, j) = nodes[n];
                 d = d.with_secondary(self.kb.frames[g].slots[j].span, "part of the cycle");

@@ -23,9 +23,7 @@ impl Checker<'_> {
         self.report(
             Diagnostic::error("E0200", format!("unknown frame `{}`", name.text), name.span)
                 .with_label(format!("no generic frame of this name ({what})"))
-                .with_help_opt(
-                    help.or_else(|| Some(format!("declare it: `{} ako {ROOT_FRAME};`", name.text))),
-                ),
+                .with_help_opt(help.or_else(|| Some(format!("declare it: `{} ako {ROOT_FRAME};`", name.text)))),
         );
         None
     }
@@ -45,23 +43,25 @@ impl Checker<'_> {
             let Item::Frame(f) = item else { continue };
             if f.name.text == ROOT_FRAME {
                 self.report(
-                    Diagnostic::error("E0201", format!("`{ROOT_FRAME}` is the root frame and cannot be declared"), f.name.span)
-                        .with_label("declared here")
-                        .with_help(format!("give the frame another name; every frame already descends from `{ROOT_FRAME}`")),
+                    Diagnostic::error(
+                        "E0201",
+                        format!("`{ROOT_FRAME}` is the root frame and cannot be declared"),
+                        f.name.span,
+                    )
+                    .with_label("declared here")
+                    .with_help(format!(
+                        "give the frame another name; every frame already descends from `{ROOT_FRAME}`"
+                    )),
                 );
                 continue;
             }
             if let Some(&first) = self.kb.frame_ids.get(&f.name.text) {
                 let first_span = self.kb.frames[first].span;
                 self.report(
-                    Diagnostic::error(
-                        "E0201",
-                        format!("frame `{}` is declared twice", f.name.text),
-                        f.name.span,
-                    )
-                    .with_label("declared again here")
-                    .with_secondary(first_span, "first declared here")
-                    .with_help("merge the two declarations or rename one"),
+                    Diagnostic::error("E0201", format!("frame `{}` is declared twice", f.name.text), f.name.span)
+                        .with_label("declared again here")
+                        .with_secondary(first_span, "first declared here")
+                        .with_help("merge the two declarations or rename one"),
                 );
                 continue;
             }
@@ -82,13 +82,9 @@ impl Checker<'_> {
                 if let Some(pid) = self.resolve_frame(p, "a parent") {
                     if parents.contains(&pid) {
                         self.report(
-                            Diagnostic::warning(
-                                "W0302",
-                                format!("parent `{}` is listed twice", p.text),
-                                p.span,
-                            )
-                            .with_label("listed again here")
-                            .with_help("remove the repetition"),
+                            Diagnostic::warning("W0302", format!("parent `{}` is listed twice", p.text), p.span)
+                                .with_label("listed again here")
+                                .with_help("remove the repetition"),
                         );
                     } else {
                         parents.push(pid);
@@ -97,12 +93,7 @@ impl Checker<'_> {
             }
             self.kb.frames[*id].parents = parents;
         }
-        self.break_inheritance_cycles(
-            &decls
-                .iter()
-                .map(|(id, f)| (*id, f.span))
-                .collect::<Vec<_>>(),
-        );
+        self.break_inheritance_cycles(&decls.iter().map(|(id, f)| (*id, f.span)).collect::<Vec<_>>());
         for id in 0..self.kb.frames.len() {
             let ancestry = self.ancestry(id);
             self.kb.frames[id].ancestry = ancestry;
@@ -142,10 +133,8 @@ impl Checker<'_> {
                     }
                     Mark::Open => {
                         let from = stack.iter().position(|(g, _)| *g == p).unwrap_or(0);
-                        let mut path: Vec<&str> = stack[from..]
-                            .iter()
-                            .map(|(g, _)| self.kb.frames[*g].name.as_str())
-                            .collect();
+                        let mut path: Vec<&str> =
+                            stack[from..].iter().map(|(g, _)| self.kb.frames[*g].name.as_str()).collect();
                         path.push(&self.kb.frames[p].name);
                         let msg = format!("inheritance cycle: {}", path.join(" ako "));
                         let span = self.kb.frames[f].span;
@@ -202,10 +191,7 @@ impl Checker<'_> {
                     self.report(
                         Diagnostic::error(
                             "E0203",
-                            format!(
-                                "slot `{}` is declared twice in `{}`",
-                                decl.name.text, f.name.text
-                            ),
+                            format!("slot `{}` is declared twice in `{}`", decl.name.text, f.name.text),
                             decl.name.span,
                         )
                         .with_label("declared again here")
@@ -237,13 +223,9 @@ impl Checker<'_> {
         for p in &decl.params {
             if slot.params.iter().any(|(v, _)| *v == p.var.text) {
                 self.report(
-                    Diagnostic::error(
-                        "E0271",
-                        format!("parameter `{}` is declared twice", p.var.text),
-                        p.var.span,
-                    )
-                    .with_label("repeated here")
-                    .with_help("give each parameter its own name"),
+                    Diagnostic::error("E0271", format!("parameter `{}` is declared twice", p.var.text), p.var.span)
+                        .with_label("repeated here")
+                        .with_help("give each parameter its own name"),
                 );
                 continue;
             }
@@ -269,10 +251,7 @@ impl Checker<'_> {
                 self.report(
                     Diagnostic::error(
                         "E0205",
-                        format!(
-                            "facet `{word}` is given twice for slot `{}`",
-                            decl.name.text
-                        ),
+                        format!("facet `{word}` is given twice for slot `{}`", decl.name.text),
                         facet.keyword,
                     )
                     .with_label("given again here")
@@ -293,10 +272,7 @@ impl Checker<'_> {
                         slot.rdr_slots = rdr.flatten();
                     }
                 }
-                FacetKind::Default(_)
-                | FacetKind::IfNeeded(_)
-                | FacetKind::Unknown(_)
-                | FacetKind::Error => {}
+                FacetKind::Default(_) | FacetKind::IfNeeded(_) | FacetKind::Unknown(_) | FacetKind::Error => {}
             }
         }
         // `default` is checked once the range is known, whatever the order of the facets.
@@ -307,23 +283,13 @@ impl Checker<'_> {
                 }
             }
         }
-        let has_rule = decl
-            .facets
-            .iter()
-            .any(|f| matches!(f.kind, FacetKind::IfNeeded(_)));
+        let has_rule = decl.facets.iter().any(|f| matches!(f.kind, FacetKind::IfNeeded(_)));
         if slot.cache && !has_rule {
-            if let Some(f) = decl
-                .facets
-                .iter()
-                .find(|f| matches!(f.kind, FacetKind::Cache(_)))
-            {
+            if let Some(f) = decl.facets.iter().find(|f| matches!(f.kind, FacetKind::Cache(_))) {
                 self.report(
                     Diagnostic::warning(
                         "W0301",
-                        format!(
-                            "`cache true` on slot `{}`, which has no `if_needed`",
-                            decl.name.text
-                        ),
+                        format!("`cache true` on slot `{}`, which has no `if_needed`", decl.name.text),
                         f.span,
                     )
                     .with_label("nothing is computed, so nothing is cached")
@@ -341,13 +307,9 @@ impl Checker<'_> {
                 for v in values {
                     if out.contains(&v.text) {
                         self.report(
-                            Diagnostic::error(
-                                "E0207",
-                                format!("`{}` is listed twice in the range", v.text),
-                                v.span,
-                            )
-                            .with_label("repeated here")
-                            .with_help("list each value once"),
+                            Diagnostic::error("E0207", format!("`{}` is listed twice in the range", v.text), v.span)
+                                .with_label("repeated here")
+                                .with_help("list each value once"),
                         );
                     } else {
                         out.push(v.text.clone());
@@ -360,21 +322,16 @@ impl Checker<'_> {
             RangeSpec::Interval { lo, hi, span } => {
                 if lo > hi {
                     self.report(
-                        Diagnostic::error(
-                            "E0206",
-                            format!("empty range: {lo} is greater than {hi}"),
-                            *span,
-                        )
-                        .with_label("no number lies in this range")
-                        .with_help(format!("write `{hi} .. {lo}`")),
+                        Diagnostic::error("E0206", format!("empty range: {lo} is greater than {hi}"), *span)
+                            .with_label("no number lies in this range")
+                            .with_help(format!("write `{hi} .. {lo}`")),
                     );
                 }
                 Range::Interval(*lo, *hi)
             }
-            RangeSpec::Frame(name) => self
-                .resolve_frame(name, "the range of a slot")
-                .map(Range::Frame)
-                .unwrap_or(Range::Any),
+            RangeSpec::Frame(name) => {
+                self.resolve_frame(name, "the range of a slot").map(Range::Frame).unwrap_or(Range::Any)
+            }
         }
     }
 
@@ -409,22 +366,11 @@ impl Checker<'_> {
         let Some(b) = builtin(&name.text) else {
             let help = did_you_mean(&name.text, BUILTINS.iter().map(|b| b.name));
             self.report(
-                Diagnostic::error(
-                    "E0260",
-                    format!("unknown built-in `{}`", name.text),
-                    name.span,
-                )
-                .with_label("no built-in of this name")
-                .with_help(help.unwrap_or_else(|| {
-                    format!(
-                        "the built-ins are {}",
-                        BUILTINS
-                            .iter()
-                            .map(|b| b.name)
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    )
-                })),
+                Diagnostic::error("E0260", format!("unknown built-in `{}`", name.text), name.span)
+                    .with_label("no built-in of this name")
+                    .with_help(help.unwrap_or_else(|| {
+                        format!("the built-ins are {}", BUILTINS.iter().map(|b| b.name).collect::<Vec<_>>().join(", "))
+                    })),
             );
             return None;
         };
@@ -448,13 +394,9 @@ impl Checker<'_> {
         };
         let Term::List(items, _) = arg else {
             self.report(
-                Diagnostic::error(
-                    "E0261",
-                    "`rdr_frame` takes a list of slot names",
-                    arg.span(),
-                )
-                .with_label("not a list")
-                .with_help(format!("write `rdr_frame([{}])`", decl.name.text)),
+                Diagnostic::error("E0261", "`rdr_frame` takes a list of slot names", arg.span())
+                    .with_label("not a list")
+                    .with_help(format!("write `rdr_frame([{}])`", decl.name.text)),
             );
             return Some(None);
         };
@@ -479,10 +421,7 @@ impl Checker<'_> {
                 self.report(
                     Diagnostic::error(
                         "E0261",
-                        format!(
-                            "`rdr_frame` names `{}`, which is no slot of `{}`",
-                            n.text, self.kb.frames[frame].name
-                        ),
+                        format!("`rdr_frame` names `{}`, which is no slot of `{}`", n.text, self.kb.frames[frame].name),
                         n.span,
                     )
                     .with_label("unknown slot")
@@ -515,8 +454,7 @@ impl Checker<'_> {
     /// Checks a value given for a slot (an instance value or a default) against its range.
     pub(crate) fn value(&mut self, t: &Term, slot: &Slot, what: &str) -> Option<Value> {
         if let (Term::List(items, _), true) = (t, slot.multivalued) {
-            let values: Option<Vec<Value>> =
-                items.iter().map(|i| self.value(i, slot, what)).collect();
+            let values: Option<Vec<Value>> = items.iter().map(|i| self.value(i, slot, what)).collect();
             return values.map(Value::List);
         }
         let help_text = slot.help.clone();
@@ -545,12 +483,7 @@ impl Checker<'_> {
             }
             (Range::Enum(values), other) => outside(
                 self,
-                format!(
-                    "slot `{}` holds one of [{}], not {}",
-                    slot.name,
-                    values.join(", "),
-                    describe(other)
-                ),
+                format!("slot `{}` holds one of [{}], not {}", slot.name, values.join(", "), describe(other)),
                 format!("{what} must be one of [{}]", values.join(", ")),
                 None,
             ),
@@ -558,15 +491,9 @@ impl Checker<'_> {
                 if let Range::Integer = slot.range {
                     if n.fract() != 0.0 {
                         self.report(
-                            Diagnostic::error(
-                                "E0214",
-                                format!("slot `{}` holds integers, not {n}", slot.name),
-                                *span,
-                            )
-                            .with_label("not an integer")
-                            .with_help_opt(
-                                help_text.or_else(|| Some(format!("write {}", n.round()))),
-                            ),
+                            Diagnostic::error("E0214", format!("slot `{}` holds integers, not {n}", slot.name), *span)
+                                .with_label("not an integer")
+                                .with_help_opt(help_text.or_else(|| Some(format!("write {}", n.round())))),
                         );
                         return None;
                     }
@@ -576,17 +503,11 @@ impl Checker<'_> {
                         self.report(
                             Diagnostic::error(
                                 "E0213",
-                                format!(
-                                    "{n} is outside the range {lo} .. {hi} of slot `{}`",
-                                    slot.name
-                                ),
+                                format!("{n} is outside the range {lo} .. {hi} of slot `{}`", slot.name),
                                 *span,
                             )
                             .with_label(format!("must lie in {lo} .. {hi}"))
-                            .with_help_opt(
-                                help_text
-                                    .or_else(|| Some(format!("give a number from {lo} to {hi}"))),
-                            ),
+                            .with_help_opt(help_text.or_else(|| Some(format!("give a number from {lo} to {hi}")))),
                         );
                         return None;
                     }
@@ -597,11 +518,7 @@ impl Checker<'_> {
                 self.report(
                     Diagnostic::error(
                         "E0212",
-                        format!(
-                            "slot `{}` holds numbers, not {}",
-                            slot.name,
-                            describe(other)
-                        ),
+                        format!("slot `{}` holds numbers, not {}", slot.name, describe(other)),
                         other.span(),
                     )
                     .with_label(format!("{what} must be a number"))
@@ -617,35 +534,24 @@ impl Checker<'_> {
                         self.report(
                             Diagnostic::error(
                                 "E0215",
-                                format!(
-                                    "`{}` is not an instance of `{}`",
-                                    a.text, self.kb.frames[frame].name
-                                ),
+                                format!("`{}` is not an instance of `{}`", a.text, self.kb.frames[frame].name),
                                 a.span,
                             )
-                            .with_label(format!(
-                                "slot `{}` refers to a `{}`",
-                                slot.name, self.kb.frames[frame].name
-                            ))
+                            .with_label(format!("slot `{}` refers to a `{}`", slot.name, self.kb.frames[frame].name))
                             .with_help_opt(help_text),
                         );
                         None
                     }
                     None => {
-                        let names: Vec<&str> =
-                            self.kb.instance_ids.keys().map(String::as_str).collect();
+                        let names: Vec<&str> = self.kb.instance_ids.keys().map(String::as_str).collect();
                         let help = did_you_mean(&a.text, names);
                         self.report(
-                            Diagnostic::error(
-                                "E0215",
-                                format!("no instance named `{}`", a.text),
-                                a.span,
-                            )
-                            .with_label(format!(
-                                "slot `{}` refers to an instance of `{}`",
-                                slot.name, self.kb.frames[frame].name
-                            ))
-                            .with_help_opt(help.or(help_text)),
+                            Diagnostic::error("E0215", format!("no instance named `{}`", a.text), a.span)
+                                .with_label(format!(
+                                    "slot `{}` refers to an instance of `{}`",
+                                    slot.name, self.kb.frames[frame].name
+                                ))
+                                .with_help_opt(help.or(help_text)),
                         );
                         None
                     }
@@ -656,11 +562,7 @@ impl Checker<'_> {
                 self.report(
                     Diagnostic::error(
                         "E0215",
-                        format!(
-                            "slot `{}` refers to an instance of `{name}`, not {}",
-                            slot.name,
-                            describe(other)
-                        ),
+                        format!("slot `{}` refers to an instance of `{name}`, not {}", slot.name, describe(other)),
                         other.span(),
                     )
                     .with_label("not an instance name")

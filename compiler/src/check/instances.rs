@@ -18,20 +18,14 @@ impl Checker<'_> {
             if let Some(&first) = self.kb.instance_ids.get(&i.id.text) {
                 let first_span = self.kb.instances[first].span;
                 self.report(
-                    Diagnostic::error(
-                        "E0250",
-                        format!("instance `{}` is declared twice", i.id.text),
-                        i.id.span,
-                    )
-                    .with_label("declared again here")
-                    .with_secondary(first_span, "first declared here")
-                    .with_help("give each instance its own name"),
+                    Diagnostic::error("E0250", format!("instance `{}` is declared twice", i.id.text), i.id.span)
+                        .with_label("declared again here")
+                        .with_secondary(first_span, "first declared here")
+                        .with_help("give each instance its own name"),
                 );
                 continue;
             }
-            self.kb
-                .instance_ids
-                .insert(i.id.text.clone(), self.kb.instances.len());
+            self.kb.instance_ids.insert(i.id.text.clone(), self.kb.instances.len());
             self.kb.instances.push(Instance {
                 name: i.id.text.clone(),
                 frames: Vec::new(),
@@ -51,23 +45,12 @@ impl Checker<'_> {
                     frames.push(f);
                 }
             }
-            let mut instance = Instance {
-                name: decl.id.text.clone(),
-                frames,
-                values: Vec::new(),
-                span: decl.id.span,
-            };
-            if decl.kind == InstanceKind::Case
-                && self.kb.cases.iter().any(|c| c.name == decl.id.text)
-            {
+            let mut instance = Instance { name: decl.id.text.clone(), frames, values: Vec::new(), span: decl.id.span };
+            if decl.kind == InstanceKind::Case && self.kb.cases.iter().any(|c| c.name == decl.id.text) {
                 self.report(
-                    Diagnostic::error(
-                        "E0250",
-                        format!("case `{}` is declared twice", decl.id.text),
-                        decl.id.span,
-                    )
-                    .with_label("declared again here")
-                    .with_help("give each cornerstone case its own name"),
+                    Diagnostic::error("E0250", format!("case `{}` is declared twice", decl.id.text), decl.id.span)
+                        .with_label("declared again here")
+                        .with_help("give each cornerstone case its own name"),
                 );
                 continue;
             }
@@ -75,14 +58,10 @@ impl Checker<'_> {
                 if let Some((first, _)) = decl.values.iter().find(|(k, _)| k.text == key.text) {
                     if first.span != key.span {
                         self.report(
-                            Diagnostic::error(
-                                "E0252",
-                                format!("slot `{}` is given twice", key.text),
-                                key.span,
-                            )
-                            .with_label("given again here")
-                            .with_secondary(first.span, "first given here")
-                            .with_help("keep one value"),
+                            Diagnostic::error("E0252", format!("slot `{}` is given twice", key.text), key.span)
+                                .with_label("given again here")
+                                .with_secondary(first.span, "first given here")
+                                .with_help("keep one value"),
                         );
                         continue;
                     }
@@ -93,19 +72,10 @@ impl Checker<'_> {
                 let Some((_, slot)) = self.kb.instance_slot(&instance, &key.text) else {
                     let mut names = Vec::new();
                     for &f in &instance.frames {
-                        names.extend(
-                            self.kb
-                                .visible_slots(f)
-                                .into_iter()
-                                .map(|(_, s)| s.name.clone()),
-                        );
+                        names.extend(self.kb.visible_slots(f).into_iter().map(|(_, s)| s.name.clone()));
                     }
                     let help = did_you_mean(&key.text, names.iter().map(String::as_str));
-                    let frames: Vec<&str> = instance
-                        .frames
-                        .iter()
-                        .map(|&f| self.kb.frames[f].name.as_str())
-                        .collect();
+                    let frames: Vec<&str> = instance.frames.iter().map(|&f| self.kb.frames[f].name.as_str()).collect();
                     self.report(
                         Diagnostic::error(
                             "E0210",

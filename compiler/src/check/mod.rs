@@ -45,11 +45,7 @@ pub fn check(program: &Program) -> Checked {
 
 /// `prior_errors`: the parser already found errors, so lints would only add noise.
 fn check_program(program: &Program, prior_errors: bool) -> Checked {
-    let mut checker = Checker {
-        program,
-        kb: KnowledgeBase::default(),
-        diagnostics: Vec::new(),
-    };
+    let mut checker = Checker { program, kb: KnowledgeBase::default(), diagnostics: Vec::new() };
     checker.declare_frames();
     checker.declare_instances();
     checker.declare_slots();
@@ -63,10 +59,7 @@ fn check_program(program: &Program, prior_errors: bool) -> Checked {
     let mut diagnostics = checker.diagnostics;
     diagnostics.sort_by_key(|d| (d.span.start, d.span.end, d.code));
     diagnostics.dedup();
-    Checked {
-        kb: checker.kb,
-        diagnostics,
-    }
+    Checked { kb: checker.kb, diagnostics }
 }
 
 /// Parses and checks a text: syntax errors and checker findings together.

@@ -52,12 +52,7 @@ impl Checker<'_> {
     }
 }
 
-fn unreachable_rules(
-    kb: &KnowledgeBase,
-    frame: FrameId,
-    rules: &RuleSet,
-    out: &mut Vec<(String, crate::span::Span)>,
-) {
+fn unreachable_rules(kb: &KnowledgeBase, frame: FrameId, rules: &RuleSet, out: &mut Vec<(String, crate::span::Span)>) {
     let mut domains = Domains::default();
     collect_chain(&rules.chain, &mut domains);
     for (name, values) in domains.slots.iter_mut() {
@@ -103,11 +98,7 @@ fn unreachable_rules(
     let slot_text = if names.is_empty() {
         "the conditions".to_string()
     } else {
-        names
-            .iter()
-            .map(|n| format!("`{n}`"))
-            .collect::<Vec<_>>()
-            .join(", ")
+        names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
     };
     while let Some((chain, mut live)) = stack.pop() {
         for rule in &chain.rules {
@@ -115,10 +106,7 @@ fn unreachable_rules(
             if work > MAX_WORK {
                 return;
             }
-            let holds: Vec<bool> = worlds
-                .iter()
-                .map(|w| eval(&rule.cond, w, &domains))
-                .collect();
+            let holds: Vec<bool> = worlds.iter().map(|w| eval(&rule.cond, w, &domains)).collect();
             let reach: Vec<bool> = live.iter().zip(&holds).map(|(l, h)| *l && *h).collect();
             if !reach.iter().any(|r| *r) && live.iter().any(|l| *l) {
                 out.push((slot_text.clone(), rules.rules[rule.id].span));
@@ -200,10 +188,7 @@ fn collect(c: &Cond, d: &mut Domains) {
         }
         Cond::InInterval(o, lo, hi) if this_slot(o).is_some() => {
             note(o, d);
-            d.numbers
-                .entry(this_slot(o).unwrap_or_default().to_string())
-                .or_default()
-                .extend([*lo, *hi]);
+            d.numbers.entry(this_slot(o).unwrap_or_default().to_string()).or_default().extend([*lo, *hi]);
         }
         other => {
             let key = format!("{other:?}");
@@ -238,16 +223,12 @@ fn eval(c: &Cond, w: &World, d: &Domains) -> bool {
             (Some(a), Some(b)) => a.compare(*op, b),
             _ => false,
         },
-        Cond::InList(o, vs) if this_slot(o).is_some() => value(o, w).is_some_and(|v| {
-            vs.iter()
-                .any(|x| v.compare(crate::syntax::ast::CmpOp::Eq, x))
-        }),
+        Cond::InList(o, vs) if this_slot(o).is_some() => {
+            value(o, w).is_some_and(|v| vs.iter().any(|x| v.compare(crate::syntax::ast::CmpOp::Eq, x)))
+        }
         Cond::InInterval(o, lo, hi) if this_slot(o).is_some() => {
             matches!(value(o, w), Some(Value::Number(n)) if n >= lo && n <= hi)
         }
-        other => d
-            .opaque_nodes
-            .get(&(other as *const Cond as usize))
-            .is_some_and(|&i| w.opaque[i]),
+        other => d.opaque_nodes.get(&(other as *const Cond as usize)).is_some_and(|&i| w.opaque[i]),
     }
 }

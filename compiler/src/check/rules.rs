@@ -34,11 +34,7 @@ struct Scope {
 
 impl Scope {
     fn lookup(&self, name: &str) -> Option<(kb::VarId, FrameId)> {
-        self.vars
-            .iter()
-            .rev()
-            .find(|(n, _, _)| n == name)
-            .map(|(_, id, f)| (*id, *f))
+        self.vars.iter().rev().find(|(n, _, _)| n == name).map(|(_, id, f)| (*id, *f))
     }
 }
 
@@ -60,11 +56,7 @@ impl Checker<'_> {
                 continue;
             }
             for decl in &f.slots {
-                let Some(index) = self.kb.frames[frame]
-                    .slots
-                    .iter()
-                    .position(|s| s.span == decl.name.span)
-                else {
+                let Some(index) = self.kb.frames[frame].slots.iter().position(|s| s.span == decl.name.span) else {
                     continue;
                 };
                 let Some(chain) = decl.facets.iter().find_map(|fc| match &fc.kind {
@@ -74,12 +66,7 @@ impl Checker<'_> {
                     continue;
                 };
                 let slot = self.kb.frames[frame].slots[index].clone();
-                let mut scope = Scope {
-                    vars: Vec::new(),
-                    next: 0,
-                    frame,
-                    reads: Vec::new(),
-                };
+                let mut scope = Scope { vars: Vec::new(), next: 0, frame, reads: Vec::new() };
                 for (name, pf) in &slot.params {
                     let id = scope.next;
                     scope.next += 1;
@@ -90,12 +77,8 @@ impl Checker<'_> {
                 let mut reads = scope.reads;
                 reads.sort();
                 reads.dedup();
-                self.kb.frames[frame].slots[index].rule = Some(RuleSet {
-                    chain: resolved,
-                    vars: scope.next,
-                    rules: infos,
-                    reads,
-                });
+                self.kb.frames[frame].slots[index].rule =
+                    Some(RuleSet { chain: resolved, vars: scope.next, rules: infos, reads });
             }
         }
     }
@@ -129,26 +112,14 @@ impl Checker<'_> {
                 continue;
             }
             let depth = scope.vars.len();
-            let cond = self
-                .cond(&rule.cond, scope, true)
-                .unwrap_or(kb::Cond::False);
-            let concl = self
-                .conclusion(&rule.concl, slot, scope)
-                .unwrap_or(Concl::Value(Value::Atom("?".into())));
+            let cond = self.cond(&rule.cond, scope, true).unwrap_or(kb::Cond::False);
+            let concl = self.conclusion(&rule.concl, slot, scope).unwrap_or(Concl::Value(Value::Atom("?".into())));
             if let Some(b) = &rule.because {
                 self.check_vars_bound(b, scope);
             }
             scope.vars.truncate(depth);
-            let except = rule
-                .except
-                .as_ref()
-                .map(|c| self.chain(c, slot, scope, infos));
-            rules.push(kb::Rule {
-                id,
-                cond,
-                concl,
-                except,
-            });
+            let except = rule.except.as_ref().map(|c| self.chain(c, slot, scope, infos));
+            rules.push(kb::Rule { id, cond, concl, except });
         }
         kb::Chain { rules }
     }
@@ -166,8 +137,9 @@ impl Checker<'_> {
     }
 
     fn unknown_var(&mut self, v: &ast::Name, scope: &Scope) {
-        let help = did_you_mean(&v.text, scope.vars.iter().map(|(n, _, _)| n.as_str()))
-            .unwrap_or_else(|| format!("bind it with `exists FRAME({}) and ...`, or declare it as a parameter of the slot", v.text));
+        let help = did_you_mean(&v.text, scope.vars.iter().map(|(n, _, _)| n.as_str())).unwrap_or_else(|| {
+            format!("bind it with `exists FRAME({}) and ...`, or declare it as a parameter of the slot", v.text)
+        });
         self.report(
             Diagnostic::error("E0230", format!("unknown variable `{}`", v.text), v.span)
                 .with_label("not bound here")
@@ -213,11 +185,7 @@ impl Checker<'_> {
                         for item in items {
                             let rhs = self.const_operand(item)?;
                             if let kb::Cond::Cmp(_, _, Operand::Const(v)) = self.comparison(
-                                Typed {
-                                    op: o.op.clone(),
-                                    ty: o.ty.clone(),
-                                    span: o.span,
-                                },
+                                Typed { op: o.op.clone(), ty: o.ty.clone(), span: o.span },
                                 CmpOp::Eq,
                                 rhs,
                                 *span,
@@ -230,9 +198,15 @@ impl Checker<'_> {
                     InSet::Interval { lo, hi } => {
                         if !self.numeric(&o.ty) {
                             self.report(
-                                Diagnostic::error("E0221", format!("`in {lo} .. {hi}` needs a number, but {} is not numeric", what(&o.ty)), o.span)
-                                    .with_label("not a number")
-                                    .with_help("an interval test needs a slot whose range is `number`, `integer` or `LO .. HI`"),
+                                Diagnostic::error(
+                                    "E0221",
+                                    format!("`in {lo} .. {hi}` needs a number, but {} is not numeric", what(&o.ty)),
+                                    o.span,
+                                )
+                                .with_label("not a number")
+                                .with_help(
+                                    "an interval test needs a slot whose range is `number`, `integer` or `LO .. HI`",
+                                ),
                             );
                             return None;
                         }
@@ -240,19 +214,13 @@ impl Checker<'_> {
                     }
                 }
             }
-            ast::Cond::Exists {
-                frame, var, body, ..
-            } => {
+            ast::Cond::Exists { frame, var, body, .. } => {
                 let f = self.resolve_frame(frame, "`exists` ranges over its instances")?;
                 if scope.lookup(&var.text).is_some() {
                     self.report(
-                        Diagnostic::error(
-                            "E0234",
-                            format!("variable `{}` is already bound", var.text),
-                            var.span,
-                        )
-                        .with_label("bound again here")
-                        .with_help("use a new variable name"),
+                        Diagnostic::error("E0234", format!("variable `{}` is already bound", var.text), var.span)
+                            .with_label("bound again here")
+                            .with_help("use a new variable name"),
                     );
                     return None;
                 }
@@ -281,9 +249,7 @@ impl Checker<'_> {
                     .kb
                     .visible_slots(vf)
                     .into_iter()
-                    .filter(
-                        |(_, s)| matches!(&s.range, Range::Enum(vs) if vs.contains(&functor.text)),
-                    )
+                    .filter(|(_, s)| matches!(&s.range, Range::Enum(vs) if vs.contains(&functor.text)))
                     .map(|(f, s)| (f, s.name.clone()))
                     .collect();
                 match holders.len() {
@@ -297,15 +263,13 @@ impl Checker<'_> {
                         )
                     }
                     0 => {
-                        let mut candidates: Vec<String> =
-                            self.kb.frames.iter().map(|f| f.name.clone()).collect();
+                        let mut candidates: Vec<String> = self.kb.frames.iter().map(|f| f.name.clone()).collect();
                         for (_, s) in self.kb.visible_slots(vf) {
                             if let Range::Enum(vs) = &s.range {
                                 candidates.extend(vs.iter().cloned());
                             }
                         }
-                        let help =
-                            did_you_mean(&functor.text, candidates.iter().map(String::as_str));
+                        let help = did_you_mean(&functor.text, candidates.iter().map(String::as_str));
                         self.report(
                             Diagnostic::error(
                                 "E0231",
@@ -324,8 +288,7 @@ impl Checker<'_> {
                         return None;
                     }
                     _ => {
-                        let names: Vec<String> =
-                            holders.iter().map(|(_, s)| format!("`{s}`")).collect();
+                        let names: Vec<String> = holders.iter().map(|(_, s)| format!("`{s}`")).collect();
                         self.report(
                             Diagnostic::error(
                                 "E0232",
@@ -358,12 +321,7 @@ impl Checker<'_> {
         out
     }
 
-    fn slot_of_frame(
-        &mut self,
-        frame: FrameId,
-        name: &ast::Name,
-        scope: &mut Scope,
-    ) -> Option<kb::Slot> {
+    fn slot_of_frame(&mut self, frame: FrameId, name: &ast::Name, scope: &mut Scope) -> Option<kb::Slot> {
         match self.kb.slot(frame, &name.text) {
             Some((decl, slot)) => {
                 let slot = slot.clone();
@@ -371,29 +329,15 @@ impl Checker<'_> {
                 Some(slot)
             }
             None => {
-                let names: Vec<String> = self
-                    .kb
-                    .visible_slots(frame)
-                    .iter()
-                    .map(|(_, s)| s.name.clone())
-                    .collect();
-                let help =
-                    did_you_mean(&name.text, names.iter().map(String::as_str)).or_else(|| {
-                        (!names.is_empty()).then(|| {
-                            format!(
-                                "the slots of `{}` are {}",
-                                self.kb.frames[frame].name,
-                                names.join(", ")
-                            )
-                        })
-                    });
+                let names: Vec<String> = self.kb.visible_slots(frame).iter().map(|(_, s)| s.name.clone()).collect();
+                let help = did_you_mean(&name.text, names.iter().map(String::as_str)).or_else(|| {
+                    (!names.is_empty())
+                        .then(|| format!("the slots of `{}` are {}", self.kb.frames[frame].name, names.join(", ")))
+                });
                 self.report(
                     Diagnostic::error(
                         "E0210",
-                        format!(
-                            "frame `{}` has no slot `{}`",
-                            self.kb.frames[frame].name, name.text
-                        ),
+                        format!("frame `{}` has no slot `{}`", self.kb.frames[frame].name, name.text),
                         name.span,
                     )
                     .with_label("unknown slot")
@@ -409,14 +353,7 @@ impl Checker<'_> {
         Some(match o {
             ast::Operand::This(slot, _) => {
                 let s = self.slot_of_frame(scope.frame, slot, scope)?;
-                Typed {
-                    op: Operand::This(s.name.clone()),
-                    ty: Ty::Slot {
-                        name: s.name,
-                        range: s.range,
-                    },
-                    span,
-                }
+                Typed { op: Operand::This(s.name.clone()), ty: Ty::Slot { name: s.name, range: s.range }, span }
             }
             ast::Operand::SlotOf(slot, var, _) => {
                 let Some((id, f)) = scope.lookup(&var.text) else {
@@ -426,10 +363,7 @@ impl Checker<'_> {
                 let s = self.slot_of_frame(f, slot, scope)?;
                 Typed {
                     op: Operand::SlotOf(Box::new(Operand::Var(id)), s.name.clone()),
-                    ty: Ty::Slot {
-                        name: s.name,
-                        range: s.range,
-                    },
+                    ty: Ty::Slot { name: s.name, range: s.range },
                     span,
                 }
             }
@@ -437,10 +371,7 @@ impl Checker<'_> {
                 let inner = self.operand(inner, scope)?;
                 let frame = match &inner.ty {
                     Ty::Var(f) => *f,
-                    Ty::Slot {
-                        range: Range::Frame(f),
-                        ..
-                    } => *f,
+                    Ty::Slot { range: Range::Frame(f), .. } => *f,
                     other => {
                         self.report(
                             Diagnostic::error("E0216", format!("`{} of ...` needs an instance, but {} is not one", slot.text, what(other)), inner.span)
@@ -453,10 +384,7 @@ impl Checker<'_> {
                 let s = self.slot_of_frame(frame, slot, scope)?;
                 Typed {
                     op: Operand::SlotOf(Box::new(inner.op), s.name.clone()),
-                    ty: Ty::Slot {
-                        name: s.name,
-                        range: s.range,
-                    },
+                    ty: Ty::Slot { name: s.name, range: s.range },
                     span,
                 }
             }
@@ -465,22 +393,12 @@ impl Checker<'_> {
                     self.unknown_var(v, scope);
                     return None;
                 };
-                Typed {
-                    op: Operand::Var(id),
-                    ty: Ty::Var(f),
-                    span,
-                }
+                Typed { op: Operand::Var(id), ty: Ty::Var(f), span }
             }
-            ast::Operand::Atom(a) => Typed {
-                op: Operand::Const(Value::Atom(a.text.clone())),
-                ty: Ty::Atom(a.text.clone()),
-                span,
-            },
-            ast::Operand::Number(n, _) => Typed {
-                op: Operand::Const(Value::Number(*n)),
-                ty: Ty::Number,
-                span,
-            },
+            ast::Operand::Atom(a) => {
+                Typed { op: Operand::Const(Value::Atom(a.text.clone())), ty: Ty::Atom(a.text.clone()), span }
+            }
+            ast::Operand::Number(n, _) => Typed { op: Operand::Const(Value::Number(*n)), ty: Ty::Number, span },
         })
     }
 
@@ -491,18 +409,11 @@ impl Checker<'_> {
                 ty: Ty::Atom(a.text.clone()),
                 span: a.span,
             }),
-            Term::Number(n, s) => Some(Typed {
-                op: Operand::Const(Value::Number(*n)),
-                ty: Ty::Number,
-                span: *s,
-            }),
+            Term::Number(n, s) => Some(Typed { op: Operand::Const(Value::Number(*n)), ty: Ty::Number, span: *s }),
             other => {
                 self.report(
                     Diagnostic::error("E0217", "`in [...]` lists names or numbers", other.span())
-                        .with_label(format!(
-                            "{} cannot be compared",
-                            super::frames::describe(other)
-                        ))
+                        .with_label(format!("{} cannot be compared", super::frames::describe(other)))
                         .with_help("write the values the slot may hold"),
                 );
                 None
@@ -513,11 +424,7 @@ impl Checker<'_> {
     fn numeric(&self, ty: &Ty) -> bool {
         matches!(
             ty,
-            Ty::Number
-                | Ty::Slot {
-                    range: Range::Number | Range::Integer | Range::Interval(..) | Range::Any,
-                    ..
-                }
+            Ty::Number | Ty::Slot { range: Range::Number | Range::Integer | Range::Interval(..) | Range::Any, .. }
         )
     }
 
@@ -528,151 +435,78 @@ impl Checker<'_> {
             self.report(
                 Diagnostic::error(
                     "E0221",
-                    format!(
-                        "`{}` compares numbers, but {} is not numeric",
-                        op.symbol(),
-                        what(&bad.ty)
-                    ),
+                    format!("`{}` compares numbers, but {} is not numeric", op.symbol(), what(&bad.ty)),
                     bad.span,
                 )
                 .with_label("not a number")
                 .with_help(match &bad.ty {
-                    Ty::Slot {
-                        range: Range::Enum(_),
-                        ..
-                    } => "an enumerated slot can only be compared with `==`, `!=` or `in`"
-                        .to_string(),
+                    Ty::Slot { range: Range::Enum(_), .. } => {
+                        "an enumerated slot can only be compared with `==`, `!=` or `in`".to_string()
+                    }
                     _ => "ordering comparisons need numeric slots or numbers".to_string(),
                 }),
             );
             return None;
         }
         // Put the more informative side on the left; the meaning is symmetric for == and !=.
-        let swap = matches!(
-            (&l.ty, &r.ty),
-            (Ty::Atom(_) | Ty::Number, Ty::Slot { .. } | Ty::Var(_))
-        );
-        let (l, r, op) = if swap {
-            (r, l, op.flipped())
-        } else {
-            (l, r, op)
-        };
+        let swap = matches!((&l.ty, &r.ty), (Ty::Atom(_) | Ty::Number, Ty::Slot { .. } | Ty::Var(_)));
+        let (l, r, op) = if swap { (r, l, op.flipped()) } else { (l, r, op) };
         match (&l.ty, &r.ty) {
-            (
-                Ty::Slot {
-                    name,
-                    range: Range::Enum(values),
-                },
-                Ty::Atom(a),
-            ) if !values.contains(a) => {
+            (Ty::Slot { name, range: Range::Enum(values) }, Ty::Atom(a)) if !values.contains(a) => {
                 let help = did_you_mean(a, values.iter().map(String::as_str));
                 self.report(
-                    Diagnostic::error(
-                        "E0211",
-                        format!("`{a}` is not in the range of slot `{name}`"),
-                        r.span,
-                    )
-                    .with_label(format!("`{name}` is one of [{}]", values.join(", ")))
-                    .with_help_opt(
-                        help.or_else(|| {
-                            Some(format!("compare with one of [{}]", values.join(", ")))
-                        }),
-                    ),
+                    Diagnostic::error("E0211", format!("`{a}` is not in the range of slot `{name}`"), r.span)
+                        .with_label(format!("`{name}` is one of [{}]", values.join(", ")))
+                        .with_help_opt(help.or_else(|| Some(format!("compare with one of [{}]", values.join(", "))))),
                 );
                 return None;
             }
-            (
-                Ty::Slot {
-                    name,
-                    range: Range::Enum(a),
-                },
-                Ty::Slot {
-                    name: other,
-                    range: Range::Enum(b),
-                },
-            ) => {
+            (Ty::Slot { name, range: Range::Enum(a) }, Ty::Slot { name: other, range: Range::Enum(b) }) => {
                 let same = a.len() == b.len() && a.iter().all(|v| b.contains(v));
                 if !same {
                     self.report(
                         Diagnostic::error("E0222", format!("slots `{name}` and `{other}` have different ranges"), span)
                             .with_label(format!("[{}] against [{}]", a.join(", "), b.join(", ")))
-                            .with_help("an enumerated slot compares only with atoms of its range or a slot of the same range"),
+                            .with_help(
+                                "an enumerated slot compares only with atoms of its range or a slot of the same range",
+                            ),
                     );
                     return None;
                 }
             }
-            (
-                Ty::Slot {
-                    name,
-                    range: Range::Enum(values),
-                },
-                Ty::Number,
-            ) => {
+            (Ty::Slot { name, range: Range::Enum(values) }, Ty::Number) => {
                 self.report(
-                    Diagnostic::error(
-                        "E0223",
-                        format!("slot `{name}` holds names, not numbers"),
-                        r.span,
-                    )
-                    .with_label(format!("`{name}` is one of [{}]", values.join(", ")))
-                    .with_help("compare it with one of the names of its range"),
+                    Diagnostic::error("E0223", format!("slot `{name}` holds names, not numbers"), r.span)
+                        .with_label(format!("`{name}` is one of [{}]", values.join(", ")))
+                        .with_help("compare it with one of the names of its range"),
                 );
                 return None;
             }
-            (
-                Ty::Slot {
-                    name,
-                    range: Range::Number | Range::Integer | Range::Interval(..),
-                },
-                Ty::Atom(a),
-            ) => {
+            (Ty::Slot { name, range: Range::Number | Range::Integer | Range::Interval(..) }, Ty::Atom(a)) => {
                 self.report(
-                    Diagnostic::error(
-                        "E0223",
-                        format!("slot `{name}` holds numbers, not names like `{a}`"),
-                        r.span,
-                    )
-                    .with_label("a name, not a number")
-                    .with_help("compare it with a number"),
+                    Diagnostic::error("E0223", format!("slot `{name}` holds numbers, not names like `{a}`"), r.span)
+                        .with_label("a name, not a number")
+                        .with_help("compare it with a number"),
                 );
                 return None;
             }
-            (
-                Ty::Slot {
-                    name,
-                    range: Range::Enum(_),
-                },
-                Ty::Slot { name: other, range },
-            )
-            | (
-                Ty::Slot { name: other, range },
-                Ty::Slot {
-                    name,
-                    range: Range::Enum(_),
-                },
-            ) if range.is_numeric() => {
+            (Ty::Slot { name, range: Range::Enum(_) }, Ty::Slot { name: other, range })
+            | (Ty::Slot { name: other, range }, Ty::Slot { name, range: Range::Enum(_) })
+                if range.is_numeric() =>
+            {
                 self.report(
                     Diagnostic::error("E0222", format!("slots `{name}` and `{other}` have different ranges"), span)
                         .with_label("names against numbers")
-                        .with_help("an enumerated slot compares only with atoms of its range or a slot of the same range"),
+                        .with_help(
+                            "an enumerated slot compares only with atoms of its range or a slot of the same range",
+                        ),
                 );
                 return None;
             }
-            (
-                Ty::Var(_)
-                | Ty::Slot {
-                    range: Range::Frame(_),
-                    ..
-                },
-                Ty::Atom(a),
-            ) => {
+            (Ty::Var(_) | Ty::Slot { range: Range::Frame(_), .. }, Ty::Atom(a)) => {
                 let a = a.clone();
                 let frame_of = |ty: &Ty| match ty {
-                    Ty::Var(f)
-                    | Ty::Slot {
-                        range: Range::Frame(f),
-                        ..
-                    } => *f,
+                    Ty::Var(f) | Ty::Slot { range: Range::Frame(f), .. } => *f,
                     _ => 0,
                 };
                 if let (Operand::Var(v), Some(f)) = (&l.op, self.kb.frame(&a)) {
@@ -681,11 +515,7 @@ impl Checker<'_> {
                         return None;
                     }
                     let isa = kb::Cond::IsA(*v, f);
-                    return Some(if op == CmpOp::Eq {
-                        isa
-                    } else {
-                        kb::Cond::Not(Box::new(isa))
-                    });
+                    return Some(if op == CmpOp::Eq { isa } else { kb::Cond::Not(Box::new(isa)) });
                 }
                 match self.kb.instance(&a) {
                     Some(_) => {
@@ -698,16 +528,19 @@ impl Checker<'_> {
                             self.kb
                                 .frames
                                 .iter()
-                                .filter(|g| {
-                                    self.kb.is_a(self.kb.frame(&g.name).unwrap_or(0), frame)
-                                })
+                                .filter(|g| self.kb.is_a(self.kb.frame(&g.name).unwrap_or(0), frame))
                                 .map(|g| g.name.clone()),
                         );
                         let help = did_you_mean(&a, names.iter().map(String::as_str));
                         self.report(
                             Diagnostic::error("E0218", format!("`{a}` is neither an instance nor a frame"), r.span)
                                 .with_label(format!("{} refers to a `{}`", what(&l.ty), self.kb.frames[frame].name))
-                                .with_help_opt(help.or_else(|| Some("compare with an instance name, or with a frame to test what the variable is".to_string()))),
+                                .with_help_opt(help.or_else(|| {
+                                    Some(
+                                        "compare with an instance name, or with a frame to test what the variable is"
+                                            .to_string(),
+                                    )
+                                })),
                         );
                         return None;
                     }
@@ -734,22 +567,14 @@ impl Checker<'_> {
                     let help = did_you_mean(&a.text, values.iter().map(String::as_str));
                     return bad(
                         self,
-                        format!(
-                            "conclusion `{}` is not in the range of slot `{}`",
-                            a.text, slot.name
-                        ),
+                        format!("conclusion `{}` is not in the range of slot `{}`", a.text, slot.name),
                         help.or_else(|| {
-                            Some(format!(
-                                "add `{}` to the range, or conclude one of [{}]",
-                                a.text,
-                                values.join(", ")
-                            ))
+                            Some(format!("add `{}` to the range, or conclude one of [{}]", a.text, values.join(", ")))
                         }),
                     );
                 }
                 if let Term::Compound { args, .. } = t {
-                    let args: Option<Vec<Concl>> =
-                        args.iter().map(|a| self.concl_arg(a, scope)).collect();
+                    let args: Option<Vec<Concl>> = args.iter().map(|a| self.concl_arg(a, scope)).collect();
                     return Some(Concl::Term(a.text.clone(), args?));
                 }
                 Some(Concl::Value(Value::Atom(a.text.clone())))
@@ -761,11 +586,7 @@ impl Checker<'_> {
                     _ => true,
                 };
                 if !ok {
-                    return bad(
-                        self,
-                        format!("conclusion {n} is not in the range of slot `{}`", slot.name),
-                        None,
-                    );
+                    return bad(self, format!("conclusion {n} is not in the range of slot `{}`", slot.name), None);
                 }
                 Some(Concl::Value(Value::Number(*n)))
             }
@@ -777,36 +598,20 @@ impl Checker<'_> {
                 if !self.kb.is_a(vf, *f) {
                     return bad(
                         self,
-                        format!(
-                            "`{}` is a `{}`, not a `{}`",
-                            v.text, self.kb.frames[vf].name, self.kb.frames[*f].name
-                        ),
+                        format!("`{}` is a `{}`, not a `{}`", v.text, self.kb.frames[vf].name, self.kb.frames[*f].name),
                         None,
                     );
                 }
                 Some(Concl::Var(id))
             }
             (Range::Frame(f), Term::Atom(a)) => match self.kb.instance(&a.text) {
-                Some(i) if self.kb.instance_is_a(i, *f) => {
-                    Some(Concl::Value(Value::Ref(a.text.clone())))
-                }
-                _ => bad(
-                    self,
-                    format!(
-                        "`{}` is not an instance of `{}`",
-                        a.text, self.kb.frames[*f].name
-                    ),
-                    None,
-                ),
+                Some(i) if self.kb.instance_is_a(i, *f) => Some(Concl::Value(Value::Ref(a.text.clone()))),
+                _ => bad(self, format!("`{}` is not an instance of `{}`", a.text, self.kb.frames[*f].name), None),
             },
             (Range::Any, t) => self.concl_arg(t, scope),
             (_, other) => bad(
                 self,
-                format!(
-                    "conclusion {} does not fit slot `{}`",
-                    super::frames::describe(other),
-                    slot.name
-                ),
+                format!("conclusion {} does not fit slot `{}`", super::frames::describe(other), slot.name),
                 None,
             ),
         }
@@ -818,16 +623,22 @@ impl Checker<'_> {
                 Some((id, _)) => Some(Concl::Var(id)),
                 None => {
                     self.report(
-                        Diagnostic::error("E0233", format!("variable `{}` is not bound where the conclusion is drawn", v.text), v.span)
-                            .with_label("unbound in the conclusion")
-                            .with_help(format!("bind it in the rule's condition: `exists FRAME({}) and ...` (not under `or` or `not`)", v.text)),
+                        Diagnostic::error(
+                            "E0233",
+                            format!("variable `{}` is not bound where the conclusion is drawn", v.text),
+                            v.span,
+                        )
+                        .with_label("unbound in the conclusion")
+                        .with_help(format!(
+                            "bind it in the rule's condition: `exists FRAME({}) and ...` (not under `or` or `not`)",
+                            v.text
+                        )),
                     );
                     None
                 }
             },
             Term::Compound { functor, args, .. } => {
-                let args: Option<Vec<Concl>> =
-                    args.iter().map(|a| self.concl_arg(a, scope)).collect();
+                let args: Option<Vec<Concl>> = args.iter().map(|a| self.concl_arg(a, scope)).collect();
                 Some(Concl::Term(functor.text.clone(), args?))
             }
             other => Some(Concl::Value(super::frames::term_value(other))),
@@ -857,11 +668,7 @@ pub(crate) fn range_text(r: &Range, kb: &kb::KnowledgeBase) -> String {
 
 /// A rule as one line: `if COND then CONCL because TERM`.
 pub(crate) fn rule_text(rule: &ast::Rule) -> String {
-    let mut s = format!(
-        "if {} then {}",
-        format::condition(&rule.cond),
-        format::term(&rule.concl)
-    );
+    let mut s = format!("if {} then {}", format::condition(&rule.cond), format::term(&rule.concl));
     if let Some(b) = &rule.because {
         s.push_str(" because ");
         s.push_str(&format::term(b));

@@ -13,10 +13,7 @@ pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
 }
 
 /// `help: did you mean `x`?` when a close candidate exists.
-pub fn did_you_mean<'a>(
-    name: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> Option<String> {
+pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
     nearest(name, candidates).map(|c| format!("did you mean `{c}`?"))
 }
 
@@ -24,10 +21,7 @@ pub fn did_you_mean<'a>(
 mod tests {
     #[test]
     fn finds_typos_and_ignores_strangers() {
-        assert_eq!(
-            super::nearest("burried", ["non_buried", "buried"]),
-            Some("buried")
-        );
+        assert_eq!(super::nearest("burried", ["non_buried", "buried"]), Some("buried"));
         assert_eq!(super::nearest("rnage", ["range", "default"]), Some("range"));
         assert_eq!(super::nearest("xyz", ["range", "default"]), None);
     }

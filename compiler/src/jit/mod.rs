@@ -19,8 +19,7 @@ pub use translate::{Form, LANES};
 
 /// The host's instruction set, configured once per process: for run speed, and for compile
 /// speed. `is_pic` is off and libcalls are not colocated, as the JIT's own constructors set.
-static FAST_ISA: LazyLock<Result<OwnedTargetIsa, String>> =
-    LazyLock::new(|| host_isa(&[("opt_level", "speed")]));
+static FAST_ISA: LazyLock<Result<OwnedTargetIsa, String>> = LazyLock::new(|| host_isa(&[("opt_level", "speed")]));
 static QUICK_ISA: LazyLock<Result<OwnedTargetIsa, String>> =
     LazyLock::new(|| host_isa(&[("opt_level", "none"), ("regalloc_algorithm", "single_pass")]));
 
@@ -30,21 +29,11 @@ fn host_isa(flags: &[(&str, &str)]) -> Result<OwnedTargetIsa, String> {
         ("use_colocated_libcalls", "false"),
         ("is_pic", "false"),
         // The IR is well-formed by construction; the tests run the verifier (debug builds).
-        (
-            "enable_verifier",
-            if cfg!(debug_assertions) {
-                "true"
-            } else {
-                "false"
-            },
-        ),
+        ("enable_verifier", if cfg!(debug_assertions) { "true" } else { "false" }),
     ]) {
         b.set(k, v).map_err(|e| e.to_string())?;
     }
-    cranelift_native::builder()
-        .map_err(|e| e.to_string())?
-        .finish(settings::Flags::new(b))
-        .map_err(|e| e.to_string())
+    cranelift_native::builder().map_err(|e| e.to_string())?.finish(settings::Flags::new(b)).map_err(|e| e.to_string())
 }
 
 /// Rule sets with more tests than this are compiled for compile speed rather than run speed.
@@ -104,10 +93,7 @@ impl Column {
     }
 
     fn fits(&self, kind: &ColumnKind) -> bool {
-        matches!(
-            (self, kind),
-            (Column::Codes(_), ColumnKind::Code(_)) | (Column::Numbers(_), ColumnKind::Number)
-        )
+        matches!((self, kind), (Column::Codes(_), ColumnKind::Code(_)) | (Column::Numbers(_), ColumnKind::Number))
     }
 }
 
@@ -149,33 +135,19 @@ impl Compiled {
         }
         for (c, input) in columns.iter().zip(&self.decision.inputs) {
             if !c.fits(&input.kind) || c.len() < rows {
-                return Err(JitError::Columns(format!(
-                    "column `{}` has the wrong kind or too few rows",
-                    input.slot
-                )));
+                return Err(JitError::Columns(format!("column `{}` has the wrong kind or too few rows", input.slot)));
             }
         }
         Ok(())
     }
 
     /// Decides `rows` instances; `out[i]` is the code of instance i's value ([`MISSING`] for none).
-    pub fn decide_batch(
-        &self,
-        columns: &[&Column],
-        rows: usize,
-        out: &mut [u8],
-    ) -> Result<(), JitError> {
+    pub fn decide_batch(&self, columns: &[&Column], rows: usize, out: &mut [u8]) -> Result<(), JitError> {
         self.check(columns, rows)?;
         if out.len() < rows {
-            return Err(JitError::Columns(
-                "the output is shorter than the batch".into(),
-            ));
+            return Err(JitError::Columns("the output is shorter than the batch".into()));
         }
-        let whole = if self.form == Form::Selecting {
-            rows / LANES * LANES
-        } else {
-            rows
-        };
+        let whole = if self.form == Form::Selecting { rows / LANES * LANES } else { rows };
         let bases: Vec<*const u8> = columns.iter().map(|c| c.base()).collect();
         // SAFETY: the columns match the inputs in kind and hold at least `rows` rows, `out` has
         // room for `rows` codes, and the code lives as long as `self` (owned by its version).
@@ -202,17 +174,10 @@ impl Compiled {
 
     /// Decides every row through the per-instance entry point, one call per row (what a
     /// caller deciding instances one at a time pays).
-    pub fn decide_each(
-        &self,
-        columns: &[&Column],
-        rows: usize,
-        out: &mut [u8],
-    ) -> Result<(), JitError> {
+    pub fn decide_each(&self, columns: &[&Column], rows: usize, out: &mut [u8]) -> Result<(), JitError> {
         self.check(columns, rows)?;
         if out.len() < rows {
-            return Err(JitError::Columns(
-                "the output is shorter than the batch".into(),
-            ));
+            return Err(JitError::Columns("the output is shorter than the batch".into()));
         }
         let bases: Vec<*const u8> = columns.iter().map(|c| c.base()).collect();
         for (row, slot) in out[..rows].iter_mut().enumerate() {
@@ -224,9 +189,7 @@ impl Compiled {
 
     /// The value a code stands for.
     pub fn value_of(&self, code: u8) -> Option<&str> {
-        (code != MISSING)
-            .then(|| self.decision.outputs.get(code as usize).map(String::as_str))
-            .flatten()
+        (code != MISSING).then(|| self.decision.outputs.get(code as usize).map(String::as_str)).flatten()
     }
 }
 
@@ -240,23 +203,13 @@ pub struct RuleSetVersion {
 
 impl RuleSetVersion {
     /// Compiles each decision, choosing its form by the cost model unless `force` says.
-    pub fn compile(
-        decisions: Vec<Decision>,
-        force: Option<Form>,
-    ) -> Result<RuleSetVersion, JitError> {
+    pub fn compile(decisions: Vec<Decision>, force: Option<Form>) -> Result<RuleSetVersion, JitError> {
         // Very large rule sets are compiled for compile speed: the optimiser and the
         // backtracking register allocator cost more than quadratic time on functions of tens of
         // thousands of blocks, while a long chain gains little from them.
         let largest = decisions.iter().map(|d| d.tests).max().unwrap_or(0);
-        let isa = if largest > HUGE_TESTS {
-            &*QUICK_ISA
-        } else {
-            &*FAST_ISA
-        };
-        let isa = isa
-            .as_ref()
-            .map_err(|e| JitError::Codegen(e.clone()))?
-            .clone();
+        let isa = if largest > HUGE_TESTS { &*QUICK_ISA } else { &*FAST_ISA };
+        let isa = isa.as_ref().map_err(|e| JitError::Codegen(e.clone()))?.clone();
         let builder = JITBuilder::with_isa(isa, default_libcall_names());
         let mut module = JITModule::new(builder);
         let mut ctx = module.make_context();
@@ -271,17 +224,13 @@ impl RuleSetVersion {
                 let id = module
                     .declare_function(&name, Linkage::Local, &ctx.func.signature)
                     .map_err(|e| JitError::Codegen(e.to_string()))?;
-                module
-                    .define_function(id, &mut ctx)
-                    .map_err(|e| JitError::Codegen(format!("{e:?}")))?;
+                module.define_function(id, &mut ctx).map_err(|e| JitError::Codegen(format!("{e:?}")))?;
                 module.clear_context(&mut ctx);
                 pair.push(id);
             }
             ids.push((form, pair));
         }
-        module
-            .finalize_definitions()
-            .map_err(|e| JitError::Codegen(e.to_string()))?;
+        module.finalize_definitions().map_err(|e| JitError::Codegen(e.to_string()))?;
         let functions = decisions
             .into_iter()
             .zip(ids)
@@ -299,10 +248,7 @@ impl RuleSetVersion {
                 }
             })
             .collect();
-        Ok(RuleSetVersion {
-            functions,
-            module: std::sync::Mutex::new(Some(module)),
-        })
+        Ok(RuleSetVersion { functions, module: std::sync::Mutex::new(Some(module)) })
     }
 
     pub fn function(&self, slot: &str) -> Option<&Compiled> {

@@ -73,19 +73,9 @@ pub(crate) fn function<M: Module>(
     b.switch_to_block(entry);
     let params = b.block_params(entry).to_vec();
     let flags = MemFlagsData::trusted();
-    let bases: Vec<Value> = (0..d.inputs.len())
-        .map(|k| {
-            b.ins()
-                .load(ptr, flags, params[0], (k * ptr.bytes() as usize) as i32)
-        })
-        .collect();
-    let mut t = Translator {
-        b,
-        d,
-        bases,
-        values: Vec::new(),
-        lanes: Vec::new(),
-    };
+    let bases: Vec<Value> =
+        (0..d.inputs.len()).map(|k| b.ins().load(ptr, flags, params[0], (k * ptr.bytes() as usize) as i32)).collect();
+    let mut t = Translator { b, d, bases, values: Vec::new(), lanes: Vec::new() };
     if single {
         let v = t.decide(form, params[1]);
         t.b.ins().return_(&[v]);
@@ -103,14 +93,11 @@ pub(crate) fn function<M: Module>(
             t.b.switch_to_block(vheader);
             let i = t.b.block_params(vheader)[0];
             let end = t.b.ins().iadd_imm_u(i, LANES as i64);
-            let whole =
-                t.b.ins()
-                    .icmp(IntCC::UnsignedLessThanOrEqual, end, params[1]);
+            let whole = t.b.ins().icmp(IntCC::UnsignedLessThanOrEqual, end, params[1]);
             if entry_point == (Entry::Batch { scalar_tail: false }) {
                 t.b.ins().brif(whole, vbody, &[], exit, &[]);
             } else {
-                t.b.ins()
-                    .brif(whole, vbody, &[], header, &[BlockArg::Value(i)]);
+                t.b.ins().brif(whole, vbody, &[], header, &[BlockArg::Value(i)]);
             }
             t.b.switch_to_block(vbody);
             let v = t.vector_decide(i);
@@ -201,11 +188,7 @@ impl Translator<'_> {
         let last = chain.rules.len() - 1;
         for (i, rule) in chain.rules.iter().enumerate() {
             let fired = self.b.create_block();
-            let next = if i == last {
-                nothing
-            } else {
-                self.b.create_block()
-            };
+            let next = if i == last { nothing } else { self.b.create_block() };
             self.branch(&rule.cond, fired, next);
             self.b.switch_to_block(fired);
             if let Some(except) = &rule.except {
@@ -288,11 +271,7 @@ impl Translator<'_> {
                 let mut acc = self.b.ins().iconst(types::I8, i64::from(and));
                 for inner in es {
                     let v = self.bool(inner);
-                    acc = if and {
-                        self.b.ins().band(acc, v)
-                    } else {
-                        self.b.ins().bor(acc, v)
-                    };
+                    acc = if and { self.b.ins().band(acc, v) } else { self.b.ins().bor(acc, v) };
                 }
                 acc
             }
@@ -307,16 +286,8 @@ impl Translator<'_> {
 
     fn test(&mut self, test: &Test) -> Value {
         match test {
-            Test::Code {
-                input,
-                negated: false,
-                code,
-            } => self.code_is(*input, IntCC::Equal, *code),
-            Test::Code {
-                input,
-                negated: true,
-                code,
-            } => {
+            Test::Code { input, negated: false, code } => self.code_is(*input, IntCC::Equal, *code),
+            Test::Code { input, negated: true, code } => {
                 let ne = self.code_is(*input, IntCC::NotEqual, *code);
                 let present = self.code_is(*input, IntCC::NotEqual, MISSING);
                 self.b.ins().band(ne, present)
@@ -341,11 +312,7 @@ impl Translator<'_> {
                 let below = self.b.ins().fcmp(FloatCC::LessThanOrEqual, x, hi);
                 self.b.ins().band(above, below)
             }
-            Test::NumberColumns { a, op, b } => {
-                self.b
-                    .ins()
-                    .fcmp(float_cc(*op), self.values[*a], self.values[*b])
-            }
+            Test::NumberColumns { a, op, b } => self.b.ins().fcmp(float_cc(*op), self.values[*a], self.values[*b]),
         }
     }
 }
@@ -393,9 +360,7 @@ impl Translator<'_> {
             ColumnKind::Number => {
                 let offset = self.b.ins().ishl_imm_u(row, 3);
                 let at = self.b.ins().iadd(self.bases[input], offset);
-                let halves = std::array::from_fn(|j| {
-                    self.b.ins().load(types::F64X2, flags, at, (16 * j) as i32)
-                });
+                let halves = std::array::from_fn(|j| self.b.ins().load(types::F64X2, flags, at, (16 * j) as i32));
                 Lanes::Numbers(halves)
             }
         };
@@ -427,12 +392,7 @@ impl Translator<'_> {
     fn pack(&mut self, m: [Value; 8]) -> Value {
         let little = MemFlagsData::new().with_endianness(Endianness::Little);
         let low_words: Vec<u8> = [0u8, 8, 16, 24].iter().flat_map(|&o| o..o + 4).collect();
-        let select = self
-            .b
-            .func
-            .dfg
-            .immediates
-            .push(ConstantData::from(low_words));
+        let select = self.b.func.dfg.immediates.push(ConstantData::from(low_words));
         let mut words = Vec::with_capacity(4);
         for pair in m.chunks(2) {
             let a = self.b.ins().bitcast(types::I8X16, little, pair[0]);
@@ -477,25 +437,13 @@ impl Translator<'_> {
                 let mut acc = self.splat(if and { MISSING } else { 0 });
                 for inner in es {
                     let m = self.mask(inner);
-                    acc = if and {
-                        self.b.ins().band(acc, m)
-                    } else {
-                        self.b.ins().bor(acc, m)
-                    };
+                    acc = if and { self.b.ins().band(acc, m) } else { self.b.ins().bor(acc, m) };
                 }
                 acc
             }
             Expr::Test(test) => match test {
-                Test::Code {
-                    input,
-                    negated: false,
-                    code,
-                } => self.codes_are(*input, IntCC::Equal, *code),
-                Test::Code {
-                    input,
-                    negated: true,
-                    code,
-                } => {
+                Test::Code { input, negated: false, code } => self.codes_are(*input, IntCC::Equal, *code),
+                Test::Code { input, negated: true, code } => {
                     let ne = self.codes_are(*input, IntCC::NotEqual, *code);
                     let present = self.codes_are(*input, IntCC::NotEqual, MISSING);
                     self.b.ins().band(ne, present)

@@ -13,10 +13,7 @@ pub struct Name {
 
 impl Name {
     pub fn new(text: impl Into<String>, span: Span) -> Name {
-        Name {
-            text: text.into(),
-            span,
-        }
+        Name { text: text.into(), span }
     }
 }
 
@@ -257,15 +254,12 @@ impl Cond {
     pub fn span(&self) -> Span {
         match self {
             Cond::True(s) | Cond::False(s) | Cond::Not(_, s) => *s,
-            Cond::And(cs) | Cond::Or(cs) => cs
-                .first()
-                .map(Cond::span)
-                .unwrap_or_default()
-                .to(cs.last().map(Cond::span).unwrap_or_default()),
-            Cond::Cmp { span, .. }
-            | Cond::In { span, .. }
-            | Cond::Exists { span, .. }
-            | Cond::Test { span, .. } => *span,
+            Cond::And(cs) | Cond::Or(cs) => {
+                cs.first().map(Cond::span).unwrap_or_default().to(cs.last().map(Cond::span).unwrap_or_default())
+            }
+            Cond::Cmp { span, .. } | Cond::In { span, .. } | Cond::Exists { span, .. } | Cond::Test { span, .. } => {
+                *span
+            }
         }
     }
 }
@@ -292,10 +286,7 @@ pub enum Operand {
 impl Operand {
     pub fn span(&self) -> Span {
         match self {
-            Operand::This(_, s)
-            | Operand::Of(_, _, s)
-            | Operand::SlotOf(_, _, s)
-            | Operand::Number(_, s) => *s,
+            Operand::This(_, s) | Operand::Of(_, _, s) | Operand::SlotOf(_, _, s) | Operand::Number(_, s) => *s,
             Operand::Var(n) | Operand::Atom(n) => n.span,
         }
     }
@@ -308,11 +299,7 @@ pub enum Term {
     Var(Name),
     Number(f64, Span),
     Str(String, Span),
-    Compound {
-        functor: Name,
-        args: Vec<Term>,
-        span: Span,
-    },
+    Compound { functor: Name, args: Vec<Term>, span: Span },
     List(Vec<Term>, Span),
 }
 

@@ -38,15 +38,11 @@ pub fn erase_spans(program: &mut Program) {
                         erase(&mut facet.keyword);
                         match &mut facet.kind {
                             FacetKind::Range(r) => range(r),
-                            FacetKind::Default(t) | FacetKind::Daemon(_, t) => {
-                                work.push(Node::Term(t))
-                            }
+                            FacetKind::Default(t) | FacetKind::Daemon(_, t) => work.push(Node::Term(t)),
                             FacetKind::IfNeeded(chain) => work.push(Node::Chain(chain)),
                             FacetKind::Unknown(n) => name(n),
-                            FacetKind::Cache(_)
-                            | FacetKind::Multivalued(_)
-                            | FacetKind::Help(_)
-                            | FacetKind::Error => {}
+                            FacetKind::Cache(_) | FacetKind::Multivalued(_) | FacetKind::Help(_) | FacetKind::Error => {
+                            }
                         }
                         drain(&mut work);
                     }
@@ -80,9 +76,7 @@ fn range(r: &mut RangeSpec) {
             values.iter_mut().for_each(name);
             erase(span);
         }
-        RangeSpec::Number(span) | RangeSpec::Integer(span) | RangeSpec::Interval { span, .. } => {
-            erase(span)
-        }
+        RangeSpec::Number(span) | RangeSpec::Integer(span) | RangeSpec::Interval { span, .. } => erase(span),
         RangeSpec::Frame(n) => name(n),
     }
 }
@@ -123,12 +117,7 @@ fn drain<'a>(work: &mut Vec<Node<'a>>) {
                         work.extend(items.iter_mut().map(Node::Term));
                     }
                 }
-                Cond::Exists {
-                    frame,
-                    var,
-                    body,
-                    span,
-                } => {
+                Cond::Exists { frame, var, body, span } => {
                     erase(span);
                     name(frame);
                     name(var);
@@ -163,11 +152,7 @@ fn drain<'a>(work: &mut Vec<Node<'a>>) {
             Node::Term(term) => match term {
                 Term::Atom(n) | Term::Var(n) => name(n),
                 Term::Number(_, span) | Term::Str(_, span) => erase(span),
-                Term::Compound {
-                    functor,
-                    args,
-                    span,
-                } => {
+                Term::Compound { functor, args, span } => {
                     name(functor);
                     erase(span);
                     work.extend(args.iter_mut().map(Node::Term));

@@ -53,16 +53,8 @@ fn broken_rule(span: Span) -> Rule {
 }
 
 /// Builds the chain tree from the flat items of one facet.
-pub(crate) fn resolve(
-    items: &[ChainItem],
-    src: &str,
-    lines: &LineIndex,
-) -> (Chain, Vec<Diagnostic>) {
-    let mut layout = Layout {
-        src,
-        lines,
-        diagnostics: Vec::new(),
-    };
+pub(crate) fn resolve(items: &[ChainItem], src: &str, lines: &LineIndex) -> (Chain, Vec<Diagnostic>) {
+    let mut layout = Layout { src, lines, diagnostics: Vec::new() };
     let chain = layout.chain(items);
     (chain, layout.diagnostics)
 }
@@ -90,19 +82,10 @@ impl Layout<'_> {
     fn chain(&mut self, items: &[ChainItem]) -> Chain {
         let first_span = match items.first() {
             Some(ChainItem::Rule(h)) => h.span,
-            Some(
-                ChainItem::Group(_, s)
-                | ChainItem::Except(s)
-                | ChainItem::Else(s, _)
-                | ChainItem::Broken(s),
-            ) => *s,
+            Some(ChainItem::Group(_, s) | ChainItem::Except(s) | ChainItem::Else(s, _) | ChainItem::Broken(s)) => *s,
             None => return Chain { rules: Vec::new() },
         };
-        let mut stack = vec![Open {
-            column: self.column(first_span),
-            rules: Vec::new(),
-            closed: false,
-        }];
+        let mut stack = vec![Open { column: self.column(first_span), rules: Vec::new(), closed: false }];
         // Whether the innermost chain still waits for its first rule.
         let mut expect_rule = true;
         let mut last_end_line = 0;
@@ -110,20 +93,12 @@ impl Layout<'_> {
         for item in items {
             match item {
                 ChainItem::Rule(head) if expect_rule => {
-                    stack
-                        .last_mut()
-                        .expect("never empty")
-                        .rules
-                        .push(rule_from(head));
+                    stack.last_mut().expect("never empty").rules.push(rule_from(head));
                     last_end_line = self.line(head.span.end);
                     expect_rule = false;
                 }
                 ChainItem::Broken(span) if expect_rule => {
-                    stack
-                        .last_mut()
-                        .expect("never empty")
-                        .rules
-                        .push(broken_rule(*span));
+                    stack.last_mut().expect("never empty").rules.push(broken_rule(*span));
                     last_end_line = self.line(span.end);
                     expect_rule = false;
                 }
@@ -180,11 +155,7 @@ impl Layout<'_> {
                         );
                         break;
                     }
-                    stack.push(Open {
-                        column: self.column(*span),
-                        rules: Vec::new(),
-                        closed: false,
-                    });
+                    stack.push(Open { column: self.column(*span), rules: Vec::new(), closed: false });
                     expect_rule = true;
                     open_except = Some(*span);
                 }
@@ -207,18 +178,10 @@ impl Layout<'_> {
         while stack.len() > 1 {
             Self::pop(&mut stack);
         }
-        Chain {
-            rules: stack.pop().map(|c| c.rules).unwrap_or_default(),
-        }
+        Chain { rules: stack.pop().map(|c| c.rules).unwrap_or_default() }
     }
 
-    fn attach_else(
-        &self,
-        stack: &mut Vec<Open>,
-        else_span: Span,
-        rule: Rule,
-        last_end_line: usize,
-    ) {
+    fn attach_else(&self, stack: &mut Vec<Open>, else_span: Span, rule: Rule, last_end_line: usize) {
         let same_line = self.line(else_span.start) == last_end_line;
         let column = self.column(else_span);
         while stack.len() > 1 {
@@ -233,12 +196,8 @@ impl Layout<'_> {
     }
 
     fn missing_rule(&self, word: &str, span: Span) -> Diagnostic {
-        Diagnostic::error(
-            "E0104",
-            format!("`{word}` must be followed by a rule"),
-            span,
-        )
-        .with_label(format!("a rule should follow this `{word}`"))
-        .with_help("write `if CONDITION then CONCLUSION` after it")
+        Diagnostic::error("E0104", format!("`{word}` must be followed by a rule"), span)
+            .with_label(format!("a rule should follow this `{word}`"))
+            .with_help("write `if CONDITION then CONCLUSION` after it")
     }
 }

@@ -39,8 +39,7 @@ fn word(s: &str) -> Token<'_> {
     }
 }
 
-fn lexer<'src>(
-) -> impl Parser<'src, &'src str, Vec<Spanned<Lexeme<'src>>>, extra::Err<Rich<'src, char>>> {
+fn lexer<'src>() -> impl Parser<'src, &'src str, Vec<Spanned<Lexeme<'src>>>, extra::Err<Rich<'src, char>>> {
     let number = one_of("+-")
         .or_not()
         .then(text::digits(10))
@@ -50,13 +49,7 @@ fn lexer<'src>(
 
     let escape = just('\\').then(any());
     let string = just('"')
-        .ignore_then(
-            escape
-                .ignored()
-                .or(none_of("\\\"").ignored())
-                .repeated()
-                .to_slice(),
-        )
+        .ignore_then(escape.ignored().or(none_of("\\\"").ignored()).repeated().to_slice())
         .then_ignore(just('"').labelled("closing `\"`"))
         .map(Token::Str);
 
@@ -78,10 +71,8 @@ fn lexer<'src>(
     let ident = text::ascii::ident().map(word);
 
     let line_comment = just('%').then(none_of('\n').repeated()).to_slice();
-    let block_comment = just("/*")
-        .then(any().and_is(just("*/").not()).repeated())
-        .then(just("*/").labelled("closing `*/`"))
-        .to_slice();
+    let block_comment =
+        just("/*").then(any().and_is(just("*/").not()).repeated()).then(just("*/").labelled("closing `*/`")).to_slice();
 
     let lexeme = choice((
         line_comment.map(Lexeme::Comment),
@@ -119,11 +110,7 @@ pub fn lex(src: &str) -> Lexed<'_> {
         errors.push(e);
         tokens.clear();
     }
-    Lexed {
-        tokens,
-        comments,
-        errors,
-    }
+    Lexed { tokens, comments, errors }
 }
 
 fn lex_error(src: &str, e: &Rich<'_, char>) -> Diagnostic {
@@ -140,13 +127,9 @@ fn lex_error(src: &str, e: &Rich<'_, char>) -> Diagnostic {
             .with_help("close it with `*/`");
     }
     match e.found() {
-        Some(c) => Diagnostic::error(
-            "E0001",
-            format!("unexpected character `{}`", c.escape_debug()),
-            span,
-        )
-        .with_label("not part of any FrameScript token")
-        .with_help_opt(char_help(*c)),
+        Some(c) => Diagnostic::error("E0001", format!("unexpected character `{}`", c.escape_debug()), span)
+            .with_label("not part of any FrameScript token")
+            .with_help_opt(char_help(*c)),
         None => Diagnostic::error("E0001", "unexpected end of file", span),
     }
 }
@@ -154,17 +137,14 @@ fn lex_error(src: &str, e: &Rich<'_, char>) -> Diagnostic {
 fn char_help(c: char) -> Option<String> {
     match c {
         '.' => Some("FrameScript declarations end with `;` (or nothing), not `.`".into()),
-        '{' | '}' => Some(
-            "frames list their slots after `with`; chains can be grouped with `(` and `)`".into(),
-        ),
+        '{' | '}' => Some("frames list their slots after `with`; chains can be grouped with `(` and `)`".into()),
         '!' => Some("write `!=` or `not`".into()),
         '&' => Some("write `and`".into()),
         '|' => Some("write `or`".into()),
         '\'' => Some("strings use double quotes: \"...\"".into()),
-        c if !c.is_ascii() && c.is_alphanumeric() => Some(format!(
-            "names are ASCII; this is U+{:04X}, which may look like an ASCII letter",
-            c as u32
-        )),
+        c if !c.is_ascii() && c.is_alphanumeric() => {
+            Some(format!("names are ASCII; this is U+{:04X}, which may look like an ASCII letter", c as u32))
+        }
         _ => None,
     }
 }
@@ -178,9 +158,7 @@ fn check_nesting(tokens: &[Spanned<Token<'_>>]) -> Option<Diagnostic> {
                 if depth > MAX_NESTING {
                     return Some(
                         Diagnostic::error("E0004", "brackets nested too deeply", Span::from(*span))
-                            .with_label(format!(
-                                "this bracket is more than {MAX_NESTING} levels deep"
-                            ))
+                            .with_label(format!("this bracket is more than {MAX_NESTING} levels deep"))
                             .with_help("split the condition or term into simpler parts"),
                     );
                 }
@@ -227,16 +205,12 @@ mod tests {
                 Token::Num(3.0)
             ]
         );
-        assert_eq!(
-            kinds("0..10"),
-            vec![Token::Num(0.0), Token::Op(Op::DotDot), Token::Num(10.0)]
-        );
+        assert_eq!(kinds("0..10"), vec![Token::Num(0.0), Token::Op(Op::DotDot), Token::Num(10.0)]);
     }
 
     #[test]
     fn words_comments_and_strings() {
-        let lexed =
-            lex("human ako object % a comment\n /* block */ GoalA \"a \\\"q\\\"\" if_needed");
+        let lexed = lex("human ako object % a comment\n /* block */ GoalA \"a \\\"q\\\"\" if_needed");
         let toks: Vec<_> = lexed.tokens.into_iter().map(|(t, _)| t).collect();
         assert_eq!(
             toks,

@@ -75,21 +75,13 @@ pub const KEYWORDS: &[(&str, Keyword)] = &[
 
 impl Keyword {
     pub fn text(self) -> &'static str {
-        KEYWORDS
-            .iter()
-            .find(|(_, k)| *k == self)
-            .map(|(s, _)| *s)
-            .unwrap_or("?")
+        KEYWORDS.iter().find(|(_, k)| *k == self).map(|(s, _)| *s).unwrap_or("?")
     }
 }
 
 impl FacetWord {
     pub fn text(self) -> &'static str {
-        FACET_WORDS
-            .iter()
-            .find(|(_, k)| *k == self)
-            .map(|(s, _)| *s)
-            .unwrap_or("?")
+        FACET_WORDS.iter().find(|(_, k)| *k == self).map(|(s, _)| *s).unwrap_or("?")
     }
 }
 

@@ -11,9 +11,7 @@ use chumsky::prelude::*;
 use super::terms::term;
 
 fn operand<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Operand, Error<'src>> + Clone {
-    let this = kw(Keyword::This)
-        .ignore_then(atom())
-        .map_with(|slot, e| Operand::This(slot, Span::from(e.span())));
+    let this = kw(Keyword::This).ignore_then(atom()).map_with(|slot, e| Operand::This(slot, Span::from(e.span())));
     let slot_of = atom()
         .then(var().delimited_by(ctrl('('), ctrl(')')))
         .map_with(|(slot, x), e| Operand::SlotOf(slot, x, Span::from(e.span())));
@@ -25,17 +23,10 @@ fn operand<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Operand, Error<'
         number().map(|(n, s)| Operand::Number(n, s)),
     ));
     // `a of b of X` is read right to left; a loop, not recursion, so long chains are safe.
-    atom()
-        .then_ignore(kw(Keyword::Of))
-        .repeated()
-        .collect::<Vec<_>>()
-        .then(base)
-        .validate(|(mut slots, base), e, emitter| {
+    atom().then_ignore(kw(Keyword::Of)).repeated().collect::<Vec<_>>().then(base).validate(
+        |(mut slots, base), e, emitter| {
             if slots.len() > MAX_NESTING {
-                emitter.emit(Rich::custom(
-                    e.span(),
-                    format!("more than {MAX_NESTING} `of` in a row"),
-                ));
+                emitter.emit(Rich::custom(e.span(), format!("more than {MAX_NESTING} `of` in a row")));
                 // Reported; keep the tree shallow so later phases cannot exhaust the stack.
                 slots.truncate(MAX_NESTING);
             }
@@ -43,7 +34,8 @@ fn operand<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Operand, Error<'
                 let span = slot.span.to(inner.span());
                 Operand::Of(slot, Box::new(inner), span)
             })
-        })
+        },
+    )
 }
 
 #[derive(Clone)]
@@ -82,26 +74,19 @@ fn comparison<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Cond, Error<'
         let span = Span::from(e.span());
         match tail {
             Tail::Cmp(op, rhs) => Cond::Cmp { lhs, op, rhs, span },
-            Tail::In(set) => Cond::In {
-                operand: lhs,
-                set,
-                span,
-            },
+            Tail::In(set) => Cond::In { operand: lhs, set, span },
         }
     });
     // `F(X)` / `V(X)` alone: a frame test or a slot-value test, resolved by the checker.
-    let test = atom()
-        .then(var().delimited_by(ctrl('('), ctrl(')')))
-        .map_with(|(functor, arg), e| Cond::Test {
-            functor,
-            arg,
-            span: Span::from(e.span()),
-        });
+    let test = atom().then(var().delimited_by(ctrl('('), ctrl(')'))).map_with(|(functor, arg), e| Cond::Test {
+        functor,
+        arg,
+        span: Span::from(e.span()),
+    });
     compared.or(test)
 }
 
-pub(crate) fn condition<'src, I: TokenInput<'src>>(
-) -> impl Parser<'src, I, Cond, Error<'src>> + Clone {
+pub(crate) fn condition<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Cond, Error<'src>> + Clone {
     recursive(|cond| {
         let conjunction = recursive(|conjunction| {
             let exists = kw(Keyword::Exists)
@@ -128,10 +113,7 @@ pub(crate) fn condition<'src, I: TokenInput<'src>>(
                 .then(primary)
                 .validate(|(mut nots, c), e, emitter| {
                     if nots.len() > MAX_NESTING {
-                        emitter.emit(Rich::custom(
-                            e.span(),
-                            format!("more than {MAX_NESTING} `not` in a row"),
-                        ));
+                        emitter.emit(Rich::custom(e.span(), format!("more than {MAX_NESTING} `not` in a row")));
                         // Reported; keep the tree shallow so later phases cannot exhaust the stack.
                         nots.truncate(MAX_NESTING);
                     }
@@ -140,28 +122,20 @@ pub(crate) fn condition<'src, I: TokenInput<'src>>(
                         Cond::Not(Box::new(inner), span)
                     })
                 });
-            unary
-                .separated_by(kw(Keyword::And))
-                .at_least(1)
-                .collect::<Vec<_>>()
-                .map(|mut cs| {
-                    if cs.len() == 1 {
-                        cs.remove(0)
-                    } else {
-                        Cond::And(cs)
-                    }
-                })
-        });
-        conjunction
-            .separated_by(kw(Keyword::Or))
-            .at_least(1)
-            .collect::<Vec<_>>()
-            .map(|mut cs| {
+            unary.separated_by(kw(Keyword::And)).at_least(1).collect::<Vec<_>>().map(|mut cs| {
                 if cs.len() == 1 {
                     cs.remove(0)
                 } else {
-                    Cond::Or(cs)
+                    Cond::And(cs)
                 }
             })
+        });
+        conjunction.separated_by(kw(Keyword::Or)).at_least(1).collect::<Vec<_>>().map(|mut cs| {
+            if cs.len() == 1 {
+                cs.remove(0)
+            } else {
+                Cond::Or(cs)
+            }
+        })
     })
 }

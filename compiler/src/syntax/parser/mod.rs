@@ -19,10 +19,7 @@ pub(crate) use rules::{ChainItem, RuleHead};
 
 pub(crate) type Error<'src> = extra::Err<Rich<'src, Token<'src>, SimpleSpan>>;
 
-pub(crate) trait TokenInput<'src>:
-    ValueInput<'src, Token = Token<'src>, Span = SimpleSpan>
-{
-}
+pub(crate) trait TokenInput<'src>: ValueInput<'src, Token = Token<'src>, Span = SimpleSpan> {}
 impl<'src, I: ValueInput<'src, Token = Token<'src>, Span = SimpleSpan>> TokenInput<'src> for I {}
 
 /// What the grammar needs beyond the tokens: the text, for the layout rule of `else`, and a
@@ -37,16 +34,10 @@ pub(crate) struct Context<'a> {
 pub fn parse(src: &str) -> (Program, Vec<Diagnostic>) {
     let lexed = lexer::lex(src);
     let mut diagnostics = lexed.errors;
-    let ctx = Context {
-        src,
-        lines: LineIndex::new(src),
-        diagnostics: RefCell::new(Vec::new()),
-    };
+    let ctx = Context { src, lines: LineIndex::new(src), diagnostics: RefCell::new(Vec::new()) };
     let tokens: &[Spanned<Token<'_>>] = &lexed.tokens;
     let eoi = SimpleSpan::from(src.len()..src.len());
-    let (program, errors) = frames::program(&ctx)
-        .parse(tokens.map(eoi, |(t, s)| (t, s)))
-        .into_output_errors();
+    let (program, errors) = frames::program(&ctx).parse(tokens.map(eoi, |(t, s)| (t, s))).into_output_errors();
     diagnostics.extend(errors.iter().map(syntax_error));
     diagnostics.extend(ctx.diagnostics.into_inner());
     diagnostics.sort_by_key(|d| (d.span.start, d.span.end));
@@ -80,14 +71,8 @@ fn syntax_error(e: &Rich<'_, Token<'_>, SimpleSpan>) -> Diagnostic {
                 }
             };
             let (message, label) = match e.found() {
-                Some(t) => (
-                    format!("expected {expected}, found {t}"),
-                    format!("unexpected {t}"),
-                ),
-                None => (
-                    format!("expected {expected}, found the end of the file"),
-                    "the file ends here".to_string(),
-                ),
+                Some(t) => (format!("expected {expected}, found {t}"), format!("unexpected {t}")),
+                None => (format!("expected {expected}, found the end of the file"), "the file ends here".to_string()),
             };
             Diagnostic::error("E0100", message, span).with_label(label)
         }
@@ -109,9 +94,7 @@ fn pattern(p: &chumsky::error::RichPattern<'_, Token<'_>>) -> String {
 
 // Small parsers shared by every syntax area.
 
-pub(crate) fn kw<'src, I: TokenInput<'src>>(
-    k: Keyword,
-) -> impl Parser<'src, I, Token<'src>, Error<'src>> + Clone {
+pub(crate) fn kw<'src, I: TokenInput<'src>>(k: Keyword) -> impl Parser<'src, I, Token<'src>, Error<'src>> + Clone {
     just(Token::Kw(k))
 }
 
@@ -121,9 +104,7 @@ pub(crate) fn facet_kw<'src, I: TokenInput<'src>>(
     just(Token::Facet(k))
 }
 
-pub(crate) fn ctrl<'src, I: TokenInput<'src>>(
-    c: char,
-) -> impl Parser<'src, I, Token<'src>, Error<'src>> + Clone {
+pub(crate) fn ctrl<'src, I: TokenInput<'src>>(c: char) -> impl Parser<'src, I, Token<'src>, Error<'src>> + Clone {
     just(Token::Ctrl(c))
 }
 
@@ -132,8 +113,7 @@ pub(crate) fn atom<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Name, Er
 }
 
 /// An atom, or `true`/`false` where a value is expected (`range [true, false]`).
-pub(crate) fn value_atom<'src, I: TokenInput<'src>>(
-) -> impl Parser<'src, I, Name, Error<'src>> + Clone {
+pub(crate) fn value_atom<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Name, Error<'src>> + Clone {
     select! {
         Token::Atom(s) = e => Name::new(s, Span::from(e.span())),
         Token::Kw(Keyword::True) = e => Name::new("true", Span::from(e.span())),
@@ -146,38 +126,23 @@ pub(crate) fn var<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Name, Err
     select! { Token::Var(s) = e => Name::new(s, Span::from(e.span())) }.labelled("a variable")
 }
 
-pub(crate) fn number<'src, I: TokenInput<'src>>(
-) -> impl Parser<'src, I, (f64, Span), Error<'src>> + Clone {
+pub(crate) fn number<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, (f64, Span), Error<'src>> + Clone {
     select! { Token::Num(n) = e => (n, Span::from(e.span())) }.labelled("a number")
 }
 
 /// The start of a slot declaration: `NAME:` or `NAME(Var: ...`.
-pub(crate) fn slot_head_ahead<'src, I: TokenInput<'src>>(
-) -> impl Parser<'src, I, (), Error<'src>> + Clone {
-    atom()
-        .then(ctrl(':').or(ctrl('(').then(var()).then(ctrl(':')).to(Token::Ctrl(':'))))
-        .ignored()
+pub(crate) fn slot_head_ahead<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, (), Error<'src>> + Clone {
+    atom().then(ctrl(':').or(ctrl('(').then(var()).then(ctrl(':')).to(Token::Ctrl(':')))).ignored()
 }
 
 /// The start of a top-level item: `NAME ako`, `frame(`, `case(`.
-pub(crate) fn item_head_ahead<'src, I: TokenInput<'src>>(
-) -> impl Parser<'src, I, (), Error<'src>> + Clone {
-    choice((
-        atom().then(kw(Keyword::Ako)).ignored(),
-        kw(Keyword::Frame).ignored(),
-        kw(Keyword::Case).ignored(),
-    ))
+pub(crate) fn item_head_ahead<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, (), Error<'src>> + Clone {
+    choice((atom().then(kw(Keyword::Ako)).ignored(), kw(Keyword::Frame).ignored(), kw(Keyword::Case).ignored()))
 }
 
 /// Where a broken facet's tokens stop being skipped.
-pub(crate) fn facet_stop<'src, I: TokenInput<'src>>(
-) -> impl Parser<'src, I, (), Error<'src>> + Clone {
-    choice((
-        select! { Token::Facet(_) => () },
-        ctrl(';').ignored(),
-        slot_head_ahead(),
-        item_head_ahead(),
-    ))
+pub(crate) fn facet_stop<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, (), Error<'src>> + Clone {
+    choice((select! { Token::Facet(_) => () }, ctrl(';').ignored(), slot_head_ahead(), item_head_ahead()))
 }
 
 /// Skips tokens up to (not including) the next `stop`, and reports the skipped span.

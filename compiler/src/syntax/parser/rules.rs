@@ -36,42 +36,24 @@ fn rule_head<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, RuleHead, Erro
         .then_ignore(kw(Keyword::Then))
         .then(term().labelled("a conclusion"))
         .then(kw(Keyword::Because).ignore_then(term()).or_not())
-        .map_with(|((cond, concl), because), e| RuleHead {
-            cond,
-            concl,
-            because,
-            span: Span::from(e.span()),
-        })
+        .map_with(|((cond, concl), because), e| RuleHead { cond, concl, because, span: Span::from(e.span()) })
 }
 
 /// `else CONCL because TERM` is short for `else if true then CONCL because TERM`.
 fn short_rule<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, RuleHead, Error<'src>> + Clone {
-    term()
-        .labelled("a conclusion")
-        .then(kw(Keyword::Because).ignore_then(term()).or_not())
-        .map_with(|(concl, because), e| RuleHead {
-            cond: Cond::True(concl.span()),
-            concl,
-            because,
-            span: Span::from(e.span()),
-        })
+    term().labelled("a conclusion").then(kw(Keyword::Because).ignore_then(term()).or_not()).map_with(
+        |(concl, because), e| RuleHead { cond: Cond::True(concl.span()), concl, because, span: Span::from(e.span()) },
+    )
 }
 
 /// Tokens that end a broken rule: the next `else`/`except`, or the end of the facet.
 fn rule_stop<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, (), Error<'src>> + Clone {
-    choice((
-        kw(Keyword::Else).ignored(),
-        kw(Keyword::Except).ignored(),
-        facet_stop(),
-    ))
+    choice((kw(Keyword::Else).ignored(), kw(Keyword::Except).ignored(), facet_stop()))
 }
 
-fn chain_items<'src, I: TokenInput<'src>>(
-) -> impl Parser<'src, I, Vec<ChainItem>, Error<'src>> + Clone {
+fn chain_items<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Vec<ChainItem>, Error<'src>> + Clone {
     recursive(|items| {
-        let group = items
-            .delimited_by(ctrl('('), ctrl(')'))
-            .map_with(|v, e| ChainItem::Group(v, Span::from(e.span())));
+        let group = items.delimited_by(ctrl('('), ctrl(')')).map_with(|v, e| ChainItem::Group(v, Span::from(e.span())));
         let rule = rule_head().map(ChainItem::Rule);
         let else_part = kw(Keyword::Else)
             .map_with(|_, e| Span::from(e.span()))
@@ -81,14 +63,10 @@ fn chain_items<'src, I: TokenInput<'src>>(
             .then(super::skip_until_ahead(rule_stop()))
             .map_with(|_, e| ChainItem::Broken(Span::from(e.span())));
         let except = kw(Keyword::Except).map_with(|_, e| ChainItem::Except(Span::from(e.span())));
-        choice((
-            rule.or(else_part).recover_with(via_parser(broken)),
-            except,
-            group,
-        ))
-        .repeated()
-        .at_least(1)
-        .collect::<Vec<_>>()
+        choice((rule.or(else_part).recover_with(via_parser(broken)), except, group))
+            .repeated()
+            .at_least(1)
+            .collect::<Vec<_>>()
     })
 }
 

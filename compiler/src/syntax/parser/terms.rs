@@ -25,30 +25,20 @@ pub(crate) fn unescape(raw: &str) -> String {
     out
 }
 
-pub(crate) fn string<'src, I: TokenInput<'src>>(
-) -> impl Parser<'src, I, (String, Span), Error<'src>> + Clone {
+pub(crate) fn string<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, (String, Span), Error<'src>> + Clone {
     select! { Token::Str(s) = e => (unescape(s), Span::from(e.span())) }.labelled("a string")
 }
 
 pub(crate) fn term<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Term, Error<'src>> + Clone {
     recursive(|term| {
-        let items = term
-            .separated_by(ctrl(','))
-            .allow_trailing()
-            .collect::<Vec<_>>();
-        let compound = value_atom()
-            .then(items.clone().delimited_by(ctrl('('), ctrl(')')).or_not())
-            .map_with(|(functor, args), e| match args {
-                Some(args) => Term::Compound {
-                    functor,
-                    args,
-                    span: Span::from(e.span()),
-                },
+        let items = term.separated_by(ctrl(',')).allow_trailing().collect::<Vec<_>>();
+        let compound = value_atom().then(items.clone().delimited_by(ctrl('('), ctrl(')')).or_not()).map_with(
+            |(functor, args), e| match args {
+                Some(args) => Term::Compound { functor, args, span: Span::from(e.span()) },
                 None => Term::Atom(functor),
-            });
-        let list = items
-            .delimited_by(ctrl('['), ctrl(']'))
-            .map_with(|v, e| Term::List(v, Span::from(e.span())));
+            },
+        );
+        let list = items.delimited_by(ctrl('['), ctrl(']')).map_with(|v, e| Term::List(v, Span::from(e.span())));
         choice((
             compound,
             var().map(Term::Var),
