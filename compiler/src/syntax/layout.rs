@@ -28,12 +28,12 @@ struct Layout<'a> {
     diagnostics: Vec<Diagnostic>,
 }
 
-fn rule_from(head: &RuleHead) -> Rule {
+fn rule_from(head: RuleHead) -> Rule {
     Rule {
         comments: Vec::new(),
-        cond: head.cond.clone(),
-        concl: head.concl.clone(),
-        because: head.because.clone(),
+        cond: head.cond,
+        concl: head.concl,
+        because: head.because,
         except: None,
         span: head.span,
         broken: false,
@@ -53,7 +53,7 @@ fn broken_rule(span: Span) -> Rule {
 }
 
 /// Builds the chain tree from the flat items of one facet.
-pub(crate) fn resolve(items: &[ChainItem], src: &str, lines: &LineIndex) -> (Chain, Vec<Diagnostic>) {
+pub(crate) fn resolve(items: Vec<ChainItem>, src: &str, lines: &LineIndex) -> (Chain, Vec<Diagnostic>) {
     let mut layout = Layout { src, lines, diagnostics: Vec::new() };
     let chain = layout.chain(items);
     (chain, layout.diagnostics)
@@ -79,7 +79,7 @@ impl Layout<'_> {
         }
     }
 
-    fn chain(&mut self, items: &[ChainItem]) -> Chain {
+    fn chain(&mut self, items: Vec<ChainItem>) -> Chain {
         let first_span = match items.first() {
             Some(ChainItem::Rule(h)) => h.span,
             Some(ChainItem::Group(_, s) | ChainItem::Except(s) | ChainItem::Else(s, _) | ChainItem::Broken(s)) => *s,
@@ -93,12 +93,12 @@ impl Layout<'_> {
         for item in items {
             match item {
                 ChainItem::Rule(head) if expect_rule => {
-                    stack.last_mut().expect("never empty").rules.push(rule_from(head));
                     last_end_line = self.line(head.span.end);
+                    stack.last_mut().expect("never empty").rules.push(rule_from(head));
                     expect_rule = false;
                 }
                 ChainItem::Broken(span) if expect_rule => {
-                    stack.last_mut().expect("never empty").rules.push(broken_rule(*span));
+                    stack.last_mut().expect("never empty").rules.push(broken_rule(span));
                     last_end_line = self.line(span.end);
                     expect_rule = false;
                 }
@@ -116,11 +116,12 @@ impl Layout<'_> {
                             .with_label("this rule follows the previous one directly")
                             .with_help("write `else` before it to try it when the rule above fails, or `except` to refine the rule above"),
                     );
-                    self.attach_else(&mut stack, head.span, rule_from(head), last_end_line);
-                    last_end_line = self.line(head.span.end);
+                    let (span, end) = (head.span, head.span.end);
+                    self.attach_else(&mut stack, span, rule_from(head), last_end_line);
+                    last_end_line = self.line(end);
                 }
                 ChainItem::Broken(span) => {
-                    self.attach_else(&mut stack, *span, broken_rule(*span), last_end_line);
+                    self.attach_else(&mut stack, span, broken_rule(span), last_end_line);
                     last_end_line = self.line(span.end);
                 }
                 ChainItem::Group(_, span) => {
@@ -128,7 +129,7 @@ impl Layout<'_> {
                         Diagnostic::error(
                             "E0103",
                             "a parenthesised chain must follow `except` or start the facet",
-                            *span,
+                            span,
                         )
                         .with_label("this group has no place in the chain")
                         .with_help("write `except` before it"),
@@ -136,12 +137,12 @@ impl Layout<'_> {
                 }
                 ChainItem::Except(span) => {
                     if expect_rule {
-                        self.diagnostics.push(self.missing_rule("except", *span));
+                        self.diagnostics.push(self.missing_rule("except", span));
                         continue;
                     }
                     if stack.last().is_some_and(|c| c.closed) {
                         self.diagnostics.push(
-                            Diagnostic::error("E0103", "`except` after a parenthesised chain", *span)
+                            Diagnostic::error("E0103", "`except` after a parenthesised chain", span)
                                 .with_label("there is no rule here for it to refine")
                                 .with_help("put the `except` inside the parentheses, after the rule it refines"),
                         );
@@ -149,23 +150,24 @@ impl Layout<'_> {
                     }
                     if stack.len() >= MAX_EXCEPT_DEPTH {
                         self.diagnostics.push(
-                            Diagnostic::error("E0105", "except chains nested too deeply", *span)
+                            Diagnostic::error("E0105", "except chains nested too deeply", span)
                                 .with_label(format!("this chain is more than {MAX_EXCEPT_DEPTH} levels deep"))
                                 .with_help("a rule path this long cannot be maintained; restructure the rules"),
                         );
                         break;
                     }
-                    stack.push(Open { column: self.column(*span), rules: Vec::new(), closed: false });
+                    stack.push(Open { column: self.column(span), rules: Vec::new(), closed: false });
                     expect_rule = true;
-                    open_except = Some(*span);
+                    open_except = Some(span);
                 }
                 ChainItem::Else(span, head) => {
                     if expect_rule {
-                        self.diagnostics.push(self.missing_rule("else", *span));
+                        self.diagnostics.push(self.missing_rule("else", span));
                         continue;
                     }
-                    self.attach_else(&mut stack, *span, rule_from(head), last_end_line);
-                    last_end_line = self.line(head.span.end);
+                    let end = head.span.end;
+                    self.attach_else(&mut stack, span, rule_from(head), last_end_line);
+                    last_end_line = self.line(end);
                 }
             }
         }

@@ -138,4 +138,38 @@ pub(crate) fn condition<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Con
             }
         })
     })
+    .validate(|c, e, emitter| {
+        let depth = depth(&c);
+        if depth <= MAX_CONDITION_DEPTH {
+            return c;
+        }
+        emitter.emit(Rich::custom(
+            e.span(),
+            format!(
+                "condition nested too deeply: {depth} levels, at most {MAX_CONDITION_DEPTH}\nhelp: split it into several rules, or into slots decided by rules of their own"
+            ),
+        ));
+        // Reported; a shallow stand-in keeps every later phase within its stack.
+        Cond::False(Span::from(e.span()))
+    })
+}
+
+/// Conditions may nest this deep (`not`, `and`, `or`, `exists` and brackets together), so the
+/// recursive phases after the parser have a known bound.
+pub const MAX_CONDITION_DEPTH: usize = 128;
+
+/// How deep a condition nests, measured without recursion.
+fn depth(c: &Cond) -> usize {
+    let mut deepest = 0;
+    let mut stack = vec![(c, 1)];
+    while let Some((c, d)) = stack.pop() {
+        deepest = deepest.max(d);
+        match c {
+            Cond::And(cs) | Cond::Or(cs) => stack.extend(cs.iter().map(|c| (c, d + 1))),
+            Cond::Not(inner, _) => stack.push((inner, d + 1)),
+            Cond::Exists { body: Some(b), .. } => stack.push((b, d + 1)),
+            _ => {}
+        }
+    }
+    deepest
 }

@@ -75,7 +75,7 @@ pub(crate) fn chain<'src, 'a: 'src, I: TokenInput<'src>>(
     ctx: &'a Context<'a>,
 ) -> impl Parser<'src, I, Chain, Error<'src>> + Clone + 'src {
     chain_items().map(move |items| {
-        let (chain, diagnostics) = layout::resolve(&items, ctx.src, &ctx.lines);
+        let (chain, diagnostics) = layout::resolve(items, ctx.src, &ctx.lines);
         ctx.diagnostics.borrow_mut().extend(diagnostics);
         chain
     })
