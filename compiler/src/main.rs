@@ -141,16 +141,19 @@ fn main() -> ExitCode {
     }
 }
 
-fn read(path: &Path) -> Result<SourceFile, UsageError> {
-    let text = if path == Path::new("-") {
+/// The text of a file, or of standard input for `-`.
+fn read_text(path: &Path) -> Result<String, UsageError> {
+    if path == Path::new("-") {
         let mut s = String::new();
         std::io::Read::read_to_string(&mut std::io::stdin(), &mut s)
             .map_err(|e| UsageError(format!("cannot read standard input: {e}")))?;
-        s
-    } else {
-        std::fs::read_to_string(path).map_err(|e| UsageError(format!("cannot read `{}`: {e}", path.display())))?
-    };
-    Ok(SourceFile::new(path.display().to_string(), text))
+        return Ok(s);
+    }
+    std::fs::read_to_string(path).map_err(|e| UsageError(format!("cannot read `{}`: {e}", path.display())))
+}
+
+fn read(path: &Path) -> Result<SourceFile, UsageError> {
+    Ok(SourceFile::new(path.display().to_string(), read_text(path)?))
 }
 
 fn print_human(file: &SourceFile, diagnostics: &[Diagnostic]) {
@@ -445,14 +448,7 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path, backend: Backen
         return Err(UsageError(format!("`{frame_name}` has no slot `{slot}`")));
     };
     let params = decl.params.clone();
-    let input = if cases == Path::new("-") {
-        let mut s = String::new();
-        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s)
-            .map_err(|e| UsageError(format!("cannot read standard input: {e}")))?;
-        s
-    } else {
-        std::fs::read_to_string(cases).map_err(|e| UsageError(format!("cannot read `{}`: {e}", cases.display())))?
-    };
+    let input = read_text(cases)?;
     let interpreter = interp::Interpreter::new(kb);
     let parsed: Vec<Result<Case, (usize, String)>> = input
         .lines()

@@ -25,43 +25,8 @@ impl Checker<'_> {
                 rule.reads.iter().filter_map(|(rf, name)| index(*rf, name, &self.kb)).collect()
             })
             .collect();
-        #[derive(Clone, Copy, PartialEq)]
-        enum Mark {
-            New,
-            Open,
-            Done,
-        }
-        let mut mark = vec![Mark::New; nodes.len()];
-        let mut found = Vec::new();
-        for start in 0..nodes.len() {
-            if mark[start] != Mark::New {
-                continue;
-            }
-            let mut stack = vec![(start, 0usize)];
-            mark[start] = Mark::Open;
-            while let Some(&mut (n, ref mut next)) = stack.last_mut() {
-                if *next >= edges[n].len() {
-                    mark[n] = Mark::Done;
-                    stack.pop();
-                    continue;
-                }
-                let m = edges[n][*next];
-                *next += 1;
-                match mark[m] {
-                    Mark::New => {
-                        mark[m] = Mark::Open;
-                        stack.push((m, 0));
-                    }
-                    Mark::Open => {
-                        let from = stack.iter().position(|(g, _)| *g == m).unwrap_or(0);
-                        let cycle: Vec<usize> = stack[from..].iter().map(|(g, _)| *g).collect();
-                        found.push(cycle);
-                    }
-                    Mark::Done => {}
-                }
-            }
-        }
-        for cycle in found {
+        let found = super::graph::cycles(&edges, 0..nodes.len());
+        for cycle in found.into_iter().map(|c| c.nodes) {
             let name = |n: usize| {
                 let (f, i) = nodes[n];
                 format!("{}.{}", self.kb.frames[f].name, self.kb.frames[f].slots[i].name)

@@ -102,56 +102,27 @@ impl Checker<'_> {
 
     /// Finds cycles of `ako`, reports each, and cuts the edge that closes it.
     fn break_inheritance_cycles(&mut self, decls: &[(FrameId, Span)]) {
-        #[derive(Clone, Copy, PartialEq)]
-        enum Mark {
-            New,
-            Open,
-            Done,
+        let edges: Vec<Vec<usize>> = self.kb.frames.iter().map(|f| f.parents.clone()).collect();
+        let mut cut: Vec<(FrameId, usize)> = Vec::new();
+        for cycle in super::graph::cycles(&edges, decls.iter().map(|(id, _)| *id)) {
+            let last = *cycle.nodes.last().expect("a cycle has a node");
+            let closing = edges[last][cycle.closing];
+            let mut path: Vec<&str> = cycle.nodes.iter().map(|&g| self.kb.frames[g].name.as_str()).collect();
+            path.push(&self.kb.frames[closing].name);
+            let message = format!("inheritance cycle: {}", path.join(" ako "));
+            let label = format!("this frame's parent `{}` descends from it", self.kb.frames[closing].name);
+            let span = self.kb.frames[last].span;
+            self.report(
+                Diagnostic::error("E0202", message, span)
+                    .with_label(label)
+                    .with_help("a frame cannot be its own ancestor; remove one `ako` link of the cycle"),
+            );
+            cut.push((last, cycle.closing));
         }
-        let n = self.kb.frames.len();
-        let mut mark = vec![Mark::New; n];
-        for &(start, _) in decls {
-            if mark[start] != Mark::New {
-                continue;
-            }
-            // Iterative depth-first search: (frame, next parent index).
-            let mut stack = vec![(start, 0usize)];
-            mark[start] = Mark::Open;
-            while let Some(&mut (f, ref mut next)) = stack.last_mut() {
-                if *next >= self.kb.frames[f].parents.len() {
-                    mark[f] = Mark::Done;
-                    stack.pop();
-                    continue;
-                }
-                let i = *next;
-                *next += 1;
-                let p = self.kb.frames[f].parents[i];
-                match mark[p] {
-                    Mark::New => {
-                        mark[p] = Mark::Open;
-                        stack.push((p, 0));
-                    }
-                    Mark::Open => {
-                        let from = stack.iter().position(|(g, _)| *g == p).unwrap_or(0);
-                        let mut path: Vec<&str> =
-                            stack[from..].iter().map(|(g, _)| self.kb.frames[*g].name.as_str()).collect();
-                        path.push(&self.kb.frames[p].name);
-                        let msg = format!("inheritance cycle: {}", path.join(" ako "));
-                        let span = self.kb.frames[f].span;
-                        let name = self.kb.frames[p].name.clone();
-                        self.kb.frames[f].parents.remove(i);
-                        if let Some(top) = stack.last_mut() {
-                            top.1 = i;
-                        }
-                        self.report(
-                            Diagnostic::error("E0202", msg, span)
-                                .with_label(format!("this frame's parent `{name}` descends from it"))
-                                .with_help("a frame cannot be its own ancestor; remove one `ako` link of the cycle"),
-                        );
-                    }
-                    Mark::Done => {}
-                }
-            }
+        // Later indices first, so earlier ones stay valid.
+        cut.sort_by(|a, b| b.cmp(a));
+        for (f, i) in cut {
+            self.kb.frames[f].parents.remove(i);
         }
     }
 

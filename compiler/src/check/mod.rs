@@ -4,6 +4,7 @@
 
 mod deps;
 mod frames;
+mod graph;
 mod instances;
 mod reach;
 mod rules;
