@@ -40,6 +40,7 @@ enum Backend {
 enum Command {
     /// Check files: every error and warning at once. Exit 0 without errors, 1 with.
     Check {
+        /// The files to check; each is a knowledge base of its own.
         #[arg(required = true)]
         files: Vec<PathBuf>,
         /// `human` (rustc-style, on stderr) or `json` (one object per diagnostic, on stdout).
@@ -48,6 +49,7 @@ enum Command {
     },
     /// Print a file in the canonical layout.
     Fmt {
+        /// The knowledge base (`.fs`).
         file: PathBuf,
         /// Exit 1 if the file is not in canonical layout; print nothing else on success.
         #[arg(long, conflicts_with = "write")]
@@ -58,6 +60,7 @@ enum Command {
     },
     /// Ask a slot of an instance; prints its value alone.
     Query {
+        /// The knowledge base (`.fs`).
         file: PathBuf,
         /// The instance (`frame(...)`) or cornerstone case (`case(...)`) to ask.
         #[arg(long)]
@@ -71,10 +74,12 @@ enum Command {
     },
     /// Decide a slot for a batch of cases, one JSON object of slot values per input line.
     Eval {
+        /// The knowledge base (`.fs`).
         file: PathBuf,
         /// The generic frame the cases are instances of.
         #[arg(long)]
         frame: String,
+        /// The slot to decide (its `if_needed` rules, else its default).
         #[arg(long)]
         slot: String,
         /// A JSON Lines file; a missing key is a missing value; `-` reads standard input.
@@ -83,10 +88,11 @@ enum Command {
         #[arg(long, value_enum, default_value = "interp")]
         backend: Backend,
     },
-    /// Check, and query the built-in rescue knowledge base (LANGUAGE.md 9.1 to 9.6).
+    /// Check and query the built-in rescue knowledge base (the examples of the language reference).
     Demo,
     /// Compile every rule set to C-ABI decision functions in an object file, with a C header.
     Build {
+        /// The knowledge base (`.fs`).
         file: PathBuf,
         /// The object file to write.
         #[arg(short = 'o', long = "output")]
@@ -98,6 +104,7 @@ enum Command {
     /// Measure a slot's rule set on random instances: ns per entity for each back end, and
     /// the compile time. Build with `--release` for meaningful figures.
     Bench {
+        /// The knowledge base (`.fs`).
         file: PathBuf,
         #[arg(long)]
         frame: String,
