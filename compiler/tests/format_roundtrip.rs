@@ -392,10 +392,8 @@ fn comments_of_short_else_rules_are_kept() {
 /// with parentheses again, since the parser refuses a longer run.
 #[test]
 fn long_runs_of_not_round_trip() {
-    let mut c = "a(X)".to_string();
-    for _ in 0..3 {
-        c = format!("({}{c})", "not ".repeat(64));
-    }
+    // 124 `not` in two bracketed runs: within the condition depth limit of 128.
+    let c = format!("({}({}a(X)))", "not ".repeat(64), "not ".repeat(60));
     let src = format!("h ako o with s: if_needed if {c} and b == c then x\n");
     let (tree, diagnostics) = parse(&src);
     assert!(diagnostics.is_empty(), "{diagnostics:?}");
