@@ -208,3 +208,39 @@ fn a_rule_set_without_native_form_is_refused_clearly() {
         "error: `building.goal` cannot run on the JIT: no native form yet: an `exists` whose test reads `this`\n"
     );
 }
+
+#[test]
+fn warnings_alone_do_not_fail_a_check() {
+    let o = fsc(&["check", "tests/golden/errors/cache_without_rule.fs"]);
+    assert_eq!(o.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("[W0301] Warning"), "{err}");
+    assert!(err.ends_with("warning: `tests/golden/errors/cache_without_rule.fs` has 1 warning\n"), "{err}");
+}
+
+#[test]
+fn bench_reports_every_back_end() {
+    let o = fsc(&["bench", "tests/golden/buildings.fs", "--frame", "building", "--slot", "goal", "--entities", "1000"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = stdout(&o);
+    for line in [
+        "building.goal: 5 rules, 4 tests, 1000 entities, Selecting form chosen",
+        "compile",
+        "interpreter",
+        "jit batch",
+        "jit per instance",
+    ] {
+        assert!(out.contains(line), "{line} missing from\n{out}");
+    }
+    assert_eq!(
+        fsc(&["bench", "tests/golden/buildings.fs", "--frame", "nothing", "--slot", "goal"]).status.code(),
+        Some(2)
+    );
+}
+
+#[test]
+fn build_needs_something_to_write() {
+    let o = fsc(&["build", "tests/golden/buildings.fs"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(String::from_utf8_lossy(&o.stderr), "error: say what to write: `-o OUT.o`, `--header OUT.h`, or both\n");
+}
