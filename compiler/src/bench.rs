@@ -104,10 +104,10 @@ pub fn measure(kb: &KnowledgeBase, frame: FrameId, slot: &str, entities: usize, 
     let decisions = lower_with_dependencies(kb, frame, slot).map_err(|e| e.to_string())?;
     let target = decisions.last().expect("the slot itself").clone();
     let form = Form::choose(&target);
+    let version = RuleSetVersion::compile(vec![target.clone()], None).map_err(|e| e.to_string())?;
     let compile = time(15, || {
         RuleSetVersion::compile(vec![target.clone()], None).expect("compiles");
     });
-    let version = RuleSetVersion::compile(vec![target.clone()], None).map_err(|e| e.to_string())?;
     let other = RuleSetVersion::compile(
         vec![target.clone()],
         Some(if form == Form::Selecting { Form::Branching } else { Form::Selecting }),
