@@ -53,6 +53,15 @@ impl Diagnostic {
         Diagnostic { severity: Severity::Warning, ..Diagnostic::error(code, message, span) }
     }
 
+    /// Something stated twice: `word` is "declared" or "given", and the first statement is
+    /// pointed at too.
+    pub fn twice(code: &'static str, message: String, again: Span, first: Span, word: &str, help: &str) -> Diagnostic {
+        Diagnostic::error(code, message, again)
+            .with_label(format!("{word} again here"))
+            .with_secondary(first, format!("first {word} here"))
+            .with_help(help)
+    }
+
     pub fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
         self.label = Some(label.into());
         self

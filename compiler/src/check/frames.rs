@@ -57,12 +57,14 @@ impl Checker<'_> {
             }
             if let Some(&first) = self.kb.frame_ids.get(&f.name.text) {
                 let first_span = self.kb.frames[first].span;
-                self.report(
-                    Diagnostic::error("E0201", format!("frame `{}` is declared twice", f.name.text), f.name.span)
-                        .with_label("declared again here")
-                        .with_secondary(first_span, "first declared here")
-                        .with_help("merge the two declarations or rename one"),
-                );
+                self.report(Diagnostic::twice(
+                    "E0201",
+                    format!("frame `{}` is declared twice", f.name.text),
+                    f.name.span,
+                    first_span,
+                    "declared",
+                    "merge the two declarations or rename one",
+                ));
                 continue;
             }
             let id = self.kb.frames.len();
@@ -159,16 +161,14 @@ impl Checker<'_> {
             for decl in &f.slots {
                 if let Some(first) = slots.iter().find(|s| s.name == decl.name.text) {
                     let first_span = first.span;
-                    self.report(
-                        Diagnostic::error(
-                            "E0203",
-                            format!("slot `{}` is declared twice in `{}`", decl.name.text, f.name.text),
-                            decl.name.span,
-                        )
-                        .with_label("declared again here")
-                        .with_secondary(first_span, "first declared here")
-                        .with_help("merge the facets into one declaration"),
-                    );
+                    self.report(Diagnostic::twice(
+                        "E0203",
+                        format!("slot `{}` is declared twice in `{}`", decl.name.text, f.name.text),
+                        decl.name.span,
+                        first_span,
+                        "declared",
+                        "merge the facets into one declaration",
+                    ));
                     continue;
                 }
                 let slot = self.slot(id, decl);
@@ -219,16 +219,14 @@ impl Checker<'_> {
             }
             let word = facet.kind.keyword();
             if let Some((_, first)) = seen.iter().find(|(w, _)| *w == word) {
-                self.report(
-                    Diagnostic::error(
-                        "E0205",
-                        format!("facet `{word}` is given twice for slot `{}`", decl.name.text),
-                        facet.keyword,
-                    )
-                    .with_label("given again here")
-                    .with_secondary(*first, "first given here")
-                    .with_help("keep one of them"),
-                );
+                self.report(Diagnostic::twice(
+                    "E0205",
+                    format!("facet `{word}` is given twice for slot `{}`", decl.name.text),
+                    facet.keyword,
+                    *first,
+                    "given",
+                    "keep one of them",
+                ));
                 continue;
             }
             seen.push((word, facet.keyword));

@@ -17,12 +17,14 @@ impl Checker<'_> {
             }
             if let Some(&first) = self.kb.instance_ids.get(&i.id.text) {
                 let first_span = self.kb.instances[first].span;
-                self.report(
-                    Diagnostic::error("E0250", format!("instance `{}` is declared twice", i.id.text), i.id.span)
-                        .with_label("declared again here")
-                        .with_secondary(first_span, "first declared here")
-                        .with_help("give each instance its own name"),
-                );
+                self.report(Diagnostic::twice(
+                    "E0250",
+                    format!("instance `{}` is declared twice", i.id.text),
+                    i.id.span,
+                    first_span,
+                    "declared",
+                    "give each instance its own name",
+                ));
                 continue;
             }
             self.kb.instance_ids.insert(i.id.text.clone(), self.kb.instances.len());
@@ -57,12 +59,14 @@ impl Checker<'_> {
             for (key, term) in &decl.values {
                 if let Some((first, _)) = decl.values.iter().find(|(k, _)| k.text == key.text) {
                     if first.span != key.span {
-                        self.report(
-                            Diagnostic::error("E0252", format!("slot `{}` is given twice", key.text), key.span)
-                                .with_label("given again here")
-                                .with_secondary(first.span, "first given here")
-                                .with_help("keep one value"),
-                        );
+                        self.report(Diagnostic::twice(
+                            "E0252",
+                            format!("slot `{}` is given twice", key.text),
+                            key.span,
+                            first.span,
+                            "given",
+                            "keep one value",
+                        ));
                         continue;
                     }
                 }
