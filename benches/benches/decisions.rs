@@ -3,7 +3,7 @@
 use framescript::bench::{generated_rule_base, long_chain, measure, scaling, time};
 use framescript::check::check_source;
 use framescript::ir::lower;
-use framescript::jit::RuleSetVersion;
+use framescript::jit::{Options, RuleSetVersion};
 
 fn load(path: &str) -> framescript::kb::KnowledgeBase {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
@@ -27,10 +27,15 @@ fn compile_time(label: &str, text: &str, frame: &str) {
     let kb = &checked.kb;
     let d = lower(kb, kb.frame(frame).unwrap(), "goal").expect("lowers");
     let runs = if d.rules.len() > 10_000 { 3 } else { 15 };
-    let t = time(runs, || {
-        RuleSetVersion::compile(vec![d.clone()], None).expect("compiles");
-    });
-    println!("compile {label:<24} {:>7} rules {:>10.3} ms", d.rules.len(), t.as_secs_f64() * 1e3);
+    let t = |options: Options| {
+        time(runs, || {
+            RuleSetVersion::compile(vec![d.clone()], options).expect("compiles");
+        })
+        .as_secs_f64()
+            * 1e3
+    };
+    let (optimized, quick) = (t(Options::default()), t(Options::quick()));
+    println!("compile {label:<24} {:>7} rules {optimized:>10.3} ms optimised {quick:>10.3} ms quick", d.rules.len());
 }
 
 fn main() {
@@ -42,10 +47,13 @@ fn main() {
     let (_, generated) = check_source(&generated_rule_base(1000, true, 3));
     assert!(!generated.has_errors());
     report("generated 1000 rules, 10^5", &generated.kb, "thing", "goal", 100_000);
+    let (_, fifty) = check_source(&generated_rule_base(50, true, 5));
+    report("generated 50 rules, 10^6", &fifty.kb, "thing", "goal", 1_000_000);
 
     compile_time("9.3 buildings", &std::fs::read_to_string(format!("{root}/buildings.fs")).unwrap(), "building");
     compile_time("10 rules, names", &generated_rule_base(10, false, 5), "thing");
     compile_time("10 rules, names+numbers", &generated_rule_base(10, true, 5), "thing");
+    compile_time("50 rules, names+numbers", &generated_rule_base(50, true, 5), "thing");
     compile_time("generated 1000 rules", &generated_rule_base(1000, true, 3), "thing");
     compile_time("chain of 100000 rules", &long_chain(100_000), "x");
 

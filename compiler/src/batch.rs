@@ -6,7 +6,7 @@
 
 use crate::interp::Interpreter;
 use crate::ir::{self, ColumnKind, Decision, Source, TermArg, Unsupported, MISSING};
-use crate::jit::{Column, Compiled, Form, JitError, RuleSetVersion};
+use crate::jit::{Column, Compiled, JitError, Options, RuleSetVersion};
 use crate::kb::{FrameId, Instance, KnowledgeBase, Value};
 
 /// A slot's decision with the decisions it depends on, compiled.
@@ -70,7 +70,7 @@ pub struct Row {
 }
 
 impl Plan {
-    pub fn new(kb: &KnowledgeBase, frame: FrameId, slot: &str, form: Option<Form>) -> Result<Plan, PlanError> {
+    pub fn new(kb: &KnowledgeBase, frame: FrameId, slot: &str, options: Options) -> Result<Plan, PlanError> {
         let decisions = lower_with_dependencies(kb, frame, slot).map_err(PlanError::Unsupported)?;
         let order: Vec<String> = decisions.iter().map(|d| d.slot.clone()).collect();
         let mut all = Vec::new();
@@ -82,7 +82,7 @@ impl Plan {
             }
             all.push(d);
         }
-        let version = RuleSetVersion::compile(all, form).map_err(PlanError::Jit)?;
+        let version = RuleSetVersion::compile(all, options).map_err(PlanError::Jit)?;
         Ok(Plan { version, order })
     }
 

@@ -5,7 +5,7 @@
 use crate::batch::lower_with_dependencies;
 use crate::interp::Interpreter;
 use crate::ir::{ColumnKind, Decision, MISSING};
-use crate::jit::{Column, Form, RuleSetVersion};
+use crate::jit::{Column, Form, Options, RuleSetVersion};
 use crate::kb::{FrameId, Instance, KnowledgeBase, Value};
 use std::time::{Duration, Instant};
 
@@ -92,7 +92,11 @@ pub struct Report {
     pub tests: usize,
     pub entities: usize,
     pub form: Form,
+    /// The cost model's estimates, ns per entity: `(selecting, branching)`.
+    pub estimates: (f64, f64),
+    /// Compile time of the optimised version, and of the quick one.
     pub compile: Duration,
+    pub compile_quick: Duration,
     pub interp_ns: f64,
     pub batch_ns: f64,
     pub each_ns: f64,
@@ -104,15 +108,15 @@ pub fn measure(kb: &KnowledgeBase, frame: FrameId, slot: &str, entities: usize, 
     let decisions = lower_with_dependencies(kb, frame, slot).map_err(|e| e.to_string())?;
     let target = decisions.last().expect("the slot itself").clone();
     let form = Form::choose(&target);
-    let version = RuleSetVersion::compile(vec![target.clone()], None).map_err(|e| e.to_string())?;
-    let compile = time(15, || {
-        RuleSetVersion::compile(vec![target.clone()], None).expect("compiles");
-    });
-    let other = RuleSetVersion::compile(
-        vec![target.clone()],
-        Some(if form == Form::Selecting { Form::Branching } else { Form::Selecting }),
-    )
-    .map_err(|e| e.to_string())?;
+    let version = RuleSetVersion::compile(vec![target.clone()], Options::default()).map_err(|e| e.to_string())?;
+    let compile_time = |options: Options| {
+        time(15, || {
+            RuleSetVersion::compile(vec![target.clone()], options).expect("compiles");
+        })
+    };
+    let (compile, compile_quick) = (compile_time(Options::default()), compile_time(Options::quick()));
+    let other_form = if form == Form::Selecting { Form::Branching } else { Form::Selecting };
+    let other = RuleSetVersion::compile(vec![target.clone()], Options::form(other_form)).map_err(|e| e.to_string())?;
     let f = version.function(slot).expect("compiled");
     let g = other.function(slot).expect("compiled");
     let mut rng = Rng::new(seed);
@@ -139,7 +143,9 @@ pub fn measure(kb: &KnowledgeBase, frame: FrameId, slot: &str, entities: usize, 
         tests: target.tests,
         entities,
         form,
+        estimates: Form::estimates(&target),
         compile,
+        compile_quick,
         interp_ns: per(interp_time, sample),
         batch_ns: per(batch, entities),
         each_ns: per(each, entities),
@@ -157,7 +163,7 @@ pub fn scaling(
 ) -> Result<Vec<(usize, f64)>, String> {
     let decisions = lower_with_dependencies(kb, frame, slot).map_err(|e| e.to_string())?;
     let target = decisions.last().expect("the slot itself").clone();
-    let version = RuleSetVersion::compile(vec![target.clone()], None).map_err(|e| e.to_string())?;
+    let version = RuleSetVersion::compile(vec![target.clone()], Options::default()).map_err(|e| e.to_string())?;
     let f = version.function(slot).expect("compiled");
     let mut out = Vec::new();
     for &n in sizes {

@@ -467,7 +467,7 @@ fn eval(path: &Path, frame_name: &str, slot: &str, cases: &Path, backend: Backen
     let native = if backend == Backend::Interp {
         None
     } else {
-        let plan = framescript::batch::Plan::new(kb, frame, slot, None)
+        let plan = framescript::batch::Plan::new(kb, frame, slot, framescript::jit::Options::default())
             .map_err(|e| UsageError(format!("`{frame_name}.{slot}` cannot run on the JIT: {e}")))?;
         let rows: Vec<framescript::batch::Row> = good
             .iter()
@@ -583,6 +583,11 @@ fn bench(path: &Path, frame_name: &str, slot: &str, entities: usize, scaling: bo
         r.rules, r.tests, r.entities, r.form
     );
     println!("  compile          {:>10.3} ms (median of 15)", r.compile.as_secs_f64() * 1e3);
+    println!("  compile, quick   {:>10.3} ms (median of 15)", r.compile_quick.as_secs_f64() * 1e3);
+    println!(
+        "  cost model       {:>10.3} ns/entity selecting, {:.3} branching (estimates)",
+        r.estimates.0, r.estimates.1
+    );
     println!("  interpreter      {:>10.3} ns/entity", r.interp_ns);
     println!("  jit batch        {:>10.3} ns/entity  ({:.0}x the interpreter)", r.batch_ns, r.interp_ns / r.batch_ns);
     println!("  jit batch, other form {:>5.3} ns/entity", r.other_form_batch_ns);

@@ -74,8 +74,10 @@ pub fn build(kb: &KnowledgeBase, source_name: &str) -> Result<Artifact, String> 
     let mut fctx = cranelift_frontend::FunctionBuilderContext::new();
     for d in &decisions {
         let (batch, one) = symbols(kb, d);
-        for (entry, name) in [(Entry::Batch { scalar_tail: true }, batch), (Entry::One, one)] {
-            translate::function(&mut module, &mut ctx, &mut fctx, d, Form::choose(d), entry);
+        for (entry, form, name) in
+            [(Entry::Batch { scalar_tail: true }, Form::choose(d), batch), (Entry::One, Form::choose_single(d), one)]
+        {
+            translate::function(&mut module, &mut ctx, &mut fctx, d, form, entry);
             let id = module.declare_function(&name, Linkage::Export, &ctx.func.signature).map_err(|e| e.to_string())?;
             module.define_function(id, &mut ctx).map_err(|e| format!("{e:?}"))?;
             module.clear_context(&mut ctx);

@@ -7,7 +7,7 @@
 use framescript::batch::{Plan, Row};
 use framescript::check::check_source;
 use framescript::interp::Interpreter;
-use framescript::jit::Form;
+use framescript::jit::{Form, Options, Tier};
 use framescript::kb::{Instance, Value};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
@@ -176,11 +176,14 @@ fn run(kbs: u32, cases_per_kb: usize) {
                     interp.query(&instance, "goal", &[]).unwrap().value
                 })
                 .collect();
+            // Both forms, and the quick tier on every other rule base (it shares the
+            // translation; only the code generator's settings differ).
+            let tier = if seed % 2 == 0 { Tier::Quick } else { Tier::Optimized };
             for form in [Form::Selecting, Form::Branching] {
-                let plan = Plan::new(kb, frame, "goal", Some(form)).unwrap();
+                let plan = Plan::new(kb, frame, "goal", Options { form: Some(form), tier }).unwrap();
                 let got = plan.decide(kb, &rows).unwrap();
                 for (i, (g, e)) in got.iter().zip(&expected).enumerate() {
-                    prop_assert_eq!(g, e, "{:?} form, case {:?}\n{}", form, rows[i], text);
+                    prop_assert_eq!(g, e, "{:?} form, {:?} tier, case {:?}\n{}", form, tier, rows[i], text);
                 }
                 // The per-instance entry point agrees with the batch.
                 let single = plan.version().function("goal").unwrap();

@@ -3,6 +3,7 @@
 
 use framescript::batch::{Plan, Row};
 use framescript::check::check_source;
+use framescript::jit::Options;
 use framescript::kb::KnowledgeBase;
 use framescript::kb::Value;
 use std::sync::Arc;
@@ -11,7 +12,7 @@ fn plan(text: &str) -> (KnowledgeBase, Plan) {
     let (_, checked) = check_source(text);
     assert!(!checked.has_errors());
     let kb = checked.kb;
-    let plan = Plan::new(&kb, kb.frame("building").unwrap(), "goal", None).unwrap();
+    let plan = Plan::new(&kb, kb.frame("building").unwrap(), "goal", Options::default()).unwrap();
     (kb, plan)
 }
 

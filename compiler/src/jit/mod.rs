@@ -17,8 +17,9 @@ use std::sync::LazyLock;
 use translate::Entry;
 pub use translate::{Form, LANES};
 
-/// The host's instruction set, configured once per process: for run speed, and for compile
-/// speed. `is_pic` is off and libcalls are not colocated, as the JIT's own constructors set.
+/// The host's instruction set, configured once per process: for run speed ([`Tier::Optimized`]),
+/// and for compile speed ([`Tier::Quick`]: no optimiser, single-pass register allocation).
+/// `is_pic` is off and libcalls are not colocated, as the JIT's own constructors set.
 static FAST_ISA: LazyLock<Result<OwnedTargetIsa, String>> = LazyLock::new(|| host_isa(&[("opt_level", "speed")]));
 static QUICK_ISA: LazyLock<Result<OwnedTargetIsa, String>> =
     LazyLock::new(|| host_isa(&[("opt_level", "none"), ("regalloc_algorithm", "single_pass")]));
@@ -38,6 +39,35 @@ fn host_isa(flags: &[(&str, &str)]) -> Result<OwnedTargetIsa, String> {
 
 /// Rule sets with more tests than this are compiled for compile speed rather than run speed.
 pub const HUGE_TESTS: usize = 4096;
+
+/// How much the code generator works on a version. Register allocation dominates compile time
+/// (more than half on small rule sets), so a quick version is ready in about half the time and
+/// runs 10 to 40% slower: the runtime serves a fresh rule set from a quick version at once and
+/// swaps in the optimised one when it is ready.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Tier {
+    Quick,
+    #[default]
+    Optimized,
+}
+
+/// How to compile a version.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Options {
+    /// The form of every function; `None` lets the cost model choose per rule set.
+    pub form: Option<Form>,
+    pub tier: Tier,
+}
+
+impl Options {
+    pub fn form(form: Form) -> Options {
+        Options { form: Some(form), ..Options::default() }
+    }
+
+    pub fn quick() -> Options {
+        Options { tier: Tier::Quick, ..Options::default() }
+    }
+}
 
 /// The batch entry point: input column base pointers, the number of instances, the output.
 type BatchFn = unsafe extern "C" fn(*const *const u8, u64, *mut u8);
@@ -118,7 +148,9 @@ impl std::error::Error for JitError {}
 /// One compiled decision function.
 pub struct Compiled {
     pub decision: Decision,
+    /// The form of the batch entry point, and of the per-instance one.
     pub form: Form,
+    pub single_form: Form,
     batch: BatchFn,
     single: SingleFn,
 }
@@ -202,13 +234,14 @@ pub struct RuleSetVersion {
 }
 
 impl RuleSetVersion {
-    /// Compiles each decision, choosing its form by the cost model unless `force` says.
-    pub fn compile(decisions: Vec<Decision>, force: Option<Form>) -> Result<RuleSetVersion, JitError> {
-        // Very large rule sets are compiled for compile speed: the optimiser and the
-        // backtracking register allocator cost more than quadratic time on functions of tens of
-        // thousands of blocks, while a long chain gains little from them.
+    /// Compiles each decision, choosing its form by the cost model unless `options` says.
+    pub fn compile(decisions: Vec<Decision>, options: Options) -> Result<RuleSetVersion, JitError> {
+        // Very large rule sets are always compiled quickly: the optimiser and the backtracking
+        // register allocator cost more than quadratic time on functions of tens of thousands of
+        // blocks, while a long chain gains little from them.
         let largest = decisions.iter().map(|d| d.tests).max().unwrap_or(0);
-        let isa = if largest > HUGE_TESTS { &*QUICK_ISA } else { &*FAST_ISA };
+        let quick = options.tier == Tier::Quick || largest > HUGE_TESTS;
+        let isa = if quick { &*QUICK_ISA } else { &*FAST_ISA };
         let isa = isa.as_ref().map_err(|e| JitError::Codegen(e.clone()))?.clone();
         let builder = JITBuilder::with_isa(isa, default_libcall_names());
         let mut module = JITModule::new(builder);
@@ -216,9 +249,10 @@ impl RuleSetVersion {
         let mut fctx = cranelift_frontend::FunctionBuilderContext::new();
         let mut ids = Vec::new();
         for (k, d) in decisions.iter().enumerate() {
-            let form = force.unwrap_or_else(|| Form::choose(d));
+            let form = options.form.unwrap_or_else(|| Form::choose(d));
+            let single_form = options.form.unwrap_or_else(|| Form::choose_single(d));
             let mut pair = Vec::new();
-            for entry in [Entry::Batch { scalar_tail: false }, Entry::One] {
+            for (entry, form) in [(Entry::Batch { scalar_tail: false }, form), (Entry::One, single_form)] {
                 translate::function(&mut module, &mut ctx, &mut fctx, d, form, entry);
                 let name = format!("decide_{k}_{entry:?}");
                 let id = module
@@ -228,13 +262,13 @@ impl RuleSetVersion {
                 module.clear_context(&mut ctx);
                 pair.push(id);
             }
-            ids.push((form, pair));
+            ids.push(((form, single_form), pair));
         }
         module.finalize_definitions().map_err(|e| JitError::Codegen(e.to_string()))?;
         let functions = decisions
             .into_iter()
             .zip(ids)
-            .map(|(decision, (form, pair))| {
+            .map(|(decision, ((form, single_form), pair))| {
                 let batch = module.get_finalized_function(pair[0]);
                 let single = module.get_finalized_function(pair[1]);
                 // SAFETY: the functions were built with exactly these signatures.
@@ -242,6 +276,7 @@ impl RuleSetVersion {
                     Compiled {
                         decision,
                         form,
+                        single_form,
                         batch: std::mem::transmute::<*const u8, BatchFn>(batch),
                         single: std::mem::transmute::<*const u8, SingleFn>(single),
                     }
