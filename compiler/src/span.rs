@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 /// A half-open byte range `start..end` into one source text.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, PartialOrd, Ord, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, PartialOrd, Ord, Serialize, serde::Deserialize)]
 pub struct Span {
     pub start: usize,
     pub end: usize,

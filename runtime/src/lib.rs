@@ -1,3 +1,11 @@
-//! The live knowledge base that the rest of the system links. Not written yet: it will hold
-//! columnar instance tables, daemons, knowledge acquisition, saving and loading, explanations,
-//! live recompilation and the domain-independent goal lifecycle.
+//! The live knowledge base that the rest of the system links: knowledge acquisition, edits and
+//! their journal, saving and loading, explanations.
+
+pub mod acquire;
+pub mod edit;
+pub mod knowledge;
+pub mod session;
+
+pub use acquire::{AcquireError, Proposal, Target, Update};
+pub use edit::{Edit, Placement};
+pub use knowledge::{Knowledge, Rejected};

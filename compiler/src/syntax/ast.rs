@@ -1,11 +1,13 @@
 //! The syntax tree of a FrameScript file, as written, with spans. Names are not resolved here;
 //! the checker does that. Every list is a `Vec` (else chains, conjunctions) so that long chains
-//! do not make deep trees.
+//! do not make deep trees. The tree is also the JSON form of a knowledge base (serde): spans
+//! are left out of it, and a name is its text.
 
 use crate::span::Span;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// A name as written: an atom (`human`) or a variable (`P`).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Name {
     pub text: String,
     pub span: Span,
@@ -17,6 +19,18 @@ impl Name {
     }
 }
 
+impl Serialize for Name {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.text)
+    }
+}
+
+impl<'de> Deserialize<'de> for Name {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Name, D::Error> {
+        Ok(Name::new(String::deserialize(d)?, Span::default()))
+    }
+}
+
 impl std::fmt::Display for Name {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(&self.text)
@@ -24,14 +38,14 @@ impl std::fmt::Display for Name {
 }
 
 /// A whole file.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Program {
     pub items: Vec<Item>,
     /// Comments after the last item.
     pub trailing_comments: Vec<String>,
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Item {
     Frame(FrameDecl),
     Instance(InstanceDecl),
@@ -47,42 +61,50 @@ impl Item {
 }
 
 /// `NAME ako PARENT, ... with SLOT...`
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FrameDecl {
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub comments: Vec<String>,
     pub name: Name,
     pub parents: Vec<Name>,
     pub slots: Vec<SlotDecl>,
+    #[serde(skip)]
     pub span: Span,
 }
 
 /// `SLOT:` or `SLOT(X: frame, ...):` followed by facets.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SlotDecl {
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub comments: Vec<String>,
     pub name: Name,
     pub params: Vec<Param>,
     pub facets: Vec<Facet>,
+    #[serde(skip)]
     pub span: Span,
 }
 
 /// A parameter of a relation slot: `GoalA: goal`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Param {
     pub var: Name,
     pub frame: Name,
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Facet {
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub comments: Vec<String>,
     pub kind: FacetKind,
     /// The facet keyword.
+    #[serde(skip)]
     pub keyword: Span,
+    #[serde(skip)]
     pub span: Span,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum DaemonKind {
     IfNew,
     IfAdded,
@@ -101,7 +123,7 @@ impl DaemonKind {
     }
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum FacetKind {
     Range(RangeSpec),
     Default(Term),
@@ -132,14 +154,14 @@ impl FacetKind {
     }
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum RangeSpec {
     /// `[v1, v2, ...]`
-    Enum(Vec<Name>, Span),
+    Enum(Vec<Name>, #[serde(skip)] Span),
     /// `number`
-    Number(Span),
+    Number(#[serde(skip)] Span),
     /// `integer`
-    Integer(Span),
+    Integer(#[serde(skip)] Span),
     /// `LO .. HI`, inclusive
     Interval { lo: f64, hi: f64, span: Span },
     /// A reference to an instance of a generic frame.
@@ -157,26 +179,28 @@ impl RangeSpec {
 }
 
 /// A chain of rules joined by `else`: the first rule is tried, then the next, and so on.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Chain {
     pub rules: Vec<Rule>,
 }
 
 /// `if COND then CONCL because TERM except CHAIN`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Rule {
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub comments: Vec<String>,
     pub cond: Cond,
     pub concl: Term,
     pub because: Option<Term>,
     pub except: Option<Chain>,
     /// From the `if` (or the conclusion of a short `else CONCL`) to the end of `because`.
+    #[serde(skip)]
     pub span: Span,
     /// A placeholder for a rule that did not parse; the parser has reported it.
     pub broken: bool,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum CmpOp {
     Eq,
     Ne,
@@ -214,24 +238,26 @@ impl CmpOp {
     }
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Cond {
-    True(Span),
-    False(Span),
+    True(#[serde(skip)] Span),
+    False(#[serde(skip)] Span),
     /// Two or more conditions that must all hold.
     And(Vec<Cond>),
     /// Two or more conditions of which one must hold.
     Or(Vec<Cond>),
-    Not(Box<Cond>, Span),
+    Not(Box<Cond>, #[serde(skip)] Span),
     Cmp {
         lhs: Operand,
         op: CmpOp,
         rhs: Operand,
+        #[serde(skip)]
         span: Span,
     },
     In {
         operand: Operand,
         set: InSet,
+        #[serde(skip)]
         span: Span,
     },
     /// `exists F(X) and BODY`: the first live instance X of F, in creation order, for which
@@ -240,12 +266,14 @@ pub enum Cond {
         frame: Name,
         var: Name,
         body: Option<Box<Cond>>,
+        #[serde(skip)]
         span: Span,
     },
     /// `F(X)` (X is an instance of frame F) or `V(X)` (X's slot whose range holds V has value V).
     Test {
         functor: Name,
         arg: Name,
+        #[serde(skip)]
         span: Span,
     },
 }
@@ -264,23 +292,23 @@ impl Cond {
     }
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum InSet {
     List(Vec<Term>),
     Interval { lo: f64, hi: f64 },
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Operand {
     /// `this SLOT`
-    This(Name, Span),
+    This(Name, #[serde(skip)] Span),
     /// `SLOT of OPERAND`
-    Of(Name, Box<Operand>, Span),
+    Of(Name, Box<Operand>, #[serde(skip)] Span),
     /// `SLOT(X)`
-    SlotOf(Name, Name, Span),
+    SlotOf(Name, Name, #[serde(skip)] Span),
     Var(Name),
     Atom(Name),
-    Number(f64, Span),
+    Number(f64, #[serde(skip)] Span),
 }
 
 impl Operand {
@@ -293,14 +321,14 @@ impl Operand {
 }
 
 /// A ground or non-ground term: conclusions, `because` reasons, daemon actions, values.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Term {
     Atom(Name),
     Var(Name),
-    Number(f64, Span),
-    Str(String, Span),
+    Number(f64, #[serde(skip)] Span),
+    Str(String, #[serde(skip)] Span),
     Compound { functor: Name, args: Vec<Term>, span: Span },
-    List(Vec<Term>, Span),
+    List(Vec<Term>, #[serde(skip)] Span),
 }
 
 impl Term {
@@ -322,7 +350,8 @@ impl Term {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum InstanceKind {
     /// `frame(...)`: a live instance.
     Frame,
@@ -331,12 +360,14 @@ pub enum InstanceKind {
 }
 
 /// `frame(ID, [PARENTS], [SLOT: VALUE, ...])` or `case(...)` of the same shape.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct InstanceDecl {
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub comments: Vec<String>,
     pub kind: InstanceKind,
     pub id: Name,
     pub parents: Vec<Name>,
     pub values: Vec<(Name, Term)>,
+    #[serde(skip)]
     pub span: Span,
 }

@@ -1,0 +1,543 @@
+//! Knowledge acquisition (LANGUAGE.md 5): a trainer says a decided value should be another; the
+//! system shows the cornerstone case of the rule that answered beside the current case, offers
+//! the differences, and turns the trainer's pick into a new rule placed under the rule evaluated
+//! last, checked against every stored cornerstone case first.
+
+use crate::edit::{rule_at, Edit, Placement};
+use crate::knowledge::Knowledge;
+use framescript::format;
+use framescript::interp::{Interpreter, Step};
+use framescript::kb::{FrameId, Instance, KnowledgeBase, Range, Slot, Value};
+use framescript::span::Span;
+use framescript::syntax::ast::{self, CmpOp, InstanceDecl, InstanceKind, Name, Operand, Term};
+use serde::Serialize;
+use std::fmt;
+
+/// What is being corrected: a slot of an instance, with arguments for a relation slot.
+#[derive(Debug, Clone)]
+pub struct Target {
+    pub instance: Instance,
+    pub slot: String,
+    pub args: Vec<Value>,
+}
+
+/// One candidate condition for the new rule.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Difference {
+    /// The condition as a rule writes it (`this buriedness == buried`).
+    pub text: String,
+    #[serde(skip)]
+    pub cond: ast::Cond,
+}
+
+/// The values shown side by side: each offered slot (or parameter) in the current case and in
+/// the cornerstone case.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Comparison {
+    pub slot: String,
+    pub current: Option<Value>,
+    pub cornerstone: Option<Value>,
+}
+
+/// The first half of an acquisition: what the trainer is shown before picking.
+#[derive(Debug, Clone, Serialize)]
+pub struct Proposal {
+    #[serde(skip)]
+    pub target: Target,
+    /// The generic frame that declares the slot.
+    pub frame: String,
+    pub slot: String,
+    pub old: Option<Value>,
+    pub new: Value,
+    /// The last rule evaluated (numbered from 1) and whether its condition held.
+    pub last: usize,
+    pub last_held: bool,
+    pub last_rule: String,
+    /// The rule that gave the current answer, and its cornerstone case (`None` when no rule
+    /// fired; an empty case when the `because` names no stored case).
+    pub fired: Option<usize>,
+    pub cornerstone: Option<String>,
+    pub comparison: Vec<Comparison>,
+    pub differences: Vec<Difference>,
+    #[serde(skip)]
+    relation: Option<Vec<String>>,
+}
+
+/// A stored cornerstone case whose answer the new rule would change.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CaseChange {
+    pub case: String,
+    pub before: Option<Value>,
+    pub after: Option<Value>,
+}
+
+impl fmt::Display for CaseChange {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let show = |v: &Option<Value>| v.as_ref().map_or("no value".to_string(), Value::to_string);
+        write!(f, "case `{}` would give {} instead of {}", self.case, show(&self.after), show(&self.before))
+    }
+}
+
+/// The second half: the new knowledge, not yet kept.
+#[derive(Debug, Clone)]
+pub struct Update {
+    pub edit: Edit,
+    pub knowledge: Knowledge,
+    /// The rule as the formatter prints it.
+    pub rule_text: String,
+    pub changes: Vec<CaseChange>,
+}
+
+#[derive(Debug, Clone)]
+pub enum AcquireError {
+    UnknownSlot(String),
+    NoRules {
+        slot: String,
+    },
+    OutOfRange {
+        slot: String,
+        value: String,
+        range: String,
+        help: Option<String>,
+    },
+    AlreadyDecided {
+        slot: String,
+        value: String,
+    },
+    NothingPicked,
+    NotOffered {
+        pick: String,
+        offered: Vec<String>,
+    },
+    Edit(crate::edit::EditError),
+    /// The update would change stored cases and was not accepted.
+    Refused(Vec<CaseChange>),
+}
+
+impl fmt::Display for AcquireError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AcquireError::UnknownSlot(m) => f.write_str(m),
+            AcquireError::NoRules { slot } => write!(f, "slot `{slot}` has no `if_needed` rules to correct"),
+            AcquireError::OutOfRange { slot, value, range, help } => {
+                write!(f, "`{value}` is outside the range of `{slot}`: {range}")?;
+                if let Some(h) = help {
+                    write!(f, "\nhelp: {h}")?;
+                }
+                Ok(())
+            }
+            AcquireError::AlreadyDecided { slot, value } => {
+                write!(f, "`{slot}` is already decided `{value}`: there is nothing to correct")
+            }
+            AcquireError::NothingPicked => {
+                f.write_str("no difference picked: the new rule needs at least one condition")
+            }
+            AcquireError::NotOffered { pick, offered } => {
+                write!(f, "`{pick}` is not one of the offered differences:")?;
+                for (i, o) in offered.iter().enumerate() {
+                    write!(f, "\n  {}. {o}", i + 1)?;
+                }
+                Ok(())
+            }
+            AcquireError::Edit(e) => e.fmt(f),
+            AcquireError::Refused(changes) => {
+                f.write_str("refused: the new rule would change the answers of stored cases:")?;
+                for c in changes {
+                    write!(f, "\n  {c}")?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+impl std::error::Error for AcquireError {}
+
+fn name(text: &str) -> Name {
+    Name::new(text, Span::default())
+}
+
+/// The text of a range, for refusals.
+pub fn range_text(kb: &KnowledgeBase, r: &Range) -> String {
+    match r {
+        Range::Any => "anything".into(),
+        Range::Enum(v) => format!("[{}]", v.join(", ")),
+        Range::Number => "number".into(),
+        Range::Integer => "integer".into(),
+        Range::Interval(lo, hi) => format!("{} .. {}", format::number(*lo), format::number(*hi)),
+        Range::Frame(f) => kb.frames[*f].name.clone(),
+    }
+}
+
+/// Whether a value lies in a slot's range (what a put and a correction must respect).
+pub fn in_range(kb: &KnowledgeBase, r: &Range, v: &Value) -> bool {
+    match (r, v) {
+        (Range::Any, _) => true,
+        (Range::Enum(vs), Value::Atom(a)) => vs.contains(a),
+        (Range::Enum(vs), Value::Term(f, _)) => vs.contains(f),
+        (Range::Number, Value::Number(_)) => true,
+        (Range::Integer, Value::Number(n)) => n.fract() == 0.0,
+        (Range::Interval(lo, hi), Value::Number(n)) => lo <= n && n <= hi,
+        (Range::Frame(f), Value::Ref(name)) => kb.instance(name).is_some_and(|i| kb.instance_is_a(i, *f)),
+        _ => false,
+    }
+}
+
+fn value_term(v: &Value) -> Option<Term> {
+    Some(match v {
+        Value::Atom(a) | Value::Frame(a) => Term::Atom(name(a)),
+        Value::Number(n) => Term::Number(*n, Span::default()),
+        Value::Str(s) => Term::Str(s.clone(), Span::default()),
+        Value::List(items) => Term::List(items.iter().map(value_term).collect::<Option<_>>()?, Span::default()),
+        Value::Term(f, args) => Term::Compound {
+            functor: name(f),
+            args: args.iter().map(value_term).collect::<Option<_>>()?,
+            span: Span::default(),
+        },
+        // A cornerstone case never refers to live instances, so it loads into any world.
+        Value::Ref(_) => return None,
+    })
+}
+
+fn compare(lhs: Operand, op: CmpOp, value: &Value) -> Option<ast::Cond> {
+    let rhs = match value {
+        Value::Atom(a) | Value::Frame(a) => Operand::Atom(name(a)),
+        Value::Number(n) => Operand::Number(*n, Span::default()),
+        _ => return None,
+    };
+    Some(ast::Cond::Cmp { lhs, op, rhs, span: Span::default() })
+}
+
+impl Knowledge {
+    /// The slot's declaration as seen from an instance.
+    fn declaration(&self, instance: &Instance, slot: &str) -> Result<(FrameId, &Slot), AcquireError> {
+        self.kb().instance_slot(instance, slot).ok_or_else(|| {
+            let frames: Vec<&str> = instance.frames.iter().map(|&f| self.kb().frames[f].name.as_str()).collect();
+            AcquireError::UnknownSlot(format!("`{}` ({}) has no slot `{slot}`", instance.name, frames.join(", ")))
+        })
+    }
+
+    /// Evaluates the slot's rules on the target and lists the differences (steps 1 and 2).
+    pub fn propose(&self, target: Target, new: Value) -> Result<Proposal, AcquireError> {
+        let kb = self.kb();
+        let (frame, decl) = self.declaration(&target.instance, &target.slot)?;
+        let rules = decl.rule.as_ref().ok_or_else(|| AcquireError::NoRules { slot: target.slot.clone() })?;
+        if !in_range(kb, &decl.range, &new) {
+            return Err(AcquireError::OutOfRange {
+                slot: target.slot.clone(),
+                value: new.to_string(),
+                range: range_text(kb, &decl.range),
+                help: decl.help.clone(),
+            });
+        }
+        let interp = Interpreter::new(kb);
+        let (old, trace) = interp.decide(rules, &target.instance, &target.args);
+        let old = old.or_else(|| decl.default.clone());
+        if old.as_ref() == Some(&new) {
+            return Err(AcquireError::AlreadyDecided { slot: target.slot.clone(), value: new.to_string() });
+        }
+        let Step { rule: last, held } = trace.last().expect("a rule set has at least one rule");
+        let chain = self.chain_of(frame, &target.slot).expect("the checked slot has rules");
+        let fired_because = trace.fired.and_then(|r| rule_at(chain, r + 1)).and_then(|r| r.because.clone());
+        let relation: Option<Vec<String>> =
+            (!decl.params.is_empty()).then(|| decl.params.iter().map(|(p, _)| p.clone()).collect());
+        let (comparison, cornerstone): (Vec<Comparison>, Option<String>) = match &relation {
+            Some(params) => {
+                let current = target.args.iter().map(|a| self.frame_of(a)).collect::<Vec<_>>();
+                // A relation rule's `because` is the pair it was made for: `before(a, b)`.
+                let stored: Vec<Option<Value>> = match &fired_because {
+                    Some(Term::Compound { args, .. }) if args.len() == params.len() => args
+                        .iter()
+                        .map(|t| match t {
+                            Term::Atom(n) => Some(Value::Frame(n.text.clone())),
+                            _ => None,
+                        })
+                        .collect(),
+                    _ => vec![None; params.len()],
+                };
+                let comparison = params
+                    .iter()
+                    .zip(current.into_iter().zip(stored))
+                    .map(|(p, (current, cornerstone))| Comparison { slot: p.clone(), current, cornerstone })
+                    .collect();
+                (comparison, fired_because.as_ref().map(format::term))
+            }
+            None => {
+                let name = trace.cornerstone.clone();
+                let stored = name.as_deref().and_then(|n| kb.case(n)).cloned().unwrap_or_else(|| Instance {
+                    name: name.clone().unwrap_or_default(),
+                    frames: target.instance.frames.clone(),
+                    values: Vec::new(),
+                    span: Span::default(),
+                });
+                let comparison = self
+                    .offered_slots(&target.instance, decl)
+                    .into_iter()
+                    .map(|slot| Comparison {
+                        current: interp.value(&target.instance, &slot),
+                        cornerstone: interp.value(&stored, &slot),
+                        slot,
+                    })
+                    .collect();
+                (comparison, name)
+            }
+        };
+        let differences = comparison
+            .iter()
+            .flat_map(|c| {
+                let lhs = || match &relation {
+                    Some(_) => Operand::Var(name(&c.slot)),
+                    None => Operand::This(name(&c.slot), Span::default()),
+                };
+                differences(lhs, c)
+            })
+            .map(|cond| Difference { text: format::condition(&cond), cond })
+            .collect();
+        Ok(Proposal {
+            frame: kb.frames[frame].name.clone(),
+            slot: target.slot.clone(),
+            old,
+            new,
+            last: last + 1,
+            last_held: held,
+            last_rule: rules.rules[last].text.clone(),
+            fired: trace.fired.map(|r| r + 1),
+            cornerstone,
+            comparison,
+            differences,
+            relation,
+            target,
+        })
+    }
+
+    fn chain_of(&self, frame: FrameId, slot: &str) -> Option<&ast::Chain> {
+        let name = &self.kb().frames[frame].name;
+        self.program().items.iter().find_map(|item| match item {
+            ast::Item::Frame(f) if &f.name.text == name => f.slots.iter().find(|s| s.name.text == slot).and_then(|s| {
+                s.facets.iter().find_map(|facet| match &facet.kind {
+                    ast::FacetKind::IfNeeded(c) => Some(c),
+                    _ => None,
+                })
+            }),
+            _ => None,
+        })
+    }
+
+    /// The most specific frame of a relation argument.
+    fn frame_of(&self, v: &Value) -> Option<Value> {
+        match v {
+            Value::Frame(f) => Some(Value::Frame(f.clone())),
+            Value::Ref(i) => {
+                let i = self.kb().instance(i)?;
+                Some(Value::Frame(self.kb().frames[*i.frames.first()?].name.clone()))
+            }
+            _ => None,
+        }
+    }
+
+    /// The slots `rdr_frame` offers (every enumerated and numeric slot when it names none),
+    /// never the corrected slot itself.
+    fn offered_slots(&self, instance: &Instance, decl: &Slot) -> Vec<String> {
+        let kb = self.kb();
+        let mut out: Vec<String> = Vec::new();
+        for &f in &instance.frames {
+            for (_, s) in kb.visible_slots(f) {
+                let listed = decl.rdr_slots.as_ref().is_none_or(|l| l.contains(&s.name));
+                let comparable = matches!(s.range, Range::Enum(_)) || s.range.is_numeric();
+                if listed && comparable && s.params.is_empty() && s.name != decl.name && !out.contains(&s.name) {
+                    out.push(s.name.clone());
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The differences of one slot (LANGUAGE.md 5, step 2).
+fn differences(lhs: impl Fn() -> Operand, c: &Comparison) -> Vec<ast::Cond> {
+    match (&c.current, &c.cornerstone) {
+        (Some(a), Some(b)) if a == b => Vec::new(),
+        (Some(Value::Number(a)), Some(Value::Number(b))) => {
+            let m = Value::Number((a + b) / 2.0);
+            compare(lhs(), if a > b { CmpOp::Gt } else { CmpOp::Lt }, &m).into_iter().collect()
+        }
+        (Some(a), Some(b)) => {
+            [compare(lhs(), CmpOp::Eq, a), compare(lhs(), CmpOp::Ne, b)].into_iter().flatten().collect()
+        }
+        (Some(a), None) => compare(lhs(), CmpOp::Eq, a).into_iter().collect(),
+        (None, Some(b)) => compare(lhs(), CmpOp::Ne, b).into_iter().collect(),
+        (None, None) => Vec::new(),
+    }
+}
+
+/// A pick as a trainer writes it, reduced to compare with an offered difference: `this` may be
+/// left out, `=` and `\=` are `==` and `!=`, spaces do not matter.
+pub fn normalize(text: &str) -> String {
+    let t = text.trim();
+    let t = t.strip_prefix("this ").unwrap_or(t);
+    let mut out = String::new();
+    for word in t.split_whitespace() {
+        let word = match word {
+            "=" => "==",
+            "\\=" => "!=",
+            "=<" => "<=",
+            w => w,
+        };
+        if !out.is_empty() {
+            out.push(' ');
+        }
+        out.push_str(word);
+    }
+    out
+}
+
+impl Proposal {
+    /// The index of the offered difference a written pick names.
+    pub fn find(&self, pick: &str) -> Result<usize, AcquireError> {
+        let wanted = normalize(pick);
+        self.differences.iter().position(|d| normalize(&d.text) == wanted).ok_or_else(|| AcquireError::NotOffered {
+            pick: pick.trim().to_string(),
+            offered: self.differences.iter().map(|d| d.text.clone()).collect(),
+        })
+    }
+
+    /// Builds the new rule from the picked differences and checks it against every stored
+    /// cornerstone case (steps 3 to 5). `case_id` names the new case (a fresh readable name
+    /// when `None`). Nothing is kept until the caller keeps [`Update::knowledge`].
+    pub fn apply(&self, knowledge: &Knowledge, picks: &[usize], case_id: Option<&str>) -> Result<Update, AcquireError> {
+        if picks.is_empty() {
+            return Err(AcquireError::NothingPicked);
+        }
+        let mut conds = Vec::new();
+        for &p in picks {
+            let d = self.differences.get(p).ok_or_else(|| AcquireError::NotOffered {
+                pick: format!("{}", p + 1),
+                offered: self.differences.iter().map(|d| d.text.clone()).collect(),
+            })?;
+            if !conds.contains(&d.cond) {
+                conds.push(d.cond.clone());
+            }
+        }
+        let cond = if conds.len() == 1 { conds.pop().expect("one") } else { ast::Cond::And(conds) };
+        let kb = knowledge.kb();
+        let (because, case) = match &self.relation {
+            // The case of a relation slot is the pair itself.
+            Some(_) => {
+                let args: Option<Vec<Term>> =
+                    self.target.args.iter().map(|a| knowledge.frame_of(a).and_then(|f| value_term(&f))).collect();
+                let because =
+                    args.map(|args| Term::Compound { functor: name(&self.slot), args, span: Span::default() });
+                (because, None)
+            }
+            None => {
+                let id = case_id.map(str::to_string).unwrap_or_else(|| fresh_case_id(kb, &self.target.instance));
+                let case = InstanceDecl {
+                    comments: Vec::new(),
+                    kind: InstanceKind::Case,
+                    id: name(&id),
+                    parents: self.target.instance.frames.iter().map(|&f| name(&kb.frames[f].name)).collect(),
+                    values: self
+                        .target
+                        .instance
+                        .values
+                        .iter()
+                        .filter(|(s, _)| s != &self.slot)
+                        .filter_map(|(s, v)| Some((name(s), value_term(v)?)))
+                        .collect(),
+                    span: Span::default(),
+                };
+                (Some(Term::Atom(name(&id))), Some(case))
+            }
+        };
+        let rule = ast::Rule {
+            comments: Vec::new(),
+            cond,
+            concl: value_term(&self.new).expect("a range value is never a reference"),
+            because,
+            except: None,
+            span: Span::default(),
+            broken: false,
+        };
+        let placement = if self.last_held { Placement::ExceptOf(self.last) } else { Placement::ElseOf(self.last) };
+        let edit = Edit { frame: self.frame.clone(), slot: self.slot.clone(), placement, rule, case };
+        let updated = knowledge.apply(&edit).map_err(AcquireError::Edit)?;
+        let rule_text = {
+            let mut t = String::new();
+            let chain = ast::Chain { rules: vec![edit.rule.clone()] };
+            format::format_chain(&mut t, &chain, 0);
+            t.trim_end().to_string()
+        };
+        let changes = self.changes(knowledge, &updated, edit.case.as_ref().map(|c| c.id.text.as_str()));
+        Ok(Update { edit, knowledge: updated, rule_text, changes })
+    }
+
+    /// Stored cornerstone cases whose answer differs between the two knowledge bases.
+    fn changes(&self, before: &Knowledge, after: &Knowledge, new_case: Option<&str>) -> Vec<CaseChange> {
+        let (old, new) = (Interpreter::new(before.kb()), Interpreter::new(after.kb()));
+        let mut out = Vec::new();
+        match &self.relation {
+            None => {
+                for case in &before.kb().cases {
+                    if Some(case.name.as_str()) == new_case || before.kb().instance_slot(case, &self.slot).is_none() {
+                        continue;
+                    }
+                    let after_case = after.kb().case(&case.name).expect("cases are kept");
+                    let (b, a) = (old.query(case, &self.slot, &[]), new.query(after_case, &self.slot, &[]));
+                    if let (Ok(b), Ok(a)) = (b, a) {
+                        if b.value != a.value {
+                            out.push(CaseChange { case: case.name.clone(), before: b.value, after: a.value });
+                        }
+                    }
+                }
+            }
+            Some(_) => {
+                // The cases of a relation slot are the pairs its rules were made for.
+                let this = &self.target.instance;
+                let chain =
+                    before.kb().instance_slot(this, &self.slot).and_then(|(f, _)| before.chain_of(f, &self.slot));
+                for pair in chain.map(pairs).unwrap_or_default() {
+                    let text = format!("{}({})", self.slot, pair.join(", "));
+                    let args: Vec<Value> = pair.into_iter().map(Value::Frame).collect();
+                    let (b, a) = (old.query(this, &self.slot, &args), new.query(this, &self.slot, &args));
+                    if let (Ok(b), Ok(a)) = (b, a) {
+                        if b.value != a.value {
+                            out.push(CaseChange { case: text, before: b.value, after: a.value });
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The frame pairs named by the `because` terms of a relation slot's rules.
+fn pairs(chain: &ast::Chain) -> Vec<Vec<String>> {
+    let mut out = Vec::new();
+    let mut work = vec![chain];
+    while let Some(c) = work.pop() {
+        for rule in &c.rules {
+            if let Some(Term::Compound { args, .. }) = &rule.because {
+                let names: Option<Vec<String>> = args
+                    .iter()
+                    .map(|a| match a {
+                        Term::Atom(n) => Some(n.text.clone()),
+                        _ => None,
+                    })
+                    .collect();
+                out.extend(names);
+            }
+            work.extend(&rule.except);
+        }
+    }
+    out
+}
+
+/// `case_<frame>_<n>` with the smallest n not yet a name of the knowledge base.
+fn fresh_case_id(kb: &KnowledgeBase, instance: &Instance) -> String {
+    let frame = instance.frames.first().map_or("object", |&f| kb.frames[f].name.as_str());
+    (1..)
+        .map(|n| format!("case_{frame}_{n}"))
+        .find(|id| kb.case(id).is_none() && kb.instance(id).is_none() && kb.frame(id).is_none())
+        .expect("some number is free")
+}

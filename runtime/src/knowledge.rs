@@ -1,0 +1,135 @@
+//! The knowledge a trainer builds: generic frames with their rules, and the cornerstone cases.
+//! It is held as the syntax tree it is saved as, together with the checked knowledge base, and
+//! every change goes through the canonical text and the checker again, so that what is held is
+//! always exactly what a save writes and a load reads back.
+
+use framescript::check::check_source;
+use framescript::diagnostic::{Diagnostic, SourceFile};
+use framescript::format::format_program;
+use framescript::kb::KnowledgeBase;
+use framescript::syntax::ast::{InstanceKind, Item, Program};
+use framescript::syntax::erase::erase_spans;
+use std::fmt;
+
+/// A checked program: its canonical text, its tree (spans into that text) and its knowledge base.
+#[derive(Clone)]
+pub struct Knowledge {
+    text: String,
+    program: Program,
+    kb: KnowledgeBase,
+}
+
+/// A text or tree that does not check, with its diagnostics rendered against the text.
+#[derive(Debug, Clone)]
+pub struct Rejected {
+    pub name: String,
+    pub text: String,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl fmt::Display for Rejected {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let errors: Vec<Diagnostic> = self.diagnostics.iter().filter(|d| d.is_error()).cloned().collect();
+        f.write_str(&SourceFile::new(self.name.clone(), self.text.clone()).render_all(&errors, false))
+    }
+}
+
+impl std::error::Error for Rejected {}
+
+impl Knowledge {
+    /// Checks a text. Diagnostics point into the text as given; what is kept is its canonical
+    /// form: frames first, then instances, then cases.
+    pub fn parse(name: &str, text: &str) -> Result<Knowledge, Rejected> {
+        let (program, checked) = check_source(text);
+        if checked.has_errors() {
+            return Err(Rejected { name: name.into(), text: text.into(), diagnostics: checked.diagnostics });
+        }
+        Knowledge::from_program(name, program)
+    }
+
+    /// Checks a tree (edited, or read from JSON) through its canonical text.
+    pub fn from_program(name: &str, mut program: Program) -> Result<Knowledge, Rejected> {
+        program.items.sort_by_key(item_order);
+        let text = format_program(&program);
+        let (program, checked) = check_source(&text);
+        if checked.has_errors() {
+            return Err(Rejected { name: name.into(), text, diagnostics: checked.diagnostics });
+        }
+        Ok(Knowledge { text, program, kb: checked.kb })
+    }
+
+    /// The canonical text of everything held, instances included: what spans point into.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    pub fn kb(&self) -> &KnowledgeBase {
+        &self.kb
+    }
+
+    pub fn program(&self) -> &Program {
+        &self.program
+    }
+
+    /// The saved form (LANGUAGE.md 6): generic frames with their rules, then the cornerstone
+    /// cases, in the canonical layout. Instances are the world the knowledge was used in, not
+    /// knowledge, and are not saved.
+    pub fn save_text(&self) -> String {
+        format_program(&self.knowledge_only())
+    }
+
+    /// The same content as JSON: the tree without spans.
+    pub fn save_json(&self) -> String {
+        serde_json::to_string_pretty(&self.knowledge_only()).expect("a syntax tree always serialises")
+    }
+
+    pub fn load_json(name: &str, json: &str) -> Result<Knowledge, JsonError> {
+        let program: Program = serde_json::from_str(json).map_err(|e| JsonError(format!("{name}: {e}")))?;
+        Knowledge::from_program(name, program).map_err(|r| JsonError(r.to_string()))
+    }
+
+    /// The frames and cases, without spans: what equality of knowledge means.
+    fn knowledge_only(&self) -> Program {
+        let mut program = self.program.clone();
+        program.items.retain(|i| !matches!(i, Item::Instance(d) if d.kind == InstanceKind::Frame));
+        program
+    }
+
+    fn comparable(&self) -> Program {
+        let mut program = self.knowledge_only();
+        erase_spans(&mut program);
+        program
+    }
+}
+
+impl PartialEq for Knowledge {
+    fn eq(&self, other: &Knowledge) -> bool {
+        self.comparable() == other.comparable()
+    }
+}
+
+impl fmt::Debug for Knowledge {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.save_text())
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct JsonError(pub String);
+
+impl fmt::Display for JsonError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for JsonError {}
+
+/// Frames, then instances, then cases; the sort is stable, so each keeps its order.
+fn item_order(item: &Item) -> u8 {
+    match item {
+        Item::Frame(_) => 0,
+        Item::Instance(d) if d.kind == InstanceKind::Frame => 1,
+        Item::Instance(_) => 2,
+    }
+}
