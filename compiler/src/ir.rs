@@ -196,7 +196,7 @@ pub fn lower(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Decision,
         inputs: Vec::new(),
         tests: 0,
         params: decl.params.iter().map(|(_, f)| *f).collect(),
-        outputs: outputs.clone(),
+        outputs: outputs.to_vec(),
         terms: Vec::new(),
         witnesses: Vec::new(),
     };
@@ -338,7 +338,7 @@ impl Lowering<'_> {
         }
         let (_, decl) = self.kb.slot(self.frame, slot).ok_or_else(|| Unsupported(format!("no slot `{slot}`")))?;
         let kind = match &decl.range {
-            Range::Enum(vs) if vs.len() <= MAX_CODES => ColumnKind::Code(vs.clone()),
+            Range::Enum(vs) if vs.len() <= MAX_CODES => ColumnKind::Code(vs.to_vec()),
             r if r.is_numeric() => ColumnKind::Number,
             _ => return Err(Unsupported(format!("slot `{slot}` is neither enumerated nor numeric"))),
         };

@@ -64,7 +64,8 @@ impl fmt::Display for Value {
 pub enum Range {
     /// No `range` facet: anything.
     Any,
-    Enum(Vec<String>),
+    /// Shared: the checker hands ranges to every condition that reads the slot.
+    Enum(std::sync::Arc<Vec<String>>),
     Number,
     Integer,
     Interval(f64, f64),

@@ -3,7 +3,7 @@
 //! every change goes through the canonical text and the checker again, so that what is held is
 //! always exactly what a save writes and a load reads back.
 
-use framescript::check::check_source;
+use framescript::check::{check_source, check_source_with, Lints};
 use framescript::diagnostic::{Diagnostic, SourceFile};
 use framescript::format::format_program;
 use framescript::kb::KnowledgeBase;
@@ -47,11 +47,12 @@ impl Knowledge {
         Knowledge::from_program(name, program)
     }
 
-    /// Checks a tree (edited, or read from JSON) through its canonical text.
+    /// Checks a tree (edited, or read from JSON) through its canonical text, for errors only:
+    /// the trees it is given come from checked knowledge and one edit.
     pub fn from_program(name: &str, mut program: Program) -> Result<Knowledge, Rejected> {
         program.items.sort_by_key(item_order);
         let text = format_program(&program);
-        let (program, checked) = check_source(&text);
+        let (program, checked) = check_source_with(&text, Lints::None);
         if checked.has_errors() {
             return Err(Rejected { name: name.into(), text, diagnostics: checked.diagnostics });
         }

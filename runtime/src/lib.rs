@@ -5,6 +5,7 @@ pub mod acquire;
 pub mod edit;
 pub mod knowledge;
 pub mod session;
+pub mod store;
 
 pub use acquire::{AcquireError, Proposal, Target, Update};
 pub use edit::{Edit, Placement};

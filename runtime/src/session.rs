@@ -157,6 +157,14 @@ fn parse_correction(text: &str) -> Result<Correction, String> {
     Ok(Correction { subject, slot, value, picks, because, accept })
 }
 
+/// Reads a `frame(...)` line on its own.
+pub fn parse_instance(text: &str) -> InstanceDecl {
+    match parse_line(text, 0) {
+        Ok(Line::Instance(d)) => d,
+        _ => panic!("not an instance: {text}"),
+    }
+}
+
 impl Knowledge {
     /// The world with this instance added (or replacing the instance of the same name).
     pub fn with_instance(&self, decl: InstanceDecl) -> Result<Knowledge, crate::knowledge::Rejected> {

@@ -284,7 +284,7 @@ impl Checker<'_> {
                         out.push(v.text.clone());
                     }
                 }
-                Range::Enum(out)
+                Range::Enum(std::sync::Arc::new(out))
             }
             RangeSpec::Number(_) => Range::Number,
             RangeSpec::Integer(_) => Range::Integer,

@@ -44,8 +44,9 @@ pub fn check(program: &Program) -> Checked {
     check_program(program, false)
 }
 
-/// `prior_errors`: the parser already found errors, so lints would only add noise.
-fn check_program(program: &Program, prior_errors: bool) -> Checked {
+/// `skip_lints`: the parser already found errors, so lints would only add noise, or the caller
+/// asked for none.
+fn check_program(program: &Program, skip_lints: bool) -> Checked {
     let mut checker = Checker { program, kb: KnowledgeBase::default(), diagnostics: Vec::new() };
     checker.declare_frames();
     checker.declare_instances();
@@ -54,7 +55,7 @@ fn check_program(program: &Program, prior_errors: bool) -> Checked {
     checker.check_instances();
     checker.check_dependencies();
     // Unreachable rules are only worth reporting in a program without errors.
-    if !prior_errors && !checker.diagnostics.iter().any(Diagnostic::is_error) {
+    if !skip_lints && !checker.diagnostics.iter().any(Diagnostic::is_error) {
         checker.check_reachability();
     }
     let mut diagnostics = checker.diagnostics;
@@ -65,8 +66,22 @@ fn check_program(program: &Program, prior_errors: bool) -> Checked {
 
 /// Parses and checks a text: syntax errors and checker findings together.
 pub fn check_source(src: &str) -> (crate::syntax::ast::Program, Checked) {
+    check_source_with(src, Lints::All)
+}
+
+/// Which warnings beyond the errors to look for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Lints {
+    All,
+    /// Errors only: for programs made by tools that guarantee what the lints look for (a rule
+    /// added by knowledge acquisition fires on its own case, so it is never unreachable).
+    None,
+}
+
+pub fn check_source_with(src: &str, lints: Lints) -> (crate::syntax::ast::Program, Checked) {
     let (program, mut syntax) = crate::syntax::parse(src);
-    let mut checked = check_program(&program, syntax.iter().any(Diagnostic::is_error));
+    let skip_lints = lints == Lints::None || syntax.iter().any(Diagnostic::is_error);
+    let mut checked = check_program(&program, skip_lints);
     syntax.append(&mut checked.diagnostics);
     syntax.sort_by_key(|d| (d.span.start, d.span.end, d.code));
     checked.diagnostics = syntax;

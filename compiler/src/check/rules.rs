@@ -23,6 +23,11 @@ enum Ty {
     Number,
 }
 
+struct SlotType {
+    name: String,
+    range: Range,
+}
+
 struct Scope {
     /// Visible variables: name, id, frame.
     vars: Vec<(String, kb::VarId, FrameId)>,
@@ -321,12 +326,12 @@ impl Checker<'_> {
         out
     }
 
-    fn slot_of_frame(&mut self, frame: FrameId, name: &ast::Name, scope: &mut Scope) -> Option<kb::Slot> {
+    /// The name and range of a slot visible from a frame (recorded as read).
+    fn slot_of_frame(&mut self, frame: FrameId, name: &ast::Name, scope: &mut Scope) -> Option<SlotType> {
         match self.kb.slot(frame, &name.text) {
             Some((decl, slot)) => {
-                let slot = slot.clone();
                 scope.reads.push((decl, slot.name.clone()));
-                Some(slot)
+                Some(SlotType { name: slot.name.clone(), range: slot.range.clone() })
             }
             None => {
                 let names: Vec<String> = self.kb.visible_slots(frame).iter().map(|(_, s)| s.name.clone()).collect();

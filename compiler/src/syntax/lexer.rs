@@ -74,14 +74,15 @@ fn lexer<'src>() -> impl Parser<'src, &'src str, Vec<Spanned<Lexeme<'src>>>, ext
     let block_comment =
         just("/*").then(any().and_is(just("*/").not()).repeated()).then(just("*/").labelled("closing `*/`")).to_slice();
 
+    // The most frequent lexemes first: every alternative that fails costs an error record.
     let lexeme = choice((
+        ident.map(Lexeme::Token),
+        ctrl.map(Lexeme::Token),
+        op.map(Lexeme::Token),
+        number.map(Lexeme::Token),
         line_comment.map(Lexeme::Comment),
         block_comment.map(Lexeme::Comment),
-        number.map(Lexeme::Token),
         string.map(Lexeme::Token),
-        op.map(Lexeme::Token),
-        ctrl.map(Lexeme::Token),
-        ident.map(Lexeme::Token),
     ));
 
     lexeme

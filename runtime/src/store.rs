@@ -1,0 +1,191 @@
+//! Saving and loading without losing an accepted update (LANGUAGE.md 6, and the journal).
+//!
+//! A knowledge base lives in `KB.fs` (canonical text) beside `KB.fs.journal`. Every accepted
+//! update is appended to the journal as one JSON line and synced before it counts as
+//! accepted; loading reads the text and replays the journal. A save writes a temporary file,
+//! syncs it and renames it over `KB.fs` (atomic on POSIX file systems), then starts a fresh
+//! journal the same way. The journal's first line holds the length and CRC-32 of the text it
+//! extends, so a journal left over by a crash between those two renames (its edits are already
+//! in the new text) is recognised and not replayed twice. A torn last line, from a crash in the
+//! middle of an append, was never acknowledged and is ignored.
+
+use crate::edit::Edit;
+use crate::knowledge::Knowledge;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+#[derive(Debug)]
+pub enum StoreError {
+    Io(PathBuf, io::Error),
+    /// The saved text does not check.
+    Text(crate::knowledge::Rejected),
+    /// A journal line is not an edit, or its edit no longer applies.
+    Journal {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
+}
+
+impl fmt::Display for StoreError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StoreError::Io(p, e) => write!(f, "{}: {e}", p.display()),
+            StoreError::Text(r) => r.fmt(f),
+            StoreError::Journal { path, line, message } => write!(f, "{}:{line}: {message}", path.display()),
+        }
+    }
+}
+
+impl std::error::Error for StoreError {}
+
+/// The first line of a journal: which text it extends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+struct Base {
+    base_len: usize,
+    base_crc32: u32,
+}
+
+impl Base {
+    fn of(text: &str) -> Base {
+        Base { base_len: text.len(), base_crc32: crc32fast::hash(text.as_bytes()) }
+    }
+}
+
+/// A knowledge base on disk, with its journal.
+pub struct Store {
+    path: PathBuf,
+    journal: PathBuf,
+    /// The journal, open for appending, once this store has written to it.
+    open: Option<File>,
+    /// The length of the journal's whole lines when it extends the saved text; `None` when it
+    /// is missing or left over from before the last save, and must start afresh.
+    valid: Option<u64>,
+    /// Edits in the journal since the last save.
+    pending: usize,
+}
+
+fn io_error(path: &Path) -> impl FnOnce(io::Error) -> StoreError + '_ {
+    move |e| StoreError::Io(path.to_path_buf(), e)
+}
+
+impl Store {
+    pub fn journal_path(path: &Path) -> PathBuf {
+        let mut name = path.file_name().unwrap_or_default().to_os_string();
+        name.push(".journal");
+        path.with_file_name(name)
+    }
+
+    /// Loads `path` and replays its journal.
+    pub fn open(path: &Path) -> Result<(Store, Knowledge), StoreError> {
+        let text = fs::read_to_string(path).map_err(io_error(path))?;
+        let mut knowledge = Knowledge::parse(&path.display().to_string(), &text).map_err(StoreError::Text)?;
+        let journal = Store::journal_path(path);
+        let (mut pending, mut valid) = (0, None);
+        match fs::read_to_string(&journal) {
+            Ok(log) => {
+                let mut lines = log.split_inclusive('\n').enumerate();
+                let header = lines.next().filter(|(_, l)| l.ends_with('\n'));
+                let base = header.and_then(|(_, l)| serde_json::from_str::<Base>(l.trim()).ok());
+                if base == Some(Base::of(&text)) {
+                    let mut whole = header.map_or(0, |(_, l)| l.len());
+                    for (i, line) in lines {
+                        if !line.ends_with('\n') {
+                            break; // torn by a crash during the append: never acknowledged
+                        }
+                        whole += line.len();
+                        let bad = |message: String| StoreError::Journal { path: journal.clone(), line: i + 1, message };
+                        let edit: Edit = serde_json::from_str(line).map_err(|e| bad(e.to_string()))?;
+                        knowledge = knowledge.apply(&edit).map_err(|e| bad(e.to_string()))?;
+                        pending += 1;
+                    }
+                    valid = Some(whole as u64);
+                }
+            }
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+            Err(e) => return Err(StoreError::Io(journal, e)),
+        }
+        Ok((Store { path: path.to_path_buf(), journal, open: None, valid, pending }, knowledge))
+    }
+
+    /// Saves `knowledge` as a new file at `path` (replacing one there) with an empty journal.
+    pub fn create(path: &Path, knowledge: &Knowledge) -> Result<Store, StoreError> {
+        let mut store =
+            Store { path: path.to_path_buf(), journal: Store::journal_path(path), open: None, valid: None, pending: 0 };
+        store.save(knowledge)?;
+        Ok(store)
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Edits journaled since the last save.
+    pub fn pending(&self) -> usize {
+        self.pending
+    }
+
+    /// Appends an accepted edit to the journal and syncs it; when this returns, the edit
+    /// survives a crash.
+    pub fn record(&mut self, edit: &Edit) -> Result<(), StoreError> {
+        if self.open.is_none() {
+            if self.valid.is_none() {
+                let text = fs::read_to_string(&self.path).map_err(io_error(&self.path))?;
+                self.write_fresh_journal(&text)?;
+            }
+            let journal = &self.journal;
+            let file = OpenOptions::new().append(true).open(journal).map_err(io_error(journal))?;
+            // Drop a torn last line before appending after it.
+            file.set_len(self.valid.expect("set above")).map_err(io_error(journal))?;
+            self.open = Some(file);
+        }
+        let file = self.open.as_mut().expect("opened above");
+        let mut line = serde_json::to_string(edit).expect("an edit always serialises");
+        line.push('\n');
+        file.write_all(line.as_bytes()).map_err(io_error(&self.journal))?;
+        file.sync_data().map_err(io_error(&self.journal))?;
+        self.valid = self.valid.map(|v| v + line.len() as u64);
+        self.pending += 1;
+        Ok(())
+    }
+
+    /// Writes the knowledge atomically and starts a fresh journal.
+    pub fn save(&mut self, knowledge: &Knowledge) -> Result<(), StoreError> {
+        let text = knowledge.save_text();
+        write_atomically(&self.path, text.as_bytes())?;
+        self.open = None;
+        self.write_fresh_journal(&text)?;
+        self.pending = 0;
+        Ok(())
+    }
+
+    fn write_fresh_journal(&mut self, text: &str) -> Result<(), StoreError> {
+        let mut header = serde_json::to_string(&Base::of(text)).expect("serialises");
+        header.push('\n');
+        write_atomically(&self.journal, header.as_bytes())?;
+        self.valid = Some(header.len() as u64);
+        Ok(())
+    }
+}
+
+/// Writes `bytes` to a temporary file beside `path`, syncs it, renames it over `path` and syncs
+/// the directory, so that `path` holds either the old content or the new, never a mixture.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), StoreError> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(format!(".tmp{}", std::process::id()));
+    let tmp = dir.join(name);
+    let mut file = File::create(&tmp).map_err(io_error(&tmp))?;
+    file.write_all(bytes).map_err(io_error(&tmp))?;
+    file.sync_all().map_err(io_error(&tmp))?;
+    drop(file);
+    fs::rename(&tmp, path).map_err(io_error(path))?;
+    // The rename itself is durable once the directory is synced (where directories can be).
+    if let Ok(d) = File::open(dir) {
+        let _ = d.sync_all();
+    }
+    Ok(())
+}

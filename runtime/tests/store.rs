@@ -1,0 +1,177 @@
+//! Saving and loading: the text and JSON forms give back the same knowledge, and a process
+//! killed at any moment, while it journals updates and saves, leaves on disk a knowledge base
+//! that loads and holds every update it acknowledged.
+
+use framescript_runtime::session::replay;
+use framescript_runtime::store::Store;
+use framescript_runtime::Knowledge;
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+const RANGE: usize = 400;
+
+fn base() -> String {
+    let values: Vec<String> = (0..RANGE).map(|i| format!("k{i}")).collect();
+    format!(
+        "thing ako object with\n    k:\n        range [{}]\n    goal:\n        range [no, yes]\n        if_needed\n            if true then no because c0\n",
+        values.join(", ")
+    )
+}
+
+/// Update `n`: an instance with `k: kN` should say yes, because `k == kN`.
+fn update(knowledge: Knowledge, n: usize) -> (Knowledge, framescript_runtime::Edit) {
+    let session = format!("frame(t, [thing], [k: k{n}]);\ncorrect t goal = yes pick k == k{n} because c{n}\n");
+    let (k, mut edits) =
+        replay(knowledge, &session).finished().unwrap_or_else(|e| panic!("{}", e.render("s", &session)));
+    (k, edits.pop().expect("one edit"))
+}
+
+/// The child: opens the store, then journals updates (saving after every third) until killed,
+/// printing `accepted N` once update N is durable.
+#[test]
+fn child_process_for_the_kill_test() {
+    let Some(path) = std::env::var_os("FRAMESCRIPT_STORE_CHILD") else { return };
+    let path = PathBuf::from(path);
+    let (mut store, mut knowledge) = Store::open(&path).expect("the store opens");
+    let mut n = knowledge.kb().cases.len() + 1;
+    while n < RANGE {
+        let (k, edit) = update(knowledge, n);
+        store.record(&edit).expect("journaled");
+        knowledge = k;
+        println!("accepted {n}");
+        if n % 3 == 0 {
+            store.save(&knowledge).expect("saved");
+        }
+        n += 1;
+    }
+}
+
+struct Rng(u64);
+
+impl Rng {
+    fn below(&mut self, n: u64) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0 % n
+    }
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("framescript-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn holds(knowledge: &Knowledge, n: usize) -> bool {
+    knowledge.kb().case(&format!("c{n}")).is_some()
+}
+
+#[test]
+fn a_killed_saving_process_never_loses_an_accepted_update() {
+    let dir = temp_dir("kill");
+    let path = dir.join("kb.fs");
+    Store::create(&path, &Knowledge::parse("base", &base()).unwrap()).unwrap();
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut acknowledged = 0;
+    for round in 0..40 {
+        let mut child = Command::new(std::env::current_exe().unwrap())
+            .args(["--exact", "child_process_for_the_kill_test", "--nocapture", "--test-threads=1"])
+            .env("FRAMESCRIPT_STORE_CHILD", &path)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+        let wanted = rng.below(6);
+        let mut seen = 0;
+        while seen < wanted {
+            match lines.next() {
+                Some(Ok(line)) => {
+                    if let Some(n) = line.strip_prefix("accepted ") {
+                        acknowledged = acknowledged.max(n.trim().parse::<usize>().unwrap());
+                        seen += 1;
+                    }
+                }
+                _ => break,
+            }
+        }
+        // Kill at a random moment: in an append, a save, a rename, or between them.
+        std::thread::sleep(Duration::from_micros(rng.below(4000)));
+        child.kill().unwrap();
+        child.wait().unwrap();
+        // Acknowledgements printed before the kill but not yet read count too.
+        for line in lines.map_while(Result::ok) {
+            if let Some(n) = line.strip_prefix("accepted ") {
+                acknowledged = acknowledged.max(n.trim().parse::<usize>().unwrap());
+            }
+        }
+        let (_, knowledge) =
+            Store::open(&path).unwrap_or_else(|e| panic!("round {round}: the store does not load: {e}"));
+        for n in 1..=acknowledged {
+            assert!(holds(&knowledge, n), "round {round}: update {n} was acknowledged but is lost");
+        }
+    }
+    assert!(acknowledged >= 20, "the child made progress ({acknowledged} updates)");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_journal_left_from_before_a_save_is_not_replayed_twice() {
+    let dir = temp_dir("stale");
+    let path = dir.join("kb.fs");
+    let k = Knowledge::parse("base", &base()).unwrap();
+    let mut store = Store::create(&path, &k).unwrap();
+    let (k, e1) = update(k, 1);
+    store.record(&e1).unwrap();
+    let stale = std::fs::read(Store::journal_path(&path)).unwrap();
+    store.save(&k).unwrap();
+    // A crash between the rename of the text and the fresh journal leaves the old journal.
+    std::fs::write(Store::journal_path(&path), &stale).unwrap();
+    let (mut store, loaded) = Store::open(&path).unwrap();
+    assert_eq!(loaded, k);
+    // And updates after it are journaled afresh, not after the stale lines.
+    let (k, e2) = update(loaded, 2);
+    store.record(&e2).unwrap();
+    let (_, loaded) = Store::open(&path).unwrap();
+    assert_eq!(loaded, k);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_torn_last_line_is_dropped_and_appending_goes_on() {
+    let dir = temp_dir("torn");
+    let path = dir.join("kb.fs");
+    let k = Knowledge::parse("base", &base()).unwrap();
+    let mut store = Store::create(&path, &k).unwrap();
+    let (k, e1) = update(k, 1);
+    store.record(&e1).unwrap();
+    let journal = Store::journal_path(&path);
+    let mut bytes = std::fs::read(&journal).unwrap();
+    bytes.extend_from_slice(b"{\"frame\":\"thi");
+    std::fs::write(&journal, &bytes).unwrap();
+    let (mut store, loaded) = Store::open(&path).unwrap();
+    assert_eq!(loaded, k);
+    let (k, e2) = update(loaded, 2);
+    store.record(&e2).unwrap();
+    let (_, loaded) = Store::open(&path).unwrap();
+    assert_eq!(loaded, k);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn text_and_json_give_back_the_same_knowledge() {
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/golden");
+    for file in ["rescue_goals.fs", "buildings.fs", "roads.fs", "goal_order.fs", "cylinder.fs", "slot_feeds_slot.fs"] {
+        let text = std::fs::read_to_string(golden.join(file)).unwrap();
+        let k = Knowledge::parse(file, &text).unwrap();
+        let again = Knowledge::parse(file, &k.save_text()).unwrap();
+        assert_eq!(again, k, "{file}: text");
+        assert_eq!(again.save_text(), k.save_text(), "{file}: the saved text is canonical");
+        let json = Knowledge::load_json(file, &k.save_json()).unwrap();
+        assert_eq!(json, k, "{file}: JSON");
+    }
+}
