@@ -1,5 +1,7 @@
 //! `fsc`, the FrameScript compiler's command line.
 
+mod train;
+
 use clap::{Parser, Subcommand, ValueEnum};
 use framescript::check::{check_source, Checked};
 use framescript::diagnostic::{Diagnostic, SourceFile};
@@ -71,6 +73,9 @@ enum Command {
         /// Also print the rules tried, the rule that fired and its cornerstone case.
         #[arg(long)]
         explain: bool,
+        /// With `--explain`: the explanation as one JSON object.
+        #[arg(long, requires = "explain")]
+        json: bool,
     },
     /// Decide a slot for a batch of cases, one JSON object of slot values per input line.
     Eval {
@@ -87,6 +92,18 @@ enum Command {
         cases: PathBuf,
         #[arg(long, value_enum, default_value = "interp")]
         backend: Backend,
+    },
+    /// Teach a knowledge base by correcting its decisions: interactively, or by replaying a
+    /// session file (`--script`). Kept rules are journaled beside the file at once.
+    Train {
+        /// The knowledge base (`.fs`); its journal (`.fs.journal`) is replayed first.
+        file: PathBuf,
+        /// Replay this session file instead of asking, and write the result to `-o`.
+        #[arg(long, requires = "output")]
+        script: Option<PathBuf>,
+        /// Where `--script` writes the trained knowledge base.
+        #[arg(short = 'o', long = "output", requires = "script")]
+        output: Option<PathBuf>,
     },
     /// Check and query the built-in rescue knowledge base (the examples of the language reference).
     Demo,
@@ -131,9 +148,13 @@ fn main() -> ExitCode {
     let outcome = match cli.command {
         Command::Check { files, message_format } => check(&files, message_format),
         Command::Fmt { file, check, write } => fmt(&file, check, write),
-        Command::Query { file, instance, slot, explain } => query(&file, &instance, &slot, explain),
+        Command::Query { file, instance, slot, explain, json } => query(&file, &instance, &slot, explain, json),
         Command::Eval { file, frame, slot, cases, backend } => eval(&file, &frame, &slot, &cases, backend),
         Command::Demo => demo(),
+        Command::Train { file, script, output } => match (script, output) {
+            (Some(script), Some(output)) => train::script(&file, &script, &output).map_err(UsageError),
+            _ => train::interactive(&file).map_err(UsageError),
+        },
         Command::Build { file, output, header } => build(&file, output.as_deref(), header.as_deref()),
         Command::Bench { file, frame, slot, entities, scaling, seed } => {
             bench(&file, &frame, &slot, entities, scaling, seed)
@@ -290,7 +311,7 @@ fn find_instance<'k>(kb: &'k KnowledgeBase, name: &str) -> Result<&'k Instance, 
     })
 }
 
-fn query(path: &Path, instance: &str, slot: &str, explain: bool) -> Outcome {
+fn query(path: &Path, instance: &str, slot: &str, explain: bool, json: bool) -> Outcome {
     let (_, checked) = match load(path)? {
         Ok(ok) => ok,
         Err(code) => return Ok(code),
@@ -306,60 +327,19 @@ fn query(path: &Path, instance: &str, slot: &str, explain: bool) -> Outcome {
         .map_err(|e| UsageError(e.to_string()))?;
     let decision = interpreter.query(this, &slot, &args).map_err(|e| UsageError(e.to_string()))?;
     match &decision.value {
+        _ if json => {}
         Some(v) => println!("{v}"),
         None => eprintln!("note: `{slot}` of `{instance}` has no value"),
     }
     if explain {
-        print!("{}", explanation(kb, this, &slot, &decision));
+        let e = framescript_runtime::explain::explanation(kb, this, &slot, &args, &decision);
+        if json {
+            println!("{}", serde_json::to_string(&e).expect("explanations serialise"));
+        } else {
+            print!("{e}");
+        }
     }
     Ok(ExitCode::SUCCESS)
-}
-
-fn explanation(kb: &KnowledgeBase, this: &Instance, slot: &str, d: &interp::Decision) -> String {
-    let mut out = String::new();
-    let rules = kb.instance_slot(this, slot).and_then(|(_, s)| s.rule.as_ref());
-    match (d.source, &d.trace, rules) {
-        (interp::Source::Stored, _, _) => out.push_str("  stored in the instance\n"),
-        (_, Some(trace), Some(rules)) => {
-            out.push_str("  rules tried:\n");
-            for step in &trace.tried {
-                let r = &rules.rules[step.rule];
-                out.push_str(&format!(
-                    "    {:>3}. {}  [{}]\n",
-                    r.number,
-                    r.text,
-                    if step.held { "true" } else { "false" }
-                ));
-            }
-            if let Some(last) = trace.last() {
-                out.push_str(&format!(
-                    "  last rule evaluated: {} ({})\n",
-                    rules.rules[last.rule].number,
-                    if last.held { "true" } else { "false" }
-                ));
-            }
-            match trace.fired {
-                Some(f) => out.push_str(&format!("  fired: rule {}: {}\n", rules.rules[f].number, rules.rules[f].text)),
-                None => out.push_str("  fired: no rule\n"),
-            }
-            match &trace.cornerstone {
-                Some(c) => match kb.case(c) {
-                    Some(case) => {
-                        let values: Vec<String> = case.values.iter().map(|(k, v)| format!("{k}: {v}")).collect();
-                        out.push_str(&format!("  cornerstone case: {c} [{}]\n", values.join(", ")));
-                    }
-                    None => out.push_str(&format!("  cornerstone case: {c} (empty)\n")),
-                },
-                None => out.push_str("  cornerstone case: none\n"),
-            }
-            if d.source == interp::Source::Default {
-                out.push_str("  no rule concluded, so the default applies\n");
-            }
-        }
-        (interp::Source::Default, _, _) => out.push_str("  the slot's default\n"),
-        _ => out.push_str("  no stored value, no rule and no default\n"),
-    }
-    out
 }
 
 /// A JSON value as a slot value of a case, checked against the slot's range.

@@ -157,7 +157,7 @@ fn fmt_check_and_write() {
 
 #[test]
 fn every_subcommand_has_help() {
-    for sub in ["check", "fmt", "query", "eval", "demo"] {
+    for sub in ["check", "fmt", "query", "eval", "demo", "build", "bench", "train"] {
         let o = fsc(&[sub, "--help"]);
         assert_eq!(o.status.code(), Some(0));
         assert!(stdout(&o).contains("Usage: fsc"), "{sub}");
@@ -243,4 +243,72 @@ fn build_needs_something_to_write() {
     let o = fsc(&["build", "tests/golden/buildings.fs"]);
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(String::from_utf8_lossy(&o.stderr), "error: say what to write: `-o OUT.o`, `--header OUT.h`, or both\n");
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("fsc-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn train_replays_a_session_into_a_new_file() {
+    let dir = scratch("script");
+    let out = dir.join("trained.fs");
+    let o = fsc(&[
+        "train",
+        "tests/golden/train/buildings.base.fs",
+        "--script",
+        "tests/golden/train/buildings.session",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let expected =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/golden/train/buildings.out.fs"));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), expected.unwrap());
+
+    // A pick that is not offered: a located error, and nothing written.
+    let session = dir.join("bad.session");
+    std::fs::write(&session, "frame(b, [building], [scouted: no]);\ncorrect b goal = scout pick scouted == yes\n")
+        .unwrap();
+    let bad_out = dir.join("bad.fs");
+    let o = fsc(&[
+        "train",
+        "tests/golden/train/buildings.base.fs",
+        "--script",
+        session.to_str().unwrap(),
+        "-o",
+        bad_out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr).replace(session.to_str().unwrap(), "bad.session");
+    insta::assert_snapshot!(err);
+    assert!(!bad_out.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn train_interactively_journals_and_saves() {
+    use std::io::Write;
+    let dir = scratch("interactive");
+    let kb = dir.join("kb.fs");
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/golden/train/buildings.base.fs"), &kb).unwrap();
+    let answers = "frame(b1, [building], [scouted: no, fieryness: unburnt]);\nask b1 goal\ncorrect b1 goal = scout\n1\nbuilding1\ny\nframe(b2, [building], [scouted: yes, fieryness: heating]);\ncorrect b2 goal = douse\n9\n2\n\nn\ncorrect b2 goal = douse pick fieryness == heating\nask b2 goal\nquit\n";
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fsc"))
+        .args(["train", kb.to_str().unwrap()])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(answers.as_bytes()).unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let transcript = stdout(&o).replace(kb.to_str().unwrap(), "kb.fs");
+    insta::assert_snapshot!(transcript);
+    let saved = std::fs::read_to_string(&kb).unwrap();
+    assert!(saved.contains("if this scouted == no then scout because building1"), "{saved}");
+    assert!(saved.contains("if this fieryness == heating then douse because case_building_1"), "{saved}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

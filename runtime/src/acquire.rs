@@ -105,6 +105,8 @@ pub enum AcquireError {
         value: String,
     },
     NothingPicked,
+    /// The name given for the new case is no atom, or names something already.
+    BadCaseName(String),
     NotOffered {
         pick: String,
         offered: Vec<String>,
@@ -117,7 +119,7 @@ pub enum AcquireError {
 impl fmt::Display for AcquireError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            AcquireError::UnknownSlot(m) => f.write_str(m),
+            AcquireError::UnknownSlot(m) | AcquireError::BadCaseName(m) => f.write_str(m),
             AcquireError::NoRules { slot } => write!(f, "slot `{slot}` has no `if_needed` rules to correct"),
             AcquireError::OutOfRange { slot, value, range, help } => {
                 write!(f, "`{value}` is outside the range of `{slot}`: {range}")?;
@@ -430,7 +432,10 @@ impl Proposal {
                 (because, None)
             }
             None => {
-                let id = case_id.map(str::to_string).unwrap_or_else(|| fresh_case_id(kb, &self.target.instance));
+                let id = match case_id {
+                    Some(id) => checked_case_id(kb, id)?,
+                    None => fresh_case_id(kb, &self.target.instance),
+                };
                 let case = InstanceDecl {
                     comments: Vec::new(),
                     kind: InstanceKind::Case,
@@ -531,6 +536,22 @@ fn pairs(chain: &ast::Chain) -> Vec<Vec<String>> {
         }
     }
     out
+}
+
+/// A case name given by the trainer: an atom that names nothing yet.
+fn checked_case_id(kb: &KnowledgeBase, id: &str) -> Result<String, AcquireError> {
+    let atom =
+        id.starts_with(|c: char| c.is_ascii_lowercase()) && id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    let keyword = framescript::syntax::token::KEYWORDS.iter().any(|(w, _)| *w == id);
+    if !atom || keyword {
+        return Err(AcquireError::BadCaseName(format!(
+            "`{id}` cannot name a case: a case name is an atom such as `case_building_1`"
+        )));
+    }
+    if kb.case(id).is_some() || kb.instance(id).is_some() || kb.frame(id).is_some() {
+        return Err(AcquireError::BadCaseName(format!("`{id}` already names a case, an instance or a frame")));
+    }
+    Ok(id.to_string())
 }
 
 /// `case_<frame>_<n>` with the smallest n not yet a name of the knowledge base.

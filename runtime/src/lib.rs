@@ -3,6 +3,7 @@
 
 pub mod acquire;
 pub mod edit;
+pub mod explain;
 pub mod knowledge;
 pub mod session;
 pub mod store;

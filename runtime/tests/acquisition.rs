@@ -148,6 +148,9 @@ fn bad_corrections_are_clear_errors() {
         "correct c1 size large pick height > 8",
         "correct c1 size = large pick",
         "correct before(a, ) = true pick x",
+        "correct c1 size = large pick height > 8 because Big",
+        "correct c1 size = large pick height > 8 because cyl0",
+        "correct c1 size = large pick height > 8 because c1",
         "frame(c2, [cylinder], [radius: 2000]);",
         "forget c1",
     ];
