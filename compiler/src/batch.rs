@@ -110,7 +110,7 @@ impl Plan {
                 .map(|input| match &input.source {
                     Source::Slot => {
                         let from_rules = decided.iter().find(|(s, _)| *s == input.slot).map(|(_, c)| c);
-                        column(rows, &input.slot, &input.kind, from_rules)
+                        column(rows, input, from_rules)
                     }
                     Source::IsA { param, frame } => Column::Codes(
                         rows.iter()
@@ -161,8 +161,7 @@ impl Plan {
                     args: Vec::new(),
                 })
                 .collect();
-            let columns: Vec<Column> =
-                test.decision.inputs.iter().map(|input| column(&rows, &input.slot, &input.kind, None)).collect();
+            let columns: Vec<Column> = test.decision.inputs.iter().map(|input| column(&rows, input, None)).collect();
             let refs: Vec<&Column> = columns.iter().collect();
             let mut out = vec![0u8; rows.len()];
             test.decide_batch(&refs, rows.len(), &mut out)?;
@@ -173,7 +172,7 @@ impl Plan {
 
     /// The input columns of one decision built from stated values alone.
     pub fn columns_for(&self, decision: &Decision, rows: &[Row]) -> Vec<Column> {
-        decision.inputs.iter().map(|i| column(rows, &i.slot, &i.kind, None)).collect()
+        decision.inputs.iter().map(|i| column(rows, i, None)).collect()
     }
 }
 
@@ -210,26 +209,41 @@ fn stated<'r>(row: &'r [(String, Value)], slot: &str) -> Option<&'r Value> {
     row.iter().find(|(s, _)| s == slot).map(|(_, v)| v)
 }
 
-/// One input column: stated values, else the decided codes where rules decide the slot.
-fn column(rows: &[Row], slot: &str, kind: &ColumnKind, from_rules: Option<&Vec<u8>>) -> Column {
-    match kind {
-        ColumnKind::Code(values) => Column::Codes(
-            rows.iter()
-                .enumerate()
-                .map(|(i, row)| match stated(&row.values, slot) {
-                    Some(Value::Atom(a)) => values.iter().position(|v| v == a).map_or(MISSING, |p| p as u8),
-                    Some(_) => MISSING,
-                    None => from_rules.map_or(MISSING, |c| c[i]),
-                })
-                .collect(),
-        ),
-        ColumnKind::Number => Column::Numbers(
-            rows.iter()
-                .map(|row| match stated(&row.values, slot) {
-                    Some(Value::Number(x)) => *x,
-                    _ => f64::NAN,
-                })
-                .collect(),
-        ),
+/// One input column: stated values, else the decided codes where rules decide the slot, else
+/// the slot's default.
+fn column(rows: &[Row], input: &ir::Input, from_rules: Option<&Vec<u8>>) -> Column {
+    let slot = input.slot.as_str();
+    match &input.kind {
+        ColumnKind::Code(values) => {
+            let code = |v: Option<&Value>| match v {
+                Some(Value::Atom(a)) => values.iter().position(|v| v == a).map_or(MISSING, |p| p as u8),
+                _ => MISSING,
+            };
+            let default = code(input.default.as_ref());
+            Column::Codes(
+                rows.iter()
+                    .enumerate()
+                    .map(|(i, row)| match stated(&row.values, slot) {
+                        Some(v) => code(Some(v)),
+                        None => from_rules.map_or(default, |c| c[i]),
+                    })
+                    .collect(),
+            )
+        }
+        ColumnKind::Number => {
+            let number = |v: Option<&Value>| match v {
+                Some(Value::Number(x)) => *x,
+                _ => f64::NAN,
+            };
+            let default = number(input.default.as_ref());
+            Column::Numbers(
+                rows.iter()
+                    .map(|row| match stated(&row.values, slot) {
+                        Some(v) => number(Some(v)),
+                        None => default,
+                    })
+                    .collect(),
+            )
+        }
     }
 }

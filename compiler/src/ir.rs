@@ -43,6 +43,9 @@ pub struct Input {
     /// The slot has rules of its own: where an instance stores no value, the caller fills the
     /// column by deciding that slot first (its decision is in [`Decision::needs`]).
     pub decided: bool,
+    /// The slot's `default`, which a read gives where nothing is stored and no rule decides:
+    /// the caller fills it in (a decided slot's own decision already yields its default).
+    pub default: Option<Value>,
 }
 
 /// A test of one or two columns. Every test is false when a column it reads has no value.
@@ -328,6 +331,7 @@ impl Lowering<'_> {
             source,
             kind: ColumnKind::Code(vec!["no".into(), "yes".into()]),
             decided: false,
+            default: None,
         });
         self.inputs.len() - 1
     }
@@ -345,7 +349,9 @@ impl Lowering<'_> {
         if decl.rule.is_some() && !decl.params.is_empty() {
             return Err(Unsupported(format!("slot `{slot}` is a relation")));
         }
-        self.inputs.push(Input { slot: slot.to_string(), source: Source::Slot, kind, decided: decl.rule.is_some() });
+        let decided = decl.rule.is_some();
+        let default = if decided { None } else { decl.default.clone() };
+        self.inputs.push(Input { slot: slot.to_string(), source: Source::Slot, kind, decided, default });
         Ok(self.inputs.len() - 1)
     }
 

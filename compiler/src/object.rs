@@ -154,6 +154,8 @@ fn header(kb: &KnowledgeBase, decisions: &[Decision], source_name: &str) -> Stri
                     " (decided by rules: where no value is stated, fill it with fs_{frame}_{}_batch first)",
                     input.slot
                 )
+            } else if let Some(v) = &input.default {
+                format!(" (where no value is stated, the default {v})")
             } else {
                 String::new()
             };

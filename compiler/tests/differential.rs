@@ -105,14 +105,22 @@ fn knowledge_base() -> impl Strategy<Value = String> {
         chain(GOALS, true, 10),
         prop::option::of(0..DECIDED.1.len()),
         prop::option::of(0..GOALS.len()),
+        // Defaults of slots that no rules decide: a read gives them where nothing is stored.
+        (prop::option::of(0..ENUMS[0].1.len()), prop::option::of(-2i32..3)),
     )
-        .prop_map(|(d, g, d_default, g_default)| {
+        .prop_map(|(d, g, d_default, g_default, (e_default, n_default))| {
             let mut s = String::from("thing ako object with\n");
-            for (name, values) in ENUMS {
+            for (i, (name, values)) in ENUMS.iter().enumerate() {
                 s.push_str(&format!("    {name}:\n        range [{}]\n", values.join(", ")));
+                if let (0, Some(v)) = (i, e_default) {
+                    s.push_str(&format!("        default {}\n", values[v]));
+                }
             }
-            for name in NUMBERS {
+            for (i, name) in NUMBERS.iter().enumerate() {
                 s.push_str(&format!("    {name}:\n        range number\n"));
+                if let (0, Some(v)) = (i, n_default) {
+                    s.push_str(&format!("        default {}\n", v as f64 / 2.0));
+                }
             }
             s.push_str(&format!("    d0:\n        range [{}]\n", DECIDED.1.join(", ")));
             if let Some(v) = d_default {
