@@ -58,8 +58,26 @@ pub fn lower_with_dependencies(kb: &KnowledgeBase, frame: FrameId, slot: &str) -
     Ok(done)
 }
 
-fn witness_name(slot: &str, k: usize) -> String {
+/// The name under which a version holds the test of a decision's `exists` number `k`.
+pub fn witness_name(slot: &str, k: usize) -> String {
     format!("{slot}#exists{k}")
+}
+
+/// A decision followed by the tests of its `exists`, named by [`witness_name`]: what a version
+/// compiles for one slot.
+pub fn with_witness_tests(d: Decision) -> Vec<Decision> {
+    let mut all: Vec<Decision> = d
+        .witnesses
+        .iter()
+        .enumerate()
+        .map(|(k, w)| {
+            let mut test = (*w.test).clone();
+            test.slot = witness_name(&d.slot, k);
+            test
+        })
+        .collect();
+    all.push(d);
+    all
 }
 
 /// One instance to decide: the values it states and the arguments of a relation slot.
@@ -73,15 +91,7 @@ impl Plan {
     pub fn new(kb: &KnowledgeBase, frame: FrameId, slot: &str, options: Options) -> Result<Plan, PlanError> {
         let decisions = lower_with_dependencies(kb, frame, slot).map_err(PlanError::Unsupported)?;
         let order: Vec<String> = decisions.iter().map(|d| d.slot.clone()).collect();
-        let mut all = Vec::new();
-        for d in decisions {
-            for (k, w) in d.witnesses.iter().enumerate() {
-                let mut test = (*w.test).clone();
-                test.slot = witness_name(&d.slot, k);
-                all.push(test);
-            }
-            all.push(d);
-        }
+        let all: Vec<Decision> = decisions.into_iter().flat_map(with_witness_tests).collect();
         let version = RuleSetVersion::compile(all, options).map_err(PlanError::Jit)?;
         Ok(Plan { version, order })
     }
@@ -104,6 +114,7 @@ impl Plan {
             let f = self.function(slot);
             let d = &f.decision;
             let found = self.witnesses(kb, d)?;
+            let found_names: Vec<Option<&str>> = found.iter().map(|i| i.map(|i| i.name.as_str())).collect();
             let columns: Vec<Column> = d
                 .inputs
                 .iter()
@@ -134,7 +145,7 @@ impl Plan {
                 .zip(&out)
                 .map(|(row, &code)| match stated(&row.values, slot) {
                     Some(v) => Some(v.clone()),
-                    None => value_of(d, code, &found),
+                    None => value_of(d, code, &found_names),
                 })
                 .collect();
             decided.push((slot.clone(), out));
@@ -184,8 +195,8 @@ fn is_a(kb: &KnowledgeBase, v: &Value, frame: FrameId) -> bool {
     }
 }
 
-/// The value an output code stands for.
-fn value_of(d: &Decision, code: u8, found: &[Option<&Instance>]) -> Option<Value> {
+/// The value an output code stands for, given the instance each `exists` found (by name).
+pub fn value_of(d: &Decision, code: u8, found: &[Option<&str>]) -> Option<Value> {
     if code == MISSING {
         return None;
     }
@@ -199,7 +210,7 @@ fn value_of(d: &Decision, code: u8, found: &[Option<&Instance>]) -> Option<Value
         .iter()
         .map(|a| match a {
             TermArg::Value(v) => Some(v.clone()),
-            TermArg::Witness(k) => found.get(*k).copied().flatten().map(|i| Value::Ref(i.name.clone())),
+            TermArg::Witness(k) => found.get(*k).copied().flatten().map(|name| Value::Ref(name.to_string())),
         })
         .collect::<Option<Vec<_>>>()?;
     Some(Value::Term(term.functor.clone(), args))

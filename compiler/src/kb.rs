@@ -90,6 +90,9 @@ pub struct Slot {
     pub help: Option<String>,
     /// The slots `rdr_frame` offers as differences; `None` when all are offered.
     pub rdr_slots: Option<Vec<String>>,
+    /// The `if_new`, `if_added`, `if_replaced` and `if_removed` actions, as written (the
+    /// checker has checked each calls a built-in with the right number of arguments).
+    pub daemons: Vec<(crate::syntax::ast::DaemonKind, crate::syntax::ast::Term)>,
     pub span: Span,
 }
 

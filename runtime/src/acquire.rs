@@ -472,7 +472,9 @@ impl Proposal {
             format::format_chain(&mut t, &chain, 0);
             t.trim_end().to_string()
         };
-        let changes = self.changes(knowledge, &updated, edit.case.as_ref().map(|c| c.id.text.as_str()));
+        // Stored cases are judged in the world the correction was made in.
+        let judged = updated.with_instances(knowledge.kb().instances.clone());
+        let changes = self.changes(knowledge, &judged, edit.case.as_ref().map(|c| c.id.text.as_str()));
         Ok(Update { edit, knowledge: updated, rule_text, changes })
     }
 

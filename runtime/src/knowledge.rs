@@ -89,6 +89,14 @@ impl Knowledge {
         Knowledge::from_program(name, program).map_err(|r| JsonError(r.to_string()))
     }
 
+    /// The same knowledge seen in another world: these instances instead of the file's.
+    pub fn with_instances(&self, instances: Vec<framescript::kb::Instance>) -> Knowledge {
+        let mut k = self.clone();
+        k.kb.instance_ids = instances.iter().enumerate().map(|(i, x)| (x.name.clone(), i)).collect();
+        k.kb.instances = instances;
+        k
+    }
+
     /// The frames and cases, without spans: what equality of knowledge means.
     fn knowledge_only(&self) -> Program {
         let mut program = self.program.clone();

@@ -5,6 +5,7 @@ pub mod acquire;
 pub mod edit;
 pub mod explain;
 pub mod knowledge;
+pub mod live;
 pub mod session;
 pub mod store;
 

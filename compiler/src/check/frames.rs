@@ -189,6 +189,7 @@ impl Checker<'_> {
             multivalued: false,
             help: None,
             rdr_slots: None,
+            daemons: Vec::new(),
             span: decl.name.span,
         };
         for p in &decl.params {
@@ -240,6 +241,7 @@ impl Checker<'_> {
                     if rdr.is_some() {
                         slot.rdr_slots = rdr.flatten();
                     }
+                    slot.daemons.push((*kind, action.clone()));
                 }
                 FacetKind::Default(_) | FacetKind::IfNeeded(_) | FacetKind::Unknown(_) | FacetKind::Error => {}
             }

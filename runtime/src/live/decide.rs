@@ -1,0 +1,230 @@
+//! Decided values of the live tables: per table and rule-decided slot, a column of decided
+//! values and the rows that must be decided again. A slot is decided by its compiled function
+//! (with the tests of its `exists`), or by the interpreter where it has no native form or the
+//! interpreter is chosen. Compiled functions are built per slot, so a new rule rebuilds one
+//! slot's function only: first quickly, while an optimised build runs on another thread and
+//! is swapped in when it is ready.
+
+use framescript::batch::{value_of, with_witness_tests, witness_name};
+use framescript::ir::{self, ColumnKind, Decision, Source, MISSING};
+use framescript::jit::{Column, JitError, Options, RuleSetVersion, Tier};
+use framescript::kb::{FrameId, KnowledgeBase, Value};
+use std::collections::HashMap;
+use std::sync::Arc;
+use std::thread::JoinHandle;
+
+/// How a slot is decided.
+pub enum Decider {
+    Native(Box<Native>),
+    /// The interpreter decides it, for this reason.
+    Interpreted(String),
+}
+
+pub struct Native {
+    pub decision: Decision,
+    pub version: Arc<RuleSetVersion>,
+    pub tier: Tier,
+    /// The optimised build, while it runs.
+    optimising: Option<JoinHandle<Result<RuleSetVersion, JitError>>>,
+}
+
+impl Native {
+    /// Builds a slot's functions: quickly now, optimised in the background when `background`.
+    pub fn build(decision: Decision, background: bool) -> Result<Native, JitError> {
+        let all = with_witness_tests(decision.clone());
+        let quick = RuleSetVersion::compile(all.clone(), Options::quick())?;
+        let optimising =
+            background.then(|| std::thread::spawn(move || RuleSetVersion::compile(all, Options::default())));
+        Ok(Native { decision, version: Arc::new(quick), tier: Tier::Quick, optimising })
+    }
+
+    /// Swaps in the optimised version if its build has finished; `wait` waits for it.
+    pub fn poll(&mut self, wait: bool) {
+        let done = self.optimising.as_ref().is_some_and(|h| wait || h.is_finished());
+        if done {
+            if let Some(Ok(v)) = self.optimising.take().and_then(|h| h.join().ok()) {
+                self.version = Arc::new(v);
+                self.tier = Tier::Optimized;
+            }
+        }
+    }
+}
+
+/// The decided values of one slot over one table.
+pub struct Cache {
+    pub values: Vec<Option<Value>>,
+    pub dirty: Vec<bool>,
+    /// Any dirty row at all.
+    pub stale: bool,
+}
+
+impl Cache {
+    pub fn new(rows: usize) -> Cache {
+        Cache { values: vec![None; rows], dirty: vec![true; rows], stale: true }
+    }
+
+    pub fn grow(&mut self) {
+        self.values.push(None);
+        self.dirty.push(true);
+        self.stale = true;
+    }
+
+    pub fn mark(&mut self, row: usize) {
+        self.dirty[row] = true;
+        self.stale = true;
+    }
+
+    pub fn mark_all(&mut self) {
+        self.dirty.iter_mut().for_each(|d| *d = true);
+        self.stale = true;
+    }
+}
+
+/// What a slot's decision depends on, for marking rows to decide again.
+#[derive(Debug, Clone, Default)]
+pub struct Reads {
+    /// Slots of the same instance read, directly or through other decided slots.
+    pub slots: Vec<String>,
+    /// It reads other instances (`exists`, `of`): any change anywhere may change it.
+    pub others: bool,
+}
+
+/// The slots a rule set reads from its own instance, through the slots those rules read, and
+/// whether it looks at other instances.
+pub fn reads(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Reads {
+    let mut out = Reads::default();
+    let mut work = vec![slot.to_string()];
+    while let Some(s) = work.pop() {
+        let Some((_, decl)) = kb.slot(frame, &s) else { continue };
+        let Some(rules) = &decl.rule else { continue };
+        for (_, read) in &rules.reads {
+            if !out.slots.contains(read) {
+                out.slots.push(read.clone());
+                work.push(read.clone());
+            }
+        }
+        out.others |= reads_others(&rules.chain);
+    }
+    out
+}
+
+fn reads_others(chain: &framescript::kb::Chain) -> bool {
+    use framescript::kb::{Cond, Operand};
+    fn operand(o: &Operand) -> bool {
+        matches!(o, Operand::SlotOf(..) | Operand::Var(_))
+    }
+    fn cond(c: &Cond) -> bool {
+        match c {
+            Cond::Exists(..) | Cond::IsA(..) => true,
+            Cond::And(cs) | Cond::Or(cs) => cs.iter().any(cond),
+            Cond::Not(c) => cond(c),
+            Cond::Cmp(a, _, b) => operand(a) || operand(b),
+            Cond::InList(o, _) | Cond::InInterval(o, _, _) => operand(o),
+            Cond::True | Cond::False => false,
+        }
+    }
+    let mut work = vec![chain];
+    while let Some(c) = work.pop() {
+        for r in &c.rules {
+            if cond(&r.cond) {
+                return true;
+            }
+            work.extend(&r.except);
+        }
+    }
+    false
+}
+
+/// Chooses and builds the decider of a slot seen from a frame.
+pub fn decider(kb: &KnowledgeBase, frame: FrameId, slot: &str, native: bool, background: bool) -> Decider {
+    if !native {
+        return Decider::Interpreted("the interpreter was chosen".into());
+    }
+    let decision = match ir::lower(kb, frame, slot) {
+        Ok(d) => d,
+        Err(u) => return Decider::Interpreted(u.0),
+    };
+    // A multivalued slot is no code column; its readers are interpreted.
+    if let Some(i) = decision
+        .inputs
+        .iter()
+        .find(|i| i.source == Source::Slot && kb.slot(frame, &i.slot).is_some_and(|(_, s)| s.multivalued))
+    {
+        return Decider::Interpreted(format!("it reads the multivalued slot `{}`", i.slot));
+    }
+    match Native::build(decision, background) {
+        Ok(n) => Decider::Native(Box::new(n)),
+        Err(e) => Decider::Interpreted(e.to_string()),
+    }
+}
+
+/// An input column over some rows of a table, built from the values a closure reads.
+pub fn input_column(kind: &ColumnKind, rows: &[usize], value: impl Fn(usize) -> Option<Value>) -> Column {
+    match kind {
+        ColumnKind::Code(values) => Column::Codes(
+            rows.iter()
+                .map(|&r| match value(r) {
+                    Some(Value::Atom(a)) => values.iter().position(|v| *v == a).map_or(MISSING, |p| p as u8),
+                    _ => MISSING,
+                })
+                .collect(),
+        ),
+        ColumnKind::Number => Column::Numbers(
+            rows.iter()
+                .map(|&r| match value(r) {
+                    Some(Value::Number(n)) => n,
+                    _ => f64::NAN,
+                })
+                .collect(),
+        ),
+    }
+}
+
+/// Decides the given rows with a native decision; `column(input, rows)` builds each input of
+/// `this` over the rows, `found` names what each `exists` found.
+pub fn decide_native(
+    native: &Native,
+    rows: &[usize],
+    column: impl Fn(&ir::Input, &[usize]) -> Column,
+    found: &[Option<String>],
+) -> Result<Vec<Option<Value>>, JitError> {
+    let f = native.version.function(&native.decision.slot).expect("the version holds its slot");
+    let d = &f.decision;
+    let columns: Vec<Column> = d
+        .inputs
+        .iter()
+        .map(|input| match &input.source {
+            Source::Slot => column(input, rows),
+            Source::Exists(k) => Column::Codes(vec![u8::from(found[*k].is_some()); rows.len()]),
+            // Relation slots are asked one pair at a time, by the interpreter.
+            Source::IsA { .. } => Column::Codes(vec![0; rows.len()]),
+        })
+        .collect();
+    let refs: Vec<&Column> = columns.iter().collect();
+    let mut out = vec![MISSING; rows.len()];
+    f.decide_batch(&refs, rows.len(), &mut out)?;
+    let names: Vec<Option<&str>> = found.iter().map(|f| f.as_deref()).collect();
+    Ok(out.iter().map(|&c| value_of(d, c, &names)).collect())
+}
+
+/// The test of `exists` number `k` of a native decision, over some rows of another table:
+/// which rows pass.
+pub fn witness_rows(
+    native: &Native,
+    k: usize,
+    rows: &[usize],
+    column: impl Fn(&ir::Input, &[usize]) -> Column,
+) -> Result<Vec<bool>, JitError> {
+    let test = native.version.function(&witness_name(&native.decision.slot, k)).expect("compiled with the slot");
+    let columns: Vec<Column> = test.decision.inputs.iter().map(|i| column(i, rows)).collect();
+    let refs: Vec<&Column> = columns.iter().collect();
+    let mut out = vec![0u8; rows.len()];
+    test.decide_batch(&refs, rows.len(), &mut out)?;
+    Ok(out.into_iter().map(|c| c == 1).collect())
+}
+
+/// Deciders by (frame, slot), shared by the tables whose instances see the slot from that frame.
+#[derive(Default)]
+pub struct Deciders {
+    pub by_slot: HashMap<(FrameId, String), Decider>,
+}

@@ -1,0 +1,774 @@
+//! The live knowledge base (LANGUAGE.md 3 and 5, DESIGN.md's performance model): the knowledge
+//! (frames, rules, cases) with the instances of a world in columnar tables. Values are put,
+//! replaced and removed with range checks and daemons; rule-decided slots are read from
+//! decided columns that only the rows whose inputs changed are decided again for; a trainer's
+//! correction becomes a rule whose slot alone is recompiled and live at once.
+
+mod decide;
+pub mod table;
+
+use crate::acquire::{in_range, range_text, AcquireError, Proposal, Target, Update};
+use crate::explain::{explain, Explanation};
+use crate::knowledge::Knowledge;
+use decide::{decide_native, decider, input_column, reads, witness_rows, Cache, Decider, Deciders, Reads};
+use framescript::interp::Interpreter;
+use framescript::jit::Tier;
+use framescript::kb::{FrameId, Instance, KnowledgeBase, Slot, Value};
+use framescript::span::Span;
+use framescript::syntax::ast::{DaemonKind, Term};
+use std::collections::HashMap;
+use std::fmt;
+use table::Table;
+
+/// How deep daemons may set off other daemons.
+const MAX_DAEMON_DEPTH: usize = 16;
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum LiveError {
+    UnknownInstance(String),
+    UnknownFrame(String),
+    NameTaken(String),
+    UnknownSlot { instance: String, slot: String },
+    OutOfRange { instance: String, slot: String, value: String, range: String, help: Option<String> },
+    Daemon(String),
+    Query(String),
+    Jit(String),
+}
+
+impl fmt::Display for LiveError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LiveError::UnknownInstance(i) => write!(f, "no live instance `{i}`"),
+            LiveError::UnknownFrame(n) => write!(f, "no generic frame `{n}`"),
+            LiveError::NameTaken(n) => write!(f, "`{n}` already names an instance"),
+            LiveError::UnknownSlot { instance, slot } => write!(f, "`{instance}` has no slot `{slot}`"),
+            LiveError::OutOfRange { instance, slot, value, range, help } => {
+                write!(f, "refused: `{value}` is outside the range of `{instance}`'s slot `{slot}`: {range}")?;
+                if let Some(h) = help {
+                    write!(f, "\nhelp: {h}")?;
+                }
+                Ok(())
+            }
+            LiveError::Daemon(m) | LiveError::Query(m) | LiveError::Jit(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for LiveError {}
+
+/// Which back end decides rule-decided slots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Backend {
+    /// Compiled functions, with the interpreter for rule sets that have no native form.
+    Jit,
+    Interpreter,
+}
+
+pub struct LiveKb {
+    knowledge: Knowledge,
+    tables: Vec<Table>,
+    by_frames: HashMap<Vec<FrameId>, usize>,
+    /// Live instances by name: (table, row).
+    index: HashMap<String, (usize, usize)>,
+    next_seq: u64,
+    backend: Backend,
+    /// Whether a rebuilt slot is optimised on another thread (else it stays quick).
+    optimise_in_background: bool,
+    deciders: Deciders,
+    caches: HashMap<(usize, String), Cache>,
+    reads: HashMap<(FrameId, String), Reads>,
+    /// The knowledge with the live instances, for the interpreter; rebuilt when needed.
+    mirror: Option<Knowledge>,
+    /// What `print` daemons printed, in order.
+    pub log: Vec<String>,
+    /// How many row decisions were made since the last [`LiveKb::take_decided`] (to see that
+    /// re-decision is incremental).
+    decided: usize,
+}
+
+impl LiveKb {
+    /// The knowledge with its file's instances (if any) in tables. Loading runs no daemons.
+    pub fn new(knowledge: Knowledge) -> Result<LiveKb, LiveError> {
+        let instances = knowledge.kb().instances.clone();
+        let mut live = LiveKb {
+            knowledge,
+            tables: Vec::new(),
+            by_frames: HashMap::new(),
+            index: HashMap::new(),
+            next_seq: 0,
+            backend: Backend::Jit,
+            optimise_in_background: true,
+            deciders: Deciders::default(),
+            caches: HashMap::new(),
+            reads: HashMap::new(),
+            mirror: None,
+            log: Vec::new(),
+            decided: 0,
+        };
+        for i in instances {
+            let (t, row) = live.push(&i.name, i.frames.clone());
+            for (slot, v) in &i.values {
+                live.store(t, row, slot, Some(v));
+            }
+        }
+        Ok(live)
+    }
+
+    pub fn knowledge(&self) -> &Knowledge {
+        &self.knowledge
+    }
+
+    fn kb(&self) -> &KnowledgeBase {
+        self.knowledge.kb()
+    }
+
+    pub fn set_backend(&mut self, backend: Backend) {
+        self.backend = backend;
+        self.deciders = Deciders::default();
+        self.mark_everything();
+    }
+
+    /// Whether rebuilt slots are optimised on another thread after the quick build.
+    pub fn set_optimise_in_background(&mut self, on: bool) {
+        self.optimise_in_background = on;
+    }
+
+    /// Waits for background builds and swaps them in.
+    pub fn wait_for_optimised(&mut self) {
+        for d in self.deciders.by_slot.values_mut() {
+            if let Decider::Native(n) = d {
+                n.poll(true);
+            }
+        }
+    }
+
+    /// The tier serving a slot seen from a frame, or why the interpreter serves it.
+    pub fn serving(&self, frame: &str, slot: &str) -> Option<Result<Tier, String>> {
+        let f = self.kb().frame(frame)?;
+        match self.deciders.by_slot.get(&(f, slot.to_string()))? {
+            Decider::Native(n) => Some(Ok(n.tier)),
+            Decider::Interpreted(why) => Some(Err(why.clone())),
+        }
+    }
+
+    /// Row decisions made since the last call.
+    pub fn take_decided(&mut self) -> usize {
+        std::mem::take(&mut self.decided)
+    }
+
+    fn frame_id(&self, name: &str) -> Result<FrameId, LiveError> {
+        self.kb().frame(name).ok_or_else(|| LiveError::UnknownFrame(name.to_string()))
+    }
+
+    fn locate(&self, name: &str) -> Result<(usize, usize), LiveError> {
+        self.index.get(name).copied().ok_or_else(|| LiveError::UnknownInstance(name.to_string()))
+    }
+
+    /// The declaration of a slot for the instances of a table, and the frame that sees it.
+    fn declaration(&self, t: usize, slot: &str) -> Option<(FrameId, &Slot)> {
+        let kb = self.kb();
+        self.tables[t].frames.iter().find_map(|&f| kb.slot(f, slot).map(|(_, s)| (f, s)))
+    }
+
+    fn declared(&self, t: usize, name: &str, slot: &str) -> Result<(FrameId, Slot), LiveError> {
+        self.declaration(t, slot)
+            .map(|(f, s)| (f, s.clone()))
+            .ok_or_else(|| LiveError::UnknownSlot { instance: name.to_string(), slot: slot.to_string() })
+    }
+
+    /// A row for a new instance, its table made if needed; every decided column grows.
+    fn push(&mut self, name: &str, frames: Vec<FrameId>) -> (usize, usize) {
+        let t = match self.by_frames.get(&frames) {
+            Some(&t) => t,
+            None => {
+                let table = Table::new(self.knowledge.kb(), frames.clone());
+                self.tables.push(table);
+                self.by_frames.insert(frames, self.tables.len() - 1);
+                self.tables.len() - 1
+            }
+        };
+        let row = self.tables[t].push(name, self.next_seq);
+        self.next_seq += 1;
+        self.index.insert(name.to_string(), (t, row));
+        for ((ct, _), cache) in &mut self.caches {
+            if *ct == t {
+                cache.grow();
+            }
+        }
+        self.changed_others();
+        (t, row)
+    }
+
+    /// Stores a value without checks or daemons, and marks what must be decided again.
+    fn store(&mut self, t: usize, row: usize, slot: &str, value: Option<&Value>) {
+        if let Some(c) = self.tables[t].column(slot) {
+            self.tables[t].columns[c].set(row, value);
+        }
+        self.changed(t, row, slot);
+    }
+
+    /// Marks the decided columns that read `slot` of this row, and those reading others.
+    fn changed(&mut self, t: usize, row: usize, slot: &str) {
+        self.mirror = None;
+        let frames = self.tables[t].frames.clone();
+        let kb = self.knowledge.kb();
+        for ((ct, decided), cache) in &mut self.caches {
+            let (frame, _) = match frames.iter().find_map(|&f| kb.slot(f, decided).map(|d| (f, d))) {
+                Some(found) if *ct == t => found,
+                _ => continue,
+            };
+            let r = self.reads.entry((frame, decided.clone())).or_insert_with(|| reads(kb, frame, decided));
+            if decided == slot || r.slots.iter().any(|s| s == slot) {
+                cache.mark(row);
+            }
+        }
+        self.changed_others();
+    }
+
+    /// Some instance changed: decisions that look at other instances are all stale.
+    fn changed_others(&mut self) {
+        self.mirror = None;
+        let kb = self.knowledge.kb();
+        for ((t, decided), cache) in &mut self.caches {
+            let frame = self.tables[*t].frames.iter().copied().find(|&f| kb.slot(f, decided).is_some());
+            let Some(frame) = frame else { continue };
+            let r = self.reads.entry((frame, decided.clone())).or_insert_with(|| reads(kb, frame, decided));
+            if r.others {
+                cache.mark_all();
+            }
+        }
+    }
+
+    fn mark_everything(&mut self) {
+        self.mirror = None;
+        self.reads.clear();
+        for cache in self.caches.values_mut() {
+            cache.mark_all();
+        }
+    }
+
+    /// Checks a value against a slot's range.
+    fn check_value(&self, name: &str, slot: &str, decl: &Slot, v: &Value) -> Result<(), LiveError> {
+        let single = match (v, decl.multivalued) {
+            (Value::List(_), true) => None,
+            _ => Some(v),
+        };
+        let items: Vec<&Value> = match (single, v) {
+            (Some(v), _) => vec![v],
+            (None, Value::List(items)) => items.iter().collect(),
+            _ => unreachable!(),
+        };
+        for item in items {
+            if !in_range(self.kb(), &decl.range, item) {
+                return Err(LiveError::OutOfRange {
+                    instance: name.to_string(),
+                    slot: slot.to_string(),
+                    value: item.to_string(),
+                    range: range_text(self.kb(), &decl.range),
+                    help: decl.help.clone(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Creates an instance of the given frames with values; runs the `if_new` daemons.
+    pub fn create(&mut self, name: &str, frames: &[&str], values: &[(&str, Value)]) -> Result<(), LiveError> {
+        self.create_at(name, frames, values, 0)
+    }
+
+    fn create_at(
+        &mut self,
+        name: &str,
+        frames: &[&str],
+        values: &[(&str, Value)],
+        depth: usize,
+    ) -> Result<(), LiveError> {
+        if self.index.contains_key(name) {
+            return Err(LiveError::NameTaken(name.to_string()));
+        }
+        let ids = frames.iter().map(|f| self.frame_id(f)).collect::<Result<Vec<_>, _>>()?;
+        if ids.is_empty() {
+            return Err(LiveError::UnknownFrame("(none given)".into()));
+        }
+        // Check everything before changing anything.
+        let probe = Instance { name: name.into(), frames: ids.clone(), values: Vec::new(), span: Span::default() };
+        for (slot, v) in values {
+            let (_, decl) = self
+                .kb()
+                .instance_slot(&probe, slot)
+                .ok_or_else(|| LiveError::UnknownSlot { instance: name.to_string(), slot: slot.to_string() })?;
+            let decl = decl.clone();
+            self.check_value(name, slot, &decl, v)?;
+        }
+        let (t, row) = self.push(name, ids);
+        for (slot, v) in values {
+            self.store(t, row, slot, Some(v));
+        }
+        let with_daemons: Vec<(String, Option<Value>)> = self.tables[t]
+            .columns
+            .iter()
+            .map(|c| c.name.clone())
+            .collect::<Vec<_>>()
+            .into_iter()
+            .filter(|s| {
+                self.declaration(t, s).is_some_and(|(_, d)| d.daemons.iter().any(|(k, _)| *k == DaemonKind::IfNew))
+            })
+            .map(|s| {
+                let v = self.tables[t].get(row, &s);
+                (s, v)
+            })
+            .collect();
+        for (slot, v) in with_daemons {
+            self.daemons(name, &slot, DaemonKind::IfNew, None, v, depth)?;
+        }
+        Ok(())
+    }
+
+    /// Removes an instance.
+    pub fn delete(&mut self, name: &str) -> Result<(), LiveError> {
+        let (t, row) = self.locate(name)?;
+        self.tables[t].alive[row] = false;
+        self.index.remove(name);
+        self.changed_others();
+        Ok(())
+    }
+
+    /// Adds a value: to the set of a multivalued slot, else as the slot's value (replacing
+    /// one already stored, which runs `if_replaced`; otherwise `if_added` runs).
+    pub fn put(&mut self, name: &str, slot: &str, value: Value) -> Result<(), LiveError> {
+        self.put_at(name, slot, value, 0)
+    }
+
+    fn put_at(&mut self, name: &str, slot: &str, value: Value, depth: usize) -> Result<(), LiveError> {
+        let (t, row) = self.locate(name)?;
+        let (_, decl) = self.declared(t, name, slot)?;
+        self.check_value(name, slot, &decl, &value)?;
+        let old = self.tables[t].get(row, slot);
+        if decl.multivalued {
+            let mut set = match &old {
+                Some(Value::List(items)) => items.clone(),
+                _ => Vec::new(),
+            };
+            let added: Vec<Value> = match value {
+                Value::List(items) => items,
+                v => vec![v],
+            };
+            for v in added {
+                if !set.contains(&v) {
+                    set.push(v.clone());
+                    self.store(t, row, slot, Some(&Value::List(set.clone())));
+                    self.daemons(name, slot, DaemonKind::IfAdded, None, Some(v), depth)?;
+                }
+            }
+            return Ok(());
+        }
+        self.store(t, row, slot, Some(&value));
+        let kind = if old.is_some() { DaemonKind::IfReplaced } else { DaemonKind::IfAdded };
+        self.daemons(name, slot, kind, old, Some(value), depth)
+    }
+
+    /// Replaces the slot's value; runs `if_replaced`.
+    pub fn replace(&mut self, name: &str, slot: &str, value: Value) -> Result<(), LiveError> {
+        self.replace_at(name, slot, value, 0)
+    }
+
+    fn replace_at(&mut self, name: &str, slot: &str, value: Value, depth: usize) -> Result<(), LiveError> {
+        let (t, row) = self.locate(name)?;
+        let (_, decl) = self.declared(t, name, slot)?;
+        self.check_value(name, slot, &decl, &value)?;
+        let old = self.tables[t].get(row, slot);
+        self.store(t, row, slot, Some(&value));
+        self.daemons(name, slot, DaemonKind::IfReplaced, old, Some(value), depth)
+    }
+
+    /// Removes the slot's value (one value of a multivalued slot when given); runs `if_removed`.
+    pub fn remove(&mut self, name: &str, slot: &str, value: Option<&Value>) -> Result<(), LiveError> {
+        self.remove_at(name, slot, value, 0)
+    }
+
+    fn remove_at(&mut self, name: &str, slot: &str, value: Option<&Value>, depth: usize) -> Result<(), LiveError> {
+        let (t, row) = self.locate(name)?;
+        let (_, decl) = self.declared(t, name, slot)?;
+        let old = self.tables[t].get(row, slot);
+        let (kept, removed) = match (&old, value, decl.multivalued) {
+            (Some(Value::List(items)), Some(v), true) => {
+                let kept: Vec<Value> = items.iter().filter(|x| *x != v).cloned().collect();
+                let removed = (kept.len() != items.len()).then(|| v.clone());
+                (Some(Value::List(kept)).filter(|l| !matches!(l, Value::List(v) if v.is_empty())), removed)
+            }
+            (Some(v), Some(w), false) if v != w => (Some(v.clone()), None),
+            _ => (None, old.clone()),
+        };
+        if removed.is_none() {
+            return Ok(());
+        }
+        self.store(t, row, slot, kept.as_ref());
+        self.daemons(name, slot, DaemonKind::IfRemoved, removed, None, depth)
+    }
+
+    /// Runs the daemons of one kind of an instance's slot.
+    fn daemons(
+        &mut self,
+        name: &str,
+        slot: &str,
+        kind: DaemonKind,
+        old: Option<Value>,
+        new: Option<Value>,
+        depth: usize,
+    ) -> Result<(), LiveError> {
+        let (t, _) = self.locate(name)?;
+        let actions: Vec<Term> = match self.declaration(t, slot) {
+            Some((_, decl)) => decl.daemons.iter().filter(|(k, _)| *k == kind).map(|(_, a)| a.clone()).collect(),
+            None => return Ok(()),
+        };
+        if actions.is_empty() {
+            return Ok(());
+        }
+        if depth >= MAX_DAEMON_DEPTH {
+            return Err(LiveError::Daemon(format!(
+                "daemons set off more than {MAX_DAEMON_DEPTH} other daemons in a row (at `{}` of `{name}`)",
+                kind.keyword()
+            )));
+        }
+        let value = |t: &Term| -> Option<Value> {
+            Some(match t {
+                Term::Atom(n) if n.text == "new_value" => new.clone()?,
+                Term::Atom(n) if n.text == "old_value" => old.clone()?,
+                Term::Atom(n) if n.text == "this" => Value::Ref(name.to_string()),
+                Term::Atom(n) => Value::Atom(n.text.clone()),
+                Term::Var(n) => Value::Atom(n.text.clone()),
+                Term::Number(x, _) => Value::Number(*x),
+                Term::Str(s, _) => Value::Str(s.clone()),
+                Term::Compound { functor, args, .. } => Value::Term(
+                    functor.text.clone(),
+                    args.iter().map(|a| Value::Atom(framescript::format::term(a))).collect(),
+                ),
+                Term::List(items, _) => {
+                    Value::Atom(framescript::format::term(&Term::List(items.clone(), Span::default())))
+                }
+            })
+        };
+        for action in actions {
+            let (functor, args): (&str, Vec<Term>) = match &action {
+                Term::Atom(n) => (n.text.as_str(), Vec::new()),
+                Term::Compound { functor, args, .. } => (functor.text.as_str(), args.clone()),
+                _ => continue,
+            };
+            let text = |t: &Term| {
+                value(t).map_or("none".to_string(), |v| match v {
+                    Value::Str(s) => s,
+                    v => v.to_string(),
+                })
+            };
+            // `put(SLOT, V)` acts on this instance, `put(I, SLOT, V)` on instance I.
+            let target = |args: &[Term], n: usize| -> (String, Vec<Term>) {
+                if args.len() == n + 1 {
+                    (text(&args[0]), args[1..].to_vec())
+                } else {
+                    (name.to_string(), args.to_vec())
+                }
+            };
+            match functor {
+                "rdr_frame" => {} // knowledge acquisition starts from a trainer's correction
+                "print" => {
+                    let line: Vec<String> = args.iter().map(text).collect();
+                    self.log.push(line.join(" "));
+                }
+                "put" | "replace" => {
+                    let (who, rest) = target(&args, 2);
+                    let (Some(s), Some(v)) = (rest.first().map(text), rest.get(1).and_then(value)) else { continue };
+                    if functor == "put" {
+                        self.put_at(&who, &s, v, depth + 1)?;
+                    } else {
+                        self.replace_at(&who, &s, v, depth + 1)?;
+                    }
+                }
+                "remove" => {
+                    let (who, rest) = if args.len() == 3 { target(&args, 2) } else { (name.to_string(), args.clone()) };
+                    let Some(s) = rest.first().map(text) else { continue };
+                    let v = rest.get(1).and_then(value);
+                    self.remove_at(&who, &s, v.as_ref(), depth + 1)?;
+                }
+                "new" => {
+                    let Some(frame) = args.first().map(text) else { continue };
+                    let fresh =
+                        (1..).map(|n| format!("{frame}_{n}")).find(|n| !self.index.contains_key(n)).expect("free");
+                    self.create_at(&fresh, &[frame.as_str()], &[], depth + 1)?;
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// A slot's value: stored, else decided by its rules, else its default.
+    pub fn get(&mut self, name: &str, slot: &str) -> Result<Option<Value>, LiveError> {
+        let (t, row) = self.locate(name)?;
+        let (_, decl) = self.declared(t, name, slot)?;
+        if !decl.params.is_empty() {
+            return Err(LiveError::Query(format!("`{slot}` is a relation: ask it with its arguments")));
+        }
+        if let Some(v) = self.tables[t].get(row, slot) {
+            return Ok(Some(v));
+        }
+        if decl.rule.is_some() {
+            self.refresh(t, slot)?;
+            return Ok(self.caches[&(t, slot.to_string())].values[row].clone());
+        }
+        Ok(decl.default.clone())
+    }
+
+    /// Decides a slot for every live instance of a frame: (instance, value) in creation order.
+    pub fn decide(&mut self, frame: &str, slot: &str) -> Result<Vec<(String, Option<Value>)>, LiveError> {
+        let f = self.frame_id(frame)?;
+        let kb = self.knowledge.kb();
+        let tables: Vec<usize> =
+            (0..self.tables.len()).filter(|&t| self.tables[t].frames.iter().any(|&g| kb.is_a(g, f))).collect();
+        let mut out: Vec<(u64, String, Option<Value>)> = Vec::new();
+        for t in tables {
+            let (_, decl) = self.declared(t, frame, slot)?;
+            if decl.rule.is_some() && decl.params.is_empty() {
+                self.refresh(t, slot)?;
+            }
+            let table = &self.tables[t];
+            for row in (0..table.len()).filter(|&r| table.alive[r]) {
+                let v = match table.get(row, slot) {
+                    Some(v) => Some(v),
+                    None if decl.rule.is_some() => self.caches[&(t, slot.to_string())].values[row].clone(),
+                    None => decl.default.clone(),
+                };
+                out.push((table.seq[row], table.names[row].clone(), v));
+            }
+        }
+        out.sort_by_key(|(seq, _, _)| *seq);
+        Ok(out.into_iter().map(|(_, n, v)| (n, v)).collect())
+    }
+
+    /// The live instances of a frame (its descendants' included), in creation order.
+    pub fn instances_of(&self, frame: &str) -> Result<Vec<String>, LiveError> {
+        let f = self.frame_id(frame)?;
+        let kb = self.kb();
+        let mut out: Vec<(u64, String)> = Vec::new();
+        for table in self.tables.iter().filter(|t| t.frames.iter().any(|&g| kb.is_a(g, f))) {
+            for row in (0..table.len()).filter(|&r| table.alive[r]) {
+                out.push((table.seq[row], table.names[row].clone()));
+            }
+        }
+        out.sort();
+        Ok(out.into_iter().map(|(_, n)| n).collect())
+    }
+
+    /// Whether some live instance of a frame satisfies a test of its values; the first found.
+    pub fn exists(&self, frame: &str, test: impl Fn(&[(String, Value)]) -> bool) -> Result<Option<String>, LiveError> {
+        for name in self.instances_of(frame)? {
+            let (t, row) = self.index[&name];
+            if test(&self.tables[t].values(row)) {
+                return Ok(Some(name));
+            }
+        }
+        Ok(None)
+    }
+
+    /// The knowledge with the live instances in it, for the interpreter.
+    fn mirror(&mut self) -> &Knowledge {
+        if self.mirror.is_none() {
+            let mut rows: Vec<(u64, Instance)> = Vec::new();
+            for table in &self.tables {
+                for row in (0..table.len()).filter(|&r| table.alive[r]) {
+                    let instance = Instance {
+                        name: table.names[row].clone(),
+                        frames: table.frames.clone(),
+                        values: table.values(row),
+                        span: Span::default(),
+                    };
+                    rows.push((table.seq[row], instance));
+                }
+            }
+            rows.sort_by_key(|(s, _)| *s);
+            self.mirror = Some(self.knowledge.with_instances(rows.into_iter().map(|(_, i)| i).collect()));
+        }
+        self.mirror.as_ref().expect("built above")
+    }
+
+    fn argument(&mut self, a: &str) -> Result<Value, LiveError> {
+        let m = self.mirror();
+        Interpreter::new(m.kb()).argument(a).map_err(|e| LiveError::Query(e.to_string()))
+    }
+
+    /// Asks a slot with arguments (a relation such as the goal order), by the interpreter.
+    pub fn ask(&mut self, name: &str, slot: &str, args: &[&str]) -> Result<Option<Value>, LiveError> {
+        Ok(self.explain(name, slot, args)?.value)
+    }
+
+    /// Why a slot has its value: the rules tried, the rule that fired, its cornerstone case.
+    pub fn explain(&mut self, name: &str, slot: &str, args: &[&str]) -> Result<Explanation, LiveError> {
+        let args = args.iter().map(|a| self.argument(a)).collect::<Result<Vec<_>, _>>()?;
+        let m = self.mirror();
+        let this = m.kb().instance(name).ok_or_else(|| LiveError::UnknownInstance(name.to_string()))?;
+        explain(m.kb(), this, slot, &args).map_err(|e| LiveError::Query(e.to_string()))
+    }
+
+    /// Starts a correction of a live instance's slot (LANGUAGE.md 5, steps 1 and 2).
+    pub fn correct(&mut self, name: &str, slot: &str, args: &[&str], new: Value) -> Result<Proposal, AcquireError> {
+        let args = args
+            .iter()
+            .map(|a| self.argument(a).map_err(|e| AcquireError::UnknownSlot(e.to_string())))
+            .collect::<Result<Vec<_>, _>>()?;
+        let m = self.mirror();
+        let instance = m
+            .kb()
+            .instance(name)
+            .cloned()
+            .ok_or_else(|| AcquireError::UnknownSlot(format!("no live instance `{name}`")))?;
+        m.clone().propose(Target { instance, slot: slot.to_string(), args }, new)
+    }
+
+    /// Builds the new rule from picked differences (step 3 to 5); nothing changes until
+    /// [`LiveKb::commit`].
+    pub fn apply(&mut self, proposal: &Proposal, picks: &[usize], case: Option<&str>) -> Result<Update, AcquireError> {
+        let m = self.mirror().clone();
+        proposal.apply(&m, picks, case)
+    }
+
+    /// Keeps an update: the knowledge changes, the slot's function alone is rebuilt, and every
+    /// decided column is stale. The next read uses the new rule.
+    pub fn commit(&mut self, update: Update) -> Result<(), LiveError> {
+        let slot = update.edit.slot.clone();
+        self.knowledge = update.knowledge;
+        let keys: Vec<(FrameId, String)> = self.deciders.by_slot.keys().filter(|(_, s)| *s == slot).cloned().collect();
+        for (frame, s) in keys {
+            let d = decider(self.knowledge.kb(), frame, &s, self.backend == Backend::Jit, self.optimise_in_background);
+            self.deciders.by_slot.insert((frame, s), d);
+        }
+        // Other slots keep their functions: they read this slot's column, not its rules.
+        self.mark_everything();
+        Ok(())
+    }
+
+    /// Decides the stale rows of one decided column, after the columns it reads.
+    fn refresh(&mut self, t: usize, slot: &str) -> Result<(), LiveError> {
+        let key = (t, slot.to_string());
+        let rows = self.tables[t].len();
+        let cache = self.caches.entry(key.clone()).or_insert_with(|| Cache::new(rows));
+        if !cache.stale {
+            return Ok(());
+        }
+        let Some((frame, decl)) = self.declaration(t, slot) else { return Ok(()) };
+        let cache_values = decl.cache;
+        let dkey = (frame, slot.to_string());
+        if !self.deciders.by_slot.contains_key(&dkey) {
+            let d =
+                decider(self.knowledge.kb(), frame, slot, self.backend == Backend::Jit, self.optimise_in_background);
+            self.deciders.by_slot.insert(dkey.clone(), d);
+        }
+        // Taken out while deciding, so that the columns it reads can be refreshed first.
+        let mut d = self.deciders.by_slot.remove(&dkey).expect("inserted above");
+        let result = self.refresh_with(t, slot, &mut d);
+        self.deciders.by_slot.insert(dkey, d);
+        let values = result?;
+        let dirty: Vec<usize> = {
+            let c = &self.caches[&key];
+            (0..c.dirty.len()).filter(|&r| c.dirty[r] && self.tables[t].alive[r]).collect()
+        };
+        debug_assert_eq!(dirty.len(), values.len());
+        let cache = self.caches.get_mut(&key).expect("made above");
+        for (&r, v) in dirty.iter().zip(values) {
+            cache.values[r] = v;
+        }
+        cache.dirty.iter_mut().for_each(|d| *d = false);
+        cache.stale = false;
+        self.decided += dirty.len();
+        if cache_values {
+            // `cache true`: a decided value is stored, and stays.
+            for r in dirty {
+                if let Some(v) = self.caches[&key].values[r].clone() {
+                    if self.tables[t].get(r, slot).is_none() {
+                        if let Some(c) = self.tables[t].column(slot) {
+                            self.tables[t].columns[c].set(r, Some(&v));
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The values of the stale rows of (t, slot), in row order.
+    fn refresh_with(&mut self, t: usize, slot: &str, d: &mut Decider) -> Result<Vec<Option<Value>>, LiveError> {
+        let key = (t, slot.to_string());
+        let rows: Vec<usize> = {
+            let c = &self.caches[&key];
+            (0..c.dirty.len()).filter(|&r| c.dirty[r] && self.tables[t].alive[r]).collect()
+        };
+        match d {
+            Decider::Interpreted(_) => {
+                let names: Vec<String> = rows.iter().map(|&r| self.tables[t].names[r].clone()).collect();
+                let m = self.mirror();
+                let interp = Interpreter::new(m.kb());
+                Ok(names
+                    .iter()
+                    .map(|n| {
+                        let i = m.kb().instance(n).expect("the mirror holds every live instance");
+                        interp.query(i, slot, &[]).ok().and_then(|d| d.value)
+                    })
+                    .collect())
+            }
+            Decider::Native(n) => {
+                n.poll(false);
+                let decided_inputs: Vec<String> =
+                    n.decision.inputs.iter().filter(|i| i.decided).map(|i| i.slot.clone()).collect();
+                for s in &decided_inputs {
+                    self.refresh(t, s)?;
+                }
+                let mut found = Vec::new();
+                for k in 0..n.decision.witnesses.len() {
+                    found.push(self.witness(n, k)?);
+                }
+                let column = |input: &framescript::ir::Input, rows: &[usize]| {
+                    input_column(&input.kind, rows, |r| self.read_input(t, r, input))
+                };
+                decide_native(n, &rows, column, &found).map_err(|e| LiveError::Jit(e.to_string()))
+            }
+        }
+    }
+
+    /// What a decision reads for an input of `this`: stored, else decided, else the default.
+    fn read_input(&self, t: usize, row: usize, input: &framescript::ir::Input) -> Option<Value> {
+        self.tables[t].get(row, &input.slot).or_else(|| {
+            if input.decided {
+                self.caches.get(&(t, input.slot.clone())).and_then(|c| c.values[row].clone())
+            } else {
+                input.default.clone()
+            }
+        })
+    }
+
+    /// The first live instance (in creation order) that `exists` number `k` finds.
+    fn witness(&mut self, n: &decide::Native, k: usize) -> Result<Option<String>, LiveError> {
+        let w = &n.decision.witnesses[k];
+        let kb = self.knowledge.kb();
+        let tables: Vec<usize> =
+            (0..self.tables.len()).filter(|&t| self.tables[t].frames.iter().any(|&g| kb.is_a(g, w.frame))).collect();
+        let decided: Vec<String> = w.test.inputs.iter().filter(|i| i.decided).map(|i| i.slot.clone()).collect();
+        let mut best: Option<(u64, String)> = None;
+        for t in tables {
+            for s in &decided {
+                self.refresh(t, s)?;
+            }
+            let table = &self.tables[t];
+            let rows: Vec<usize> = (0..table.len()).filter(|&r| table.alive[r]).collect();
+            let column = |input: &framescript::ir::Input, rows: &[usize]| {
+                input_column(&input.kind, rows, |r| self.read_input(t, r, input))
+            };
+            let pass = witness_rows(n, k, &rows, column).map_err(|e| LiveError::Jit(e.to_string()))?;
+            if let Some(i) = pass.iter().position(|&p| p) {
+                let seq = table.seq[rows[i]];
+                if best.as_ref().is_none_or(|(s, _)| seq < *s) {
+                    best = Some((seq, table.names[rows[i]].clone()));
+                }
+            }
+        }
+        Ok(best.map(|(_, name)| name))
+    }
+}

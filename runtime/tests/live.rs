@@ -1,0 +1,275 @@
+//! The live knowledge base: instances in tables, range checks, daemons, decided columns that
+//! are decided again only where inputs changed (and then agree with deciding everything), and
+//! a correction that is live on the next read.
+
+use framescript::kb::Value;
+use framescript_runtime::live::{Backend, LiveError, LiveKb};
+use framescript_runtime::Knowledge;
+use proptest::prelude::*;
+
+fn atom(s: &str) -> Value {
+    Value::Atom(s.into())
+}
+
+fn golden(file: &str) -> Knowledge {
+    let path = format!("{}/../tests/golden/{file}", env!("CARGO_MANIFEST_DIR"));
+    Knowledge::parse(file, &std::fs::read_to_string(&path).unwrap()).unwrap_or_else(|r| panic!("{r}"))
+}
+
+fn live(text: &str) -> LiveKb {
+    LiveKb::new(Knowledge::parse("test.fs", text).unwrap_or_else(|r| panic!("{r}"))).unwrap()
+}
+
+#[test]
+fn the_instances_of_a_file_are_decided_natively_as_the_interpreter_decides_them() {
+    for backend in [Backend::Jit, Backend::Interpreter] {
+        let mut kb = LiveKb::new(golden("buildings.fs")).unwrap();
+        kb.set_backend(backend);
+        let goals = kb.decide("building", "goal").unwrap();
+        assert_eq!(
+            goals,
+            [
+                ("building_1".to_string(), Some(atom("scout"))),
+                ("building_2".to_string(), Some(atom("douse"))),
+                ("building_3".to_string(), Some(atom("none")))
+            ]
+        );
+    }
+}
+
+#[test]
+fn exists_finds_the_first_buried_person_in_creation_order() {
+    let mut kb = LiveKb::new(golden("rescue_goals.fs")).unwrap();
+    assert_eq!(
+        kb.get("centre_1", "goal").unwrap(),
+        Some(Value::Term("unbury".into(), vec![Value::Ref("human_937073426".into())]))
+    );
+    assert_eq!(kb.serving("commander", "goal"), Some(Ok(framescript::jit::Tier::Quick)));
+    kb.replace("human_937073426", "buriedness", atom("non_buried")).unwrap();
+    assert_eq!(kb.get("centre_1", "goal").unwrap(), Some(atom("explore")));
+    kb.create("h9", &["human"], &[("buriedness", atom("buried"))]).unwrap();
+    kb.create("h10", &["human"], &[("buriedness", atom("buried"))]).unwrap();
+    assert_eq!(kb.get("centre_1", "goal").unwrap(), Some(Value::Term("unbury".into(), vec![Value::Ref("h9".into())])));
+    kb.delete("h9").unwrap();
+    assert_eq!(kb.get("centre_1", "goal").unwrap(), Some(Value::Term("unbury".into(), vec![Value::Ref("h10".into())])));
+}
+
+#[test]
+fn a_value_outside_the_range_is_refused_with_the_help_text_and_changes_nothing() {
+    let mut kb = live(
+        "cylinder ako object with\n    height:\n        range number\n        help \"height must be a positive number\"\n    radius:\n        range 0 .. 1000\n",
+    );
+    kb.create("c", &["cylinder"], &[("radius", Value::Number(3.0))]).unwrap();
+    let e = kb.put("c", "height", atom("tall")).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "refused: `tall` is outside the range of `c`'s slot `height`: number\nhelp: height must be a positive number"
+    );
+    assert!(matches!(kb.put("c", "radius", Value::Number(2000.0)), Err(LiveError::OutOfRange { .. })));
+    assert_eq!(kb.get("c", "radius").unwrap(), Some(Value::Number(3.0)));
+    assert!(matches!(
+        kb.create("d", &["cylinder"], &[("radius", Value::Number(-1.0))]),
+        Err(LiveError::OutOfRange { .. })
+    ));
+    assert!(kb.instances_of("cylinder").unwrap() == ["c"], "a refused creation creates nothing");
+    assert!(matches!(kb.get("c", "colour"), Err(LiveError::UnknownSlot { .. })));
+    assert!(matches!(kb.get("nobody", "radius"), Err(LiveError::UnknownInstance(_))));
+}
+
+const DAEMONS: &str = "\
+building ako object with
+    fieryness:
+        range [unburnt, heating, burning]
+        if_new print(\"new building, fieryness\", new_value)
+        if_added print(\"added\", new_value)
+        if_replaced print(\"replaced\", old_value, \"by\", new_value)
+        if_removed print(\"removed\", old_value)
+    alarm:
+        range [off, on]
+    visitors:
+        range [police, fire, ambulance]
+        multivalued true
+        if_added put(alarm, on)
+        if_removed print(\"left:\", old_value)
+";
+
+#[test]
+fn daemons_run_on_creation_addition_replacement_and_removal() {
+    let mut kb = live(DAEMONS);
+    kb.create("b", &["building"], &[("fieryness", atom("unburnt"))]).unwrap();
+    kb.replace("b", "fieryness", atom("heating")).unwrap();
+    kb.remove("b", "fieryness", None).unwrap();
+    kb.put("b", "fieryness", atom("burning")).unwrap();
+    kb.put("b", "visitors", atom("fire")).unwrap();
+    kb.put("b", "visitors", atom("police")).unwrap();
+    kb.put("b", "visitors", atom("fire")).unwrap();
+    kb.remove("b", "visitors", Some(&atom("fire"))).unwrap();
+    assert_eq!(
+        kb.log,
+        [
+            "new building, fieryness unburnt",
+            "replaced unburnt by heating",
+            "removed heating",
+            "added burning",
+            "left: fire"
+        ]
+    );
+    assert_eq!(kb.get("b", "alarm").unwrap(), Some(atom("on")), "a daemon put a value");
+    assert_eq!(kb.get("b", "visitors").unwrap(), Some(Value::List(vec![atom("police")])));
+}
+
+#[test]
+fn only_instances_whose_inputs_changed_are_decided_again() {
+    let mut kb = LiveKb::new(golden("buildings.fs")).unwrap();
+    for i in 0..100 {
+        kb.create(&format!("b{i}"), &["building"], &[("scouted", atom("yes")), ("fieryness", atom("unburnt"))])
+            .unwrap();
+    }
+    kb.decide("building", "goal").unwrap();
+    assert_eq!(kb.take_decided(), 103);
+    kb.decide("building", "goal").unwrap();
+    assert_eq!(kb.take_decided(), 0, "nothing changed, nothing decided");
+    kb.replace("b7", "fieryness", atom("burning")).unwrap();
+    let goals = kb.decide("building", "goal").unwrap();
+    assert_eq!(kb.take_decided(), 1);
+    assert_eq!(goals.iter().find(|(n, _)| n == "b7").unwrap().1, Some(atom("douse")));
+    // A slot the rules do not read changes nothing to decide.
+    kb.put("b8", "goal", atom("none")).unwrap();
+    kb.decide("building", "goal").unwrap();
+    assert_eq!(kb.take_decided(), 1, "b8's goal is now stored, and its row was marked");
+}
+
+#[test]
+fn a_correction_is_live_on_the_next_read_and_other_slots_keep_their_functions() {
+    let mut kb = LiveKb::new(golden("train/buildings.base.fs")).unwrap();
+    kb.set_optimise_in_background(true);
+    kb.create("b1", &["building"], &[("scouted", atom("no")), ("fieryness", atom("unburnt"))]).unwrap();
+    kb.create("b2", &["building"], &[("scouted", atom("no")), ("fieryness", atom("burning"))]).unwrap();
+    assert_eq!(kb.get("b1", "goal").unwrap(), Some(atom("none")));
+    let p = kb.correct("b1", "goal", &[], atom("scout")).unwrap();
+    let pick = p.find("scouted == no").unwrap();
+    let update = kb.apply(&p, &[pick], Some("building1")).unwrap();
+    assert!(update.changes.is_empty());
+    kb.commit(update).unwrap();
+    assert_eq!(kb.get("b1", "goal").unwrap(), Some(atom("scout")));
+    assert_eq!(kb.get("b2", "goal").unwrap(), Some(atom("scout")), "every similar case is decided the new way");
+    kb.wait_for_optimised();
+    assert_eq!(kb.serving("building", "goal"), Some(Ok(framescript::jit::Tier::Optimized)));
+    assert_eq!(kb.get("b2", "goal").unwrap(), Some(atom("scout")));
+    let e = kb.explain("b2", "goal", &[]).unwrap();
+    assert_eq!(e.cornerstone.unwrap().name, "building1");
+}
+
+#[test]
+fn cache_true_keeps_the_first_decided_value() {
+    let mut kb = LiveKb::new(golden("cylinder.fs")).unwrap();
+    assert_eq!(kb.get("cyl_1", "size").unwrap(), Some(atom("large")));
+    kb.replace("cyl_1", "height", Value::Number(1.0)).unwrap();
+    assert_eq!(kb.get("cyl_1", "size").unwrap(), Some(atom("large")), "cached");
+    assert_eq!(kb.get("cyl_2", "size").unwrap(), Some(atom("small")));
+}
+
+#[test]
+fn relations_are_asked_with_their_arguments() {
+    let mut kb = LiveKb::new(golden("goal_order.fs")).unwrap();
+    assert_eq!(kb.ask("order", "before", &["g1", "g2"]).unwrap(), Some(atom("true")));
+    assert_eq!(kb.ask("order", "before", &["g2", "g1"]).unwrap(), Some(atom("false")));
+    assert!(kb.get("order", "before").is_err());
+}
+
+/// Operations on a world of buildings and roads with slots feeding slots.
+#[derive(Debug, Clone)]
+enum Op {
+    Create(usize, usize, usize),
+    Replace(usize, usize, usize),
+    Remove(usize, usize),
+    Delete(usize),
+    Decide,
+}
+
+const WORLD: &str = "\
+thing ako object with
+    a:
+        range [a0, a1, a2]
+        default a1
+    b:
+        range [b0, b1]
+    n:
+        range number
+    mid:
+        range [m0, m1]
+        if_needed
+            if this a == a0 or this n > 2 then m1 because k1
+            else m0 because k2
+    goal:
+        range [g0, g1, g2]
+        default g0
+        if_needed
+            if this mid == m1 then g1 because k3
+                except
+                if this b == b1 and this a != a2 then g2 because k4
+            else
+            if exists thing(T) and b1(T) then g2 because k5
+";
+
+fn op() -> impl Strategy<Value = Op> {
+    prop_oneof![
+        (0..12usize, 0..4usize, 0..3usize).prop_map(|(i, a, b)| Op::Create(i, a, b)),
+        (0..12usize, 0..3usize, 0..6usize).prop_map(|(i, s, v)| Op::Replace(i, s, v)),
+        (0..12usize, 0..3usize).prop_map(|(i, s)| Op::Remove(i, s)),
+        (0..12usize).prop_map(Op::Delete),
+        Just(Op::Decide),
+    ]
+}
+
+fn run(kb: &mut LiveKb, op: &Op) {
+    let slots = ["a", "b", "n"];
+    let value = |s: usize, v: usize| match s {
+        0 => atom(["a0", "a1", "a2"][v % 3]),
+        1 => atom(["b0", "b1"][v % 2]),
+        _ => Value::Number(v as f64),
+    };
+    // Refusals (a name taken, no such instance) are part of the test: both sides see them.
+    let _ = match *op {
+        Op::Create(i, a, b) => {
+            let mut values = Vec::new();
+            if a < 3 {
+                values.push(("a", value(0, a)));
+            }
+            if b < 2 {
+                values.push(("b", value(1, b)));
+            }
+            kb.create(&format!("t{i}"), &["thing"], &values).map(|_| ())
+        }
+        Op::Replace(i, s, v) => kb.replace(&format!("t{i}"), slots[s], value(s, v)),
+        Op::Remove(i, s) => kb.remove(&format!("t{i}"), slots[s], None),
+        Op::Delete(i) => kb.delete(&format!("t{i}")),
+        Op::Decide => kb.decide("thing", "goal").map(|_| ()),
+    };
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Deciding incrementally after every operation gives what deciding everything afresh
+    /// gives, and what the interpreter gives.
+    #[test]
+    fn incremental_decisions_equal_deciding_everything(ops in prop::collection::vec(op(), 1..40)) {
+        let mut incremental = live(WORLD);
+        let mut interpreted = live(WORLD);
+        interpreted.set_backend(Backend::Interpreter);
+        for op in &ops {
+            run(&mut incremental, op);
+            run(&mut interpreted, op);
+            let mut fresh = live(WORLD);
+            for done in ops.iter().take_while(|o| !std::ptr::eq(*o, op)).chain(std::iter::once(op)) {
+                run(&mut fresh, done);
+            }
+            for slot in ["goal", "mid"] {
+                let got = incremental.decide("thing", slot).unwrap();
+                prop_assert_eq!(&got, &fresh.decide("thing", slot).unwrap(), "{} after {:?}", slot, op);
+                prop_assert_eq!(&got, &interpreted.decide("thing", slot).unwrap(), "{} after {:?}", slot, op);
+            }
+        }
+    }
+}
