@@ -603,7 +603,7 @@ fn demo() -> Outcome {
         }
         let kb = &checked.kb;
         let interpreter = interp::Interpreter::new(kb);
-        for instance in &kb.instances {
+        for instance in kb.instances.iter() {
             for &f in &instance.frames {
                 for (_, slot) in kb.visible_slots(f) {
                     if slot.rule.is_none() {
@@ -611,8 +611,8 @@ fn demo() -> Outcome {
                     }
                     if !slot.params.is_empty() {
                         // The goal order: every pair of goal instances.
-                        for a in &kb.instances {
-                            for b in &kb.instances {
+                        for a in kb.instances.iter() {
+                            for b in kb.instances.iter() {
                                 let (Some(pa), Some(pb)) = (slot.params.first(), slot.params.get(1)) else {
                                     continue;
                                 };

@@ -264,7 +264,7 @@ impl Run<'_, '_> {
             Cond::IsA(var, frame) => self.env.get(*var).cloned().flatten().is_some_and(|v| self.is_a(&v, *frame)),
             Cond::Exists(frame, var, body) => {
                 let kb = self.interp.kb;
-                for instance in &kb.instances {
+                for instance in kb.instances.iter() {
                     if !kb.instance_is_a(instance, *frame) {
                         continue;
                     }

@@ -201,9 +201,10 @@ impl Instance {
 pub struct KnowledgeBase {
     pub frames: Vec<Frame>,
     pub frame_ids: HashMap<String, FrameId>,
-    /// `frame(...)` instances in creation order.
-    pub instances: Vec<Instance>,
-    pub instance_ids: HashMap<String, InstanceId>,
+    /// `frame(...)` instances in creation order; shared, so that the same rules can be seen
+    /// in another world, or the same world with other rules, without copying it.
+    pub instances: std::sync::Arc<Vec<Instance>>,
+    pub instance_ids: std::sync::Arc<HashMap<String, InstanceId>>,
     /// `case(...)` cornerstone cases, by name.
     pub cases: Vec<Instance>,
 }

@@ -188,7 +188,7 @@ fn run(kbs: u32, cases_per_kb: usize) {
             // translation; only the code generator's settings differ).
             let tier = if seed % 2 == 0 { Tier::Quick } else { Tier::Optimized };
             for form in [Form::Selecting, Form::Branching] {
-                let plan = Plan::new(kb, frame, "goal", Options { form: Some(form), tier }).unwrap();
+                let plan = Plan::new(kb, frame, "goal", Options { form: Some(form), tier, batch_only: false }).unwrap();
                 let got = plan.decide(kb, &rows).unwrap();
                 for (i, (g, e)) in got.iter().zip(&expected).enumerate() {
                     prop_assert_eq!(g, e, "{:?} form, {:?} tier, case {:?}\n{}", form, tier, rows[i], text);

@@ -473,7 +473,7 @@ impl Proposal {
             t.trim_end().to_string()
         };
         // Stored cases are judged in the world the correction was made in.
-        let judged = updated.with_instances(knowledge.kb().instances.clone());
+        let judged = updated.in_world_of(knowledge);
         let changes = self.changes(knowledge, &judged, edit.case.as_ref().map(|c| c.id.text.as_str()));
         Ok(Update { edit, knowledge: updated, rule_text, changes })
     }

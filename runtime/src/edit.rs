@@ -98,7 +98,7 @@ impl Knowledge {
         if let Some(case) = &edit.case {
             program.items.push(Item::Instance(case.clone()));
         }
-        Knowledge::from_program("the edited knowledge base", program).map_err(EditError::Check)
+        Knowledge::from_edit("the edited knowledge base", program).map_err(EditError::Check)
     }
 }
 

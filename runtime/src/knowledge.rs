@@ -3,7 +3,7 @@
 //! every change goes through the canonical text and the checker again, so that what is held is
 //! always exactly what a save writes and a load reads back.
 
-use framescript::check::{check_source, check_source_with, Lints};
+use framescript::check::{check_source, check_source_with, check_with, Lints};
 use framescript::diagnostic::{Diagnostic, SourceFile};
 use framescript::format::format_program;
 use framescript::kb::KnowledgeBase;
@@ -11,10 +11,10 @@ use framescript::syntax::ast::{InstanceKind, Item, Program};
 use framescript::syntax::erase::erase_spans;
 use std::fmt;
 
-/// A checked program: its canonical text, its tree (spans into that text) and its knowledge base.
+/// A checked program: its tree and its knowledge base. The tree's spans point into its
+/// canonical text as last parsed; nodes added by edits since have none.
 #[derive(Clone)]
 pub struct Knowledge {
-    text: String,
     program: Program,
     kb: KnowledgeBase,
 }
@@ -56,12 +56,24 @@ impl Knowledge {
         if checked.has_errors() {
             return Err(Rejected { name: name.into(), text, diagnostics: checked.diagnostics });
         }
-        Ok(Knowledge { text, program, kb: checked.kb })
+        Ok(Knowledge { program, kb: checked.kb })
     }
 
-    /// The canonical text of everything held, instances included: what spans point into.
-    pub fn text(&self) -> &str {
-        &self.text
+    /// Checks a tree made by editing checked knowledge. The tree is checked as it is, without
+    /// printing and parsing it again: the nodes it kept have their spans, which is what the
+    /// checker matches declarations by. Only when it does not check is it printed and parsed,
+    /// so that the diagnostics point into a text.
+    pub fn from_edit(name: &str, program: Program) -> Result<Knowledge, Rejected> {
+        let checked = check_with(&program, Lints::None);
+        if checked.has_errors() {
+            return Knowledge::from_program(name, program);
+        }
+        Ok(Knowledge { program, kb: checked.kb })
+    }
+
+    /// The canonical text of everything held, instances included.
+    pub fn text(&self) -> String {
+        format_program(&self.program)
     }
 
     pub fn kb(&self) -> &KnowledgeBase {
@@ -92,8 +104,17 @@ impl Knowledge {
     /// The same knowledge seen in another world: these instances instead of the file's.
     pub fn with_instances(&self, instances: Vec<framescript::kb::Instance>) -> Knowledge {
         let mut k = self.clone();
-        k.kb.instance_ids = instances.iter().enumerate().map(|(i, x)| (x.name.clone(), i)).collect();
-        k.kb.instances = instances;
+        k.kb.instance_ids =
+            std::sync::Arc::new(instances.iter().enumerate().map(|(i, x)| (x.name.clone(), i)).collect());
+        k.kb.instances = std::sync::Arc::new(instances);
+        k
+    }
+
+    /// The same knowledge in the world of another (sharing its instances).
+    pub fn in_world_of(&self, other: &Knowledge) -> Knowledge {
+        let mut k = self.clone();
+        k.kb.instances = other.kb.instances.clone();
+        k.kb.instance_ids = other.kb.instance_ids.clone();
         k
     }
 

@@ -27,8 +27,9 @@ impl Checker<'_> {
                 ));
                 continue;
             }
-            self.kb.instance_ids.insert(i.id.text.clone(), self.kb.instances.len());
-            self.kb.instances.push(Instance {
+            let id = self.kb.instances.len();
+            std::sync::Arc::make_mut(&mut self.kb.instance_ids).insert(i.id.text.clone(), id);
+            std::sync::Arc::make_mut(&mut self.kb.instances).push(Instance {
                 name: i.id.text.clone(),
                 frames: Vec::new(),
                 values: Vec::new(),
@@ -101,7 +102,7 @@ impl Checker<'_> {
                 InstanceKind::Frame => {
                     if let Some(&id) = self.kb.instance_ids.get(&decl.id.text) {
                         if self.kb.instances[id].span == decl.id.span {
-                            self.kb.instances[id] = instance;
+                            std::sync::Arc::make_mut(&mut self.kb.instances)[id] = instance;
                         }
                     }
                 }

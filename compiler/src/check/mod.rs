@@ -44,6 +44,11 @@ pub fn check(program: &Program) -> Checked {
     check_program(program, false)
 }
 
+/// Checks a program, with or without the lints.
+pub fn check_with(program: &Program, lints: Lints) -> Checked {
+    check_program(program, lints == Lints::None)
+}
+
 /// `skip_lints`: the parser already found errors, so lints would only add noise, or the caller
 /// asked for none.
 fn check_program(program: &Program, skip_lints: bool) -> Checked {

@@ -57,6 +57,9 @@ pub struct Options {
     /// The form of every function; `None` lets the cost model choose per rule set.
     pub form: Option<Form>,
     pub tier: Tier,
+    /// Leave out the per-instance entry points (callers that always decide batches save
+    /// about a third of the compile time).
+    pub batch_only: bool,
 }
 
 impl Options {
@@ -152,7 +155,7 @@ pub struct Compiled {
     pub form: Form,
     pub single_form: Form,
     batch: BatchFn,
-    single: SingleFn,
+    single: Option<SingleFn>,
 }
 
 impl Compiled {
@@ -196,12 +199,16 @@ impl Compiled {
         Ok(())
     }
 
+    fn single_entry(&self) -> Result<SingleFn, JitError> {
+        self.single.ok_or_else(|| JitError::Columns("compiled without per-instance entry points".into()))
+    }
+
     /// Decides the instance at `row`.
     pub fn decide_one(&self, columns: &[&Column], row: usize) -> Result<u8, JitError> {
         self.check(columns, row + 1)?;
         let bases: Vec<*const u8> = columns.iter().map(|c| c.base()).collect();
         // SAFETY: as in `decide_batch`, with `row` inside every column.
-        Ok(unsafe { (self.single)(bases.as_ptr(), row as u64) })
+        Ok(unsafe { (self.single_entry()?)(bases.as_ptr(), row as u64) })
     }
 
     /// Decides every row through the per-instance entry point, one call per row (what a
@@ -214,7 +221,7 @@ impl Compiled {
         let bases: Vec<*const u8> = columns.iter().map(|c| c.base()).collect();
         for (row, slot) in out[..rows].iter_mut().enumerate() {
             // SAFETY: checked above: every column has `rows` rows.
-            *slot = unsafe { (self.single)(bases.as_ptr(), row as u64) };
+            *slot = unsafe { (self.single_entry()?)(bases.as_ptr(), row as u64) };
         }
         Ok(())
     }
@@ -252,7 +259,8 @@ impl RuleSetVersion {
             let form = options.form.unwrap_or_else(|| Form::choose(d));
             let single_form = options.form.unwrap_or_else(|| Form::choose_single(d));
             let mut pair = Vec::new();
-            for (entry, form) in [(Entry::Batch { scalar_tail: false }, form), (Entry::One, single_form)] {
+            let entries: &[(Entry, Form)] = &[(Entry::Batch { scalar_tail: false }, form), (Entry::One, single_form)];
+            for &(entry, form) in &entries[..if options.batch_only { 1 } else { 2 }] {
                 translate::function(&mut module, &mut ctx, &mut fctx, d, form, entry);
                 let name = format!("decide_{k}_{entry:?}");
                 let id = module
@@ -270,7 +278,7 @@ impl RuleSetVersion {
             .zip(ids)
             .map(|(decision, ((form, single_form), pair))| {
                 let batch = module.get_finalized_function(pair[0]);
-                let single = module.get_finalized_function(pair[1]);
+                let single = pair.get(1).map(|&id| module.get_finalized_function(id));
                 // SAFETY: the functions were built with exactly these signatures.
                 unsafe {
                     Compiled {
@@ -278,7 +286,7 @@ impl RuleSetVersion {
                         form,
                         single_form,
                         batch: std::mem::transmute::<*const u8, BatchFn>(batch),
-                        single: std::mem::transmute::<*const u8, SingleFn>(single),
+                        single: single.map(|p| std::mem::transmute::<*const u8, SingleFn>(p)),
                     }
                 }
             })

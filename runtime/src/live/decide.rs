@@ -7,11 +7,41 @@
 
 use framescript::batch::{value_of, with_witness_tests, witness_name};
 use framescript::ir::{self, ColumnKind, Decision, Source, MISSING};
-use framescript::jit::{Column, JitError, Options, RuleSetVersion, Tier};
+use framescript::jit::{Column, Form, JitError, Options, RuleSetVersion, Tier};
 use framescript::kb::{FrameId, KnowledgeBase, Value};
 use std::collections::HashMap;
+use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::Arc;
-use std::thread::JoinHandle;
+use std::sync::{LazyLock, Mutex};
+
+type Build = (Vec<Decision>, Options, Sender<Result<RuleSetVersion, JitError>>);
+
+/// One thread that builds optimised versions in turn, so that a new rule does not pay for
+/// starting a thread.
+static OPTIMISER: LazyLock<Mutex<Sender<Build>>> = LazyLock::new(|| {
+    let (tx, rx) = channel::<Build>();
+    std::thread::Builder::new()
+        .name("framescript-optimiser".into())
+        .spawn(move || {
+            for (decisions, options, reply) in rx {
+                let _ = reply.send(RuleSetVersion::compile(decisions, options));
+            }
+        })
+        .expect("the optimiser thread starts");
+    Mutex::new(tx)
+});
+
+/// Queues an optimised build; the receiver gets it when it is done.
+fn optimise(decisions: Vec<Decision>, options: Options) -> Receiver<Result<RuleSetVersion, JitError>> {
+    let (reply, result) = channel();
+    let queued = OPTIMISER.lock().map(|tx| tx.send((decisions, options, reply)).is_ok()).unwrap_or(false);
+    if !queued {
+        // No optimiser thread: the quick build keeps serving.
+        let (_, none) = channel();
+        return none;
+    }
+    result
+}
 
 /// How a slot is decided.
 pub enum Decider {
@@ -25,27 +55,36 @@ pub struct Native {
     pub version: Arc<RuleSetVersion>,
     pub tier: Tier,
     /// The optimised build, while it runs.
-    optimising: Option<JoinHandle<Result<RuleSetVersion, JitError>>>,
+    optimising: Option<Receiver<Result<RuleSetVersion, JitError>>>,
 }
 
 impl Native {
     /// Builds a slot's functions: quickly now, optimised in the background when `background`.
     pub fn build(decision: Decision, background: bool) -> Result<Native, JitError> {
         let all = with_witness_tests(decision.clone());
-        let quick = RuleSetVersion::compile(all.clone(), Options::quick())?;
-        let optimising =
-            background.then(|| std::thread::spawn(move || RuleSetVersion::compile(all, Options::default())));
+        // The live tables are always decided in batches. While an optimised build follows,
+        // the quick one is built in the form that compiles fastest.
+        let form = background.then_some(Form::Branching);
+        let quick = RuleSetVersion::compile(all.clone(), Options { batch_only: true, form, ..Options::quick() })?;
+        let optimised = Options { batch_only: true, ..Options::default() };
+        let optimising = background.then(|| optimise(all, optimised));
         Ok(Native { decision, version: Arc::new(quick), tier: Tier::Quick, optimising })
     }
 
     /// Swaps in the optimised version if its build has finished; `wait` waits for it.
     pub fn poll(&mut self, wait: bool) {
-        let done = self.optimising.as_ref().is_some_and(|h| wait || h.is_finished());
-        if done {
-            if let Some(Ok(v)) = self.optimising.take().and_then(|h| h.join().ok()) {
+        let Some(pending) = &self.optimising else { return };
+        let outcome = if wait { pending.recv().ok() } else { pending.try_recv().ok() };
+        match outcome {
+            Some(Ok(v)) => {
                 self.version = Arc::new(v);
                 self.tier = Tier::Optimized;
+                self.optimising = None;
             }
+            // A failed optimised build leaves the quick one serving.
+            Some(Err(_)) => self.optimising = None,
+            None if wait => self.optimising = None,
+            None => {}
         }
     }
 }

@@ -12,13 +12,15 @@ use crate::explain::{explain, Explanation};
 use crate::knowledge::Knowledge;
 use decide::{decide_native, decider, input_column, reads, witness_rows, Cache, Decider, Deciders, Reads};
 use framescript::interp::Interpreter;
+use framescript::ir::{ColumnKind, MISSING};
+use framescript::jit::Column;
 use framescript::jit::Tier;
 use framescript::kb::{FrameId, Instance, KnowledgeBase, Slot, Value};
 use framescript::span::Span;
 use framescript::syntax::ast::{DaemonKind, Term};
 use std::collections::HashMap;
 use std::fmt;
-use table::Table;
+use table::{Data, Kind, Table};
 
 /// How deep daemons may set off other daemons.
 const MAX_DAEMON_DEPTH: usize = 16;
@@ -89,7 +91,7 @@ pub struct LiveKb {
 impl LiveKb {
     /// The knowledge with its file's instances (if any) in tables. Loading runs no daemons.
     pub fn new(knowledge: Knowledge) -> Result<LiveKb, LiveError> {
-        let instances = knowledge.kb().instances.clone();
+        let instances = knowledge.kb().instances.to_vec();
         let mut live = LiveKb {
             knowledge,
             tables: Vec::new(),
@@ -621,14 +623,13 @@ impl LiveKb {
             .instance(name)
             .cloned()
             .ok_or_else(|| AcquireError::UnknownSlot(format!("no live instance `{name}`")))?;
-        m.clone().propose(Target { instance, slot: slot.to_string(), args }, new)
+        m.propose(Target { instance, slot: slot.to_string(), args }, new)
     }
 
     /// Builds the new rule from picked differences (step 3 to 5); nothing changes until
     /// [`LiveKb::commit`].
     pub fn apply(&mut self, proposal: &Proposal, picks: &[usize], case: Option<&str>) -> Result<Update, AcquireError> {
-        let m = self.mirror().clone();
-        proposal.apply(&m, picks, case)
+        proposal.apply(self.mirror(), picks, case)
     }
 
     /// Keeps an update: the knowledge changes, the slot's function alone is rebuilt, and every
@@ -642,7 +643,10 @@ impl LiveKb {
             self.deciders.by_slot.insert((frame, s), d);
         }
         // Other slots keep their functions: they read this slot's column, not its rules.
+        // The world is the same: the interpreter's view keeps its instances.
+        let mirror = self.mirror.take().map(|m| self.knowledge.in_world_of(&m));
         self.mark_everything();
+        self.mirror = mirror;
         Ok(())
     }
 
@@ -725,11 +729,54 @@ impl LiveKb {
                 for k in 0..n.decision.witnesses.len() {
                     found.push(self.witness(n, k)?);
                 }
-                let column = |input: &framescript::ir::Input, rows: &[usize]| {
-                    input_column(&input.kind, rows, |r| self.read_input(t, r, input))
-                };
+                let column = |input: &framescript::ir::Input, rows: &[usize]| self.gather(t, rows, input);
                 decide_native(n, &rows, column, &found).map_err(|e| LiveError::Jit(e.to_string()))
             }
+        }
+    }
+
+    /// An input column over some rows: the stored codes or numbers copied as they are, and
+    /// where none is stored the decided value or the default.
+    fn gather(&self, t: usize, rows: &[usize], input: &framescript::ir::Input) -> Column {
+        let table = &self.tables[t];
+        let stored = table.column(input.slot.as_str()).map(|c| &table.columns[c]);
+        let fill = |r: usize| -> Option<Value> {
+            if input.decided {
+                self.caches.get(&(t, input.slot.clone())).and_then(|c| c.values[r].clone())
+            } else {
+                input.default.clone()
+            }
+        };
+        match (stored.map(|c| (&c.kind, &c.data)), &input.kind) {
+            (Some((Kind::Codes(values), Data::Native(Column::Codes(codes)))), ColumnKind::Code(wanted))
+                if values == wanted =>
+            {
+                let default = input_column(&input.kind, &[0], |_| input.default.clone());
+                let default = match default {
+                    Column::Codes(c) => c[0],
+                    Column::Numbers(_) => MISSING,
+                };
+                Column::Codes(
+                    rows.iter()
+                        .map(|&r| match codes[r] {
+                            MISSING if input.decided => match input_column(&input.kind, &[r], fill) {
+                                Column::Codes(c) => c[0],
+                                Column::Numbers(_) => MISSING,
+                            },
+                            MISSING => default,
+                            c => c,
+                        })
+                        .collect(),
+                )
+            }
+            (Some((Kind::Numbers, Data::Native(Column::Numbers(xs)))), ColumnKind::Number) => {
+                let default = match &input.default {
+                    Some(Value::Number(x)) => *x,
+                    _ => f64::NAN,
+                };
+                Column::Numbers(rows.iter().map(|&r| if xs[r].is_nan() { default } else { xs[r] }).collect())
+            }
+            _ => input_column(&input.kind, rows, |r| self.read_input(t, r, input)),
         }
     }
 
@@ -758,9 +805,7 @@ impl LiveKb {
             }
             let table = &self.tables[t];
             let rows: Vec<usize> = (0..table.len()).filter(|&r| table.alive[r]).collect();
-            let column = |input: &framescript::ir::Input, rows: &[usize]| {
-                input_column(&input.kind, rows, |r| self.read_input(t, r, input))
-            };
+            let column = |input: &framescript::ir::Input, rows: &[usize]| self.gather(t, rows, input);
             let pass = witness_rows(n, k, &rows, column).map_err(|e| LiveError::Jit(e.to_string()))?;
             if let Some(i) = pass.iter().position(|&p| p) {
                 let seq = table.seq[rows[i]];
