@@ -273,3 +273,38 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn knowledge_trained_in_one_world_is_loaded_into_another_and_training_goes_on() {
+    let mut first = LiveKb::new(golden("train/roads.base.fs")).unwrap();
+    first
+        .create("r1", &["road"], &[("requested", atom("yes")), ("blocked", atom("yes")), ("has_civilians", atom("no"))])
+        .unwrap();
+    let p = first.correct("r1", "goal", &[], atom("unblock")).unwrap();
+    let picks = [p.find("requested == yes").unwrap(), p.find("blocked == yes").unwrap()];
+    let u = first.apply(&p, &picks, Some("case_road_1")).unwrap();
+    first.commit(u).unwrap();
+    let saved = first.knowledge().save_text();
+
+    // Another map: other roads, the saved knowledge.
+    let mut second = LiveKb::new(Knowledge::parse("saved.fs", &saved).unwrap()).unwrap();
+    assert!(second.instances_of("road").unwrap().is_empty(), "the first world's roads stay behind");
+    second.create("k1", &["road"], &[("requested", atom("yes")), ("blocked", atom("yes"))]).unwrap();
+    second
+        .create("k2", &["road"], &[("requested", atom("no")), ("blocked", atom("yes")), ("has_civilians", atom("yes"))])
+        .unwrap();
+    assert_eq!(second.get("k1", "goal").unwrap(), Some(atom("unblock")));
+    assert_eq!(second.get("k2", "goal").unwrap(), Some(atom("none")));
+    let p = second.correct("k2", "goal", &[], atom("unblock")).unwrap();
+    assert_eq!((p.last, p.last_held), (2, false));
+    let picks = [p.find("has_civilians == yes").unwrap(), p.find("blocked == yes").unwrap()];
+    let u = second.apply(&p, &picks, Some("case_road_2")).unwrap();
+    second.commit(u).unwrap();
+    assert_eq!(second.get("k2", "goal").unwrap(), Some(atom("unblock")));
+    let expected =
+        std::fs::read_to_string(format!("{}/../tests/golden/train/roads_kobe.out.fs", env!("CARGO_MANIFEST_DIR")))
+            .unwrap();
+    // The cases are copies of the second world's instances, so compare the rules.
+    let rules = |t: &str| t.lines().take_while(|l| !l.starts_with("case(")).collect::<Vec<_>>().join("\n");
+    assert_eq!(rules(&second.knowledge().save_text()), rules(&expected));
+}

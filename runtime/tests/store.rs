@@ -175,3 +175,101 @@ fn text_and_json_give_back_the_same_knowledge() {
         assert_eq!(json, k, "{file}: JSON");
     }
 }
+
+mod trained_knowledge {
+    //! Knowledge bases made by random training: saving and loading them gives them back.
+    use super::*;
+    use proptest::prelude::*;
+
+    const BASE: &str = "\
+building ako object with
+    fieryness:
+        range [unburnt, heating, burning, inferno]
+    scouted:
+        range [yes, no]
+    temperature:
+        range number
+    goal:
+        range [none, scout, douse]
+        default none
+        if_needed
+            if true then none because building0
+        if_replaced
+            rdr_frame([fieryness, scouted, temperature])
+";
+
+    /// A correction: an instance's values, the right goal, which offered differences to pick.
+    fn correction() -> impl Strategy<Value = (usize, usize, Option<i32>, usize, Vec<usize>, bool)> {
+        (
+            0..5usize,
+            0..3usize,
+            prop::option::of(0..100i32),
+            0..3usize,
+            prop::collection::vec(0..8usize, 1..3),
+            any::<bool>(),
+        )
+    }
+
+    fn train(corrections: &[(usize, usize, Option<i32>, usize, Vec<usize>, bool)]) -> Knowledge {
+        let mut k = Knowledge::parse("base", BASE).unwrap();
+        for (i, (f, s, t, goal, picks, accept)) in corrections.iter().enumerate() {
+            let mut values = Vec::new();
+            if *f < 4 {
+                values.push(format!("fieryness: {}", ["unburnt", "heating", "burning", "inferno"][*f]));
+            }
+            if *s < 2 {
+                values.push(format!("scouted: {}", ["yes", "no"][*s]));
+            }
+            if let Some(t) = t {
+                values.push(format!("temperature: {t}"));
+            }
+            let line = format!("frame(b{i}, [building], [{}]);", values.join(", "));
+            let Ok(with) = k.with_instance(framescript_runtime::session::parse_instance(&line)) else { continue };
+            let goal = ["none", "scout", "douse"][*goal];
+            let Ok(p) = with.propose_correction(&correction_line(&format!("correct b{i} goal = {goal}"))) else {
+                continue;
+            };
+            if p.differences.is_empty() {
+                continue;
+            }
+            let picks: Vec<usize> = picks.iter().map(|x| x % p.differences.len()).collect();
+            if let Ok(u) = p.apply(&with, &picks, None) {
+                if u.changes.is_empty() || *accept {
+                    k = u.knowledge;
+                }
+            }
+        }
+        k
+    }
+
+    fn correction_line(text: &str) -> framescript_runtime::session::Correction {
+        match framescript_runtime::session::parse_line(text, 0).unwrap() {
+            framescript_runtime::session::Line::Correct(c) => c,
+            _ => unreachable!(),
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 96, failure_persistence: None, ..ProptestConfig::default() })]
+
+        #[test]
+        fn load_of_save_is_the_same_knowledge(corrections in prop::collection::vec(correction(), 0..12)) {
+            let k = train(&corrections);
+            let text = k.save_text();
+            let loaded = Knowledge::parse("saved", &text).unwrap_or_else(|r| panic!("{r}\n{text}"));
+            prop_assert_eq!(&loaded, &k);
+            prop_assert_eq!(loaded.save_text(), text);
+            let json = Knowledge::load_json("saved.json", &k.save_json()).unwrap();
+            prop_assert_eq!(&json, &k);
+            // Every case decides the same after loading.
+            for case in k.kb().cases.iter() {
+                let a = framescript::interp::Interpreter::new(k.kb()).query(case, "goal", &[]).unwrap().value;
+                let b = framescript::interp::Interpreter::new(loaded.kb())
+                    .query(loaded.kb().case(&case.name).unwrap(), "goal", &[])
+                    .unwrap()
+                    .value;
+                prop_assert_eq!(a, b);
+            }
+        }
+    }
+}
