@@ -198,8 +198,12 @@ building ako object with
             rdr_frame([fieryness, scouted, temperature])
 ";
 
-    /// A correction: an instance's values, the right goal, which offered differences to pick.
-    fn correction() -> impl Strategy<Value = (usize, usize, Option<i32>, usize, Vec<usize>, bool)> {
+    /// A correction: fieryness, scouted and temperature of the instance (a value past the
+    /// range is none), the right goal, which offered differences to pick, and whether to
+    /// accept changes to stored cases.
+    type Correction = (usize, usize, Option<i32>, usize, Vec<usize>, bool);
+
+    fn correction() -> impl Strategy<Value = Correction> {
         (
             0..5usize,
             0..3usize,
@@ -210,7 +214,7 @@ building ako object with
         )
     }
 
-    fn train(corrections: &[(usize, usize, Option<i32>, usize, Vec<usize>, bool)]) -> Knowledge {
+    fn train(corrections: &[Correction]) -> Knowledge {
         let mut k = Knowledge::parse("base", BASE).unwrap();
         for (i, (f, s, t, goal, picks, accept)) in corrections.iter().enumerate() {
             let mut values = Vec::new();
