@@ -277,3 +277,28 @@ building ako object with
         }
     }
 }
+
+#[test]
+fn a_live_knowledge_base_journals_each_correction_before_keeping_it() {
+    use framescript::kb::Value;
+    use framescript_runtime::live::LiveKb;
+    let dir = temp_dir("live");
+    let path = dir.join("buildings.fs");
+    let base =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/golden/train/buildings.base.fs"));
+    std::fs::write(&path, base.unwrap()).unwrap();
+    let mut kb = LiveKb::open(&path).unwrap();
+    kb.create("b1", &["building"], &[("scouted", Value::Atom("no".into()))]).unwrap();
+    let p = kb.correct("b1", "goal", &[], Value::Atom("scout".into())).unwrap();
+    let u = kb.apply(&p, &[p.find("scouted == no").unwrap()], Some("building1")).unwrap();
+    kb.commit(u).unwrap();
+    // Not saved, yet loading finds the rule in the journal.
+    let (_, loaded) = Store::open(&path).unwrap();
+    assert!(loaded.kb().case("building1").is_some());
+    kb.save().unwrap();
+    let (store, loaded) = Store::open(&path).unwrap();
+    assert_eq!(store.pending(), 0);
+    assert!(std::fs::read_to_string(&path).unwrap().contains("then scout because building1"));
+    assert_eq!(&loaded, kb.knowledge());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -30,11 +30,22 @@ pub enum LiveError {
     UnknownInstance(String),
     UnknownFrame(String),
     NameTaken(String),
-    UnknownSlot { instance: String, slot: String },
-    OutOfRange { instance: String, slot: String, value: String, range: String, help: Option<String> },
+    UnknownSlot {
+        instance: String,
+        slot: String,
+    },
+    OutOfRange {
+        instance: String,
+        slot: String,
+        value: String,
+        range: String,
+        help: Option<String>,
+    },
     Daemon(String),
     Query(String),
     Jit(String),
+    /// The correction could not be journaled, so it was not kept.
+    Journal(String),
 }
 
 impl fmt::Display for LiveError {
@@ -52,6 +63,7 @@ impl fmt::Display for LiveError {
                 Ok(())
             }
             LiveError::Daemon(m) | LiveError::Query(m) | LiveError::Jit(m) => f.write_str(m),
+            LiveError::Journal(m) => write!(f, "not kept: the journal could not be written: {m}"),
         }
     }
 }
@@ -83,6 +95,8 @@ pub struct LiveKb {
     mirror: Option<Knowledge>,
     /// What `print` daemons printed, in order.
     pub log: Vec<String>,
+    /// Where kept rules are journaled and the knowledge saved, when it came from a file.
+    store: Option<crate::store::Store>,
     /// How many row decisions were made since the last [`LiveKb::take_decided`] (to see that
     /// re-decision is incremental).
     decided: usize,
@@ -105,6 +119,7 @@ impl LiveKb {
             reads: HashMap::new(),
             mirror: None,
             log: Vec::new(),
+            store: None,
             decided: 0,
         };
         for i in instances {
@@ -114,6 +129,27 @@ impl LiveKb {
             }
         }
         Ok(live)
+    }
+
+    /// Opens a knowledge base file with its journal: every committed correction is journaled
+    /// before it is kept, and [`LiveKb::save`] writes the file.
+    pub fn open(path: &std::path::Path) -> Result<LiveKb, crate::store::StoreError> {
+        let (store, knowledge) = crate::store::Store::open(path)?;
+        let mut live = LiveKb::new(knowledge).map_err(|e| crate::store::StoreError::Journal {
+            path: path.to_path_buf(),
+            line: 0,
+            message: e.to_string(),
+        })?;
+        live.store = Some(store);
+        Ok(live)
+    }
+
+    /// Saves the knowledge to the file it was opened from (atomically; the journal starts afresh).
+    pub fn save(&mut self) -> Result<(), crate::store::StoreError> {
+        match &mut self.store {
+            Some(store) => store.save(&self.knowledge),
+            None => Ok(()),
+        }
     }
 
     pub fn knowledge(&self) -> &Knowledge {
@@ -635,6 +671,10 @@ impl LiveKb {
     /// Keeps an update: the knowledge changes, the slot's function alone is rebuilt, and every
     /// decided column is stale. The next read uses the new rule.
     pub fn commit(&mut self, update: Update) -> Result<(), LiveError> {
+        if let Some(store) = &mut self.store {
+            // Journaled first: once kept, a crash cannot lose it.
+            store.record(&update.edit).map_err(|e| LiveError::Journal(e.to_string()))?;
+        }
         let slot = update.edit.slot.clone();
         self.knowledge = update.knowledge;
         let keys: Vec<(FrameId, String)> = self.deciders.by_slot.keys().filter(|(_, s)| *s == slot).cloned().collect();
