@@ -119,21 +119,19 @@ fn a_killed_saving_process_never_loses_an_accepted_update() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
-fn a_journal_left_from_before_a_save_is_not_replayed_twice() {
-    let dir = temp_dir("stale");
+/// A store with update 1 journaled; `damage` then changes the files on disk (as a crash
+/// would). Loading must give the knowledge with update 1, and update 2 journaled after the
+/// damage must load too.
+fn survives(name: &str, damage: impl FnOnce(&Path, &Knowledge, &mut Store)) {
+    let dir = temp_dir(name);
     let path = dir.join("kb.fs");
     let k = Knowledge::parse("base", &base()).unwrap();
     let mut store = Store::create(&path, &k).unwrap();
     let (k, e1) = update(k, 1);
     store.record(&e1).unwrap();
-    let stale = std::fs::read(Store::journal_path(&path)).unwrap();
-    store.save(&k).unwrap();
-    // A crash between the rename of the text and the fresh journal leaves the old journal.
-    std::fs::write(Store::journal_path(&path), &stale).unwrap();
+    damage(&path, &k, &mut store);
     let (mut store, loaded) = Store::open(&path).unwrap();
     assert_eq!(loaded, k);
-    // And updates after it are journaled afresh, not after the stale lines.
     let (k, e2) = update(loaded, 2);
     store.record(&e2).unwrap();
     let (_, loaded) = Store::open(&path).unwrap();
@@ -142,24 +140,23 @@ fn a_journal_left_from_before_a_save_is_not_replayed_twice() {
 }
 
 #[test]
+fn a_journal_left_from_before_a_save_is_not_replayed_twice() {
+    survives("stale", |path, k, store| {
+        let stale = std::fs::read(Store::journal_path(path)).unwrap();
+        store.save(k).unwrap();
+        // A crash between the rename of the text and the fresh journal leaves the old journal.
+        std::fs::write(Store::journal_path(path), &stale).unwrap();
+    });
+}
+
+#[test]
 fn a_torn_last_line_is_dropped_and_appending_goes_on() {
-    let dir = temp_dir("torn");
-    let path = dir.join("kb.fs");
-    let k = Knowledge::parse("base", &base()).unwrap();
-    let mut store = Store::create(&path, &k).unwrap();
-    let (k, e1) = update(k, 1);
-    store.record(&e1).unwrap();
-    let journal = Store::journal_path(&path);
-    let mut bytes = std::fs::read(&journal).unwrap();
-    bytes.extend_from_slice(b"{\"frame\":\"thi");
-    std::fs::write(&journal, &bytes).unwrap();
-    let (mut store, loaded) = Store::open(&path).unwrap();
-    assert_eq!(loaded, k);
-    let (k, e2) = update(loaded, 2);
-    store.record(&e2).unwrap();
-    let (_, loaded) = Store::open(&path).unwrap();
-    assert_eq!(loaded, k);
-    let _ = std::fs::remove_dir_all(&dir);
+    survives("torn", |path, _, _| {
+        let journal = Store::journal_path(path);
+        let mut bytes = std::fs::read(&journal).unwrap();
+        bytes.extend_from_slice(b"{\"frame\":\"thi");
+        std::fs::write(&journal, &bytes).unwrap();
+    });
 }
 
 #[test]

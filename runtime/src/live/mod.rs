@@ -378,11 +378,17 @@ impl LiveKb {
         self.put_at(name, slot, value, 0)
     }
 
-    fn put_at(&mut self, name: &str, slot: &str, value: Value, depth: usize) -> Result<(), LiveError> {
+    /// Where a value goes, checked against the range, and what the slot holds now.
+    fn checked(&self, name: &str, slot: &str, value: &Value) -> Result<(usize, usize, Slot, Option<Value>), LiveError> {
         let (t, row) = self.locate(name)?;
         let (_, decl) = self.declared(t, name, slot)?;
-        self.check_value(name, slot, &decl, &value)?;
+        self.check_value(name, slot, &decl, value)?;
         let old = self.tables[t].get(row, slot);
+        Ok((t, row, decl, old))
+    }
+
+    fn put_at(&mut self, name: &str, slot: &str, value: Value, depth: usize) -> Result<(), LiveError> {
+        let (t, row, decl, old) = self.checked(name, slot, &value)?;
         if decl.multivalued {
             let mut set = match &old {
                 Some(Value::List(items)) => items.clone(),
@@ -412,10 +418,7 @@ impl LiveKb {
     }
 
     fn replace_at(&mut self, name: &str, slot: &str, value: Value, depth: usize) -> Result<(), LiveError> {
-        let (t, row) = self.locate(name)?;
-        let (_, decl) = self.declared(t, name, slot)?;
-        self.check_value(name, slot, &decl, &value)?;
-        let old = self.tables[t].get(row, slot);
+        let (t, row, _, old) = self.checked(name, slot, &value)?;
         self.store(t, row, slot, Some(&value));
         self.daemons(name, slot, DaemonKind::IfReplaced, old, Some(value), depth)
     }
