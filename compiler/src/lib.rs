@@ -10,5 +10,6 @@ pub mod ir;
 pub mod jit;
 pub mod kb;
 pub mod object;
+pub mod rust;
 pub mod span;
 pub mod syntax;

@@ -1,0 +1,440 @@
+//! The Rust back end: a checked knowledge base as Rust source. Each enumerated range becomes
+//! an enum (`Display`, `FromStr`, serde), each generic frame a struct of its slots (its own and
+//! inherited, `Option` where a value may be missing), each slot a method that reads it as a
+//! condition does (stored, else decided by its rules, else its default), each rule-decided
+//! slot a decision function and a batch function over slices, and each relation slot a method
+//! taking its parameters as frames. Decisions allocate nothing. Used by the `frames!` macro and
+//! by `fsc emit-rust`.
+
+use crate::kb::{Chain, Concl, Cond, FrameId, KnowledgeBase, Operand, Range, Slot, Value};
+use crate::syntax::ast::CmpOp;
+use std::fmt::Write;
+
+/// Why a knowledge base has no Rust form yet, and the rule where that shows (when a rule).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Unsupported(pub String, pub Option<crate::span::Span>);
+
+impl std::fmt::Display for Unsupported {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// An [`Unsupported`] without a place yet.
+fn unsupported(message: String) -> Unsupported {
+    Unsupported(message, None)
+}
+
+/// `non_buried` → `NonBuried`, `rescueGoal` → `RescueGoal`.
+pub fn camel(name: &str) -> String {
+    let mut out = String::new();
+    for part in name.split('_').filter(|p| !p.is_empty()) {
+        let mut chars = part.chars();
+        if let Some(c) = chars.next() {
+            out.extend(c.to_uppercase());
+            out.push_str(chars.as_str());
+        }
+    }
+    if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
+        out.insert(0, 'V');
+    }
+    out
+}
+
+const KEYWORDS: &[&str] = &[
+    "as", "async", "await", "break", "const", "continue", "dyn", "else", "enum", "extern", "false", "fn", "for", "if",
+    "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "static", "struct", "trait",
+    "true", "type", "unsafe", "use", "where", "while", "abstract", "become", "box", "do", "final", "gen", "macro",
+    "override", "priv", "try", "typeof", "unsized", "virtual", "yield",
+];
+
+/// A slot or parameter name as a Rust identifier (`type` → `r#type`).
+pub fn ident(name: &str) -> String {
+    let snake: String = name
+        .chars()
+        .flat_map(|c| if c.is_ascii_uppercase() { vec!['_', c.to_ascii_lowercase()] } else { vec![c] })
+        .collect();
+    let snake = snake.trim_start_matches('_').to_string();
+    match snake.as_str() {
+        "self" | "super" | "crate" | "Self" => format!("{snake}_"),
+        s if KEYWORDS.contains(&s) => format!("r#{s}"),
+        _ => snake,
+    }
+}
+
+fn number(x: f64) -> String {
+    let s = format!("{x:?}");
+    if s.contains('.') || s.contains('e') {
+        format!("{s}_f64")
+    } else {
+        format!("{s}.0_f64")
+    }
+}
+
+struct Emitter<'k> {
+    kb: &'k KnowledgeBase,
+    out: String,
+}
+
+/// The Rust form of a knowledge base.
+pub fn emit(kb: &KnowledgeBase) -> Result<String, Unsupported> {
+    let mut e = Emitter { kb, out: String::new() };
+    e.prelude();
+    for f in 0..kb.frames.len() {
+        for s in &kb.frames[f].slots {
+            if let Range::Enum(values) = &s.range {
+                e.enumeration(f, s, values);
+            }
+        }
+    }
+    for f in 0..kb.frames.len() {
+        e.structure(f)?;
+    }
+    Ok(e.out)
+}
+
+impl Emitter<'_> {
+    fn frame_type(&self, f: FrameId) -> String {
+        camel(&self.kb.frames[f].name)
+    }
+
+    fn enum_name(&self, declaring: FrameId, slot: &str) -> String {
+        format!("{}{}", self.frame_type(declaring), camel(slot))
+    }
+
+    /// Every generic frame as a value, for relation parameters.
+    fn prelude(&mut self) {
+        let kb = self.kb;
+        let mut o = String::new();
+        let _ = writeln!(o, "/// A generic frame, as the parameters of relation slots take them.");
+        let _ = writeln!(o, "#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]");
+        let _ = writeln!(o, "pub enum Frame {{");
+        for f in &kb.frames {
+            let _ = writeln!(o, "    {},", camel(&f.name));
+        }
+        let _ = writeln!(o, "}}\n");
+        let _ = writeln!(o, "impl Frame {{");
+        let _ = writeln!(o, "    /// The frame's name in FrameScript.");
+        let _ = writeln!(o, "    pub fn as_str(self) -> &'static str {{");
+        let _ = writeln!(o, "        match self {{");
+        for f in &kb.frames {
+            let _ = writeln!(o, "            Frame::{} => {:?},", camel(&f.name), f.name);
+        }
+        let _ = writeln!(o, "        }}\n    }}\n");
+        let _ = writeln!(o, "    /// Whether this frame is `other` or one of its descendants.");
+        let _ = writeln!(o, "    pub fn is_a(self, other: Frame) -> bool {{");
+        let _ = writeln!(o, "        match self {{");
+        for f in &kb.frames {
+            let ancestors: Vec<String> =
+                f.ancestry.iter().map(|&a| format!("Frame::{}", camel(&kb.frames[a].name))).collect();
+            let _ = writeln!(o, "            Frame::{} => matches!(other, {}),", camel(&f.name), ancestors.join(" | "));
+        }
+        let _ = writeln!(o, "        }}\n    }}\n}}\n");
+        self.out.push_str(&o);
+    }
+
+    fn enumeration(&mut self, f: FrameId, slot: &Slot, values: &[String]) {
+        let name = self.enum_name(f, &slot.name);
+        let variants: Vec<String> = {
+            let mut seen: Vec<String> = Vec::new();
+            values
+                .iter()
+                .map(|v| {
+                    let mut c = camel(v);
+                    while seen.contains(&c) {
+                        c.push('_');
+                    }
+                    seen.push(c.clone());
+                    c
+                })
+                .collect()
+        };
+        let mut o = String::new();
+        let _ = writeln!(
+            o,
+            "/// The range of `{}` in `{}`.\n#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, ::serde::Serialize, ::serde::Deserialize)]\npub enum {name} {{",
+            slot.name, self.kb.frames[f].name
+        );
+        for (v, c) in values.iter().zip(&variants) {
+            let _ = writeln!(o, "    #[serde(rename = {v:?})]\n    {c},");
+        }
+        let _ = writeln!(o, "}}\n\nimpl {name} {{\n    /// Every value, in the order of the range.\n    pub const ALL: [{name}; {}] = [{}];\n", values.len(), variants.iter().map(|c| format!("{name}::{c}")).collect::<Vec<_>>().join(", "));
+        let _ = writeln!(o, "    /// The value as FrameScript writes it.\n    pub fn as_str(self) -> &'static str {{\n        match self {{");
+        for (v, c) in values.iter().zip(&variants) {
+            let _ = writeln!(o, "            {name}::{c} => {v:?},");
+        }
+        let _ = writeln!(o, "        }}\n    }}\n}}\n");
+        let _ = writeln!(o, "impl ::std::fmt::Display for {name} {{\n    fn fmt(&self, f: &mut ::std::fmt::Formatter<'_>) -> ::std::fmt::Result {{\n        f.write_str(self.as_str())\n    }}\n}}\n");
+        let _ = writeln!(o, "impl ::std::str::FromStr for {name} {{\n    type Err = String;\n\n    fn from_str(s: &str) -> Result<Self, String> {{\n        match s {{");
+        for (v, c) in values.iter().zip(&variants) {
+            let _ = writeln!(o, "            {v:?} => Ok({name}::{c}),");
+        }
+        let _ = writeln!(
+            o,
+            "            other => Err(format!(\"`{{other}}` is not in the range of `{}`: [{}]\")),\n        }}\n    }}\n}}\n",
+            slot.name,
+            values.join(", ")
+        );
+        self.out.push_str(&o);
+    }
+
+    /// The Rust type of a slot's value.
+    fn value_type(&self, f: FrameId, slot: &Slot) -> String {
+        let (declaring, _) = self.kb.slot(f, &slot.name).expect("visible");
+        match &slot.range {
+            Range::Enum(_) => self.enum_name(declaring, &slot.name),
+            r if r.is_numeric() => "f64".into(),
+            // References (by instance name), strings and untyped values.
+            _ => "String".into(),
+        }
+    }
+
+    fn is_copy(&self, slot: &Slot) -> bool {
+        matches!(slot.range, Range::Enum(_)) || slot.range.is_numeric()
+    }
+
+    fn structure(&mut self, f: FrameId) -> Result<(), Unsupported> {
+        let kb = self.kb;
+        let name = self.frame_type(f);
+        let slots: Vec<(FrameId, &Slot)> = kb.visible_slots(f);
+        let mut o = String::new();
+        let _ = writeln!(o, "/// An instance of `{}`: the values stated for it.", kb.frames[f].name);
+        let _ = writeln!(o, "#[derive(Debug, Clone, Default, PartialEq, ::serde::Serialize, ::serde::Deserialize)]\npub struct {name} {{");
+        for (_, s) in slots.iter().filter(|(_, s)| s.params.is_empty()) {
+            let t = self.value_type(f, s);
+            let t = if s.multivalued { format!("Vec<{t}>") } else { format!("Option<{t}>") };
+            let _ = writeln!(o, "    #[serde(default, rename = {:?})]\n    pub {}: {t},", s.name, ident(&s.name));
+        }
+        let _ = writeln!(o, "}}\n\nimpl {name} {{\n    pub const FRAME: Frame = Frame::{name};\n");
+        for (_, s) in &slots {
+            if !s.params.is_empty() {
+                self.relation(&mut o, f, s)?;
+                continue;
+            }
+            let t = self.value_type(f, s);
+            let field = ident(&s.name);
+            if s.multivalued {
+                let _ = writeln!(o, "    /// The values of `{}`.\n    pub fn {field}(&self) -> &[{t}] {{\n        &self.{field}\n    }}\n", s.name);
+                continue;
+            }
+            let mut read = if self.is_copy(s) { format!("self.{field}") } else { format!("self.{field}.clone()") };
+            if s.rule.is_some() {
+                read.push_str(&format!(".or_else(|| self.{}())", ident(&format!("decide_{}", s.name))));
+            }
+            if let Some(v) = &s.default {
+                read.push_str(&format!(".or(Some({}))", self.value(f, s, v)?));
+            }
+            let _ = writeln!(
+                o,
+                "    /// `{}` as a condition reads it: stored, else decided by its rules, else its default.",
+                s.name
+            );
+            let _ = writeln!(o, "    pub fn {field}(&self) -> Option<{t}> {{\n        {read}\n    }}\n");
+            if let Some(rules) = &s.rule {
+                let decide = ident(&format!("decide_{}", s.name));
+                let _ = writeln!(
+                    o,
+                    "    /// What the rules of `{}` decide, whatever is stored (`None` when no rule concludes).",
+                    s.name
+                );
+                let _ = writeln!(o, "    pub fn {decide}(&self) -> Option<{t}> {{");
+                let mut body = String::new();
+                self.chain(&mut body, f, s, &rules.chain, 2, &[])?;
+                o.push_str(&body);
+                let _ = writeln!(o, "        None\n    }}\n");
+                let batch = ident(&format!("{}_batch", s.name));
+                let _ = writeln!(
+                    o,
+                    "    /// `{}` of every instance of a slice; `out` has room for one value each.",
+                    s.name
+                );
+                let _ = writeln!(o, "    pub fn {batch}(instances: &[{name}], out: &mut [Option<{t}>]) {{");
+                let _ = writeln!(o, "        for (instance, out) in instances.iter().zip(out.iter_mut()) {{\n            *out = instance.{field}();\n        }}\n    }}\n");
+            }
+        }
+        let _ = writeln!(o, "}}\n");
+        self.out.push_str(&o);
+        Ok(())
+    }
+
+    /// A relation slot: a method taking its parameters as frames.
+    fn relation(&self, o: &mut String, f: FrameId, s: &Slot) -> Result<(), Unsupported> {
+        let t = self.value_type(f, s);
+        let params: Vec<String> = s.params.iter().map(|(p, _)| format!("{}: Frame", ident(p))).collect();
+        let names: Vec<String> = s.params.iter().map(|(p, _)| ident(p)).collect();
+        let default = match &s.default {
+            Some(v) => format!("Some({})", self.value(f, s, v)?),
+            None => "None".into(),
+        };
+        let _ = writeln!(o, "    /// The relation `{}`, its parameters given as frames.", s.name);
+        let _ = writeln!(o, "    pub fn {}(&self, {}) -> Option<{t}> {{", ident(&s.name), params.join(", "));
+        match &s.rule {
+            Some(rules) => {
+                let _ = writeln!(o, "        (|| {{");
+                let mut body = String::new();
+                self.chain(&mut body, f, s, &rules.chain, 3, &names)?;
+                o.push_str(&body);
+                let _ = writeln!(o, "            None\n        }})()\n        .or({default})\n    }}\n");
+            }
+            None => {
+                let _ = writeln!(o, "        let _ = ({});\n        {default}\n    }}\n", names.join(", "));
+            }
+        }
+        Ok(())
+    }
+
+    /// A constant of a slot's range as a Rust expression.
+    fn value(&self, f: FrameId, s: &Slot, v: &Value) -> Result<String, Unsupported> {
+        match (&s.range, v) {
+            (Range::Enum(values), Value::Atom(a)) => {
+                let (declaring, _) = self.kb.slot(f, &s.name).expect("visible");
+                let i = values
+                    .iter()
+                    .position(|x| x == a)
+                    .ok_or_else(|| unsupported(format!("`{a}` outside the range")))?;
+                let mut seen: Vec<String> = Vec::new();
+                let mut variant = String::new();
+                for x in values.iter().take(i + 1) {
+                    let mut c = camel(x);
+                    while seen.contains(&c) {
+                        c.push('_');
+                    }
+                    seen.push(c.clone());
+                    variant = c;
+                }
+                Ok(format!("{}::{variant}", self.enum_name(declaring, &s.name)))
+            }
+            (_, Value::Number(x)) => Ok(number(*x)),
+            (_, Value::Atom(a) | Value::Ref(a) | Value::Str(a)) => Ok(format!("String::from({a:?})")),
+            (_, other) => Err(unsupported(format!("the value `{other}` has no Rust form yet"))),
+        }
+    }
+
+    fn chain(
+        &self,
+        o: &mut String,
+        f: FrameId,
+        s: &Slot,
+        chain: &Chain,
+        depth: usize,
+        params: &[String],
+    ) -> Result<(), Unsupported> {
+        let pad = "    ".repeat(depth);
+        for rule in &chain.rules {
+            let at = |e: Unsupported| {
+                let span = s.rule.as_ref().and_then(|r| r.rules.get(rule.id)).map(|info| info.span);
+                Unsupported(e.0, e.1.or(span))
+            };
+            let cond = self.cond(f, &rule.cond, params).map_err(at)?;
+            let concl = match &rule.concl {
+                Concl::Value(v) => self.value(f, s, v).map_err(at)?,
+                Concl::Var(_) | Concl::Term(..) => {
+                    return Err(at(unsupported(format!(
+                        "slot `{}`: conclusions with variables (`unbury(P)`) have no Rust form yet",
+                        s.name
+                    ))))
+                }
+            };
+            let _ = writeln!(o, "{pad}if {cond} {{");
+            if let Some(except) = &rule.except {
+                self.chain(o, f, s, except, depth + 1, params)?;
+            }
+            let _ = writeln!(o, "{pad}    return Some({concl});\n{pad}}}");
+        }
+        Ok(())
+    }
+
+    /// An operand of `this` as an `Option` of its value, and the slot it reads.
+    fn operand<'s>(&'s self, f: FrameId, o: &Operand) -> Result<(String, Option<&'s Slot>), Unsupported> {
+        match o {
+            Operand::This(slot) => {
+                let (_, decl) = self.kb.slot(f, slot).ok_or_else(|| unsupported(format!("no slot `{slot}`")))?;
+                if decl.multivalued {
+                    return Err(unsupported(format!(
+                        "conditions on the multivalued slot `{slot}` have no Rust form yet"
+                    )));
+                }
+                Ok((format!("self.{}()", ident(slot)), Some(decl)))
+            }
+            Operand::Const(Value::Number(x)) => Ok((format!("Some({})", number(*x)), None)),
+            Operand::SlotOf(..) => Err(unsupported("slots of other instances (`of`) have no Rust form yet".into())),
+            Operand::Var(_) => Err(unsupported("variables bound by `exists` have no Rust form yet".into())),
+            Operand::Const(v) => Err(unsupported(format!("the constant `{v}` has no Rust form here"))),
+        }
+    }
+
+    fn cond(&self, f: FrameId, c: &Cond, params: &[String]) -> Result<String, Unsupported> {
+        Ok(match c {
+            Cond::True => "true".into(),
+            Cond::False => "false".into(),
+            Cond::Not(inner) => format!("!({})", self.cond(f, inner, params)?),
+            Cond::And(cs) | Cond::Or(cs) if cs.is_empty() => (matches!(c, Cond::And(_))).to_string(),
+            Cond::And(cs) => {
+                let parts = cs
+                    .iter()
+                    .map(|c| self.cond(f, c, params).map(|s| format!("({s})")))
+                    .collect::<Result<Vec<_>, _>>()?;
+                parts.join(" && ")
+            }
+            Cond::Or(cs) => {
+                let parts = cs
+                    .iter()
+                    .map(|c| self.cond(f, c, params).map(|s| format!("({s})")))
+                    .collect::<Result<Vec<_>, _>>()?;
+                parts.join(" || ")
+            }
+            Cond::IsA(var, frame) => {
+                let p = params
+                    .get(*var)
+                    .ok_or_else(|| unsupported("variables bound by `exists` have no Rust form yet".into()))?;
+                format!("{p}.is_a(Frame::{})", self.frame_type(*frame))
+            }
+            Cond::Exists(..) => return Err(unsupported("`exists` has no Rust form yet".into())),
+            Cond::InList(o, values) => {
+                let (x, decl) = self.operand(f, o)?;
+                let decl = decl.ok_or_else(|| unsupported("`in` needs a slot".into()))?;
+                let items = values.iter().map(|v| self.value(f, decl, v)).collect::<Result<Vec<_>, _>>()?;
+                match decl.range {
+                    Range::Enum(_) => format!("matches!({x}, Some({}))", items.join(" | ")),
+                    _ => format!(
+                        "{x}.is_some_and(|x| {})",
+                        items.iter().map(|i| format!("x == {i}")).collect::<Vec<_>>().join(" || ")
+                    ),
+                }
+            }
+            Cond::InInterval(o, lo, hi) => {
+                let (x, _) = self.operand(f, o)?;
+                format!("{x}.is_some_and(|x| {} <= x && x <= {})", number(*lo), number(*hi))
+            }
+            Cond::Cmp(l, op, r) => self.compare(f, l, *op, r)?,
+        })
+    }
+
+    /// A comparison; false when either side has no value (LANGUAGE.md 4.4).
+    fn compare(&self, f: FrameId, l: &Operand, op: CmpOp, r: &Operand) -> Result<String, Unsupported> {
+        let sym = op.symbol();
+        // A constant of a slot's range: compare with that slot's enum.
+        if let (Operand::This(_), Operand::Const(v @ Value::Atom(_))) = (l, r) {
+            let (x, decl) = self.operand(f, l)?;
+            let decl = decl.expect("a slot");
+            let c = self.value(f, decl, v)?;
+            return Ok(match op {
+                CmpOp::Eq => format!("{x} == Some({c})"),
+                _ => format!("matches!({x}, Some(x) if x {sym} {c})"),
+            });
+        }
+        if let (Operand::Const(_), Operand::This(_)) = (l, r) {
+            return self.compare(f, r, op.flipped(), l);
+        }
+        let (x, dx) = self.operand(f, l)?;
+        let (y, dy) = self.operand(f, r)?;
+        let enums = dx.is_some_and(|d| matches!(d.range, Range::Enum(_)))
+            && dy.is_some_and(|d| matches!(d.range, Range::Enum(_)));
+        Ok(if enums {
+            // Two enumerated slots compare by their values' names (each slot has its own enum).
+            format!("matches!(({x}, {y}), (Some(x), Some(y)) if x.as_str() {sym} y.as_str())")
+        } else {
+            format!("matches!(({x}, {y}), (Some(x), Some(y)) if x {sym} y)")
+        })
+    }
+}

@@ -1,0 +1,58 @@
+//! The rescue rules of LANGUAGE.md 9.2 to 9.5, embedded with `frames!`: checked when this
+//! crate builds, compiled to plain Rust, nothing parsed at run time. Each knowledge base gets
+//! its own module, since each declares its own `Frame` enum.
+
+/// LANGUAGE.md 9.2, written inline.
+pub mod humans {
+    framescript_macros::frames! {
+        human ako object with
+            type:
+                range [agent, civilian]
+            buriedness:
+                range [non_buried, buried]
+            health:
+                range [dead, critical, injured, healthy]
+            goal:
+                range [none, unbury]
+                if_needed
+                    if true then none because case0
+                        except
+                        if this buriedness == buried then
+                            unbury because case_brigade_1
+                if_replaced
+                    rdr_frame([buriedness])
+    }
+}
+
+/// LANGUAGE.md 9.3, from the golden file.
+pub mod buildings {
+    framescript_macros::frames!(file = "../../tests/golden/buildings.fs");
+}
+
+/// LANGUAGE.md 9.4, inline, after training on the second map.
+pub mod roads {
+    framescript_macros::frames! {
+        road ako object with
+            requested:
+                range [yes, no]
+            blocked:
+                range [yes, no]
+            has_civilians:
+                range [yes, no]
+            goal:
+                range [none, unblock]
+                if_needed
+                    if true then none because road0
+                        except
+                        if this requested == yes and this blocked == yes
+                            then unblock because case_road_1
+                        else
+                        if this has_civilians == yes and this blocked == yes
+                            then unblock because case_road_2
+    }
+}
+
+/// LANGUAGE.md 9.5, from the golden file (the published text indents with tabs).
+pub mod goal_order {
+    framescript_macros::frames!(file = "../../tests/golden/goal_order.fs");
+}

@@ -1,0 +1,66 @@
+//! The embedded rules give the interpreter's answers.
+
+use framescript::interp::Interpreter;
+use framescript::kb::Value;
+use rescue_rules_example::{buildings, goal_order, humans, roads};
+
+fn interpreter_answer(file: &str, instance: &str, slot: &str, args: &[&str]) -> Option<String> {
+    let path = format!("{}/../../tests/golden/{file}", env!("CARGO_MANIFEST_DIR"));
+    let (_, checked) = framescript::check::check_source(&std::fs::read_to_string(path).unwrap());
+    let kb = &checked.kb;
+    let interp = Interpreter::new(kb);
+    let args: Vec<Value> = args.iter().map(|a| interp.argument(a).unwrap()).collect();
+    interp.query(kb.instance(instance).unwrap(), slot, &args).unwrap().value.map(|v| v.to_string())
+}
+
+#[test]
+fn buildings_decide_as_the_interpreter() {
+    use buildings::{Building, BuildingFieryness as F, BuildingScouted as S};
+    let cases = [
+        ("building_1", Building { scouted: Some(S::No), fieryness: Some(F::Unburnt), goal: None }),
+        ("building_2", Building { scouted: Some(S::Yes), fieryness: Some(F::Burning), goal: None }),
+        ("building_3", Building { scouted: Some(S::Yes), fieryness: Some(F::Unburnt), goal: None }),
+    ];
+    for (name, b) in &cases {
+        assert_eq!(b.goal().map(|g| g.to_string()), interpreter_answer("buildings.fs", name, "goal", &[]), "{name}");
+    }
+    let mut out = [None; 3];
+    let all: Vec<Building> = cases.iter().map(|(_, b)| b.clone()).collect();
+    Building::goal_batch(&all, &mut out);
+    assert_eq!(out.map(|g| g.map(|g| g.as_str())), [Some("scout"), Some("douse"), Some("none")]);
+}
+
+#[test]
+fn a_buried_human_is_unburied() {
+    use humans::{Human, HumanBuriedness, HumanGoal};
+    let h = Human { buriedness: Some(HumanBuriedness::Buried), ..Human::default() };
+    assert_eq!(h.goal(), Some(HumanGoal::Unbury));
+    assert_eq!(Human::default().goal(), Some(HumanGoal::None));
+    assert_eq!("unbury".parse::<HumanGoal>(), Ok(HumanGoal::Unbury));
+    assert!("dig".parse::<HumanGoal>().unwrap_err().contains("[none, unbury]"));
+    assert_eq!(serde_json::to_string(&h).unwrap(), r#"{"type":null,"buriedness":"buried","health":null,"goal":null}"#);
+}
+
+#[test]
+fn roads_are_unblocked_when_requested_or_with_civilians() {
+    use roads::{Road, RoadBlocked as B, RoadGoal as G, RoadHasCivilians as C, RoadRequested as R};
+    let road = |r, b, c| Road { requested: Some(r), blocked: Some(b), has_civilians: Some(c), goal: None };
+    assert_eq!(road(R::Yes, B::Yes, C::No).goal(), Some(G::Unblock));
+    assert_eq!(road(R::No, B::Yes, C::Yes).goal(), Some(G::Unblock));
+    assert_eq!(road(R::No, B::Yes, C::No).goal(), Some(G::None));
+    assert_eq!(road(R::Yes, B::No, C::Yes).goal(), Some(G::None));
+}
+
+#[test]
+fn the_goal_order_is_a_function_of_two_frames() {
+    use goal_order::{Frame, GoalOrder};
+    let order = GoalOrder::default();
+    for (a, b, fa, fb) in [
+        ("g1", "g2", Frame::RescueGoal, Frame::ScoutGoal),
+        ("g3", "g2", Frame::DouseGoal, Frame::ScoutGoal),
+        ("g2", "g1", Frame::ScoutGoal, Frame::RescueGoal),
+    ] {
+        let native = order.before(fa, fb).map(|v| v.to_string());
+        assert_eq!(native, interpreter_answer("goal_order.fs", "order", "before", &[a, b]), "before({a}, {b})");
+    }
+}

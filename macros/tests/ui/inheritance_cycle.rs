@@ -1,0 +1,6 @@
+framescript_macros::frames! {
+    a ako b;
+    b ako a;
+}
+
+fn main() {}

@@ -1,0 +1,3 @@
+framescript_macros::frames!(file = "no/such/rules.fs");
+
+fn main() {}

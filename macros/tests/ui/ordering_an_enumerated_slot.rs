@@ -1,0 +1,11 @@
+framescript_macros::frames! {
+    building ako object with
+        fieryness:
+            range [unburnt, burning]
+        goal:
+            range [none, douse]
+            if_needed
+                if this fieryness > unburnt then douse
+}
+
+fn main() {}
