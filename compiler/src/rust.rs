@@ -393,7 +393,17 @@ impl Emitter<'_> {
             Cond::InList(o, values) => {
                 let (x, decl) = self.operand(f, o)?;
                 let decl = decl.ok_or_else(|| unsupported("`in` needs a slot".into()))?;
-                let items = values.iter().map(|v| self.value(f, decl, v)).collect::<Result<Vec<_>, _>>()?;
+                let mut items = values.iter().map(|v| self.value(f, decl, v)).collect::<Result<Vec<_>, _>>()?;
+                // `in [a, a]` is `in [a]`: a pattern listed twice would be unreachable.
+                let mut seen = Vec::new();
+                items.retain(|i| {
+                    if seen.contains(i) {
+                        false
+                    } else {
+                        seen.push(i.clone());
+                        true
+                    }
+                });
                 match decl.range {
                     Range::Enum(_) => format!("matches!({x}, Some({}))", items.join(" | ")),
                     _ => format!(

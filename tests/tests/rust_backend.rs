@@ -1,0 +1,62 @@
+//! The Rust back end gives exactly the interpreter's answers, on the random knowledge bases of
+//! the JIT's differential generator (compiled into this test by build.rs) with random cases.
+
+// The generated code is a library; this test uses only part of it.
+#[allow(dead_code)]
+mod corpus {
+    include!(concat!(env!("OUT_DIR"), "/corpus.rs"));
+}
+
+use framescript::interp::Interpreter;
+use framescript::kb::{Instance, Value};
+
+const ENUMS: &[(&str, &[&str])] =
+    &[("e0", &["a0", "a1", "a2"]), ("e1", &["a0", "a1", "a2"]), ("e2", &["b0", "b1"]), ("d0", &["x0", "x1", "x2"])];
+
+#[test]
+fn generated_rust_agrees_with_the_interpreter() {
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move |n: u64| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state % n
+    };
+    let mut pairs = 0;
+    for (text, goal) in corpus::ALL {
+        let (_, checked) = framescript::check::check_source(text);
+        let kb = &checked.kb;
+        let interp = Interpreter::new(kb);
+        for _ in 0..500 {
+            let mut values: Vec<(String, String)> = Vec::new();
+            for (slot, range) in ENUMS {
+                let k = next(range.len() as u64 + 1) as usize;
+                if k < range.len() {
+                    values.push((slot.to_string(), range[k].to_string()));
+                }
+            }
+            for slot in ["n0", "n1"] {
+                if next(5) > 0 {
+                    values.push((slot.to_string(), format!("{}", (next(9) as f64 - 4.0) / 2.0)));
+                }
+            }
+            let instance = Instance {
+                name: "case".into(),
+                frames: vec![kb.frame("thing").unwrap()],
+                values: values
+                    .iter()
+                    .map(|(s, v)| {
+                        let value = v.parse::<f64>().map_or_else(|_| Value::Atom(v.clone()), Value::Number);
+                        (s.clone(), value)
+                    })
+                    .collect(),
+                span: Default::default(),
+            };
+            let expected = interp.query(&instance, "goal", &[]).unwrap().value.map(|v| v.to_string());
+            let stated: Vec<(&str, &str)> = values.iter().map(|(s, v)| (s.as_str(), v.as_str())).collect();
+            assert_eq!(goal(&stated), expected, "case {values:?}\n{text}");
+            pairs += 1;
+        }
+    }
+    assert_eq!(pairs, corpus::ALL.len() * 500);
+}
