@@ -219,9 +219,10 @@ impl Compiled {
             return Err(JitError::Columns("the output is shorter than the batch".into()));
         }
         let bases: Vec<*const u8> = columns.iter().map(|c| c.base()).collect();
+        let single = self.single_entry()?;
         for (row, slot) in out[..rows].iter_mut().enumerate() {
             // SAFETY: checked above: every column has `rows` rows.
-            *slot = unsafe { (self.single_entry()?)(bases.as_ptr(), row as u64) };
+            *slot = unsafe { single(bases.as_ptr(), row as u64) };
         }
         Ok(())
     }
