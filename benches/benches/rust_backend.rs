@@ -22,7 +22,7 @@ macro_rules! compare {
         let mut rng = Rng::new(1);
         let columns = random_columns(&d, n, &mut rng);
         // The same rows as structs.
-        let mut items = vec![sets::$m::Instance::default(); n];
+        let mut items = vec![sets::$m::Subject::default(); n];
         for (input, column) in d.inputs.iter().zip(&columns) {
             for (row, item) in items.iter_mut().enumerate() {
                 let x = match column {

@@ -331,6 +331,6 @@ fn emit_rust_writes_the_code_of_frames() {
     assert_eq!(o.status.code(), Some(1));
     assert_eq!(
         String::from_utf8_lossy(&o.stderr),
-        "error: `tests/golden/rescue_goals.fs` has no Rust form yet: `exists` has no Rust form yet\n"
+        "error: `tests/golden/rescue_goals.fs` has no Rust form yet: slot `goal`: conclusions with variables (`unbury(P)`) have no Rust form yet\n"
     );
 }

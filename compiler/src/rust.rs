@@ -3,8 +3,9 @@
 //! inherited, `Option` where a value may be missing), each slot a method that reads it as a
 //! condition does (stored, else decided by its rules, else its default), each rule-decided
 //! slot a decision function and a batch function over slices, and each relation slot a method
-//! taking its parameters as frames. Decisions allocate nothing. Used by the `frames!` macro and
-//! by `fsc emit-rust`.
+//! taking its parameters as frames. Rule sets that use `exists` take the world, a slice of the
+//! `Instance` enum in creation order. Decisions allocate nothing. Used by the `frames!` macro
+//! and by `fsc emit-rust`.
 
 use crate::kb::{Chain, Concl, Cond, FrameId, KnowledgeBase, Operand, Range, Slot, Value};
 use crate::syntax::ast::CmpOp;
@@ -74,11 +75,24 @@ fn number(x: f64) -> String {
 struct Emitter<'k> {
     kb: &'k KnowledgeBase,
     out: String,
+    /// Rule-decided slots (by declaring frame) that look at other instances, directly or
+    /// through the slots they read: their functions take the world, `&[Instance]`.
+    world: Vec<(FrameId, String)>,
+    /// Slots read of instances that `exists` found: `Instance` gets an accessor for each.
+    accessors: std::cell::RefCell<Vec<(FrameId, String)>>,
+    /// The frame of each variable bound by `exists` in the rule set being written.
+    vars: std::cell::RefCell<Vec<(usize, FrameId)>>,
 }
 
 /// The Rust form of a knowledge base.
 pub fn emit(kb: &KnowledgeBase) -> Result<String, Unsupported> {
-    let mut e = Emitter { kb, out: String::new() };
+    let mut e = Emitter {
+        kb,
+        out: String::new(),
+        world: needs_world(kb),
+        accessors: Default::default(),
+        vars: Default::default(),
+    };
     e.prelude();
     for f in 0..kb.frames.len() {
         for s in &kb.frames[f].slots {
@@ -90,10 +104,121 @@ pub fn emit(kb: &KnowledgeBase) -> Result<String, Unsupported> {
     for f in 0..kb.frames.len() {
         e.structure(f)?;
     }
+    e.instances();
     Ok(e.out)
 }
 
+/// The rule-decided slots that need the world (see [`Emitter::world`]).
+fn needs_world(kb: &KnowledgeBase) -> Vec<(FrameId, String)> {
+    let mut out: Vec<(FrameId, String)> = Vec::new();
+    loop {
+        let before = out.len();
+        for (f, frame) in kb.frames.iter().enumerate() {
+            for slot in &frame.slots {
+                let Some(rules) = &slot.rule else { continue };
+                let key = (f, slot.name.clone());
+                if out.contains(&key) {
+                    continue;
+                }
+                if looks_at_others(&rules.chain) || rules.reads.iter().any(|r| out.contains(r)) {
+                    out.push(key);
+                }
+            }
+        }
+        if out.len() == before {
+            return out;
+        }
+    }
+}
+
+fn looks_at_others(chain: &Chain) -> bool {
+    fn cond(c: &Cond) -> bool {
+        match c {
+            Cond::Exists(..) => true,
+            Cond::And(cs) | Cond::Or(cs) => cs.iter().any(cond),
+            Cond::Not(c) => cond(c),
+            Cond::Cmp(a, _, b) => matches!(a, Operand::SlotOf(..)) || matches!(b, Operand::SlotOf(..)),
+            Cond::InList(o, _) | Cond::InInterval(o, _, _) => matches!(o, Operand::SlotOf(..)),
+            _ => false,
+        }
+    }
+    chain.rules.iter().any(|r| cond(&r.cond) || r.except.as_ref().is_some_and(looks_at_others))
+}
+
+/// The variables `exists` binds in a chain, with their frames.
+fn exists_vars(chain: &Chain, out: &mut Vec<(usize, FrameId)>) {
+    fn cond(c: &Cond, out: &mut Vec<(usize, FrameId)>) {
+        match c {
+            Cond::Exists(f, v, body) => {
+                if !out.iter().any(|(w, _)| w == v) {
+                    out.push((*v, *f));
+                }
+                if let Some(b) = body {
+                    cond(b, out);
+                }
+            }
+            Cond::And(cs) | Cond::Or(cs) => cs.iter().for_each(|c| cond(c, out)),
+            Cond::Not(c) => cond(c, out),
+            _ => {}
+        }
+    }
+    for r in &chain.rules {
+        cond(&r.cond, out);
+        if let Some(e) = &r.except {
+            exists_vars(e, out);
+        }
+    }
+}
+
 impl Emitter<'_> {
+    /// The frame that declares a slot of the knowledge base.
+    fn declaring(&self, s: &Slot) -> FrameId {
+        self.kb
+            .frames
+            .iter()
+            .position(|fr| fr.slots.iter().any(|x| std::ptr::eq(x, s)))
+            .expect("every slot is declared by a frame of the knowledge base")
+    }
+
+    /// Whether the slot seen from `f` is decided by looking at other instances.
+    fn uses_world(&self, f: FrameId, slot: &str) -> bool {
+        self.kb.slot(f, slot).is_some_and(|(declaring, _)| self.world.iter().any(|(d, s)| *d == declaring && s == slot))
+    }
+
+    /// Every instance as one type, in creation order: what `exists` looks through.
+    fn instances(&mut self) {
+        let kb = self.kb;
+        let mut o = String::new();
+        let _ = writeln!(o, "/// An instance of any generic frame; a slice of them, in creation order, is the world that\n/// `exists` looks through.\n#[derive(Debug, Clone, PartialEq)]\npub enum Instance {{");
+        for f in &kb.frames {
+            let _ = writeln!(o, "    {0}({0}),", camel(&f.name));
+        }
+        let _ = writeln!(o, "}}\n\nimpl Instance {{\n    pub fn frame(&self) -> Frame {{\n        match self {{");
+        for f in &kb.frames {
+            let _ = writeln!(o, "            Instance::{0}(_) => Frame::{0},", camel(&f.name));
+        }
+        let _ = writeln!(o, "        }}\n    }}\n");
+        for (declaring, slot) in self.accessors.borrow().iter() {
+            let decl = kb.frames[*declaring].slots.iter().find(|s| &s.name == slot).expect("declared");
+            let t = self.value_type(decl);
+            let name = ident(&format!("{}_{}", kb.frames[*declaring].name, slot));
+            let _ = writeln!(
+                o,
+                "    /// `{slot}` (declared by `{}`) of this instance, if its frame has it.",
+                kb.frames[*declaring].name
+            );
+            let _ = writeln!(o, "    pub fn {name}(&self) -> Option<{t}> {{\n        match self {{");
+            for (g, frame) in kb.frames.iter().enumerate() {
+                if kb.slot(g, slot).is_some_and(|(d, _)| d == *declaring) {
+                    let _ = writeln!(o, "            Instance::{}(x) => x.{}(),", camel(&frame.name), ident(slot));
+                }
+            }
+            let _ = writeln!(o, "            _ => None,\n        }}\n    }}\n");
+        }
+        let _ = writeln!(o, "}}");
+        self.out.push_str(&o);
+    }
+
     fn frame_type(&self, f: FrameId) -> String {
         camel(&self.kb.frames[f].name)
     }
@@ -179,8 +304,8 @@ impl Emitter<'_> {
     }
 
     /// The Rust type of a slot's value.
-    fn value_type(&self, f: FrameId, slot: &Slot) -> String {
-        let (declaring, _) = self.kb.slot(f, &slot.name).expect("visible");
+    fn value_type(&self, slot: &Slot) -> String {
+        let declaring = self.declaring(slot);
         match &slot.range {
             Range::Enum(_) => self.enum_name(declaring, &slot.name),
             r if r.is_numeric() => "f64".into(),
@@ -201,7 +326,7 @@ impl Emitter<'_> {
         let _ = writeln!(o, "/// An instance of `{}`: the values stated for it.", kb.frames[f].name);
         let _ = writeln!(o, "#[derive(Debug, Clone, Default, PartialEq, ::serde::Serialize, ::serde::Deserialize)]\npub struct {name} {{");
         for (_, s) in slots.iter().filter(|(_, s)| s.params.is_empty()) {
-            let t = self.value_type(f, s);
+            let t = self.value_type(s);
             let t = if s.multivalued { format!("Vec<{t}>") } else { format!("Option<{t}>") };
             let _ = writeln!(o, "    #[serde(default, rename = {:?})]\n    pub {}: {t},", s.name, ident(&s.name));
         }
@@ -211,25 +336,27 @@ impl Emitter<'_> {
                 self.relation(&mut o, f, s)?;
                 continue;
             }
-            let t = self.value_type(f, s);
+            let t = self.value_type(s);
             let field = ident(&s.name);
             if s.multivalued {
                 let _ = writeln!(o, "    /// The values of `{}`.\n    pub fn {field}(&self) -> &[{t}] {{\n        &self.{field}\n    }}\n", s.name);
                 continue;
             }
+            let world = self.uses_world(f, &s.name);
+            let (param, arg) = if world { (", world: &[Instance]", "world") } else { ("", "") };
             let mut read = if self.is_copy(s) { format!("self.{field}") } else { format!("self.{field}.clone()") };
             if s.rule.is_some() {
-                read.push_str(&format!(".or_else(|| self.{}())", ident(&format!("decide_{}", s.name))));
+                read.push_str(&format!(".or_else(|| self.{}({arg}))", ident(&format!("decide_{}", s.name))));
             }
             if let Some(v) = &s.default {
-                read.push_str(&format!(".or(Some({}))", self.value(f, s, v)?));
+                read.push_str(&format!(".or(Some({}))", self.value(s, v)?));
             }
             let _ = writeln!(
                 o,
                 "    /// `{}` as a condition reads it: stored, else decided by its rules, else its default.",
                 s.name
             );
-            let _ = writeln!(o, "    pub fn {field}(&self) -> Option<{t}> {{\n        {read}\n    }}\n");
+            let _ = writeln!(o, "    pub fn {field}(&self{param}) -> Option<{t}> {{\n        {read}\n    }}\n");
             if let Some(rules) = &s.rule {
                 let decide = ident(&format!("decide_{}", s.name));
                 let _ = writeln!(
@@ -237,8 +364,12 @@ impl Emitter<'_> {
                     "    /// What the rules of `{}` decide, whatever is stored (`None` when no rule concludes).",
                     s.name
                 );
-                let _ = writeln!(o, "    pub fn {decide}(&self) -> Option<{t}> {{");
+                let _ = writeln!(
+                    o,
+                    "    #[allow(unused_mut, unused_assignments)]\n    pub fn {decide}(&self{param}) -> Option<{t}> {{"
+                );
                 let mut body = String::new();
+                self.bind_vars(&mut body, &rules.chain, 2);
                 self.chain(&mut body, f, s, &rules.chain, 2, &[])?;
                 o.push_str(&body);
                 let _ = writeln!(o, "        None\n    }}\n");
@@ -248,8 +379,8 @@ impl Emitter<'_> {
                     "    /// `{}` of every instance of a slice; `out` has room for one value each.",
                     s.name
                 );
-                let _ = writeln!(o, "    pub fn {batch}(instances: &[{name}], out: &mut [Option<{t}>]) {{");
-                let _ = writeln!(o, "        for (instance, out) in instances.iter().zip(out.iter_mut()) {{\n            *out = instance.{field}();\n        }}\n    }}\n");
+                let _ = writeln!(o, "    pub fn {batch}(instances: &[{name}]{param}, out: &mut [Option<{t}>]) {{");
+                let _ = writeln!(o, "        for (instance, out) in instances.iter().zip(out.iter_mut()) {{\n            *out = instance.{field}({arg});\n        }}\n    }}\n");
             }
         }
         let _ = writeln!(o, "}}\n");
@@ -259,19 +390,29 @@ impl Emitter<'_> {
 
     /// A relation slot: a method taking its parameters as frames.
     fn relation(&self, o: &mut String, f: FrameId, s: &Slot) -> Result<(), Unsupported> {
-        let t = self.value_type(f, s);
+        let t = self.value_type(s);
         let params: Vec<String> = s.params.iter().map(|(p, _)| format!("{}: Frame", ident(p))).collect();
         let names: Vec<String> = s.params.iter().map(|(p, _)| ident(p)).collect();
         let default = match &s.default {
-            Some(v) => format!("Some({})", self.value(f, s, v)?),
+            Some(v) => format!("Some({})", self.value(s, v)?),
             None => "None".into(),
         };
+        let mut params = params;
+        if self.uses_world(f, &s.name) {
+            params.push("world: &[Instance]".into());
+        }
         let _ = writeln!(o, "    /// The relation `{}`, its parameters given as frames.", s.name);
-        let _ = writeln!(o, "    pub fn {}(&self, {}) -> Option<{t}> {{", ident(&s.name), params.join(", "));
+        let _ = writeln!(
+            o,
+            "    #[allow(unused_mut, unused_assignments)]\n    pub fn {}(&self, {}) -> Option<{t}> {{",
+            ident(&s.name),
+            params.join(", ")
+        );
         match &s.rule {
             Some(rules) => {
                 let _ = writeln!(o, "        (|| {{");
                 let mut body = String::new();
+                self.bind_vars(&mut body, &rules.chain, 3);
                 self.chain(&mut body, f, s, &rules.chain, 3, &names)?;
                 o.push_str(&body);
                 let _ = writeln!(o, "            None\n        }})()\n        .or({default})\n    }}\n");
@@ -283,11 +424,22 @@ impl Emitter<'_> {
         Ok(())
     }
 
+    /// Declares the variables `exists` binds in a rule set, and remembers their frames.
+    fn bind_vars(&self, o: &mut String, chain: &Chain, depth: usize) {
+        let mut vars = Vec::new();
+        exists_vars(chain, &mut vars);
+        let pad = "    ".repeat(depth);
+        for (v, _) in &vars {
+            let _ = writeln!(o, "{pad}let mut var_{v}: Option<&Instance> = None;");
+        }
+        *self.vars.borrow_mut() = vars;
+    }
+
     /// A constant of a slot's range as a Rust expression.
-    fn value(&self, f: FrameId, s: &Slot, v: &Value) -> Result<String, Unsupported> {
+    fn value(&self, s: &Slot, v: &Value) -> Result<String, Unsupported> {
         match (&s.range, v) {
             (Range::Enum(values), Value::Atom(a)) => {
-                let (declaring, _) = self.kb.slot(f, &s.name).expect("visible");
+                let declaring = self.declaring(s);
                 let i = values
                     .iter()
                     .position(|x| x == a)
@@ -327,7 +479,7 @@ impl Emitter<'_> {
             };
             let cond = self.cond(f, &rule.cond, params).map_err(at)?;
             let concl = match &rule.concl {
-                Concl::Value(v) => self.value(f, s, v).map_err(at)?,
+                Concl::Value(v) => self.value(s, v).map_err(at)?,
                 Concl::Var(_) | Concl::Term(..) => {
                     return Err(at(unsupported(format!(
                         "slot `{}`: conclusions with variables (`unbury(P)`) have no Rust form yet",
@@ -354,10 +506,33 @@ impl Emitter<'_> {
                         "conditions on the multivalued slot `{slot}` have no Rust form yet"
                     )));
                 }
-                Ok((format!("self.{}()", ident(slot)), Some(decl)))
+                let arg = if self.uses_world(f, slot) { "world" } else { "" };
+                Ok((format!("self.{}({arg})", ident(slot)), Some(decl)))
+            }
+            Operand::SlotOf(inner, slot) => {
+                let Operand::Var(v) = inner.as_ref() else {
+                    return Err(unsupported(
+                        "slots of slots of other instances (`a of b of P`) have no Rust form yet".into(),
+                    ));
+                };
+                let frame = self.vars.borrow().iter().find(|(w, _)| w == v).map(|(_, f)| *f).ok_or_else(|| {
+                    unsupported("slots of instances other than those `exists` finds have no Rust form yet".into())
+                })?;
+                let (declaring, decl) =
+                    self.kb.slot(frame, slot).ok_or_else(|| unsupported(format!("no slot `{slot}`")))?;
+                if decl.multivalued || self.uses_world(frame, slot) {
+                    return Err(unsupported(format!(
+                        "`{slot}` of another instance is multivalued or decided from other instances: no Rust form yet"
+                    )));
+                }
+                let key = (declaring, slot.clone());
+                if !self.accessors.borrow().contains(&key) {
+                    self.accessors.borrow_mut().push(key);
+                }
+                let accessor = ident(&format!("{}_{}", self.kb.frames[declaring].name, slot));
+                Ok((format!("var_{v}.and_then(|i| i.{accessor}())"), Some(decl)))
             }
             Operand::Const(Value::Number(x)) => Ok((format!("Some({})", number(*x)), None)),
-            Operand::SlotOf(..) => Err(unsupported("slots of other instances (`of`) have no Rust form yet".into())),
             Operand::Var(_) => Err(unsupported("variables bound by `exists` have no Rust form yet".into())),
             Operand::Const(v) => Err(unsupported(format!("the constant `{v}` has no Rust form here"))),
         }
@@ -383,17 +558,26 @@ impl Emitter<'_> {
                     .collect::<Result<Vec<_>, _>>()?;
                 parts.join(" || ")
             }
-            Cond::IsA(var, frame) => {
-                let p = params
-                    .get(*var)
-                    .ok_or_else(|| unsupported("variables bound by `exists` have no Rust form yet".into()))?;
-                format!("{p}.is_a(Frame::{})", self.frame_type(*frame))
+            Cond::IsA(var, frame) => match params.get(*var) {
+                Some(p) => format!("{p}.is_a(Frame::{})", self.frame_type(*frame)),
+                None => format!("var_{var}.is_some_and(|i| i.frame().is_a(Frame::{}))", self.frame_type(*frame)),
+            },
+            Cond::Exists(frame, var, body) => {
+                // The first instance in creation order for which the body holds; the variable
+                // keeps it for the rest of the rule.
+                let body = match body {
+                    Some(b) => self.cond(f, b, params)?,
+                    None => "true".into(),
+                };
+                format!(
+                    "{{ var_{var} = world.iter().find(|x| {{ let var_{var} = Some(*x); x.frame().is_a(Frame::{}) && ({body}) }}); var_{var}.is_some() }}",
+                    self.frame_type(*frame)
+                )
             }
-            Cond::Exists(..) => return Err(unsupported("`exists` has no Rust form yet".into())),
             Cond::InList(o, values) => {
                 let (x, decl) = self.operand(f, o)?;
                 let decl = decl.ok_or_else(|| unsupported("`in` needs a slot".into()))?;
-                let mut items = values.iter().map(|v| self.value(f, decl, v)).collect::<Result<Vec<_>, _>>()?;
+                let mut items = values.iter().map(|v| self.value(decl, v)).collect::<Result<Vec<_>, _>>()?;
                 // `in [a, a]` is `in [a]`: a pattern listed twice would be unreachable.
                 let mut seen = Vec::new();
                 items.retain(|i| {
@@ -424,16 +608,16 @@ impl Emitter<'_> {
     fn compare(&self, f: FrameId, l: &Operand, op: CmpOp, r: &Operand) -> Result<String, Unsupported> {
         let sym = op.symbol();
         // A constant of a slot's range: compare with that slot's enum.
-        if let (Operand::This(_), Operand::Const(v @ Value::Atom(_))) = (l, r) {
+        if let (Operand::This(_) | Operand::SlotOf(..), Operand::Const(v @ Value::Atom(_))) = (l, r) {
             let (x, decl) = self.operand(f, l)?;
             let decl = decl.expect("a slot");
-            let c = self.value(f, decl, v)?;
+            let c = self.value(decl, v)?;
             return Ok(match op {
                 CmpOp::Eq => format!("{x} == Some({c})"),
                 _ => format!("matches!({x}, Some(x) if x {sym} {c})"),
             });
         }
-        if let (Operand::Const(_), Operand::This(_)) = (l, r) {
+        if let (Operand::Const(_), Operand::This(_) | Operand::SlotOf(..)) = (l, r) {
             return self.compare(f, r, op.flipped(), l);
         }
         let (x, dx) = self.operand(f, l)?;

@@ -56,3 +56,22 @@ pub mod roads {
 pub mod goal_order {
     framescript_macros::frames!(file = "../../tests/golden/goal_order.fs");
 }
+
+/// `exists` over the world: a commander is alerted while some person is buried (LANGUAGE.md
+/// 9.1 with a conclusion that names no instance).
+pub mod commanders {
+    framescript_macros::frames! {
+        person ako object with
+            buriedness:
+                range [non_buried, buried]
+        human ako person with
+            health:
+                range [dead, critical, injured, healthy]
+        commander ako object with
+            alarm:
+                range [quiet, alert]
+                if_needed
+                    if true then quiet
+                        except if exists human(P) and buried(P) and health of P != dead then alert
+    }
+}

@@ -2,7 +2,7 @@
 
 use framescript::interp::Interpreter;
 use framescript::kb::Value;
-use rescue_rules_example::{buildings, goal_order, humans, roads};
+use rescue_rules_example::{buildings, commanders, goal_order, humans, roads};
 
 fn interpreter_answer(file: &str, instance: &str, slot: &str, args: &[&str]) -> Option<String> {
     let path = format!("{}/../../tests/golden/{file}", env!("CARGO_MANIFEST_DIR"));
@@ -63,4 +63,19 @@ fn the_goal_order_is_a_function_of_two_frames() {
         let native = order.before(fa, fb).map(|v| v.to_string());
         assert_eq!(native, interpreter_answer("goal_order.fs", "order", "before", &[a, b]), "before({a}, {b})");
     }
+}
+
+#[test]
+fn exists_looks_through_the_world_in_creation_order() {
+    use commanders::{Commander, CommanderAlarm, Human, HumanHealth, Instance, Person, PersonBuriedness};
+    let buried = |health| Instance::Human(Human { buriedness: Some(PersonBuriedness::Buried), health });
+    let centre = Commander::default();
+    assert_eq!(centre.alarm(&[]), Some(CommanderAlarm::Quiet));
+    let world =
+        [Instance::Person(Person { buriedness: Some(PersonBuriedness::NonBuried) }), buried(Some(HumanHealth::Dead))];
+    assert_eq!(centre.alarm(&world), Some(CommanderAlarm::Quiet), "the only buried person is dead");
+    let unknown = [world[0].clone(), buried(None)];
+    assert_eq!(centre.alarm(&unknown), Some(CommanderAlarm::Quiet), "a missing health makes `!= dead` false");
+    let world = [world[0].clone(), world[1].clone(), buried(Some(HumanHealth::Injured))];
+    assert_eq!(centre.alarm(&world), Some(CommanderAlarm::Alert));
 }

@@ -4,9 +4,10 @@ framescript_macros::frames! {
             range [non_buried, buried]
     commander ako object with
         goal:
-            range [idle, explore]
+            range [do_nothing, unbury]
             if_needed
-                if exists person(P) and buried(P) then explore
+                if true then do_nothing
+                    except if exists person(P) and buried(P) then unbury(P)
 }
 
 fn main() {}
