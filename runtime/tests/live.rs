@@ -44,7 +44,8 @@ fn exists_finds_the_first_buried_person_in_creation_order() {
         kb.get("centre_1", "goal").unwrap(),
         Some(Value::Term("unbury".into(), vec![Value::Ref("human_937073426".into())]))
     );
-    assert_eq!(kb.serving("commander", "goal"), Some(Ok(framescript::jit::Tier::Quick)));
+    // Native (the quick build, or the optimised one if it is done already).
+    assert!(matches!(kb.serving("commander", "goal"), Some(Ok(_))), "{:?}", kb.serving("commander", "goal"));
     kb.replace("human_937073426", "buriedness", atom("non_buried")).unwrap();
     assert_eq!(kb.get("centre_1", "goal").unwrap(), Some(atom("explore")));
     kb.create("h9", &["human"], &[("buriedness", atom("buried"))]).unwrap();
