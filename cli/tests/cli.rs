@@ -327,10 +327,20 @@ fn emit_rust_writes_the_code_of_frames() {
     ] {
         assert!(code.contains(item), "{item}");
     }
-    let o = fsc(&["emit-rust", "tests/golden/rescue_goals.fs"]);
+    let dir = scratch("emit-rust");
+    let file = dir.join("friends.fs");
+    std::fs::write(
+        &file,
+        "person ako object with\n    friend:\n        range person\n    buriedness:\n        range [non_buried, buried]\n    goal:\n        range [none, unbury]\n        if_needed\n            if buriedness of this friend == buried then unbury\n",
+    )
+    .unwrap();
+    let o = fsc(&["emit-rust", file.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1));
-    assert_eq!(
-        String::from_utf8_lossy(&o.stderr),
-        "error: `tests/golden/rescue_goals.fs` has no Rust form yet: slot `goal`: conclusions with variables (`unbury(P)`) have no Rust form yet\n"
+    assert!(
+        String::from_utf8_lossy(&o.stderr).ends_with(
+            "has no Rust form yet: `of` through a slot that refers to another instance (`health of this friend`) has no Rust form yet\n"
+        ),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
     );
 }

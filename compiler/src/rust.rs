@@ -4,7 +4,8 @@
 //! condition does (stored, else decided by its rules, else its default), each rule-decided
 //! slot a decision function and a batch function over slices, and each relation slot a method
 //! taking its parameters as frames. Rule sets that use `exists` take the world, a slice of the
-//! `Instance` enum in creation order. Decisions allocate nothing. Used by the `frames!` macro
+//! `Instance` enum in creation order, and a conclusion naming what `exists` found (`unbury(P)`)
+//! is a `Decided` value borrowing it. Decisions allocate nothing. Used by the `frames!` macro
 //! and by `fsc emit-rust`.
 
 use crate::kb::{Chain, Concl, Cond, FrameId, KnowledgeBase, Operand, Range, Slot, Value};
@@ -255,7 +256,26 @@ impl Emitter<'_> {
             let _ = writeln!(o, "            Frame::{} => matches!(other, {}),", camel(&f.name), ancestors.join(" | "));
         }
         let _ = writeln!(o, "        }}\n    }}\n}}\n");
+        let _ = writeln!(o, "/// A decided value with the instances its conclusion names: `unbury(P)` is `unbury` with\n/// the instance P that `exists` found.\n#[derive(Debug, Clone, Copy, PartialEq)]\npub struct Decided<'w, T, const N: usize> {{\n    pub value: T,\n    pub args: [Option<&'w Instance>; N],\n}}\n");
         self.out.push_str(&o);
+    }
+
+    /// The most arguments a conclusion of the slot's rules has (0: no conclusion terms).
+    fn term_arity(&self, s: &Slot) -> usize {
+        fn chain(c: &Chain) -> usize {
+            c.rules
+                .iter()
+                .map(|r| {
+                    let own = match &r.concl {
+                        Concl::Term(_, args) => args.len().max(1),
+                        _ => 0,
+                    };
+                    own.max(r.except.as_ref().map_or(0, chain))
+                })
+                .max()
+                .unwrap_or(0)
+        }
+        s.rule.as_ref().map_or(0, |r| chain(&r.chain))
     }
 
     fn enumeration(&mut self, f: FrameId, slot: &Slot, values: &[String]) {
@@ -343,20 +363,34 @@ impl Emitter<'_> {
                 continue;
             }
             let world = self.uses_world(f, &s.name);
-            let (param, arg) = if world { (", world: &[Instance]", "world") } else { ("", "") };
+            let (param, arg) = if world { (", world: &'w [Instance]", "world") } else { ("", "") };
+            let arity = self.term_arity(s);
+            // A slot whose conclusions name instances gives them with its value.
+            let (t, wrap) = if arity > 0 {
+                (format!("Decided<'w, {t}, {arity}>"), format!("|value| Decided {{ value, args: [None; {arity}] }}"))
+            } else {
+                (t, String::new())
+            };
+            let generics = if world { "<'w>" } else { "" };
             let mut read = if self.is_copy(s) { format!("self.{field}") } else { format!("self.{field}.clone()") };
+            if arity > 0 {
+                read.push_str(&format!(".map({wrap})"));
+            }
             if s.rule.is_some() {
                 read.push_str(&format!(".or_else(|| self.{}({arg}))", ident(&format!("decide_{}", s.name))));
             }
             if let Some(v) = &s.default {
-                read.push_str(&format!(".or(Some({}))", self.value(s, v)?));
+                let v = self.value(s, v)?;
+                let v = if arity > 0 { format!("Decided {{ value: {v}, args: [None; {arity}] }}") } else { v };
+                read.push_str(&format!(".or(Some({v}))"));
             }
             let _ = writeln!(
                 o,
                 "    /// `{}` as a condition reads it: stored, else decided by its rules, else its default.",
                 s.name
             );
-            let _ = writeln!(o, "    pub fn {field}(&self{param}) -> Option<{t}> {{\n        {read}\n    }}\n");
+            let _ =
+                writeln!(o, "    pub fn {field}{generics}(&self{param}) -> Option<{t}> {{\n        {read}\n    }}\n");
             if let Some(rules) = &s.rule {
                 let decide = ident(&format!("decide_{}", s.name));
                 let _ = writeln!(
@@ -366,7 +400,7 @@ impl Emitter<'_> {
                 );
                 let _ = writeln!(
                     o,
-                    "    #[allow(unused_mut, unused_assignments)]\n    pub fn {decide}(&self{param}) -> Option<{t}> {{"
+                    "    #[allow(unused_mut, unused_assignments)]\n    pub fn {decide}{generics}(&self{param}) -> Option<{t}> {{"
                 );
                 let mut body = String::new();
                 self.bind_vars(&mut body, &rules.chain, 2);
@@ -379,7 +413,10 @@ impl Emitter<'_> {
                     "    /// `{}` of every instance of a slice; `out` has room for one value each.",
                     s.name
                 );
-                let _ = writeln!(o, "    pub fn {batch}(instances: &[{name}]{param}, out: &mut [Option<{t}>]) {{");
+                let _ = writeln!(
+                    o,
+                    "    pub fn {batch}{generics}(instances: &[{name}]{param}, out: &mut [Option<{t}>]) {{"
+                );
                 let _ = writeln!(o, "        for (instance, out) in instances.iter().zip(out.iter_mut()) {{\n            *out = instance.{field}({arg});\n        }}\n    }}\n");
             }
         }
@@ -478,11 +515,36 @@ impl Emitter<'_> {
                 Unsupported(e.0, e.1.or(span))
             };
             let cond = self.cond(f, &rule.cond, params).map_err(at)?;
+            let arity = self.term_arity(s);
+            let none = |n: usize| vec!["None"; n].join(", ");
             let concl = match &rule.concl {
-                Concl::Value(v) => self.value(s, v).map_err(at)?,
-                Concl::Var(_) | Concl::Term(..) => {
+                Concl::Value(v) if arity == 0 => self.value(s, v).map_err(at)?,
+                Concl::Value(v) => {
+                    format!("Decided {{ value: {}, args: [{}] }}", self.value(s, v).map_err(at)?, none(arity))
+                }
+                Concl::Term(functor, args) => {
+                    let value = self.value(s, &Value::Atom(functor.clone())).map_err(at)?;
+                    let mut named = Vec::new();
+                    for a in args {
+                        match a {
+                            Concl::Var(v) if !params.is_empty() && *v < params.len() => {
+                                return Err(at(unsupported("a relation's parameter as a conclusion has no Rust form yet".into())))
+                            }
+                            Concl::Var(v) => named.push(format!("var_{v}")),
+                            _ => {
+                                return Err(at(unsupported(format!(
+                                    "slot `{}`: a conclusion term's arguments must be variables bound by `exists` in the Rust form",
+                                    s.name
+                                ))))
+                            }
+                        }
+                    }
+                    named.extend(std::iter::repeat_n("None".to_string(), arity - named.len()));
+                    format!("Decided {{ value: {value}, args: [{}] }}", named.join(", "))
+                }
+                Concl::Var(_) => {
                     return Err(at(unsupported(format!(
-                        "slot `{}`: conclusions with variables (`unbury(P)`) have no Rust form yet",
+                        "slot `{}`: a bare variable as a conclusion has no Rust form yet",
                         s.name
                     ))))
                 }
@@ -507,12 +569,13 @@ impl Emitter<'_> {
                     )));
                 }
                 let arg = if self.uses_world(f, slot) { "world" } else { "" };
-                Ok((format!("self.{}({arg})", ident(slot)), Some(decl)))
+                let value = if self.term_arity(decl) > 0 { ".map(|d| d.value)" } else { "" };
+                Ok((format!("self.{}({arg}){value}", ident(slot)), Some(decl)))
             }
             Operand::SlotOf(inner, slot) => {
                 let Operand::Var(v) = inner.as_ref() else {
                     return Err(unsupported(
-                        "slots of slots of other instances (`a of b of P`) have no Rust form yet".into(),
+                        "`of` through a slot that refers to another instance (`health of this friend`) has no Rust form yet".into(),
                     ));
                 };
                 let frame = self.vars.borrow().iter().find(|(w, _)| w == v).map(|(_, f)| *f).ok_or_else(|| {

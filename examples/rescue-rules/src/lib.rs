@@ -75,3 +75,9 @@ pub mod commanders {
                         except if exists human(P) and buried(P) and health of P != dead then alert
     }
 }
+
+/// LANGUAGE.md 9.1 and 9.2 as the golden file has them: the commander's goal names the buried
+/// person that `exists` found.
+pub mod rescue_goals {
+    framescript_macros::frames!(file = "../../tests/golden/rescue_goals.fs");
+}

@@ -2,7 +2,7 @@
 
 use framescript::interp::Interpreter;
 use framescript::kb::Value;
-use rescue_rules_example::{buildings, commanders, goal_order, humans, roads};
+use rescue_rules_example::{buildings, commanders, goal_order, humans, rescue_goals, roads};
 
 fn interpreter_answer(file: &str, instance: &str, slot: &str, args: &[&str]) -> Option<String> {
     let path = format!("{}/../../tests/golden/{file}", env!("CARGO_MANIFEST_DIR"));
@@ -78,4 +78,19 @@ fn exists_looks_through_the_world_in_creation_order() {
     assert_eq!(centre.alarm(&unknown), Some(CommanderAlarm::Quiet), "a missing health makes `!= dead` false");
     let world = [world[0].clone(), world[1].clone(), buried(Some(HumanHealth::Injured))];
     assert_eq!(centre.alarm(&world), Some(CommanderAlarm::Alert));
+}
+
+#[test]
+fn a_conclusion_names_the_instance_exists_found() {
+    use rescue_goals::{Commander, CommanderGoal, Decided, Human, Instance, PersonBuriedness};
+    let human = |b| Instance::Human(Human { buriedness: Some(b), ..Human::default() });
+    let centre = Commander::default();
+    let world = [human(PersonBuriedness::NonBuried), human(PersonBuriedness::Buried), human(PersonBuriedness::Buried)];
+    assert_eq!(centre.goal(&world), Some(Decided { value: CommanderGoal::Unbury, args: [Some(&world[1])] }));
+    let nobody = [human(PersonBuriedness::NonBuried)];
+    assert_eq!(centre.goal(&nobody), Some(Decided { value: CommanderGoal::Explore, args: [None] }));
+    assert_eq!(
+        interpreter_answer("rescue_goals.fs", "centre_1", "goal", &[]).as_deref(),
+        Some("unbury(human_937073426)")
+    );
 }
