@@ -372,7 +372,11 @@ impl Emitter<'_> {
                 (t, String::new())
             };
             let generics = if world { "<'w>" } else { "" };
-            let mut read = if self.is_copy(s) { format!("self.{field}") } else { format!("self.{field}.clone()") };
+            // Values that are not `Copy` (names, strings) are read as borrowed `&str`, so that
+            // no decision allocates.
+            let copy = self.is_copy(s);
+            let t = if copy { t } else { "&str".to_string() };
+            let mut read = if copy { format!("self.{field}") } else { format!("self.{field}.as_deref()") };
             if arity > 0 {
                 read.push_str(&format!(".map({wrap})"));
             }
@@ -413,9 +417,14 @@ impl Emitter<'_> {
                     "    /// `{}` of every instance of a slice; `out` has room for one value each.",
                     s.name
                 );
+                let (batch_generics, items, out_t) = match (copy, world) {
+                    (true, _) => (generics.to_string(), format!("&[{name}]"), t.clone()),
+                    (false, false) => ("<'a>".to_string(), format!("&'a [{name}]"), "&'a str".to_string()),
+                    (false, true) => ("<'a, 'w>".to_string(), format!("&'a [{name}]"), "&'a str".to_string()),
+                };
                 let _ = writeln!(
                     o,
-                    "    pub fn {batch}{generics}(instances: &[{name}]{param}, out: &mut [Option<{t}>]) {{"
+                    "    pub fn {batch}{batch_generics}(instances: {items}{param}, out: &mut [Option<{out_t}>]) {{"
                 );
                 let _ = writeln!(o, "        for (instance, out) in instances.iter().zip(out.iter_mut()) {{\n            *out = instance.{field}({arg});\n        }}\n    }}\n");
             }
@@ -494,7 +503,7 @@ impl Emitter<'_> {
                 Ok(format!("{}::{variant}", self.enum_name(declaring, &s.name)))
             }
             (_, Value::Number(x)) => Ok(number(*x)),
-            (_, Value::Atom(a) | Value::Ref(a) | Value::Str(a)) => Ok(format!("String::from({a:?})")),
+            (_, Value::Atom(a) | Value::Ref(a) | Value::Str(a)) => Ok(format!("{a:?}")),
             (_, other) => Err(unsupported(format!("the value `{other}` has no Rust form yet"))),
         }
     }
@@ -671,7 +680,11 @@ impl Emitter<'_> {
     fn compare(&self, f: FrameId, l: &Operand, op: CmpOp, r: &Operand) -> Result<String, Unsupported> {
         let sym = op.symbol();
         // A constant of a slot's range: compare with that slot's enum.
-        if let (Operand::This(_) | Operand::SlotOf(..), Operand::Const(v @ Value::Atom(_))) = (l, r) {
+        if let (
+            Operand::This(_) | Operand::SlotOf(..),
+            Operand::Const(v @ (Value::Atom(_) | Value::Ref(_) | Value::Str(_))),
+        ) = (l, r)
+        {
             let (x, decl) = self.operand(f, l)?;
             let decl = decl.expect("a slot");
             let c = self.value(decl, v)?;

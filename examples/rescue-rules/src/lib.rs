@@ -81,3 +81,22 @@ pub mod commanders {
 pub mod rescue_goals {
     framescript_macros::frames!(file = "../../tests/golden/rescue_goals.fs");
 }
+
+/// Slots that hold names (a reference to an instance, untyped text) are read as `&str`, so
+/// that deciding allocates nothing.
+pub mod dispatch {
+    framescript_macros::frames! {
+        building ako object;
+        brigade ako object with
+            target:
+                range building
+            call_sign:
+                default "engine"
+            goal:
+                range [wait, douse]
+                if_needed
+                    if this target == station_b then douse
+                    else wait
+        frame(station_b, [building], []);
+    }
+}

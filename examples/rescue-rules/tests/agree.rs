@@ -94,3 +94,16 @@ fn a_conclusion_names_the_instance_exists_found() {
         Some("unbury(human_937073426)")
     );
 }
+
+#[test]
+fn names_are_read_as_borrowed_text() {
+    use rescue_rules_example::dispatch::{Brigade, BrigadeGoal};
+    let b = Brigade { target: Some("station_b".into()), ..Brigade::default() };
+    assert_eq!(b.target(), Some("station_b"));
+    assert_eq!(b.call_sign(), Some("engine"));
+    assert_eq!(b.goal(), Some(BrigadeGoal::Douse));
+    let all = [b, Brigade::default()];
+    let mut out = [None; 2];
+    Brigade::goal_batch(&all, &mut out);
+    assert_eq!(out, [Some(BrigadeGoal::Douse), Some(BrigadeGoal::Wait)]);
+}
