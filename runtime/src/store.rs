@@ -1,8 +1,8 @@
 //! Saving and loading without losing an accepted update (LANGUAGE.md 6, and the journal).
 //!
 //! A knowledge base lives in `KB.fs` (canonical text) beside `KB.fs.journal`. Every accepted
-//! update is appended to the journal as one JSON line and synced before it counts as
-//! accepted; loading reads the text and replays the journal. A save writes a temporary file,
+//! update is appended to the journal as one JSON line, behind the line's CRC-32, and synced
+//! before it counts as accepted; a damaged line is an error, never half an edit; loading reads the text and replays the journal. A save writes a temporary file,
 //! syncs it and renames it over `KB.fs` (atomic on POSIX file systems), then starts a fresh
 //! journal the same way. The journal's first line holds the length and CRC-32 of the text it
 //! extends, so a journal left over by a crash between those two renames (its edits are already
@@ -88,8 +88,19 @@ impl Store {
         match fs::read_to_string(&journal) {
             Ok(log) => {
                 let mut lines = log.split_inclusive('\n').enumerate();
+                let damaged = |line: usize| StoreError::Journal {
+                    path: journal.clone(),
+                    line,
+                    message: "the line is damaged (its checksum does not match); the journal was not replayed".into(),
+                };
                 let header = lines.next().filter(|(_, l)| l.ends_with('\n'));
-                let base = header.and_then(|(_, l)| serde_json::from_str::<Base>(l.trim()).ok());
+                let base = match header {
+                    Some((_, l)) => {
+                        let json = unseal(l).ok_or_else(|| damaged(1))?;
+                        Some(serde_json::from_str::<Base>(json).map_err(|_| damaged(1))?)
+                    }
+                    None => None,
+                };
                 if base == Some(Base::of(&text)) {
                     let mut whole = header.map_or(0, |(_, l)| l.len());
                     for (i, line) in lines {
@@ -98,7 +109,8 @@ impl Store {
                         }
                         whole += line.len();
                         let bad = |message: String| StoreError::Journal { path: journal.clone(), line: i + 1, message };
-                        let edit: Edit = serde_json::from_str(line).map_err(|e| bad(e.to_string()))?;
+                        let json = unseal(line).ok_or_else(|| damaged(i + 1))?;
+                        let edit: Edit = serde_json::from_str(json).map_err(|e| bad(e.to_string()))?;
                         knowledge = knowledge.apply(&edit).map_err(|e| bad(e.to_string()))?;
                         pending += 1;
                     }
@@ -143,8 +155,7 @@ impl Store {
             self.open = Some(file);
         }
         let file = self.open.as_mut().expect("opened above");
-        let mut line = serde_json::to_string(edit).expect("an edit always serialises");
-        line.push('\n');
+        let line = seal(&serde_json::to_string(edit).expect("an edit always serialises"));
         file.write_all(line.as_bytes()).map_err(io_error(&self.journal))?;
         file.sync_data().map_err(io_error(&self.journal))?;
         self.valid = self.valid.map(|v| v + line.len() as u64);
@@ -163,12 +174,22 @@ impl Store {
     }
 
     fn write_fresh_journal(&mut self, text: &str) -> Result<(), StoreError> {
-        let mut header = serde_json::to_string(&Base::of(text)).expect("serialises");
-        header.push('\n');
+        let header = seal(&serde_json::to_string(&Base::of(text)).expect("serialises"));
         write_atomically(&self.journal, header.as_bytes())?;
         self.valid = Some(header.len() as u64);
         Ok(())
     }
+}
+
+/// A journal line: the CRC-32 of its JSON in hex, a space, the JSON, a newline.
+fn seal(json: &str) -> String {
+    format!("{:08x} {json}\n", crc32fast::hash(json.as_bytes()))
+}
+
+/// The JSON of a whole journal line whose checksum matches.
+fn unseal(line: &str) -> Option<&str> {
+    let (crc, json) = line.strip_suffix('\n')?.split_once(' ')?;
+    (u32::from_str_radix(crc, 16).ok()? == crc32fast::hash(json.as_bytes())).then_some(json)
 }
 
 /// Writes `bytes` to a temporary file beside `path`, syncs it, renames it over `path` and syncs
