@@ -11,6 +11,71 @@ use std::fmt::Write;
 
 const KNOWLEDGE_BASES: usize = 40;
 
+/// Knowledge bases whose rules look through the world: `exists` over another frame, its slots
+/// read with `c1(X)` and `o1 of X`, and conclusions naming the instance found.
+fn exists_corpus(corpus: &mut String) {
+    let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = move |n: u64| {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        rng % n
+    };
+    let mut table = Vec::new();
+    for i in 0..EXISTS_KNOWLEDGE_BASES {
+        let mut rules = String::new();
+        let mut terms = false;
+        for r in 0..1 + next(3) {
+            let mut parts = vec![format!("c{}(X)", next(3))];
+            if next(2) == 0 {
+                parts.push(format!("o1 of X {} {}", [">", "<=", "==", "!="][next(4) as usize], next(5)));
+            }
+            if next(3) == 0 {
+                parts.push(format!("this e0 {} a{}", ["==", "!="][next(2) as usize], next(3)));
+            }
+            let cond = format!("exists other(X) and {}", parts.join(" and "));
+            let term = next(2) == 0;
+            terms |= term;
+            let concl = if term { format!("g{}(X)", 1 + next(2)) } else { format!("g{}", next(3)) };
+            if r > 0 {
+                rules.push_str("                else\n");
+            }
+            let _ = writeln!(rules, "                if {cond} then {concl}");
+            if next(3) == 0 {
+                let _ = writeln!(
+                    rules,
+                    "                    except\n                    if this e0 == a{} then g0",
+                    next(3)
+                );
+            }
+        }
+        let text = format!(
+            "other ako object with\n    o0:\n        range [c0, c1, c2]\n    o1:\n        range number\nthing ako object with\n    e0:\n        range [a0, a1, a2]\n    goal:\n        range [g0, g1, g2]\n        if_needed\n            if true then g0\n                except\n{rules}"
+        );
+        let (_, checked) = framescript::check::check_source(&text);
+        assert!(!checked.has_errors(), "the exists generator made a knowledge base with errors:\n{text}");
+        let code = framescript::rust::emit(&checked.kb).unwrap_or_else(|e| panic!("no Rust form: {e}\n{text}"));
+        // A slot whose conclusions name instances answers with them.
+        let answer = if terms {
+            "let d = t.goal(&world)?;\n        Some(match d.args.iter().flatten().next() {\n            Some(found) => format!(\"{}(o_{})\", d.value, world.iter().position(|w| std::ptr::eq(w, *found)).unwrap()),\n            None => d.value.to_string(),\n        })"
+        } else {
+            "t.goal(&world).map(|g| g.to_string())"
+        };
+        let _ = write!(
+            corpus,
+            "#[allow(clippy::all, unused_parens, unreachable_code)]\npub mod exists{i} {{\n{code}\n    pub const TEXT: &str = {text:?};\n\n    /// The goal of a `thing` in a world of `other`s; an instance found is named `o_K`, K its place.\n    pub fn goal(e0: Option<&str>, others: &[(Option<&str>, Option<f64>)]) -> Option<String> {{\n        let world: Vec<Instance> = others\n            .iter()\n            .map(|(o0, o1)| Instance::Other(Other {{ o0: o0.map(|v| v.parse().unwrap()), o1: *o1 }}))\n            .collect();\n        let t = Thing {{ e0: e0.map(|v| v.parse().unwrap()), ..Thing::default() }};\n        {answer}\n    }}\n}}\n\n"
+        );
+        table.push(format!("(exists{i}::TEXT, exists{i}::goal)"));
+    }
+    let _ = writeln!(
+        corpus,
+        "pub type ExistsGoal = fn(Option<&str>, &[(Option<&str>, Option<f64>)]) -> Option<String>;\n\npub const EXISTS: &[(&str, ExistsGoal)] = &[{}];",
+        table.join(", ")
+    );
+}
+
+const EXISTS_KNOWLEDGE_BASES: usize = 20;
+
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed=../compiler/tests/common/random_kb.rs");
@@ -45,6 +110,7 @@ fn main() {
         "pub type Goal = fn(&[(&str, &str)]) -> Option<String>;\n\npub const ALL: &[(&str, Goal)] = &[{}];",
         table.join(", ")
     );
+    exists_corpus(&mut corpus);
     let out = std::path::Path::new(&std::env::var("OUT_DIR").expect("cargo sets OUT_DIR")).join("corpus.rs");
     std::fs::write(out, corpus).expect("the corpus is written");
 }

@@ -60,3 +60,56 @@ fn generated_rust_agrees_with_the_interpreter() {
     }
     assert_eq!(pairs, corpus::ALL.len() * 500);
 }
+
+#[test]
+fn generated_rust_looks_through_the_world_as_the_interpreter_does() {
+    let mut state = 0x1234_5678_9abc_def1u64;
+    let mut next = move |n: u64| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state % n
+    };
+    let mut pairs = 0;
+    for (text, goal) in corpus::EXISTS {
+        for _ in 0..40 {
+            let e0 = (next(4) < 3).then(|| ["a0", "a1", "a2"][next(3) as usize]);
+            let others: Vec<(Option<&str>, Option<f64>)> = (0..next(5))
+                .map(|_| {
+                    let o0 = (next(4) < 3).then(|| ["c0", "c1", "c2"][next(3) as usize]);
+                    let o1 = (next(4) < 3).then(|| next(6) as f64);
+                    (o0, o1)
+                })
+                .collect();
+            // The same world as instance frames for the interpreter.
+            let mut program = text.to_string();
+            for (k, (o0, o1)) in others.iter().enumerate() {
+                let mut values = Vec::new();
+                if let Some(v) = o0 {
+                    values.push(format!("o0: {v}"));
+                }
+                if let Some(v) = o1 {
+                    values.push(format!("o1: {v}"));
+                }
+                program.push_str(&format!("frame(o_{k}, [other], [{}]);\n", values.join(", ")));
+            }
+            let (_, checked) = framescript::check::check_source(&program);
+            assert!(!checked.has_errors(), "{program}");
+            let kb = &checked.kb;
+            let mut values = Vec::new();
+            if let Some(v) = e0 {
+                values.push(("e0".to_string(), Value::Atom(v.to_string())));
+            }
+            let this = Instance {
+                name: "t".into(),
+                frames: vec![kb.frame("thing").unwrap()],
+                values,
+                span: Default::default(),
+            };
+            let expected = Interpreter::new(kb).query(&this, "goal", &[]).unwrap().value.map(|v| v.to_string());
+            assert_eq!(goal(e0, &others), expected, "e0 {e0:?}, world {others:?}\n{program}");
+            pairs += 1;
+        }
+    }
+    assert_eq!(pairs, corpus::EXISTS.len() * 40);
+}
