@@ -14,13 +14,8 @@ const KNOWLEDGE_BASES: usize = 40;
 /// Knowledge bases whose rules look through the world: `exists` over another frame, its slots
 /// read with `c1(X)` and `o1 of X`, and conclusions naming the instance found.
 fn exists_corpus(corpus: &mut String) {
-    let mut rng = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = move |n: u64| {
-        rng ^= rng << 13;
-        rng ^= rng >> 7;
-        rng ^= rng << 17;
-        rng % n
-    };
+    let mut rng = framescript::bench::Rng::new(0x9e37_79b9_7f4a_7c15);
+    let mut next = move |n: u64| rng.below(n);
     let mut table = Vec::new();
     for i in 0..EXISTS_KNOWLEDGE_BASES {
         let mut rules = String::new();

@@ -27,6 +27,20 @@ fn unsupported(message: String) -> Unsupported {
     Unsupported(message, None)
 }
 
+/// The enum variant of each value of a range: its CamelCase name, with `_` appended while
+/// that name is taken (`a_b` and `aB` are both `AB`).
+fn variants(values: &[String]) -> Vec<String> {
+    let mut seen: Vec<String> = Vec::new();
+    for v in values {
+        let mut c = camel(v);
+        while seen.contains(&c) {
+            c.push('_');
+        }
+        seen.push(c);
+    }
+    seen
+}
+
 /// `non_buried` → `NonBuried`, `rescueGoal` → `RescueGoal`.
 pub fn camel(name: &str) -> String {
     let mut out = String::new();
@@ -280,20 +294,7 @@ impl Emitter<'_> {
 
     fn enumeration(&mut self, f: FrameId, slot: &Slot, values: &[String]) {
         let name = self.enum_name(f, &slot.name);
-        let variants: Vec<String> = {
-            let mut seen: Vec<String> = Vec::new();
-            values
-                .iter()
-                .map(|v| {
-                    let mut c = camel(v);
-                    while seen.contains(&c) {
-                        c.push('_');
-                    }
-                    seen.push(c.clone());
-                    c
-                })
-                .collect()
-        };
+        let variants = variants(values);
         let mut o = String::new();
         let _ = writeln!(
             o,
@@ -490,16 +491,7 @@ impl Emitter<'_> {
                     .iter()
                     .position(|x| x == a)
                     .ok_or_else(|| unsupported(format!("`{a}` outside the range")))?;
-                let mut seen: Vec<String> = Vec::new();
-                let mut variant = String::new();
-                for x in values.iter().take(i + 1) {
-                    let mut c = camel(x);
-                    while seen.contains(&c) {
-                        c.push('_');
-                    }
-                    seen.push(c.clone());
-                    variant = c;
-                }
+                let variant = &variants(values)[i];
                 Ok(format!("{}::{variant}", self.enum_name(declaring, &s.name)))
             }
             (_, Value::Number(x)) => Ok(number(*x)),

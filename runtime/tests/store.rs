@@ -48,17 +48,6 @@ fn child_process_for_the_kill_test() {
     }
 }
 
-struct Rng(u64);
-
-impl Rng {
-    fn below(&mut self, n: u64) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0 % n
-    }
-}
-
 fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("framescript-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -75,7 +64,7 @@ fn a_killed_saving_process_never_loses_an_accepted_update() {
     let dir = temp_dir("kill");
     let path = dir.join("kb.fs");
     Store::create(&path, &Knowledge::parse("base", &base()).unwrap()).unwrap();
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut rng = framescript::bench::Rng::new(0x9e37_79b9_7f4a_7c15);
     let mut acknowledged = 0;
     for round in 0..40 {
         let mut child = Command::new(std::env::current_exe().unwrap())

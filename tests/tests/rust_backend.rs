@@ -15,13 +15,8 @@ const ENUMS: &[(&str, &[&str])] =
 
 #[test]
 fn generated_rust_agrees_with_the_interpreter() {
-    let mut state = 0x2545_f491_4f6c_dd1du64;
-    let mut next = move |n: u64| {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        state % n
-    };
+    let mut rng = framescript::bench::Rng::new(0x2545_f491_4f6c_dd1d);
+    let mut next = move |n: u64| rng.below(n);
     let mut pairs = 0;
     for (text, goal) in corpus::ALL {
         let (_, checked) = framescript::check::check_source(text);
@@ -63,13 +58,8 @@ fn generated_rust_agrees_with_the_interpreter() {
 
 #[test]
 fn generated_rust_looks_through_the_world_as_the_interpreter_does() {
-    let mut state = 0x1234_5678_9abc_def1u64;
-    let mut next = move |n: u64| {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        state % n
-    };
+    let mut rng = framescript::bench::Rng::new(0x1234_5678_9abc_def1);
+    let mut next = move |n: u64| rng.below(n);
     let mut pairs = 0;
     for (text, goal) in corpus::EXISTS {
         for _ in 0..40 {
