@@ -328,18 +328,17 @@ fn emit_rust_writes_the_code_of_frames() {
         assert!(code.contains(item), "{item}");
     }
     let dir = scratch("emit-rust");
-    let file = dir.join("friends.fs");
+    let file = dir.join("injuries.fs");
     std::fs::write(
         &file,
-        "person ako object with\n    friend:\n        range person\n    buriedness:\n        range [non_buried, buried]\n    goal:\n        range [none, unbury]\n        if_needed\n            if buriedness of this friend == buried then unbury\n",
+        "person ako object with\n    injuries:\n        range [burn, fracture]\n        multivalued true\n    goal:\n        range [none, treat]\n        if_needed\n            if this injuries == burn then treat\n",
     )
     .unwrap();
     let o = fsc(&["emit-rust", file.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
-        String::from_utf8_lossy(&o.stderr).ends_with(
-            "has no Rust form yet: `of` through a slot that refers to another instance (`health of this friend`) has no Rust form yet\n"
-        ),
+        String::from_utf8_lossy(&o.stderr)
+            .ends_with("has no Rust form yet: conditions on the multivalued slot `injuries` have no Rust form yet\n"),
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );

@@ -203,7 +203,7 @@ pub fn lower(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Decision,
         terms: Vec::new(),
         witnesses: Vec::new(),
     };
-    let chain = lowering.chain(&rules.chain, &code_of)?;
+    let chain = simplify(lowering.chain(&rules.chain, &code_of)?);
     if lowering.outputs.len() + lowering.terms.len() > MAX_CODES {
         return Err(Unsupported("too many distinct conclusions".into()));
     }
@@ -219,6 +219,80 @@ pub fn lower(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Decision,
         rules: rules.rules.clone(),
         tests: lowering.tests,
     })
+}
+
+/// An equivalent chain that is cheaper to decide. Neighbouring rules without exceptions that
+/// conclude the same are one rule whose condition is either's (the first of them that holds
+/// answers, and both answer the same); and the tests of one enumerated input that an `or`
+/// joins are one set-membership test. Trained rule bases have both shapes often: each case a
+/// trainer adds for the same goal is a new rule beside the last (LANGUAGE.md 9.3's three
+/// `douse` rules are `fieryness in [heating, burning, inferno]`).
+pub fn simplify(chain: Chain) -> Chain {
+    let mut rules: Vec<Rule> = Vec::with_capacity(chain.rules.len());
+    for rule in chain.rules {
+        let rule = Rule { cond: simplify_expr(rule.cond), except: rule.except.map(simplify), ..rule };
+        match rules.last_mut() {
+            Some(last) if last.except.is_none() && rule.except.is_none() && last.concl == rule.concl => {
+                let first = std::mem::replace(&mut last.cond, Expr::False);
+                last.cond = simplify_expr(Expr::Or(vec![first, rule.cond]));
+            }
+            _ => rules.push(rule),
+        }
+    }
+    Chain { rules }
+}
+
+fn simplify_expr(e: Expr) -> Expr {
+    match e {
+        Expr::Not(inner) => Expr::Not(Box::new(simplify_expr(*inner))),
+        Expr::And(es) => Expr::And(es.into_iter().map(simplify_expr).collect()),
+        Expr::Or(es) => {
+            let mut out: Vec<Expr> = Vec::with_capacity(es.len());
+            let mut flat: Vec<Expr> = Vec::new();
+            for e in es.into_iter().map(simplify_expr) {
+                match e {
+                    Expr::Or(inner) => flat.extend(inner),
+                    other => flat.push(other),
+                }
+            }
+            for e in flat {
+                let codes = match &e {
+                    Expr::Test(Test::Code { input, negated: false, code }) => Some((*input, vec![*code])),
+                    Expr::Test(Test::CodeIn { input, codes }) => Some((*input, codes.clone())),
+                    _ => None,
+                };
+                // Joins the set of an earlier test of the same input, where there is one.
+                let earlier = codes.as_ref().and_then(|(input, _)| {
+                    out.iter_mut().find_map(|o| match o {
+                        Expr::Test(Test::CodeIn { input: i, codes }) if i == input => Some(codes),
+                        _ => None,
+                    })
+                });
+                match (codes, earlier) {
+                    (Some((_, more)), Some(set)) => {
+                        set.extend(more);
+                        set.sort_unstable();
+                        set.dedup();
+                    }
+                    (Some((input, codes)), None) => out.push(Expr::Test(Test::CodeIn { input, codes })),
+                    (None, _) => out.push(e),
+                }
+            }
+            // A set of one code is the plain test again.
+            for o in &mut out {
+                if let Expr::Test(Test::CodeIn { input, codes }) = o {
+                    if let [code] = codes[..] {
+                        *o = Expr::Test(Test::Code { input: *input, negated: false, code });
+                    }
+                }
+            }
+            match out.len() {
+                1 => out.pop().expect("one"),
+                _ => Expr::Or(out),
+            }
+        }
+        other => other,
+    }
 }
 
 /// The test of an `exists` as a decision over the other frame's table: `var`'s slots become
@@ -480,5 +554,41 @@ impl Lowering<'_> {
             (Operand::Const(a), Operand::Const(b)) => Ok(if a.compare(op, b) { Expr::True } else { Expr::False }),
             _ => Err(Unsupported("a slot of another instance".into())),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn neighbouring_rules_with_one_conclusion_become_one_membership_test() {
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/golden/buildings.fs"))
+            .expect("the golden file");
+        let (_, checked) = crate::check::check_source(&text);
+        let kb = &checked.kb;
+        let d = lower(kb, kb.frame("building").expect("building"), "goal").expect("lowered");
+        let except = d.chain.rules[0].except.as_ref().expect("the exceptions of the default rule");
+        // scouted == no → scout; fieryness in [heating, burning, inferno] → douse.
+        let conds: Vec<(&Expr, u8)> = except.rules.iter().map(|r| (&r.cond, r.concl)).collect();
+        assert_eq!(
+            conds,
+            [
+                (&Expr::Test(Test::Code { input: 0, negated: false, code: 1 }), 1),
+                (&Expr::Test(Test::CodeIn { input: 1, codes: vec![1, 2, 3] }), 2)
+            ]
+        );
+    }
+
+    #[test]
+    fn a_rule_with_exceptions_is_not_joined_with_its_neighbour() {
+        let chain = |rules: Vec<Rule>| Chain { rules };
+        let test = |code| Expr::Test(Test::Code { input: 0, negated: false, code });
+        let rule = |cond, except| Rule { id: 0, cond, concl: 1, except };
+        let inner = chain(vec![rule(test(2), None)]);
+        let simplified = simplify(chain(vec![rule(test(0), Some(inner.clone())), rule(test(1), None)]));
+        assert_eq!(simplified, chain(vec![rule(test(0), Some(inner)), rule(test(1), None)]));
+        let joined = simplify(chain(vec![rule(test(0), None), rule(test(1), None), rule(test(0), None)]));
+        assert_eq!(joined, chain(vec![rule(Expr::Test(Test::CodeIn { input: 0, codes: vec![0, 1] }), None)]));
     }
 }

@@ -215,22 +215,32 @@ impl Emitter<'_> {
         let _ = writeln!(o, "        }}\n    }}\n");
         for (declaring, slot) in self.accessors.borrow().iter() {
             let decl = kb.frames[*declaring].slots.iter().find(|s| &s.name == slot).expect("declared");
-            let t = self.value_type(decl);
+            let world = self.uses_world(*declaring, slot);
+            let (generics, this, param, arg) =
+                if world { ("<'w>", "&'w self", ", world: &'w [Named]", "world") } else { ("", "&self", "", "") };
+            let t = self.read_type(decl, world);
             let name = ident(&format!("{}_{}", kb.frames[*declaring].name, slot));
             let _ = writeln!(
                 o,
                 "    /// `{slot}` (declared by `{}`) of this instance, if its frame has it.",
                 kb.frames[*declaring].name
             );
-            let _ = writeln!(o, "    pub fn {name}(&self) -> Option<{t}> {{\n        match self {{");
+            let _ = writeln!(o, "    pub fn {name}{generics}({this}{param}) -> Option<{t}> {{\n        match self {{");
             for (g, frame) in kb.frames.iter().enumerate() {
                 if kb.slot(g, slot).is_some_and(|(d, _)| d == *declaring) {
-                    let _ = writeln!(o, "            Instance::{}(x) => x.{}(),", camel(&frame.name), ident(slot));
+                    let _ = writeln!(o, "            Instance::{}(x) => x.{}({arg}),", camel(&frame.name), ident(slot));
                 }
             }
             let _ = writeln!(o, "            _ => None,\n        }}\n    }}\n");
         }
-        let _ = writeln!(o, "}}");
+        let _ = writeln!(o, "}}\n");
+        for f in &kb.frames {
+            let _ = writeln!(
+                o,
+                "impl From<{0}> for Instance {{\n    fn from(x: {0}) -> Self {{\n        Instance::{0}(x)\n    }}\n}}\n",
+                camel(&f.name)
+            );
+        }
         self.out.push_str(&o);
     }
 
@@ -270,7 +280,10 @@ impl Emitter<'_> {
             let _ = writeln!(o, "            Frame::{} => matches!(other, {}),", camel(&f.name), ancestors.join(" | "));
         }
         let _ = writeln!(o, "        }}\n    }}\n}}\n");
-        let _ = writeln!(o, "/// A decided value with the instances its conclusion names: `unbury(P)` is `unbury` with\n/// the instance P that `exists` found.\n#[derive(Debug, Clone, Copy, PartialEq)]\npub struct Decided<'w, T, const N: usize> {{\n    pub value: T,\n    pub args: [Option<&'w Instance>; N],\n}}\n");
+        let _ = writeln!(o, "/// A decided value with the instances its conclusion names: `unbury(P)` is `unbury` with\n/// the instance P that `exists` found.\n#[derive(Debug, Clone, Copy, PartialEq)]\npub struct Decided<'w, T, const N: usize> {{\n    pub value: T,\n    pub args: [Option<&'w Named>; N],\n}}\n");
+        let _ = writeln!(o, "/// An instance with its name, as the world holds it. The world is a slice of them in creation\n/// order: `exists` looks through it, and a slot that refers to an instance holds its name.\n#[derive(Debug, Clone, PartialEq)]\npub struct Named {{\n    pub name: String,\n    pub instance: Instance,\n}}\n");
+        let _ = writeln!(o, "impl Named {{\n    pub fn new(name: impl Into<String>, instance: impl Into<Instance>) -> Self {{\n        Named {{ name: name.into(), instance: instance.into() }}\n    }}\n}}\n");
+        let _ = writeln!(o, "/// The instance of the world with this name (names are unique in a world).\npub fn named<'w>(world: &'w [Named], name: &str) -> Option<&'w Named> {{\n    world.iter().find(|x| x.name == name)\n}}\n");
         self.out.push_str(&o);
     }
 
@@ -335,6 +348,20 @@ impl Emitter<'_> {
         }
     }
 
+    /// The type a slot's reader returns (inside its `Option`): the value, borrowed when not
+    /// `Copy`, with the instances its conclusion names when its conclusions are terms.
+    fn read_type(&self, slot: &Slot, world: bool) -> String {
+        let base = match (self.is_copy(slot), world) {
+            (true, _) => self.value_type(slot),
+            (false, true) => "&'w str".to_string(),
+            (false, false) => "&str".to_string(),
+        };
+        match self.term_arity(slot) {
+            0 => base,
+            n => format!("Decided<'w, {base}, {n}>"),
+        }
+    }
+
     fn is_copy(&self, slot: &Slot) -> bool {
         matches!(slot.range, Range::Enum(_)) || slot.range.is_numeric()
     }
@@ -357,29 +384,26 @@ impl Emitter<'_> {
                 self.relation(&mut o, f, s)?;
                 continue;
             }
-            let t = self.value_type(s);
             let field = ident(&s.name);
             if s.multivalued {
+                let t = self.value_type(s);
                 let _ = writeln!(o, "    /// The values of `{}`.\n    pub fn {field}(&self) -> &[{t}] {{\n        &self.{field}\n    }}\n", s.name);
                 continue;
             }
             let world = self.uses_world(f, &s.name);
-            let (param, arg) = if world { (", world: &'w [Instance]", "world") } else { ("", "") };
             let arity = self.term_arity(s);
-            // A slot whose conclusions name instances gives them with its value.
-            let (t, wrap) = if arity > 0 {
-                (format!("Decided<'w, {t}, {arity}>"), format!("|value| Decided {{ value, args: [None; {arity}] }}"))
-            } else {
-                (t, String::new())
-            };
-            let generics = if world { "<'w>" } else { "" };
+            // Decisions that look through the world may answer with what it holds (a name, an
+            // instance found), so they borrow the instance and the world for as long.
+            let (this, param, arg) =
+                if world { ("&'w self", ", world: &'w [Named]", "world") } else { ("&self", "", "") };
+            let generics = if world || arity > 0 { "<'w>" } else { "" };
+            let t = self.read_type(s, world);
             // Values that are not `Copy` (names, strings) are read as borrowed `&str`, so that
             // no decision allocates.
             let copy = self.is_copy(s);
-            let t = if copy { t } else { "&str".to_string() };
             let mut read = if copy { format!("self.{field}") } else { format!("self.{field}.as_deref()") };
             if arity > 0 {
-                read.push_str(&format!(".map({wrap})"));
+                read.push_str(&format!(".map(|value| Decided {{ value, args: [None; {arity}] }})"));
             }
             if s.rule.is_some() {
                 read.push_str(&format!(".or_else(|| self.{}({arg}))", ident(&format!("decide_{}", s.name))));
@@ -395,7 +419,7 @@ impl Emitter<'_> {
                 s.name
             );
             let _ =
-                writeln!(o, "    pub fn {field}{generics}(&self{param}) -> Option<{t}> {{\n        {read}\n    }}\n");
+                writeln!(o, "    pub fn {field}{generics}({this}{param}) -> Option<{t}> {{\n        {read}\n    }}\n");
             if let Some(rules) = &s.rule {
                 let decide = ident(&format!("decide_{}", s.name));
                 let _ = writeln!(
@@ -405,7 +429,7 @@ impl Emitter<'_> {
                 );
                 let _ = writeln!(
                     o,
-                    "    #[allow(unused_mut, unused_assignments)]\n    pub fn {decide}{generics}(&self{param}) -> Option<{t}> {{"
+                    "    #[allow(unused_mut, unused_assignments)]\n    pub fn {decide}{generics}({this}{param}) -> Option<{t}> {{"
                 );
                 let mut body = String::new();
                 self.bind_vars(&mut body, &rules.chain, 2);
@@ -419,9 +443,12 @@ impl Emitter<'_> {
                     s.name
                 );
                 let (batch_generics, items, out_t) = match (copy, world) {
-                    (true, _) => (generics.to_string(), format!("&[{name}]"), t.clone()),
-                    (false, false) => ("<'a>".to_string(), format!("&'a [{name}]"), "&'a str".to_string()),
-                    (false, true) => ("<'a, 'w>".to_string(), format!("&'a [{name}]"), "&'a str".to_string()),
+                    (_, true) => ("<'w>".to_string(), format!("&'w [{name}]"), t.clone()),
+                    (true, false) => (generics.to_string(), format!("&[{name}]"), t.clone()),
+                    (false, false) => {
+                        let lifetimes = if arity > 0 { "<'a, 'w>" } else { "<'a>" };
+                        (lifetimes.to_string(), format!("&'a [{name}]"), t.replace("&str", "&'a str"))
+                    }
                 };
                 let _ = writeln!(
                     o,
@@ -437,21 +464,29 @@ impl Emitter<'_> {
 
     /// A relation slot: a method taking its parameters as frames.
     fn relation(&self, o: &mut String, f: FrameId, s: &Slot) -> Result<(), Unsupported> {
-        let t = self.value_type(s);
-        let params: Vec<String> = s.params.iter().map(|(p, _)| format!("{}: Frame", ident(p))).collect();
+        let world = self.uses_world(f, &s.name);
+        let t = self.read_type(s, world);
+        let mut params: Vec<String> = s.params.iter().map(|(p, _)| format!("{}: Frame", ident(p))).collect();
         let names: Vec<String> = s.params.iter().map(|(p, _)| ident(p)).collect();
         let default = match &s.default {
-            Some(v) => format!("Some({})", self.value(s, v)?),
+            Some(v) => match self.term_arity(s) {
+                0 => format!("Some({})", self.value(s, v)?),
+                n => format!("Some(Decided {{ value: {}, args: [None; {n}] }})", self.value(s, v)?),
+            },
             None => "None".into(),
         };
-        let mut params = params;
-        if self.uses_world(f, &s.name) {
-            params.push("world: &[Instance]".into());
+        if world {
+            params.push("world: &'w [Named]".into());
         }
+        let (generics, this) = match (world, self.term_arity(s) > 0) {
+            (true, _) => ("<'w>", "&'w self"),
+            (false, true) => ("<'w>", "&self"),
+            (false, false) => ("", "&self"),
+        };
         let _ = writeln!(o, "    /// The relation `{}`, its parameters given as frames.", s.name);
         let _ = writeln!(
             o,
-            "    #[allow(unused_mut, unused_assignments)]\n    pub fn {}(&self, {}) -> Option<{t}> {{",
+            "    #[allow(unused_mut, unused_assignments)]\n    pub fn {}{generics}({this}, {}) -> Option<{t}> {{",
             ident(&s.name),
             params.join(", ")
         );
@@ -460,6 +495,7 @@ impl Emitter<'_> {
                 let _ = writeln!(o, "        (|| {{");
                 let mut body = String::new();
                 self.bind_vars(&mut body, &rules.chain, 3);
+                self.vars.borrow_mut().extend(s.params.iter().enumerate().map(|(i, (_, frame))| (i, *frame)));
                 self.chain(&mut body, f, s, &rules.chain, 3, &names)?;
                 o.push_str(&body);
                 let _ = writeln!(o, "            None\n        }})()\n        .or({default})\n    }}\n");
@@ -477,7 +513,7 @@ impl Emitter<'_> {
         exists_vars(chain, &mut vars);
         let pad = "    ".repeat(depth);
         for (v, _) in &vars {
-            let _ = writeln!(o, "{pad}let mut var_{v}: Option<&Instance> = None;");
+            let _ = writeln!(o, "{pad}let mut var_{v}: Option<&Named> = None;");
         }
         *self.vars.borrow_mut() = vars;
     }
@@ -516,51 +552,68 @@ impl Emitter<'_> {
                 Unsupported(e.0, e.1.or(span))
             };
             let cond = self.cond(f, &rule.cond, params).map_err(at)?;
-            let arity = self.term_arity(s);
-            let none = |n: usize| vec!["None"; n].join(", ");
-            let concl = match &rule.concl {
-                Concl::Value(v) if arity == 0 => self.value(s, v).map_err(at)?,
-                Concl::Value(v) => {
-                    format!("Decided {{ value: {}, args: [{}] }}", self.value(s, v).map_err(at)?, none(arity))
-                }
-                Concl::Term(functor, args) => {
-                    let value = self.value(s, &Value::Atom(functor.clone())).map_err(at)?;
-                    let mut named = Vec::new();
-                    for a in args {
-                        match a {
-                            Concl::Var(v) if !params.is_empty() && *v < params.len() => {
-                                return Err(at(unsupported("a relation's parameter as a conclusion has no Rust form yet".into())))
-                            }
-                            Concl::Var(v) => named.push(format!("var_{v}")),
-                            _ => {
-                                return Err(at(unsupported(format!(
-                                    "slot `{}`: a conclusion term's arguments must be variables bound by `exists` in the Rust form",
-                                    s.name
-                                ))))
-                            }
-                        }
-                    }
-                    named.extend(std::iter::repeat_n("None".to_string(), arity - named.len()));
-                    format!("Decided {{ value: {value}, args: [{}] }}", named.join(", "))
-                }
-                Concl::Var(_) => {
-                    return Err(at(unsupported(format!(
-                        "slot `{}`: a bare variable as a conclusion has no Rust form yet",
-                        s.name
-                    ))))
-                }
-            };
+            let concl = self.conclusion(s, &rule.concl, params).map_err(at)?;
             let _ = writeln!(o, "{pad}if {cond} {{");
             if let Some(except) = &rule.except {
                 self.chain(o, f, s, except, depth + 1, params)?;
             }
-            let _ = writeln!(o, "{pad}    return Some({concl});\n{pad}}}");
+            let _ = writeln!(o, "{pad}    return {concl};\n{pad}}}");
         }
         Ok(())
     }
 
-    /// An operand of `this` as an `Option` of its value, and the slot it reads.
-    fn operand<'s>(&'s self, f: FrameId, o: &Operand) -> Result<(String, Option<&'s Slot>), Unsupported> {
+    /// A rule's conclusion as an `Option` of the slot's reader type. Like the interpreter, a
+    /// conclusion naming a variable that holds nothing (an `exists` on a branch of `or` not
+    /// taken) gives no value.
+    fn conclusion(&self, s: &Slot, c: &Concl, params: &[String]) -> Result<String, Unsupported> {
+        let arity = self.term_arity(s);
+        let decided = |value: String, args: Vec<String>| {
+            let mut args = args;
+            args.resize(arity, "None".into());
+            format!("Decided {{ value: {value}, args: [{}] }}", args.join(", "))
+        };
+        let plain = |value: String| if arity == 0 { value } else { decided(value, Vec::new()) };
+        match c {
+            Concl::Value(v) => Ok(format!("Some({})", plain(self.value(s, v)?))),
+            Concl::Var(_) if self.is_copy(s) => Err(unsupported(format!(
+                "slot `{}`: a variable as the conclusion of a numeric or enumerated slot has no Rust form",
+                s.name
+            ))),
+            Concl::Var(v) => Ok(match params.get(*v) {
+                Some(p) => format!("Some({})", plain(format!("{p}.as_str()"))),
+                None => format!("var_{v}.map(|x| {})", plain("x.name.as_str()".into())),
+            }),
+            Concl::Term(functor, args) => {
+                let value = self.value(s, &Value::Atom(functor.clone()))?;
+                let mut named = Vec::new();
+                for a in args {
+                    match a {
+                        Concl::Var(v) if *v >= params.len() => named.push(format!("Some(var_{v}?)")),
+                        Concl::Var(_) => {
+                            return Err(unsupported(
+                                "a relation's parameter as an argument of a conclusion has no Rust form yet".into(),
+                            ))
+                        }
+                        _ => {
+                            return Err(unsupported(format!(
+                                "slot `{}`: a conclusion term's arguments must be variables bound by `exists` in the Rust form",
+                                s.name
+                            )))
+                        }
+                    }
+                }
+                Ok(format!("(|| Some({}))()", decided(value, named)))
+            }
+        }
+    }
+
+    /// An operand as an `Option` of its value, and the slot it reads.
+    fn operand<'s>(
+        &'s self,
+        f: FrameId,
+        o: &Operand,
+        params: &[String],
+    ) -> Result<(String, Option<&'s Slot>), Unsupported> {
         match o {
             Operand::This(slot) => {
                 let (_, decl) = self.kb.slot(f, slot).ok_or_else(|| unsupported(format!("no slot `{slot}`")))?;
@@ -574,19 +627,12 @@ impl Emitter<'_> {
                 Ok((format!("self.{}({arg}){value}", ident(slot)), Some(decl)))
             }
             Operand::SlotOf(inner, slot) => {
-                let Operand::Var(v) = inner.as_ref() else {
-                    return Err(unsupported(
-                        "`of` through a slot that refers to another instance (`health of this friend`) has no Rust form yet".into(),
-                    ));
-                };
-                let frame = self.vars.borrow().iter().find(|(w, _)| w == v).map(|(_, f)| *f).ok_or_else(|| {
-                    unsupported("slots of instances other than those `exists` finds have no Rust form yet".into())
-                })?;
+                let (target, frame) = self.target(f, inner, params)?;
                 let (declaring, decl) =
                     self.kb.slot(frame, slot).ok_or_else(|| unsupported(format!("no slot `{slot}`")))?;
-                if decl.multivalued || self.uses_world(frame, slot) {
+                if decl.multivalued {
                     return Err(unsupported(format!(
-                        "`{slot}` of another instance is multivalued or decided from other instances: no Rust form yet"
+                        "the multivalued slot `{slot}` of another instance has no Rust form yet"
                     )));
                 }
                 let key = (declaring, slot.clone());
@@ -594,11 +640,38 @@ impl Emitter<'_> {
                     self.accessors.borrow_mut().push(key);
                 }
                 let accessor = ident(&format!("{}_{}", self.kb.frames[declaring].name, slot));
-                Ok((format!("var_{v}.and_then(|i| i.{accessor}())"), Some(decl)))
+                let arg = if self.uses_world(declaring, slot) { "world" } else { "" };
+                let value = if self.term_arity(decl) > 0 { ".map(|d| d.value)" } else { "" };
+                Ok((format!("{target}.and_then(|i| i.instance.{accessor}({arg})){value}"), Some(decl)))
             }
             Operand::Const(Value::Number(x)) => Ok((format!("Some({})", number(*x)), None)),
-            Operand::Var(_) => Err(unsupported("variables bound by `exists` have no Rust form yet".into())),
+            // An instance found by `exists` is its name; a relation's parameter, its frame's.
+            Operand::Var(v) => Ok(match params.get(*v) {
+                Some(p) => (format!("Some({p}.as_str())"), None),
+                None => (format!("var_{v}.map(|x| x.name.as_str())"), None),
+            }),
             Operand::Const(v) => Err(unsupported(format!("the constant `{v}` has no Rust form here"))),
+        }
+    }
+
+    /// The instance an operand refers to, as an `Option<&Named>` expression, and its frame.
+    fn target(&self, f: FrameId, o: &Operand, params: &[String]) -> Result<(String, FrameId), Unsupported> {
+        match o {
+            Operand::Var(v) => {
+                let frame = self.vars.borrow().iter().find(|(w, _)| w == v).map(|(_, f)| *f);
+                let frame = frame.ok_or_else(|| unsupported("a variable bound nowhere".into()))?;
+                // A relation's parameter names a frame, not an instance: it has no slots.
+                let target = if *v < params.len() { "None::<&Named>".to_string() } else { format!("var_{v}") };
+                Ok((target, frame))
+            }
+            // A slot whose range is a frame holds an instance's name.
+            other => {
+                let (name, decl) = self.operand(f, other, params)?;
+                match decl.map(|d| &d.range) {
+                    Some(Range::Frame(g)) => Ok((format!("{name}.and_then(|n| named(world, n))"), *g)),
+                    _ => Err(unsupported("`of` needs a variable or a slot whose range is a frame".into())),
+                }
+            }
         }
     }
 
@@ -624,7 +697,9 @@ impl Emitter<'_> {
             }
             Cond::IsA(var, frame) => match params.get(*var) {
                 Some(p) => format!("{p}.is_a(Frame::{})", self.frame_type(*frame)),
-                None => format!("var_{var}.is_some_and(|i| i.frame().is_a(Frame::{}))", self.frame_type(*frame)),
+                None => {
+                    format!("var_{var}.is_some_and(|i| i.instance.frame().is_a(Frame::{}))", self.frame_type(*frame))
+                }
             },
             Cond::Exists(frame, var, body) => {
                 // The first instance in creation order for which the body holds; the variable
@@ -634,12 +709,12 @@ impl Emitter<'_> {
                     None => "true".into(),
                 };
                 format!(
-                    "{{ var_{var} = world.iter().find(|x| {{ let var_{var} = Some(*x); x.frame().is_a(Frame::{}) && ({body}) }}); var_{var}.is_some() }}",
+                    "{{ var_{var} = world.iter().find(|x| {{ let var_{var} = Some(x); x.instance.frame().is_a(Frame::{}) && ({body}) }}); var_{var}.is_some() }}",
                     self.frame_type(*frame)
                 )
             }
             Cond::InList(o, values) => {
-                let (x, decl) = self.operand(f, o)?;
+                let (x, decl) = self.operand(f, o, params)?;
                 let decl = decl.ok_or_else(|| unsupported("`in` needs a slot".into()))?;
                 let mut items = values.iter().map(|v| self.value(decl, v)).collect::<Result<Vec<_>, _>>()?;
                 // `in [a, a]` is `in [a]`: a pattern listed twice would be unreachable.
@@ -661,42 +736,58 @@ impl Emitter<'_> {
                 }
             }
             Cond::InInterval(o, lo, hi) => {
-                let (x, _) = self.operand(f, o)?;
+                let (x, _) = self.operand(f, o, params)?;
                 format!("{x}.is_some_and(|x| {} <= x && x <= {})", number(*lo), number(*hi))
             }
-            Cond::Cmp(l, op, r) => self.compare(f, l, *op, r)?,
+            Cond::Cmp(l, op, r) => self.compare(f, l, *op, r, params)?,
         })
     }
 
-    /// A comparison; false when either side has no value (LANGUAGE.md 4.4).
-    fn compare(&self, f: FrameId, l: &Operand, op: CmpOp, r: &Operand) -> Result<String, Unsupported> {
+    /// A comparison; false when either side has no value (LANGUAGE.md 4.4), and an ordering
+    /// between non-numbers is false ([`Value::compare`]).
+    fn compare(
+        &self,
+        f: FrameId,
+        l: &Operand,
+        op: CmpOp,
+        r: &Operand,
+        params: &[String],
+    ) -> Result<String, Unsupported> {
+        if matches!(l, Operand::Const(_)) && !matches!(r, Operand::Const(_)) {
+            return self.compare(f, r, op.flipped(), l, params);
+        }
         let sym = op.symbol();
-        // A constant of a slot's range: compare with that slot's enum.
-        if let (
-            Operand::This(_) | Operand::SlotOf(..),
-            Operand::Const(v @ (Value::Atom(_) | Value::Ref(_) | Value::Str(_))),
-        ) = (l, r)
-        {
-            let (x, decl) = self.operand(f, l)?;
-            let decl = decl.expect("a slot");
-            let c = self.value(decl, v)?;
+        let is_enum = |d: Option<&Slot>| d.is_some_and(|d| matches!(d.range, Range::Enum(_)));
+        if let Operand::Const(v @ (Value::Atom(_) | Value::Ref(_) | Value::Str(_))) = r {
+            let (x, decl) = self.operand(f, l, params)?;
+            if op.is_ordering() {
+                return Ok("false".into());
+            }
+            // A constant of an enumerated slot's range is that slot's enum; otherwise a name.
+            let c = match (decl, v) {
+                (Some(d), _) if is_enum(Some(d)) => self.value(d, v)?,
+                (_, Value::Atom(a) | Value::Ref(a) | Value::Str(a)) => format!("{a:?}"),
+                _ => unreachable!("matched above"),
+            };
             return Ok(match op {
                 CmpOp::Eq => format!("{x} == Some({c})"),
                 _ => format!("matches!({x}, Some(x) if x {sym} {c})"),
             });
         }
-        if let (Operand::Const(_), Operand::This(_) | Operand::SlotOf(..)) = (l, r) {
-            return self.compare(f, r, op.flipped(), l);
+        let (x, dx) = self.operand(f, l, params)?;
+        let (y, dy) = self.operand(f, r, params)?;
+        let numeric = |o: &Operand, d: Option<&Slot>| match d {
+            Some(d) => d.range.is_numeric(),
+            None => matches!(o, Operand::Const(Value::Number(_))),
+        };
+        if numeric(l, dx) && numeric(r, dy) {
+            return Ok(format!("matches!(({x}, {y}), (Some(x), Some(y)) if x {sym} y)"));
         }
-        let (x, dx) = self.operand(f, l)?;
-        let (y, dy) = self.operand(f, r)?;
-        let enums = dx.is_some_and(|d| matches!(d.range, Range::Enum(_)))
-            && dy.is_some_and(|d| matches!(d.range, Range::Enum(_)));
-        Ok(if enums {
-            // Two enumerated slots compare by their values' names (each slot has its own enum).
-            format!("matches!(({x}, {y}), (Some(x), Some(y)) if x.as_str() {sym} y.as_str())")
-        } else {
-            format!("matches!(({x}, {y}), (Some(x), Some(y)) if x {sym} y)")
-        })
+        if op.is_ordering() {
+            return Ok("false".into());
+        }
+        // Names compare by their text: each enumerated slot has its own enum.
+        let text = |e: String, d: Option<&Slot>| if is_enum(d) { format!("{e}.map(|x| x.as_str())") } else { e };
+        Ok(format!("matches!(({}, {}), (Some(x), Some(y)) if x {sym} y)", text(x, dx), text(y, dy)))
     }
 }

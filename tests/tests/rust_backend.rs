@@ -61,19 +61,26 @@ fn generated_rust_looks_through_the_world_as_the_interpreter_does() {
     let mut rng = framescript::bench::Rng::new(0x1234_5678_9abc_def1);
     let mut next = move |n: u64| rng.below(n);
     let mut pairs = 0;
-    for (text, goal) in corpus::EXISTS {
+    let (mut picked, mut named) = (0, 0);
+    const NAMES: [&str; 6] = ["o_0", "o_1", "o_2", "o_3", "o_4", "o_5"];
+    for (text, answer) in corpus::EXISTS {
         for _ in 0..40 {
             let e0 = (next(4) < 3).then(|| ["a0", "a1", "a2"][next(3) as usize]);
-            let others: Vec<(Option<&str>, Option<f64>)> = (0..next(5))
-                .map(|_| {
+            let n = next(5) as usize;
+            // A reference names an earlier instance (the checker wants it declared), or
+            // none; `friend` may name one that is not in the world at all.
+            let others: Vec<corpus::Other> = (0..n)
+                .map(|k| {
                     let o0 = (next(4) < 3).then(|| ["c0", "c1", "c2"][next(3) as usize]);
                     let o1 = (next(4) < 3).then(|| next(6) as f64);
-                    (o0, o1)
+                    let peer = (k > 0 && next(3) > 0).then(|| NAMES[next(k as u64) as usize]);
+                    (o0, o1, peer)
                 })
                 .collect();
+            let friend = (next(4) > 0).then(|| NAMES[next(6) as usize]);
             // The same world as instance frames for the interpreter.
             let mut program = text.to_string();
-            for (k, (o0, o1)) in others.iter().enumerate() {
+            for (k, (o0, o1, peer)) in others.iter().enumerate() {
                 let mut values = Vec::new();
                 if let Some(v) = o0 {
                     values.push(format!("o0: {v}"));
@@ -81,7 +88,10 @@ fn generated_rust_looks_through_the_world_as_the_interpreter_does() {
                 if let Some(v) = o1 {
                     values.push(format!("o1: {v}"));
                 }
-                program.push_str(&format!("frame(o_{k}, [other], [{}]);\n", values.join(", ")));
+                if let Some(v) = peer {
+                    values.push(format!("peer: {v}"));
+                }
+                program.push_str(&format!("frame({}, [other], [{}]);\n", NAMES[k], values.join(", ")));
             }
             let (_, checked) = framescript::check::check_source(&program);
             assert!(!checked.has_errors(), "{program}");
@@ -90,16 +100,29 @@ fn generated_rust_looks_through_the_world_as_the_interpreter_does() {
             if let Some(v) = e0 {
                 values.push(("e0".to_string(), Value::Atom(v.to_string())));
             }
+            if let Some(v) = friend {
+                values.push(("friend".to_string(), Value::Ref(v.to_string())));
+            }
             let this = Instance {
                 name: "t".into(),
                 frames: vec![kb.frame("thing").unwrap()],
                 values,
                 span: Default::default(),
             };
-            let expected = Interpreter::new(kb).query(&this, "goal", &[]).unwrap().value.map(|v| v.to_string());
-            assert_eq!(goal(e0, &others), expected, "e0 {e0:?}, world {others:?}\n{program}");
+            let interp = Interpreter::new(kb);
+            let ask = |slot| interp.query(&this, slot, &[]).unwrap().value.map(|v| v.to_string());
+            let expected = (ask("goal"), ask("pick"));
+            picked += usize::from(expected.1.is_some());
+            named += usize::from(expected.0.as_deref().is_some_and(|g| g.contains('(')));
+            assert_eq!(
+                answer(e0, friend, &others),
+                expected,
+                "e0 {e0:?}, friend {friend:?}, world {others:?}\n{program}"
+            );
             pairs += 1;
         }
     }
     assert_eq!(pairs, corpus::EXISTS.len() * 40);
+    // Not a vacuous agreement: instances are found, named and given as values.
+    assert!(picked > pairs / 10 && named > pairs / 40, "picked {picked}, named {named} of {pairs}");
 }

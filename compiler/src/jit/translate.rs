@@ -80,6 +80,8 @@ fn expr_ops(e: &Expr) -> usize {
         Expr::Test(t) => match t {
             Test::Code { negated, .. } => 1 + usize::from(*negated) * 2,
             Test::Present { .. } => 1,
+            // A table lookup and a compare when every code fits the table.
+            Test::CodeIn { codes, .. } if codes.iter().all(|&c| c < 16) => 2,
             Test::CodeIn { codes, .. } => 2 * codes.len(),
             Test::Number { .. } | Test::NumberColumns { .. } => 4,
             Test::NumberIn { .. } => 6,
@@ -379,6 +381,16 @@ impl Translator<'_> {
                 self.b.ins().band(ne, present)
             }
             Test::Present { input } => self.code_is(*input, IntCC::NotEqual, MISSING),
+            // Membership as one bit of a mask: shifts take their amount modulo 64, so no value
+            // (255) reads bit 63, which no code below 63 sets.
+            Test::CodeIn { input, codes } if codes.iter().all(|&c| c < 63) => {
+                let mask = codes.iter().fold(0u64, |m, &c| m | 1 << c);
+                let mask = self.b.ins().iconst(types::I64, mask as i64);
+                let x = self.b.ins().uextend(types::I64, self.values[*input]);
+                let bit = self.b.ins().ushr(mask, x);
+                let bit = self.b.ins().band_imm_u(bit, 1);
+                self.b.ins().ireduce(types::I8, bit)
+            }
             Test::CodeIn { input, codes } => {
                 let mut acc = self.b.ins().iconst(types::I8, 0);
                 for &code in codes {
@@ -535,6 +547,18 @@ impl Translator<'_> {
                     self.b.ins().band(ne, present)
                 }
                 Test::Present { input } => self.codes_are(*input, IntCC::NotEqual, MISSING),
+                // Membership as a table lookup: `swizzle` gives 0 for indices from 16 up, so
+                // no value (255) is in no set.
+                Test::CodeIn { input, codes } if codes.iter().all(|&c| c < 16) => {
+                    let mut table = [0u8; 16];
+                    for &c in codes {
+                        table[c as usize] = 0xff;
+                    }
+                    let table = self.b.func.dfg.constants.insert(ConstantData::from(table.to_vec()));
+                    let table = self.b.ins().vconst(types::I8X16, table);
+                    let x = self.codes(*input);
+                    self.b.ins().swizzle(table, x)
+                }
                 Test::CodeIn { input, codes } => {
                     let mut acc = self.splat(0);
                     for &code in codes {

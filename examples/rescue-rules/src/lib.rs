@@ -100,3 +100,31 @@ pub mod dispatch {
         frame(station_b, [building], []);
     }
 }
+
+/// Following references through the world: an ambulance's goal reads the buriedness of the
+/// human it is assigned to (`buriedness of this patient`), and its `next` slot is the buried
+/// human that `exists` finds (a bare variable as the conclusion).
+pub mod ambulances {
+    framescript_macros::frames! {
+        human ako object with
+            buriedness:
+                range [non_buried, buried]
+            health:
+                range [dead, critical, injured, healthy]
+        ambulance ako object with
+            patient:
+                range human
+            goal:
+                range [idle, unbury, carry]
+                if_needed
+                    if true then idle
+                        except
+                        if buriedness of this patient == buried then unbury
+                        else
+                        if health of this patient in [critical, injured] then carry
+            next:
+                range human
+                if_needed
+                    if exists human(P) and buried(P) and P != this patient then P
+    }
+}

@@ -67,32 +67,66 @@ fn the_goal_order_is_a_function_of_two_frames() {
 
 #[test]
 fn exists_looks_through_the_world_in_creation_order() {
-    use commanders::{Commander, CommanderAlarm, Human, HumanHealth, Instance, Person, PersonBuriedness};
-    let buried = |health| Instance::Human(Human { buriedness: Some(PersonBuriedness::Buried), health });
+    use commanders::{Commander, CommanderAlarm, Human, HumanHealth, Named, Person, PersonBuriedness};
+    let buried = |name: &str, health| Named::new(name, Human { buriedness: Some(PersonBuriedness::Buried), health });
     let centre = Commander::default();
     assert_eq!(centre.alarm(&[]), Some(CommanderAlarm::Quiet));
-    let world =
-        [Instance::Person(Person { buriedness: Some(PersonBuriedness::NonBuried) }), buried(Some(HumanHealth::Dead))];
+    let world = [
+        Named::new("p1", Person { buriedness: Some(PersonBuriedness::NonBuried) }),
+        buried("h1", Some(HumanHealth::Dead)),
+    ];
     assert_eq!(centre.alarm(&world), Some(CommanderAlarm::Quiet), "the only buried person is dead");
-    let unknown = [world[0].clone(), buried(None)];
+    let unknown = [world[0].clone(), buried("h2", None)];
     assert_eq!(centre.alarm(&unknown), Some(CommanderAlarm::Quiet), "a missing health makes `!= dead` false");
-    let world = [world[0].clone(), world[1].clone(), buried(Some(HumanHealth::Injured))];
+    let world = [world[0].clone(), world[1].clone(), buried("h3", Some(HumanHealth::Injured))];
     assert_eq!(centre.alarm(&world), Some(CommanderAlarm::Alert));
 }
 
 #[test]
 fn a_conclusion_names_the_instance_exists_found() {
-    use rescue_goals::{Commander, CommanderGoal, Decided, Human, Instance, PersonBuriedness};
-    let human = |b| Instance::Human(Human { buriedness: Some(b), ..Human::default() });
+    use rescue_goals::{Commander, CommanderGoal, Decided, Human, Named, PersonBuriedness};
+    let human = |name: &str, b| Named::new(name, Human { buriedness: Some(b), ..Human::default() });
     let centre = Commander::default();
-    let world = [human(PersonBuriedness::NonBuried), human(PersonBuriedness::Buried), human(PersonBuriedness::Buried)];
-    assert_eq!(centre.goal(&world), Some(Decided { value: CommanderGoal::Unbury, args: [Some(&world[1])] }));
-    let nobody = [human(PersonBuriedness::NonBuried)];
+    let world = [
+        human("h1", PersonBuriedness::NonBuried),
+        human("h2", PersonBuriedness::Buried),
+        human("h3", PersonBuriedness::Buried),
+    ];
+    let goal = centre.goal(&world);
+    assert_eq!(goal, Some(Decided { value: CommanderGoal::Unbury, args: [Some(&world[1])] }));
+    assert_eq!(goal.and_then(|d| d.args[0]).map(|p| p.name.as_str()), Some("h2"));
+    let nobody = [human("h1", PersonBuriedness::NonBuried)];
     assert_eq!(centre.goal(&nobody), Some(Decided { value: CommanderGoal::Explore, args: [None] }));
     assert_eq!(
         interpreter_answer("rescue_goals.fs", "centre_1", "goal", &[]).as_deref(),
         Some("unbury(human_937073426)")
     );
+}
+
+#[test]
+fn references_are_followed_through_the_world() {
+    use rescue_rules_example::ambulances::{
+        Ambulance, AmbulanceGoal, Human, HumanBuriedness as B, HumanHealth as H, Named,
+    };
+    let human = |name: &str, b, h| Named::new(name, Human { buriedness: Some(b), health: Some(h) });
+    let world = [
+        human("h1", B::Buried, H::Injured),
+        human("h2", B::NonBuried, H::Critical),
+        human("h3", B::Buried, H::Healthy),
+    ];
+    let to = |patient: &str| Ambulance { patient: Some(patient.into()), ..Ambulance::default() };
+    assert_eq!(to("h1").goal(&world), Some(AmbulanceGoal::Unbury));
+    assert_eq!(to("h2").goal(&world), Some(AmbulanceGoal::Carry));
+    assert_eq!(to("nobody").goal(&world), Some(AmbulanceGoal::Idle), "a name not in the world refers to nothing");
+    assert_eq!(Ambulance::default().goal(&world), Some(AmbulanceGoal::Idle));
+    // The first buried human other than the patient, by name.
+    assert_eq!(to("h1").next(&world), Some("h3"));
+    assert_eq!(to("h2").next(&world), Some("h1"));
+    // An answer may be a stored name, so it borrows the instances as well as the world.
+    let ambulances = [to("h1"), to("h3")];
+    let mut out = [None; 2];
+    Ambulance::next_batch(&ambulances, &world, &mut out);
+    assert_eq!(out, [Some("h3"), Some("h1")]);
 }
 
 #[test]

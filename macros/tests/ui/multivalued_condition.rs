@@ -1,0 +1,13 @@
+framescript_macros::frames! {
+    person ako object with
+        injuries:
+            range [burn, fracture]
+            multivalued true
+        goal:
+            range [none, treat]
+            if_needed
+                if true then none
+                    except if this injuries == burn then treat
+}
+
+fn main() {}
