@@ -67,13 +67,13 @@ fn generated_rust_looks_through_the_world_as_the_interpreter_does() {
         for _ in 0..40 {
             let e0 = (next(4) < 3).then(|| ["a0", "a1", "a2"][next(3) as usize]);
             let n = next(5) as usize;
-            // A reference names an earlier instance (the checker wants it declared), or
+            // A reference names an instance of the world (the checker wants it declared), or
             // none; `friend` may name one that is not in the world at all.
             let others: Vec<corpus::Other> = (0..n)
-                .map(|k| {
+                .map(|_| {
                     let o0 = (next(4) < 3).then(|| ["c0", "c1", "c2"][next(3) as usize]);
                     let o1 = (next(4) < 3).then(|| next(6) as f64);
-                    let peer = (k > 0 && next(3) > 0).then(|| NAMES[next(k as u64) as usize]);
+                    let peer = (next(3) > 0).then(|| NAMES[next(n as u64) as usize]);
                     (o0, o1, peer)
                 })
                 .collect();

@@ -28,10 +28,13 @@ impl Checker<'_> {
                 continue;
             }
             let id = self.kb.instances.len();
+            // Its frames too (unknown ones are reported when its values are checked), so that
+            // a reference to an instance declared further down knows what it refers to.
+            let frames = i.parents.iter().filter_map(|p| self.kb.frame(&p.text)).collect();
             std::sync::Arc::make_mut(&mut self.kb.instance_ids).insert(i.id.text.clone(), id);
             std::sync::Arc::make_mut(&mut self.kb.instances).push(Instance {
                 name: i.id.text.clone(),
-                frames: Vec::new(),
+                frames,
                 values: Vec::new(),
                 span: i.id.span,
             });
