@@ -36,9 +36,16 @@ fn exists_corpus(corpus: &mut String) {
         let mut goal = String::new();
         let mut terms = false;
         for r in 0..1 + next(3) {
-            let cond = match next(3) {
+            let cond = match next(5) {
                 0 => format!("o1 of this friend {} {}", [">", "<="][next(2) as usize], next(5)),
                 1 => format!("o1 of peer of this friend > {}", next(5)),
+                // Sets: the multivalued `tags` and `marks`.
+                2 => match next(4) {
+                    0 => format!("this tags {} t{}", ["==", "!="][next(2) as usize], next(3)),
+                    1 => format!("this tags in [t{}, t{}]", next(3), next(3)),
+                    2 => format!("this marks {} {}", [">", "<=", "==", "!="][next(4) as usize], next(4)),
+                    _ => format!("this marks in {} .. {}", next(2), 2 + next(2)),
+                },
                 _ => found(&mut next),
             };
             let term = cond.starts_with("exists") && next(2) == 0;
@@ -64,7 +71,7 @@ fn exists_corpus(corpus: &mut String) {
             let _ = writeln!(pick, "            if {} then X", found(&mut next));
         }
         let text = format!(
-            "other ako object with\n    o0:\n        range [c0, c1, c2]\n    o1:\n        range number\n    peer:\n        range other\nthing ako object with\n    e0:\n        range [a0, a1, a2]\n    friend:\n        range other\n    pick:\n        range other\n        if_needed\n{pick}    goal:\n        range [g0, g1, g2]\n        if_needed\n            if true then g0\n                except\n{goal}"
+            "other ako object with\n    o0:\n        range [c0, c1, c2]\n    o1:\n        range number\n    peer:\n        range other\nthing ako object with\n    e0:\n        range [a0, a1, a2]\n    friend:\n        range other\n    tags:\n        range [t0, t1, t2]\n        multivalued true\n    marks:\n        range number\n        multivalued true\n    pick:\n        range other\n        if_needed\n{pick}    goal:\n        range [g0, g1, g2]\n        if_needed\n            if true then g0\n                except\n{goal}"
         );
         let (_, checked) = framescript::check::check_source(&text);
         assert!(!checked.has_errors(), "the exists generator made a knowledge base with errors:\n{text}");
@@ -77,13 +84,13 @@ fn exists_corpus(corpus: &mut String) {
         };
         let _ = write!(
             corpus,
-            "#[allow(clippy::all, unused_parens, unreachable_code)]\npub mod exists{i} {{\n{code}\n    pub const TEXT: &str = {text:?};\n\n    /// The goal and the pick of a `thing` in a world of `other`s, `o_K` the K-th.\n    pub fn answer(e0: Option<&str>, friend: Option<&str>, others: &[super::Other]) -> (Option<String>, Option<String>) {{\n        let world: Vec<Named> = others\n            .iter()\n            .enumerate()\n            .map(|(k, (o0, o1, peer))| Named::new(format!(\"o_{{k}}\"), Other {{ o0: o0.map(|v| v.parse().unwrap()), o1: *o1, peer: peer.map(String::from) }}))\n            .collect();\n        let t = Thing {{ e0: e0.map(|v| v.parse().unwrap()), friend: friend.map(String::from), ..Thing::default() }};\n        let goal = {answer};\n        (goal, t.pick(&world).map(String::from))\n    }}\n}}\n\n"
+            "#[allow(clippy::all, unused_parens, unreachable_code)]\npub mod exists{i} {{\n{code}\n    pub const TEXT: &str = {text:?};\n\n    /// The goal and the pick of a `thing` in a world of `other`s, `o_K` the K-th.\n    pub fn answer(e0: Option<&str>, friend: Option<&str>, tags: &[&str], marks: &[f64], others: &[super::Other]) -> (Option<String>, Option<String>) {{\n        let world: Vec<Named> = others\n            .iter()\n            .enumerate()\n            .map(|(k, (o0, o1, peer))| Named::new(format!(\"o_{{k}}\"), Other {{ o0: o0.map(|v| v.parse().unwrap()), o1: *o1, peer: peer.map(String::from) }}))\n            .collect();\n        let t = Thing {{ e0: e0.map(|v| v.parse().unwrap()), friend: friend.map(String::from), tags: tags.iter().map(|v| v.parse().unwrap()).collect(), marks: marks.to_vec(), ..Thing::default() }};\n        let goal = {answer};\n        (goal, t.pick(&world).map(String::from))\n    }}\n}}\n\n"
         );
         table.push(format!("(exists{i}::TEXT, exists{i}::answer)"));
     }
     let _ = writeln!(
         corpus,
-        "/// An `other`: its `o0`, `o1` and `peer`.\npub type Other = (Option<&'static str>, Option<f64>, Option<&'static str>);\n\npub type Answer = fn(Option<&str>, Option<&str>, &[Other]) -> (Option<String>, Option<String>);\n\npub const EXISTS: &[(&str, Answer)] = &[{}];",
+        "/// An `other`: its `o0`, `o1` and `peer`.\npub type Other = (Option<&'static str>, Option<f64>, Option<&'static str>);\n\npub type Answer = fn(Option<&str>, Option<&str>, &[&str], &[f64], &[Other]) -> (Option<String>, Option<String>);\n\npub const EXISTS: &[(&str, Answer)] = &[{}];",
         table.join(", ")
     );
 }

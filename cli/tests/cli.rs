@@ -331,14 +331,14 @@ fn emit_rust_writes_the_code_of_frames() {
     let file = dir.join("injuries.fs");
     std::fs::write(
         &file,
-        "person ako object with\n    injuries:\n        range [burn, fracture]\n        multivalued true\n    goal:\n        range [none, treat]\n        if_needed\n            if this injuries == burn then treat\n",
+        "person ako object with\n    injuries:\n        range [burn, fracture]\n        multivalued true\n        default burn\n    goal:\n        range [none, treat]\n        if_needed\n            if this injuries == burn then treat\n",
     )
     .unwrap();
     let o = fsc(&["emit-rust", file.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
         String::from_utf8_lossy(&o.stderr)
-            .ends_with("has no Rust form yet: conditions on the multivalued slot `injuries` have no Rust form yet\n"),
+            .ends_with("has no Rust form yet: conditions on the multivalued slot `injuries`, which has rules or a default, have no Rust form yet\n"),
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );

@@ -259,7 +259,12 @@ impl Run<'_, '_> {
             },
             Cond::InList(o, values) => self.operand(o).is_some_and(|v| values.iter().any(|x| v.compare(CmpOp::Eq, x))),
             Cond::InInterval(o, lo, hi) => {
-                matches!(self.operand(o), Some(Value::Number(n)) if n >= *lo && n <= *hi)
+                let within = |v: &Value| matches!(v, Value::Number(n) if n >= lo && n <= hi);
+                match self.operand(o) {
+                    Some(Value::List(vs)) => vs.iter().any(within),
+                    Some(v) => within(&v),
+                    None => false,
+                }
             }
             Cond::IsA(var, frame) => self.env.get(*var).cloned().flatten().is_some_and(|v| self.is_a(&v, *frame)),
             Cond::Exists(frame, var, body) => {

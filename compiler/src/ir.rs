@@ -415,6 +415,9 @@ impl Lowering<'_> {
             return Ok(i);
         }
         let (_, decl) = self.kb.slot(self.frame, slot).ok_or_else(|| Unsupported(format!("no slot `{slot}`")))?;
+        if decl.multivalued {
+            return Err(Unsupported(format!("slot `{slot}` is multivalued: a column holds one value per instance")));
+        }
         let kind = match &decl.range {
             Range::Enum(vs) if vs.len() <= MAX_CODES => ColumnKind::Code(vs.to_vec()),
             r if r.is_numeric() => ColumnKind::Number,

@@ -269,7 +269,20 @@ impl Value {
 
     /// The comparison every back end uses: names by their text, numbers numerically, other
     /// values by equality; an ordering between non-numbers is false.
+    ///
+    /// A set of values (a multivalued slot) compares value by value: `==` holds when one of
+    /// them is equal, `!=` when none is (and there is one), and every other comparison when it
+    /// holds for one of them. An empty set is no value: every comparison is false.
     pub fn compare(&self, op: CmpOp, other: &Value) -> bool {
+        match (self, other) {
+            (Value::List(xs), _) if op == CmpOp::Ne => {
+                let empty = matches!(other, Value::List(ys) if ys.is_empty());
+                return !xs.is_empty() && !empty && !self.compare(CmpOp::Eq, other);
+            }
+            (Value::List(xs), _) => return xs.iter().any(|x| x.compare(op, other)),
+            (_, Value::List(_)) => return other.compare(op.flipped(), self),
+            _ => {}
+        }
         if let (Value::Number(a), Value::Number(b)) = (self, other) {
             return match op {
                 CmpOp::Eq => a == b,
@@ -289,5 +302,32 @@ impl Value {
             CmpOp::Ne => !equal,
             _ => false,
         }
+    }
+}
+
+#[cfg(test)]
+mod set_comparison_tests {
+    use super::*;
+
+    #[test]
+    fn a_set_compares_value_by_value() {
+        let atom = |a: &str| Value::Atom(a.into());
+        let set = |xs: &[&str]| Value::List(xs.iter().map(|x| atom(x)).collect());
+        let injuries = set(&["burn", "fracture"]);
+        assert!(injuries.compare(CmpOp::Eq, &atom("burn")));
+        assert!(!injuries.compare(CmpOp::Eq, &atom("cut")));
+        assert!(!injuries.compare(CmpOp::Ne, &atom("burn")), "`!=` is: none is equal");
+        assert!(injuries.compare(CmpOp::Ne, &atom("cut")));
+        assert!(atom("burn").compare(CmpOp::Eq, &injuries), "either side");
+        assert!(injuries.compare(CmpOp::Eq, &set(&["cut", "fracture"])), "two sets share a value");
+        assert!(!injuries.compare(CmpOp::Ne, &set(&["cut", "fracture"])));
+        for op in [CmpOp::Eq, CmpOp::Ne, CmpOp::Lt] {
+            assert!(!set(&[]).compare(op, &atom("burn")), "an empty set is no value ({op:?})");
+            assert!(!injuries.compare(op, &set(&[])), "an empty set is no value ({op:?})");
+        }
+        let marks = Value::List(vec![Value::Number(1.0), Value::Number(4.0)]);
+        assert!(marks.compare(CmpOp::Gt, &Value::Number(3.0)));
+        assert!(Value::Number(3.0).compare(CmpOp::Lt, &marks), "flipped");
+        assert!(!marks.compare(CmpOp::Gt, &Value::Number(4.0)));
     }
 }

@@ -97,6 +97,9 @@ struct Emitter<'k> {
     accessors: std::cell::RefCell<Vec<(FrameId, String)>>,
     /// The frame of each variable bound by `exists` in the rule set being written.
     vars: std::cell::RefCell<Vec<(usize, FrameId)>>,
+    /// The sets of multivalued slots that the condition being written compares, with the name
+    /// that stands for one of their values: the condition holds for one of them.
+    sets: std::cell::RefCell<Vec<(String, String)>>,
 }
 
 /// The Rust form of a knowledge base.
@@ -107,6 +110,7 @@ pub fn emit(kb: &KnowledgeBase) -> Result<String, Unsupported> {
         world: needs_world(kb),
         accessors: Default::default(),
         vars: Default::default(),
+        sets: Default::default(),
     };
     e.prelude();
     for f in 0..kb.frames.len() {
@@ -158,6 +162,12 @@ fn looks_at_others(chain: &Chain) -> bool {
         }
     }
     chain.rules.iter().any(|r| cond(&r.cond) || r.except.as_ref().is_some_and(looks_at_others))
+}
+
+/// A condition that holds for one value of each set it compares: `sets` are (the name of one
+/// value, the set).
+fn quantified(sets: &[(String, String)], cond: String) -> String {
+    sets.iter().rev().fold(cond, |inner, (one, set)| format!("{set}.iter().any(|{one}| {inner})"))
 }
 
 /// The variables `exists` binds in a chain, with their frames.
@@ -618,9 +628,17 @@ impl Emitter<'_> {
             Operand::This(slot) => {
                 let (_, decl) = self.kb.slot(f, slot).ok_or_else(|| unsupported(format!("no slot `{slot}`")))?;
                 if decl.multivalued {
-                    return Err(unsupported(format!(
-                        "conditions on the multivalued slot `{slot}` have no Rust form yet"
-                    )));
+                    if decl.rule.is_some() || decl.default.is_some() {
+                        return Err(unsupported(format!(
+                            "conditions on the multivalued slot `{slot}`, which has rules or a default, have no Rust form yet"
+                        )));
+                    }
+                    let mut sets = self.sets.borrow_mut();
+                    let one = format!("v{}", sets.len());
+                    sets.push((one.clone(), format!("self.{}", ident(slot))));
+                    let value =
+                        if self.is_copy(decl) { format!("Some(*{one})") } else { format!("Some({one}.as_str())") };
+                    return Ok((value, Some(decl)));
                 }
                 let arg = if self.uses_world(f, slot) { "world" } else { "" };
                 let value = if self.term_arity(decl) > 0 { ".map(|d| d.value)" } else { "" };
@@ -713,6 +731,31 @@ impl Emitter<'_> {
                     self.frame_type(*frame)
                 )
             }
+            Cond::InList(..) | Cond::InInterval(..) => {
+                let (c, sets) = self.over_sets(|| self.membership(f, c, params))?;
+                quantified(&sets, c)
+            }
+            Cond::Cmp(l, op, r) => {
+                // Over sets, `!=` is "none is equal" ([`Value::compare`]).
+                let (eq, sets) = self.over_sets(|| self.compare(f, l, CmpOp::Eq, r, params))?;
+                match (*op, sets.is_empty()) {
+                    (_, true) => self.compare(f, l, *op, r, params)?,
+                    (CmpOp::Ne, false) => {
+                        let filled: Vec<String> = sets.iter().map(|(_, set)| format!("!{set}.is_empty()")).collect();
+                        format!("{} && !({})", filled.join(" && "), quantified(&sets, eq))
+                    }
+                    (op, false) => {
+                        let (c, sets) = self.over_sets(|| self.compare(f, l, op, r, params))?;
+                        quantified(&sets, c)
+                    }
+                }
+            }
+        })
+    }
+
+    /// `in [...]` and `in LO .. HI`.
+    fn membership(&self, f: FrameId, c: &Cond, params: &[String]) -> Result<String, Unsupported> {
+        Ok(match c {
             Cond::InList(o, values) => {
                 let (x, decl) = self.operand(f, o, params)?;
                 let decl = decl.ok_or_else(|| unsupported("`in` needs a slot".into()))?;
@@ -739,8 +782,19 @@ impl Emitter<'_> {
                 let (x, _) = self.operand(f, o, params)?;
                 format!("{x}.is_some_and(|x| {} <= x && x <= {})", number(*lo), number(*hi))
             }
-            Cond::Cmp(l, op, r) => self.compare(f, l, *op, r, params)?,
+            _ => unreachable!("only memberships"),
         })
+    }
+
+    /// Writes a leaf condition, and gives the sets it compares (see [`Emitter::sets`]).
+    fn over_sets(
+        &self,
+        write: impl FnOnce() -> Result<String, Unsupported>,
+    ) -> Result<(String, Vec<(String, String)>), Unsupported> {
+        let before = self.sets.borrow().len();
+        let cond = write()?;
+        let sets = self.sets.borrow_mut().split_off(before);
+        Ok((cond, sets))
     }
 
     /// A comparison; false when either side has no value (LANGUAGE.md 4.4), and an ordering

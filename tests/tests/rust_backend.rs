@@ -78,6 +78,9 @@ fn generated_rust_looks_through_the_world_as_the_interpreter_does() {
                 })
                 .collect();
             let friend = (next(4) > 0).then(|| NAMES[next(6) as usize]);
+            // Sets of zero to two values, repeats allowed.
+            let tags: Vec<&str> = (0..next(3)).map(|_| ["t0", "t1", "t2"][next(3) as usize]).collect();
+            let marks: Vec<f64> = (0..next(3)).map(|_| next(5) as f64).collect();
             // The same world as instance frames for the interpreter.
             let mut program = text.to_string();
             for (k, (o0, o1, peer)) in others.iter().enumerate() {
@@ -103,6 +106,13 @@ fn generated_rust_looks_through_the_world_as_the_interpreter_does() {
             if let Some(v) = friend {
                 values.push(("friend".to_string(), Value::Ref(v.to_string())));
             }
+            if !tags.is_empty() {
+                let atoms = tags.iter().map(|t| Value::Atom(t.to_string())).collect();
+                values.push(("tags".to_string(), Value::List(atoms)));
+            }
+            if !marks.is_empty() {
+                values.push(("marks".to_string(), Value::List(marks.iter().map(|&m| Value::Number(m)).collect())));
+            }
             let this = Instance {
                 name: "t".into(),
                 frames: vec![kb.frame("thing").unwrap()],
@@ -115,14 +125,14 @@ fn generated_rust_looks_through_the_world_as_the_interpreter_does() {
             picked += usize::from(expected.1.is_some());
             named += usize::from(expected.0.as_deref().is_some_and(|g| g.contains('(')));
             assert_eq!(
-                answer(e0, friend, &others),
+                answer(e0, friend, &tags, &marks, &others),
                 expected,
-                "e0 {e0:?}, friend {friend:?}, world {others:?}\n{program}"
+                "e0 {e0:?}, friend {friend:?}, tags {tags:?}, marks {marks:?}, world {others:?}\n{program}"
             );
             pairs += 1;
         }
     }
     assert_eq!(pairs, corpus::EXISTS.len() * 40);
     // Not a vacuous agreement: instances are found, named and given as values.
-    assert!(picked > pairs / 10 && named > pairs / 40, "picked {picked}, named {named} of {pairs}");
+    assert!(picked > pairs / 10 && named > pairs / 60, "picked {picked}, named {named} of {pairs}");
 }

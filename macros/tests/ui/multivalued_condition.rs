@@ -3,6 +3,7 @@ framescript_macros::frames! {
         injuries:
             range [burn, fracture]
             multivalued true
+            default burn
         goal:
             range [none, treat]
             if_needed
