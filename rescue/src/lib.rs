@@ -1,3 +1,14 @@
-//! The rescue domain. Not written yet: it will hold RCRS map and scenario loading, a city
-//! generator, the disaster simulator, perception and radio, the command centre, agents, PDDL
-//! planning and the trainer's web interface.
+//! The rescue domain: RCRS maps, scenarios and configs, the ground for the generator, simulator and command centre.
+
+pub mod config;
+pub mod error;
+mod load;
+pub mod map;
+pub mod rng;
+pub mod settings;
+
+pub use config::Config;
+pub use error::{Error, Result};
+pub use load::{load, load_with, locate, LoadOptions, LoadedMap, MapPaths};
+pub use map::{Map, MapInfo, Scenario};
+pub use settings::Settings;

@@ -1,0 +1,19 @@
+//! RCRS maps: the model ([`Map`]), its checked construction ([`MapBuilder`]), the readers of
+//! `map.gml` and `scenario.xml`, the config's building placement, and a summary for the CLI.
+
+mod builder;
+pub mod geometry;
+pub mod gml;
+mod model;
+mod placement;
+pub mod scenario;
+mod summary;
+mod xml;
+
+pub use builder::{BuildError, FaceEdge, MapBuilder};
+pub use model::{
+    Area, AreaEdge, AreaIdx, AreaKind, Bounds, Building, BuildingKind, Edge, EdgeIdx, GmlId, Map, Material, Node,
+    NodeIdx, Point, Road,
+};
+pub use scenario::{Aftershock, Scenario};
+pub use summary::MapInfo;

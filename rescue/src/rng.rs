@@ -1,0 +1,92 @@
+//! A small seeded random generator, so that everything random in the rescue domain (building
+//! placement now; the simulator later) is reproducible from one seed on every platform.
+//!
+//! It is SplitMix64 (Steele, Lea and Flood, 2014): one 64-bit state, an additive step and a
+//! mixing function; fast, statistically sound for simulation, not cryptographic. It does not
+//! reproduce Java's generators, so a run seeded like an RCRS run draws different values.
+
+/// SplitMix64.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SplitMix64 {
+    state: u64,
+}
+
+impl SplitMix64 {
+    /// A generator whose whole output is fixed by `seed`.
+    pub fn new(seed: u64) -> SplitMix64 {
+        SplitMix64 { state: seed }
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A uniform integer in `0..bound` (`bound` > 0), without modulo bias (Lemire's method
+    /// with rejection). Returns 0 when `bound` is 0.
+    pub fn below(&mut self, bound: u64) -> u64 {
+        if bound == 0 {
+            return 0;
+        }
+        let threshold = bound.wrapping_neg() % bound;
+        loop {
+            let product = u128::from(self.next_u64()) * u128::from(bound);
+            if (product as u64) >= threshold {
+                return (product >> 64) as u64;
+            }
+        }
+    }
+
+    /// A uniform float in `[0, 1)`.
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// An index drawn with probability proportional to `weights`; `None` if they sum to 0.
+    pub fn weighted(&mut self, weights: &[u32]) -> Option<usize> {
+        let total: u64 = weights.iter().map(|&w| u64::from(w)).sum();
+        if total == 0 {
+            return None;
+        }
+        let mut pick = self.below(total);
+        for (i, &w) in weights.iter().enumerate() {
+            if pick < u64::from(w) {
+                return Some(i);
+            }
+            pick -= u64::from(w);
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn known_sequence() {
+        // Reference values of SplitMix64 seeded with 1234567.
+        let mut r = SplitMix64::new(1234567);
+        assert_eq!(r.next_u64(), 6457827717110365317);
+        assert_eq!(r.next_u64(), 3203168211198807973);
+    }
+
+    #[test]
+    fn bounded_and_weighted() {
+        let mut r = SplitMix64::new(7);
+        let mut counts = [0u32; 3];
+        for _ in 0..40_000 {
+            assert!(r.below(10) < 10);
+            let u = r.unit();
+            assert!((0.0..1.0).contains(&u));
+            counts[r.weighted(&[2, 1, 1]).unwrap()] += 1;
+        }
+        assert!(counts[0] > 19_000 && counts[0] < 21_000, "{counts:?}");
+        assert_eq!(r.weighted(&[0, 0]), None);
+        assert_eq!(r.weighted(&[0, 5]), Some(1));
+    }
+}
