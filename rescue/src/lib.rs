@@ -6,6 +6,7 @@ mod load;
 pub mod map;
 pub mod rng;
 pub mod settings;
+pub mod sim;
 
 pub use config::Config;
 pub use error::{Error, Result};

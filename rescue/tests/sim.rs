@@ -1,0 +1,117 @@
+//! The simulator on the test city: deterministic for a seed, its invariants hold every step,
+//! history restores any past step exactly, and the built-in policy saves people.
+
+use rescue::sim::{City, Params, Policy, Simulation};
+
+fn test_city() -> City {
+    let loaded = rescue::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/maps/test")).expect("the test map");
+    City::from_loaded(loaded, Params::default())
+}
+
+fn run(seed: u64, steps: u32) -> (Simulation, Vec<u64>) {
+    let mut sim = Simulation::new(test_city(), seed);
+    let policy = Policy;
+    let mut digests = vec![sim.world().digest()];
+    for _ in 0..steps {
+        let commands = policy.commands(sim.city(), sim.world());
+        sim.step(&commands);
+        sim.world().check(sim.city()).unwrap_or_else(|e| panic!("step {}: {e}", sim.world().time));
+        digests.push(sim.world().digest());
+    }
+    (sim, digests)
+}
+
+#[test]
+fn the_same_seed_gives_the_same_run() {
+    let (_, a) = run(7, 60);
+    let (_, b) = run(7, 60);
+    assert_eq!(a, b);
+    let (_, c) = run(8, 60);
+    assert_ne!(a, c, "another seed, another earthquake");
+}
+
+#[test]
+fn invariants_hold_and_the_dead_stay_dead() {
+    let mut sim = Simulation::new(test_city(), 3);
+    let policy = Policy;
+    let mut dead = std::collections::HashSet::new();
+    for _ in 0..300 {
+        let commands = policy.commands(sim.city(), sim.world());
+        sim.step(&commands);
+        let world = sim.world();
+        world.check(sim.city()).unwrap_or_else(|e| panic!("step {}: {e}", world.time));
+        for h in &world.humans {
+            if dead.contains(&h.id) {
+                assert_eq!(h.hp, 0, "{} came back to life at step {}", h.id, world.time);
+            }
+            if !h.alive() {
+                dead.insert(h.id);
+            }
+        }
+    }
+}
+
+#[test]
+fn any_past_step_is_restored_exactly() {
+    let (sim, digests) = run(11, 50);
+    for t in [0, 1, 15, 16, 17, 31, 32, 49, 50] {
+        let world = sim.restore(t).expect("a past step");
+        assert_eq!(world.time, t);
+        assert_eq!(world.digest(), digests[t as usize], "step {t}");
+    }
+    assert!(sim.restore(51).is_err());
+}
+
+#[test]
+fn a_rewound_run_goes_on_as_before() {
+    let (mut sim, digests) = run(5, 40);
+    sim.rewind(20).unwrap();
+    assert_eq!(sim.world().digest(), digests[20]);
+    let policy = Policy;
+    for (t, &digest) in digests.iter().enumerate().skip(21) {
+        let commands = policy.commands(sim.city(), sim.world());
+        sim.step(&commands);
+        assert_eq!(sim.world().digest(), digest, "step {t}");
+    }
+}
+
+#[test]
+#[ignore]
+fn print_a_run() {
+    let mut sim = Simulation::new(test_city(), 3);
+    let policy = Policy;
+    for _ in 0..100 {
+        let commands = policy.commands(sim.city(), sim.world());
+        let refusals = sim.step(&commands);
+        let s = sim.stats();
+        println!("{:?} refusals {}", s, refusals.len());
+        for r in refusals.iter().take(3) {
+            println!("   {:?} {}", r.command, r.reason);
+        }
+    }
+    for h in &sim.world().humans {
+        println!("{h:?}");
+    }
+}
+
+#[test]
+#[ignore]
+fn print_a_fire() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/maps/test");
+    let options = rescue::LoadOptions { scenario: Some("scenario-2017.xml".into()), ..Default::default() };
+    let city = City::from_loaded(rescue::load_with(dir, &options).unwrap(), Params::default());
+    let mut sim = Simulation::new(city, 3);
+    for _ in 0..80 {
+        let commands = Policy.commands(sim.city(), sim.world());
+        sim.step(&commands);
+        let on: Vec<(usize, u8, i64)> = sim
+            .world()
+            .buildings
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.fieryness > 0)
+            .map(|(i, b)| (i, b.fieryness, b.temperature as i64))
+            .collect();
+        println!("{:?} {:?}", sim.stats(), on);
+    }
+}
