@@ -67,6 +67,13 @@ impl Simulation {
         Simulation { city, world, history }
     }
 
+    /// The same city from another world (a situation arranged by hand, a world restored
+    /// from elsewhere); history starts again from it.
+    pub fn with_world(self, world: World) -> Simulation {
+        let history = History::new(&world, self.city.params.keyframe_interval);
+        Simulation { city: self.city, world, history }
+    }
+
     pub fn city(&self) -> &City {
         &self.city
     }
