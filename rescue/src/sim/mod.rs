@@ -11,6 +11,7 @@ pub mod history;
 pub mod humans;
 pub mod params;
 pub mod policy;
+pub mod report;
 pub mod route;
 pub mod score;
 pub mod world;

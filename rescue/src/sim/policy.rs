@@ -10,6 +10,7 @@ use super::city::{distance, City};
 use super::route;
 use super::world::{fieryness, Human, HumanKind, World};
 use crate::map::AreaIdx;
+use std::collections::HashSet;
 
 /// The built-in policy. It keeps nothing between steps: its commands are a function of the
 /// world, so a run with it is a function of the seed.
@@ -38,14 +39,13 @@ impl Policy {
     }
 }
 
-/// The reachable candidate nearest to the agent in a straight line (ties: first in order).
+/// The candidate nearest to the agent along passable paths.
 fn nearest(city: &City, blocked: &[bool], from: AreaIdx, candidates: impl Iterator<Item = AreaIdx>) -> Option<AreaIdx> {
-    let here = city.position(from);
-    let mut by_distance: Vec<(u64, AreaIdx)> =
-        candidates.map(|a| (distance(here, city.position(a)) as u64, a)).collect();
-    by_distance.sort();
-    // The nearest few in a straight line, the first that a path reaches.
-    by_distance.into_iter().take(8).map(|(_, a)| a).find(|&a| route::path(city, blocked, from, a).is_some())
+    let targets: HashSet<AreaIdx> = candidates.collect();
+    if targets.is_empty() {
+        return None;
+    }
+    route::nearest(city, blocked, from, |a| targets.contains(&a)).map(|(a, _)| a)
 }
 
 fn ambulance(city: &City, world: &World, blocked: &[bool], i: usize, taken: &mut Vec<u32>) -> Option<Action> {
