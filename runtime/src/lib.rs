@@ -34,6 +34,7 @@
 pub mod acquire;
 pub mod edit;
 pub mod explain;
+pub mod goals;
 pub mod knowledge;
 pub mod live;
 pub mod session;
