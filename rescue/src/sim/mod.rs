@@ -4,23 +4,29 @@
 //! ([`humans`]), then random ignitions and aftershocks, and is recorded in [`History`].
 
 pub mod actions;
+pub mod centre;
 pub mod city;
 pub mod collapse;
 pub mod fire;
 pub mod history;
 pub mod humans;
 pub mod params;
+pub mod perception;
 pub mod policy;
+pub mod radio;
 pub mod report;
 pub mod route;
 pub mod score;
 pub mod world;
 
 pub use actions::{Action, Command, Refusal};
+pub use centre::{CentreWorld, Uplink};
 pub use city::City;
 pub use history::{History, RestoreError};
 pub use params::Params;
+pub use perception::{perceive, Observation, Sight};
 pub use policy::Policy;
+pub use radio::{Message, Radio};
 pub use score::Score;
 pub use world::{fieryness, BuildingState, Human, HumanKind, World};
 
