@@ -2,6 +2,7 @@
 
 pub mod config;
 pub mod error;
+pub mod generate;
 mod load;
 pub mod map;
 pub mod rng;

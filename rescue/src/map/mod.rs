@@ -1,5 +1,6 @@
 //! RCRS maps: the model ([`Map`]), its checked construction ([`MapBuilder`]), the readers of
-//! `map.gml` and `scenario.xml`, the config's building placement, and a summary for the CLI.
+//! `map.gml` and `scenario.xml`, their writer, the config's building placement, and a summary
+//! for the CLI.
 
 mod builder;
 pub mod geometry;
@@ -8,6 +9,7 @@ mod model;
 mod placement;
 pub mod scenario;
 mod summary;
+pub mod write;
 mod xml;
 
 pub use builder::{BuildError, FaceEdge, MapBuilder};
@@ -17,3 +19,4 @@ pub use model::{
 };
 pub use scenario::{Aftershock, Scenario};
 pub use summary::MapInfo;
+pub use write::write_map_dir;
