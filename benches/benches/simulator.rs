@@ -3,6 +3,7 @@
 //! median and the slowest step, the simulation alone (fire, health, commands) and the policy
 //! that chooses the commands, separately.
 
+use rescue::generate::Spec;
 use rescue::sim::{City, Params, Policy, Simulation};
 use std::time::{Duration, Instant};
 
@@ -12,8 +13,7 @@ fn median(mut v: Vec<Duration>) -> Duration {
 }
 
 fn measure(name: &str, city: City, steps: u32) {
-    let (buildings, roads, humans) =
-        (city.map.building_count(), city.map.road_count(), city.scenario.civilians.len());
+    let (buildings, roads, humans) = (city.map.building_count(), city.map.road_count(), city.scenario.civilians.len());
     let start = Instant::now();
     let mut sim = Simulation::new(city, 1);
     let setup = start.elapsed();
@@ -39,8 +39,19 @@ fn measure(name: &str, city: City, steps: u32) {
     );
 }
 
+/// A generated city as the simulator's.
+fn generated(spec: &Spec) -> City {
+    let city = rescue::generate::City::generate(spec).expect("a city of these counts");
+    City::new(city.map, city.scenario, spec.settings(), Params::default())
+}
+
 fn main() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/maps/test");
     let loaded = rescue::load(dir).expect("the test map");
     measure("test", City::from_loaded(loaded, Params::default()), 300);
+    for name in ["kobe", "montreal"] {
+        measure(name, generated(&Spec::preset(name).expect("a preset")), 270);
+    }
+    let big = Spec { fires: 50, ..Spec::new(100_000, 210_000, 20_000, 1_000, 1) };
+    measure("100k", generated(&big), 30);
 }

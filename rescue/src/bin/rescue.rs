@@ -1,6 +1,6 @@
-//! `rescue`, the rescue domain's command line: `map-info`, which loads an RCRS map directory
-//! and prints what it holds, and `gen-map`, which generates a city and writes it as one;
-//! `sim` and `replay` will join them.
+//! `rescue`, the rescue domain's command line: `map-info` loads an RCRS map directory and
+//! prints what it holds, `gen-map` generates a city and writes it as one, `sim` runs the
+//! disaster simulator with the built-in policy, and `replay` prints the world at a past step.
 
 use clap::{Args, Parser, Subcommand};
 use rescue::generate::{City, Spec};
@@ -21,6 +21,47 @@ enum Command {
     MapInfo(MapInfoArgs),
     /// Generate a city with exactly the given counts and write it as an RCRS map directory.
     GenMap(GenMapArgs),
+    /// Run the disaster simulator with the built-in policy; a line per step.
+    Sim(SimArgs),
+    /// Run as `sim` does up to a step, and print the world at that step, restored from history.
+    Replay(ReplayArgs),
+}
+
+/// Where the city comes from: a map directory, or a preset generated in memory.
+#[derive(Args)]
+struct WorldArgs {
+    /// An RCRS map directory (the folder holding map.gml, or its parent holding map/ and config/).
+    dir: Option<PathBuf>,
+    /// A generated city of a published size instead: kobe or montreal (the default without DIR).
+    #[arg(long, conflicts_with = "dir")]
+    preset: Option<String>,
+    /// The simulation's seed: the earthquake, the fires, everything drawn at random.
+    #[arg(long, short = 's', default_value_t = 1)]
+    seed: u64,
+}
+
+#[derive(Args)]
+struct SimArgs {
+    #[command(flatten)]
+    world: WorldArgs,
+    /// Steps to run (default: the config's kernel.timesteps).
+    #[arg(long, short = 'n')]
+    steps: Option<u32>,
+    /// One JSON object per step instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct ReplayArgs {
+    #[command(flatten)]
+    world: WorldArgs,
+    /// The step to print (0 is the world right after the earthquake).
+    #[arg(long, short = 't')]
+    step: u32,
+    /// One JSON object instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args)]
@@ -82,6 +123,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::MapInfo(args) => map_info(args),
         Command::GenMap(args) => gen_map(args),
+        Command::Sim(args) => sim(args),
+        Command::Replay(args) => replay(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -174,5 +217,105 @@ fn gen_map(args: GenMapArgs) -> Result<(), String> {
         l.size_m.1,
         spec.seed,
     );
+    Ok(())
+}
+
+/// The city of a map directory, or of a preset generated in memory.
+fn open_city(args: &WorldArgs) -> Result<rescue::sim::City, String> {
+    let params = rescue::sim::Params::default();
+    if let Some(dir) = &args.dir {
+        let loaded = rescue::load(dir).map_err(|e| e.to_string())?;
+        return Ok(rescue::sim::City::from_loaded(loaded, params));
+    }
+    let name = args.preset.as_deref().unwrap_or("kobe");
+    let spec = Spec::preset(name)
+        .ok_or_else(|| format!("unknown preset {name:?} (known: {})", rescue::generate::PRESETS.join(", ")))?;
+    let city = City::generate(&spec).map_err(|e| e.to_string())?;
+    Ok(rescue::sim::City::new(city.map, city.scenario, spec.settings(), params))
+}
+
+/// Runs the built-in policy for `steps` steps, calling `each` after every step.
+fn run_policy(sim: &mut rescue::sim::Simulation, steps: u32, mut each: impl FnMut(&rescue::sim::Simulation)) {
+    let policy = rescue::sim::Policy;
+    for _ in 0..steps {
+        let commands = policy.commands(sim.city(), sim.world());
+        sim.step(&commands);
+        each(sim);
+    }
+}
+
+fn sim(args: SimArgs) -> Result<(), String> {
+    use rescue::sim::report;
+    use std::io::{IsTerminal, Write};
+    let city = open_city(&args.world)?;
+    let steps = args.steps.unwrap_or(city.settings.kernel.timesteps);
+    let mut sim = rescue::sim::Simulation::new(city, args.world.seed);
+    let civilians = sim.world().humans.iter().filter(|h| !h.kind.is_agent()).count();
+    let bar = (!args.json && std::io::stderr().is_terminal()).then(|| {
+        let bar = indicatif::ProgressBar::new(u64::from(steps));
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps, {per_sec}, {eta} left")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    });
+    let mut out = std::io::stdout().lock();
+    // A line printed above the bar when there is one, so that the two do not mix.
+    let say = |line: String, out: &mut std::io::StdoutLock| match &bar {
+        Some(bar) if std::io::stdout().is_terminal() => bar.println(line),
+        _ => {
+            let _ = writeln!(out, "{line}");
+        }
+    };
+    if !args.json {
+        say(report::step_header(), &mut out);
+    }
+    let start = std::time::Instant::now();
+    run_policy(&mut sim, steps, |sim| {
+        let stats = sim.stats();
+        let line = if args.json {
+            serde_json::to_string(&stats).unwrap_or_default()
+        } else {
+            report::step_line(&stats, civilians)
+        };
+        say(line, &mut out);
+        if let Some(bar) = &bar {
+            bar.inc(1);
+        }
+    });
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    if !args.json {
+        let stats = sim.stats();
+        say(
+            format!(
+                "after {steps} steps ({:.1} ms): {}; world digest {:016x}",
+                start.elapsed().as_secs_f64() * 1e3,
+                report::summary(&stats, civilians),
+                sim.world().digest()
+            ),
+            &mut out,
+        );
+    }
+    Ok(())
+}
+
+fn replay(args: ReplayArgs) -> Result<(), String> {
+    let city = open_city(&args.world)?;
+    let mut sim = rescue::sim::Simulation::new(city, args.world.seed);
+    run_policy(&mut sim, args.step, |_| {});
+    let world = sim.restore(args.step).map_err(|e| e.to_string())?;
+    if args.json {
+        let json = rescue::sim::report::world_json(sim.city(), &world);
+        println!("{}", serde_json::to_string(&json).map_err(|e| e.to_string())?);
+    } else {
+        print!("{}", rescue::sim::report::world_text(sim.city(), &world));
+        println!(
+            "
+world digest {:016x}",
+            world.digest()
+        );
+    }
     Ok(())
 }

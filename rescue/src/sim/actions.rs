@@ -64,7 +64,7 @@ pub fn apply(city: &City, world: &mut World, commands: &[Command]) -> (Water, Ve
     let mut chosen: Vec<Option<&Command>> = vec![None; world.humans.len()];
     for c in commands {
         let refuse = |reason: String| Refusal { command: c.clone(), reason };
-        let Some(i) = world.humans.iter().position(|h| h.id == c.agent) else {
+        let Some(i) = world.human_index(c.agent) else {
             refusals.push(refuse(format!("no agent has id {}", c.agent)));
             continue;
         };
@@ -145,7 +145,8 @@ fn act(city: &City, world: &mut World, i: usize, action: &Action, water: &mut Wa
             let pos = city.position(here);
             let mut rate = city.settings.clear.repair_rate;
             let mut found = false;
-            for b in world.blockades.iter_mut().filter(|b| b.road == road && b.repair_cost > 0) {
+            let on_road = world.blockades_on(road);
+            for b in world.blockades[on_road].iter_mut().filter(|b| b.repair_cost > 0) {
                 if !near && distance(pos, b.position) > reach {
                     continue;
                 }
@@ -215,7 +216,7 @@ fn valid(city: &City, area: AreaIdx) -> Result<AreaIdx, String> {
 
 /// The human with entity id `id`, in area `here` and alive.
 fn target(world: &World, id: u32, here: AreaIdx) -> Result<usize, String> {
-    let t = world.humans.iter().position(|h| h.id == id).ok_or(format!("no human has id {id}"))?;
+    let t = world.human_index(id).ok_or(format!("no human has id {id}"))?;
     let h = &world.humans[t];
     if h.area != here {
         return Err(format!("{id} is not here"));

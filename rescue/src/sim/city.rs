@@ -32,6 +32,10 @@ pub struct City {
     pub refuges: Vec<AreaIdx>,
     pub hydrants: Vec<AreaIdx>,
     pub grid: Grid,
+    /// For each area, the distance from its centroid to its farthest corner, mm.
+    extents: Vec<f64>,
+    /// The largest of [`City::extent`].
+    pub widest: f64,
 }
 
 /// A building's unchanging values.
@@ -94,7 +98,24 @@ impl City {
             .map(|(i, _, _)| i)
             .collect();
         let hydrants = map.roads().filter(|(_, _, r)| r.hydrant).map(|(i, _, _)| i).collect();
-        City { map, scenario, settings, params, buildings, slot_of, radiates_to, link_lengths, refuges, hydrants, grid }
+        let extents: Vec<f64> =
+            map.areas().iter().map(|a| a.polygon().map(|p| distance(p, a.centroid)).fold(0.0, f64::max)).collect();
+        let widest = extents.iter().copied().fold(0.0, f64::max);
+        City {
+            map,
+            scenario,
+            settings,
+            params,
+            buildings,
+            slot_of,
+            radiates_to,
+            link_lengths,
+            refuges,
+            hydrants,
+            grid,
+            extents,
+            widest,
+        }
     }
 
     /// The city of a loaded map directory, with the config's random floors and building codes
@@ -108,6 +129,12 @@ impl City {
     /// The building slot of an area, if it is a building.
     pub fn slot(&self, area: AreaIdx) -> Option<BuildingSlot> {
         self.slot_of.get(area.index()).copied().flatten()
+    }
+
+    /// The distance from an area's centroid to its farthest corner, mm: no point of the area
+    /// is farther.
+    pub fn extent(&self, area: AreaIdx) -> f64 {
+        self.extents[area.index()]
     }
 
     /// An area's centroid, mm.

@@ -18,12 +18,18 @@
 
 use super::city::{distance, City};
 use super::world::{Blockade, Cause, HumanKind, World};
-use crate::map::{Area, Point};
+use crate::map::{Area, AreaIdx, Point};
 use crate::rng::SplitMix64;
+use std::collections::HashMap;
 
 /// Collapses buildings with an earthquake of this intensity (1 for the main shock).
 pub fn earthquake(city: &City, world: &mut World, intensity: f64) {
     let s = &city.settings;
+    // Debris already on each road, kept up to date as walls fall.
+    let mut on_road: HashMap<AreaIdx, u32> = HashMap::new();
+    for b in &world.blockades {
+        *on_road.entry(b.road).or_default() += b.repair_cost;
+    }
     for slot in 0..world.buildings.len() {
         let c = &city.buildings[slot];
         let mut p = s.collapse.degree_probability[c.material];
@@ -46,8 +52,9 @@ pub fn earthquake(city: &City, world: &mut World, intensity: f64) {
         }
         b.brokenness = drawn;
         bury(city, world, slot as u32, drawn);
-        debris(city, world, slot as u32, drawn);
+        debris(city, world, &mut on_road, slot as u32, drawn);
     }
+    world.blockades.sort_by_key(|b| (b.road, b.id));
 }
 
 /// RCRS's grouping of brokenness for the misc simulator: 0 none, 1 partial, 2 half, 3 all.
@@ -116,7 +123,7 @@ pub fn multiplier(m: [f64; 3], kind: HumanKind) -> f64 {
 }
 
 /// Blockades on the roads the building's walls fall onto.
-fn debris(city: &City, world: &mut World, slot: u32, brokenness: u8) {
+fn debris(city: &City, world: &mut World, on_road: &mut HashMap<AreaIdx, u32>, slot: u32, brokenness: u8) {
     let s = &city.settings.collapse;
     if !s.create_road_blockages {
         return;
@@ -132,9 +139,11 @@ fn debris(city: &City, world: &mut World, slot: u32, brokenness: u8) {
     let footprint = city.map.area(c.area);
     let side = f64::from(footprint.ground_area.max(1)).sqrt();
     let mut roads = Vec::new();
-    city.grid.near(here, (c.radius + fall) as i64 + 60_000, |a| {
+    let reach = city.extent(c.area) + fall;
+    city.grid.near(here, (reach + city.widest) as i64, |a| {
         let area = city.map.area(a);
-        if area.is_road() {
+        // The exact gap only for roads whose outline may come within the fall.
+        if area.is_road() && distance(here, area.centroid) - city.extent(a) <= reach {
             let gap = polygon_gap(footprint, area);
             if gap <= fall {
                 roads.push((a, gap));
@@ -146,8 +155,10 @@ fn debris(city: &City, world: &mut World, slot: u32, brokenness: u8) {
     let debris = fall / 1000.0 * side / 2.0;
     let depth: f64 = roads.iter().map(|&(_, gap)| fall - gap).sum();
     for (road, gap) in roads {
-        let room = city.map.area(road).ground_area.saturating_sub(world.debris(road));
+        let there = on_road.entry(road).or_default();
+        let room = city.map.area(road).ground_area.saturating_sub(*there);
         let cost = (debris * (fall - gap) / depth.max(1.0)).ceil().min(f64::from(room)) as u32;
+        *there += cost;
         if cost == 0 {
             continue;
         }

@@ -1,36 +1,97 @@
 //! A simple built-in policy, so that a simulation shows rescue work without a command centre:
-//! every agent sees the whole world and goes for the nearest job of its kind. Ambulance teams
-//! dig out the nearest buried civilian no other team has taken, load it and carry it to the
-//! nearest refuge; fire brigades pour water on the nearest fire, and refill at a refuge or
-//! hydrant when empty; police forces clear the nearest blocked road. The goal reasoner of the
-//! command centre replaces it.
+//! every agent sees the whole world and goes for the nearest job of its kind along passable
+//! paths. Ambulance teams dig out the nearest civilian in need, load it and carry it to the
+//! nearest refuge (teams that meet at one civilian dig together); fire brigades pour water on
+//! the nearest fire, and refill at a refuge or hydrant when empty; police forces clear the
+//! nearest road with debris. The goal reasoner of the command centre replaces it.
+//!
+//! "Nearest" comes from one search per kind of job and step, from all the jobs outwards
+//! ([`route::Field`]), so the policy costs the same for 10 agents or 1,000.
 
 use super::actions::{Action, Command};
-use super::city::{distance, City};
-use super::route;
+use super::city::City;
+use super::route::Field;
 use super::world::{fieryness, Human, HumanKind, World};
 use crate::map::AreaIdx;
-use std::collections::HashSet;
+use std::cell::OnceCell;
+use std::collections::HashMap;
 
 /// The built-in policy. It keeps nothing between steps: its commands are a function of the
 /// world, so a run with it is a function of the seed.
 #[derive(Debug, Clone, Default)]
 pub struct Policy;
 
+/// What the agents' choices look at, gathered once per step; each field is searched the first
+/// time an agent needs it.
+struct Jobs<'c> {
+    city: &'c City,
+    blocked: Vec<bool>,
+    /// Civilians who need an ambulance, by area (indices into the humans, in order).
+    in_need: HashMap<AreaIdx, Vec<usize>>,
+    burning: Vec<AreaIdx>,
+    /// Roads with debris, in area order.
+    debris: Vec<AreaIdx>,
+    fields: [OnceCell<Field>; 5],
+}
+
+#[derive(Clone, Copy)]
+enum Job {
+    Victims = 0,
+    Refuges = 1,
+    Water = 2,
+    Fires = 3,
+    Debris = 4,
+}
+
+impl Jobs<'_> {
+    /// The nearest job of this kind from `here`.
+    fn nearest(&self, job: Job, here: AreaIdx) -> Option<AreaIdx> {
+        let field = self.fields[job as usize].get_or_init(|| {
+            let mut targets: Vec<AreaIdx> = match job {
+                Job::Victims => self.in_need.keys().copied().collect(),
+                Job::Refuges => self.city.refuges.clone(),
+                Job::Water => self.city.refuges.iter().chain(&self.city.hydrants).copied().collect(),
+                Job::Fires => self.burning.clone(),
+                Job::Debris => self.debris.clone(),
+            };
+            // Ties between equally near jobs go to the first in area order, whatever the
+            // order jobs were found in.
+            targets.sort_unstable();
+            Field::new(self.city, &self.blocked, &targets)
+        });
+        field.nearest(here).map(|(a, _)| a)
+    }
+}
+
 impl Policy {
     /// One command for every agent that can act.
     pub fn commands(&self, city: &City, world: &World) -> Vec<Command> {
-        let blocked = world.blocked_areas(city);
-        let mut taken: Vec<u32> = Vec::new();
-        let mut out = Vec::new();
-        for (i, agent) in world.humans.iter().enumerate() {
-            if !agent.kind.is_agent() || !agent.can_act() {
-                continue;
+        let mut in_need: HashMap<AreaIdx, Vec<usize>> = HashMap::new();
+        for (i, h) in world.humans.iter().enumerate() {
+            if needs_help(city, h) {
+                in_need.entry(h.area).or_default().push(i);
             }
+        }
+        let jobs = Jobs {
+            city,
+            blocked: world.blocked_areas(city),
+            in_need,
+            burning: city
+                .buildings
+                .iter()
+                .zip(&world.buildings)
+                .filter(|(_, b)| fieryness::on_fire(b.fieryness))
+                .map(|(c, _)| c.area)
+                .collect(),
+            debris: world.roads_with_debris(),
+            fields: Default::default(),
+        };
+        let mut out = Vec::new();
+        for agent in world.humans.iter().filter(|h| h.kind.is_agent() && h.can_act()) {
             let action = match agent.kind {
-                HumanKind::AmbulanceTeam => ambulance(city, world, &blocked, i, &mut taken),
-                HumanKind::FireBrigade => brigade(city, world, &blocked, agent),
-                HumanKind::PoliceForce => police(city, world, &blocked, agent),
+                HumanKind::AmbulanceTeam => ambulance(city, world, &jobs, agent),
+                HumanKind::FireBrigade => brigade(city, &jobs, agent),
+                HumanKind::PoliceForce => police(city, &jobs, agent),
                 HumanKind::Civilian => None,
             };
             out.push(Command { agent: agent.id, action: action.unwrap_or(Action::Rest) });
@@ -39,73 +100,57 @@ impl Policy {
     }
 }
 
-/// The candidate nearest to the agent along passable paths.
-fn nearest(city: &City, blocked: &[bool], from: AreaIdx, candidates: impl Iterator<Item = AreaIdx>) -> Option<AreaIdx> {
-    let targets: HashSet<AreaIdx> = candidates.collect();
-    if targets.is_empty() {
-        return None;
-    }
-    route::nearest(city, blocked, from, |a| targets.contains(&a)).map(|(a, _)| a)
+/// A civilian alive, not aboard, not in a refuge, and buried, indoors or hurt.
+fn needs_help(city: &City, h: &Human) -> bool {
+    h.kind == HumanKind::Civilian
+        && h.alive()
+        && h.carried_by.is_none()
+        && !city.is_refuge(h.area)
+        && (h.buriedness > 0 || city.slot(h.area).is_some() || h.damage > 0)
 }
 
-fn ambulance(city: &City, world: &World, blocked: &[bool], i: usize, taken: &mut Vec<u32>) -> Option<Action> {
-    let agent = &world.humans[i];
+fn ambulance(city: &City, world: &World, jobs: &Jobs, agent: &Human) -> Option<Action> {
     let here = agent.area;
     if agent.carrying.is_some() {
         if city.is_refuge(here) {
             return Some(Action::Unload);
         }
-        let refuge = nearest(city, blocked, here, city.refuges.iter().copied())?;
-        return Some(Action::Move { to: refuge });
+        return jobs.nearest(Job::Refuges, here).map(|to| Action::Move { to });
     }
-    let needs_help = |h: &Human| {
-        h.kind == HumanKind::Civilian
-            && h.alive()
-            && h.carried_by.is_none()
-            && !(city.is_refuge(h.area))
-            && (h.buriedness > 0 || city.slot(h.area).is_some() || h.damage > 0)
-    };
-    if let Some(v) = world.humans.iter().find(|h| h.area == here && needs_help(h)) {
-        taken.push(v.id);
-        return Some(if v.buriedness > 0 { Action::Rescue { human: v.id } } else { Action::Load { human: v.id } });
+    if let Some(&v) = jobs.in_need.get(&here).and_then(|v| v.first()) {
+        let victim = &world.humans[v];
+        return Some(if victim.buriedness > 0 {
+            Action::Rescue { human: victim.id }
+        } else {
+            Action::Load { human: victim.id }
+        });
     }
-    let open = world.humans.iter().filter(|h| needs_help(h) && !taken.contains(&h.id));
-    let to = nearest(city, blocked, here, open.map(|h| h.area))?;
-    if let Some(v) = world.humans.iter().find(|h| h.area == to && needs_help(h)) {
-        taken.push(v.id);
-    }
-    Some(Action::Move { to })
+    jobs.nearest(Job::Victims, here).map(|to| Action::Move { to })
 }
 
-fn brigade(city: &City, world: &World, blocked: &[bool], agent: &Human) -> Option<Action> {
+fn brigade(city: &City, jobs: &Jobs, agent: &Human) -> Option<Action> {
     let here = agent.area;
     let fire = &city.settings.fire;
-    if agent.water == 0 || (agent.water < fire.tank_maximum && (city.is_refuge(here) || city.is_hydrant(here))) {
-        if city.is_refuge(here) || city.is_hydrant(here) {
+    let at_water = city.is_refuge(here) || city.is_hydrant(here);
+    if agent.water == 0 || (agent.water < fire.tank_maximum && at_water) {
+        if at_water {
             return Some(Action::Rest);
         }
-        let water = city.refuges.iter().chain(&city.hydrants).copied();
-        return nearest(city, blocked, here, water).map(|to| Action::Move { to });
+        return jobs.nearest(Job::Water, here).map(|to| Action::Move { to });
     }
-    let burning = city
-        .buildings
-        .iter()
-        .zip(&world.buildings)
-        .filter(|(_, b)| fieryness::on_fire(b.fieryness))
-        .map(|(c, _)| c.area);
-    let pos = city.position(here);
-    let target = burning.min_by_key(|&a| (distance(pos, city.position(a)) as u64, a))?;
-    if distance(pos, city.position(target)) <= f64::from(fire.extinguish_max_distance) {
+    let target = jobs.nearest(Job::Fires, here)?;
+    let reach = super::city::distance(city.position(here), city.position(target));
+    if reach <= f64::from(fire.extinguish_max_distance) {
         return Some(Action::Extinguish { building: target, water: fire.extinguish_max_sum });
     }
-    route::path(city, blocked, here, target).map(|_| Action::Move { to: target })
+    Some(Action::Move { to: target })
 }
 
-fn police(city: &City, world: &World, blocked: &[bool], agent: &Human) -> Option<Action> {
+fn police(city: &City, jobs: &Jobs, agent: &Human) -> Option<Action> {
     let here = agent.area;
-    let roads = world.roads_with_debris();
-    if let Some(&road) = roads.iter().find(|&&r| r == here || city.map.neighbours(here).contains(&r)) {
+    let on = |r: &AreaIdx| jobs.debris.binary_search(r).is_ok();
+    if let Some(road) = std::iter::once(here).chain(city.map.neighbours(here).iter().copied()).find(|r| on(r)) {
         return Some(Action::Clear { road });
     }
-    nearest(city, blocked, here, roads.into_iter()).map(|to| Action::Move { to })
+    jobs.nearest(Job::Debris, here).map(|to| Action::Move { to })
 }

@@ -1,20 +1,26 @@
 //! Shortest paths over the passable graph, for moving agents, never walking through a road
 //! that debris blocks (it may be the destination: a police force walks up to the debris it
-//! clears). Searches keep their state in hash maps, so their cost follows the part of the city
-//! they explore, not its size: a city of 100,000 buildings costs a short trip no more than a
-//! small one.
+//! clears). Searches reuse their state from one search to the next (stamped, not cleared), so
+//! their cost follows the part of the city they explore, not its size: in a city of 100,000
+//! buildings a short trip costs no more than in a small one.
 
 use super::city::{distance, City};
 use crate::map::AreaIdx;
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
 
 /// The areas after `from` up to `to`, shortest first (A* with the straight-line distance as
 /// its estimate); `None` when `to` cannot be reached. `blocked` flags the areas that cannot be
 /// walked through.
 pub fn path(city: &City, blocked: &[bool], from: AreaIdx, to: AreaIdx) -> Option<Vec<AreaIdx>> {
+    path_within(city, blocked, from, to, usize::MAX)
+}
+
+/// [`path`], giving up (`None`) after looking at `budget` areas: for choosers that try several
+/// destinations and would rather skip one far out of reach than search the whole city for it.
+pub fn path_within(city: &City, blocked: &[bool], from: AreaIdx, to: AreaIdx, budget: usize) -> Option<Vec<AreaIdx>> {
     let goal = city.position(to);
-    search(city, blocked, from, |a| a == to, |a| distance(city.position(a), goal) as u64).map(|(_, p)| p)
+    search(city, blocked, from, |a| a == to, |a| distance(city.position(a), goal) as u64, budget).map(|(_, p)| p)
 }
 
 /// The target nearest to `from` along passable paths (Dijkstra until the first target), and
@@ -25,7 +31,7 @@ pub fn nearest(
     from: AreaIdx,
     is_target: impl Fn(AreaIdx) -> bool,
 ) -> Option<(AreaIdx, Vec<AreaIdx>)> {
-    search(city, blocked, from, is_target, |_| 0)
+    search(city, blocked, from, is_target, |_| 0, usize::MAX)
 }
 
 fn search(
@@ -34,39 +40,132 @@ fn search(
     from: AreaIdx,
     is_target: impl Fn(AreaIdx) -> bool,
     estimate: impl Fn(AreaIdx) -> u64,
+    mut budget: usize,
 ) -> Option<(AreaIdx, Vec<AreaIdx>)> {
-    // Best cost found so far and the area it came from.
-    let mut best: HashMap<u32, (u64, u32)> = HashMap::new();
-    let mut open = BinaryHeap::new();
-    best.insert(from.0, (0, u32::MAX));
-    open.push(Reverse((estimate(from), 0u64, from.0)));
-    while let Some(Reverse((_, cost, a))) = open.pop() {
-        let at = AreaIdx(a);
-        if best.get(&a).is_some_and(|&(c, _)| cost > c) {
-            continue;
-        }
-        if is_target(at) {
-            let mut path = Vec::new();
-            let mut step = a;
-            while step != from.0 {
-                path.push(AreaIdx(step));
-                step = best[&step].1;
+    SCRATCH.with(|scratch| {
+        let mut s = scratch.borrow_mut();
+        let s = s.start(city.map.areas().len());
+        let mut open = BinaryHeap::new();
+        s.set(from.index(), 0, u32::MAX);
+        open.push(Reverse((estimate(from), 0u64, from.0)));
+        while let Some(Reverse((_, cost, a))) = open.pop() {
+            let at = AreaIdx(a);
+            if s.get(at.index()).is_some_and(|(c, _)| cost > c) {
+                continue;
             }
-            path.reverse();
-            return Some((at, path));
-        }
-        if at != from && blocked[at.index()] {
-            continue;
-        }
-        for (b, length) in city.links(at) {
-            let c = cost + u64::from(length.max(1));
-            if best.get(&b.0).is_none_or(|&(old, _)| c < old) {
-                best.insert(b.0, (c, a));
-                open.push(Reverse((c + estimate(b), c, b.0)));
+            budget = budget.checked_sub(1)?;
+            if is_target(at) {
+                let mut path = Vec::new();
+                let mut step = a;
+                while step != from.0 {
+                    path.push(AreaIdx(step));
+                    step = s.get(step as usize).map_or(from.0, |(_, came)| came);
+                }
+                path.reverse();
+                return Some((at, path));
+            }
+            if at != from && blocked[at.index()] {
+                continue;
+            }
+            for (b, length) in city.links(at) {
+                let c = cost + u64::from(length.max(1));
+                if s.get(b.index()).is_none_or(|(old, _)| c < old) {
+                    s.set(b.index(), c, a);
+                    open.push(Reverse((c + estimate(b), c, b.0)));
+                }
             }
         }
+        None
+    })
+}
+
+thread_local! {
+    /// Reused between searches, so a short search costs what it explores, not the city's size.
+    static SCRATCH: std::cell::RefCell<Scratch> = Default::default();
+}
+
+/// Costs and predecessors by area, valid where their stamp is the current search's.
+#[derive(Default)]
+struct Scratch {
+    best: Vec<(u64, u32)>,
+    stamp: Vec<u32>,
+    search: u32,
+}
+
+impl Scratch {
+    fn start(&mut self, areas: usize) -> &mut Scratch {
+        if self.stamp.len() < areas {
+            self.stamp.resize(areas, 0);
+            self.best.resize(areas, (0, 0));
+        }
+        self.search = self.search.wrapping_add(1);
+        if self.search == 0 {
+            // After 2³² searches every stamp might look current: start the stamps again.
+            self.stamp.iter_mut().for_each(|s| *s = 0);
+            self.search = 1;
+        }
+        self
     }
-    None
+
+    fn get(&self, i: usize) -> Option<(u64, u32)> {
+        (self.stamp[i] == self.search).then(|| self.best[i])
+    }
+
+    fn set(&mut self, i: usize, cost: u64, came_from: u32) {
+        self.stamp[i] = self.search;
+        self.best[i] = (cost, came_from);
+    }
+}
+
+/// For every area, the nearest of a set of targets along passable paths, found at once for
+/// all areas (Dijkstra from the targets outwards): what a policy that sends many agents to
+/// the nearest job needs, for the cost of one search.
+#[derive(Debug, Clone)]
+pub struct Field {
+    distance: Vec<u64>,
+    target: Vec<u32>,
+}
+
+impl Field {
+    pub fn new(city: &City, blocked: &[bool], targets: &[AreaIdx]) -> Field {
+        let n = city.map.areas().len();
+        let mut distance = vec![u64::MAX; n];
+        let mut target = vec![u32::MAX; n];
+        let mut open = BinaryHeap::new();
+        for &t in targets {
+            if distance[t.index()] != 0 {
+                distance[t.index()] = 0;
+                target[t.index()] = t.0;
+                open.push(Reverse((0u64, t.0)));
+            }
+        }
+        while let Some(Reverse((cost, a))) = open.pop() {
+            let at = AreaIdx(a);
+            if cost > distance[at.index()] {
+                continue;
+            }
+            // An agent walks through every area of its path but the target and its own: a
+            // blocked area is reached (an agent there can still leave) but not crossed.
+            if cost > 0 && blocked[at.index()] {
+                continue;
+            }
+            for (b, length) in city.links(at) {
+                let c = cost + u64::from(length.max(1));
+                if c < distance[b.index()] {
+                    distance[b.index()] = c;
+                    target[b.index()] = target[at.index()];
+                    open.push(Reverse((c, b.0)));
+                }
+            }
+        }
+        Field { distance, target }
+    }
+
+    /// The target nearest to `from` and the path length to it, mm.
+    pub fn nearest(&self, from: AreaIdx) -> Option<(AreaIdx, u64)> {
+        let t = *self.target.get(from.index())?;
+        (t != u32::MAX).then(|| (AreaIdx(t), self.distance[from.index()]))
+    }
 }
 
 /// The path's length, mm, starting at `from`.

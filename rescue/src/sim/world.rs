@@ -134,7 +134,8 @@ pub struct World {
     pub time: u32,
     /// In the order of [`City::buildings`].
     pub buildings: Vec<BuildingState>,
-    /// In creation order; cleared ones stay with a repair cost of 0, so ids stay put.
+    /// In order of their road, then of their id (creation); cleared ones stay with a repair
+    /// cost of 0, so ids stay put.
     pub blockades: Vec<Blockade>,
     /// Civilians first, then fire brigades, police forces and ambulance teams, each in
     /// scenario order.
@@ -196,12 +197,30 @@ impl World {
         &self.buildings[slot as usize]
     }
 
-    /// m² of debris left on a road.
-    pub fn debris(&self, road: AreaIdx) -> u32 {
-        self.blockades.iter().filter(|b| b.road == road).map(|b| b.repair_cost).sum()
+    /// The index in [`World::humans`] of the human with this entity id. Humans get
+    /// consecutive ids, so this is a subtraction, checked.
+    pub fn human_index(&self, id: u32) -> Option<usize> {
+        let first = self.humans.first()?.id;
+        let i = id.checked_sub(first)? as usize;
+        match self.humans.get(i) {
+            Some(h) if h.id == id => Some(i),
+            _ => self.humans.iter().position(|h| h.id == id),
+        }
     }
 
-    /// The roads with debris left, each once, in order of their first blockade.
+    /// The blockades of a road (cleared ones too). Blockades are kept in order of their road
+    /// (see [`World::blockades`]), so this is a binary search.
+    pub fn blockades_on(&self, road: AreaIdx) -> std::ops::Range<usize> {
+        let start = self.blockades.partition_point(|b| b.road < road);
+        start..start + self.blockades[start..].partition_point(|b| b.road == road)
+    }
+
+    /// m² of debris left on a road.
+    pub fn debris(&self, road: AreaIdx) -> u32 {
+        self.blockades[self.blockades_on(road)].iter().map(|b| b.repair_cost).sum()
+    }
+
+    /// The roads with debris left, each once, in road order.
     pub fn roads_with_debris(&self) -> Vec<AreaIdx> {
         let mut seen = std::collections::HashSet::new();
         self.blockades.iter().filter(|b| b.repair_cost > 0 && seen.insert(b.road)).map(|b| b.road).collect()
@@ -286,6 +305,9 @@ impl World {
             if !p.alive() && p.damage != 0 {
                 return Err(format!("dead human {} still takes damage", p.id));
             }
+        }
+        if !self.blockades.windows(2).all(|w| (w[0].road, w[0].id) < (w[1].road, w[1].id)) {
+            return Err("blockades are out of the order of their roads".into());
         }
         for (slot, b) in self.buildings.iter().enumerate() {
             if b.fuel < 0.0 || b.fuel > city.buildings[slot].fuel + 1e-6 || !b.temperature.is_finite() {
