@@ -337,8 +337,9 @@ fn emit_rust_writes_the_code_of_frames() {
     let o = fsc(&["emit-rust", file.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
-        String::from_utf8_lossy(&o.stderr)
-            .ends_with("has no Rust form yet: conditions on the multivalued slot `injuries`, which has rules or a default, have no Rust form yet\n"),
+        String::from_utf8_lossy(&o.stderr).ends_with(
+            "has no Rust form yet: the multivalued slot `injuries` has rules or a default: no Rust form yet\n"
+        ),
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );

@@ -395,6 +395,14 @@ impl Emitter<'_> {
                 continue;
             }
             let field = ident(&s.name);
+            if s.multivalued && (s.rule.is_some() || s.default.is_some()) {
+                // Read as a condition reads it, such a slot is a set when stored and one value
+                // when decided or defaulted: no one Rust type says both yet.
+                return Err(Unsupported(
+                    format!("the multivalued slot `{}` has rules or a default: no Rust form yet", s.name),
+                    Some(s.span),
+                ));
+            }
             if s.multivalued {
                 let t = self.value_type(s);
                 let _ = writeln!(o, "    /// The values of `{}`.\n    pub fn {field}(&self) -> &[{t}] {{\n        &self.{field}\n    }}\n", s.name);
