@@ -74,3 +74,35 @@ fn a_rewound_run_goes_on_as_before() {
         assert_eq!(sim.world().digest(), digest, "step {t}");
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 24, ..Default::default() })]
+
+    /// On generated cities of every small shape, with fires, the built-in policy's run keeps
+    /// every invariant and the same seed gives the same run.
+    #[test]
+    fn generated_cities_keep_the_invariants(
+        buildings in 0usize..30,
+        extra_roads in 1usize..60,
+        civilians in 0usize..12,
+        agents in 0usize..7,
+        fires in 0usize..3,
+        seed in 0u64..1000,
+    ) {
+        let roads = buildings / 30 + 1 + extra_roads;
+        let spec = rescue::generate::Spec {
+            fires: fires.min(buildings),
+            ..rescue::generate::Spec::new(buildings, roads, civilians, agents, seed)
+        };
+        let city = rescue::generate::City::generate(&spec).unwrap();
+        let make = || City::new(city.map.clone(), city.scenario.clone(), spec.settings(), Params::default());
+        let (mut a, mut b) = (Simulation::new(make(), seed), Simulation::new(make(), seed));
+        for _ in 0..40 {
+            let commands = Policy.commands(a.city(), a.world());
+            a.step(&commands);
+            b.step(&Policy.commands(b.city(), b.world()));
+            a.world().check(a.city()).map_err(proptest::test_runner::TestCaseError::fail)?;
+            proptest::prop_assert_eq!(a.world().digest(), b.world().digest());
+        }
+    }
+}
