@@ -1,5 +1,6 @@
 //! The rescue domain: RCRS maps, scenarios and configs, the ground for the generator, simulator and command centre.
 
+pub mod command;
 pub mod config;
 pub mod error;
 pub mod generate;

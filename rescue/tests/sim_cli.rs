@@ -70,3 +70,38 @@ fn bad_worlds_are_clear_errors() {
     assert_eq!(code, 1);
     assert!(err.starts_with("error: /nonexistent/map"), "{err}");
 }
+
+#[test]
+fn pddl_writes_the_problem_and_prints_the_plan() {
+    let dir = std::env::temp_dir().join(format!("rescue-pddl-cli-{}", std::process::id()));
+    let out = dir.to_str().unwrap();
+    let (code, text, err) =
+        rescue(&["pddl", TEST_DIR, "--agent", "983", "--goal", "scout", "--target", "255", "-o", out]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[..2], [format!("{out}/domain.pddl"), format!("{out}/problem.pddl")]);
+    assert!(lines[2..].iter().all(|l| l.starts_with('(') && l.ends_with(')')), "{text}");
+    assert!(lines.last().unwrap().contains("building255"), "{text}");
+    let problem = std::fs::read_to_string(dir.join("problem.pddl")).unwrap();
+    assert!(problem.contains("(:goal"), "{problem}");
+    let (code, _, err) = rescue(&["pddl", TEST_DIR, "--agent", "983", "--goal", "fly", "--target", "255", "-o", out]);
+    assert_eq!(code, 1);
+    assert!(err.starts_with("error: "), "{err}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_reader_that_goes_away_is_no_panic() {
+    use std::io::Read;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rescue"))
+        .args(["replay", "--preset", "kobe", "--step", "3"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(String::from_utf8_lossy(&out.stderr), "");
+    assert!(out.status.success());
+}

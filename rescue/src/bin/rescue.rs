@@ -1,8 +1,10 @@
 //! `rescue`, the rescue domain's command line: `map-info` loads an RCRS map directory and
 //! prints what it holds, `gen-map` generates a city and writes it as one, `sim` runs the
-//! disaster simulator with the built-in policy, and `replay` prints the world at a past step.
+//! disaster simulator with the built-in policy, `replay` prints the world at a past step, and
+//! `pddl` writes the planning problem of an agent's goal and plans it.
 
 use clap::{Args, Parser, Subcommand};
+use rescue::command::{external, pddl, planner};
 use rescue::generate::{City, Spec};
 use rescue::{LoadOptions, MapInfo};
 use std::path::PathBuf;
@@ -25,6 +27,37 @@ enum Command {
     Sim(SimArgs),
     /// Run as `sim` does up to a step, and print the world at that step, restored from history.
     Replay(ReplayArgs),
+    /// Write the PDDL domain and problem of an agent's goal from what the centre knows at a
+    /// step, and print the plan (the built-in planner's, or an external planner's).
+    Pddl(PddlArgs),
+}
+
+#[derive(Args)]
+struct PddlArgs {
+    #[command(flatten)]
+    world: WorldArgs,
+    /// The agent whose goal is expanded (entity id).
+    #[arg(long)]
+    agent: u32,
+    /// What the centre knows at this step: the built-in policy runs until then, its agents
+    /// reporting over the radio.
+    #[arg(long, short = 't', default_value_t = 10)]
+    step: u32,
+    /// rescue, clear, douse or scout.
+    #[arg(long)]
+    goal: String,
+    /// The target's entity id: a civilian, a road, a building, any area.
+    #[arg(long)]
+    target: u32,
+    /// With rescue: carry the civilian to a refuge.
+    #[arg(long)]
+    deliver: bool,
+    /// An external planner, run with the domain and problem files; its plan must validate.
+    #[arg(long)]
+    planner: Option<String>,
+    /// Where to write domain.pddl and problem.pddl.
+    #[arg(long, short = 'o', default_value = ".")]
+    out: PathBuf,
 }
 
 /// Where the city comes from: a map directory, or a preset generated in memory.
@@ -125,6 +158,7 @@ fn main() -> ExitCode {
         Command::GenMap(args) => gen_map(args),
         Command::Sim(args) => sim(args),
         Command::Replay(args) => replay(args),
+        Command::Pddl(args) => pddl_command(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -147,11 +181,10 @@ fn map_info(args: MapInfoArgs) -> Result<(), String> {
     let info = MapInfo::new(&loaded.map, &loaded.scenario);
     if args.json {
         let json = serde_json::to_string(&info).map_err(|e| e.to_string())?;
-        println!("{json}");
+        emit(&format!("{json}\n"))
     } else {
-        print!("{}", info.to_text());
+        emit(&info.to_text())
     }
-    Ok(())
 }
 
 fn gen_map(args: GenMapArgs) -> Result<(), String> {
@@ -193,10 +226,10 @@ fn gen_map(args: GenMapArgs) -> Result<(), String> {
         (0, 0) => format!("one street of {:.0} m", l.block_m),
         (x, y) => format!("{x}x{y} blocks of ~{:.0} m", l.block_m),
     };
-    println!(
+    emit(&format!(
         "{}: {} buildings ({} refuges, {} centres, {} gas stations), {} roads ({} intersections, {} pieces, {} \
          entrances, {} hydrants), {} civilians, {} agents ({} fire, {} police, {} ambulance), {} fires; {plan}, \
-         {:.0} x {:.0} m, seed {}",
+         {:.0} x {:.0} m, seed {}\n",
         args.out.display(),
         info.buildings,
         info.refuges,
@@ -216,8 +249,7 @@ fn gen_map(args: GenMapArgs) -> Result<(), String> {
         l.size_m.0,
         l.size_m.1,
         spec.seed,
-    );
-    Ok(())
+    ))
 }
 
 /// The city of a map directory, or of a preset generated in memory.
@@ -308,14 +340,46 @@ fn replay(args: ReplayArgs) -> Result<(), String> {
     let world = sim.restore(args.step).map_err(|e| e.to_string())?;
     if args.json {
         let json = rescue::sim::report::world_json(sim.city(), &world);
-        println!("{}", serde_json::to_string(&json).map_err(|e| e.to_string())?);
+        emit(&format!("{}\n", serde_json::to_string(&json).map_err(|e| e.to_string())?))
     } else {
-        print!("{}", rescue::sim::report::world_text(sim.city(), &world));
-        println!(
-            "
-world digest {:016x}",
-            world.digest()
-        );
+        let text = rescue::sim::report::world_text(sim.city(), &world);
+        emit(&format!("{text}\nworld digest {:016x}\n", world.digest()))
     }
-    Ok(())
+}
+
+fn pddl_command(args: PddlArgs) -> Result<(), String> {
+    let city = open_city(&args.world)?;
+    let mut sim = rescue::sim::Simulation::new(city, args.world.seed);
+    let mut uplink = rescue::sim::Uplink::new(sim.city(), args.world.seed);
+    run_policy(&mut sim, args.step, |sim| {
+        uplink.step(sim.city(), sim.world());
+    });
+    let goal = planner::Goal::parse(sim.city(), &args.goal, args.target, args.deliver)?;
+    let (domain, problem) =
+        pddl::write_for(sim.city(), &uplink.centre, args.agent, &goal, &args.out).map_err(|e| e.to_string())?;
+    let planner = match args.planner {
+        Some(command) => planner::Planner::External(external::External {
+            command,
+            dir: args.out.clone(),
+            timeout: external::DEFAULT_TIMEOUT,
+        }),
+        None => planner::Planner::BuiltIn,
+    };
+    let expansion =
+        planner::expand(sim.city(), &uplink.centre, args.agent, &goal, &planner).map_err(|e| e.to_string())?;
+    let mut text = format!("{}\n{}\n", domain.display(), problem.display());
+    for step in &expansion.plan {
+        text.push_str(&format!("{step}\n"));
+    }
+    emit(&text)
+}
+
+/// Writes to standard output; a reader that went away (`rescue replay ... | head`) ends the
+/// output quietly, not with a panic.
+fn emit(text: &str) -> Result<(), String> {
+    use std::io::Write;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(format!("cannot write the output: {e}")),
+        _ => Ok(()),
+    }
 }

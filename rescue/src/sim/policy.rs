@@ -6,7 +6,7 @@
 //! nearest road with debris. The goal reasoner of the command centre replaces it.
 //!
 //! "Nearest" comes from one search per kind of job and step, from all the jobs outwards
-//! ([`route::Field`]), so the policy costs the same for 10 agents or 1,000.
+//! ([`Field`]), so the policy costs the same for 10 agents or 1,000.
 
 use super::actions::{Action, Command};
 use super::city::City;
