@@ -1,6 +1,8 @@
-//! The command centre: goals expanded into plans ([`planner`]) through PDDL ([`pddl`]), by the
-//! built-in planner or an external one ([`external`]).
+//! The command centre: goals formulated by the compiled rescue rules over the centre's world
+//! ([`formulate`]), expanded into plans ([`planner`]) through PDDL ([`pddl`]), by the built-in
+//! planner or an external one ([`external`]).
 
 pub mod external;
+pub mod formulate;
 pub mod pddl;
 pub mod planner;
