@@ -1,8 +1,9 @@
 //! The command centre: goals formulated by the compiled rescue rules over the centre's world
-//! ([`formulate`]), expanded into plans ([`planner`]) through PDDL ([`pddl`]), by the built-in
+//! ([`formulate`]), ordered by their goal order ([`order`]), expanded into plans ([`planner`]) through PDDL ([`pddl`]), by the built-in
 //! planner or an external one ([`external`]).
 
 pub mod external;
 pub mod formulate;
+pub mod order;
 pub mod pddl;
 pub mod planner;
