@@ -80,3 +80,19 @@ fn a_blocked_road_with_civilians_beside_it_is_to_be_cleared() {
     }
     assert!(cleared > 0, "the earthquake blocks roads near the civilians of the test city");
 }
+
+/// The built-in rules are what training gives: the outputs of the golden training replays
+/// (tests/golden/train/), so that the two cannot drift apart.
+#[test]
+fn the_built_in_rules_are_the_trained_examples() {
+    let golden = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/golden/train");
+    for name in ["human", "buildings", "roads_kobe", "goal_order"] {
+        let text = std::fs::read_to_string(format!("{golden}/{name}.out.fs")).unwrap();
+        let body: Vec<&str> = text.lines().filter(|l| !l.starts_with("% LANGUAGE")).collect();
+        let body = body.join("\n");
+        assert!(
+            rescue::command::formulate::RULES.contains(body.trim()),
+            "{name}.out.fs is not in rescue/rules/rescue.fs"
+        );
+    }
+}
