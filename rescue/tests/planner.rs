@@ -322,7 +322,7 @@ fn plan_steps_become_the_simulators_actions() {
 }
 
 #[test]
-fn execution_stops_at_a_refusal_and_when_a_step_cannot_succeed() {
+fn execution_stops_at_debris_on_the_way_and_when_a_step_cannot_succeed() {
     // The centre believes the roads clear; in truth the earthquake's debris cuts the way.
     let sim = situation();
     let believed = omniscient(sim.city(), sim.world());
@@ -331,14 +331,11 @@ fn execution_stops_at_a_refusal_and_when_a_step_cannot_succeed() {
     let mut rubble = edit(&started(test_city()), |_, w| human(w, 977).buriedness = 3);
     let ex = planner::execute(&mut rubble, 984, &goal, &plan, 100).unwrap();
     assert!(!ex.achieved);
-    assert_eq!(ex.refusals.len(), 1, "{ex:?}");
-    assert_eq!(ex.refusals[0].reason, "no passable path leads there");
-    assert!(
-        ex.stopped
-            .as_deref()
-            .unwrap()
-            .starts_with("the simulator refused plan step 0 (move ambulance984 road976 road274): no passable path"),
-        "{ex:?}"
+    assert!(ex.refusals.is_empty(), "{ex:?}");
+    assert_eq!(
+        ex.stopped.as_deref(),
+        Some("plan step 0 (move ambulance984 road976 road274): road 279 on the way is blocked"),
+        "the true world shows the debris the centre did not know of: {ex:?}"
     );
     // A step of another agent is no step of this one.
     let mut s = sim.clone();

@@ -34,16 +34,19 @@
 //!
 //! # Executing a plan
 //!
-//! [`execute`] gives the agent's commands to a [`Simulation`] step by step. Each plan step is
-//! dispatched until its effect holds in the true world: a run of moves is one `Move` to the
-//! run's last area (the simulator walks it as far as a step goes, along its own shortest
-//! passable path), the macro-actions `rescue`, `extinguish`, `refill` and `clear` are repeated
-//! (buriedness 0, fire out, tank full, no debris), `look` needs no command once the target is in
-//! view. It stops at the first command the simulator refuses, when a step cannot succeed any
-//! more (the civilian died, the building burnt out, the tank ran dry with the fire still
-//! burning: expand again), or at a step limit; then it reports whether the goal holds. Other
-//! agents get no commands, and the kernel's first `kernel.agents.ignoreuntil` steps are waited
-//! out.
+//! A [`Dispatcher`] gives an agent's command for each step from its plan, judging the plan's
+//! steps through a [`View`]: the true world ([`Truth`]) or the command centre's knowledge
+//! ([`CentreWorld`]). Each plan step is dispatched until its effect holds:
+//! - a run of moves is walked along the plan's own path, as far as one step goes;
+//! - the macro-actions `rescue`, `extinguish`, `refill` and `clear` are repeated until
+//!   buriedness is 0, the fire is out, the tank is full, the debris is gone;
+//! - `look` needs no command once the target is in view.
+//!
+//! A plan fails when a road on its way is seen blocked, or when a step can no longer succeed:
+//! the civilian died, the building burnt out, the tank ran dry with the fire still burning.
+//! The goal is then to be expanded again. [`execute`] runs a dispatcher over the true world in
+//! a [`Simulation`], up to a step limit, and reports whether the goal holds. Other agents get
+//! no commands, and the kernel's first `kernel.agents.ignoreuntil` steps are waited out.
 
 use super::external;
 use super::pddl::{self, Atom, Domain, Problem};
@@ -638,44 +641,207 @@ impl Op {
         }
     }
 
-    /// Whether the step's effect holds in the true world for the agent `me` (an index into the
-    /// humans); an error when it never will.
-    fn holds(self, city: &City, world: &World, me: usize) -> Result<bool, String> {
-        let agent = &world.humans[me];
+    /// Whether the step's effect holds for `agent` as `view` sees the world; an error when it
+    /// never will.
+    fn holds(self, city: &City, view: &dyn View, agent: u32) -> Result<bool, String> {
+        let me = view.agent(agent).ok_or(format!("nothing is known of agent {agent}"))?;
         let human = |id: u32| {
-            let h = world.human_index(id).map(|i| &world.humans[i]).ok_or(format!("there is no human {id}"))?;
-            if h.alive() {
+            let h = view.human(id).ok_or(format!("nothing is known of human {id}"))?;
+            if h.alive {
                 Ok(h)
             } else {
                 Err(format!("civilian {id} died"))
             }
         };
         Ok(match self {
-            Op::Move { to } => agent.area == to,
+            Op::Move { to } => me.area == to,
             Op::Rescue { civilian } => human(civilian)?.buriedness == 0,
-            Op::Load { civilian } => human(civilian)?.carried_by == Some(me as u32),
+            Op::Load { civilian } => human(civilian)?.carried_by == Some(agent),
             Op::Unload { civilian, at } => {
                 let h = human(civilian)?;
                 h.carried_by.is_none() && h.area == at
             }
-            Op::Extinguish { building } => {
-                let slot = city.slot(building).ok_or("the target is not a building")?;
-                let level = world.building(slot).fieryness;
-                if level == fieryness::BURNT_OUT {
-                    return Err(format!("building {} burnt out", city.map.area(building).id));
+            Op::Extinguish { building } => match view.fieryness(building) {
+                Some(fieryness::BURNT_OUT) => return Err(format!("building {} burnt out", city.map.area(building).id)),
+                Some(level) if !fieryness::on_fire(level) => true,
+                _ if me.water == 0 => {
+                    return Err("the tank ran dry with the fire still burning: expand the goal again".into())
                 }
-                if !fieryness::on_fire(level) {
-                    return Ok(true);
-                }
-                if agent.water == 0 {
-                    return Err("the tank ran dry with the fire still burning: expand the goal again".into());
-                }
-                false
-            }
-            Op::Refill => agent.water >= city.settings.fire.tank_maximum,
-            Op::Clear { road } => world.debris(road) == 0,
-            Op::Look { area } => in_view(city, agent.area, area),
+                _ => false,
+            },
+            Op::Refill => me.water >= city.settings.fire.tank_maximum,
+            Op::Clear { road } => view.debris(road) == Some(0),
+            Op::Look { area } => in_view(city, me.area, area),
         })
+    }
+}
+
+/// What judging a plan step needs to know of the world: the true world (for tests and
+/// experiments) or the command centre's knowledge of it ([`CentreWorld`]), so that one
+/// [`Dispatcher`] serves both.
+pub trait View {
+    /// An agent's place, water and passenger.
+    fn agent(&self, id: u32) -> Option<AgentFacts>;
+    fn human(&self, id: u32) -> Option<HumanFacts>;
+    /// `None` while unknown.
+    fn fieryness(&self, building: AreaIdx) -> Option<u8>;
+    /// m² of debris on a road; `None` while unknown.
+    fn debris(&self, road: AreaIdx) -> Option<u64>;
+
+    /// Whether debris is known to make an area impassable (`Params::impassable_share`).
+    fn blocked(&self, city: &City, area: AreaIdx) -> bool {
+        let share = city.params.impassable_share;
+        self.debris(area)
+            .is_some_and(|d| d > 0 && d as f64 >= share * f64::from(city.map.area(area).ground_area.max(1)))
+    }
+}
+
+/// What a view tells of an agent.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AgentFacts {
+    pub area: AreaIdx,
+    pub water: u32,
+    /// The entity id of the human it carries.
+    pub carrying: Option<u32>,
+}
+
+/// What a view tells of a human.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct HumanFacts {
+    pub alive: bool,
+    pub buriedness: u32,
+    pub area: AreaIdx,
+    /// The entity id of the ambulance carrying it.
+    pub carried_by: Option<u32>,
+}
+
+/// The true world, as a [`View`].
+#[derive(Clone, Copy)]
+pub struct Truth<'a> {
+    pub city: &'a City,
+    pub world: &'a World,
+}
+
+impl View for Truth<'_> {
+    fn agent(&self, id: u32) -> Option<AgentFacts> {
+        let w = self.world;
+        let h = &w.humans[w.human_index(id)?];
+        let carrying = h.carrying.and_then(|c| w.humans.get(c as usize)).map(|c| c.id);
+        Some(AgentFacts { area: h.area, water: h.water, carrying })
+    }
+
+    fn human(&self, id: u32) -> Option<HumanFacts> {
+        let w = self.world;
+        let h = &w.humans[w.human_index(id)?];
+        let carried_by = h.carried_by.and_then(|c| w.humans.get(c as usize)).map(|c| c.id);
+        Some(HumanFacts { alive: h.alive(), buriedness: h.buriedness, area: h.area, carried_by })
+    }
+
+    fn fieryness(&self, building: AreaIdx) -> Option<u8> {
+        self.city.slot(building).map(|s| self.world.building(s).fieryness)
+    }
+
+    fn debris(&self, road: AreaIdx) -> Option<u64> {
+        (road.index() < self.city.map.areas().len()).then(|| u64::from(self.world.debris(road)))
+    }
+}
+
+/// The command centre's knowledge, as a [`View`]: what it was last told.
+impl View for CentreWorld {
+    fn agent(&self, id: u32) -> Option<AgentFacts> {
+        let own = &CentreWorld::agent(self, id)?.value;
+        Some(AgentFacts { area: own.area, water: own.water, carrying: own.carrying })
+    }
+
+    fn human(&self, id: u32) -> Option<HumanFacts> {
+        let h = &CentreWorld::human(self, id)?.value;
+        Some(HumanFacts { alive: h.alive(), buriedness: h.buriedness, area: h.area, carried_by: h.carried_by })
+    }
+
+    fn fieryness(&self, building: AreaIdx) -> Option<u8> {
+        self.building(building).map(|k| k.value.fieryness)
+    }
+
+    fn debris(&self, road: AreaIdx) -> Option<u64> {
+        self.road(road).map(|k| k.value.debris())
+    }
+}
+
+/// Carries a plan out step by step for one agent: each call gives the agent's command for the
+/// world as a [`View`] sees it, skipping the steps whose effect holds. A run of moves is walked
+/// along the plan's path, as far as one step goes (the agent may have got further: the areas
+/// of the run it is in are skipped); macro-actions repeat until their effect holds.
+#[derive(Debug, Clone)]
+pub struct Dispatcher {
+    agent: u32,
+    plan: Vec<PlanStep>,
+    ops: Vec<Op>,
+    next: usize,
+}
+
+impl Dispatcher {
+    /// Checks every step: an error when one is not this agent's step of the rescue domain.
+    pub fn new(city: &City, agent: u32, plan: &[PlanStep]) -> Result<Dispatcher, PlanError> {
+        let ops = plan
+            .iter()
+            .enumerate()
+            .map(|(i, s)| Op::of(city, agent, s).map_err(|reason| s.bad(i, reason)))
+            .collect::<Result<Vec<Op>, PlanError>>()?;
+        Ok(Dispatcher { agent, plan: plan.to_vec(), ops, next: 0 })
+    }
+
+    /// Plan steps whose effect was reached.
+    pub fn done(&self) -> usize {
+        self.next
+    }
+
+    pub fn plan(&self) -> &[PlanStep] {
+        &self.plan
+    }
+
+    /// The command for this step: `Ok(None)` when the plan is carried out, an error (with the
+    /// step) when a step can no longer succeed.
+    pub fn next(&mut self, city: &City, view: &dyn View) -> Result<Option<Action>, String> {
+        let me = view.agent(self.agent).ok_or(format!("nothing is known of agent {}", self.agent))?;
+        while self.next < self.ops.len() {
+            let i = self.next;
+            if let Op::Move { .. } = self.ops[i] {
+                let end = i + self.ops[i..].iter().take_while(|o| matches!(o, Op::Move { .. })).count() - 1;
+                if let Some(k) = (i..=end).rev().find(|&k| self.ops[k] == Op::Move { to: me.area }) {
+                    self.next = k + 1;
+                    continue;
+                }
+                // A road on the way now known blocked (but the last, which may be entered)
+                // makes the plan fail: the goal is to be expanded again around it.
+                if let Some(Op::Move { to }) = self.ops[i..end].iter().find(|o| match o {
+                    Op::Move { to } => view.blocked(city, *to),
+                    _ => false,
+                }) {
+                    let id = city.map.area(*to).id;
+                    return Err(format!("plan step {i} {}: road {id} on the way is blocked", self.plan[i]));
+                }
+                // Along the plan's own path, as far as one step walks: a road found blocked on
+                // the way is then seen, and the goal can be expanded again around it.
+                let mut at = me.area;
+                let mut walked = 0;
+                let mut to = i;
+                for k in i..=end {
+                    let Op::Move { to: next } = self.ops[k] else { break };
+                    walked += route::length(city, at, &[next]);
+                    if walked > u64::from(city.params.move_distance) && k > i {
+                        break;
+                    }
+                    (at, to) = (next, k);
+                }
+                return Ok(Some(self.ops[to].action(city)));
+            }
+            match self.ops[i].holds(city, view, self.agent) {
+                Ok(true) => self.next += 1,
+                Ok(false) => return Ok(Some(self.ops[i].action(city))),
+                Err(reason) => return Err(format!("plan step {i} {}: {reason}", self.plan[i])),
+            }
+        }
+        Ok(None)
     }
 }
 
@@ -706,20 +872,18 @@ pub fn execute(
     max_steps: u32,
 ) -> Result<Execution, PlanError> {
     let city = sim.shared_city();
-    let ops = plan
-        .iter()
-        .enumerate()
-        .map(|(i, s)| Op::of(&city, agent, s).map_err(|reason| s.bad(i, reason)))
-        .collect::<Result<Vec<Op>, PlanError>>()?;
+    let mut dispatcher = Dispatcher::new(&city, agent, plan)?;
     let me = sim.world().human_index(agent).ok_or(PlanError::UnknownAgent(agent))?;
     let mut ex = Execution::default();
-    let mut i = 0;
-    while i < ops.len() {
+    loop {
+        let world = sim.world();
         if ex.steps >= max_steps {
-            ex.stopped = Some(format!("the limit of {max_steps} steps came at plan step {i} {}", plan[i]));
+            if dispatcher.done() < plan.len() {
+                let i = dispatcher.done();
+                ex.stopped = Some(format!("the limit of {max_steps} steps came at plan step {i} {}", plan[i]));
+            }
             break;
         }
-        let world = sim.world();
         if world.time < city.settings.kernel.ignore_until {
             // The kernel drops the commands of the first steps: wait them out.
             sim.step(&[]);
@@ -728,42 +892,31 @@ pub fn execute(
         }
         let h = &world.humans[me];
         if !h.can_act() {
-            ex.stopped =
-                Some(format!("agent {agent} can no longer act ({})", if h.alive() { "buried" } else { "dead" }));
+            if dispatcher.done() < plan.len() {
+                let why = if h.alive() { "buried" } else { "dead" };
+                ex.stopped = Some(format!("agent {agent} can no longer act ({why})"));
+            }
             break;
         }
-        let action = if let Op::Move { .. } = ops[i] {
-            // A run of moves is walked as one: go to its last area, and skip to the farthest
-            // of its areas reached.
-            let end = i + ops[i..].iter().take_while(|o| matches!(o, Op::Move { .. })).count() - 1;
-            if let Some(k) = (i..=end).rev().find(|&k| ops[k] == Op::Move { to: h.area }) {
-                i = k + 1;
-                continue;
-            }
-            ops[end].action(&city)
-        } else {
-            match ops[i].holds(&city, world, me) {
-                Ok(true) => {
-                    i += 1;
-                    continue;
-                }
-                Ok(false) => ops[i].action(&city),
-                Err(reason) => {
-                    ex.stopped = Some(format!("plan step {i} {}: {reason}", plan[i]));
-                    break;
-                }
+        let action = match dispatcher.next(&city, &Truth { city: &city, world }) {
+            Ok(Some(action)) => action,
+            Ok(None) => break,
+            Err(reason) => {
+                ex.stopped = Some(reason);
+                break;
             }
         };
         let refusals = sim.step(&[Command { agent, action }]);
         ex.steps += 1;
         ex.commands += 1;
         if let Some(r) = refusals.first() {
+            let i = dispatcher.done();
             ex.stopped = Some(format!("the simulator refused plan step {i} {}: {}", plan[i], r.reason));
             ex.refusals = refusals;
             break;
         }
     }
-    ex.done = i;
+    ex.done = dispatcher.done();
     ex.achieved = achieved(&city, sim.world(), agent, goal);
     Ok(ex)
 }

@@ -231,7 +231,20 @@ fn target(world: &World, id: u32, here: AreaIdx) -> Result<usize, String> {
 fn walk(city: &City, world: &mut World, blocked: &[bool], i: usize, to: AreaIdx) -> Result<(), String> {
     let to = valid(city, to)?;
     let from = world.humans[i].area;
-    let path = route::path(city, blocked, from, to).ok_or("no passable path leads there")?;
+    // With debris in every way, the agent walks the shortest way regardless, into the first
+    // blocked road, where the debris stops it, as RCRS's traffic simulator stops agents at
+    // blockades.
+    let path = match route::path(city, blocked, from, to) {
+        Some(path) => path,
+        None => {
+            let open = vec![false; blocked.len()];
+            let mut path = route::path(city, &open, from, to).ok_or("no path leads there")?;
+            if let Some(stop) = path.iter().position(|a| blocked[a.index()]) {
+                path.truncate(stop + 1);
+            }
+            path
+        }
+    };
     let mut budget = u64::from(city.params.move_distance);
     let (mut at, mut walked) = (from, 0u64);
     for next in path {
