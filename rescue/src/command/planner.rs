@@ -690,9 +690,7 @@ pub trait View {
 
     /// Whether debris is known to make an area impassable (`Params::impassable_share`).
     fn blocked(&self, city: &City, area: AreaIdx) -> bool {
-        let share = city.params.impassable_share;
-        self.debris(area)
-            .is_some_and(|d| d > 0 && d as f64 >= share * f64::from(city.map.area(area).ground_area.max(1)))
+        self.debris(area).is_some_and(|d| city.impassable(area, d))
     }
 }
 

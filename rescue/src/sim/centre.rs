@@ -308,14 +308,7 @@ impl CentreWorld {
     /// Roads last known impassable: debris over the simulator's share of the road's area
     /// (the rule of [`World::blocked_areas`]).
     pub fn blocked_roads(&self, city: &City) -> Vec<AreaIdx> {
-        let share = city.params.impassable_share;
-        self.roads()
-            .filter(|(a, k)| {
-                let d = k.value.debris();
-                d > 0 && d as f64 >= share * f64::from(city.map.area(*a).ground_area.max(1))
-            })
-            .map(|(a, _)| a)
-            .collect()
+        self.roads().filter(|(a, k)| city.impassable(*a, k.value.debris())).map(|(a, _)| a).collect()
     }
 
     /// Buildings never seen.

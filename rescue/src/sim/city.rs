@@ -137,6 +137,13 @@ impl City {
         self.extents[area.index()]
     }
 
+    /// Whether this much debris (m²) makes an area impassable: it covers
+    /// `Params::impassable_share` of it or more. The one rule of the simulator, the centre's
+    /// knowledge and the planner.
+    pub fn impassable(&self, area: AreaIdx, debris: u64) -> bool {
+        debris > 0 && debris as f64 >= self.params.impassable_share * f64::from(self.map.area(area).ground_area.max(1))
+    }
+
     /// An area's centroid, mm.
     pub fn position(&self, area: AreaIdx) -> Point {
         self.map.area(area).centroid

@@ -233,13 +233,7 @@ impl World {
         for b in &self.blockades {
             debris[b.road.index()] += u64::from(b.repair_cost);
         }
-        let share = city.params.impassable_share;
-        city.map
-            .areas()
-            .iter()
-            .zip(debris)
-            .map(|(a, d)| d > 0 && d as f64 >= share * f64::from(a.ground_area.max(1)))
-            .collect()
+        city.map.area_indices().zip(debris).map(|(a, d)| city.impassable(a, d)).collect()
     }
 
     /// A fingerprint of the whole state (FNV-1a over every field), equal for equal worlds.
