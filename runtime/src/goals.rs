@@ -54,17 +54,19 @@ impl State {
     }
 
     /// Whether the lifecycle goes from `self` to `to`. Re-expansion is Expanded, Committed or
-    /// Dispatched to Expanded; a deferred goal resumes as Formulated.
+    /// Dispatched to Expanded; a deferred goal resumes as Formulated. A goal may be achieved
+    /// from any state that is not final: what it wants can come to hold without it (another
+    /// agent's work, a fire that burns out).
     pub fn allows(self, to: State) -> bool {
         use State::*;
         match (self, to) {
             (from, _) if from.is_final() => false,
-            (_, Dropped | Failed) => true,
+            (_, Dropped | Failed | Achieved) => true,
             (Formulated, Selected | Deferred) => true,
             (Selected, Expanded | Formulated | Deferred | Preempted) => true,
             (Expanded, Expanded | Committed | Deferred | Preempted) => true,
             (Committed, Dispatched | Expanded | Preempted | Deferred) => true,
-            (Dispatched, Achieved | Expanded | Preempted | Deferred) => true,
+            (Dispatched, Expanded | Preempted | Deferred) => true,
             (Deferred, Formulated) => true,
             (Preempted, Selected | Formulated | Deferred) => true,
             _ => false,

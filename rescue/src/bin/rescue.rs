@@ -1,7 +1,8 @@
 //! `rescue`, the rescue domain's command line: `map-info` loads an RCRS map directory and
 //! prints what it holds, `gen-map` generates a city and writes it as one, `sim` runs the
 //! disaster simulator with the built-in policy, `replay` prints the world at a past step, and
-//! `pddl` writes the planning problem of an agent's goal and plans it.
+//! `pddl` writes the planning problem of an agent's goal and plans it, and `run` runs the
+//! whole system: simulator, reports and the command centre's goal reasoning.
 
 use clap::{Args, Parser, Subcommand};
 use rescue::command::{external, pddl, planner};
@@ -30,6 +31,36 @@ enum Command {
     /// Write the PDDL domain and problem of an agent's goal from what the centre knows at a
     /// step, and print the plan (the built-in planner's, or an external planner's).
     Pddl(PddlArgs),
+    /// Run the whole system: the simulator, the agents' reports over the radio, and the command
+    /// centre's goal reasoning with the rescue rules; a line per step and a summary.
+    Run(RunArgs),
+}
+
+#[derive(Args)]
+struct RunArgs {
+    #[command(flatten)]
+    world: WorldArgs,
+    /// The rules, a FrameScript knowledge base (default: the built-in rescue rules).
+    #[arg(long)]
+    kb: Option<PathBuf>,
+    /// Steps to run (default: the config's kernel.timesteps).
+    #[arg(long, short = 'n')]
+    steps: Option<u32>,
+    /// One JSON object per step, then the summary, instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Draw goals and step times over the run into this SVG file.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// An external planner, run with each goal's domain and problem files.
+    #[arg(long)]
+    planner: Option<String>,
+    /// The centre's deadline per step, ms.
+    #[arg(long, default_value_t = 1000)]
+    deadline_ms: u64,
+    /// Lose this share (0 to 1) of the radio messages, instead of the config's noise.
+    #[arg(long)]
+    drop: Option<f64>,
 }
 
 #[derive(Args)]
@@ -159,6 +190,7 @@ fn main() -> ExitCode {
         Command::Sim(args) => sim(args),
         Command::Replay(args) => replay(args),
         Command::Pddl(args) => pddl_command(args),
+        Command::Run(args) => run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -372,6 +404,65 @@ fn pddl_command(args: PddlArgs) -> Result<(), String> {
         text.push_str(&format!("{step}\n"));
     }
     emit(&text)
+}
+
+fn run(args: RunArgs) -> Result<(), String> {
+    use rescue::command::run::{self, RunOptions, Summary, System};
+    let city = open_city(&args.world)?;
+    let steps = args.steps.unwrap_or(city.settings.kernel.timesteps);
+    let knowledge = match &args.kb {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            framescript_runtime::Knowledge::parse(&path.display().to_string(), &text).map_err(|e| e.to_string())?
+        }
+        None => rescue::command::formulate::builtin_knowledge(),
+    };
+    if let Some(drop) = args.drop.filter(|d| !(0.0..=1.0).contains(d)) {
+        return Err(format!("--drop takes a share from 0 to 1, not {drop}"));
+    }
+    let planner = match args.planner {
+        Some(command) => planner::Planner::External(external::External {
+            command,
+            dir: std::env::temp_dir().join(format!("rescue-run-{}", std::process::id())),
+            timeout: external::DEFAULT_TIMEOUT,
+        }),
+        None => planner::Planner::BuiltIn,
+    };
+    let deadline = std::time::Duration::from_millis(args.deadline_ms);
+    let options = RunOptions { seed: args.world.seed, drop: args.drop, deadline, planner };
+    let mut system = System::new(city, knowledge, &options)?;
+    let civilians = system.civilians();
+    let mut text = String::new();
+    if !args.json {
+        text.push_str(&run::header());
+        text.push('\n');
+    }
+    let mut lines = Vec::new();
+    for _ in 0..steps {
+        let line = system.step().map_err(|e| e.to_string())?;
+        if args.json {
+            text.push_str(&serde_json::to_string(&line).map_err(|e| e.to_string())?);
+        } else {
+            text.push_str(&run::line(&line, civilians));
+        }
+        text.push('\n');
+        emit(&std::mem::take(&mut text))?;
+        lines.push(line);
+    }
+    let summary = Summary::of(&lines, civilians, deadline);
+    if let Some(path) = &args.plot {
+        let title = args
+            .world
+            .dir
+            .as_ref()
+            .map_or_else(|| args.world.preset.clone().unwrap_or_else(|| "kobe".into()), |d| d.display().to_string());
+        run::plot(&lines, path, &title)?;
+    }
+    if args.json {
+        emit(&format!("{}\n", serde_json::json!({ "summary": summary })))
+    } else {
+        emit(&format!("\n{}", summary.table()))
+    }
 }
 
 /// Writes to standard output; a reader that went away (`rescue replay ... | head`) ends the

@@ -24,10 +24,16 @@ use crate::sim::City;
 use framescript::kb::Value;
 use framescript_runtime::live::{LiveError, LiveKb};
 use framescript_runtime::Knowledge;
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 /// The built-in rescue rules.
 pub const RULES: &str = include_str!("../../rules/rescue.fs");
+
+/// The built-in rules, checked.
+pub fn builtin_knowledge() -> Knowledge {
+    Knowledge::parse("rescue/rules/rescue.fs", RULES)
+        .unwrap_or_else(|e| unreachable!("the built-in rules check: {e:?}"))
+}
 
 /// What a decided conclusion asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
@@ -87,38 +93,53 @@ pub struct Mirror {
     kb: LiveKb,
     /// The centre's revision mirrored last.
     revision: u64,
-    /// What each instance's slots hold, so that only changes are written.
-    written: HashMap<String, Vec<(&'static str, Option<Value>)>>,
+    /// Instance names by instance number: areas by area index, then humans as they appear.
+    names: Vec<String>,
+    /// What each instance's mirrored slots hold (see [`SLOTS`]), so that only changes are
+    /// written.
+    written: Vec<[Option<&'static str>; 3]>,
+    /// The instance number of each human, by entity id.
+    humans: HashMap<u32, usize>,
     /// The area of each building and road instance.
     areas: HashMap<String, AreaIdx>,
 }
+
+/// The slots mirrored into each frame's instances.
+const SLOTS: [(&str, [&str; 3]); 3] = [
+    ("human", ["type", "buriedness", "health"]),
+    ("building", ["scouted", "fieryness", ""]),
+    ("road", ["blocked", "requested", "has_civilians"]),
+];
+const HUMAN: usize = 0;
+const BUILDING: usize = 1;
+const ROAD: usize = 2;
 
 impl Mirror {
     /// A mirror deciding with these rules (the built-in [`RULES`] or a trained knowledge
     /// base), holding every building and road of the city.
     pub fn new(knowledge: Knowledge, city: &City) -> Result<Mirror, LiveError> {
         let mut kb = LiveKb::new(knowledge)?;
-        let (mut written, mut areas) = (HashMap::new(), HashMap::new());
+        let n = city.map.areas().len();
+        let (mut names, mut written, mut areas) = (vec![String::new(); n], vec![[None; 3]; n], HashMap::new());
         for (idx, area, _) in city.map.buildings() {
             let name = format!("building_{}", area.id);
             kb.create(&name, &["building"], &[("scouted", atom("no"))])?;
-            written.insert(name.clone(), vec![("scouted", Some(atom("no"))), ("fieryness", None)]);
-            areas.insert(name, idx);
+            written[idx.index()][0] = Some("no");
+            areas.insert(name.clone(), idx);
+            names[idx.index()] = name;
         }
         for (idx, area, _) in city.map.roads() {
             let name = format!("road_{}", area.id);
             kb.create(&name, &["road"], &[])?;
-            written.insert(name.clone(), vec![("blocked", None), ("requested", None), ("has_civilians", None)]);
-            areas.insert(name, idx);
+            areas.insert(name.clone(), idx);
+            names[idx.index()] = name;
         }
-        Ok(Mirror { kb, revision: 0, written, areas })
+        Ok(Mirror { kb, revision: 0, names, written, humans: HashMap::new(), areas })
     }
 
     /// The built-in rules.
     pub fn builtin(city: &City) -> Mirror {
-        let knowledge = Knowledge::parse("rescue/rules/rescue.fs", RULES)
-            .unwrap_or_else(|e| unreachable!("the built-in rules check: {e:?}"));
-        Mirror::new(knowledge, city).unwrap_or_else(|e| unreachable!("the built-in rules hold the city: {e}"))
+        Mirror::new(builtin_knowledge(), city).unwrap_or_else(|e| unreachable!("the built-in rules hold the city: {e}"))
     }
 
     pub fn kb(&self) -> &LiveKb {
@@ -145,11 +166,17 @@ impl Mirror {
         }
         self.revision = centre.revision();
         for (id, h) in humans {
-            let name = format!("human_{id}");
-            if !self.written.contains_key(&name) {
-                self.kb.create(&name, &["human"], &[])?;
-                self.written.insert(name.clone(), vec![("type", None), ("buriedness", None), ("health", None)]);
-            }
+            let i = match self.humans.get(&id) {
+                Some(&i) => i,
+                None => {
+                    let name = format!("human_{id}");
+                    self.kb.create(&name, &["human"], &[])?;
+                    self.names.push(name);
+                    self.written.push([None; 3]);
+                    self.humans.insert(id, self.names.len() - 1);
+                    self.names.len() - 1
+                }
+            };
             let health = match h.hp {
                 0 => "dead",
                 hp if hp < 3000 => "critical",
@@ -158,12 +185,9 @@ impl Mirror {
             };
             let kind = if h.kind == HumanKind::Civilian { "civilian" } else { "agent" };
             let buried = if h.buriedness > 0 { "buried" } else { "non_buried" };
-            writes += self.set(&name, "type", Some(atom(kind)))?;
-            writes += self.set(&name, "buriedness", Some(atom(buried)))?;
-            writes += self.set(&name, "health", Some(atom(health)))?;
+            writes += self.set(i, HUMAN, [Some(kind), Some(buried), Some(health)])?;
         }
         for (area, level) in buildings {
-            let name = format!("building_{}", city.map.area(area).id);
             let fieryness = match level {
                 0 => "unburnt",
                 1 => "heating",
@@ -172,76 +196,84 @@ impl Mirror {
                 4..=7 => "extinguished",
                 _ => "burnt_out",
             };
-            writes += self.set(&name, "scouted", Some(atom("yes")))?;
-            writes += self.set(&name, "fieryness", Some(atom(fieryness)))?;
+            writes += self.set(area.index(), BUILDING, [Some("yes"), Some(fieryness), None])?;
         }
         // Roads: their slots also follow humans and agents, so all are worked out again, and
         // only the changes written.
-        let blocked: HashSet<AreaIdx> = centre.blocked_roads(city).into_iter().collect();
-        let known: HashSet<AreaIdx> = centre.roads().map(|(a, _)| a).collect();
-        let mut near_agents: HashSet<AreaIdx> = HashSet::new();
-        for (_, k) in centre.agents() {
-            near_agents.insert(k.value.area);
-            near_agents.extend(city.map.neighbours(k.value.area).iter().copied());
+        let n = city.map.areas().len();
+        let (mut blocked, mut known) = (vec![false; n], vec![false; n]);
+        for a in centre.blocked_roads(city) {
+            blocked[a.index()] = true;
         }
-        let mut near_civilians: HashSet<AreaIdx> = HashSet::new();
-        for id in centre.civilians_in_need(city) {
-            if let Some(k) = centre.human(id) {
-                near_civilians.insert(k.value.area);
-                near_civilians.extend(city.map.neighbours(k.value.area).iter().copied());
+        for (a, _) in centre.roads() {
+            known[a.index()] = true;
+        }
+        let around = |areas: &mut dyn Iterator<Item = AreaIdx>| {
+            let mut near = vec![false; n];
+            for a in areas {
+                near[a.index()] = true;
+                for b in city.map.neighbours(a) {
+                    near[b.index()] = true;
+                }
             }
-        }
-        for (idx, area, _) in city.map.roads() {
-            let name = format!("road_{}", area.id);
-            let is_blocked = blocked.contains(&idx);
-            let blocked_value = known.contains(&idx).then(|| yes_no(is_blocked));
-            writes += self.set(&name, "blocked", blocked_value)?;
-            writes += self.set(&name, "requested", Some(yes_no(is_blocked && near_agents.contains(&idx))))?;
-            writes += self.set(&name, "has_civilians", Some(yes_no(near_civilians.contains(&idx))))?;
+            near
+        };
+        let near_agents = around(&mut centre.agents().map(|(_, k)| k.value.area));
+        let in_need = centre.civilians_in_need(city);
+        let near_civilians = around(&mut in_need.iter().filter_map(|&id| centre.human(id)).map(|k| k.value.area));
+        for (idx, _, _) in city.map.roads() {
+            let i = idx.index();
+            let values = [
+                known[i].then(|| yes_no(blocked[i])),
+                Some(yes_no(blocked[i] && near_agents[i])),
+                Some(yes_no(near_civilians[i])),
+            ];
+            writes += self.set(i, ROAD, values)?;
         }
         Ok(writes)
     }
 
-    /// Stores a slot's value when it differs from what is stored; 1 when it wrote.
-    fn set(&mut self, name: &str, slot: &'static str, value: Option<Value>) -> Result<usize, LiveError> {
-        let slots = self.written.entry(name.to_string()).or_default();
-        let at = match slots.iter().position(|(s, _)| *s == slot) {
-            Some(i) => i,
-            None => {
-                slots.push((slot, None));
-                slots.len() - 1
+    /// Stores the mirrored slots of instance `i` (of frame `frame`, see [`SLOTS`]) that differ
+    /// from what is stored; gives how many it wrote.
+    fn set(&mut self, i: usize, frame: usize, values: [Option<&'static str>; 3]) -> Result<usize, LiveError> {
+        let mut writes = 0;
+        for (k, value) in values.into_iter().enumerate() {
+            let slot = SLOTS[frame].1[k];
+            if slot.is_empty() || self.written[i][k] == value {
+                continue;
             }
-        };
-        if slots[at].1 == value {
-            return Ok(0);
+            let old = std::mem::replace(&mut self.written[i][k], value);
+            match (old, value) {
+                (_, Some(v)) => self.kb.put(&self.names[i], slot, atom(v))?,
+                (Some(_), None) => self.kb.remove(&self.names[i], slot, None)?,
+                (None, None) => {}
+            }
+            writes += 1;
         }
-        let old = std::mem::replace(&mut slots[at].1, value.clone());
-        match (old, value) {
-            (_, Some(v)) => self.kb.put(name, slot, v)?,
-            (Some(_), None) => self.kb.remove(name, slot, None)?,
-            (None, None) => {}
-        }
-        Ok(1)
+        Ok(writes)
     }
 
     /// Every goal the rules decide now, in a fixed order (humans, buildings, roads, each by
     /// instance name).
     pub fn goals(&mut self) -> Result<Vec<Formulated>, LiveError> {
         let mut out = Vec::new();
-        for (frame, prefix) in [("human", "human_"), ("building", "building_"), ("road", "road_")] {
-            let mut decided = self.kb.decide(frame, "goal")?;
-            decided.sort_by(|a, b| a.0.cmp(&b.0));
-            for (instance, value) in decided {
-                let Some(Value::Atom(conclusion)) = value else { continue };
+        for frame in ["human", "building", "road"] {
+            let mut decided: Vec<(String, GoalKind)> = Vec::new();
+            self.kb.decide_each(frame, "goal", |_, instance, value| {
+                let Some(Value::Atom(conclusion)) = value else { return };
                 let kind = match (frame, conclusion.as_str()) {
                     ("human", "unbury") => GoalKind::Rescue,
                     ("building", "douse") => GoalKind::Douse,
                     ("building", "scout") => GoalKind::Scout,
                     ("road", "unblock") => GoalKind::Clear,
-                    _ => continue,
+                    _ => return,
                 };
+                decided.push((instance.to_string(), kind));
+            })?;
+            decided.sort_unstable();
+            for (instance, kind) in decided {
                 let target = match frame {
-                    "human" => match instance.strip_prefix(prefix).and_then(|n| n.parse::<u32>().ok()) {
+                    "human" => match instance.strip_prefix("human_").and_then(|n| n.parse::<u32>().ok()) {
                         Some(id) => Target::Human(id),
                         None => continue,
                     },
@@ -261,6 +293,10 @@ fn atom(a: &str) -> Value {
     Value::Atom(a.to_string())
 }
 
-fn yes_no(b: bool) -> Value {
-    atom(if b { "yes" } else { "no" })
+fn yes_no(b: bool) -> &'static str {
+    if b {
+        "yes"
+    } else {
+        "no"
+    }
 }

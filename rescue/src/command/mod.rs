@@ -1,9 +1,12 @@
 //! The command centre: goals formulated by the compiled rescue rules over the centre's world
-//! ([`formulate`]), ordered by their goal order ([`order`]), expanded into plans ([`planner`]) through PDDL ([`pddl`]), by the built-in
-//! planner or an external one ([`external`]).
+//! ([`formulate`]), ordered by their goal order ([`order`]), expanded into plans
+//! ([`planner`]) through PDDL ([`pddl`]), by the built-in planner or an external one
+//! ([`external`]); the centre's step puts them together ([`centre`]).
 
+pub mod centre;
 pub mod external;
 pub mod formulate;
 pub mod order;
 pub mod pddl;
 pub mod planner;
+pub mod run;

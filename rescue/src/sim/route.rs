@@ -34,14 +34,69 @@ pub fn nearest(
     search(city, blocked, from, is_target, |_| 0, usize::MAX)
 }
 
+/// The `k` targets nearest to `from` along passable paths, nearest first, with their path
+/// lengths (mm): one Dijkstra that stops at the k-th target, for choosers that weigh a few
+/// candidates. Targets behind blocked areas are reached but not passed, as in [`nearest`].
+pub fn nearest_k(
+    city: &City,
+    blocked: &[bool],
+    from: AreaIdx,
+    k: usize,
+    is_target: impl Fn(AreaIdx) -> bool,
+) -> Vec<(AreaIdx, u64)> {
+    let mut found = Vec::new();
+    if k > 0 {
+        explore(
+            city,
+            blocked,
+            from,
+            |_| 0,
+            usize::MAX,
+            |at, cost, _| {
+                if is_target(at) {
+                    found.push((at, cost));
+                }
+                (found.len() >= k).then_some(())
+            },
+        );
+    }
+    found
+}
+
 fn search(
     city: &City,
     blocked: &[bool],
     from: AreaIdx,
     is_target: impl Fn(AreaIdx) -> bool,
     estimate: impl Fn(AreaIdx) -> u64,
-    mut budget: usize,
+    budget: usize,
 ) -> Option<(AreaIdx, Vec<AreaIdx>)> {
+    explore(city, blocked, from, estimate, budget, |at, _, s| {
+        if !is_target(at) {
+            return None;
+        }
+        let mut path = Vec::new();
+        let mut step = at.0;
+        while step != from.0 {
+            path.push(AreaIdx(step));
+            step = s.get(step as usize).map_or(from.0, |(_, came)| came);
+        }
+        path.reverse();
+        Some((at, path))
+    })
+}
+
+/// A* from `from` (Dijkstra with a zero estimate), calling `settle` on every area in the
+/// order of its path length until it gives an answer, or `budget` areas were settled, or
+/// everything reachable was.
+fn explore<R>(
+    city: &City,
+    blocked: &[bool],
+    from: AreaIdx,
+    estimate: impl Fn(AreaIdx) -> u64,
+    mut budget: usize,
+    mut settle: impl FnMut(AreaIdx, u64, &Scratch) -> Option<R>,
+) -> Option<R> {
     SCRATCH.with(|scratch| {
         let mut s = scratch.borrow_mut();
         let s = s.start(city.map.areas().len());
@@ -54,15 +109,8 @@ fn search(
                 continue;
             }
             budget = budget.checked_sub(1)?;
-            if is_target(at) {
-                let mut path = Vec::new();
-                let mut step = a;
-                while step != from.0 {
-                    path.push(AreaIdx(step));
-                    step = s.get(step as usize).map_or(from.0, |(_, came)| came);
-                }
-                path.reverse();
-                return Some((at, path));
+            if let Some(answer) = settle(at, cost, s) {
+                return Some(answer);
             }
             if at != from && blocked[at.index()] {
                 continue;
@@ -177,4 +225,71 @@ pub fn length(city: &City, from: AreaIdx, path: &[AreaIdx]) -> u64 {
         at = next;
     }
     total
+}
+
+/// Which areas can reach which along passable paths, for the cost of one pass over the city:
+/// the components of the graph of areas not blocked. A blocked area is entered, never
+/// crossed, so it is reached from every component beside it, and an agent standing on one
+/// can leave it into any of them. Exactly the reach of the searches above.
+#[derive(Debug, Clone)]
+pub struct Reach {
+    component: Vec<u32>,
+}
+
+const NONE: u32 = u32::MAX;
+
+impl Reach {
+    pub fn new(city: &City, blocked: &[bool]) -> Reach {
+        let n = city.map.areas().len();
+        let mut component = vec![NONE; n];
+        let mut next = 0;
+        let mut stack = Vec::new();
+        for start in 0..n {
+            if blocked[start] || component[start] != NONE {
+                continue;
+            }
+            component[start] = next;
+            stack.push(AreaIdx(start as u32));
+            while let Some(at) = stack.pop() {
+                for (b, _) in city.links(at) {
+                    if !blocked[b.index()] && component[b.index()] == NONE {
+                        component[b.index()] = next;
+                        stack.push(b);
+                    }
+                }
+            }
+            next += 1;
+        }
+        Reach { component }
+    }
+
+    /// The components an agent at `from` can walk into.
+    pub fn from(&self, city: &City, from: AreaIdx) -> Vec<u32> {
+        match self.component[from.index()] {
+            NONE => {
+                let mut c: Vec<u32> = city
+                    .map
+                    .neighbours(from)
+                    .iter()
+                    .map(|b| self.component[b.index()])
+                    .filter(|&c| c != NONE)
+                    .collect();
+                c.sort_unstable();
+                c.dedup();
+                c
+            }
+            c => vec![c],
+        }
+    }
+
+    /// Whether an agent at `from`, walking into `components` (see [`Reach::from`]), reaches `to`.
+    pub fn reaches(&self, city: &City, components: &[u32], from: AreaIdx, to: AreaIdx) -> bool {
+        if from == to {
+            return true;
+        }
+        match self.component[to.index()] {
+            NONE => city.map.neighbours(to).iter().any(|b| components.contains(&self.component[b.index()])),
+            c => components.contains(&c),
+        }
+    }
 }

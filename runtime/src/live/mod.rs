@@ -562,28 +562,44 @@ impl LiveKb {
 
     /// Decides a slot for every live instance of a frame: (instance, value) in creation order.
     pub fn decide(&mut self, frame: &str, slot: &str) -> Result<Vec<(String, Option<Value>)>, LiveError> {
+        let mut out: Vec<(u64, String, Option<Value>)> = Vec::new();
+        self.decide_each(frame, slot, |seq, name, v| out.push((seq, name.to_string(), v.cloned())))?;
+        out.sort_by_key(|(seq, _, _)| *seq);
+        Ok(out.into_iter().map(|(_, n, v)| (n, v)).collect())
+    }
+
+    /// Decides a slot for every live instance of a frame and shows each its value, with the
+    /// instance's creation number, without copying either: for callers that look at every
+    /// instance each step and keep few.
+    pub fn decide_each(
+        &mut self,
+        frame: &str,
+        slot: &str,
+        mut visit: impl FnMut(u64, &str, Option<&Value>),
+    ) -> Result<(), LiveError> {
         let f = self.frame_id(frame)?;
         let kb = self.knowledge.kb();
         let tables: Vec<usize> =
             (0..self.tables.len()).filter(|&t| self.tables[t].frames.iter().any(|&g| kb.is_a(g, f))).collect();
-        let mut out: Vec<(u64, String, Option<Value>)> = Vec::new();
         for t in tables {
             let (_, decl) = self.declared(t, frame, slot)?;
             if decl.rule.is_some() && decl.params.is_empty() {
                 self.refresh(t, slot)?;
             }
+            let decided = if decl.rule.is_some() { self.caches.get(&(t, slot.to_string())) } else { None };
             let table = &self.tables[t];
+            let column = table.column(slot).map(|c| &table.columns[c]);
             for row in (0..table.len()).filter(|&r| table.alive[r]) {
-                let v = match table.get(row, slot) {
-                    Some(v) => Some(v),
-                    None if decl.rule.is_some() => self.caches[&(t, slot.to_string())].values[row].clone(),
-                    None => decl.default.clone(),
+                let stored = column.and_then(|c| c.get(row));
+                let v = match (&stored, decided) {
+                    (Some(v), _) => Some(v),
+                    (None, Some(cache)) => cache.values[row].as_ref(),
+                    (None, None) => decl.default.as_ref(),
                 };
-                out.push((table.seq[row], table.names[row].clone(), v));
+                visit(table.seq[row], &table.names[row], v);
             }
         }
-        out.sort_by_key(|(seq, _, _)| *seq);
-        Ok(out.into_iter().map(|(_, n, v)| (n, v)).collect())
+        Ok(())
     }
 
     /// The live instances of a frame (its descendants' included), in creation order.

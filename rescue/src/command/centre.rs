@@ -1,0 +1,712 @@
+//! The command centre's step: the goal reasoner of the published system, driven by the
+//! compiled rescue rules. Each step, from what the centre knows ([`CentreWorld`]) and nothing
+//! else:
+//!
+//! 1. **Formulate**: the centre's world is mirrored into instance frames and every decided
+//!    `goal` conclusion is a goal ([`Mirror`]), found again each step while it is decided.
+//! 2. **Evaluate**: an open goal whose condition holds as the centre knows it is achieved (the
+//!    civilian alive, dug out and, for civilians, delivered to a refuge; the road without known
+//!    debris; the fire known out; the building known); one that cannot hold any more fails (the
+//!    human known dead, the building burnt out); one the rules no longer decide and nobody
+//!    pursues is dropped. A pursued goal goes on until its plan ends: a civilian dug out is
+//!    no longer `unbury`, but is still to be carried to a refuge.
+//! 3. **Lose agents**: an agent whose last report says it is dead or buried, or whose last
+//!    report is older than [`LOST_AFTER`] steps, is lost: its goal goes back to be selected
+//!    again by another. It is used again once a report shows it can act.
+//! 4. **Select and assign**: every agent able to act and free, or pursuing a goal that the
+//!    goal order ranks below a waiting one it could do, gets the nearest waiting goal of the
+//!    best rank it can do (rescue: ambulance teams, clear: police forces, douse: fire
+//!    brigades, scout: anyone), nearest along the paths known passable. Pairs are taken
+//!    greedily by (rank, path length), so the best goals go first and each to its nearest
+//!    agent. Taking a busy agent preempts its lower goal, which waits to be selected again.
+//! 5. **Expand**: each assigned goal without a plan gets one ([`planner::expand`]); a goal with
+//!    no known path is deferred until the roads known blocked change. Expansion stops when the
+//!    step's deadline has passed: the step is counted late, and the goals left wait for the
+//!    next step. An external planner gets the time left as its timeout; when it has no plan in
+//!    time, the built-in planner's plan (the best found so far) is used.
+//! 6. **Dispatch**: from the step `kernel.agents.ignoreuntil` on (the kernel drops commands
+//!    before), one command per agent, from its plan ([`Dispatcher`]) judged by what the
+//!    centre knows. A plan that fails (a road on the way seen blocked, a step that can no
+//!    longer succeed, a command the simulator refused) is expanded again; after
+//!    [`MAX_REPLANS`] failures in a row the goal fails.
+//!
+//! Goals are named in the [`Goals`] book by kind (`rescue`, `douse`, `clear`, `scout`) and the
+//! instance the rules decided them for (`human_1200`, `building_955`, `road_4117`); agents by
+//! their PDDL names (`ambulance1302`).
+
+use super::formulate::{Formulated, GoalKind, Mirror, Target};
+use super::order::Order;
+use super::pddl;
+use super::planner::{self, Dispatcher, Planner, View};
+use crate::map::AreaIdx;
+use crate::sim::world::{fieryness, HumanKind};
+use crate::sim::{route, CentreWorld, City, Command, Refusal};
+use framescript_runtime::goals::{GoalId, Goals, State};
+use framescript_runtime::live::LiveError;
+use std::collections::{BTreeMap, HashSet};
+use std::time::{Duration, Instant};
+
+/// Steps without a report after which an agent counts as out of contact.
+pub const LOST_AFTER: u32 = 10;
+/// Plan failures in a row after which a goal fails.
+pub const MAX_REPLANS: u32 = 3;
+/// Steps a carried-out plan may wait for the centre's knowledge to show its goal holds before
+/// it is expanded again.
+const CONFIRM_STEPS: u32 = 3;
+/// Candidate goals weighed per agent and rank when assigning.
+const CANDIDATES: usize = 4;
+/// The deadline of a step by default: the kernel's think time.
+pub const DEFAULT_DEADLINE: Duration = Duration::from_secs(1);
+
+/// What a goal is, in the domain's terms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct About {
+    kind: GoalKind,
+    target: Target,
+}
+
+impl About {
+    /// The planner's goal. Civilians are carried to a refuge after they are dug out; agents
+    /// dug out go back to work.
+    fn goal(self, known: &CentreWorld) -> planner::Goal {
+        match (self.kind, self.target) {
+            (GoalKind::Rescue, Target::Human(id)) => {
+                let civilian = known.human(id).is_some_and(|h| h.value.kind == HumanKind::Civilian);
+                planner::Goal::Rescue { civilian: id, deliver: civilian }
+            }
+            (GoalKind::Douse, Target::Area(a)) => planner::Goal::Douse { building: a },
+            (GoalKind::Clear, Target::Area(a)) => planner::Goal::Clear { road: a },
+            (_, Target::Area(a)) => planner::Goal::Scout { area: a },
+            (_, Target::Human(id)) => planner::Goal::Rescue { civilian: id, deliver: false },
+        }
+    }
+
+    /// Where an agent goes for it, as far as the centre knows.
+    fn area(self, known: &CentreWorld) -> Option<AreaIdx> {
+        match self.target {
+            Target::Human(id) => known.human(id).map(|h| h.value.area),
+            Target::Area(a) => Some(a),
+        }
+    }
+
+    fn can_be_done_by(self, kind: HumanKind) -> bool {
+        match self.kind {
+            GoalKind::Rescue => kind == HumanKind::AmbulanceTeam,
+            GoalKind::Clear => kind == HumanKind::PoliceForce,
+            GoalKind::Douse => kind == HumanKind::FireBrigade,
+            GoalKind::Scout => kind.is_agent(),
+        }
+    }
+}
+
+/// How a goal stands, as the centre knows the world.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Standing {
+    Holds,
+    Hopeless,
+    Open,
+}
+
+fn standing(city: &City, known: &CentreWorld, about: About) -> Standing {
+    match about.goal(known) {
+        planner::Goal::Rescue { civilian, deliver } => match View::human(known, civilian) {
+            Some(h) if !h.alive => Standing::Hopeless,
+            Some(h) if h.buriedness == 0 && (!deliver || (h.carried_by.is_none() && city.is_refuge(h.area))) => {
+                Standing::Holds
+            }
+            _ => Standing::Open,
+        },
+        planner::Goal::Clear { road } => match known.debris(road) {
+            Some(0) => Standing::Holds,
+            _ => Standing::Open,
+        },
+        planner::Goal::Douse { building } => match known.fieryness(building) {
+            Some(fieryness::BURNT_OUT) => Standing::Hopeless,
+            Some(level) if !fieryness::on_fire(level) => Standing::Holds,
+            _ => Standing::Open,
+        },
+        planner::Goal::Scout { area } => {
+            if known.building(area).is_some() || known.road(area).is_some() {
+                Standing::Holds
+            } else {
+                Standing::Open
+            }
+        }
+    }
+}
+
+/// An agent's goal and the plan it carries out.
+#[derive(Debug, Clone)]
+struct Task {
+    goal: GoalId,
+    /// `None` until expanded, and again when the plan failed.
+    dispatcher: Option<Dispatcher>,
+    /// Plan failures in a row.
+    failures: u32,
+    /// Why the last plan failed.
+    last_failure: Option<String>,
+    /// Steps since the plan was carried out without its goal known to hold.
+    waiting: u32,
+}
+
+/// What one step of the centre did.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct StepReport {
+    pub time: u32,
+    /// Goals new this step.
+    pub formulated: usize,
+    /// Goals selected, expanded, committed or dispatched after the step.
+    pub active: usize,
+    /// Goals achieved, failed, dropped this step.
+    pub achieved: usize,
+    pub failed: usize,
+    pub dropped: usize,
+    /// Goals deferred after the step.
+    pub deferred: usize,
+    /// Goals given an agent this step, and of those, taken from a lower goal.
+    pub assigned: usize,
+    pub preempted: usize,
+    /// Plans made this step (first plans and new ones after a failure).
+    pub expansions: usize,
+    pub replans: usize,
+    /// Agents lost this step.
+    pub lost: usize,
+    /// Slot values the mirror wrote.
+    pub writes: usize,
+    /// The step ran past its deadline.
+    pub late: bool,
+    /// Wall time of the step, µs, and of its parts.
+    pub micros: u64,
+    pub phases: Phases,
+    /// One command per agent with something to do.
+    #[serde(skip)]
+    pub commands: Vec<Command>,
+}
+
+/// Where a step's time went, µs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Phases {
+    /// Mirroring the centre's world and deciding the goals.
+    pub formulate: u64,
+    /// Evaluating goals and losing agents.
+    pub evaluate: u64,
+    pub assign: u64,
+    pub expand: u64,
+    pub dispatch: u64,
+}
+
+/// Why a step could not be taken: the rules could not be asked.
+#[derive(Debug, thiserror::Error)]
+pub enum CentreError {
+    #[error("the rules cannot decide: {0}")]
+    Rules(#[from] LiveError),
+}
+
+/// The command centre.
+pub struct Centre {
+    mirror: Mirror,
+    order: Order,
+    goals: Goals,
+    /// What each goal is, by goal number.
+    about: Vec<About>,
+    planner: Planner,
+    deadline: Duration,
+    tasks: BTreeMap<u32, Task>,
+    /// Agents lost, by entity id.
+    lost: HashSet<u32>,
+    /// The roads known blocked, as area flags, and how often they changed.
+    blocked: Vec<bool>,
+    blocked_changes: u64,
+    /// Who reaches where through the roads known passable; worked out again when they change.
+    reach: Option<route::Reach>,
+    late_steps: u32,
+}
+
+impl Centre {
+    /// A centre deciding with the mirror's rules; the goal order is asked of the instance
+    /// `order` when the rules have one, else no kind comes before another.
+    pub fn new(mirror: Mirror, city: &City) -> Centre {
+        let mut centre = Centre {
+            mirror,
+            order: Order::none(),
+            goals: Goals::new(),
+            about: Vec::new(),
+            planner: Planner::BuiltIn,
+            deadline: DEFAULT_DEADLINE,
+            tasks: BTreeMap::new(),
+            lost: HashSet::new(),
+            blocked: vec![false; city.map.areas().len()],
+            blocked_changes: 0,
+            reach: None,
+            late_steps: 0,
+        };
+        centre.rules_changed();
+        centre
+    }
+
+    /// Expands goals with this planner.
+    pub fn with_planner(mut self, planner: Planner) -> Centre {
+        self.planner = planner;
+        self
+    }
+
+    pub fn with_deadline(mut self, deadline: Duration) -> Centre {
+        self.deadline = deadline;
+        self
+    }
+
+    /// Asks the goal order again: after the rules changed.
+    pub fn rules_changed(&mut self) {
+        let kb = self.mirror.kb_mut();
+        self.order = if kb.instances_of("goal_order").is_ok_and(|i| i.iter().any(|n| n == "order")) {
+            Order::ask(kb, "order").unwrap_or_else(|_| Order::none())
+        } else {
+            Order::none()
+        };
+    }
+
+    pub fn goals(&self) -> &Goals {
+        &self.goals
+    }
+
+    pub fn order(&self) -> &Order {
+        &self.order
+    }
+
+    pub fn mirror(&self) -> &Mirror {
+        &self.mirror
+    }
+
+    pub fn mirror_mut(&mut self) -> &mut Mirror {
+        &mut self.mirror
+    }
+
+    /// Steps that ran past the deadline so far.
+    pub fn late_steps(&self) -> u32 {
+        self.late_steps
+    }
+
+    /// The goal an agent pursues, by entity id.
+    pub fn task_of(&self, agent: u32) -> Option<GoalId> {
+        self.tasks.get(&agent).map(|t| t.goal)
+    }
+
+    /// The simulator refused these commands: their plans are expanded again next step.
+    pub fn refused(&mut self, refusals: &[Refusal]) {
+        for r in refusals {
+            if let Some(task) = self.tasks.get_mut(&r.command.agent) {
+                task.dispatcher = None;
+                task.failures += 1;
+                task.last_failure = Some(format!("the simulator refused the command: {}", r.reason));
+            }
+        }
+    }
+
+    /// One step at `time`, from what the centre knows.
+    pub fn step(&mut self, city: &City, known: &CentreWorld, time: u32) -> Result<StepReport, CentreError> {
+        let start = Instant::now();
+        let mut lap = start;
+        let mut took = || {
+            let now = Instant::now();
+            let micros = (now - lap).as_micros() as u64;
+            lap = now;
+            micros
+        };
+        let mut report = StepReport { time, ..StepReport::default() };
+        report.writes = self.mirror.update(city, known)?;
+        let decided = self.mirror.goals()?;
+        let wanted = self.formulate(time, &decided, &mut report);
+        report.phases.formulate = took();
+        let blocked_changed = self.note_blocked(city, known);
+        self.evaluate(city, known, time, &wanted, blocked_changed, &mut report);
+        self.lose_agents(known, time, &mut report);
+        report.phases.evaluate = took();
+        self.assign(city, known, time, &mut report);
+        report.phases.assign = took();
+        self.expand(city, known, time, start, &mut report);
+        report.phases.expand = took();
+        report.commands = self.dispatch(city, known, time, start, &mut report);
+        report.phases.dispatch = took();
+        report.active = self.goals.open().filter(|g| g.state.is_active()).count();
+        report.deferred = self.goals.count(State::Deferred);
+        report.late |= start.elapsed() > self.deadline;
+        if report.late {
+            self.late_steps += 1;
+        }
+        report.micros = start.elapsed().as_micros() as u64;
+        Ok(report)
+    }
+
+    /// A goal for every decided conclusion; gives the goals decided now.
+    fn formulate(&mut self, time: u32, decided: &[Formulated], report: &mut StepReport) -> HashSet<GoalId> {
+        let mut wanted = HashSet::with_capacity(decided.len());
+        for f in decided {
+            let reason = format!("the rules decide {} for {}", f.kind.name(), f.instance);
+            let (id, new) = self.goals.formulate(time, f.kind.name(), &f.instance, &reason);
+            if new {
+                self.about.push(About { kind: f.kind, target: f.target });
+                report.formulated += 1;
+            }
+            wanted.insert(id);
+        }
+        wanted
+    }
+
+    /// Updates the roads known blocked; whether they changed.
+    fn note_blocked(&mut self, city: &City, known: &CentreWorld) -> bool {
+        let mut now = vec![false; city.map.areas().len()];
+        for a in known.blocked_roads(city) {
+            now[a.index()] = true;
+        }
+        let changed = now != self.blocked;
+        if changed {
+            self.blocked = now;
+            self.blocked_changes += 1;
+            self.reach = None;
+        }
+        changed
+    }
+
+    fn evaluate(
+        &mut self,
+        city: &City,
+        known: &CentreWorld,
+        time: u32,
+        wanted: &HashSet<GoalId>,
+        blocked_changed: bool,
+        report: &mut StepReport,
+    ) {
+        let open: Vec<(GoalId, State)> = self.goals.open().map(|g| (g.id, g.state)).collect();
+        for (id, state) in open {
+            let about = self.about[id.0 as usize];
+            let done = match standing(city, known, about) {
+                Standing::Holds => {
+                    report.achieved += 1;
+                    self.goals.transition(time, id, State::Achieved, "holds as the centre knows it")
+                }
+                Standing::Hopeless => {
+                    report.failed += 1;
+                    let why = match about.kind {
+                        GoalKind::Rescue => "the human is known dead",
+                        _ => "the building burnt out",
+                    };
+                    self.goals.transition(time, id, State::Failed, why)
+                }
+                Standing::Open if !wanted.contains(&id) && !state.is_active() => {
+                    report.dropped += 1;
+                    self.goals.drop_goal(time, id, "the rules no longer decide it")
+                }
+                Standing::Open => {
+                    if state == State::Deferred && blocked_changed {
+                        let _ = self.goals.resume(time, id, "the roads known blocked changed");
+                    }
+                    continue;
+                }
+            };
+            debug_assert!(done.is_ok(), "{done:?}");
+            self.tasks.retain(|_, t| t.goal != id);
+        }
+    }
+
+    fn lose_agents(&mut self, known: &CentreWorld, time: u32, report: &mut StepReport) {
+        for (id, k) in known.agents() {
+            let own = &k.value;
+            let why = if own.hp == 0 {
+                Some("dead".to_string())
+            } else if own.buriedness > 0 {
+                Some("buried".to_string())
+            } else if time.saturating_sub(k.known_at) > LOST_AFTER {
+                Some(format!("no report for {} steps", time - k.known_at))
+            } else {
+                None
+            };
+            match why {
+                Some(why) if self.lost.insert(id) => {
+                    report.lost += 1;
+                    self.goals.lose_agent(time, &pddl::agent_name(own.kind, id), &why);
+                    self.tasks.remove(&id);
+                }
+                Some(_) => {}
+                None => {
+                    self.lost.remove(&id);
+                }
+            }
+        }
+    }
+
+    fn rank(&self, id: GoalId) -> usize {
+        self.order.rank(self.about[id.0 as usize].kind)
+    }
+
+    /// Gives free agents, and agents on goals ranked below a waiting one, the nearest waiting
+    /// goal of the best rank they can do (see the module docs). Goals out of an agent's reach
+    /// are left out before searching ([`route::Reach`]), so each search stops at its last
+    /// candidate instead of exploring the city.
+    fn assign(&mut self, city: &City, known: &CentreWorld, time: u32, report: &mut StepReport) {
+        let waiting: Vec<GoalId> = self
+            .goals
+            .open()
+            .filter(|g| matches!(g.state, State::Formulated | State::Preempted))
+            .map(|g| g.id)
+            .collect();
+        if waiting.is_empty() {
+            return;
+        }
+        // The waiting goals by area: `first[area]` indexes `groups`.
+        let mut groups: Vec<(AreaIdx, Vec<GoalId>)> = Vec::new();
+        let mut first = vec![u32::MAX; city.map.areas().len()];
+        for &id in &waiting {
+            if let Some(area) = self.about[id.0 as usize].area(known) {
+                let slot = &mut first[area.index()];
+                if *slot == u32::MAX {
+                    *slot = groups.len() as u32;
+                    groups.push((area, Vec::new()));
+                }
+                groups[*slot as usize].1.push(id);
+            }
+        }
+        // The agents that may take a goal: able to act, not lost, and free or on a goal that
+        // some waiting goal they could do outranks.
+        let mut agents: Vec<(u32, HumanKind, AreaIdx, usize)> = Vec::new();
+        for (id, k) in known.agents() {
+            if self.lost.contains(&id) {
+                continue;
+            }
+            let current = self.tasks.get(&id).map_or(usize::MAX, |t| self.rank(t.goal));
+            let can = |g: &GoalId| self.about[g.0 as usize].can_be_done_by(k.value.kind);
+            if waiting.iter().filter(|g| can(g)).any(|&g| self.rank(g) < current) {
+                agents.push((id, k.value.kind, k.value.area, current));
+            }
+        }
+        if agents.is_empty() {
+            return;
+        }
+        let reach = match self.reach.take() {
+            Some(r) => r,
+            None => route::Reach::new(city, &self.blocked),
+        };
+        let mut taken: HashSet<GoalId> = HashSet::new();
+        let mut busy: HashSet<u32> = HashSet::new();
+        // Rounds: an agent whose candidates all went to nearer agents looks again.
+        for _ in 0..3 {
+            let mut pairs: Vec<(usize, u64, GoalId, u32)> = Vec::new();
+            for &(agent, kind, area, current) in agents.iter().filter(|a| !busy.contains(&a.0)) {
+                let components = reach.from(city, area);
+                let fits = |g: &GoalId| !taken.contains(g) && self.about[g.0 as usize].can_be_done_by(kind);
+                // The best rank among the goals it could take and reach, and how many areas
+                // hold such goals.
+                let mut best: Option<(usize, usize)> = None;
+                for (to, gs) in &groups {
+                    let Some(rank) = gs.iter().filter(|g| fits(g)).map(|&g| self.rank(g)).min() else { continue };
+                    if rank >= current || best.is_some_and(|(b, _)| rank > b) {
+                        continue;
+                    }
+                    if !reach.reaches(city, &components, area, *to) {
+                        continue;
+                    }
+                    best = match best {
+                        Some((b, n)) if b == rank => Some((b, n + 1)),
+                        _ => Some((rank, 1)),
+                    };
+                }
+                let Some((rank, areas)) = best else { continue };
+                let fits_rank = |g: &GoalId| fits(g) && self.rank(*g) == rank;
+                let near = route::nearest_k(city, &self.blocked, area, CANDIDATES.min(areas), |a| {
+                    let slot = first[a.index()];
+                    slot != u32::MAX && groups[slot as usize].1.iter().any(fits_rank)
+                });
+                for (a, length) in near {
+                    for g in groups[first[a.index()] as usize].1.iter().filter(|g| fits_rank(g)) {
+                        pairs.push((rank, length, *g, agent));
+                    }
+                }
+            }
+            if pairs.is_empty() {
+                break;
+            }
+            pairs.sort_unstable();
+            for (_, length, goal, agent) in pairs {
+                if taken.contains(&goal) || busy.contains(&agent) {
+                    continue;
+                }
+                taken.insert(goal);
+                busy.insert(agent);
+                let kind = agents.iter().find(|a| a.0 == agent).map_or(HumanKind::Civilian, |a| a.1);
+                self.give(time, agent, kind, goal, length, report);
+            }
+        }
+        self.reach = Some(reach);
+    }
+
+    /// Selects `goal` for `agent`, preempting the agent's current goal if it has one.
+    fn give(&mut self, time: u32, agent: u32, kind: HumanKind, goal: GoalId, length: u64, report: &mut StepReport) {
+        let name = pddl::agent_name(kind, agent);
+        let reason = format!("the nearest able agent, {:.0} m away", length as f64 / 1000.0);
+        let selected = self.goals.select(time, goal, "the best waiting goal by the goal order and travel");
+        let assigned = match self.tasks.get(&agent).map(|t| t.goal) {
+            Some(lower) => {
+                report.preempted += 1;
+                selected.and_then(|_| self.goals.preempt(time, lower, goal))
+            }
+            None => selected.and_then(|_| self.goals.assign(time, goal, &name, &reason)),
+        };
+        debug_assert!(assigned.is_ok(), "{assigned:?}");
+        report.assigned += 1;
+        self.tasks.insert(agent, Task { goal, dispatcher: None, failures: 0, last_failure: None, waiting: 0 });
+    }
+
+    /// Plans for every task without a plan, best goals first, until the deadline.
+    fn expand(&mut self, city: &City, known: &CentreWorld, time: u32, start: Instant, report: &mut StepReport) {
+        let mut todo: Vec<(usize, GoalId, u32)> = self
+            .tasks
+            .iter()
+            .filter(|(_, t)| t.dispatcher.is_none())
+            .map(|(&agent, t)| (self.rank(t.goal), t.goal, agent))
+            .collect();
+        todo.sort_unstable();
+        for (_, goal, agent) in todo {
+            let left = self.deadline.saturating_sub(start.elapsed());
+            if left.is_zero() {
+                report.late = true;
+                break;
+            }
+            let Some(task) = self.tasks.get(&agent) else { continue };
+            if task.failures >= MAX_REPLANS {
+                let why = task.last_failure.clone().unwrap_or_default();
+                let _ = self.goals.transition(
+                    time,
+                    goal,
+                    State::Failed,
+                    &format!("its plan failed {MAX_REPLANS} times: {why}"),
+                );
+                report.failed += 1;
+                self.tasks.remove(&agent);
+                continue;
+            }
+            let about = self.about[goal.0 as usize];
+            let target = about.goal(known);
+            let planner = match &self.planner {
+                Planner::External(e) => {
+                    Planner::External(super::external::External { timeout: e.timeout.min(left), ..e.clone() })
+                }
+                p => p.clone(),
+            };
+            let mut expansion = planner::expand(city, known, agent, &target, &planner);
+            if matches!(expansion, Err(planner::PlanError::Timeout { .. })) {
+                // No plan in time: the built-in planner's is the best found so far.
+                report.late = true;
+                expansion = planner::expand(city, known, agent, &target, &Planner::BuiltIn);
+            }
+            let replan = task.failures > 0;
+            match expansion {
+                Ok(e) => {
+                    let steps: Vec<String> = e.plan.iter().map(|s| s.to_string()).collect();
+                    let why = if replan { "planned again after its plan failed" } else { "planned" };
+                    let kept = self.goals.expand(time, goal, steps, why);
+                    let kept = kept.and_then(|_| self.goals.commit(time, goal, "its agent takes the plan"));
+                    debug_assert!(kept.is_ok(), "{kept:?}");
+                    match Dispatcher::new(city, agent, &e.plan) {
+                        Ok(d) => {
+                            report.expansions += 1;
+                            report.replans += usize::from(replan);
+                            if let Some(t) = self.tasks.get_mut(&agent) {
+                                t.dispatcher = Some(d);
+                                t.waiting = 0;
+                            }
+                        }
+                        Err(e) => self.fail_plan(agent, e.to_string()),
+                    }
+                }
+                Err(planner::PlanError::NoPath { to, .. }) => {
+                    let _ =
+                        self.goals.defer(time, goal, &format!("a path to {to} opens (the roads known blocked change)"));
+                    self.tasks.remove(&agent);
+                }
+                Err(e @ (planner::PlanError::UnknownAgent(_) | planner::PlanError::AgentCannotAct { .. })) => {
+                    let _ =
+                        self.goals.lose_agent(time, &pddl::agent_name(known_kind(known, agent), agent), &e.to_string());
+                    self.tasks.remove(&agent);
+                }
+                Err(e) => self.fail_plan(agent, e.to_string()),
+            }
+        }
+    }
+
+    fn fail_plan(&mut self, agent: u32, why: String) {
+        if let Some(t) = self.tasks.get_mut(&agent) {
+            t.dispatcher = None;
+            t.failures += 1;
+            t.last_failure = Some(why);
+        }
+    }
+
+    /// One command per agent with a plan; plans that fail are expanded again at once while
+    /// the deadline allows, else next step.
+    fn dispatch(
+        &mut self,
+        city: &City,
+        known: &CentreWorld,
+        time: u32,
+        start: Instant,
+        report: &mut StepReport,
+    ) -> Vec<Command> {
+        let mut commands = Vec::new();
+        if time < city.settings.kernel.ignore_until {
+            // The kernel drops the commands of the first steps: plans wait for them to pass.
+            return commands;
+        }
+        let mut failed = Vec::new();
+        let agents: Vec<u32> = self.tasks.keys().copied().collect();
+        for agent in agents {
+            let Some(task) = self.tasks.get_mut(&agent) else { continue };
+            let Some(dispatcher) = task.dispatcher.as_mut() else { continue };
+            let goal = task.goal;
+            match dispatcher.next(city, known) {
+                Ok(Some(action)) => {
+                    task.waiting = 0;
+                    if self.goals.get(goal).is_some_and(|g| g.state == State::Committed) {
+                        let _ = self.goals.dispatch(time, goal, "its first command is sent");
+                    }
+                    commands.push(Command { agent, action });
+                }
+                Ok(None) => {
+                    // Carried out; the goal holds once the centre hears of it.
+                    task.waiting += 1;
+                    if task.waiting > CONFIRM_STEPS {
+                        failed.push((agent, "carried out, but its goal is not known to hold".to_string()));
+                    }
+                }
+                Err(why) => failed.push((agent, why)),
+            }
+        }
+        if failed.is_empty() {
+            return commands;
+        }
+        for (agent, why) in failed {
+            self.fail_plan(agent, why);
+        }
+        // Plan the failed ones again now, and send their first command, when time is left.
+        if start.elapsed() < self.deadline {
+            self.expand(city, known, time, start, report);
+            for (&agent, task) in self.tasks.iter_mut() {
+                if commands.iter().any(|c| c.agent == agent) {
+                    continue;
+                }
+                let Some(d) = task.dispatcher.as_mut().filter(|d| d.done() == 0) else { continue };
+                if let Ok(Some(action)) = d.next(city, known) {
+                    if self.goals.get(task.goal).is_some_and(|g| g.state == State::Committed) {
+                        let _ = self.goals.dispatch(time, task.goal, "its first command is sent");
+                    }
+                    commands.push(Command { agent, action });
+                }
+            }
+        }
+        commands.sort_by_key(|c| c.agent);
+        commands
+    }
+}
+
+/// An agent's kind as last reported (fire brigade when unknown: names only).
+fn known_kind(known: &CentreWorld, agent: u32) -> HumanKind {
+    known.agent(agent).map_or(HumanKind::FireBrigade, |k| k.value.kind)
+}
