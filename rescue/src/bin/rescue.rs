@@ -34,6 +34,25 @@ enum Command {
     /// Run the whole system: the simulator, the agents' reports over the radio, and the command
     /// centre's goal reasoning with the rescue rules; a line per step and a summary.
     Run(RunArgs),
+    /// The published experiment: rules trained by a scripted trainer on the test city, then
+    /// imported and extended on the Kobe preset, then run unchanged on the Montreal preset;
+    /// a table beside the paper's Table 2.
+    Paper(PaperArgs),
+}
+
+#[derive(Args)]
+struct PaperArgs {
+    /// The RCRS test map directory (its 2017 scenario is read: it has the fire the training needs).
+    dir: PathBuf,
+    /// The seed of every stage.
+    #[arg(long, short = 's', default_value_t = 1)]
+    seed: u64,
+    /// One JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Write the trained rules, as saved after each stage, into this folder.
+    #[arg(long)]
+    rules_out: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -99,6 +118,10 @@ struct WorldArgs {
     /// A generated city of a published size instead: kobe or montreal (the default without DIR).
     #[arg(long, conflicts_with = "dir")]
     preset: Option<String>,
+    /// With DIR: the scenario file to read instead of the config's (a relative path is taken
+    /// inside the map folder), e.g. scenario-2017.xml.
+    #[arg(long, requires = "dir")]
+    scenario: Option<PathBuf>,
     /// The simulation's seed: the earthquake, the fires, everything drawn at random.
     #[arg(long, short = 's', default_value_t = 1)]
     seed: u64,
@@ -191,6 +214,7 @@ fn main() -> ExitCode {
         Command::Replay(args) => replay(args),
         Command::Pddl(args) => pddl_command(args),
         Command::Run(args) => run(args),
+        Command::Paper(args) => paper(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -288,7 +312,8 @@ fn gen_map(args: GenMapArgs) -> Result<(), String> {
 fn open_city(args: &WorldArgs) -> Result<rescue::sim::City, String> {
     let params = rescue::sim::Params::default();
     if let Some(dir) = &args.dir {
-        let loaded = rescue::load(dir).map_err(|e| e.to_string())?;
+        let options = LoadOptions { scenario: args.scenario.clone(), ..LoadOptions::default() };
+        let loaded = rescue::load_with(dir, &options).map_err(|e| e.to_string())?;
         return Ok(rescue::sim::City::from_loaded(loaded, params));
     }
     let name = args.preset.as_deref().unwrap_or("kobe");
@@ -462,6 +487,33 @@ fn run(args: RunArgs) -> Result<(), String> {
         emit(&format!("{}\n", serde_json::json!({ "summary": summary })))
     } else {
         emit(&format!("\n{}", summary.table()))
+    }
+}
+
+fn paper(args: PaperArgs) -> Result<(), String> {
+    use rescue::command::{paper, run::RunOptions};
+    let preset =
+        |name: &str| open_city(&WorldArgs { dir: None, preset: Some(name.into()), scenario: None, seed: args.seed });
+    let test = open_city(&WorldArgs {
+        dir: Some(args.dir.clone()),
+        preset: None,
+        scenario: Some(PathBuf::from("scenario-2017.xml")),
+        seed: args.seed,
+    })?;
+    let options = RunOptions { seed: args.seed, ..RunOptions::default() };
+    let experiment = paper::run(test, preset("kobe")?, preset("montreal")?, &options)?;
+    if let Some(dir) = &args.rules_out {
+        std::fs::create_dir_all(dir).map_err(|e| format!("cannot make {}: {e}", dir.display()))?;
+        for (stage, file) in experiment.stages.iter().zip(["after-test-city.fs", "after-kobe.fs", "after-montreal.fs"])
+        {
+            let path = dir.join(file);
+            std::fs::write(&path, &stage.rules).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        }
+    }
+    if args.json {
+        emit(&format!("{}\n", serde_json::to_string(&experiment).map_err(|e| e.to_string())?))
+    } else {
+        emit(&experiment.table())
     }
 }
 

@@ -55,6 +55,8 @@ pub const MAX_REPLANS: u32 = 3;
 const CONFIRM_STEPS: u32 = 3;
 /// Candidate goals weighed per agent and rank when assigning.
 const CANDIDATES: usize = 4;
+/// The instance the goal order is asked of.
+pub const ORDER: &str = "order";
 /// The deadline of a step by default: the kernel's think time.
 pub const DEFAULT_DEADLINE: Duration = Duration::from_secs(1);
 
@@ -214,6 +216,9 @@ pub struct Centre {
     tasks: BTreeMap<u32, Task>,
     /// Agents lost, by entity id.
     lost: HashSet<u32>,
+    /// The (kind, instance) of goals that were achieved or failed while the rules still decide
+    /// them; not formulated again until the rules stop deciding them.
+    settled: HashSet<(GoalKind, String)>,
     /// The roads known blocked, as area flags, and how often they changed.
     blocked: Vec<bool>,
     blocked_changes: u64,
@@ -235,6 +240,7 @@ impl Centre {
             deadline: DEFAULT_DEADLINE,
             tasks: BTreeMap::new(),
             lost: HashSet::new(),
+            settled: HashSet::new(),
             blocked: vec![false; city.map.areas().len()],
             blocked_changes: 0,
             reach: None,
@@ -255,14 +261,18 @@ impl Centre {
         self
     }
 
-    /// Asks the goal order again: after the rules changed.
+    /// Asks the goal order again: after the rules changed. The order is asked of the instance
+    /// `order` of `goal_order`, made here when the rules have the frame but not the instance
+    /// (saved knowledge holds no instances); rules without the frame order nothing.
     pub fn rules_changed(&mut self) {
         let kb = self.mirror.kb_mut();
-        self.order = if kb.instances_of("goal_order").is_ok_and(|i| i.iter().any(|n| n == "order")) {
-            Order::ask(kb, "order").unwrap_or_else(|_| Order::none())
-        } else {
-            Order::none()
+        let has = |kb: &framescript_runtime::live::LiveKb| {
+            kb.instances_of("goal_order").is_ok_and(|i| i.iter().any(|n| n == ORDER))
         };
+        if !has(kb) && kb.instances_of("goal_order").is_ok() {
+            let _ = kb.create(ORDER, &["goal_order"], &[]);
+        }
+        self.order = if has(kb) { Order::ask(kb, ORDER).unwrap_or_else(|_| Order::none()) } else { Order::none() };
     }
 
     pub fn goals(&self) -> &Goals {
@@ -340,7 +350,14 @@ impl Centre {
     /// A goal for every decided conclusion; gives the goals decided now.
     fn formulate(&mut self, time: u32, decided: &[Formulated], report: &mut StepReport) -> HashSet<GoalId> {
         let mut wanted = HashSet::with_capacity(decided.len());
+        // Conclusions settled while still decided stay settled until the rules stop deciding
+        // them: a buried human known dead is not given up on again every step.
+        let decided_now: HashSet<(GoalKind, &str)> = decided.iter().map(|f| (f.kind, f.instance.as_str())).collect();
+        self.settled.retain(|(k, i)| decided_now.contains(&(*k, i.as_str())));
         for f in decided {
+            if self.settled.contains(&(f.kind, f.instance.clone())) {
+                continue;
+            }
             let reason = format!("the rules decide {} for {}", f.kind.name(), f.instance);
             let (id, new) = self.goals.formulate(time, f.kind.name(), &f.instance, &reason);
             if new {
@@ -404,6 +421,10 @@ impl Centre {
                 }
             };
             debug_assert!(done.is_ok(), "{done:?}");
+            if wanted.contains(&id) {
+                let target = self.goals.get(id).map(|g| g.target.clone()).unwrap_or_default();
+                self.settled.insert((about.kind, target));
+            }
             self.tasks.retain(|_, t| t.goal != id);
         }
     }

@@ -7,6 +7,8 @@ pub mod centre;
 pub mod external;
 pub mod formulate;
 pub mod order;
+pub mod paper;
 pub mod pddl;
 pub mod planner;
 pub mod run;
+pub mod trainer;
