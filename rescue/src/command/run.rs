@@ -49,9 +49,11 @@ pub struct StepLine {
     pub goals_total: usize,
     pub achieved_total: usize,
     pub failed_total: usize,
-    /// Commands sent and refused by the simulator.
+    /// Commands sent and refused by the simulator, and why.
     pub commands: usize,
     pub refused: usize,
+    #[serde(skip)]
+    pub refusals: Vec<crate::sim::Refusal>,
     /// After the step.
     pub score: f64,
     pub civilians_alive: u32,
@@ -96,6 +98,7 @@ impl System {
             failed_total: goals.count(State::Failed),
             commands: report.commands.len(),
             refused: refusals.len(),
+            refusals,
             centre: report,
             score: stats.score,
             civilians_alive: stats.civilians_alive,

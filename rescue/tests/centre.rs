@@ -1,0 +1,225 @@
+//! The command centre running the whole system: goals formulated by the rules, ordered,
+//! assigned, planned, dispatched and evaluated from what the centre knows, on the test city
+//! and the Kobe preset, with lost agents, lost messages and deadlines.
+
+mod planner_support;
+
+use framescript_runtime::goals::{Goal, State};
+use planner_support::{kobe_city, pyperplan};
+use rescue::command::formulate::builtin_knowledge;
+use rescue::command::planner::Planner;
+use rescue::command::run::{RunOptions, StepLine, Summary, System};
+use rescue::sim::{City, HumanKind, Params};
+use std::collections::HashMap;
+use std::time::Duration;
+
+/// The test city with its 2017 scenario: a fire, an aftershock.
+fn test_city_2017() -> City {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/maps/test");
+    let options = rescue::LoadOptions { scenario: Some("scenario-2017.xml".into()), ..Default::default() };
+    City::from_loaded(rescue::load_with(dir, &options).expect("the test map"), Params::default())
+}
+
+fn system(city: City, options: &RunOptions) -> System {
+    System::new(city, builtin_knowledge(), options).expect("the built-in rules hold the city")
+}
+
+/// What must hold after every step: one command per agent at most, every active goal with an
+/// agent, no agent on two active goals, every history a path of the lifecycle.
+fn check(system: &System, line: &StepLine) {
+    let mut seen = HashMap::new();
+    for c in &line.centre.commands {
+        assert!(seen.insert(c.agent, ()).is_none(), "step {}: two commands for agent {}", line.time, c.agent);
+    }
+    let mut agents: HashMap<&str, u32> = HashMap::new();
+    for g in system.centre.goals().all() {
+        if g.state.is_active() {
+            let agent = g.agent.as_deref().unwrap_or_else(|| panic!("step {}: goal {} has no agent", line.time, g.id.0));
+            if let Some(other) = agents.insert(agent, g.id.0) {
+                panic!("step {}: {agent} pursues goals {other} and {}", line.time, g.id.0);
+            }
+        }
+        check_history(g);
+    }
+}
+
+fn check_history(g: &Goal) {
+    assert_eq!(g.history[0].to, State::Formulated);
+    for pair in g.history.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        assert!(a.time <= b.time, "goal {}: time goes back", g.id.0);
+        let allowed = a.to == b.to || a.to.allows(b.to) || b.reason.starts_with("its agent");
+        assert!(allowed, "goal {} went from {:?} to {:?}: {}", g.id.0, a.to, b.to, b.reason);
+        assert!(!a.to.is_final(), "goal {} changed after it was final", g.id.0);
+    }
+}
+
+fn run(system: &mut System, steps: u32) -> Vec<StepLine> {
+    (0..steps)
+        .map(|_| {
+            let line = system.step().expect("a step");
+            check(system, &line);
+            line
+        })
+        .collect()
+}
+
+/// A run without its times, for snapshots.
+fn timeless(s: &Summary) -> String {
+    format!(
+        "steps {}, goals {}, achieved {}, failed {}, dropped {}, civilians alive {} of {}, saved {}, score {:.3}",
+        s.steps, s.goals, s.achieved, s.failed, s.dropped, s.civilians_alive, s.civilians, s.civilians_saved, s.score
+    )
+}
+
+#[test]
+fn the_test_city_runs_300_steps_with_the_built_in_rules() {
+    let mut s = system(test_city_2017(), &RunOptions::default());
+    let lines = run(&mut s, 300);
+    let summary = Summary::of(&lines, s.civilians(), Duration::from_secs(1));
+    insta::assert_snapshot!(timeless(&summary), @"steps 300, goals 57, achieved 38, failed 0, dropped 15, civilians alive 5 of 5, saved 0, score 5.919");
+    // Every building is scouted, the fire is fought, the blocked roads agents stand by are cleared.
+    let goals = s.centre.goals();
+    let kinds = |kind: &str, state: State| goals.all().iter().filter(|g| g.kind == kind && g.state == state).count();
+    assert!(kinds("scout", State::Achieved) >= 20, "{}", kinds("scout", State::Achieved));
+    assert!(kinds("clear", State::Achieved) > 0);
+    assert!(goals.all().iter().any(|g| g.kind == "douse"), "the fire became a douse goal");
+    // No command before the kernel takes them.
+    let ignore = s.sim.city().settings.kernel.ignore_until;
+    assert!(lines.iter().filter(|l| l.time < ignore).all(|l| l.commands == 0));
+    let refused: Vec<_> = lines.iter().flat_map(|l| l.refusals.iter().map(move |r| (l.time, r))).collect();
+    // The centre plans from what it was told: a command can meet debris it has not heard of
+    // yet (the plan is then made again).
+    assert!(refused.len() <= 3, "{refused:?}");
+}
+
+#[test]
+fn the_same_seed_gives_the_same_goals() {
+    let book = || {
+        let mut s = system(test_city_2017(), &RunOptions::default());
+        run(&mut s, 60);
+        s.centre
+            .goals()
+            .all()
+            .iter()
+            .map(|g| (g.kind.clone(), g.target.clone(), g.state, g.history.len()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(book(), book());
+}
+
+#[test]
+fn buried_civilians_are_dug_out_and_carried_to_refuges_before_scouting() {
+    let mut s = system(kobe_city(), &RunOptions::default());
+    run(&mut s, 120);
+    let goals = s.centre.goals().all();
+    let rescued: Vec<&Goal> = goals.iter().filter(|g| g.kind == "rescue" && g.state == State::Achieved).collect();
+    assert!(rescued.len() >= 5, "{} rescued", rescued.len());
+    // A rescue goal takes its ambulance from scouting.
+    let preempted = goals.iter().filter(|g| g.kind == "scout").flat_map(|g| &g.history).any(|t| {
+        t.to == State::Preempted && t.reason.contains("(rescue human_")
+    });
+    assert!(preempted, "no scouting ambulance was taken for a rescue");
+    // Each one rescued is alive in a refuge, and its plan went there.
+    let world = s.sim.world();
+    for g in rescued {
+        let id: u32 = g.target.trim_start_matches("human_").parse().unwrap();
+        let h = &world.humans[world.human_index(id).unwrap()];
+        if h.kind == HumanKind::Civilian {
+            assert!(h.alive() && h.buriedness == 0 && s.sim.city().is_refuge(h.area), "{} is not saved", g.target);
+            assert!(g.plan.iter().any(|step| step.starts_with("(unload")), "{:?}", g.plan);
+        }
+    }
+}
+
+#[test]
+fn the_goal_of_an_agent_that_gets_buried_goes_to_another() {
+    let mut s = system(kobe_city(), &RunOptions::default());
+    run(&mut s, 30);
+    // An ambulance on a rescue, buried where it stands.
+    let (agent, goal) = s
+        .centre
+        .goals()
+        .all()
+        .iter()
+        .filter(|g| g.kind == "rescue" && g.state.is_active())
+        .find_map(|g| {
+            let name = g.agent.clone()?;
+            let id: u32 = name.trim_start_matches(|c: char| c.is_ascii_alphabetic()).parse().ok()?;
+            Some((id, g.id))
+        })
+        .expect("an ambulance on a rescue at step 30");
+    let mut world = s.sim.world().clone();
+    let i = world.human_index(agent).unwrap();
+    world.humans[i].buriedness = 40;
+    s.sim = s.sim.clone().with_world(world);
+    run(&mut s, 40);
+    let g = s.centre.goals().get(goal).unwrap();
+    let lost = g.history.iter().position(|t| t.reason.contains("is lost: buried")).expect("the agent was lost");
+    let after: Vec<_> = g.history[lost..].iter().filter_map(|t| t.agent.as_deref()).collect();
+    assert!(
+        g.state == State::Achieved || g.state == State::Failed || after.iter().any(|a| !a.ends_with(&agent.to_string())),
+        "goal {} stayed without another agent: {:?}",
+        goal.0,
+        g.history.last()
+    );
+    assert_eq!(s.centre.task_of(agent), None, "a buried agent gets no task");
+}
+
+#[test]
+fn lost_messages_never_break_the_centre_and_civilians_are_saved_at_30_percent() {
+    for drop in [0.0, 0.1, 0.3, 0.5] {
+        let mut s = system(kobe_city(), &RunOptions { drop: Some(drop), ..RunOptions::default() });
+        let steps = if drop == 0.3 { 150 } else { 50 };
+        let lines = run(&mut s, steps);
+        if drop == 0.3 {
+            let saved = lines.last().unwrap().civilians_saved;
+            assert!(saved >= 3, "{saved} civilians saved at 30 % loss");
+        }
+    }
+}
+
+#[test]
+fn a_step_past_its_deadline_is_counted_late_and_plans_nothing_more() {
+    let mut s = system(test_city_2017(), &RunOptions { deadline: Duration::ZERO, ..RunOptions::default() });
+    let lines = run(&mut s, 10);
+    assert!(lines.iter().all(|l| l.centre.late && l.centre.expansions == 0 && l.commands == 0));
+    assert_eq!(s.centre.late_steps(), 10);
+}
+
+#[cfg(unix)]
+#[test]
+fn a_planner_too_slow_for_the_deadline_gives_way_to_the_built_in_plan() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let slow = dir.path().join("slow-planner");
+    std::fs::write(&slow, "#!/bin/sh\nsleep 5\n").unwrap();
+    std::fs::set_permissions(&slow, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let planner = Planner::External(rescue::command::external::External {
+        command: slow.display().to_string(),
+        dir: dir.path().to_path_buf(),
+        timeout: Duration::from_secs(30),
+    });
+    let options = RunOptions { deadline: Duration::from_millis(300), planner, ..RunOptions::default() };
+    let mut s = system(test_city_2017(), &options);
+    let lines = run(&mut s, 4);
+    let planned: Vec<&StepLine> = lines.iter().filter(|l| l.centre.expansions > 0).collect();
+    assert!(!planned.is_empty() && planned.iter().all(|l| l.centre.late), "{lines:?}");
+}
+
+#[test]
+fn pyperplan_expands_the_centre_s_goals() {
+    let Some(pyperplan) = pyperplan() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let planner = Planner::External(rescue::command::external::External {
+        command: pyperplan.display().to_string(),
+        dir: dir.path().to_path_buf(),
+        timeout: Duration::from_secs(30),
+    });
+    let options = RunOptions { deadline: Duration::from_secs(60), planner, ..RunOptions::default() };
+    let mut s = system(test_city_2017(), &options);
+    let lines = run(&mut s, 8);
+    assert!(lines.iter().map(|l| l.centre.expansions).sum::<usize>() > 0);
+    assert!(lines.iter().all(|l| !l.centre.late && l.refused == 0));
+    assert!(lines.iter().any(|l| l.commands > 0));
+}
