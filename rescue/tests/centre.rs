@@ -34,7 +34,8 @@ fn check(system: &System, line: &StepLine) {
     let mut agents: HashMap<&str, u32> = HashMap::new();
     for g in system.centre.goals().all() {
         if g.state.is_active() {
-            let agent = g.agent.as_deref().unwrap_or_else(|| panic!("step {}: goal {} has no agent", line.time, g.id.0));
+            let agent =
+                g.agent.as_deref().unwrap_or_else(|| panic!("step {}: goal {} has no agent", line.time, g.id.0));
             if let Some(other) = agents.insert(agent, g.id.0) {
                 panic!("step {}: {agent} pursues goals {other} and {}", line.time, g.id.0);
             }
@@ -116,9 +117,11 @@ fn buried_civilians_are_dug_out_and_carried_to_refuges_before_scouting() {
     let rescued: Vec<&Goal> = goals.iter().filter(|g| g.kind == "rescue" && g.state == State::Achieved).collect();
     assert!(rescued.len() >= 5, "{} rescued", rescued.len());
     // A rescue goal takes its ambulance from scouting.
-    let preempted = goals.iter().filter(|g| g.kind == "scout").flat_map(|g| &g.history).any(|t| {
-        t.to == State::Preempted && t.reason.contains("(rescue human_")
-    });
+    let preempted = goals
+        .iter()
+        .filter(|g| g.kind == "scout")
+        .flat_map(|g| &g.history)
+        .any(|t| t.to == State::Preempted && t.reason.contains("(rescue human_"));
     assert!(preempted, "no scouting ambulance was taken for a rescue");
     // Each one rescued is alive in a refuge, and its plan went there.
     let world = s.sim.world();
@@ -158,7 +161,9 @@ fn the_goal_of_an_agent_that_gets_buried_goes_to_another() {
     let lost = g.history.iter().position(|t| t.reason.contains("is lost: buried")).expect("the agent was lost");
     let after: Vec<_> = g.history[lost..].iter().filter_map(|t| t.agent.as_deref()).collect();
     assert!(
-        g.state == State::Achieved || g.state == State::Failed || after.iter().any(|a| !a.ends_with(&agent.to_string())),
+        g.state == State::Achieved
+            || g.state == State::Failed
+            || after.iter().any(|a| !a.ends_with(&agent.to_string())),
         "goal {} stayed without another agent: {:?}",
         goal.0,
         g.history.last()

@@ -43,7 +43,7 @@ use crate::sim::world::{fieryness, HumanKind};
 use crate::sim::{route, CentreWorld, City, Command, Refusal};
 use framescript_runtime::goals::{GoalId, Goals, State};
 use framescript_runtime::live::LiveError;
-use std::collections::{BTreeMap, HashSet};
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::time::{Duration, Instant};
 
 /// Steps without a report after which an agent counts as out of contact.
@@ -55,6 +55,10 @@ pub const MAX_REPLANS: u32 = 3;
 const CONFIRM_STEPS: u32 = 3;
 /// Candidate goals weighed per agent and rank when assigning.
 const CANDIDATES: usize = 4;
+/// The kinds of agents, as the assignment counts them.
+const AGENT_KINDS: [HumanKind; 3] = [HumanKind::AmbulanceTeam, HumanKind::PoliceForce, HumanKind::FireBrigade];
+/// Ranks of the goal order: one for each kind of goal.
+const RANKS: usize = 4;
 /// The instance the goal order is asked of.
 pub const ORDER: &str = "order";
 /// The deadline of a step by default: the kernel's think time.
@@ -460,9 +464,14 @@ impl Centre {
     }
 
     /// Gives free agents, and agents on goals ranked below a waiting one, the nearest waiting
-    /// goal of the best rank they can do (see the module docs). Goals out of an agent's reach
-    /// are left out before searching ([`route::Reach`]), so each search stops at its last
-    /// candidate instead of exploring the city.
+    /// goal of the best rank they can do (see the module docs).
+    ///
+    /// For each kind of agent and each rank, the pairs of (goal, agent) to weigh come from
+    /// searches along the known-passable roads, from whichever side is fewer: from each goal
+    /// to its nearest agents when goals are fewer, else from each agent to its nearest goals.
+    /// Who can reach what is counted by component first ([`route::Reach`]), so that a search
+    /// stops at its last candidate instead of exploring the city, and none starts when nothing
+    /// is within reach. Pairs are then taken greedily by (rank, path length).
     fn assign(&mut self, city: &City, known: &CentreWorld, time: u32, report: &mut StepReport) {
         let waiting: Vec<GoalId> = self
             .goals
@@ -473,30 +482,33 @@ impl Centre {
         if waiting.is_empty() {
             return;
         }
-        // The waiting goals by area: `first[area]` indexes `groups`.
-        let mut groups: Vec<(AreaIdx, Vec<GoalId>)> = Vec::new();
-        let mut first = vec![u32::MAX; city.map.areas().len()];
+        let mut by_area: Vec<(AreaIdx, Vec<GoalId>)> = Vec::new();
+        let mut index = HashMap::new();
         for &id in &waiting {
             if let Some(area) = self.about[id.0 as usize].area(known) {
-                let slot = &mut first[area.index()];
-                if *slot == u32::MAX {
-                    *slot = groups.len() as u32;
-                    groups.push((area, Vec::new()));
-                }
-                groups[*slot as usize].1.push(id);
+                let i = *index.entry(area).or_insert_with(|| {
+                    by_area.push((area, Vec::new()));
+                    by_area.len() - 1
+                });
+                by_area[i].1.push(id);
             }
         }
-        // The agents that may take a goal: able to act, not lost, and free or on a goal that
-        // some waiting goal they could do outranks.
-        let mut agents: Vec<(u32, HumanKind, AreaIdx, usize)> = Vec::new();
-        for (id, k) in known.agents() {
-            if self.lost.contains(&id) {
-                continue;
+        // The agents that may take a goal: able to act, not lost, free or on a goal of a rank
+        // some waiting goal they could do is below.
+        let mut best_for = [RANKS; AGENT_KINDS.len()];
+        for &g in &waiting {
+            for (class, &kind) in AGENT_KINDS.iter().enumerate() {
+                if self.about[g.0 as usize].can_be_done_by(kind) {
+                    best_for[class] = best_for[class].min(self.rank(g));
+                }
             }
-            let current = self.tasks.get(&id).map_or(usize::MAX, |t| self.rank(t.goal));
-            let can = |g: &GoalId| self.about[g.0 as usize].can_be_done_by(k.value.kind);
-            if waiting.iter().filter(|g| can(g)).any(|&g| self.rank(g) < current) {
-                agents.push((id, k.value.kind, k.value.area, current));
+        }
+        let mut agents: Vec<Candidate> = Vec::new();
+        for (id, k) in known.agents() {
+            let Some(class) = AGENT_KINDS.iter().position(|&a| a == k.value.kind) else { continue };
+            let current = self.tasks.get(&id).map_or(RANKS, |t| self.rank(t.goal));
+            if !self.lost.contains(&id) && best_for[class] < current {
+                agents.push(Candidate { id, class, area: k.value.area, current });
             }
         }
         if agents.is_empty() {
@@ -510,35 +522,45 @@ impl Centre {
         let mut busy: HashSet<u32> = HashSet::new();
         // Rounds: an agent whose candidates all went to nearer agents looks again.
         for _ in 0..3 {
-            let mut pairs: Vec<(usize, u64, GoalId, u32)> = Vec::new();
-            for &(agent, kind, area, current) in agents.iter().filter(|a| !busy.contains(&a.0)) {
-                let components = reach.from(city, area);
-                let fits = |g: &GoalId| !taken.contains(g) && self.about[g.0 as usize].can_be_done_by(kind);
-                // The best rank among the goals it could take and reach, and how many areas
-                // hold such goals.
-                let mut best: Option<(usize, usize)> = None;
-                for (to, gs) in &groups {
-                    let Some(rank) = gs.iter().filter(|g| fits(g)).map(|&g| self.rank(g)).min() else { continue };
-                    if rank >= current || best.is_some_and(|(b, _)| rank > b) {
-                        continue;
+            // The areas holding goals each kind of agent could take, by rank.
+            let mut areas: Vec<Vec<Vec<usize>>> = vec![vec![Vec::new(); RANKS]; AGENT_KINDS.len()];
+            for (i, (_, gs)) in by_area.iter().enumerate() {
+                for &g in gs.iter().filter(|g| !taken.contains(g)) {
+                    for (class, &kind) in AGENT_KINDS.iter().enumerate() {
+                        let list = &mut areas[class][self.rank(g).min(RANKS - 1)];
+                        if self.about[g.0 as usize].can_be_done_by(kind) && list.last() != Some(&i) {
+                            list.push(i);
+                        }
                     }
-                    if !reach.reaches(city, &components, area, *to) {
-                        continue;
-                    }
-                    best = match best {
-                        Some((b, n)) if b == rank => Some((b, n + 1)),
-                        _ => Some((rank, 1)),
-                    };
                 }
-                let Some((rank, areas)) = best else { continue };
-                let fits_rank = |g: &GoalId| fits(g) && self.rank(*g) == rank;
-                let near = route::nearest_k(city, &self.blocked, area, CANDIDATES.min(areas), |a| {
-                    let slot = first[a.index()];
-                    slot != u32::MAX && groups[slot as usize].1.iter().any(fits_rank)
-                });
-                for (a, length) in near {
-                    for g in groups[first[a.index()] as usize].1.iter().filter(|g| fits_rank(g)) {
-                        pairs.push((rank, length, *g, agent));
+            }
+            let mut pairs: Vec<(usize, u64, GoalId, u32)> = Vec::new();
+            for (class, &kind) in AGENT_KINDS.iter().enumerate() {
+                for (rank, goal_areas) in areas[class].iter().enumerate() {
+                    let free: Vec<&Candidate> = agents
+                        .iter()
+                        .filter(|a| a.class == class && a.current > rank && !busy.contains(&a.id))
+                        .collect();
+                    if goal_areas.is_empty() || free.is_empty() {
+                        continue;
+                    }
+                    let goal_places: Vec<AreaIdx> = goal_areas.iter().map(|&i| by_area[i].0).collect();
+                    let agent_places: Vec<AreaIdx> = free.iter().map(|a| a.area).collect();
+                    let found: Vec<(usize, usize, u64)> = if goal_areas.len() <= free.len() {
+                        nearest_pairs(city, &self.blocked, &reach, &goal_places, &agent_places)
+                    } else {
+                        let found = nearest_pairs(city, &self.blocked, &reach, &agent_places, &goal_places);
+                        found.into_iter().map(|(a, g, length)| (g, a, length)).collect()
+                    };
+                    for (g, a, length) in found {
+                        let fits = |goal: &&GoalId| {
+                            !taken.contains(goal)
+                                && self.rank(**goal) == rank
+                                && self.about[goal.0 as usize].can_be_done_by(kind)
+                        };
+                        for &goal in by_area[goal_areas[g]].1.iter().filter(fits) {
+                            pairs.push((rank, length, goal, free[a].id));
+                        }
                     }
                 }
             }
@@ -546,15 +568,23 @@ impl Centre {
                 break;
             }
             pairs.sort_unstable();
+            let mut starved: HashSet<u32> = pairs.iter().map(|p| p.3).collect();
             for (_, length, goal, agent) in pairs {
                 if taken.contains(&goal) || busy.contains(&agent) {
                     continue;
                 }
+                starved.remove(&agent);
                 taken.insert(goal);
                 busy.insert(agent);
-                let kind = agents.iter().find(|a| a.0 == agent).map_or(HumanKind::Civilian, |a| a.1);
-                self.give(time, agent, kind, goal, length, report);
+                let class = agents.iter().find(|a| a.id == agent).map_or(0, |a| a.class);
+                self.give(time, agent, AGENT_KINDS[class], goal, length, report);
             }
+            // Another round only for agents whose every candidate went to a nearer agent.
+            starved.retain(|a| !busy.contains(a));
+            if starved.is_empty() {
+                break;
+            }
+            agents.retain(|a| starved.contains(&a.id));
         }
         self.reach = Some(reach);
     }
@@ -612,21 +642,26 @@ impl Centre {
                 }
                 p => p.clone(),
             };
-            let mut expansion = planner::expand(city, known, agent, &target, &planner);
+            // The built-in planner needs no PDDL problem; an external one is given it.
+            let built_in = || planner::plan(city, known, agent, &target);
+            let mut expansion = match &planner {
+                Planner::BuiltIn => built_in(),
+                external => planner::expand(city, known, agent, &target, external).map(|e| e.plan),
+            };
             if matches!(expansion, Err(planner::PlanError::Timeout { .. })) {
                 // No plan in time: the built-in planner's is the best found so far.
                 report.late = true;
-                expansion = planner::expand(city, known, agent, &target, &Planner::BuiltIn);
+                expansion = built_in();
             }
             let replan = task.failures > 0;
             match expansion {
-                Ok(e) => {
-                    let steps: Vec<String> = e.plan.iter().map(|s| s.to_string()).collect();
+                Ok(plan) => {
+                    let steps: Vec<String> = plan.iter().map(|s| s.to_string()).collect();
                     let why = if replan { "planned again after its plan failed" } else { "planned" };
                     let kept = self.goals.expand(time, goal, steps, why);
                     let kept = kept.and_then(|_| self.goals.commit(time, goal, "its agent takes the plan"));
                     debug_assert!(kept.is_ok(), "{kept:?}");
-                    match Dispatcher::new(city, agent, &e.plan) {
+                    match Dispatcher::new(city, agent, &plan) {
                         Ok(d) => {
                             report.expansions += 1;
                             report.replans += usize::from(replan);
@@ -725,6 +760,53 @@ impl Centre {
         commands.sort_by_key(|c| c.agent);
         commands
     }
+}
+
+/// An agent that may take a goal.
+struct Candidate {
+    id: u32,
+    /// Its kind, as an index of [`AGENT_KINDS`].
+    class: usize,
+    area: AreaIdx,
+    /// The rank of the goal it pursues ([`RANKS`] when free).
+    current: usize,
+}
+
+/// For each of `from`, its [`CANDIDATES`] nearest of `to` along the known-passable roads, as
+/// (index in `from`, index in `to`, path length). Several of `to` may stand in one area.
+fn nearest_pairs(
+    city: &City,
+    blocked: &[bool],
+    reach: &route::Reach,
+    from: &[AreaIdx],
+    to: &[AreaIdx],
+) -> Vec<(usize, usize, u64)> {
+    let mut at: HashMap<AreaIdx, Vec<usize>> = HashMap::new();
+    let mut by_component: HashMap<u32, usize> = HashMap::new();
+    for (j, &a) in to.iter().enumerate() {
+        let entry = at.entry(a).or_default();
+        if entry.is_empty() {
+            for &c in reach.components(a) {
+                *by_component.entry(c).or_default() += 1;
+            }
+        }
+        entry.push(j);
+    }
+    let mut out = Vec::new();
+    for (i, &start) in from.iter().enumerate() {
+        // How many areas of `to` it reaches: the search stops at the last one it wants.
+        let mut within: usize = reach.components(start).iter().filter_map(|c| by_component.get(c)).sum();
+        if at.contains_key(&start) && reach.components(start).is_empty() {
+            within += 1;
+        }
+        if within == 0 {
+            continue;
+        }
+        for (area, length) in route::nearest_k(city, blocked, start, CANDIDATES.min(within), |a| at.contains_key(&a)) {
+            out.extend(at[&area].iter().map(|&j| (i, j, length)));
+        }
+    }
+    out
 }
 
 /// An agent's kind as last reported (fire brigade when unknown: names only).

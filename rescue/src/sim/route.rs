@@ -233,7 +233,9 @@ pub fn length(city: &City, from: AreaIdx, path: &[AreaIdx]) -> u64 {
 /// can leave it into any of them. Exactly the reach of the searches above.
 #[derive(Debug, Clone)]
 pub struct Reach {
-    component: Vec<u32>,
+    /// Per area, the range of `components` touching it.
+    spans: Vec<(u32, u32)>,
+    components: Vec<u32>,
 }
 
 const NONE: u32 = u32::MAX;
@@ -260,36 +262,35 @@ impl Reach {
             }
             next += 1;
         }
-        Reach { component }
-    }
-
-    /// The components an agent at `from` can walk into.
-    pub fn from(&self, city: &City, from: AreaIdx) -> Vec<u32> {
-        match self.component[from.index()] {
-            NONE => {
-                let mut c: Vec<u32> = city
-                    .map
-                    .neighbours(from)
-                    .iter()
-                    .map(|b| self.component[b.index()])
-                    .filter(|&c| c != NONE)
-                    .collect();
-                c.sort_unstable();
-                c.dedup();
-                c
+        let mut spans = Vec::with_capacity(n);
+        let mut components = Vec::with_capacity(n);
+        for (a, &c) in component.iter().enumerate() {
+            let start = components.len();
+            if c != NONE {
+                components.push(c);
+            } else {
+                for b in city.map.neighbours(AreaIdx(a as u32)) {
+                    let c = component[b.index()];
+                    if c != NONE && !components[start..].contains(&c) {
+                        components.push(c);
+                    }
+                }
             }
-            c => vec![c],
+            spans.push((start as u32, components.len() as u32));
         }
+        Reach { spans, components }
     }
 
-    /// Whether an agent at `from`, walking into `components` (see [`Reach::from`]), reaches `to`.
-    pub fn reaches(&self, city: &City, components: &[u32], from: AreaIdx, to: AreaIdx) -> bool {
-        if from == to {
-            return true;
-        }
-        match self.component[to.index()] {
-            NONE => city.map.neighbours(to).iter().any(|b| components.contains(&self.component[b.index()])),
-            c => components.contains(&c),
-        }
+    /// The components touching an area: its own, or for a blocked area those of its neighbours.
+    /// An agent there walks into them, and an agent in them reaches it.
+    pub fn components(&self, area: AreaIdx) -> &[u32] {
+        let (a, b) = self.spans[area.index()];
+        &self.components[a as usize..b as usize]
+    }
+
+    /// Whether an agent at `from` reaches `to`.
+    pub fn reaches(&self, from: AreaIdx, to: AreaIdx) -> bool {
+        let b = self.components(to);
+        from == to || self.components(from).iter().any(|c| b.contains(c))
     }
 }

@@ -1,0 +1,98 @@
+//! `rescue run` and `rescue paper` as a user runs them.
+
+use std::process::Command;
+
+const TEST_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/maps/test");
+
+fn rescue(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_rescue")).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
+}
+
+/// A step line with its time column (the 8th) blanked: times differ from run to run.
+fn timeless(line: &str) -> String {
+    let mut fields: Vec<&str> = line.split_whitespace().collect();
+    if fields.len() > 7 && fields[0].parse::<u32>().is_ok() {
+        fields[7] = "…";
+    }
+    fields.join(" ")
+}
+
+#[test]
+fn run_prints_a_line_per_step_and_a_summary() {
+    let (code, out, err) = rescue(&["run", TEST_DIR, "--scenario", "scenario-2017.xml", "--steps", "12"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let lines: Vec<String> = out.lines().map(timeless).collect();
+    insta::assert_snapshot!(lines[..13].join("\n"), @r"
+    step formulated active achieved failed goals commands centre ms civilians score
+    0 41 2 0 0 41 0 … 5/5 (0) 5.980
+    1 0 2 0 0 41 0 … 5/5 (0) 5.980
+    2 0 2 0 0 41 0 … 5/5 (0) 5.980
+    3 0 2 0 0 41 2 … 5/5 (0) 5.980
+    4 1 3 3 0 42 3 … 5/5 (0) 5.980
+    5 2 3 4 0 44 3 … 5/5 (0) 5.980
+    6 1 3 3 0 45 3 … 5/5 (0) 5.961
+    7 5 3 2 0 50 3 … 5/5 (0) 5.961
+    8 0 3 2 0 50 3 … 5/5 (0) 5.961
+    9 4 3 7 0 54 3 … 5/5 (0) 5.961
+    10 2 3 5 0 56 3 … 5/5 (0) 5.961
+    11 1 3 1 0 57 3 … 5/5 (0) 5.961
+    ");
+    let summary = &lines[14..];
+    assert_eq!(summary[0], "steps 12");
+    assert!(summary.iter().any(|l| l.starts_with("goals created ")), "{summary:?}");
+    assert!(summary.iter().any(|l| l.starts_with("centre step p50 / p99 / max ")), "{summary:?}");
+    assert!(summary.iter().any(|l| l == "late steps 0"), "{summary:?}");
+}
+
+#[test]
+fn run_json_and_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let plot = dir.path().join("run.svg");
+    let (code, out, err) = rescue(&["run", TEST_DIR, "-n", "8", "--json", "--plot", plot.to_str().unwrap()]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let values: Vec<serde_json::Value> = out.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(values.len(), 9);
+    for (t, v) in values[..8].iter().enumerate() {
+        assert_eq!(v["time"], t);
+        for key in ["formulated", "active", "achieved", "failed", "goals_total", "micros", "score", "phases"] {
+            assert!(v.get(key).is_some(), "step {t} has no {key}: {v}");
+        }
+    }
+    assert_eq!(values[8]["summary"]["steps"], 8);
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("centre step time"), "{}", &svg[..svg.len().min(200)]);
+}
+
+#[test]
+fn run_without_arguments_uses_the_kobe_preset_and_the_built_in_rules() {
+    let (code, out, err) = rescue(&["run", "-n", "2"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    assert!(out.contains("civilians alive"), "{out}");
+    assert!(out.lines().nth(1).is_some_and(|l| l.trim_start().starts_with('0')), "{out}");
+}
+
+#[test]
+fn run_refuses_bad_input_with_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("missing.fs");
+    let (code, _, err) = rescue(&["run", TEST_DIR, "--kb", missing.to_str().unwrap(), "-n", "1"]);
+    assert_eq!(code, 1);
+    assert!(err.starts_with(&format!("error: cannot read {}: ", missing.display())), "{err}");
+
+    let bad = dir.path().join("bad.fs");
+    std::fs::write(&bad, "building ako object with\n    goal:\n        range [none, scout\n").unwrap();
+    let (code, _, err) = rescue(&["run", TEST_DIR, "--kb", bad.to_str().unwrap(), "-n", "1"]);
+    assert_eq!(code, 1);
+    assert!(err.contains(&format!("{}:3:", bad.display())), "the error names the line: {err}");
+
+    let (code, _, err) = rescue(&["run", TEST_DIR, "--drop", "1.5", "-n", "1"]);
+    assert_eq!((code, err.as_str()), (1, "error: --drop takes a share from 0 to 1, not 1.5\n"));
+
+    // Rules that do not describe the rescue world cannot hold the city.
+    let other = dir.path().join("other.fs");
+    std::fs::write(&other, "thing ako object with\n    size:\n        range [small, large]\n").unwrap();
+    let (code, _, err) = rescue(&["run", TEST_DIR, "--kb", other.to_str().unwrap(), "-n", "1"]);
+    assert_eq!(code, 1);
+    assert!(err.starts_with("error: the rules cannot hold the city: "), "{err}");
+}
