@@ -9,8 +9,9 @@ pub(crate) mod translate;
 use crate::ir::{ColumnKind, Decision, MISSING};
 use cranelift_codegen::isa::OwnedTargetIsa;
 use cranelift_codegen::settings::{self, Configurable};
+use cranelift_codegen::Context;
 use cranelift_jit::{JITBuilder, JITModule};
-use cranelift_module::{default_libcall_names, Linkage, Module};
+use cranelift_module::{default_libcall_names, FuncId, Linkage, Module, ModuleReloc};
 use std::fmt;
 use std::sync::LazyLock;
 
@@ -220,9 +221,14 @@ impl Compiled {
         }
         let bases: Vec<*const u8> = columns.iter().map(|c| c.base()).collect();
         let single = self.single_entry()?;
-        for (row, slot) in out[..rows].iter_mut().enumerate() {
+        let (bases, out) = (bases.as_ptr(), &mut out[..rows]);
+        // Indexed rather than enumerated: rustc then keeps the loop's five values in
+        // callee-saved registers without moving them around each call (7 instructions a row
+        // instead of 12).
+        #[allow(clippy::needless_range_loop)]
+        for row in 0..out.len() {
             // SAFETY: checked above: every column has `rows` rows.
-            *slot = unsafe { single(bases.as_ptr(), row as u64) };
+            out[row] = unsafe { single(bases, row as u64) };
         }
         Ok(())
     }
@@ -267,7 +273,11 @@ impl RuleSetVersion {
                 let id = module
                     .declare_function(&name, Linkage::Local, &ctx.func.signature)
                     .map_err(|e| JitError::Codegen(e.to_string()))?;
-                module.define_function(id, &mut ctx).map_err(|e| JitError::Codegen(format!("{e:?}")))?;
+                if entry == Entry::One {
+                    define_leaf(&mut module, id, &mut ctx)?;
+                } else {
+                    module.define_function(id, &mut ctx).map_err(|e| JitError::Codegen(format!("{e:?}")))?;
+                }
                 module.clear_context(&mut ctx);
                 pair.push(id);
             }
@@ -304,6 +314,64 @@ impl RuleSetVersion {
     }
 }
 
+/// `push rbp; mov rbp, rsp`, and `mov rsp, rbp; pop rbp; ret`: Cranelift's x64 frame.
+const X64_FRAME_SETUP: [u8; 4] = [0x55, 0x48, 0x89, 0xe5];
+const X64_FRAME_RETURN: [u8; 5] = [0x48, 0x89, 0xec, 0x5d, 0xc3];
+/// What they become in a leaf: a 4-byte `nop`, and `ret` padded with `int3`.
+const X64_LEAF_SETUP: [u8; 4] = [0x0f, 0x1f, 0x40, 0x00];
+const X64_LEAF_RETURN: [u8; 5] = [0xc3, 0xcc, 0xcc, 0xcc, 0xcc];
+
+/// Defines a per-instance entry point, without a frame where it needs none. Cranelift's x64
+/// back end gives every function a frame, leaves that never touch the stack too (no setting
+/// turns it off). Called once per instance in a loop, the frame's four instructions store
+/// and reload `rbp` on every call: buildings (LANGUAGE.md 9.3, a packed table) took 1.25 ns
+/// an instance with them and 1.1 without, in `cargo bench --bench rust_backend`, where
+/// rustc's code for the same rules takes 1.0. Where the compiled code keeps nothing
+/// on the stack (no spill slots, saved registers, calls, relocations or traps), opens with
+/// exactly [`X64_FRAME_SETUP`] and closes every return (found by the source location that
+/// marks it) with exactly [`X64_FRAME_RETURN`], those bytes are overwritten in place, so that
+/// every offset, and so every relative jump and constant reference, stays as it was; `rbp` is
+/// not allocatable, so nothing else uses it. Other code is defined as compiled.
+fn define_leaf(module: &mut JITModule, id: FuncId, ctx: &mut Context) -> Result<(), JitError> {
+    let codegen = |e: &dyn fmt::Debug| JitError::Codegen(format!("{e:?}"));
+    if module.isa().name() != "x64" {
+        return module.define_function(id, ctx).map_err(|e| codegen(&e));
+    }
+    ctx.compile(module.isa(), &mut Default::default()).map_err(|e| codegen(&e))?;
+    let code = ctx.compiled_code().expect("compiled above");
+    let buffer = &code.buffer;
+    let mut bytes = buffer.data().to_vec();
+    let relocs: Vec<ModuleReloc> =
+        buffer.relocs().iter().map(|r| ModuleReloc::from_mach_reloc(r, &ctx.func, id)).collect();
+    let returns: Vec<std::ops::Range<usize>> = buffer
+        .get_srclocs_sorted()
+        .iter()
+        .filter(|l| l.loc == translate::return_loc())
+        .map(|l| l.start as usize..l.end as usize)
+        .collect();
+    let leaf = buffer.frame_layout().is_some_and(|f| f.frame_to_fp_offset == 0)
+        && relocs.is_empty()
+        && buffer.traps().is_empty()
+        && buffer.call_sites().next().is_none()
+        && bytes.starts_with(&X64_FRAME_SETUP)
+        && !returns.is_empty()
+        && returns.iter().all(|r| bytes.get(r.clone()) == Some(&X64_FRAME_RETURN[..]));
+    let mut alignment = u64::from(buffer.alignment);
+    if leaf {
+        bytes[..X64_FRAME_SETUP.len()].copy_from_slice(&X64_LEAF_SETUP);
+        for r in returns {
+            bytes[r].copy_from_slice(&X64_LEAF_RETURN);
+        }
+        // A leaf that fits a cache line gets one of its own, so that the front end fetches
+        // the whole call at once: roads (LANGUAGE.md 9.4, 60 bytes) crossed a line at 16-byte
+        // alignment and took 1.4 ns an instance, 1.15 aligned.
+        if bytes.len() <= 64 {
+            alignment = alignment.max(64);
+        }
+    }
+    module.define_function_bytes(id, alignment, &bytes, &relocs).map_err(|e| codegen(&e))
+}
+
 impl Drop for RuleSetVersion {
     fn drop(&mut self) {
         self.functions.clear();
@@ -316,5 +384,39 @@ impl Drop for RuleSetVersion {
             // above, and `Compiled` values never leave the version (they are borrowed).
             unsafe { module.free_memory() };
         }
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+    use crate::check::check_source;
+    use crate::ir::lower;
+
+    /// The first bytes of a rule set's per-instance entry point.
+    fn entry_start(text: &str, frame: &str, form: Form) -> [u8; 4] {
+        let (_, checked) = check_source(text);
+        let kb = &checked.kb;
+        let d = lower(kb, kb.frame(frame).unwrap(), "goal").unwrap();
+        let version = RuleSetVersion::compile(vec![d], Options::form(form)).unwrap();
+        let single = version.function("goal").unwrap().single.unwrap();
+        // SAFETY: the code is mapped readable and holds more than four bytes.
+        unsafe { std::ptr::read(single as *const [u8; 4]) }
+    }
+
+    /// Small per-instance entry points are leaves without a frame, with constants after the
+    /// code (the number) or without (the packed table), in either form; larger ones keep it.
+    #[test]
+    fn small_per_instance_entry_points_have_no_frame() {
+        let buildings = include_str!("../../../tests/golden/buildings.fs");
+        assert_eq!(entry_start(buildings, "building", Form::Selecting), X64_LEAF_SETUP);
+        let numbers =
+            "thing ako object with\n    x:\n        range number\n    goal:\n        range [low, high]\n        \
+                       if_needed\n            if this x > 2.5 then high because r1\n";
+        assert_eq!(entry_start(numbers, "thing", Form::Selecting), X64_LEAF_SETUP);
+        assert_eq!(entry_start(numbers, "thing", Form::Branching), X64_LEAF_SETUP);
+        // Fifty rules keep values in callee-saved registers: the frame stays.
+        let fifty = crate::bench::generated_rule_base(50, true, 5);
+        assert_eq!(entry_start(&fifty, "thing", Form::Branching), X64_FRAME_SETUP);
     }
 }

@@ -4,13 +4,14 @@
 //! which pays off while the rule set is small. The batch function of the selecting form decides
 //! 16 instances at a time with SIMD: code columns as `i8x16`, number columns as eight `f64x2`,
 //! every test a lane mask, every rule a `bitselect`; the rows left over go through the scalar
-//! loop.
+//! loop. Where the inputs are a few small enumerations, the selecting form decides one
+//! instance by reading its answer out of a [`PackedTable`] instead.
 
 use crate::ir::{Chain, ColumnKind, Decision, Expr, Test, MISSING};
 use crate::syntax::ast::CmpOp;
 use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
 use cranelift_codegen::ir::{
-    types, AbiParam, Block, BlockArg, ConstantData, Endianness, InstBuilder, MemFlagsData, Value,
+    types, AbiParam, Block, BlockArg, ConstantData, Endianness, InstBuilder, MemFlagsData, SourceLoc, Value,
 };
 use cranelift_codegen::Context;
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
@@ -44,6 +45,10 @@ impl Form {
 
     /// Chooses the form of the per-instance entry point, where no lanes share the work.
     pub fn choose_single(d: &Decision) -> Form {
+        // A packed table is a handful of instructions, whatever the rules.
+        if PackedTable::of(d).is_some() {
+            return Form::Selecting;
+        }
         let (selecting, branching) = Form::estimates(d);
         Form::cheaper(d, selecting * SCALAR_NS_PER_OP / SELECT_NS_PER_OP, branching)
     }
@@ -125,6 +130,139 @@ fn expr_path(e: &Expr) -> (f64, f64) {
     }
 }
 
+/// A decision over a few small enumerations as one 64-bit immediate: the answer for every
+/// combination of input codes (no value included) is an entry of `width` bits at bit
+/// `sum(code << shifts[k]) mod 64`, where no value (255) lands on a position of its own. The
+/// per-instance entry point then reads the codes, adds, shifts and masks: no branches, no
+/// loads besides the codes, fewer instructions than selecting over the tests. Assumes codes
+/// below the range's size or [`MISSING`], as every column holds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+struct PackedTable {
+    bits: u64,
+    width: u32,
+    /// Per input, the shift of its code.
+    shifts: Vec<u32>,
+    /// Entries hold the code plus one (wrapping), for answers that include no value.
+    plus_one: bool,
+}
+
+impl PackedTable {
+    fn of(d: &Decision) -> Option<PackedTable> {
+        let sizes: Vec<usize> = d
+            .inputs
+            .iter()
+            .map(|i| match &i.kind {
+                ColumnKind::Code(values) if values.len() < 64 => Some(values.len()),
+                _ => None,
+            })
+            .collect::<Option<_>>()?;
+        // Every code and no value, per input.
+        let combos = sizes.iter().try_fold(1usize, |n, &s| n.checked_mul(s + 1).filter(|&n| n <= 64))?;
+        // Beyond four inputs the search for shifts below grows (6^n) for tables that rarely fit.
+        if sizes.is_empty() || sizes.len() > 4 {
+            return None;
+        }
+        let mut answers = Vec::with_capacity(combos);
+        let mut codes = vec![0u8; sizes.len()];
+        for mut c in 0..combos {
+            for (k, &s) in sizes.iter().enumerate() {
+                let i = c % (s + 1);
+                c /= s + 1;
+                codes[k] = if i == s { MISSING } else { i as u8 };
+            }
+            answers.push((codes.clone(), eval_chain(&d.chain, &codes, d.default)?));
+        }
+        let plus_one = answers.iter().any(|(_, a)| *a == MISSING);
+        let entry = |a: u8| u64::from(if plus_one { a.wrapping_add(1) } else { a });
+        let largest = answers.iter().map(|(_, a)| entry(*a)).max().unwrap_or(0);
+        let width = (64 - largest.leading_zeros()).max(1);
+        if combos * width as usize > 64 {
+            return None;
+        }
+        // The cheapest shifts that give every combination a window of its own: fewest
+        // shift instructions, then the smallest shifts.
+        let n = sizes.len();
+        let mut best: Option<(u32, Vec<u32>)> = None;
+        let mut shifts = vec![0u32; n];
+        'all: for mut s in 0..6usize.pow(n as u32) {
+            for sh in shifts.iter_mut() {
+                *sh = (s % 6) as u32;
+                s /= 6;
+            }
+            let mut used = 0u64;
+            for (codes, _) in &answers {
+                let at = PackedTable::position(codes, &shifts);
+                if at + u64::from(width) > 64 {
+                    continue 'all;
+                }
+                let window = ((1u64 << width) - 1) << at;
+                if used & window != 0 {
+                    continue 'all;
+                }
+                used |= window;
+            }
+            let low = *shifts.iter().min().unwrap_or(&0);
+            let cost = shifts.iter().filter(|&&sh| sh > low + 3).count() as u32 + u32::from(low > 0);
+            let cost = cost * 64 + shifts.iter().sum::<u32>();
+            if best.as_ref().is_none_or(|(c, _)| cost < *c) {
+                best = Some((cost, shifts.clone()));
+            }
+        }
+        let (_, shifts) = best?;
+        let bits = answers.iter().fold(0u64, |t, (codes, a)| t | entry(*a) << PackedTable::position(codes, &shifts));
+        Some(PackedTable { bits, width, shifts, plus_one })
+    }
+
+    /// The bit at which a combination's entry starts, as the compiled code computes it: the
+    /// sum wraps, and a shift takes its amount modulo 64.
+    fn position(codes: &[u8], shifts: &[u32]) -> u64 {
+        codes.iter().zip(shifts).fold(0u64, |at, (&c, &sh)| at.wrapping_add(u64::from(c) << sh)) % 64
+    }
+}
+
+/// The chain's answer for one combination of codes, as the compiled forms decide it; `None`
+/// for a test of numbers.
+fn eval_chain(chain: &Chain, codes: &[u8], fallback: u8) -> Option<u8> {
+    for rule in &chain.rules {
+        if eval_expr(&rule.cond, codes)? {
+            return match &rule.except {
+                Some(except) => eval_chain(except, codes, rule.concl),
+                None => Some(rule.concl),
+            };
+        }
+    }
+    Some(fallback)
+}
+
+fn eval_expr(e: &Expr, codes: &[u8]) -> Option<bool> {
+    Some(match e {
+        Expr::True => true,
+        Expr::False => false,
+        Expr::Not(inner) => !eval_expr(inner, codes)?,
+        Expr::And(es) => {
+            let mut all = true;
+            for e in es {
+                all &= eval_expr(e, codes)?;
+            }
+            all
+        }
+        Expr::Or(es) => {
+            let mut any = false;
+            for e in es {
+                any |= eval_expr(e, codes)?;
+            }
+            any
+        }
+        Expr::Test(t) => match *t {
+            Test::Code { input, negated: false, code } => codes[input] == code,
+            Test::Code { input, negated: true, code } => codes[input] != code && codes[input] != MISSING,
+            Test::Present { input } => codes[input] != MISSING,
+            Test::CodeIn { input, codes: ref set } => codes[input] != MISSING && set.contains(&codes[input]),
+            Test::Number { .. } | Test::NumberIn { .. } | Test::NumberColumns { .. } => return None,
+        },
+    })
+}
+
 /// Which entry point to build.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Entry {
@@ -134,6 +272,12 @@ pub(crate) enum Entry {
     /// blocks of 16 rows, and the caller pads the last block; that halves the code to compile
     /// where compile time matters (the JIT), while object files keep complete functions.
     Batch { scalar_tail: bool },
+}
+
+/// The source location of the per-instance entry point's return, which marks the machine code
+/// of the return (the frame's teardown with it) for `define_leaf` in `mod.rs`.
+pub(crate) fn return_loc() -> SourceLoc {
+    SourceLoc::new(1)
 }
 
 /// Builds one entry point of a decision into `ctx`.
@@ -166,6 +310,7 @@ pub(crate) fn function<M: Module>(
     let mut t = Translator { b, d, bases, values: Vec::new(), lanes: Vec::new() };
     if single {
         let v = t.decide(form, params[1]);
+        t.b.set_srcloc(return_loc());
         t.b.ins().return_(&[v]);
     } else {
         let header = t.b.create_block();
@@ -250,6 +395,9 @@ impl Translator<'_> {
             .collect();
         match form {
             Form::Selecting => {
+                if let Some(table) = PackedTable::of(self.d) {
+                    return self.packed(&table);
+                }
                 let default = self.b.ins().iconst(types::I8, self.d.default as i64);
                 self.select_chain(&self.d.chain, default)
             }
@@ -264,6 +412,35 @@ impl Translator<'_> {
                 self.b.switch_to_block(done);
                 self.b.block_params(done)[0]
             }
+        }
+    }
+
+    /// The answer read out of a [`PackedTable`]: shift the immediate by the entry's position,
+    /// mask the entry.
+    fn packed(&mut self, table: &PackedTable) -> Value {
+        let low = *table.shifts.iter().min().expect("a table reads at least one input");
+        let mut at: Option<Value> = None;
+        for (k, &shift) in table.shifts.iter().enumerate() {
+            let x = self.b.ins().uextend(types::I64, self.values[k]);
+            // Relative shifts up to 3 and the add fold into one `lea`.
+            let x = if shift > low { self.b.ins().ishl_imm_u(x, i64::from(shift - low)) } else { x };
+            at = Some(match at {
+                Some(a) => self.b.ins().iadd(a, x),
+                None => x,
+            });
+        }
+        let mut at = at.expect("a table reads at least one input");
+        if low > 0 {
+            at = self.b.ins().ishl_imm_u(at, i64::from(low));
+        }
+        let bits = self.b.ins().iconst(types::I64, table.bits as i64);
+        let entry = self.b.ins().ushr(bits, at);
+        let entry = self.b.ins().band_imm_u(entry, (1i64 << table.width) - 1);
+        let entry = self.b.ins().ireduce(types::I8, entry);
+        if table.plus_one {
+            self.b.ins().iadd_imm_u(entry, -1)
+        } else {
+            entry
         }
     }
 
@@ -601,16 +778,115 @@ fn float_cc(op: CmpOp) -> FloatCC {
 
 #[cfg(test)]
 mod tests {
-    use super::Form;
+    use super::{Form, PackedTable};
     use crate::bench::generated_rule_base;
     use crate::check::check_source;
-    use crate::ir::lower;
+    use crate::ir::{lower, ColumnKind, Decision, MISSING};
+    use crate::jit::{Column, Options, RuleSetVersion};
 
     fn forms(rules: usize) -> (Form, Form) {
         let (_, checked) = check_source(&generated_rule_base(rules, true, 5));
         let kb = &checked.kb;
         let d = lower(kb, kb.frame("thing").unwrap(), "goal").unwrap();
         (Form::choose(&d), Form::choose_single(&d))
+    }
+
+    /// Every combination of codes (no value included) as rows of columns.
+    fn every_combination(d: &Decision) -> (Vec<Column>, usize) {
+        let sizes: Vec<usize> = d
+            .inputs
+            .iter()
+            .map(|i| match &i.kind {
+                ColumnKind::Code(values) => values.len() + 1,
+                ColumnKind::Number => unreachable!("code inputs only"),
+            })
+            .collect();
+        let rows: usize = sizes.iter().product();
+        let columns = (0..sizes.len())
+            .map(|k| {
+                let step: usize = sizes[..k].iter().product();
+                Column::Codes(
+                    (0..rows)
+                        .map(|r| {
+                            let i = r / step % sizes[k];
+                            if i == sizes[k] - 1 {
+                                MISSING
+                            } else {
+                                i as u8
+                            }
+                        })
+                        .collect(),
+                )
+            })
+            .collect();
+        (columns, rows)
+    }
+
+    /// The packed table's answers are those of the branching form and of the vector form, for
+    /// every combination of inputs.
+    #[test]
+    fn packed_tables_decide_as_the_other_forms() {
+        let texts = [
+            (include_str!("../../../tests/golden/buildings.fs"), "building"),
+            (include_str!("../../../tests/golden/roads.fs"), "road"),
+            // No default, so some combinations have no value; `!=`, `not`, `or` and `in`.
+            (
+                r"thing ako object with
+    a:
+        range [x, y, z]
+    b:
+        range [p, q]
+    goal:
+        range [one, two, three]
+        if_needed
+            if this a == x and not this b == p then one because r1
+                except
+                if this b != q then two because r2
+            else
+            if this b != q or this a in [y] then three because r3
+",
+                "thing",
+            ),
+            // One input.
+            (
+                r"thing ako object with
+    a:
+        range [x, y, z, w]
+    goal:
+        range [one, two]
+        if_needed
+            if this a in [y, w] then two because r1
+",
+                "thing",
+            ),
+        ];
+        let mut no_value = false;
+        for (text, frame) in texts {
+            let (_, checked) = check_source(text);
+            assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+            let kb = &checked.kb;
+            let d = lower(kb, kb.frame(frame).unwrap(), "goal").unwrap();
+            let table = PackedTable::of(&d).expect("a packed table");
+            no_value |= table.plus_one;
+            assert_eq!(Form::choose_single(&d), Form::Selecting);
+            let (columns, rows) = every_combination(&d);
+            let refs: Vec<&Column> = columns.iter().collect();
+            let decide = |form: Form, batch: bool| {
+                let version = RuleSetVersion::compile(vec![d.clone()], Options::form(form)).unwrap();
+                let f = version.function("goal").unwrap();
+                let mut out = vec![0u8; rows];
+                if batch {
+                    f.decide_batch(&refs, rows, &mut out).unwrap();
+                } else {
+                    f.decide_each(&refs, rows, &mut out).unwrap();
+                }
+                out
+            };
+            let packed = decide(Form::Selecting, false);
+            assert_eq!(packed, decide(Form::Branching, false), "{text}");
+            assert_eq!(packed, decide(Form::Selecting, true), "{text}");
+        }
+        assert!(no_value, "a table whose answers include no value");
     }
 
     /// The choices the benchmarks bear out: SIMD selection wins batches up to about a hundred
