@@ -643,7 +643,7 @@ impl Centre {
                 p => p.clone(),
             };
             // The built-in planner needs no PDDL problem; an external one is given it.
-            let built_in = || planner::plan(city, known, agent, &target);
+            let built_in = || planner::plan_knowing(city, known, &self.blocked, agent, &target);
             let mut expansion = match &planner {
                 Planner::BuiltIn => built_in(),
                 external => planner::expand(city, known, agent, &target, external).map(|e| e.plan),

@@ -408,7 +408,7 @@ pub fn parse_human(name: &str) -> Option<u32> {
 
 /// The problem of `agent` pursuing `goal`, from what the centre knows.
 pub fn problem(city: &City, centre: &CentreWorld, agent: u32, goal: &Goal) -> Result<Problem, PlanError> {
-    let (situation, _, areas) = planner::built_in(city, centre, agent, goal)?;
+    let (situation, _, areas) = planner::built_in(city, centre, None, agent, goal)?;
     Ok(problem_of(&situation, &areas))
 }
 

@@ -227,7 +227,7 @@ pub(crate) struct Situation<'a> {
     pub water: u32,
     pub carrying: Option<u32>,
     /// Per area: known to be impassable.
-    pub blocked: Vec<bool>,
+    pub blocked: std::borrow::Cow<'a, [bool]>,
     pub target: Target,
     /// The step of the agent's last report.
     pub time: u32,
@@ -255,7 +255,15 @@ pub(crate) enum Target {
 }
 
 impl<'a> Situation<'a> {
-    fn new(city: &'a City, centre: &CentreWorld, agent: u32, goal: &Goal) -> Result<Situation<'a>, PlanError> {
+    /// `known_blocked`: the roads known blocked as area flags, when the caller keeps them
+    /// (else worked out from `centre`).
+    fn new(
+        city: &'a City,
+        centre: &CentreWorld,
+        known_blocked: Option<&'a [bool]>,
+        agent: u32,
+        goal: &Goal,
+    ) -> Result<Situation<'a>, PlanError> {
         let own = centre.agent(agent).ok_or(PlanError::UnknownAgent(agent))?;
         let (time, own) = (own.known_at, own.value);
         if own.hp == 0 {
@@ -314,10 +322,16 @@ impl<'a> Situation<'a> {
             }
             Goal::Scout { area } => Target::Area(valid(area)?),
         };
-        let mut blocked = vec![false; n];
-        for r in centre.blocked_roads(city) {
-            blocked[r.index()] = true;
-        }
+        let blocked = match known_blocked {
+            Some(b) if b.len() == n => std::borrow::Cow::Borrowed(b),
+            _ => {
+                let mut blocked = vec![false; n];
+                for r in centre.blocked_roads(city) {
+                    blocked[r.index()] = true;
+                }
+                std::borrow::Cow::Owned(blocked)
+            }
+        };
         Ok(Situation {
             city,
             goal: goal.clone(),
@@ -405,17 +419,31 @@ impl Builder<'_, '_> {
 
 /// The built-in plan of `agent` for `goal`, from what the centre knows (see the module docs).
 pub fn plan(city: &City, centre: &CentreWorld, agent: u32, goal: &Goal) -> Result<Vec<PlanStep>, PlanError> {
-    built_in(city, centre, agent, goal).map(|(_, steps, _)| steps)
+    built_in(city, centre, None, agent, goal).map(|(_, steps, _)| steps)
+}
+
+/// [`plan`], with the roads known blocked given as area flags (`CentreWorld::blocked_roads`
+/// as the command centre keeps them), so that a city of 100,000 buildings is not gone
+/// through again for every plan.
+pub fn plan_knowing(
+    city: &City,
+    centre: &CentreWorld,
+    blocked: &[bool],
+    agent: u32,
+    goal: &Goal,
+) -> Result<Vec<PlanStep>, PlanError> {
+    built_in(city, centre, Some(blocked), agent, goal).map(|(_, steps, _)| steps)
 }
 
 /// The situation, the built-in plan, and the areas the plan goes through or acts on.
 pub(crate) fn built_in<'c>(
     city: &'c City,
     centre: &CentreWorld,
+    known_blocked: Option<&'c [bool]>,
     agent: u32,
     goal: &Goal,
 ) -> Result<(Situation<'c>, Vec<PlanStep>, Vec<AreaIdx>), PlanError> {
-    let s = Situation::new(city, centre, agent, goal)?;
+    let s = Situation::new(city, centre, known_blocked, agent, goal)?;
     let mut b = Builder { s: &s, me: pddl::agent_name(s.kind, agent), at: s.at, steps: Vec::new(), areas: vec![s.at] };
     let map = &city.map;
     let near = |target: AreaIdx| move |a: AreaIdx| a == target || map.neighbours(target).contains(&a);
@@ -518,7 +546,7 @@ pub fn expand(
     goal: &Goal,
     planner: &Planner,
 ) -> Result<Expansion, PlanError> {
-    let (s, plan, areas) = built_in(city, centre, agent, goal)?;
+    let (s, plan, areas) = built_in(city, centre, None, agent, goal)?;
     let problem = pddl::problem_of(&s, &areas);
     match planner {
         Planner::BuiltIn => Ok(Expansion { problem, plan }),
