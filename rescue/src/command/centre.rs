@@ -781,29 +781,38 @@ fn nearest_pairs(
     from: &[AreaIdx],
     to: &[AreaIdx],
 ) -> Vec<(usize, usize, u64)> {
-    let mut at: HashMap<AreaIdx, Vec<usize>> = HashMap::new();
-    let mut by_component: HashMap<u32, usize> = HashMap::new();
+    // `to` by area, as lists threaded through `next` (no allocation per area): the search's
+    // target test is then one array read.
+    const END: u32 = u32::MAX;
+    let mut head = vec![END; city.map.areas().len()];
+    let mut next = vec![END; to.len()];
+    let mut by_component = vec![0usize; reach.count()];
     for (j, &a) in to.iter().enumerate() {
-        let entry = at.entry(a).or_default();
-        if entry.is_empty() {
+        if head[a.index()] == END {
             for &c in reach.components(a) {
-                *by_component.entry(c).or_default() += 1;
+                by_component[c as usize] += 1;
             }
         }
-        entry.push(j);
+        next[j] = head[a.index()];
+        head[a.index()] = j as u32;
     }
     let mut out = Vec::new();
     for (i, &start) in from.iter().enumerate() {
         // How many areas of `to` it reaches: the search stops at the last one it wants.
-        let mut within: usize = reach.components(start).iter().filter_map(|c| by_component.get(c)).sum();
-        if at.contains_key(&start) && reach.components(start).is_empty() {
+        let mut within: usize = reach.components(start).iter().map(|&c| by_component[c as usize]).sum();
+        if head[start.index()] != END && reach.components(start).is_empty() {
             within += 1;
         }
         if within == 0 {
             continue;
         }
-        for (area, length) in route::nearest_k(city, blocked, start, CANDIDATES.min(within), |a| at.contains_key(&a)) {
-            out.extend(at[&area].iter().map(|&j| (i, j, length)));
+        let found = route::nearest_k(city, blocked, start, CANDIDATES.min(within), |a| head[a.index()] != END);
+        for (area, length) in found {
+            let mut j = head[area.index()];
+            while j != END {
+                out.push((i, j as usize, length));
+                j = next[j as usize];
+            }
         }
     }
     out

@@ -116,11 +116,12 @@ impl Experiment {
             let m = &s.summary;
             let _ = writeln!(
                 o,
-                "{:<10} {:>5} {:>13} {:>13} {:>15} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>5}",
+                "{:<10} {:>5} {:>13} {:>13} {:>15} {:>15} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>5}",
                 s.city,
                 s.steps,
                 s.published_goals,
                 m.goals,
+                format!("{}/{}", m.civilians_alive, m.civilians),
                 format!("{}/{}", m.civilians_saved, m.civilians),
                 m.score,
                 m.step_ms_p50,

@@ -236,6 +236,7 @@ pub struct Reach {
     /// Per area, the range of `components` touching it.
     spans: Vec<(u32, u32)>,
     components: Vec<u32>,
+    count: u32,
 }
 
 const NONE: u32 = u32::MAX;
@@ -278,7 +279,7 @@ impl Reach {
             }
             spans.push((start as u32, components.len() as u32));
         }
-        Reach { spans, components }
+        Reach { spans, components, count: next }
     }
 
     /// The components touching an area: its own, or for a blocked area those of its neighbours.
@@ -286,6 +287,11 @@ impl Reach {
     pub fn components(&self, area: AreaIdx) -> &[u32] {
         let (a, b) = self.spans[area.index()];
         &self.components[a as usize..b as usize]
+    }
+
+    /// How many components there are (they are numbered from 0).
+    pub fn count(&self) -> usize {
+        self.count as usize
     }
 
     /// Whether an agent at `from` reaches `to`.
