@@ -135,40 +135,50 @@ fn buried_civilians_are_dug_out_and_carried_to_refuges_before_scouting() {
     }
 }
 
-#[test]
-fn the_goal_of_an_agent_that_gets_buried_goes_to_another() {
+/// Harms the agent of an active goal of `kind` at step 30 and runs 40 steps more: the goal's
+/// history shows the agent lost with `why`, and the goal goes to another agent (or ends).
+fn lose_an_agent(kind: &str, harm: fn(&mut rescue::sim::Human), why: &str) {
     let mut s = system(kobe_city(), &RunOptions::default());
     run(&mut s, 30);
-    // An ambulance on a rescue, buried where it stands.
     let (agent, goal) = s
         .centre
         .goals()
         .all()
         .iter()
-        .filter(|g| g.kind == "rescue" && g.state.is_active())
+        .filter(|g| g.kind == kind && g.state.is_active())
         .find_map(|g| {
             let name = g.agent.clone()?;
             let id: u32 = name.trim_start_matches(|c: char| c.is_ascii_alphabetic()).parse().ok()?;
             Some((id, g.id))
         })
-        .expect("an ambulance on a rescue at step 30");
+        .unwrap_or_else(|| panic!("an agent on a {kind} goal at step 30"));
     let mut world = s.sim.world().clone();
     let i = world.human_index(agent).unwrap();
-    world.humans[i].buriedness = 40;
+    harm(&mut world.humans[i]);
     s.sim = s.sim.clone().with_world(world);
     run(&mut s, 40);
     let g = s.centre.goals().get(goal).unwrap();
-    let lost = g.history.iter().position(|t| t.reason.contains("is lost: buried")).expect("the agent was lost");
+    let lost = g.history.iter().position(|t| t.reason.contains(why)).unwrap_or_else(|| panic!("{:?}", g.history));
     let after: Vec<_> = g.history[lost..].iter().filter_map(|t| t.agent.as_deref()).collect();
     assert!(
-        g.state == State::Achieved
-            || g.state == State::Failed
-            || after.iter().any(|a| !a.ends_with(&agent.to_string())),
+        g.state.is_final() || after.iter().any(|a| !a.ends_with(&agent.to_string())),
         "goal {} stayed without another agent: {:?}",
         goal.0,
         g.history.last()
     );
-    assert_eq!(s.centre.task_of(agent), None, "a buried agent gets no task");
+    assert_eq!(s.centre.task_of(agent), None, "a lost agent gets no task");
+}
+
+#[test]
+fn the_goal_of_an_agent_that_gets_buried_goes_to_another() {
+    // Its own report says it is buried.
+    lose_an_agent("rescue", |h| h.buriedness = 40, "is lost: buried");
+}
+
+#[test]
+fn the_goal_of_an_agent_that_dies_goes_to_another() {
+    // The dead report nothing, and the kernel refuses their commands.
+    lose_an_agent("clear", |h| h.hp = 0, "is lost: dead");
 }
 
 #[test]

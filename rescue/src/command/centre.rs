@@ -218,8 +218,9 @@ pub struct Centre {
     planner: Planner,
     deadline: Duration,
     tasks: BTreeMap<u32, Task>,
-    /// Agents lost, by entity id.
-    lost: HashSet<u32>,
+    /// Agents lost, by entity id, with the step they were lost at: a report made after it
+    /// brings one back.
+    lost: HashMap<u32, u32>,
     /// The (kind, instance) of goals that were achieved or failed while the rules still decide
     /// them; not formulated again until the rules stop deciding them.
     settled: HashSet<(GoalKind, String)>,
@@ -243,7 +244,7 @@ impl Centre {
             planner: Planner::BuiltIn,
             deadline: DEFAULT_DEADLINE,
             tasks: BTreeMap::new(),
-            lost: HashSet::new(),
+            lost: HashMap::new(),
             settled: HashSet::new(),
             blocked: vec![false; city.map.areas().len()],
             blocked_changes: 0,
@@ -305,10 +306,18 @@ impl Centre {
         self.tasks.get(&agent).map(|t| t.goal)
     }
 
-    /// The simulator refused these commands: their plans are expanded again next step.
-    pub fn refused(&mut self, refusals: &[Refusal]) {
+    /// The simulator refused these commands: their plans are made again next step. An agent
+    /// refused because it cannot act (dead or buried) is lost, and its goal waits for another.
+    pub fn refused(&mut self, time: u32, refusals: &[Refusal]) {
         for r in refusals {
-            if let Some(task) = self.tasks.get_mut(&r.command.agent) {
+            let agent = r.command.agent;
+            if r.agent_unable {
+                if let Some(task) = self.tasks.remove(&agent) {
+                    let name = self.goals.get(task.goal).and_then(|g| g.agent.clone()).unwrap_or_default();
+                    self.goals.lose_agent(time, &name, &r.reason.replace("the agent is ", ""));
+                }
+                self.lost.insert(agent, time);
+            } else if let Some(task) = self.tasks.get_mut(&agent) {
                 task.dispatcher = None;
                 task.failures += 1;
                 task.last_failure = Some(format!("the simulator refused the command: {}", r.reason));
@@ -446,14 +455,17 @@ impl Centre {
                 None
             };
             match why {
-                Some(why) if self.lost.insert(id) => {
+                Some(why) if !self.lost.contains_key(&id) => {
+                    self.lost.insert(id, time);
                     report.lost += 1;
                     self.goals.lose_agent(time, &pddl::agent_name(own.kind, id), &why);
                     self.tasks.remove(&id);
                 }
                 Some(_) => {}
                 None => {
-                    self.lost.remove(&id);
+                    if self.lost.get(&id).is_some_and(|&at| k.known_at > at) {
+                        self.lost.remove(&id);
+                    }
                 }
             }
         }
@@ -507,7 +519,7 @@ impl Centre {
         for (id, k) in known.agents() {
             let Some(class) = AGENT_KINDS.iter().position(|&a| a == k.value.kind) else { continue };
             let current = self.tasks.get(&id).map_or(RANKS, |t| self.rank(t.goal));
-            if !self.lost.contains(&id) && best_for[class] < current {
+            if !self.lost.contains_key(&id) && best_for[class] < current {
                 agents.push(Candidate { id, class, area: k.value.area, current });
             }
         }

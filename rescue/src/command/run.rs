@@ -88,7 +88,7 @@ impl System {
         self.uplink.step(self.sim.city(), self.sim.world());
         let report = self.centre.step(self.sim.city(), &self.uplink.centre, time)?;
         let refusals = self.sim.step(&report.commands);
-        self.centre.refused(&refusals);
+        self.centre.refused(time, &refusals);
         let stats = self.sim.stats();
         let goals = self.centre.goals();
         Ok(StepLine {

@@ -51,6 +51,8 @@ pub struct Command {
 pub struct Refusal {
     pub command: Command,
     pub reason: String,
+    /// The agent itself cannot act (dead or buried), whatever it is told.
+    pub agent_unable: bool,
 }
 
 /// Water poured on each building slot this step, for the fire model.
@@ -63,7 +65,7 @@ pub fn apply(city: &City, world: &mut World, commands: &[Command]) -> (Water, Ve
     let mut water = Vec::new();
     let mut chosen: Vec<Option<&Command>> = vec![None; world.humans.len()];
     for c in commands {
-        let refuse = |reason: String| Refusal { command: c.clone(), reason };
+        let refuse = |reason: String| Refusal { command: c.clone(), reason, agent_unable: false };
         let Some(i) = world.human_index(c.agent) else {
             refusals.push(refuse(format!("no agent has id {}", c.agent)));
             continue;
@@ -78,9 +80,9 @@ pub fn apply(city: &City, world: &mut World, commands: &[Command]) -> (Water, Ve
                 city.settings.kernel.ignore_until
             )));
         } else if !world.humans[i].alive() {
-            refusals.push(refuse("the agent is dead".into()));
+            refusals.push(Refusal { agent_unable: true, ..refuse("the agent is dead".into()) });
         } else if world.humans[i].buriedness > 0 {
-            refusals.push(refuse("the agent is buried".into()));
+            refusals.push(Refusal { agent_unable: true, ..refuse("the agent is buried".into()) });
         } else {
             chosen[i] = Some(c);
         }
@@ -91,14 +93,14 @@ pub fn apply(city: &City, world: &mut World, commands: &[Command]) -> (Water, Ve
             continue;
         }
         if let Err(reason) = act(city, world, i, &c.action, &mut water) {
-            refusals.push(Refusal { command: (*c).clone(), reason });
+            refusals.push(Refusal { command: (*c).clone(), reason, agent_unable: false });
         }
     }
     let blocked = world.blocked_areas(city);
     for (i, c) in chosen.iter().enumerate() {
         let Some(c @ Command { action: Action::Move { to }, .. }) = c else { continue };
         if let Err(reason) = walk(city, world, &blocked, i, *to) {
-            refusals.push(Refusal { command: (*c).clone(), reason });
+            refusals.push(Refusal { command: (*c).clone(), reason, agent_unable: false });
         }
     }
     (water, refusals)
