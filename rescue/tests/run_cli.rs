@@ -96,3 +96,10 @@ fn run_refuses_bad_input_with_a_clear_error() {
     assert_eq!(code, 1);
     assert!(err.starts_with("error: the rules cannot hold the city: "), "{err}");
 }
+
+#[test]
+fn paper_needs_the_test_map() {
+    let (code, out, err) = rescue(&["paper", "/nonexistent/test-map"]);
+    assert_eq!((code, out.as_str()), (1, ""));
+    assert!(err.starts_with("error: ") && err.contains("/nonexistent/test-map"), "{err}");
+}

@@ -100,11 +100,12 @@ impl Experiment {
         let mut o = String::new();
         let _ = writeln!(
             o,
-            "{:<10} {:>5} {:>13} {:>13} {:>15} {:>9} {:>9} {:>9} {:>9} {:>5}",
+            "{:<10} {:>5} {:>13} {:>13} {:>15} {:>15} {:>9} {:>9} {:>9} {:>9} {:>5}",
             "city",
             "steps",
             "goals (paper)",
             "goals (ours)",
+            "civilians alive",
             "civilians saved",
             "score",
             "p50 ms",
