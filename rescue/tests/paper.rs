@@ -84,3 +84,28 @@ fn the_experiment_beside_table_2() {
     }
     insta::assert_snapshot!(o);
 }
+
+#[test]
+fn the_untrained_rules_declare_the_same_world_as_the_built_in_ones() {
+    // Everything but the trained rules: the frames, their slots and ranges, the goal kinds.
+    let declarations = |text: &str| -> Vec<String> {
+        let mut out = Vec::new();
+        let mut in_rules = false;
+        for line in text.lines().filter(|l| !l.starts_with('%') && !l.starts_with("case(")) {
+            let depth = line.len() - line.trim_start().len();
+            in_rules = match (in_rules, line.trim()) {
+                (_, "if_needed") => true,
+                (true, _) if depth > 8 => true,
+                _ => false,
+            };
+            if !in_rules && !line.trim().is_empty() {
+                out.push(line.to_string());
+            }
+        }
+        out
+    };
+    assert_eq!(declarations(paper::UNTRAINED), declarations(RULES));
+    // And nothing is trained in them but the human rule of 9.2: the default rules of human,
+    // building and road, and the one exception for buried humans.
+    assert_eq!(paper::UNTRAINED.matches(" because ").count(), 4, "{}", paper::UNTRAINED);
+}
