@@ -1,7 +1,9 @@
 //! The command centre: goals formulated by the compiled rescue rules over the centre's world
 //! ([`formulate`]), ordered by their goal order ([`order`]), expanded into plans
 //! ([`planner`]) through PDDL ([`pddl`]), by the built-in planner or an external one
-//! ([`external`]); the centre's step puts them together ([`centre`]).
+//! ([`external`]); the centre's step puts them together ([`centre`]), [`run`] runs it with the
+//! simulator, [`trainer`] and [`paper`] train it by script, and [`view`] is what a trainer
+//! sees of it.
 
 pub mod centre;
 pub mod external;
@@ -12,3 +14,4 @@ pub mod pddl;
 pub mod planner;
 pub mod run;
 pub mod trainer;
+pub mod view;
