@@ -107,7 +107,7 @@ impl System {
     }
 }
 
-/// The column heads of [`line`].
+/// The column heads of [`line()`].
 pub fn header() -> String {
     format!(
         "{:>5} {:>10} {:>6} {:>8} {:>6} {:>7} {:>9} {:>9} {:>11} {:>8}",
