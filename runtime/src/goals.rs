@@ -297,6 +297,38 @@ impl Goals {
         Ok(())
     }
 
+    /// The book as it stood at the end of step `time`: goals formulated later (and any written
+    /// after them) are forgotten,
+    /// and every other goal's history ends at `time`, its state, agent and waiting condition
+    /// those of its last transition then. For rewinding a run to a past step. A plan made
+    /// later is forgotten too; one made by then is kept only if nothing was planned after.
+    pub fn truncate(&mut self, time: u32) {
+        // Numbers are places in the book: it is cut after the last goal formulated by then.
+        let keep = self.goals.iter().position(|g| g.created() > time).unwrap_or(self.goals.len());
+        self.goals.truncate(keep);
+        for g in &mut self.goals {
+            let replanned_later = g.history.iter().any(|t| t.time > time && t.to == State::Expanded);
+            g.history.retain(|t| t.time <= time);
+            let last = g.history.last().cloned().unwrap_or_else(|| unreachable!("formulated by then"));
+            g.state = last.to;
+            g.agent = last.agent;
+            if replanned_later || !matches!(g.state, State::Expanded | State::Committed | State::Dispatched) {
+                g.plan.clear();
+            }
+            if g.state != State::Deferred {
+                g.waiting_for = None;
+            } else if let Some(condition) = last.reason.strip_prefix("waits until ") {
+                g.waiting_for = Some(condition.to_string());
+            }
+        }
+        self.open = self
+            .goals
+            .iter()
+            .filter(|g| !g.state.is_final())
+            .map(|g| ((g.kind.clone(), g.target.clone()), g.id))
+            .collect();
+    }
+
     /// The agent is lost (dead, buried, out of contact): its goals go back to be selected
     /// again, with no agent. Gives them.
     pub fn lose_agent(&mut self, time: u32, agent: &str, why: &str) -> Vec<GoalId> {
@@ -422,5 +454,30 @@ mod tests {
         assert_eq!(goals.get(g).unwrap().waiting_for, None);
         goals.select(3, g, "").unwrap();
         assert_eq!(goals.count(State::Selected), 1);
+    }
+
+    #[test]
+    fn truncating_gives_the_book_as_it_was() {
+        let mut goals = Goals::new();
+        let (a, _) = goals.formulate(0, "scout", "building_3", "");
+        goals.select(1, a, "").unwrap();
+        goals.assign(1, a, "brigade_1", "nearest").unwrap();
+        goals.expand(1, a, vec!["(look brigade_1 road_2 building_3)".into()], "").unwrap();
+        let at_one = goals.get(a).unwrap().clone();
+        goals.commit(2, a, "").unwrap();
+        goals.dispatch(2, a, "").unwrap();
+        goals.evaluate(4, a, Outcome::Achieved, "seen").unwrap();
+        let (b, _) = goals.formulate(3, "douse", "building_4", "");
+        goals.truncate(1);
+        assert_eq!(goals.all().len(), 1, "the goal formulated at 3 is forgotten");
+        assert_eq!(goals.get(a).unwrap(), &at_one);
+        assert_eq!(goals.find("scout", "building_3").map(|g| g.id), Some(a), "open again");
+        assert!(goals.get(b).is_none());
+        // A goal can be formulated again for what was forgotten, and the book goes on.
+        let (again, new) = goals.formulate(2, "douse", "building_4", "");
+        assert!(new && again == b);
+        goals.truncate(0);
+        let g = goals.get(a).unwrap();
+        assert_eq!((g.state, g.agent.clone(), g.plan.len()), (State::Formulated, None, 0));
     }
 }
