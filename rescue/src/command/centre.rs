@@ -306,6 +306,39 @@ impl Centre {
         self.tasks.get(&agent).map(|t| t.goal)
     }
 
+    /// Goes back to the start of step `time`, with `known` what the centre knew then: the
+    /// goals book as it stood after step `time - 1` ([`Goals::truncate`]), the agents of the
+    /// goals active then on them again (their plans are made again at the next step), and the
+    /// mirror rebuilt from `known` with the rules as they are now, so that a correction uses
+    /// the world as the centre saw it then.
+    pub fn rewind(&mut self, city: &City, known: &CentreWorld, time: u32) -> Result<(), CentreError> {
+        let knowledge = self.mirror.kb().knowledge().clone();
+        let mut mirror = Mirror::new(knowledge, city)?;
+        mirror.update(city, known)?;
+        self.mirror = mirror;
+        match time.checked_sub(1) {
+            Some(before) => self.goals.truncate(before),
+            None => self.goals = Goals::new(),
+        }
+        self.about.truncate(self.goals.all().len());
+        self.tasks = self
+            .goals
+            .all()
+            .iter()
+            .filter(|g| g.state.is_active())
+            .filter_map(|g| {
+                let agent = pddl::parse_human(g.agent.as_deref()?)?;
+                Some((agent, Task { goal: g.id, dispatcher: None, failures: 0, last_failure: None, waiting: 0 }))
+            })
+            .collect();
+        self.lost.clear();
+        self.settled.clear();
+        self.blocked = vec![false; city.map.areas().len()];
+        self.reach = None;
+        self.rules_changed();
+        Ok(())
+    }
+
     /// The simulator refused these commands: their plans are made again next step. An agent
     /// refused because it cannot act (dead or buried) is lost, and its goal waits for another.
     pub fn refused(&mut self, time: u32, refusals: &[Refusal]) {

@@ -14,4 +14,5 @@ pub mod pddl;
 pub mod planner;
 pub mod run;
 pub mod trainer;
+pub mod training;
 pub mod view;

@@ -1,0 +1,77 @@
+//! A run under the trainer's control: stepped, paused between steps, and rewound to any past
+//! step, with the world and what the centre knew restored exactly as they were then, so that
+//! a correction is made against the decisions of that moment and the run goes on from it with
+//! the corrected rules.
+//!
+//! The simulator keeps its own history ([`Simulation::rewind`](crate::sim::Simulation::rewind));
+//! the centre's knowledge and the radio (its queue and its noise's generator) are kept here,
+//! one copy before each step; the goals book is cut back ([`Centre::rewind`]).
+
+use super::centre::CentreError;
+use super::run::{StepLine, System};
+use crate::sim::centre::UplinkStats;
+use crate::sim::{CentreWorld, Radio};
+
+/// The run and what is needed to go back in it.
+pub struct Training {
+    pub system: System,
+    /// Before step t: what the centre knew, the radio, the counts of reports.
+    before: Vec<(CentreWorld, Radio, UplinkStats)>,
+}
+
+/// Why a rewind could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum RewindError {
+    #[error("step {0} has not been run yet (the run is at step {1})")]
+    Future(u32, u32),
+    #[error("step {0} is before the first step kept, {1}")]
+    Past(u32, u32),
+    #[error("{0}")]
+    World(#[from] crate::sim::RestoreError),
+    #[error(transparent)]
+    Centre(#[from] CentreError),
+}
+
+impl Training {
+    pub fn new(system: System) -> Training {
+        Training { system, before: Vec::new() }
+    }
+
+    /// The step the run is at: the next one to be run.
+    pub fn time(&self) -> u32 {
+        self.system.sim.world().time
+    }
+
+    /// Runs one step.
+    pub fn step(&mut self) -> Result<StepLine, CentreError> {
+        let u = &self.system.uplink;
+        self.before.push((u.centre.clone(), u.radio.clone(), u.stats));
+        self.system.step()
+    }
+
+    /// Goes back to the start of step `time`: the world as it was, what the centre knew when
+    /// it decided step `time - 1`, and the goals as they stood then. The next step runs step
+    /// `time` again, with the rules as they are now.
+    pub fn rewind(&mut self, time: u32) -> Result<(), RewindError> {
+        let now = self.time();
+        if time > now {
+            return Err(RewindError::Future(time, now));
+        }
+        let start = self.before.first().map_or(now, |_| now - self.before.len() as u32);
+        if time < start {
+            return Err(RewindError::Past(time, start));
+        }
+        if time == now {
+            return Ok(());
+        }
+        self.system.sim.rewind(time)?;
+        let (known, radio, stats) = self.before[(time - start) as usize].clone();
+        self.before.truncate((time - start) as usize);
+        let s = &mut self.system;
+        s.uplink.centre = known;
+        s.uplink.radio = radio;
+        s.uplink.stats = stats;
+        s.centre.rewind(s.sim.city(), &s.uplink.centre, time)?;
+        Ok(())
+    }
+}
