@@ -9,6 +9,7 @@ pub mod map;
 pub mod rng;
 pub mod settings;
 pub mod sim;
+pub mod web;
 
 pub use config::Config;
 pub use error::{Error, Result};

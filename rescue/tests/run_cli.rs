@@ -103,3 +103,57 @@ fn paper_needs_the_test_map() {
     assert_eq!((code, out.as_str()), (1, ""));
     assert!(err.starts_with("error: ") && err.contains("/nonexistent/test-map"), "{err}");
 }
+
+/// One HTTP/1.1 request over a fresh connection; the answer's text up to `until` (or its end).
+fn http(address: &str, request: &str, until: &str) -> String {
+    use std::io::{Read, Write};
+    let mut stream = std::net::TcpStream::connect(address).unwrap();
+    stream.set_read_timeout(Some(std::time::Duration::from_secs(20))).unwrap();
+    stream.write_all(request.as_bytes()).unwrap();
+    let mut got = Vec::new();
+    let mut buf = [0u8; 4096];
+    while let Ok(n) = stream.read(&mut buf) {
+        if n == 0 {
+            break;
+        }
+        got.extend_from_slice(&buf[..n]);
+        if !until.is_empty() && String::from_utf8_lossy(&got).contains(until) {
+            break;
+        }
+    }
+    String::from_utf8_lossy(&got).into_owned()
+}
+
+#[test]
+fn train_serves_on_loopback_and_streams_each_step() {
+    use std::io::BufRead;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rescue"))
+        .args(["train", TEST_DIR, "--port", "0"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    std::io::BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).unwrap();
+    let address = line
+        .trim()
+        .strip_prefix("serving the trainer's interface on http://")
+        .and_then(|l| l.strip_suffix("/api/status"));
+    let Some(address) = address.map(str::to_string) else {
+        let _ = child.kill();
+        panic!("{line}");
+    };
+    assert!(address.starts_with("127.0.0.1:"), "{address}");
+    let close = "Connection: close\r\n";
+    let status = http(&address, &format!("GET /api/status HTTP/1.1\r\nHost: x\r\n{close}\r\n"), "");
+    assert!(status.starts_with("HTTP/1.1 200") && status.contains(r#""running":false"#), "{status}");
+    let body = r#"{"action":"start","speed":20}"#;
+    let start = format!(
+        "POST /api/control HTTP/1.1\r\nHost: x\r\n{close}Content-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+        body.len()
+    );
+    assert!(http(&address, &start, "").starts_with("HTTP/1.1 200"));
+    let events = http(&address, "GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n", "\"goals_total\"");
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(events.contains("event: step") && events.contains("\"goals_total\""), "{events}");
+}

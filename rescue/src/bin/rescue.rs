@@ -1,8 +1,9 @@
 //! `rescue`, the rescue domain's command line: `map-info` loads an RCRS map directory and
 //! prints what it holds, `gen-map` generates a city and writes it as one, `sim` runs the
 //! disaster simulator with the built-in policy, `replay` prints the world at a past step, and
-//! `pddl` writes the planning problem of an agent's goal and plans it, and `run` runs the
-//! whole system: simulator, reports and the command centre's goal reasoning.
+//! `pddl` writes the planning problem of an agent's goal and plans it, `run` runs the whole
+//! system (simulator, reports and the command centre's goal reasoning), `paper` the published
+//! experiment, and `train` serves the trainer's interface.
 
 use clap::{Args, Parser, Subcommand};
 use rescue::command::{external, pddl, planner};
@@ -38,6 +39,21 @@ enum Command {
     /// imported and extended on the Kobe preset, then run unchanged on the Montreal preset;
     /// a table beside the paper's Table 2.
     Paper(PaperArgs),
+    /// Serve the trainer's interface on 127.0.0.1 (its API so far: docs/centre.md), with the
+    /// run under its control.
+    Train(TrainArgs),
+}
+
+#[derive(Args)]
+struct TrainArgs {
+    #[command(flatten)]
+    world: WorldArgs,
+    /// The rules, a FrameScript knowledge base (default: the built-in rescue rules).
+    #[arg(long)]
+    kb: Option<PathBuf>,
+    /// The port on 127.0.0.1 (0: any free one).
+    #[arg(long, default_value_t = 7878)]
+    port: u16,
 }
 
 #[derive(Args)]
@@ -215,6 +231,7 @@ fn main() -> ExitCode {
         Command::Pddl(args) => pddl_command(args),
         Command::Run(args) => run(args),
         Command::Paper(args) => paper(args),
+        Command::Train(args) => train(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -435,13 +452,7 @@ fn run(args: RunArgs) -> Result<(), String> {
     use rescue::command::run::{self, RunOptions, Summary, System};
     let city = open_city(&args.world)?;
     let steps = args.steps.unwrap_or(city.settings.kernel.timesteps);
-    let knowledge = match &args.kb {
-        Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-            framescript_runtime::Knowledge::parse(&path.display().to_string(), &text).map_err(|e| e.to_string())?
-        }
-        None => rescue::command::formulate::builtin_knowledge(),
-    };
+    let knowledge = read_rules(args.kb.as_deref())?;
     if let Some(drop) = args.drop.filter(|d| !(0.0..=1.0).contains(d)) {
         return Err(format!("--drop takes a share from 0 to 1, not {drop}"));
     }
@@ -488,6 +499,36 @@ fn run(args: RunArgs) -> Result<(), String> {
     } else {
         emit(&format!("\n{}", summary.table()))
     }
+}
+
+/// The rules in a file, or the built-in ones.
+fn read_rules(path: Option<&std::path::Path>) -> Result<framescript_runtime::Knowledge, String> {
+    match path {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            framescript_runtime::Knowledge::parse(&path.display().to_string(), &text).map_err(|e| e.to_string())
+        }
+        None => Ok(rescue::command::formulate::builtin_knowledge()),
+    }
+}
+
+fn train(args: TrainArgs) -> Result<(), String> {
+    use rescue::command::{run, training::Training};
+    let city = open_city(&args.world)?;
+    let knowledge = read_rules(args.kb.as_deref())?;
+    let options = run::RunOptions { seed: args.world.seed, ..run::RunOptions::default() };
+    let system = run::System::new(city, knowledge, &options)?;
+    let state = rescue::web::Session::new(Training::new(system));
+    let runtime = tokio::runtime::Runtime::new().map_err(|e| format!("cannot start the server: {e}"))?;
+    runtime.block_on(async move {
+        let listener = tokio::net::TcpListener::bind(("127.0.0.1", args.port))
+            .await
+            .map_err(|e| format!("cannot listen on 127.0.0.1:{}: {e}", args.port))?;
+        let address = listener.local_addr().map_err(|e| e.to_string())?;
+        println!("serving the trainer's interface on http://{address}/api/status");
+        tokio::spawn(rescue::web::drive(state.clone()));
+        axum::serve(listener, rescue::web::router(state)).await.map_err(|e| format!("the server stopped: {e}"))
+    })
 }
 
 fn paper(args: PaperArgs) -> Result<(), String> {

@@ -1,0 +1,255 @@
+//! The trainer's interface over HTTP (issue 8, its server side): the run under the trainer's
+//! control ([`Training`]) behind a JSON API, with each step sent to the browser as it happens
+//! (server-sent events). Every correction goes through the live knowledge base's knowledge
+//! acquisition; a malformed request or a refused correction gets a 4xx answer with its reason
+//! and changes nothing.
+//!
+//! | request | answer |
+//! |---|---|
+//! | `GET /api/status` | the step, whether it runs, its speed, the steps kept |
+//! | `POST /api/control` `{"action": "start" \| "pause" \| "step" \| "rewind", "to": T, "speed": S}` | the status after it |
+//! | `GET /api/map` | the map's geometry ([`MapView`]) |
+//! | `GET /api/known` | what the centre knows and its goals ([`KnownView`]) |
+//! | `GET /api/instance/NAME` | an instance's slots and why its goal is what it is ([`InstanceView`]) |
+//! | `POST /api/correct` `{"instance": NAME, "goal": VALUE}` | the proposal: cornerstone beside the case, the differences |
+//! | `POST /api/apply` `{"proposal": ID, "picks": [I, ...], "case": NAME, "accept": BOOL}` | the new rule, live from the next step; 409 with the cases it would change unless accepted |
+//! | `GET /api/rules` | the rules as saved text |
+//! | `GET /api/events` | a stream of step lines |
+
+use crate::command::centre::Centre;
+use crate::command::run::StepLine;
+use crate::command::training::Training;
+use crate::command::view::{InstanceView, KnownView, MapView};
+use axum::extract::{Path, State};
+use axum::http::StatusCode;
+use axum::response::sse::{Event, KeepAlive, Sse};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use axum::{Json, Router};
+use framescript::kb::Value;
+use framescript_runtime::acquire::Proposal;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+use tokio::sync::broadcast;
+
+/// Steps a second when running, unless told otherwise.
+pub const DEFAULT_SPEED: f64 = 2.0;
+
+/// The server's state: the run, and the proposals the trainer is choosing from.
+pub struct Session {
+    training: Training,
+    running: bool,
+    speed: f64,
+    proposals: HashMap<u64, Proposal>,
+    next_proposal: u64,
+    events: broadcast::Sender<String>,
+}
+
+pub type Shared = Arc<Mutex<Session>>;
+
+impl Session {
+    pub fn new(training: Training) -> Shared {
+        let (events, _) = broadcast::channel(64);
+        Arc::new(Mutex::new(Session {
+            training,
+            running: false,
+            speed: DEFAULT_SPEED,
+            proposals: HashMap::new(),
+            next_proposal: 1,
+            events,
+        }))
+    }
+
+    fn centre(&mut self) -> &mut Centre {
+        &mut self.training.system.centre
+    }
+
+    /// One step, told to every listener.
+    fn step(&mut self) -> Result<StepLine, String> {
+        let line = self.training.step().map_err(|e| e.to_string())?;
+        let _ = self.events.send(serde_json::to_string(&line).unwrap_or_default());
+        Ok(line)
+    }
+
+    fn status(&self) -> serde_json::Value {
+        serde_json::json!({
+            "time": self.training.time(),
+            "running": self.running,
+            "speed": self.speed,
+        })
+    }
+}
+
+/// A 4xx or 5xx answer with its reason.
+struct Refusal(StatusCode, String);
+
+impl IntoResponse for Refusal {
+    fn into_response(self) -> Response {
+        (self.0, Json(serde_json::json!({ "error": self.1 }))).into_response()
+    }
+}
+
+fn bad(reason: impl Into<String>) -> Refusal {
+    Refusal(StatusCode::BAD_REQUEST, reason.into())
+}
+
+type Answer = Result<Json<serde_json::Value>, Refusal>;
+
+fn lock(state: &Shared) -> Result<std::sync::MutexGuard<'_, Session>, Refusal> {
+    state.lock().map_err(|_| Refusal(StatusCode::INTERNAL_SERVER_ERROR, "the session failed earlier".into()))
+}
+
+/// The API's routes.
+pub fn router(state: Shared) -> Router {
+    Router::new()
+        .route("/api/status", get(status))
+        .route("/api/control", post(control))
+        .route("/api/map", get(map))
+        .route("/api/known", get(known))
+        .route("/api/instance/{name}", get(instance))
+        .route("/api/correct", post(correct))
+        .route("/api/apply", post(apply))
+        .route("/api/rules", get(rules))
+        .route("/api/events", get(events))
+        .with_state(state)
+}
+
+async fn status(State(state): State<Shared>) -> Answer {
+    Ok(Json(lock(&state)?.status()))
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Control {
+    action: String,
+    to: Option<u32>,
+    speed: Option<f64>,
+}
+
+async fn control(State(state): State<Shared>, Json(c): Json<Control>) -> Answer {
+    let mut s = lock(&state)?;
+    if let Some(speed) = c.speed {
+        if !(speed > 0.0 && speed <= 1000.0) {
+            return Err(bad(format!("speed is steps a second, above 0 and at most 1000, not {speed}")));
+        }
+        s.speed = speed;
+    }
+    match c.action.as_str() {
+        "start" => s.running = true,
+        "pause" => s.running = false,
+        "step" => {
+            s.running = false;
+            s.step().map_err(|e| Refusal(StatusCode::INTERNAL_SERVER_ERROR, e))?;
+        }
+        "rewind" => {
+            let to = c.to.ok_or_else(|| bad("rewind needs `to`, the step to go back to"))?;
+            s.running = false;
+            s.training.rewind(to).map_err(|e| Refusal(StatusCode::CONFLICT, e.to_string()))?;
+            s.proposals.clear();
+        }
+        other => return Err(bad(format!("unknown action `{other}` (known: start, pause, step, rewind)"))),
+    }
+    Ok(Json(s.status()))
+}
+
+async fn map(State(state): State<Shared>) -> Answer {
+    let s = lock(&state)?;
+    Ok(Json(serde_json::to_value(MapView::of(s.training.system.sim.city())).unwrap_or_default()))
+}
+
+async fn known(State(state): State<Shared>) -> Answer {
+    let s = lock(&state)?;
+    let sys = &s.training.system;
+    let view = KnownView::of(sys.sim.city(), &sys.uplink.centre, &sys.centre, s.training.time());
+    Ok(Json(serde_json::to_value(view).unwrap_or_default()))
+}
+
+async fn instance(State(state): State<Shared>, Path(name): Path<String>) -> Answer {
+    let mut s = lock(&state)?;
+    let view = InstanceView::of(s.centre(), &name).map_err(|e| Refusal(StatusCode::NOT_FOUND, e.to_string()))?;
+    Ok(Json(serde_json::to_value(view).unwrap_or_default()))
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Correct {
+    instance: String,
+    goal: String,
+}
+
+async fn correct(State(state): State<Shared>, Json(c): Json<Correct>) -> Answer {
+    let mut s = lock(&state)?;
+    let kb = s.centre().mirror_mut().kb_mut();
+    let proposal = kb.correct(&c.instance, "goal", &[], Value::Atom(c.goal.clone())).map_err(|e| bad(e.to_string()))?;
+    let id = s.next_proposal;
+    s.next_proposal += 1;
+    let mut answer = serde_json::to_value(&proposal).unwrap_or_default();
+    answer["proposal"] = id.into();
+    s.proposals.insert(id, proposal);
+    Ok(Json(answer))
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Apply {
+    proposal: u64,
+    picks: Vec<usize>,
+    case: Option<String>,
+    #[serde(default)]
+    accept: bool,
+}
+
+async fn apply(State(state): State<Shared>, Json(a): Json<Apply>) -> Answer {
+    let mut s = lock(&state)?;
+    let proposal = s.proposals.get(&a.proposal).cloned().ok_or_else(|| {
+        Refusal(StatusCode::NOT_FOUND, format!("no proposal {} (they end when the run is rewound)", a.proposal))
+    })?;
+    let kb = s.centre().mirror_mut().kb_mut();
+    let update = kb.apply(&proposal, &a.picks, a.case.as_deref()).map_err(|e| bad(e.to_string()))?;
+    if !update.changes.is_empty() && !a.accept {
+        let changes = serde_json::to_value(&update.changes).unwrap_or_default();
+        return Err(Refusal(
+            StatusCode::CONFLICT,
+            format!("the rule changes the answer for stored cases (send `accept` to keep it): {changes}"),
+        ));
+    }
+    let rule = update.rule_text.clone();
+    kb.commit(update).map_err(|e| Refusal(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()))?;
+    s.centre().rules_changed();
+    s.proposals.remove(&a.proposal);
+    Ok(Json(serde_json::json!({ "rule": rule })))
+}
+
+async fn rules(State(state): State<Shared>) -> Answer {
+    let mut s = lock(&state)?;
+    Ok(Json(serde_json::json!({ "text": s.centre().mirror().kb().knowledge().save_text() })))
+}
+
+async fn events(
+    State(state): State<Shared>,
+) -> Result<Sse<impl tokio_stream::Stream<Item = Result<Event, std::convert::Infallible>>>, Refusal> {
+    use tokio_stream::StreamExt;
+    let receiver = lock(&state)?.events.subscribe();
+    let stream = tokio_stream::wrappers::BroadcastStream::new(receiver)
+        .filter_map(|line| line.ok())
+        .map(|line| Ok(Event::default().event("step").data(line)));
+    Ok(Sse::new(stream).keep_alive(KeepAlive::default()))
+}
+
+/// Steps the run while it is started, at its speed.
+pub async fn drive(state: Shared) {
+    loop {
+        let wait = {
+            let Ok(mut s) = state.lock() else { return };
+            if s.running {
+                if let Err(e) = s.step() {
+                    eprintln!("the run stopped: {e}");
+                    s.running = false;
+                }
+            }
+            Duration::from_secs_f64(1.0 / s.speed)
+        };
+        tokio::time::sleep(wait).await;
+    }
+}

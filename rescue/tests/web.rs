@@ -1,0 +1,150 @@
+//! The trainer's interface over HTTP: control of the run, the views, corrections through
+//! knowledge acquisition, and clear 4xx answers to malformed requests.
+
+use axum::body::Body;
+use axum::http::{Request, StatusCode};
+use http_body_util::BodyExt;
+use rescue::command::run::{RunOptions, System};
+use rescue::command::training::Training;
+use rescue::sim::{City, Params};
+use rescue::web::{router, Session, Shared};
+use serde_json::{json, Value};
+use tower::ServiceExt;
+
+fn session(rules: &str) -> Shared {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/maps/test");
+    let options = rescue::LoadOptions { scenario: Some("scenario-2017.xml".into()), ..Default::default() };
+    let city = City::from_loaded(rescue::load_with(dir, &options).unwrap(), Params::default());
+    let knowledge = framescript_runtime::Knowledge::parse("rules", rules).unwrap();
+    Session::new(Training::new(System::new(city, knowledge, &RunOptions::default()).unwrap()))
+}
+
+async fn call(state: &Shared, method: &str, path: &str, body: Option<Value>) -> (StatusCode, Value) {
+    let request = Request::builder().method(method).uri(path).header("content-type", "application/json");
+    let request = request.body(body.map_or_else(Body::empty, |b| Body::from(b.to_string()))).unwrap();
+    let response = router(state.clone()).oneshot(request).await.unwrap();
+    let status = response.status();
+    let bytes = response.into_body().collect().await.unwrap().to_bytes();
+    (status, serde_json::from_slice(&bytes).unwrap_or(Value::Null))
+}
+
+#[tokio::test]
+async fn the_trainer_steps_rewinds_and_sees_what_the_centre_knows() {
+    let s = session(rescue::command::formulate::RULES);
+    let (code, status) = call(&s, "GET", "/api/status", None).await;
+    assert_eq!((code, status), (StatusCode::OK, json!({ "time": 0, "running": false, "speed": 2.0 })));
+    for _ in 0..5 {
+        assert_eq!(call(&s, "POST", "/api/control", Some(json!({ "action": "step" }))).await.0, StatusCode::OK);
+    }
+    let (_, known) = call(&s, "GET", "/api/known", None).await;
+    assert_eq!(known["time"], 5);
+    assert!(known["goals"].as_array().is_some_and(|g| !g.is_empty()));
+    let (_, map) = call(&s, "GET", "/api/map", None).await;
+    assert_eq!(map["areas"].as_array().map(Vec::len), Some(95));
+    let (code, status) = call(&s, "POST", "/api/control", Some(json!({ "action": "rewind", "to": 2 }))).await;
+    assert_eq!((code, status["time"].clone()), (StatusCode::OK, json!(2)));
+    let (code, status) = call(&s, "POST", "/api/control", Some(json!({ "action": "start", "speed": 50.0 }))).await;
+    assert_eq!((code, status["running"].clone(), status["speed"].clone()), (StatusCode::OK, json!(true), json!(50.0)));
+}
+
+#[tokio::test]
+async fn a_correction_becomes_a_rule_live_on_the_next_step() {
+    let s = session(rescue::command::paper::UNTRAINED);
+    call(&s, "POST", "/api/control", Some(json!({ "action": "step" }))).await;
+    // An unscouted building: the untrained rules say none; the trainer says scout.
+    let (code, view) = call(&s, "GET", "/api/instance/building_247", None).await;
+    assert_eq!(code, StatusCode::OK, "{view}");
+    assert_eq!(view["goal"]["value"], "none");
+    let (code, proposal) =
+        call(&s, "POST", "/api/correct", Some(json!({ "instance": "building_247", "goal": "scout" }))).await;
+    assert_eq!(code, StatusCode::OK, "{proposal}");
+    let differences: Vec<String> =
+        proposal["differences"].as_array().unwrap().iter().map(|d| d["text"].as_str().unwrap().to_string()).collect();
+    let pick = differences.iter().position(|d| d == "this scouted == no").expect("the difference is offered");
+    let id = proposal["proposal"].clone();
+    let (code, kept) =
+        call(&s, "POST", "/api/apply", Some(json!({ "proposal": id, "picks": [pick], "case": "building1" }))).await;
+    assert_eq!(
+        (code, kept["rule"].clone()),
+        (StatusCode::OK, json!("if this scouted == no then scout because building1"))
+    );
+    let (_, rules) = call(&s, "GET", "/api/rules", None).await;
+    assert!(rules["text"].as_str().unwrap().contains("if this scouted == no then scout because building1"));
+    call(&s, "POST", "/api/control", Some(json!({ "action": "step" }))).await;
+    let (_, known) = call(&s, "GET", "/api/known", None).await;
+    let scouts = known["goals"].as_array().unwrap().iter().filter(|g| g["kind"] == "scout").count();
+    assert!(scouts > 0, "the next step formulates scout goals: {known}");
+    // The proposal was used: applying it again is refused.
+    assert_eq!(
+        call(&s, "POST", "/api/apply", Some(json!({ "proposal": id, "picks": [pick] }))).await.0,
+        StatusCode::NOT_FOUND
+    );
+}
+
+#[tokio::test]
+async fn malformed_requests_get_4xx_and_change_nothing() {
+    let s = session(rescue::command::formulate::RULES);
+    let before = call(&s, "GET", "/api/rules", None).await.1;
+    let cases = [
+        (
+            "POST",
+            "/api/control",
+            Some(json!({ "action": "fly" })),
+            StatusCode::BAD_REQUEST,
+            "unknown action `fly` (known: start, pause, step, rewind)",
+        ),
+        (
+            "POST",
+            "/api/control",
+            Some(json!({ "action": "rewind" })),
+            StatusCode::BAD_REQUEST,
+            "rewind needs `to`, the step to go back to",
+        ),
+        (
+            "POST",
+            "/api/control",
+            Some(json!({ "action": "rewind", "to": 9 })),
+            StatusCode::CONFLICT,
+            "step 9 has not been run yet (the run is at step 0)",
+        ),
+        (
+            "POST",
+            "/api/control",
+            Some(json!({ "action": "start", "speed": -1 })),
+            StatusCode::BAD_REQUEST,
+            "speed is steps a second, above 0 and at most 1000, not -1",
+        ),
+        ("GET", "/api/instance/tree_3", None, StatusCode::NOT_FOUND, ""),
+        (
+            "POST",
+            "/api/correct",
+            Some(json!({ "instance": "building_247", "goal": "dance" })),
+            StatusCode::BAD_REQUEST,
+            "",
+        ),
+        (
+            "POST",
+            "/api/apply",
+            Some(json!({ "proposal": 99, "picks": [0] })),
+            StatusCode::NOT_FOUND,
+            "no proposal 99 (they end when the run is rewound)",
+        ),
+    ];
+    for (method, path, body, code, message) in cases {
+        let (got, answer) = call(&s, method, path, body.clone()).await;
+        assert_eq!(got, code, "{method} {path} {body:?}: {answer}");
+        if !message.is_empty() {
+            assert_eq!(answer["error"], message, "{method} {path}");
+        } else {
+            assert!(answer["error"].as_str().is_some_and(|e| !e.is_empty()), "{answer}");
+        }
+    }
+    // Not JSON, or JSON of the wrong shape: axum's own 4xx.
+    let request = Request::builder().method("POST").uri("/api/control").header("content-type", "application/json");
+    let response = router(s.clone()).oneshot(request.body(Body::from("{oops")).unwrap()).await.unwrap();
+    assert!(response.status().is_client_error());
+    let (code, _) = call(&s, "POST", "/api/control", Some(json!({ "action": "step", "extra": 1 }))).await;
+    assert!(code.is_client_error());
+    assert_eq!(call(&s, "GET", "/api/rules", None).await.1, before);
+    assert_eq!(call(&s, "GET", "/api/status", None).await.1["time"], 0);
+}
