@@ -13,7 +13,10 @@
 //! | `GET /api/instance/NAME` | an instance's slots and why its goal is what it is ([`InstanceView`]) |
 //! | `POST /api/correct` `{"instance": NAME, "goal": VALUE}` | the proposal: cornerstone beside the case, the differences |
 //! | `POST /api/apply` `{"proposal": ID, "picks": [I, ...], "case": NAME, "accept": BOOL}` | the new rule, live from the next step; 409 with the cases it would change unless accepted |
+//! | `POST /api/order` `{"first": KIND, "then": KIND}` | the goal order taught that `first` goals come before `then` goals |
 //! | `GET /api/rules` | the rules as saved text |
+//! | `GET /rules.fs` | the same, as a file |
+//! | `GET /` | the page |
 //! | `GET /api/events` | a stream of step lines |
 
 use crate::command::centre::Centre;
@@ -110,9 +113,17 @@ pub fn router(state: Shared) -> Router {
         .route("/api/instance/{name}", get(instance))
         .route("/api/correct", post(correct))
         .route("/api/apply", post(apply))
+        .route("/api/order", post(order))
         .route("/api/rules", get(rules))
         .route("/api/events", get(events))
+        .route("/", get(page))
+        .route("/rules.fs", get(rules_file))
         .with_state(state)
+}
+
+/// The interface itself: one page, its script and style inline.
+async fn page() -> axum::response::Html<&'static str> {
+    axum::response::Html(include_str!("../web/index.html"))
 }
 
 async fn status(State(state): State<Shared>) -> Answer {
@@ -221,9 +232,41 @@ async fn apply(State(state): State<Shared>, Json(a): Json<Apply>) -> Answer {
     Ok(Json(serde_json::json!({ "rule": rule })))
 }
 
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OrderRequest {
+    first: String,
+    then: String,
+}
+
+async fn order(State(state): State<Shared>, Json(o): Json<OrderRequest>) -> Answer {
+    use crate::command::formulate::GoalKind;
+    let kind = |k: &str| {
+        GoalKind::parse(k).ok_or_else(|| bad(format!("unknown goal kind `{k}` (known: rescue, douse, clear, scout)")))
+    };
+    let lesson = crate::command::trainer::OrderLesson { first: kind(&o.first)?, then: kind(&o.then)? };
+    if lesson.first == lesson.then {
+        return Err(bad("a kind cannot come before itself"));
+    }
+    let mut s = lock(&state)?;
+    if s.centre().order().before(lesson.first, lesson.then) {
+        return Err(Refusal(StatusCode::CONFLICT, format!("{} goals already come before {} goals", o.first, o.then)));
+    }
+    crate::command::trainer::teach_order(s.centre(), &lesson).map_err(bad)?;
+    let pairs: Vec<(&str, &str)> = s.centre().order().pairs().into_iter().map(|(a, b)| (a.name(), b.name())).collect();
+    Ok(Json(serde_json::json!({ "before": pairs })))
+}
+
 async fn rules(State(state): State<Shared>) -> Answer {
     let mut s = lock(&state)?;
     Ok(Json(serde_json::json!({ "text": s.centre().mirror().kb().knowledge().save_text() })))
+}
+
+/// The rules as a file to download, in the formatter's canonical layout.
+async fn rules_file(State(state): State<Shared>) -> Result<Response, Refusal> {
+    let mut s = lock(&state)?;
+    let text = s.centre().mirror().kb().knowledge().save_text();
+    Ok(([(axum::http::header::CONTENT_TYPE, "text/plain; charset=utf-8")], text).into_response())
 }
 
 async fn events(

@@ -134,10 +134,8 @@ fn train_serves_on_loopback_and_streams_each_step() {
         .unwrap();
     let mut line = String::new();
     std::io::BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).unwrap();
-    let address = line
-        .trim()
-        .strip_prefix("serving the trainer's interface on http://")
-        .and_then(|l| l.strip_suffix("/api/status"));
+    let address =
+        line.trim().strip_prefix("serving the trainer's interface on http://").and_then(|l| l.strip_suffix('/'));
     let Some(address) = address.map(str::to_string) else {
         let _ = child.kill();
         panic!("{line}");

@@ -148,3 +148,33 @@ async fn malformed_requests_get_4xx_and_change_nothing() {
     assert_eq!(call(&s, "GET", "/api/rules", None).await.1, before);
     assert_eq!(call(&s, "GET", "/api/status", None).await.1["time"], 0);
 }
+
+#[tokio::test]
+async fn the_goal_order_is_taught_by_naming_two_kinds_and_the_page_is_served() {
+    let s = session(rescue::command::paper::UNTRAINED);
+    let (code, answer) = call(&s, "POST", "/api/order", Some(json!({ "first": "rescue", "then": "scout" }))).await;
+    assert_eq!((code, answer), (StatusCode::OK, json!({ "before": [["rescue", "scout"]] })));
+    let (code, answer) = call(&s, "POST", "/api/order", Some(json!({ "first": "rescue", "then": "scout" }))).await;
+    assert_eq!(
+        (code, answer["error"].clone()),
+        (StatusCode::CONFLICT, json!("rescue goals already come before scout goals"))
+    );
+    let (code, _) = call(&s, "POST", "/api/order", Some(json!({ "first": "scout", "then": "scout" }))).await;
+    assert_eq!(code, StatusCode::BAD_REQUEST);
+    let (code, answer) = call(&s, "POST", "/api/order", Some(json!({ "first": "nap", "then": "scout" }))).await;
+    assert_eq!(
+        (code, answer["error"].clone()),
+        (StatusCode::BAD_REQUEST, json!("unknown goal kind `nap` (known: rescue, douse, clear, scout)"))
+    );
+    let text = |path: &'static str| {
+        let s = s.clone();
+        async move {
+            let response = router(s).oneshot(Request::builder().uri(path).body(Body::empty()).unwrap()).await.unwrap();
+            String::from_utf8(response.into_body().collect().await.unwrap().to_bytes().to_vec()).unwrap()
+        }
+    };
+    assert!(text("/").await.contains(r#"<canvas id="map">"#));
+    let rules = text("/rules.fs").await;
+    assert!(rules.contains("if GoalA == rescueGoal and GoalB == scoutGoal then true"), "{rules}");
+    assert!(framescript_runtime::Knowledge::parse("saved", &rules).is_ok(), "the saved rules load again");
+}

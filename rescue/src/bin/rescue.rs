@@ -525,7 +525,7 @@ fn train(args: TrainArgs) -> Result<(), String> {
             .await
             .map_err(|e| format!("cannot listen on 127.0.0.1:{}: {e}", args.port))?;
         let address = listener.local_addr().map_err(|e| e.to_string())?;
-        println!("serving the trainer's interface on http://{address}/api/status");
+        println!("serving the trainer's interface on http://{address}/");
         tokio::spawn(rescue::web::drive(state.clone()));
         axum::serve(listener, rescue::web::router(state)).await.map_err(|e| format!("the server stopped: {e}"))
     })

@@ -59,6 +59,11 @@ impl GoalKind {
         }
     }
 
+    /// The kind a name ([`GoalKind::name`]) stands for.
+    pub fn parse(name: &str) -> Option<GoalKind> {
+        [GoalKind::Rescue, GoalKind::Douse, GoalKind::Clear, GoalKind::Scout].into_iter().find(|k| k.name() == name)
+    }
+
     /// The generic frame of the goal order (LANGUAGE.md 9.5) this kind is an instance of.
     pub fn frame(self) -> &'static str {
         match self {

@@ -206,7 +206,10 @@ fn teach(centre: &mut Centre, instance: &str, lesson: &Lesson) -> Result<(), Str
     kb.commit(update).map_err(|e| e.to_string())
 }
 
-fn teach_order(centre: &mut Centre, o: &OrderLesson) -> Result<(), String> {
+/// Says that goals of kind `o.first` come before goals of kind `o.then`, through knowledge
+/// acquisition on the goal order (LANGUAGE.md 9.5), picking the two kinds; the centre's order
+/// is asked again.
+pub fn teach_order(centre: &mut Centre, o: &OrderLesson) -> Result<(), String> {
     let kb = centre.mirror_mut().kb_mut();
     let (a, b) = (o.first.frame(), o.then.frame());
     let proposal =
@@ -214,5 +217,7 @@ fn teach_order(centre: &mut Centre, o: &OrderLesson) -> Result<(), String> {
     let wanted = [format!("GoalA == {a}"), format!("GoalB == {b}")];
     let picked = wanted.iter().map(|p| proposal.find(p)).collect::<Result<Vec<_>, _>>().map_err(|e| e.to_string())?;
     let update = kb.apply(&proposal, &picked, None).map_err(|e| e.to_string())?;
-    kb.commit(update).map_err(|e| e.to_string())
+    kb.commit(update).map_err(|e| e.to_string())?;
+    centre.rules_changed();
+    Ok(())
 }

@@ -186,6 +186,8 @@ pub struct InstanceView {
     /// Every slot of the frame but `goal`, with its value (`None`: no value).
     pub slots: Vec<(String, Option<String>)>,
     pub goal: framescript_runtime::explain::Explanation,
+    /// The values the goal may take, for a correction.
+    pub goals: Vec<String>,
 }
 
 impl InstanceView {
@@ -196,10 +198,19 @@ impl InstanceView {
             .find(|f| name.strip_prefix(f).is_some_and(|rest| rest.starts_with('_')))
             .ok_or_else(|| framescript_runtime::live::LiveError::UnknownInstance(name.to_string()))?;
         let kb = centre.mirror_mut().kb_mut();
-        let names: Vec<String> = {
+        let (names, goals): (Vec<String>, Vec<String>) = {
             let k = kb.knowledge().kb();
             let f = k.frame(frame).ok_or_else(|| framescript_runtime::live::LiveError::UnknownInstance(name.into()))?;
-            k.visible_slots(f).into_iter().map(|(_, s)| s.name.clone()).filter(|s| s != "goal").collect()
+            let slots = k.visible_slots(f);
+            let goals = slots
+                .iter()
+                .find(|(_, s)| s.name == "goal")
+                .and_then(|(_, s)| match &s.range {
+                    framescript::kb::Range::Enum(values) => Some(values.to_vec()),
+                    _ => None,
+                })
+                .unwrap_or_default();
+            (slots.into_iter().map(|(_, s)| s.name.clone()).filter(|s| s != "goal").collect(), goals)
         };
         let mut slots = Vec::new();
         for slot in names {
@@ -207,6 +218,6 @@ impl InstanceView {
             slots.push((slot, value));
         }
         let goal = kb.explain(name, "goal", &[])?;
-        Ok(InstanceView { instance: name.to_string(), frame: frame.to_string(), slots, goal })
+        Ok(InstanceView { instance: name.to_string(), frame: frame.to_string(), slots, goal, goals })
     }
 }
