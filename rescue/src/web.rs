@@ -16,6 +16,8 @@
 //! | `POST /api/order` `{"first": KIND, "then": KIND}` | the goal order taught that `first` goals come before `then` goals |
 //! | `GET /api/rules` | the rules as saved text |
 //! | `GET /rules.fs` | the same, as a file |
+//! | `POST /api/save` | the rules written to the file given with `--kb` (atomically) |
+//! | `POST /api/load` `{"text": RULES, "name": NAME}` | the rules used from the next step; 400 with the diagnostics if they do not check |
 //! | `GET /` | the page |
 //! | `GET /api/events` | a stream of step lines |
 
@@ -47,12 +49,19 @@ pub struct Session {
     proposals: HashMap<u64, Proposal>,
     next_proposal: u64,
     events: broadcast::Sender<String>,
+    /// Where `POST /api/save` writes the rules: the file they were read from, if any.
+    rules_path: Option<std::path::PathBuf>,
 }
 
 pub type Shared = Arc<Mutex<Session>>;
 
 impl Session {
     pub fn new(training: Training) -> Shared {
+        Session::with_rules_file(training, None)
+    }
+
+    /// A session whose rules are saved to `path` (the file they came from).
+    pub fn with_rules_file(training: Training, path: Option<std::path::PathBuf>) -> Shared {
         let (events, _) = broadcast::channel(64);
         Arc::new(Mutex::new(Session {
             training,
@@ -61,6 +70,7 @@ impl Session {
             proposals: HashMap::new(),
             next_proposal: 1,
             events,
+            rules_path: path,
         }))
     }
 
@@ -115,6 +125,8 @@ pub fn router(state: Shared) -> Router {
         .route("/api/apply", post(apply))
         .route("/api/order", post(order))
         .route("/api/rules", get(rules))
+        .route("/api/save", post(save))
+        .route("/api/load", post(load))
         .route("/api/events", get(events))
         .route("/", get(page))
         .route("/rules.fs", get(rules_file))
@@ -260,6 +272,43 @@ async fn order(State(state): State<Shared>, Json(o): Json<OrderRequest>) -> Answ
 async fn rules(State(state): State<Shared>) -> Answer {
     let mut s = lock(&state)?;
     Ok(Json(serde_json::json!({ "text": s.centre().mirror().kb().knowledge().save_text() })))
+}
+
+/// Writes the rules to the file they were read from, atomically: a crash midway leaves the
+/// old file whole.
+async fn save(State(state): State<Shared>) -> Answer {
+    let mut s = lock(&state)?;
+    let path = s.rules_path.clone().ok_or_else(|| {
+        Refusal(
+            StatusCode::CONFLICT,
+            "the run uses the built-in rules: there is no file to save to (download /rules.fs)".into(),
+        )
+    })?;
+    let text = s.centre().mirror().kb().knowledge().save_text();
+    framescript_runtime::store::write_atomically(&path, text.as_bytes())
+        .map_err(|e| Refusal(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()))?;
+    Ok(Json(serde_json::json!({ "saved": path.display().to_string(), "bytes": text.len() })))
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Load {
+    text: String,
+    #[serde(default)]
+    name: Option<String>,
+}
+
+/// Decides with other rules from the next step on; rules that do not check are refused with
+/// their diagnostics, and nothing changes.
+async fn load(State(state): State<Shared>, Json(l): Json<Load>) -> Answer {
+    let name = l.name.unwrap_or_else(|| "the loaded rules".into());
+    let knowledge = framescript_runtime::Knowledge::parse(&name, &l.text).map_err(|e| bad(e.to_string()))?;
+    let mut s = lock(&state)?;
+    let s = &mut *s;
+    let sys = &mut s.training.system;
+    sys.centre.use_rules(knowledge, sys.sim.city(), &sys.uplink.centre).map_err(|e| bad(e.to_string()))?;
+    s.proposals.clear();
+    Ok(Json(serde_json::json!({ "loaded": name })))
 }
 
 /// The rules as a file to download, in the formatter's canonical layout.

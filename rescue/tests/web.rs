@@ -178,3 +178,47 @@ async fn the_goal_order_is_taught_by_naming_two_kinds_and_the_page_is_served() {
     assert!(rules.contains("if GoalA == rescueGoal and GoalB == scoutGoal then true"), "{rules}");
     assert!(framescript_runtime::Knowledge::parse("saved", &rules).is_ok(), "the saved rules load again");
 }
+
+#[tokio::test]
+async fn rules_are_saved_to_their_file_and_loaded_from_the_interface() {
+    let s = session(rescue::command::paper::UNTRAINED);
+    let (code, answer) = call(&s, "POST", "/api/save", None).await;
+    assert_eq!(code, StatusCode::CONFLICT, "{answer}");
+    // Rules that do not check: refused with the diagnostics, nothing changes.
+    let before = call(&s, "GET", "/api/rules", None).await.1;
+    let (code, answer) = call(
+        &s,
+        "POST",
+        "/api/load",
+        Some(json!({ "text": "building ako object with\n    goal:\n        range [none, scout\n", "name": "bad.fs" })),
+    )
+    .await;
+    assert_eq!(code, StatusCode::BAD_REQUEST);
+    assert!(answer["error"].as_str().unwrap().contains("bad.fs:3:"), "{answer}");
+    assert_eq!(call(&s, "GET", "/api/rules", None).await.1, before);
+    // The built-in rules, loaded: the next step decides with them.
+    let (code, _) = call(&s, "POST", "/api/load", Some(json!({ "text": rescue::command::formulate::RULES }))).await;
+    assert_eq!(code, StatusCode::OK);
+    call(&s, "POST", "/api/control", Some(json!({ "action": "step" }))).await;
+    let (_, known) = call(&s, "GET", "/api/known", None).await;
+    assert!(known["goals"].as_array().unwrap().iter().any(|g| g["kind"] == "scout"), "{known}");
+
+    // With a rules file, saving writes it, and it loads back the same.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("rules.fs");
+    std::fs::write(&path, rescue::command::paper::UNTRAINED).unwrap();
+    let training = {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/maps/test");
+        let city = City::from_loaded(rescue::load(dir).unwrap(), Params::default());
+        let knowledge = framescript_runtime::Knowledge::parse("rules.fs", rescue::command::paper::UNTRAINED).unwrap();
+        Training::new(System::new(city, knowledge, &RunOptions::default()).unwrap())
+    };
+    let s = Session::with_rules_file(training, Some(path.clone()));
+    let (code, _) = call(&s, "POST", "/api/order", Some(json!({ "first": "clear", "then": "scout" }))).await;
+    assert_eq!(code, StatusCode::OK);
+    let (code, answer) = call(&s, "POST", "/api/save", None).await;
+    assert_eq!((code, answer["saved"].clone()), (StatusCode::OK, json!(path.display().to_string())));
+    let saved = std::fs::read_to_string(&path).unwrap();
+    assert!(saved.contains("if GoalA == clearGoal and GoalB == scoutGoal then true"), "{saved}");
+    assert_eq!(call(&s, "GET", "/api/rules", None).await.1["text"], saved);
+}

@@ -518,7 +518,7 @@ fn train(args: TrainArgs) -> Result<(), String> {
     let knowledge = read_rules(args.kb.as_deref())?;
     let options = run::RunOptions { seed: args.world.seed, ..run::RunOptions::default() };
     let system = run::System::new(city, knowledge, &options)?;
-    let state = rescue::web::Session::new(Training::new(system));
+    let state = rescue::web::Session::with_rules_file(Training::new(system), args.kb.clone());
     let runtime = tokio::runtime::Runtime::new().map_err(|e| format!("cannot start the server: {e}"))?;
     runtime.block_on(async move {
         let listener = tokio::net::TcpListener::bind(("127.0.0.1", args.port))

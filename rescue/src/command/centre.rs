@@ -306,6 +306,22 @@ impl Centre {
         self.tasks.get(&agent).map(|t| t.goal)
     }
 
+    /// Decides with other rules from now on (a knowledge base loaded by the trainer): the
+    /// mirror is built again from `known` with them, and the goal order asked again. The goals
+    /// book goes on; goals the new rules no longer decide are dropped at the next step.
+    pub fn use_rules(
+        &mut self,
+        knowledge: framescript_runtime::Knowledge,
+        city: &City,
+        known: &CentreWorld,
+    ) -> Result<(), CentreError> {
+        let mut mirror = Mirror::new(knowledge, city)?;
+        mirror.update(city, known)?;
+        self.mirror = mirror;
+        self.rules_changed();
+        Ok(())
+    }
+
     /// Goes back to the start of step `time`, with `known` what the centre knew then: the
     /// goals book as it stood after step `time - 1` ([`Goals::truncate`]), the agents of the
     /// goals active then on them again (their plans are made again at the next step), and the
@@ -313,9 +329,7 @@ impl Centre {
     /// the world as the centre saw it then.
     pub fn rewind(&mut self, city: &City, known: &CentreWorld, time: u32) -> Result<(), CentreError> {
         let knowledge = self.mirror.kb().knowledge().clone();
-        let mut mirror = Mirror::new(knowledge, city)?;
-        mirror.update(city, known)?;
-        self.mirror = mirror;
+        self.use_rules(knowledge, city, known)?;
         match time.checked_sub(1) {
             Some(before) => self.goals.truncate(before),
             None => self.goals = Goals::new(),
