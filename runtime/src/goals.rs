@@ -125,7 +125,7 @@ pub enum GoalError {
 pub struct Goals {
     goals: Vec<Goal>,
     /// The goal not yet final for each (kind, target): formulating it again finds this one.
-    open: HashMap<(String, String), GoalId>,
+    open: HashMap<String, HashMap<String, GoalId>>,
 }
 
 impl Goals {
@@ -136,9 +136,8 @@ impl Goals {
     /// The goal of `kind` for `target`: the open one if there is one, else a new one,
     /// formulated at `time`. Gives whether it is new.
     pub fn formulate(&mut self, time: u32, kind: &str, target: &str, reason: &str) -> (GoalId, bool) {
-        let key = (kind.to_string(), target.to_string());
-        if let Some(&id) = self.open.get(&key) {
-            return (id, false);
+        if let Some(g) = self.find(kind, target) {
+            return (g.id, false);
         }
         let id = GoalId(self.goals.len() as u32);
         self.goals.push(Goal {
@@ -151,7 +150,7 @@ impl Goals {
             waiting_for: None,
             history: vec![Transition { time, from: None, to: State::Formulated, agent: None, reason: reason.into() }],
         });
-        self.open.insert(key, id);
+        self.open.entry(kind.to_string()).or_default().insert(target.to_string(), id);
         (id, true)
     }
 
@@ -166,7 +165,7 @@ impl Goals {
 
     /// The open goal of `kind` for `target`.
     pub fn find(&self, kind: &str, target: &str) -> Option<&Goal> {
-        self.open.get(&(kind.to_string(), target.to_string())).and_then(|&id| self.get(id))
+        self.open.get(kind).and_then(|t| t.get(target)).and_then(|&id| self.get(id))
     }
 
     /// Goals not yet final.
@@ -206,7 +205,9 @@ impl Goals {
             g.waiting_for = None;
         }
         if to.is_final() {
-            self.open.remove(&(g.kind.clone(), g.target.clone()));
+            if let Some(targets) = self.open.get_mut(&g.kind) {
+                targets.remove(&g.target);
+            }
         }
         let agent = g.agent.clone();
         g.history.push(Transition { time, from: Some(from), to, agent, reason: reason.into() });
@@ -321,12 +322,10 @@ impl Goals {
                 g.waiting_for = Some(condition.to_string());
             }
         }
-        self.open = self
-            .goals
-            .iter()
-            .filter(|g| !g.state.is_final())
-            .map(|g| ((g.kind.clone(), g.target.clone()), g.id))
-            .collect();
+        self.open.clear();
+        for g in self.goals.iter().filter(|g| !g.state.is_final()) {
+            self.open.entry(g.kind.clone()).or_default().insert(g.target.clone(), g.id);
+        }
     }
 
     /// The agent is lost (dead, buried, out of contact): its goals go back to be selected

@@ -223,7 +223,7 @@ pub struct Centre {
     lost: HashMap<u32, u32>,
     /// The (kind, instance) of goals that were achieved or failed while the rules still decide
     /// them; not formulated again until the rules stop deciding them.
-    settled: HashSet<(GoalKind, String)>,
+    settled: HashMap<GoalKind, HashSet<String>>,
     /// The roads known blocked, as area flags, and how often they changed.
     blocked: Vec<bool>,
     blocked_changes: u64,
@@ -245,7 +245,7 @@ impl Centre {
             deadline: DEFAULT_DEADLINE,
             tasks: BTreeMap::new(),
             lost: HashMap::new(),
-            settled: HashSet::new(),
+            settled: HashMap::new(),
             blocked: vec![false; city.map.areas().len()],
             blocked_changes: 0,
             reach: None,
@@ -412,10 +412,20 @@ impl Centre {
         let mut wanted = HashSet::with_capacity(decided.len());
         // Conclusions settled while still decided stay settled until the rules stop deciding
         // them: a buried human known dead is not given up on again every step.
-        let decided_now: HashSet<(GoalKind, &str)> = decided.iter().map(|f| (f.kind, f.instance.as_str())).collect();
-        self.settled.retain(|(k, i)| decided_now.contains(&(*k, i.as_str())));
+        if !self.settled.is_empty() {
+            let decided_now: HashSet<(GoalKind, &str)> =
+                decided.iter().map(|f| (f.kind, f.instance.as_str())).collect();
+            for (kind, instances) in &mut self.settled {
+                instances.retain(|i| decided_now.contains(&(*kind, i.as_str())));
+            }
+        }
         for f in decided {
-            if self.settled.contains(&(f.kind, f.instance.clone())) {
+            if self.settled.get(&f.kind).is_some_and(|i| i.contains(&f.instance)) {
+                continue;
+            }
+            // Found again: no reason to write.
+            if let Some(g) = self.goals.find(f.kind.name(), &f.instance) {
+                wanted.insert(g.id);
                 continue;
             }
             let reason = format!("the rules decide {} for {}", f.kind.name(), f.instance);
@@ -483,7 +493,7 @@ impl Centre {
             debug_assert!(done.is_ok(), "{done:?}");
             if wanted.contains(&id) {
                 let target = self.goals.get(id).map(|g| g.target.clone()).unwrap_or_default();
-                self.settled.insert((about.kind, target));
+                self.settled.entry(about.kind).or_default().insert(target);
             }
             self.tasks.retain(|_, t| t.goal != id);
         }
