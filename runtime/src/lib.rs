@@ -39,6 +39,7 @@ pub mod knowledge;
 pub mod live;
 pub mod session;
 pub mod store;
+pub mod tree;
 
 pub use acquire::{AcquireError, Proposal, Target, Update};
 pub use edit::{Edit, Placement};

@@ -156,6 +156,26 @@ impl LiveKb {
         &self.knowledge
     }
 
+    /// Journals every committed update to `store` from now on; the store must hold this
+    /// knowledge (opened from it, or just saved with it).
+    pub fn keep_in(&mut self, store: crate::store::Store) {
+        self.store = Some(store);
+    }
+
+    /// Stops journaling, giving the store back (to keep it with rebuilt instances).
+    pub fn take_store(&mut self) -> Option<crate::store::Store> {
+        self.store.take()
+    }
+
+    /// Where committed updates are journaled, if anywhere.
+    pub fn kept_in(&self) -> Option<&crate::store::Store> {
+        self.store.as_ref()
+    }
+
+    pub fn kept_in_mut(&mut self) -> Option<&mut crate::store::Store> {
+        self.store.as_mut()
+    }
+
     fn kb(&self) -> &KnowledgeBase {
         self.knowledge.kb()
     }
