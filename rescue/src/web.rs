@@ -11,12 +11,13 @@
 //! | `GET /api/map` | the map's geometry ([`MapView`]) |
 //! | `GET /api/known` | what the centre knows and its goals ([`KnownView`]) |
 //! | `GET /api/instance/NAME` | an instance's slots and why its goal is what it is ([`InstanceView`]) |
+//! | `GET /api/goal/ID` | a goal with its history, and the explanation of its target's goal |
 //! | `POST /api/correct` `{"instance": NAME, "goal": VALUE}` | the proposal: cornerstone beside the case, the differences |
 //! | `POST /api/apply` `{"proposal": ID, "picks": [I, ...], "case": NAME, "accept": BOOL}` | the new rule, live from the next step; 409 with the cases it would change unless accepted |
-//! | `POST /api/order` `{"first": KIND, "then": KIND}` | the goal order taught that `first` goals come before `then` goals |
-//! | `GET /api/rules` | the rules as saved text |
+//! | `POST /api/order` `{"first": GOAL, "then": GOAL}` | a proposal, as from `correct`, that goals of `first`'s kind come before goals of `then`'s |
+//! | `GET /api/rules` | the rules as saved text, each slot's rule tree, the goal order's pairs |
 //! | `GET /rules.fs` | the same, as a file |
-//! | `POST /api/save` | the rules written to the file given with `--kb` (atomically) |
+//! | `POST /api/save` | the rules written to the file given with `--kb` (atomically; corrections are journaled beside it as they are made) |
 //! | `POST /api/load` `{"text": RULES, "name": NAME}` | the rules used from the next step; 400 with the diagnostics if they do not check |
 //! | `GET /` | the page |
 //! | `GET /api/events` | a stream of step lines |
@@ -49,19 +50,15 @@ pub struct Session {
     proposals: HashMap<u64, Proposal>,
     next_proposal: u64,
     events: broadcast::Sender<String>,
-    /// Where `POST /api/save` writes the rules: the file they were read from, if any.
-    rules_path: Option<std::path::PathBuf>,
 }
 
 pub type Shared = Arc<Mutex<Session>>;
 
 impl Session {
+    /// A session over `training`. When its rules are kept in a file (a store given to the
+    /// centre's knowledge base), every accepted correction is journaled to it as it is made,
+    /// and `POST /api/save` writes the file.
     pub fn new(training: Training) -> Shared {
-        Session::with_rules_file(training, None)
-    }
-
-    /// A session whose rules are saved to `path` (the file they came from).
-    pub fn with_rules_file(training: Training, path: Option<std::path::PathBuf>) -> Shared {
         let (events, _) = broadcast::channel(64);
         Arc::new(Mutex::new(Session {
             training,
@@ -70,7 +67,6 @@ impl Session {
             proposals: HashMap::new(),
             next_proposal: 1,
             events,
-            rules_path: path,
         }))
     }
 
@@ -85,11 +81,24 @@ impl Session {
         Ok(line)
     }
 
+    /// Keeps a proposal for `POST /api/apply`, answering with it and its number.
+    fn offer(&mut self, proposal: Proposal) -> serde_json::Value {
+        let id = self.next_proposal;
+        self.next_proposal += 1;
+        let mut answer = serde_json::to_value(&proposal).unwrap_or_default();
+        answer["proposal"] = id.into();
+        self.proposals.insert(id, proposal);
+        answer
+    }
+
     fn status(&self) -> serde_json::Value {
+        let store = self.training.system.centre.mirror().kb().kept_in();
         serde_json::json!({
             "time": self.training.time(),
             "running": self.running,
             "speed": self.speed,
+            "rules_file": store.map(|s| s.path().display().to_string()),
+            "journaled": store.map(|s| s.pending()),
         })
     }
 }
@@ -121,6 +130,7 @@ pub fn router(state: Shared) -> Router {
         .route("/api/map", get(map))
         .route("/api/known", get(known))
         .route("/api/instance/{name}", get(instance))
+        .route("/api/goal/{id}", get(goal))
         .route("/api/correct", post(correct))
         .route("/api/apply", post(apply))
         .route("/api/order", post(order))
@@ -194,6 +204,20 @@ async fn instance(State(state): State<Shared>, Path(name): Path<String>) -> Answ
     Ok(Json(serde_json::to_value(view).unwrap_or_default()))
 }
 
+/// A goal with its history, and why the rules decide it: the explanation of its target's goal.
+async fn goal(State(state): State<Shared>, Path(id): Path<u32>) -> Answer {
+    let mut s = lock(&state)?;
+    let goal = s
+        .centre()
+        .goals()
+        .get(framescript_runtime::goals::GoalId(id))
+        .cloned()
+        .ok_or_else(|| Refusal(StatusCode::NOT_FOUND, format!("no goal {id}")))?;
+    let target =
+        InstanceView::of(s.centre(), &goal.target).map_err(|e| Refusal(StatusCode::NOT_FOUND, e.to_string()))?;
+    Ok(Json(serde_json::json!({ "goal": goal, "explanation": target.goal })))
+}
+
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Correct {
@@ -205,12 +229,7 @@ async fn correct(State(state): State<Shared>, Json(c): Json<Correct>) -> Answer 
     let mut s = lock(&state)?;
     let kb = s.centre().mirror_mut().kb_mut();
     let proposal = kb.correct(&c.instance, "goal", &[], Value::Atom(c.goal.clone())).map_err(|e| bad(e.to_string()))?;
-    let id = s.next_proposal;
-    s.next_proposal += 1;
-    let mut answer = serde_json::to_value(&proposal).unwrap_or_default();
-    answer["proposal"] = id.into();
-    s.proposals.insert(id, proposal);
-    Ok(Json(answer))
+    Ok(Json(s.offer(proposal)))
 }
 
 #[derive(serde::Deserialize)]
@@ -247,47 +266,77 @@ async fn apply(State(state): State<Shared>, Json(a): Json<Apply>) -> Answer {
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 struct OrderRequest {
-    first: String,
-    then: String,
+    first: u32,
+    then: u32,
 }
 
+/// Two goals, and which comes first: a correction of the goal order `before(A, B)` with the
+/// two goals' kinds as the case (LANGUAGE.md 5, last paragraph), applied like any other.
 async fn order(State(state): State<Shared>, Json(o): Json<OrderRequest>) -> Answer {
-    use crate::command::formulate::GoalKind;
-    let kind = |k: &str| {
-        GoalKind::parse(k).ok_or_else(|| bad(format!("unknown goal kind `{k}` (known: rescue, douse, clear, scout)")))
-    };
-    let lesson = crate::command::trainer::OrderLesson { first: kind(&o.first)?, then: kind(&o.then)? };
-    if lesson.first == lesson.then {
-        return Err(bad("a kind cannot come before itself"));
-    }
+    use framescript_runtime::goals::GoalId;
     let mut s = lock(&state)?;
-    if s.centre().order().before(lesson.first, lesson.then) {
-        return Err(Refusal(StatusCode::CONFLICT, format!("{} goals already come before {} goals", o.first, o.then)));
+    let kind = |s: &mut Session, id: u32| {
+        s.centre().kind_of(GoalId(id)).ok_or_else(|| Refusal(StatusCode::NOT_FOUND, format!("no goal {id}")))
+    };
+    let (first, then) = (kind(&mut s, o.first)?, kind(&mut s, o.then)?);
+    if first == then {
+        return Err(bad(format!(
+            "goals {} and {} are both {} goals: the order is between kinds of goals",
+            o.first,
+            o.then,
+            first.name()
+        )));
     }
-    crate::command::trainer::teach_order(s.centre(), &lesson).map_err(bad)?;
-    let pairs: Vec<(&str, &str)> = s.centre().order().pairs().into_iter().map(|(a, b)| (a.name(), b.name())).collect();
-    Ok(Json(serde_json::json!({ "before": pairs })))
+    let order = s.centre().order();
+    if order.before(first, then) {
+        return Err(Refusal(
+            StatusCode::CONFLICT,
+            format!("{} goals already come before {} goals", first.name(), then.name()),
+        ));
+    }
+    if order.before(then, first) {
+        return Err(Refusal(
+            StatusCode::CONFLICT,
+            format!(
+                "{} goals come before {} goals: the order cannot say both (change the rule that says so first)",
+                then.name(),
+                first.name()
+            ),
+        ));
+    }
+    let kb = s.centre().mirror_mut().kb_mut();
+    let args = [first.frame(), then.frame()];
+    let proposal = kb
+        .correct(crate::command::centre::ORDER, "before", &args, Value::Atom("true".into()))
+        .map_err(|e| bad(e.to_string()))?;
+    let mut answer = s.offer(proposal);
+    answer["order"] = serde_json::json!({ "first": first.name(), "then": then.name() });
+    Ok(Json(answer))
 }
 
 async fn rules(State(state): State<Shared>) -> Answer {
-    let mut s = lock(&state)?;
-    Ok(Json(serde_json::json!({ "text": s.centre().mirror().kb().knowledge().save_text() })))
+    let s = lock(&state)?;
+    let centre = &s.training.system.centre;
+    let knowledge = centre.mirror().kb().knowledge();
+    let trees = framescript_runtime::tree::rule_trees(knowledge.kb());
+    let order: Vec<(&str, &str)> = centre.order().pairs().into_iter().map(|(a, b)| (a.name(), b.name())).collect();
+    Ok(Json(serde_json::json!({ "text": knowledge.save_text(), "trees": trees, "before": order })))
 }
 
-/// Writes the rules to the file they were read from, atomically: a crash midway leaves the
-/// old file whole.
+/// Writes the rules to the file they are kept in, atomically (a crash midway leaves the old
+/// file whole), and starts its journal afresh.
 async fn save(State(state): State<Shared>) -> Answer {
     let mut s = lock(&state)?;
-    let path = s.rules_path.clone().ok_or_else(|| {
+    let kb = s.centre().mirror_mut().kb_mut();
+    let path = kb.kept_in().map(|s| s.path().display().to_string()).ok_or_else(|| {
         Refusal(
             StatusCode::CONFLICT,
             "the run uses the built-in rules: there is no file to save to (download /rules.fs)".into(),
         )
     })?;
-    let text = s.centre().mirror().kb().knowledge().save_text();
-    framescript_runtime::store::write_atomically(&path, text.as_bytes())
-        .map_err(|e| Refusal(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()))?;
-    Ok(Json(serde_json::json!({ "saved": path.display().to_string(), "bytes": text.len() })))
+    kb.save().map_err(|e| Refusal(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()))?;
+    let bytes = kb.knowledge().save_text().len();
+    Ok(Json(serde_json::json!({ "saved": path, "bytes": bytes })))
 }
 
 #[derive(serde::Deserialize)]

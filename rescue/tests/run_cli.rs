@@ -127,8 +127,11 @@ fn http(address: &str, request: &str, until: &str) -> String {
 #[test]
 fn train_serves_on_loopback_and_streams_each_step() {
     use std::io::BufRead;
+    let dir = tempfile::tempdir().unwrap();
+    let kb = dir.path().join("trained.fs");
     let mut child = Command::new(env!("CARGO_BIN_EXE_rescue"))
-        .args(["train", TEST_DIR, "--port", "0"])
+        .args(["train", TEST_DIR, "--port", "0", "--kb"])
+        .arg(&kb)
         .stdout(std::process::Stdio::piped())
         .spawn()
         .unwrap();
@@ -144,6 +147,10 @@ fn train_serves_on_loopback_and_streams_each_step() {
     let close = "Connection: close\r\n";
     let status = http(&address, &format!("GET /api/status HTTP/1.1\r\nHost: x\r\n{close}\r\n"), "");
     assert!(status.starts_with("HTTP/1.1 200") && status.contains(r#""running":false"#), "{status}");
+    // A knowledge base that did not exist is made from the built-in rules, and kept in.
+    assert!(status.contains(&format!(r#""rules_file":"{}""#, kb.display())), "{status}");
+    let builtin = rescue::command::formulate::builtin_knowledge().save_text();
+    assert_eq!(std::fs::read_to_string(&kb).unwrap(), builtin);
     let body = r#"{"action":"start","speed":20}"#;
     let start = format!(
         "POST /api/control HTTP/1.1\r\nHost: x\r\n{close}Content-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
@@ -154,4 +161,16 @@ fn train_serves_on_loopback_and_streams_each_step() {
     let _ = child.kill();
     let _ = child.wait();
     assert!(events.contains("event: step") && events.contains("\"goals_total\""), "{events}");
+}
+
+#[test]
+fn train_refuses_a_knowledge_base_that_does_not_check() {
+    let dir = tempfile::tempdir().unwrap();
+    let kb = dir.path().join("broken.fs");
+    std::fs::write(&kb, "building ako object with\n    goal:\n        range [none\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rescue")).args(["train", TEST_DIR, "--kb"]).arg(&kb).output().unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains(&format!("{}:3:", kb.display())), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&kb).unwrap(), "building ako object with\n    goal:\n        range [none\n");
 }

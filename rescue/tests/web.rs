@@ -3,6 +3,7 @@
 
 use axum::body::Body;
 use axum::http::{Request, StatusCode};
+use framescript_runtime::store::Store;
 use http_body_util::BodyExt;
 use rescue::command::run::{RunOptions, System};
 use rescue::command::training::Training;
@@ -32,7 +33,10 @@ async fn call(state: &Shared, method: &str, path: &str, body: Option<Value>) -> 
 async fn the_trainer_steps_rewinds_and_sees_what_the_centre_knows() {
     let s = session(rescue::command::formulate::RULES);
     let (code, status) = call(&s, "GET", "/api/status", None).await;
-    assert_eq!((code, status), (StatusCode::OK, json!({ "time": 0, "running": false, "speed": 2.0 })));
+    assert_eq!(
+        (code, status),
+        (StatusCode::OK, json!({ "time": 0, "running": false, "speed": 2.0, "rules_file": null, "journaled": null }))
+    );
     for _ in 0..5 {
         assert_eq!(call(&s, "POST", "/api/control", Some(json!({ "action": "step" }))).await.0, StatusCode::OK);
     }
@@ -149,23 +153,87 @@ async fn malformed_requests_get_4xx_and_change_nothing() {
     assert_eq!(call(&s, "GET", "/api/status", None).await.1["time"], 0);
 }
 
+/// The first goal of each kind named, stepping until there is one of each.
+async fn goals_of(s: &Shared, kinds: &[&str]) -> Vec<u64> {
+    let mut seen = std::collections::BTreeSet::new();
+    for _ in 0..40 {
+        let (_, known) = call(s, "GET", "/api/known", None).await;
+        let goals = known["goals"].as_array().unwrap();
+        seen.extend(goals.iter().map(|g| g["kind"].to_string()));
+        let found: Vec<u64> = kinds
+            .iter()
+            .filter_map(|k| goals.iter().find(|g| g["kind"] == *k).and_then(|g| g["id"].as_u64()))
+            .collect();
+        if found.len() == kinds.len() {
+            return found;
+        }
+        call(s, "POST", "/api/control", Some(json!({ "action": "step" }))).await;
+    }
+    panic!("no goals of each of {kinds:?} in 40 steps, only {seen:?}");
+}
+
 #[tokio::test]
-async fn the_goal_order_is_taught_by_naming_two_kinds_and_the_page_is_served() {
-    let s = session(rescue::command::paper::UNTRAINED);
-    let (code, answer) = call(&s, "POST", "/api/order", Some(json!({ "first": "rescue", "then": "scout" }))).await;
-    assert_eq!((code, answer), (StatusCode::OK, json!({ "before": [["rescue", "scout"]] })));
-    let (code, answer) = call(&s, "POST", "/api/order", Some(json!({ "first": "rescue", "then": "scout" }))).await;
+async fn two_goals_are_ordered_through_knowledge_acquisition_and_the_page_is_served() {
+    let s = session(rescue::command::formulate::RULES);
+    let ids = goals_of(&s, &["clear", "douse", "scout"]).await;
+    let (clear, douse, scout) = (ids[0], ids[1], ids[2]);
+    // A goal explained: its history, and the rule that decides it with its cornerstone case.
+    let (code, explained) = call(&s, "GET", &format!("/api/goal/{douse}"), None).await;
+    assert_eq!(code, StatusCode::OK, "{explained}");
     assert_eq!(
-        (code, answer["error"].clone()),
-        (StatusCode::CONFLICT, json!("rescue goals already come before scout goals"))
+        explained["goal"]["history"][0],
+        json!({ "agent": null, "from": null, "reason": "the rules decide douse for building_248", "time": 5, "to": "formulated" })
     );
-    let (code, _) = call(&s, "POST", "/api/order", Some(json!({ "first": "scout", "then": "scout" }))).await;
-    assert_eq!(code, StatusCode::BAD_REQUEST);
-    let (code, answer) = call(&s, "POST", "/api/order", Some(json!({ "first": "nap", "then": "scout" }))).await;
     assert_eq!(
-        (code, answer["error"].clone()),
-        (StatusCode::BAD_REQUEST, json!("unknown goal kind `nap` (known: rescue, douse, clear, scout)"))
+        (explained["explanation"]["fired"].clone(), explained["explanation"]["cornerstone"]["name"].clone()),
+        (
+            json!({ "number": 3, "rule": "if this fieryness == heating then douse because case_building_1" }),
+            json!("case_building_1")
+        )
     );
+    assert_eq!(call(&s, "GET", "/api/goal/99999", None).await.0, StatusCode::NOT_FOUND);
+    let refused = [
+        (json!({ "first": clear, "then": scout }), StatusCode::CONFLICT, "clear goals already come before scout goals"),
+        (
+            json!({ "first": scout, "then": clear }),
+            StatusCode::CONFLICT,
+            "clear goals come before scout goals: the order cannot say both (change the rule that says so first)",
+        ),
+        (json!({ "first": 99999, "then": clear }), StatusCode::NOT_FOUND, "no goal 99999"),
+    ];
+    for (body, code, message) in refused {
+        let (got, answer) = call(&s, "POST", "/api/order", Some(body.clone())).await;
+        assert_eq!((got, answer["error"].as_str().unwrap()), (code, message), "{body}");
+    }
+    let (code, answer) = call(&s, "POST", "/api/order", Some(json!({ "first": douse, "then": douse }))).await;
+    assert_eq!(code, StatusCode::BAD_REQUEST, "{answer}");
+    let before = call(&s, "GET", "/api/rules", None).await.1;
+    assert_eq!(before["before"], json!([["rescue", "scout"], ["clear", "scout"], ["douse", "scout"]]));
+
+    // Douse goals before clear goals: the two goals' kinds are the case, picked like any other.
+    let (code, proposal) = call(&s, "POST", "/api/order", Some(json!({ "first": douse, "then": clear }))).await;
+    assert_eq!((code, proposal["order"].clone()), (StatusCode::OK, json!({ "first": "douse", "then": "clear" })));
+    let differences: Vec<&str> =
+        proposal["differences"].as_array().unwrap().iter().map(|d| d["text"].as_str().unwrap()).collect();
+    let picks: Vec<usize> = ["GoalA == douseGoal", "GoalB == clearGoal"]
+        .iter()
+        .map(|p| differences.iter().position(|d| d == p).unwrap_or_else(|| panic!("{p} in {differences:?}")))
+        .collect();
+    let (code, kept) =
+        call(&s, "POST", "/api/apply", Some(json!({ "proposal": proposal["proposal"], "picks": picks }))).await;
+    assert_eq!(code, StatusCode::OK, "{kept}");
+    let rule = kept["rule"].as_str().unwrap().to_string();
+    assert!(rule.starts_with("if GoalA == douseGoal and GoalB == clearGoal then true because "), "{rule}");
+    let (_, after) = call(&s, "GET", "/api/rules", None).await;
+    assert_eq!(
+        after["before"],
+        json!([["rescue", "scout"], ["clear", "scout"], ["douse", "clear"], ["douse", "scout"]])
+    );
+    let order = after["trees"].as_array().unwrap().iter().find(|t| t["slot"] == "before").unwrap();
+    assert_eq!((order["frame"].clone(), order["params"].clone()), (json!("goal_order"), json!(["GoalA", "GoalB"])));
+    let last = order["rules"][0]["except"].as_array().unwrap().last().unwrap();
+    assert_eq!(last["text"], rule);
+
     let text = |path: &'static str| {
         let s = s.clone();
         async move {
@@ -175,8 +243,28 @@ async fn the_goal_order_is_taught_by_naming_two_kinds_and_the_page_is_served() {
     };
     assert!(text("/").await.contains(r#"<canvas id="map">"#));
     let rules = text("/rules.fs").await;
-    assert!(rules.contains("if GoalA == rescueGoal and GoalB == scoutGoal then true"), "{rules}");
+    assert!(rules.contains(&rule), "{rules}");
     assert!(framescript_runtime::Knowledge::parse("saved", &rules).is_ok(), "the saved rules load again");
+}
+
+/// A rule tree as indented lines: exceptions one level in.
+fn outline(rules: &Value, depth: usize, out: &mut String) {
+    for r in rules.as_array().unwrap() {
+        out.push_str(&format!("{}{}. {}\n", "  ".repeat(depth), r["number"], r["text"].as_str().unwrap()));
+        outline(&r["except"], depth + 1, out);
+    }
+}
+
+#[tokio::test]
+async fn each_slot_has_its_rule_tree() {
+    let s = session(rescue::command::formulate::RULES);
+    let (_, rules) = call(&s, "GET", "/api/rules", None).await;
+    let mut out = String::new();
+    for t in rules["trees"].as_array().unwrap() {
+        out.push_str(&format!("{}.{} {}\n", t["frame"].as_str().unwrap(), t["slot"].as_str().unwrap(), t["params"]));
+        outline(&t["rules"], 1, &mut out);
+    }
+    insta::assert_snapshot!(out);
 }
 
 #[tokio::test]
@@ -203,22 +291,46 @@ async fn rules_are_saved_to_their_file_and_loaded_from_the_interface() {
     let (_, known) = call(&s, "GET", "/api/known", None).await;
     assert!(known["goals"].as_array().unwrap().iter().any(|g| g["kind"] == "scout"), "{known}");
 
-    // With a rules file, saving writes it, and it loads back the same.
+    // Kept in a file: each correction is journaled as it is made; saving folds the journal
+    // into the file; rules loaded from the page are saved to it at once.
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("rules.fs");
     std::fs::write(&path, rescue::command::paper::UNTRAINED).unwrap();
     let training = {
         let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/maps/test");
         let city = City::from_loaded(rescue::load(dir).unwrap(), Params::default());
-        let knowledge = framescript_runtime::Knowledge::parse("rules.fs", rescue::command::paper::UNTRAINED).unwrap();
-        Training::new(System::new(city, knowledge, &RunOptions::default()).unwrap())
+        let (store, knowledge) = Store::open(&path).unwrap();
+        let mut system = System::new(city, knowledge, &RunOptions::default()).unwrap();
+        system.centre.mirror_mut().kb_mut().keep_in(store);
+        Training::new(system)
     };
-    let s = Session::with_rules_file(training, Some(path.clone()));
-    let (code, _) = call(&s, "POST", "/api/order", Some(json!({ "first": "clear", "then": "scout" }))).await;
-    assert_eq!(code, StatusCode::OK);
+    let s = Session::new(training);
+    let (_, status) = call(&s, "GET", "/api/status", None).await;
+    assert_eq!(
+        (status["rules_file"].clone(), status["journaled"].clone()),
+        (json!(path.display().to_string()), json!(0))
+    );
+    call(&s, "POST", "/api/control", Some(json!({ "action": "step" }))).await;
+    let (_, proposal) =
+        call(&s, "POST", "/api/correct", Some(json!({ "instance": "building_247", "goal": "scout" }))).await;
+    let pick = proposal["differences"].as_array().unwrap().iter().position(|d| d["text"] == "this scouted == no");
+    let body = json!({ "proposal": proposal["proposal"], "picks": [pick.unwrap()], "case": "building1" });
+    assert_eq!(call(&s, "POST", "/api/apply", Some(body)).await.0, StatusCode::OK);
+    let rule = "if this scouted == no then scout because building1";
+    assert_eq!(call(&s, "GET", "/api/status", None).await.1["journaled"], 1);
+    // Not saved yet, and not lost: the file is as it was, and opening it replays the journal.
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), rescue::command::paper::UNTRAINED);
+    let (_, reopened) = Store::open(&path).unwrap();
+    assert!(reopened.save_text().contains(rule), "the journal holds the rule");
     let (code, answer) = call(&s, "POST", "/api/save", None).await;
     assert_eq!((code, answer["saved"].clone()), (StatusCode::OK, json!(path.display().to_string())));
     let saved = std::fs::read_to_string(&path).unwrap();
-    assert!(saved.contains("if GoalA == clearGoal and GoalB == scoutGoal then true"), "{saved}");
+    assert!(saved.contains(rule), "{saved}");
+    assert_eq!(call(&s, "GET", "/api/status", None).await.1["journaled"], 0);
     assert_eq!(call(&s, "GET", "/api/rules", None).await.1["text"], saved);
+    let (code, _) = call(&s, "POST", "/api/load", Some(json!({ "text": rescue::command::formulate::RULES }))).await;
+    assert_eq!(code, StatusCode::OK);
+    let builtin = rescue::command::formulate::builtin_knowledge().save_text();
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), builtin);
+    assert_eq!(Store::open(&path).unwrap().1.save_text(), builtin);
 }

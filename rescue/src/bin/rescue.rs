@@ -512,13 +512,37 @@ fn read_rules(path: Option<&std::path::Path>) -> Result<framescript_runtime::Kno
     }
 }
 
+/// The trainer's knowledge base with its journal (corrections accepted after the last save
+/// come back); a file that does not exist yet is made from the built-in rules.
+fn open_or_create_rules(
+    path: &std::path::Path,
+) -> Result<(framescript_runtime::store::Store, framescript_runtime::Knowledge), String> {
+    use framescript_runtime::store::Store;
+    if path.exists() {
+        return Store::open(path).map_err(|e| e.to_string());
+    }
+    let knowledge = rescue::command::formulate::builtin_knowledge();
+    let store = Store::create(path, &knowledge).map_err(|e| e.to_string())?;
+    eprintln!("{} did not exist: it now holds the built-in rules", path.display());
+    Ok((store, knowledge))
+}
+
 fn train(args: TrainArgs) -> Result<(), String> {
     use rescue::command::{run, training::Training};
     let city = open_city(&args.world)?;
-    let knowledge = read_rules(args.kb.as_deref())?;
     let options = run::RunOptions { seed: args.world.seed, ..run::RunOptions::default() };
-    let system = run::System::new(city, knowledge, &options)?;
-    let state = rescue::web::Session::with_rules_file(Training::new(system), args.kb.clone());
+    let (store, knowledge) = match &args.kb {
+        Some(path) => {
+            let (store, knowledge) = open_or_create_rules(path)?;
+            (Some(store), knowledge)
+        }
+        None => (None, rescue::command::formulate::builtin_knowledge()),
+    };
+    let mut system = run::System::new(city, knowledge, &options)?;
+    if let Some(store) = store {
+        system.centre.mirror_mut().kb_mut().keep_in(store);
+    }
+    let state = rescue::web::Session::new(Training::new(system));
     let runtime = tokio::runtime::Runtime::new().map_err(|e| format!("cannot start the server: {e}"))?;
     runtime.block_on(async move {
         let listener = tokio::net::TcpListener::bind(("127.0.0.1", args.port))

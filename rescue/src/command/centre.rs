@@ -206,6 +206,8 @@ pub struct Phases {
 pub enum CentreError {
     #[error("the rules cannot decide: {0}")]
     Rules(#[from] LiveError),
+    #[error("the rules cannot be saved: {0}")]
+    Store(#[from] framescript_runtime::store::StoreError),
 }
 
 /// The command centre.
@@ -301,6 +303,11 @@ impl Centre {
         self.late_steps
     }
 
+    /// The kind of a goal formulated here.
+    pub fn kind_of(&self, goal: GoalId) -> Option<GoalKind> {
+        self.about.get(goal.0 as usize).map(|a| a.kind)
+    }
+
     /// The goal an agent pursues, by entity id.
     pub fn task_of(&self, agent: u32) -> Option<GoalId> {
         self.tasks.get(&agent).map(|t| t.goal)
@@ -308,7 +315,9 @@ impl Centre {
 
     /// Decides with other rules from now on (a knowledge base loaded by the trainer): the
     /// mirror is built again from `known` with them, and the goal order asked again. The goals
-    /// book goes on; goals the new rules no longer decide are dropped at the next step.
+    /// book goes on; goals the new rules no longer decide are dropped at the next step. When
+    /// the rules are kept in a file, the new ones are saved to it first; if they cannot be,
+    /// nothing changes.
     pub fn use_rules(
         &mut self,
         knowledge: framescript_runtime::Knowledge,
@@ -317,9 +326,20 @@ impl Centre {
     ) -> Result<(), CentreError> {
         let mut mirror = Mirror::new(knowledge, city)?;
         mirror.update(city, known)?;
+        if let Some(store) = self.mirror.kb_mut().kept_in_mut() {
+            store.save(mirror.kb().knowledge())?;
+        }
+        self.install(mirror);
+        Ok(())
+    }
+
+    /// Decides with `mirror` from now on, journaling where the old one did.
+    fn install(&mut self, mut mirror: Mirror) {
+        if let Some(store) = self.mirror.kb_mut().take_store() {
+            mirror.kb_mut().keep_in(store);
+        }
         self.mirror = mirror;
         self.rules_changed();
-        Ok(())
     }
 
     /// Goes back to the start of step `time`, with `known` what the centre knew then: the
@@ -328,8 +348,9 @@ impl Centre {
     /// mirror rebuilt from `known` with the rules as they are now, so that a correction uses
     /// the world as the centre saw it then.
     pub fn rewind(&mut self, city: &City, known: &CentreWorld, time: u32) -> Result<(), CentreError> {
-        let knowledge = self.mirror.kb().knowledge().clone();
-        self.use_rules(knowledge, city, known)?;
+        let mut mirror = Mirror::new(self.mirror.kb().knowledge().clone(), city)?;
+        mirror.update(city, known)?;
+        self.install(mirror);
         match time.checked_sub(1) {
             Some(before) => self.goals.truncate(before),
             None => self.goals = Goals::new(),
