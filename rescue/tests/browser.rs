@@ -283,6 +283,9 @@ async fn a_trainer_rewinds_corrects_a_buried_human_and_orders_two_goals_in_the_b
         wait_for(&client, "const t = document.getElementById('goal-title'); return t && t.textContent", "the goal")
             .await;
     assert!(title.as_str().unwrap().starts_with(&format!("goal {first_rescue}: rescue human_{id}, ")), "{title}");
+    let why = client.find(Locator::Id("goal-why")).await.unwrap().text().await.unwrap();
+    let expected = format!("human_{id}'s goal is now unbury, from rule 2, {rule}, cornerstone ");
+    assert!(why.starts_with(&expected), "{why}");
 
     // Two goals, and which comes first: a douse (or clear) goal before a rescue goal, kinds the
     // published order leaves unordered.

@@ -37,6 +37,19 @@ fn the_known_view_shows_what_the_centre_knows_and_its_goals() {
     let view = KnownView::of(s.sim.city(), known, &s.centre, time);
     assert_eq!(view.buildings.len(), known.buildings().count());
     assert_eq!(view.roads.len(), known.roads().count());
+    // Blockades as last seen, each where it lies; a road's debris is theirs.
+    assert!(view.roads.iter().any(|r| !r.blockades.is_empty()), "debris is seen in 6 steps");
+    for r in &view.roads {
+        assert_eq!(r.debris, r.blockades.iter().map(|b| u64::from(b.repair_cost)).sum::<u64>(), "road {}", r.id);
+        let area = s.sim.city().map.areas().iter().find(|a| a.id == r.id).unwrap();
+        let (xs, ys): (Vec<f64>, Vec<f64>) = area.polygon().map(|p| (p.x as f64 / 1e3, p.y as f64 / 1e3)).unzip();
+        let within = |v: f64, vs: &[f64]| {
+            vs.iter().cloned().fold(f64::MAX, f64::min) <= v && v <= vs.iter().cloned().fold(f64::MIN, f64::max)
+        };
+        for b in &r.blockades {
+            assert!(within(b.at[0], &xs) && within(b.at[1], &ys), "blockade {} lies on road {}", b.id, r.id);
+        }
+    }
     assert_eq!(view.humans.len(), known.humans().count());
     assert!(view.humans.iter().any(|h| h.kind == "ambulance_team"));
     let open = s.centre.goals().open().count();

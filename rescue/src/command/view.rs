@@ -89,9 +89,21 @@ pub struct BuildingView {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RoadView {
     pub id: u32,
+    /// m² of debris left on it, the sum of its blockades'.
     pub debris: u64,
     pub blocked: bool,
+    /// Its blockades not yet cleared, as last seen.
+    pub blockades: Vec<BlockadeView>,
     pub known_at: u32,
+}
+
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct BlockadeView {
+    pub id: u32,
+    /// Where it lies, m.
+    pub at: [f64; 2],
+    /// m² left to clear.
+    pub repair_cost: u32,
 }
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -136,6 +148,16 @@ impl KnownView {
                 id: id(a),
                 debris: k.value.debris(),
                 blocked: city.impassable(a, k.value.debris()),
+                blockades: k
+                    .value
+                    .blockades
+                    .iter()
+                    .map(|b| BlockadeView {
+                        id: b.id,
+                        at: [f64::from(b.x) / 1000.0, f64::from(b.y) / 1000.0],
+                        repair_cost: b.repair_cost,
+                    })
+                    .collect(),
                 known_at: k.known_at,
             })
             .collect();
