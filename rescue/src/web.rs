@@ -22,7 +22,7 @@
 //! | `GET /` | the page |
 //! | `GET /api/events` | a stream of step lines |
 
-use crate::command::centre::Centre;
+use crate::command::centre::{Centre, CentreError};
 use crate::command::run::StepLine;
 use crate::command::training::Training;
 use crate::command::view::{InstanceView, KnownView, MapView};
@@ -355,7 +355,11 @@ async fn load(State(state): State<Shared>, Json(l): Json<Load>) -> Answer {
     let mut s = lock(&state)?;
     let s = &mut *s;
     let sys = &mut s.training.system;
-    sys.centre.use_rules(knowledge, sys.sim.city(), &sys.uplink.centre).map_err(|e| bad(e.to_string()))?;
+    sys.centre.use_rules(knowledge, sys.sim.city(), &sys.uplink.centre).map_err(|e| match e {
+        // The rules are fine; the file they are kept in could not be written.
+        CentreError::Store(_) => Refusal(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()),
+        CentreError::Rules(_) => bad(e.to_string()),
+    })?;
     s.proposals.clear();
     Ok(Json(serde_json::json!({ "loaded": name })))
 }

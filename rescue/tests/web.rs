@@ -333,4 +333,21 @@ async fn rules_are_saved_to_their_file_and_loaded_from_the_interface() {
     let builtin = rescue::command::formulate::builtin_knowledge().save_text();
     assert_eq!(std::fs::read_to_string(&path).unwrap(), builtin);
     assert_eq!(Store::open(&path).unwrap().1.save_text(), builtin);
+
+    // The file's folder gone: a load or a correction that cannot be kept is refused (5xx) and
+    // the rules the run decides with stay as they were.
+    std::fs::remove_dir_all(dir.path()).unwrap();
+    let before = call(&s, "GET", "/api/rules", None).await.1;
+    let (code, answer) =
+        call(&s, "POST", "/api/load", Some(json!({ "text": rescue::command::paper::UNTRAINED }))).await;
+    assert_eq!(code, StatusCode::INTERNAL_SERVER_ERROR, "{answer}");
+    assert!(answer["error"].as_str().unwrap().starts_with("the rules cannot be saved: "), "{answer}");
+    let (_, proposal) =
+        call(&s, "POST", "/api/correct", Some(json!({ "instance": "building_247", "goal": "douse" }))).await;
+    assert!(!proposal["differences"].as_array().unwrap().is_empty(), "{proposal}");
+    let body = json!({ "proposal": proposal["proposal"], "picks": [0], "accept": true });
+    let (code, answer) = call(&s, "POST", "/api/apply", Some(body)).await;
+    assert_eq!(code, StatusCode::INTERNAL_SERVER_ERROR, "{answer}");
+    assert!(answer["error"].as_str().unwrap().contains("journal"), "{answer}");
+    assert_eq!(call(&s, "GET", "/api/rules", None).await.1, before);
 }
