@@ -1,4 +1,4 @@
-//! `rescue run` and `rescue paper` as a user runs them.
+//! `rescue run`, `rescue paper` and `rescue train` as a user runs them.
 
 use std::process::Command;
 
@@ -124,43 +124,95 @@ fn http(address: &str, request: &str, until: &str) -> String {
     String::from_utf8_lossy(&got).into_owned()
 }
 
+/// `rescue train` on the test map keeping its rules in `kb`, killed when dropped; and its address.
+struct Trainer(std::process::Child, String);
+
+impl Trainer {
+    fn serve(kb: &std::path::Path) -> Trainer {
+        use std::io::BufRead;
+        let mut child = Command::new(env!("CARGO_BIN_EXE_rescue"))
+            .args(["train", TEST_DIR, "--port", "0", "--kb"])
+            .arg(kb)
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut line = String::new();
+        std::io::BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).unwrap();
+        let address =
+            line.trim().strip_prefix("serving the trainer's interface on http://").and_then(|l| l.strip_suffix('/'));
+        let Some(address) = address.map(str::to_string) else {
+            let _ = child.kill();
+            panic!("{line}");
+        };
+        Trainer(child, address)
+    }
+
+    fn get(&self, path: &str) -> String {
+        http(&self.1, &format!("GET {path} HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"), "")
+    }
+
+    /// A JSON request; the answer's status line and body.
+    fn post(&self, path: &str, body: &serde_json::Value) -> (String, serde_json::Value) {
+        let body = body.to_string();
+        let request = format!(
+            "POST {path} HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+            body.len()
+        );
+        let answer = http(&self.1, &request, "");
+        let (head, json) = answer.split_once("\r\n\r\n").unwrap_or((&answer, ""));
+        (head.lines().next().unwrap_or("").to_string(), serde_json::from_str(json).unwrap_or(serde_json::Value::Null))
+    }
+}
+
+impl Drop for Trainer {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
 #[test]
 fn train_serves_on_loopback_and_streams_each_step() {
-    use std::io::BufRead;
     let dir = tempfile::tempdir().unwrap();
     let kb = dir.path().join("trained.fs");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rescue"))
-        .args(["train", TEST_DIR, "--port", "0", "--kb"])
-        .arg(&kb)
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    std::io::BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).unwrap();
-    let address =
-        line.trim().strip_prefix("serving the trainer's interface on http://").and_then(|l| l.strip_suffix('/'));
-    let Some(address) = address.map(str::to_string) else {
-        let _ = child.kill();
-        panic!("{line}");
-    };
-    assert!(address.starts_with("127.0.0.1:"), "{address}");
-    let close = "Connection: close\r\n";
-    let status = http(&address, &format!("GET /api/status HTTP/1.1\r\nHost: x\r\n{close}\r\n"), "");
+    let trainer = Trainer::serve(&kb);
+    assert!(trainer.1.starts_with("127.0.0.1:"), "{}", trainer.1);
+    let status = trainer.get("/api/status");
     assert!(status.starts_with("HTTP/1.1 200") && status.contains(r#""running":false"#), "{status}");
     // A knowledge base that did not exist is made from the built-in rules, and kept in.
     assert!(status.contains(&format!(r#""rules_file":"{}""#, kb.display())), "{status}");
     let builtin = rescue::command::formulate::builtin_knowledge().save_text();
     assert_eq!(std::fs::read_to_string(&kb).unwrap(), builtin);
-    let body = r#"{"action":"start","speed":20}"#;
-    let start = format!(
-        "POST /api/control HTTP/1.1\r\nHost: x\r\n{close}Content-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
-        body.len()
-    );
-    assert!(http(&address, &start, "").starts_with("HTTP/1.1 200"));
-    let events = http(&address, "GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n", "\"goals_total\"");
-    let _ = child.kill();
-    let _ = child.wait();
+    let (code, _) = trainer.post("/api/control", &serde_json::json!({ "action": "start", "speed": 20 }));
+    assert_eq!(code, "HTTP/1.1 200 OK");
+    let events = http(&trainer.1, "GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n", "\"goals_total\"");
     assert!(events.contains("event: step") && events.contains("\"goals_total\""), "{events}");
+}
+
+#[test]
+fn train_keeps_an_accepted_correction_through_a_crash() {
+    let dir = tempfile::tempdir().unwrap();
+    let kb = dir.path().join("rules.fs");
+    std::fs::write(&kb, rescue::command::paper::UNTRAINED).unwrap();
+    let rule = "if this scouted == no then scout because building1";
+    {
+        let trainer = Trainer::serve(&kb);
+        trainer.post("/api/control", &serde_json::json!({ "action": "step" }));
+        let (code, proposal) =
+            trainer.post("/api/correct", &serde_json::json!({ "instance": "building_247", "goal": "scout" }));
+        assert_eq!(code, "HTTP/1.1 200 OK", "{proposal}");
+        let pick = proposal["differences"].as_array().unwrap().iter().position(|d| d["text"] == "this scouted == no");
+        let apply =
+            serde_json::json!({ "proposal": proposal["proposal"], "picks": [pick.unwrap()], "case": "building1" });
+        let (code, kept) = trainer.post("/api/apply", &apply);
+        assert_eq!((code.as_str(), kept["rule"].as_str()), ("HTTP/1.1 200 OK", Some(rule)));
+        // Killed without a save (SIGKILL when dropped here).
+    }
+    assert_eq!(std::fs::read_to_string(&kb).unwrap(), rescue::command::paper::UNTRAINED, "never saved");
+    let trainer = Trainer::serve(&kb);
+    let rules = trainer.get("/api/rules");
+    assert!(rules.contains(rule), "the journal gave the correction back: {rules}");
+    assert!(trainer.get("/api/status").contains(r#""journaled":1"#));
 }
 
 #[test]
