@@ -11,6 +11,7 @@
 //! | `GET /api/map` | the map's geometry ([`MapView`]) |
 //! | `GET /api/known` | what the centre knows and its goals ([`KnownView`]) |
 //! | `GET /api/instance/NAME` | an instance's slots and why its goal is what it is ([`InstanceView`]) |
+//! | `GET /api/goals?state=S&kind=K&limit=N` | the goals table over the whole run: counts by state, and the first N goals in state S (`open` by default, `all`, or a state) of kind K |
 //! | `GET /api/goal/ID` | a goal with its history, and the explanation of its target's goal |
 //! | `POST /api/correct` `{"instance": NAME, "goal": VALUE}` | the proposal: cornerstone beside the case, the differences |
 //! | `POST /api/apply` `{"proposal": ID, "picks": [I, ...], "case": NAME, "accept": BOOL}` | the new rule, live from the next step; 409 with the cases it would change unless accepted |
@@ -25,8 +26,8 @@
 use crate::command::centre::{Centre, CentreError};
 use crate::command::run::StepLine;
 use crate::command::training::Training;
-use crate::command::view::{InstanceView, KnownView, MapView};
-use axum::extract::{Path, State};
+use crate::command::view::{GoalsView, InstanceView, KnownView, MapView, Showing};
+use axum::extract::{Path, Query, State};
 use axum::http::StatusCode;
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
@@ -130,6 +131,7 @@ pub fn router(state: Shared) -> Router {
         .route("/api/map", get(map))
         .route("/api/known", get(known))
         .route("/api/instance/{name}", get(instance))
+        .route("/api/goals", get(goals))
         .route("/api/goal/{id}", get(goal))
         .route("/api/correct", post(correct))
         .route("/api/apply", post(apply))
@@ -201,6 +203,32 @@ async fn known(State(state): State<Shared>) -> Answer {
 async fn instance(State(state): State<Shared>, Path(name): Path<String>) -> Answer {
     let mut s = lock(&state)?;
     let view = InstanceView::of(s.centre(), &name).map_err(|e| Refusal(StatusCode::NOT_FOUND, e.to_string()))?;
+    Ok(Json(serde_json::to_value(view).unwrap_or_default()))
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GoalQuery {
+    state: Option<String>,
+    kind: Option<String>,
+    limit: Option<usize>,
+}
+
+/// Goals listed per page: the goals table.
+const GOALS_LISTED: usize = 300;
+
+async fn goals(State(state): State<Shared>, Query(q): Query<GoalQuery>) -> Answer {
+    use crate::command::formulate::GoalKind;
+    let showing = q.state.as_deref().unwrap_or("open");
+    let showing = Showing::parse(showing).ok_or_else(|| {
+        bad(format!("unknown state `{showing}` (known: open, all, or a goal's state such as formulated or achieved)"))
+    })?;
+    if let Some(k) = q.kind.as_deref().filter(|k| GoalKind::parse(k).is_none()) {
+        return Err(bad(format!("unknown goal kind `{k}` (known: rescue, douse, clear, scout)")));
+    }
+    let s = lock(&state)?;
+    let view =
+        GoalsView::of(s.training.system.centre.goals(), showing, q.kind.as_deref(), q.limit.unwrap_or(GOALS_LISTED));
     Ok(Json(serde_json::to_value(view).unwrap_or_default()))
 }
 

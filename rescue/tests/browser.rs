@@ -112,7 +112,7 @@ async fn tick_goal(client: &Client, kinds: &[&str]) -> (u64, String) {
     client.find(Locator::Id("goal-kind")).await.unwrap().select_by_value(&kind).await.unwrap();
     let script = format!(
         "const b = document.querySelector('tr.goal .order-pick'); \
-         if (!b || known.goals.find(g => g.id === Number(b.value)).kind !== '{kind}') return null; \
+         if (!b || b.closest('tr').children[2].textContent !== '{kind}') return null; \
          b.click(); return Number(b.value)"
     );
     (wait_for(client, &script, &format!("a {kind} goal")).await.as_u64().unwrap(), kind)

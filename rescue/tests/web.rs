@@ -247,6 +247,46 @@ async fn two_goals_are_ordered_through_knowledge_acquisition_and_the_page_is_ser
     assert!(framescript_runtime::Knowledge::parse("saved", &rules).is_ok(), "the saved rules load again");
 }
 
+#[tokio::test]
+async fn the_goals_table_lists_the_whole_run_by_state_and_kind() {
+    let s = session(rescue::command::formulate::RULES);
+    for _ in 0..15 {
+        call(&s, "POST", "/api/control", Some(json!({ "action": "step" }))).await;
+    }
+    let (code, all) = call(&s, "GET", "/api/goals?state=all&limit=100000", None).await;
+    assert_eq!(code, StatusCode::OK, "{all}");
+    let goals = all["goals"].as_array().unwrap();
+    let total: u64 = all["counts"].as_array().unwrap().iter().map(|c| c[1].as_u64().unwrap()).sum();
+    assert_eq!((total as usize, all["matching"].as_u64().unwrap() as usize), (goals.len(), goals.len()));
+    let count = |state: &str| goals.iter().filter(|g| g["state"] == state).count();
+    assert!(count("achieved") > 0, "goals were achieved in 15 steps: {all}");
+    // Achieved long ago: listed by the table, not among the goals of the moment.
+    let (_, achieved) = call(&s, "GET", "/api/goals?state=achieved", None).await;
+    assert_eq!(achieved["matching"].as_u64().unwrap() as usize, count("achieved"));
+    assert!(achieved["goals"].as_array().unwrap().iter().all(|g| g["state"] == "achieved"));
+    let (_, known) = call(&s, "GET", "/api/known", None).await;
+    let now: Vec<&Value> = known["goals"].as_array().unwrap().iter().collect();
+    let final_now = now.iter().filter(|g| ["achieved", "failed", "dropped"].contains(&g["state"].as_str().unwrap()));
+    assert!(final_now.count() < count("achieved"), "ended goals stay in the table, not on the map's list");
+    // Open by default; a kind and a limit.
+    let (_, open) = call(&s, "GET", "/api/goals", None).await;
+    let finals = count("achieved") + count("failed") + count("dropped");
+    assert_eq!(open["matching"].as_u64().unwrap() as usize, goals.len() - finals);
+    let (_, scouts) = call(&s, "GET", "/api/goals?state=all&kind=scout&limit=2", None).await;
+    assert_eq!(scouts["goals"].as_array().unwrap().len(), 2);
+    assert!(scouts["goals"].as_array().unwrap().iter().all(|g| g["kind"] == "scout"));
+    assert_eq!(scouts["matching"].as_u64().unwrap() as usize, goals.iter().filter(|g| g["kind"] == "scout").count());
+    for (query, message) in [
+        ("state=asleep", "unknown state `asleep` (known: open, all, or a goal's state such as formulated or achieved)"),
+        ("kind=nap", "unknown goal kind `nap` (known: rescue, douse, clear, scout)"),
+    ] {
+        let (code, answer) = call(&s, "GET", &format!("/api/goals?{query}"), None).await;
+        assert_eq!((code, answer["error"].as_str()), (StatusCode::BAD_REQUEST, Some(message)));
+    }
+    assert_eq!(call(&s, "GET", "/api/goals?colour=red", None).await.0, StatusCode::BAD_REQUEST);
+    assert_eq!(call(&s, "GET", "/api/goals?limit=-1", None).await.0, StatusCode::BAD_REQUEST);
+}
+
 /// A rule tree as indented lines: exceptions one level in.
 fn outline(rules: &Value, depth: usize, out: &mut String) {
     for r in rules.as_array().unwrap() {

@@ -75,6 +75,7 @@ pub struct KnownView {
     pub roads: Vec<RoadView>,
     /// Humans seen or reported, agents included.
     pub humans: Vec<HumanView>,
+    /// The goals not yet final, and those that ended in the last step run.
     pub goals: Vec<GoalView>,
 }
 
@@ -119,7 +120,7 @@ pub struct HumanView {
     pub known_at: u32,
 }
 
-/// A goal not yet final, or one that ended at this step.
+/// A goal in a list: what it is for, where it is in its lifecycle, who pursues it.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct GoalView {
     pub id: u32,
@@ -181,20 +182,90 @@ impl KnownView {
                 }
             })
             .collect();
+        // Step `time - 1` is the last one run: its transitions are stamped with it.
         let goals = centre
             .goals()
             .all()
             .iter()
-            .filter(|g| !g.state.is_final() || g.history.last().is_some_and(|t| t.time == time))
-            .map(|g| GoalView {
-                id: g.id.0,
-                kind: g.kind.clone(),
-                target: g.target.clone(),
-                state: g.state,
-                agent: g.agent.clone(),
-            })
+            .filter(|g| !g.state.is_final() || g.history.last().is_some_and(|t| t.time + 1 == time))
+            .map(GoalView::of)
             .collect();
         KnownView { time, buildings, roads, humans, goals }
+    }
+}
+
+impl GoalView {
+    pub fn of(g: &framescript_runtime::goals::Goal) -> GoalView {
+        GoalView { id: g.id.0, kind: g.kind.clone(), target: g.target.clone(), state: g.state, agent: g.agent.clone() }
+    }
+}
+
+/// Which goals the goals table lists: those not final, all, or those in one state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Showing {
+    Open,
+    All,
+    In(State),
+}
+
+impl Showing {
+    /// `open`, `all`, or a state's name (`achieved`).
+    pub fn parse(name: &str) -> Option<Showing> {
+        match name {
+            "open" => Some(Showing::Open),
+            "all" => Some(Showing::All),
+            _ => serde_json::from_value(serde_json::Value::String(name.into())).ok().map(Showing::In),
+        }
+    }
+
+    pub fn admits(self, state: State) -> bool {
+        match self {
+            Showing::Open => !state.is_final(),
+            Showing::All => true,
+            Showing::In(s) => s == state,
+        }
+    }
+}
+
+/// Every state, in lifecycle order (the order of the goals table's counts).
+pub const STATES: [State; 10] = [
+    State::Formulated,
+    State::Selected,
+    State::Expanded,
+    State::Committed,
+    State::Dispatched,
+    State::Deferred,
+    State::Preempted,
+    State::Achieved,
+    State::Failed,
+    State::Dropped,
+];
+
+/// The goals table: how many goals are in each state, and the first `limit` of those asked for,
+/// from the first formulated, over the whole run (ended goals included).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GoalsView {
+    /// (state, goals in it) for each state some goal is in, in lifecycle order.
+    pub counts: Vec<(State, usize)>,
+    /// How many goals are asked for; `goals` holds at most `limit` of them.
+    pub matching: usize,
+    pub goals: Vec<GoalView>,
+}
+
+impl GoalsView {
+    pub fn of(
+        goals: &framescript_runtime::goals::Goals,
+        showing: Showing,
+        kind: Option<&str>,
+        limit: usize,
+    ) -> GoalsView {
+        let mut counts = [0; STATES.len()];
+        for g in goals.all() {
+            counts[STATES.iter().position(|&s| s == g.state).unwrap_or(0)] += 1;
+        }
+        let counts = STATES.iter().zip(counts).filter(|(_, n)| *n > 0).map(|(&s, n)| (s, n)).collect();
+        let asked = || goals.all().iter().filter(|g| showing.admits(g.state) && kind.is_none_or(|k| g.kind == k));
+        GoalsView { counts, matching: asked().count(), goals: asked().take(limit).map(GoalView::of).collect() }
     }
 }
 
