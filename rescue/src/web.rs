@@ -6,7 +6,7 @@
 //!
 //! | request | answer |
 //! |---|---|
-//! | `GET /api/status` | the step, whether it runs, its speed, the steps kept |
+//! | `GET /api/status` | the step, whether it runs, its speed, why it stopped (a step that failed), the rules file and the corrections journaled since the last save |
 //! | `POST /api/control` `{"action": "start" \| "pause" \| "step" \| "rewind", "to": T, "speed": S}` | the status after it |
 //! | `GET /api/map` | the map's geometry ([`MapView`]) |
 //! | `GET /api/known` | what the centre knows and its goals ([`KnownView`]) |
@@ -18,14 +18,16 @@
 //! | `POST /api/order` `{"first": GOAL, "then": GOAL}` | a proposal, as from `correct`, that goals of `first`'s kind come before goals of `then`'s |
 //! | `GET /api/rules` | the rules as saved text, each slot's rule tree, the goal order's pairs |
 //! | `GET /rules.fs` | the same, as a file |
-//! | `POST /api/save` | the rules written to the file given with `--kb` (atomically; corrections are journaled beside it as they are made) |
-//! | `POST /api/load` `{"text": RULES, "name": NAME}` | the rules used from the next step; 400 with the diagnostics if they do not check |
+//! | `POST /api/save` | the rules written to the file given with `--kb` (atomically; corrections are journaled beside it as they are made); 409 without one |
+//! | `POST /api/load` `{"text": RULES, "name": NAME}` | the rules used from the next step and saved to the rules file; 400 with the diagnostics if they do not check |
 //! | `GET /` | the page |
-//! | `GET /api/events` | a stream of step lines |
+//! | `GET /api/events` | a stream of events: `step` with each step's line, `stopped` with why a step failed |
+//!
+//! Every refusal, axum's own included, is `{"error": REASON}`.
 
 use crate::command::centre::{Centre, CentreError};
 use crate::command::run::StepLine;
-use crate::command::training::Training;
+use crate::command::training::{RewindError, Training};
 use crate::command::view::{GoalsView, InstanceView, KnownView, MapView, Showing};
 use axum::extract::{Path, Query, State};
 use axum::http::StatusCode;
@@ -50,7 +52,9 @@ pub struct Session {
     speed: f64,
     proposals: HashMap<u64, Proposal>,
     next_proposal: u64,
-    events: broadcast::Sender<String>,
+    events: broadcast::Sender<Event>,
+    /// Why the run stopped by itself, until it steps again.
+    stopped: Option<String>,
 }
 
 pub type Shared = Arc<Mutex<Session>>;
@@ -68,6 +72,7 @@ impl Session {
             proposals: HashMap::new(),
             next_proposal: 1,
             events,
+            stopped: None,
         }))
     }
 
@@ -75,11 +80,25 @@ impl Session {
         &mut self.training.system.centre
     }
 
-    /// One step, told to every listener.
+    /// One step, told to every listener; a step that fails stops the run (it stays at the
+    /// step's start) and says why.
     fn step(&mut self) -> Result<StepLine, String> {
-        let line = self.training.step().map_err(|e| e.to_string())?;
-        let _ = self.events.send(serde_json::to_string(&line).unwrap_or_default());
-        Ok(line)
+        match self.training.step() {
+            Ok(line) => {
+                self.stopped = None;
+                let _ = self
+                    .events
+                    .send(Event::default().event("step").data(serde_json::to_string(&line).unwrap_or_default()));
+                Ok(line)
+            }
+            Err(e) => {
+                let why = format!("step {} failed: {e}", self.training.time());
+                self.running = false;
+                self.stopped = Some(why.clone());
+                let _ = self.events.send(Event::default().event("stopped").data(why.clone()));
+                Err(why)
+            }
+        }
     }
 
     /// Keeps a proposal for `POST /api/apply`, answering with it and its number.
@@ -98,6 +117,7 @@ impl Session {
             "time": self.training.time(),
             "running": self.running,
             "speed": self.speed,
+            "stopped": self.stopped,
             "rules_file": store.map(|s| s.path().display().to_string()),
             "journaled": store.map(|s| s.pending()),
         })
@@ -143,6 +163,27 @@ pub fn router(state: Shared) -> Router {
         .route("/", get(page))
         .route("/rules.fs", get(rules_file))
         .with_state(state)
+        .layer(axum::middleware::map_response(json_errors))
+}
+
+/// axum's own refusals (a body that is not JSON, a field unknown, a path or query that does not
+/// parse) are plain text: they are given the API's form, `{"error": REASON}`, like the rest.
+async fn json_errors(response: Response) -> Response {
+    let status = response.status();
+    let json = response
+        .headers()
+        .get(axum::http::header::CONTENT_TYPE)
+        .is_some_and(|v| v.as_bytes().starts_with(b"application/json"));
+    if !status.is_client_error() || json {
+        return response;
+    }
+    let bytes = axum::body::to_bytes(response.into_body(), 64 * 1024).await.unwrap_or_default();
+    let text = String::from_utf8_lossy(&bytes);
+    let reason = match text.trim() {
+        "" => status.canonical_reason().unwrap_or("the request is malformed").to_string(),
+        t => t.to_string(),
+    };
+    Refusal(status, reason).into_response()
 }
 
 /// The interface itself: one page, its script and style inline.
@@ -163,29 +204,54 @@ struct Control {
 }
 
 async fn control(State(state): State<Shared>, Json(c): Json<Control>) -> Answer {
-    let mut s = lock(&state)?;
+    // Checked whole before anything changes.
     if let Some(speed) = c.speed {
         if !(speed > 0.0 && speed <= 1000.0) {
             return Err(bad(format!("speed is steps a second, above 0 and at most 1000, not {speed}")));
         }
-        s.speed = speed;
     }
     match c.action.as_str() {
-        "start" => s.running = true,
-        "pause" => s.running = false,
-        "step" => {
-            s.running = false;
-            s.step().map_err(|e| Refusal(StatusCode::INTERNAL_SERVER_ERROR, e))?;
-        }
-        "rewind" => {
-            let to = c.to.ok_or_else(|| bad("rewind needs `to`, the step to go back to"))?;
-            s.running = false;
-            s.training.rewind(to).map_err(|e| Refusal(StatusCode::CONFLICT, e.to_string()))?;
-            s.proposals.clear();
-        }
+        "start" | "pause" | "step" => {}
+        "rewind" if c.to.is_none() => return Err(bad("rewind needs `to`, the step to go back to")),
+        "rewind" => {}
         other => return Err(bad(format!("unknown action `{other}` (known: start, pause, step, rewind)"))),
     }
-    Ok(Json(s.status()))
+    blocking(state, move |s| {
+        match c.action.as_str() {
+            "start" => s.running = true,
+            "pause" => s.running = false,
+            "step" => {
+                s.step().map_err(|e| Refusal(StatusCode::INTERNAL_SERVER_ERROR, e))?;
+                s.running = false;
+            }
+            _ => {
+                let to = c.to.unwrap_or_default();
+                s.training.rewind(to).map_err(|e| match e {
+                    RewindError::Future(..) | RewindError::Past(..) => Refusal(StatusCode::CONFLICT, e.to_string()),
+                    _ => Refusal(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()),
+                })?;
+                s.running = false;
+                s.stopped = None;
+                s.proposals.clear();
+            }
+        }
+        if let Some(speed) = c.speed {
+            s.speed = speed;
+        }
+        Ok(Json(s.status()))
+    })
+    .await
+}
+
+/// Runs `work` on the session off the async threads: a step can take as long as the centre's
+/// deadline, and other requests are served meanwhile.
+async fn blocking<F>(state: Shared, work: F) -> Answer
+where
+    F: FnOnce(&mut Session) -> Answer + Send + 'static,
+{
+    tokio::task::spawn_blocking(move || work(&mut *lock(&state)?))
+        .await
+        .map_err(|e| Refusal(StatusCode::INTERNAL_SERVER_ERROR, format!("the request failed: {e}")))?
 }
 
 async fn map(State(state): State<Shared>) -> Answer {
@@ -273,7 +339,13 @@ struct Apply {
 async fn apply(State(state): State<Shared>, Json(a): Json<Apply>) -> Answer {
     let mut s = lock(&state)?;
     let proposal = s.proposals.get(&a.proposal).cloned().ok_or_else(|| {
-        Refusal(StatusCode::NOT_FOUND, format!("no proposal {} (they end when the run is rewound)", a.proposal))
+        Refusal(
+            StatusCode::NOT_FOUND,
+            format!(
+                "no proposal {} (proposals end when a rule is added, the run is rewound or rules are loaded)",
+                a.proposal
+            ),
+        )
     })?;
     let kb = s.centre().mirror_mut().kb_mut();
     let update = kb.apply(&proposal, &a.picks, a.case.as_deref()).map_err(|e| bad(e.to_string()))?;
@@ -287,7 +359,8 @@ async fn apply(State(state): State<Shared>, Json(a): Json<Apply>) -> Answer {
     let rule = update.rule_text.clone();
     kb.commit(update).map_err(|e| Refusal(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()))?;
     s.centre().rules_changed();
-    s.proposals.remove(&a.proposal);
+    // Every other proposal placed its rule by the numbers of the rules before this one.
+    s.proposals.clear();
     Ok(Json(serde_json::json!({ "rule": rule })))
 }
 
@@ -385,7 +458,7 @@ async fn load(State(state): State<Shared>, Json(l): Json<Load>) -> Answer {
     let sys = &mut s.training.system;
     sys.centre.use_rules(knowledge, sys.sim.city(), &sys.uplink.centre).map_err(|e| match e {
         // The rules are fine; the file they are kept in could not be written.
-        CentreError::Store(_) => Refusal(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()),
+        CentreError::Store(_) | CentreError::StoreLost(_) => Refusal(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()),
         CentreError::Rules(_) => bad(e.to_string()),
     })?;
     s.proposals.clear();
@@ -404,25 +477,24 @@ async fn events(
 ) -> Result<Sse<impl tokio_stream::Stream<Item = Result<Event, std::convert::Infallible>>>, Refusal> {
     use tokio_stream::StreamExt;
     let receiver = lock(&state)?.events.subscribe();
-    let stream = tokio_stream::wrappers::BroadcastStream::new(receiver)
-        .filter_map(|line| line.ok())
-        .map(|line| Ok(Event::default().event("step").data(line)));
+    let stream = tokio_stream::wrappers::BroadcastStream::new(receiver).filter_map(|event| event.ok()).map(Ok);
     Ok(Sse::new(stream).keep_alive(KeepAlive::default()))
 }
 
 /// Steps the run while it is started, at its speed.
 pub async fn drive(state: Shared) {
     loop {
-        let wait = {
-            let Ok(mut s) = state.lock() else { return };
+        let shared = state.clone();
+        let wait = tokio::task::spawn_blocking(move || {
+            let mut s = shared.lock().ok()?;
             if s.running {
-                if let Err(e) = s.step() {
-                    eprintln!("the run stopped: {e}");
-                    s.running = false;
-                }
+                // A failure stops the run and is told to the page (`Session::step`).
+                let _ = s.step();
             }
-            Duration::from_secs_f64(1.0 / s.speed)
-        };
+            Some(Duration::from_secs_f64(1.0 / s.speed))
+        })
+        .await;
+        let Ok(Some(wait)) = wait else { return };
         tokio::time::sleep(wait).await;
     }
 }

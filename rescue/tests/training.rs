@@ -88,3 +88,63 @@ fn on_kobe_a_rewound_run_goes_on_as_it_went() {
     }
     assert_eq!(t.system.sim.world().digest(), end);
 }
+
+/// The built-in rules without the human rule, with `buriedness` ranging over `range`.
+fn rules_with_buriedness(range: &str) -> framescript_runtime::Knowledge {
+    let rules = rescue::command::formulate::RULES
+        .replace(
+            "                except\n                if this buriedness == buried then unbury because case_brigade_1\n",
+            "",
+        )
+        .replace("case(case_brigade_1, [human], [buriedness: buried, health: injured, type: agent]);\n", "")
+        .replace("range [non_buried, buried]", range);
+    framescript_runtime::Knowledge::parse("rules", &rules).unwrap()
+}
+
+#[test]
+fn a_step_that_fails_leaves_the_run_where_it_was_and_other_rules_go_on_from_there() {
+    let city = || {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/maps/test");
+        let options = rescue::LoadOptions { scenario: Some("scenario-2017.xml".into()), ..Default::default() };
+        City::from_loaded(rescue::load_with(dir, &options).unwrap(), Params::default())
+    };
+    let fixed = || rules_with_buriedness("range [non_buried, buried]");
+    // Rules that cannot say a human is not buried: the first human heard of stops the run.
+    let broken = rules_with_buriedness("range [trapped, buried]");
+    let mut t = Training::new(System::new(city(), broken, &RunOptions::default()).unwrap());
+    let mut lines = Vec::new();
+    let error = loop {
+        let (digest, known) = (t.system.sim.world().digest(), t.system.uplink.centre.clone());
+        match t.step() {
+            Ok(line) => lines.push(line),
+            Err(e) => {
+                assert_eq!((t.system.sim.world().digest(), &t.system.uplink.centre), (digest, &known));
+                break e.to_string();
+            }
+        }
+        assert!(lines.len() < 50, "a human is heard of in 50 steps");
+    };
+    assert!(error.contains("non_buried"), "{error}");
+    let stopped_at = t.time();
+    assert_eq!(t.step().unwrap_err().to_string(), error, "the same step fails the same way");
+    assert_eq!(t.time(), stopped_at);
+    // Rules that can: the run goes on from the step that failed exactly as a run that had
+    // them from the start.
+    let s = &mut t.system;
+    s.centre.use_rules(fixed(), s.sim.city(), &s.uplink.centre).unwrap();
+    let mut clean = Training::new(System::new(city(), fixed(), &RunOptions::default()).unwrap());
+    for line in &lines {
+        let again = clean.step().unwrap();
+        assert_eq!((again.goals_total, again.commands), (line.goals_total, line.commands));
+    }
+    for _ in 0..10 {
+        let (a, b) = (t.step().unwrap(), clean.step().unwrap());
+        assert_eq!(
+            (a.time, a.goals_total, a.achieved_total, a.commands),
+            (b.time, b.goals_total, b.achieved_total, b.commands)
+        );
+    }
+    assert_eq!(t.system.sim.world().digest(), clean.system.sim.world().digest());
+    t.rewind(0).unwrap();
+    assert_eq!(t.time(), 0);
+}

@@ -35,7 +35,10 @@ async fn the_trainer_steps_rewinds_and_sees_what_the_centre_knows() {
     let (code, status) = call(&s, "GET", "/api/status", None).await;
     assert_eq!(
         (code, status),
-        (StatusCode::OK, json!({ "time": 0, "running": false, "speed": 2.0, "rules_file": null, "journaled": null }))
+        (
+            StatusCode::OK,
+            json!({ "time": 0, "running": false, "speed": 2.0, "stopped": null, "rules_file": null, "journaled": null })
+        )
     );
     for _ in 0..5 {
         assert_eq!(call(&s, "POST", "/api/control", Some(json!({ "action": "step" }))).await.0, StatusCode::OK);
@@ -131,7 +134,7 @@ async fn malformed_requests_get_4xx_and_change_nothing() {
             "/api/apply",
             Some(json!({ "proposal": 99, "picks": [0] })),
             StatusCode::NOT_FOUND,
-            "no proposal 99 (they end when the run is rewound)",
+            "no proposal 99 (proposals end when a rule is added, the run is rewound or rules are loaded)",
         ),
     ];
     for (method, path, body, code, message) in cases {
@@ -143,12 +146,26 @@ async fn malformed_requests_get_4xx_and_change_nothing() {
             assert!(answer["error"].as_str().is_some_and(|e| !e.is_empty()), "{answer}");
         }
     }
-    // Not JSON, or JSON of the wrong shape: axum's own 4xx.
+    // Not JSON, JSON of the wrong shape, a path or route that does not parse: 4xx, with the
+    // reason in the API's form.
     let request = Request::builder().method("POST").uri("/api/control").header("content-type", "application/json");
     let response = router(s.clone()).oneshot(request.body(Body::from("{oops")).unwrap()).await.unwrap();
-    assert!(response.status().is_client_error());
-    let (code, _) = call(&s, "POST", "/api/control", Some(json!({ "action": "step", "extra": 1 }))).await;
-    assert!(code.is_client_error());
+    assert_eq!(response.status(), StatusCode::BAD_REQUEST);
+    let bytes = response.into_body().collect().await.unwrap().to_bytes();
+    let answer: Value = serde_json::from_slice(&bytes).unwrap();
+    assert!(answer["error"].as_str().unwrap().starts_with("Failed to parse the request body as JSON"), "{answer}");
+    let (code, answer) = call(&s, "POST", "/api/control", Some(json!({ "action": "step", "extra": 1 }))).await;
+    assert_eq!(code, StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(answer["error"].as_str().unwrap().contains("unknown field `extra`"), "{answer}");
+    let (code, answer) = call(&s, "GET", "/api/goal/seven", None).await;
+    assert_eq!(code, StatusCode::BAD_REQUEST);
+    assert!(answer["error"].as_str().unwrap().contains("Cannot parse"), "{answer}");
+    assert_eq!(call(&s, "GET", "/api/nothing", None).await.1, json!({ "error": "Not Found" }));
+    // A refused action changes nothing, not even the speed it came with.
+    for body in [json!({ "action": "jump", "speed": 5 }), json!({ "action": "rewind", "speed": 5 })] {
+        assert_eq!(call(&s, "POST", "/api/control", Some(body)).await.0, StatusCode::BAD_REQUEST);
+    }
+    assert_eq!(call(&s, "GET", "/api/status", None).await.1["speed"], 2.0);
     assert_eq!(call(&s, "GET", "/api/rules", None).await.1, before);
     assert_eq!(call(&s, "GET", "/api/status", None).await.1["time"], 0);
 }
@@ -287,6 +304,45 @@ async fn the_goals_table_lists_the_whole_run_by_state_and_kind() {
     assert_eq!(call(&s, "GET", "/api/goals?limit=-1", None).await.0, StatusCode::BAD_REQUEST);
 }
 
+#[tokio::test]
+async fn a_step_that_fails_stops_the_run_and_says_why() {
+    // Rules that cannot say a human is not buried.
+    let rules = rescue::command::formulate::RULES.replace("range [non_buried, buried]", "range [trapped, buried]");
+    let s = session(&rules);
+    let (code, answer) = call(&s, "POST", "/api/control", Some(json!({ "action": "step" }))).await;
+    assert_eq!(code, StatusCode::INTERNAL_SERVER_ERROR);
+    let why = answer["error"].as_str().unwrap().to_string();
+    assert!(
+        why.starts_with("step 0 failed: the rules cannot decide: refused: `non_buried` is outside the range"),
+        "{why}"
+    );
+    let (_, status) = call(&s, "GET", "/api/status", None).await;
+    assert_eq!((status["time"].clone(), status["stopped"].clone()), (json!(0), json!(why)));
+    // Rules that can: the run goes on, and the reason is gone.
+    let (code, _) = call(&s, "POST", "/api/load", Some(json!({ "text": rescue::command::formulate::RULES }))).await;
+    assert_eq!(code, StatusCode::OK);
+    assert_eq!(call(&s, "POST", "/api/control", Some(json!({ "action": "step" }))).await.0, StatusCode::OK);
+    let (_, status) = call(&s, "GET", "/api/status", None).await;
+    assert_eq!((status["time"].clone(), status["stopped"].clone()), (json!(1), Value::Null));
+}
+
+#[tokio::test]
+async fn a_rule_added_ends_the_other_proposals() {
+    let s = session(rescue::command::paper::UNTRAINED);
+    call(&s, "POST", "/api/control", Some(json!({ "action": "step" }))).await;
+    let propose = |instance: &'static str| {
+        let s = s.clone();
+        async move { call(&s, "POST", "/api/correct", Some(json!({ "instance": instance, "goal": "scout" }))).await.1 }
+    };
+    let (first, second) = (propose("building_247").await, propose("building_248").await);
+    let pick = |p: &Value| p["differences"].as_array().unwrap().iter().position(|d| d["text"] == "this scouted == no");
+    let body = json!({ "proposal": first["proposal"], "picks": [pick(&first).unwrap()] });
+    assert_eq!(call(&s, "POST", "/api/apply", Some(body)).await.0, StatusCode::OK);
+    // The second was made against the rules before: it would place its rule by old numbers.
+    let body = json!({ "proposal": second["proposal"], "picks": [pick(&second).unwrap()] });
+    assert_eq!(call(&s, "POST", "/api/apply", Some(body)).await.0, StatusCode::NOT_FOUND);
+}
+
 /// A rule tree as indented lines: exceptions one level in.
 fn outline(rules: &Value, depth: usize, out: &mut String) {
     for r in rules.as_array().unwrap() {
@@ -374,14 +430,10 @@ async fn rules_are_saved_to_their_file_and_loaded_from_the_interface() {
     assert_eq!(std::fs::read_to_string(&path).unwrap(), builtin);
     assert_eq!(Store::open(&path).unwrap().1.save_text(), builtin);
 
-    // The file's folder gone: a load or a correction that cannot be kept is refused (5xx) and
+    // The file's folder gone: a correction or a load that cannot be kept is refused (5xx) and
     // the rules the run decides with stay as they were.
     std::fs::remove_dir_all(dir.path()).unwrap();
     let before = call(&s, "GET", "/api/rules", None).await.1;
-    let (code, answer) =
-        call(&s, "POST", "/api/load", Some(json!({ "text": rescue::command::paper::UNTRAINED }))).await;
-    assert_eq!(code, StatusCode::INTERNAL_SERVER_ERROR, "{answer}");
-    assert!(answer["error"].as_str().unwrap().starts_with("the rules cannot be saved: "), "{answer}");
     let (_, proposal) =
         call(&s, "POST", "/api/correct", Some(json!({ "instance": "building_247", "goal": "douse" }))).await;
     assert!(!proposal["differences"].as_array().unwrap().is_empty(), "{proposal}");
@@ -390,4 +442,11 @@ async fn rules_are_saved_to_their_file_and_loaded_from_the_interface() {
     assert_eq!(code, StatusCode::INTERNAL_SERVER_ERROR, "{answer}");
     assert!(answer["error"].as_str().unwrap().contains("journal"), "{answer}");
     assert_eq!(call(&s, "GET", "/api/rules", None).await.1, before);
+    let (code, answer) =
+        call(&s, "POST", "/api/load", Some(json!({ "text": rescue::command::paper::UNTRAINED }))).await;
+    assert_eq!(code, StatusCode::INTERNAL_SERVER_ERROR, "{answer}");
+    let message = answer["error"].as_str().unwrap();
+    assert!(message.ends_with("nor the old ones written back: they are no longer kept in the file"), "{message}");
+    assert_eq!(call(&s, "GET", "/api/rules", None).await.1, before);
+    assert_eq!(call(&s, "GET", "/api/status", None).await.1["rules_file"], Value::Null);
 }

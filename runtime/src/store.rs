@@ -59,6 +59,8 @@ impl Base {
 pub struct Store {
     path: PathBuf,
     journal: PathBuf,
+    /// The text the knowledge was read from or last saved as: what a fresh journal extends.
+    base: Base,
     /// The journal, open for appending, once this store has written to it.
     open: Option<File>,
     /// The length of the journal's whole lines when it extends the saved text; `None` when it
@@ -120,13 +122,15 @@ impl Store {
             Err(e) if e.kind() == io::ErrorKind::NotFound => {}
             Err(e) => return Err(StoreError::Io(journal, e)),
         }
-        Ok((Store { path: path.to_path_buf(), journal, open: None, valid, pending }, knowledge))
+        let base = Base::of(&text);
+        Ok((Store { path: path.to_path_buf(), journal, base, open: None, valid, pending }, knowledge))
     }
 
     /// Saves `knowledge` as a new file at `path` (replacing one there) with an empty journal.
     pub fn create(path: &Path, knowledge: &Knowledge) -> Result<Store, StoreError> {
-        let mut store =
-            Store { path: path.to_path_buf(), journal: Store::journal_path(path), open: None, valid: None, pending: 0 };
+        let journal = Store::journal_path(path);
+        let base = Base::of("");
+        let mut store = Store { path: path.to_path_buf(), journal, base, open: None, valid: None, pending: 0 };
         store.save(knowledge)?;
         Ok(store)
     }
@@ -141,12 +145,28 @@ impl Store {
     }
 
     /// Appends an accepted edit to the journal and syncs it; when this returns, the edit
-    /// survives a crash.
+    /// survives a crash. When it fails, the journal is cut back to its last whole line (or,
+    /// failing that, will be at the next append), so a half-written edit is never replayed.
     pub fn record(&mut self, edit: &Edit) -> Result<(), StoreError> {
+        let line = seal(&serde_json::to_string(edit).expect("an edit always serialises"));
+        let appended = self.append(&line);
+        if appended.is_err() {
+            if let (Some(file), Some(valid)) = (&self.open, self.valid) {
+                let _ = file.set_len(valid);
+            }
+            // Opened afresh, and cut back to `valid`, before the next append.
+            self.open = None;
+        }
+        appended?;
+        self.valid = self.valid.map(|v| v + line.len() as u64);
+        self.pending += 1;
+        Ok(())
+    }
+
+    fn append(&mut self, line: &str) -> Result<(), StoreError> {
         if self.open.is_none() {
             if self.valid.is_none() {
-                let text = fs::read_to_string(&self.path).map_err(io_error(&self.path))?;
-                self.write_fresh_journal(&text)?;
+                self.write_fresh_journal()?;
             }
             let journal = &self.journal;
             let file = OpenOptions::new().append(true).open(journal).map_err(io_error(journal))?;
@@ -155,26 +175,25 @@ impl Store {
             self.open = Some(file);
         }
         let file = self.open.as_mut().expect("opened above");
-        let line = seal(&serde_json::to_string(edit).expect("an edit always serialises"));
         file.write_all(line.as_bytes()).map_err(io_error(&self.journal))?;
-        file.sync_data().map_err(io_error(&self.journal))?;
-        self.valid = self.valid.map(|v| v + line.len() as u64);
-        self.pending += 1;
-        Ok(())
+        file.sync_data().map_err(io_error(&self.journal))
     }
 
     /// Writes the knowledge atomically and starts a fresh journal.
     pub fn save(&mut self, knowledge: &Knowledge) -> Result<(), StoreError> {
         let text = knowledge.save_text();
         write_atomically(&self.path, text.as_bytes())?;
+        // The file holds the new text now: whatever the old journal holds is in it, and the
+        // next edit starts a journal of the new text even if starting it here fails.
+        self.base = Base::of(&text);
         self.open = None;
-        self.write_fresh_journal(&text)?;
+        self.valid = None;
         self.pending = 0;
-        Ok(())
+        self.write_fresh_journal()
     }
 
-    fn write_fresh_journal(&mut self, text: &str) -> Result<(), StoreError> {
-        let header = seal(&serde_json::to_string(&Base::of(text)).expect("serialises"));
+    fn write_fresh_journal(&mut self) -> Result<(), StoreError> {
+        let header = seal(&serde_json::to_string(&self.base).expect("serialises"));
         write_atomically(&self.journal, header.as_bytes())?;
         self.valid = Some(header.len() as u64);
         Ok(())

@@ -288,3 +288,28 @@ fn a_live_knowledge_base_journals_each_correction_before_keeping_it() {
     assert_eq!(&loaded, kb.knowledge());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A save whose text was written but whose fresh journal was not: the next accepted edit is
+/// journaled against the new text, and comes back on load.
+#[test]
+fn an_edit_after_a_save_that_could_not_start_its_journal_is_kept() {
+    let dir = temp_dir("half-save");
+    let path = dir.join("kb.fs");
+    std::fs::write(&path, base()).unwrap();
+    let (mut store, knowledge) = Store::open(&path).unwrap();
+    let (knowledge, edit) = update(knowledge, 1);
+    store.record(&edit).unwrap();
+    // The journal's name taken by a folder: the new journal cannot be put in its place.
+    let journal = Store::journal_path(&path);
+    std::fs::remove_file(&journal).unwrap();
+    std::fs::create_dir_all(journal.join("in-the-way")).unwrap();
+    assert!(store.save(&knowledge).is_err());
+    assert!(std::fs::read_to_string(&path).unwrap().contains("c1"), "the text was written");
+    std::fs::remove_dir_all(&journal).unwrap();
+    let (knowledge, edit) = update(knowledge, 2);
+    store.record(&edit).unwrap();
+    let (_, loaded) = Store::open(&path).unwrap();
+    assert!(holds(&loaded, 1) && holds(&loaded, 2));
+    assert_eq!(loaded.save_text(), knowledge.save_text());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

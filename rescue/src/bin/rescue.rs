@@ -39,8 +39,8 @@ enum Command {
     /// imported and extended on the Kobe preset, then run unchanged on the Montreal preset;
     /// a table beside the paper's Table 2.
     Paper(PaperArgs),
-    /// Serve the trainer's interface on 127.0.0.1 (its API so far: docs/centre.md), with the
-    /// run under its control.
+    /// Serve the trainer's interface on 127.0.0.1, with the run under its control
+    /// (docs/trainer.md).
     Train(TrainArgs),
 }
 

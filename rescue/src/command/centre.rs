@@ -208,6 +208,10 @@ pub enum CentreError {
     Rules(#[from] LiveError),
     #[error("the rules cannot be saved: {0}")]
     Store(#[from] framescript_runtime::store::StoreError),
+    /// Neither the new rules nor the old could be written back: the file may hold either, so
+    /// corrections are no longer journaled to it.
+    #[error("the rules cannot be saved ({0}), nor the old ones written back: they are no longer kept in the file")]
+    StoreLost(framescript_runtime::store::StoreError),
 }
 
 /// The command centre.
@@ -326,8 +330,17 @@ impl Centre {
     ) -> Result<(), CentreError> {
         let mut mirror = Mirror::new(knowledge, city)?;
         mirror.update(city, known)?;
-        if let Some(store) = self.mirror.kb_mut().kept_in_mut() {
-            store.save(mirror.kb().knowledge())?;
+        if let Some(mut store) = self.mirror.kb_mut().take_store() {
+            if let Err(e) = store.save(mirror.kb().knowledge()) {
+                // The file may hold the new rules by now: the old ones go back, or the store
+                // goes, so that no correction is journaled against text it was not made on.
+                if store.save(self.mirror.kb().knowledge()).is_err() {
+                    return Err(CentreError::StoreLost(e));
+                }
+                self.mirror.kb_mut().keep_in(store);
+                return Err(e.into());
+            }
+            mirror.kb_mut().keep_in(store);
         }
         self.install(mirror);
         Ok(())

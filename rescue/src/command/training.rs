@@ -42,11 +42,25 @@ impl Training {
         self.system.sim.world().time
     }
 
-    /// Runs one step.
+    /// Runs one step. A step that fails (the rules cannot hold what the centre heard) leaves
+    /// the run at its start: the world has not moved, the reports are put back, and the
+    /// centre is as it was, so the trainer can load other rules and step again.
     pub fn step(&mut self) -> Result<StepLine, CentreError> {
         let u = &self.system.uplink;
-        self.before.push((u.centre.clone(), u.radio.clone(), u.stats));
-        self.system.step()
+        let kept = (u.centre.clone(), u.radio.clone(), u.stats);
+        match self.system.step() {
+            Ok(line) => {
+                self.before.push(kept);
+                Ok(line)
+            }
+            Err(e) => {
+                let time = self.time();
+                let s = &mut self.system;
+                (s.uplink.centre, s.uplink.radio, s.uplink.stats) = kept;
+                s.centre.rewind(s.sim.city(), &s.uplink.centre, time)?;
+                Err(e)
+            }
+        }
     }
 
     /// Goes back to the start of step `time`: the world as it was, what the centre knew when
