@@ -78,14 +78,16 @@ impl Training {
         if time == now {
             return Ok(());
         }
-        self.system.sim.rewind(time)?;
         let (known, radio, stats) = self.before[(time - start) as usize].clone();
-        self.before.truncate((time - start) as usize);
         let s = &mut self.system;
+        // The centre first: it changes nothing unless its rules hold what it knew then. The
+        // world's history is replayed only to a step it recorded, and is checked as it goes.
+        s.centre.rewind(s.sim.city(), &known, time)?;
+        s.sim.rewind(time)?;
+        self.before.truncate((time - start) as usize);
         s.uplink.centre = known;
         s.uplink.radio = radio;
         s.uplink.stats = stats;
-        s.centre.rewind(s.sim.city(), &s.uplink.centre, time)?;
         Ok(())
     }
 }
