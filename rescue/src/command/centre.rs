@@ -623,8 +623,13 @@ impl Centre {
         };
         let mut taken: HashSet<GoalId> = HashSet::new();
         let mut busy: HashSet<u32> = HashSet::new();
-        // Rounds: an agent whose candidates all went to nearer agents looks again.
-        for _ in 0..3 {
+        let mut searches = Searches::default();
+        // Rounds: an agent whose candidates all went to nearer agents looks again. The first
+        // round looks for as many candidates as it weighs; a later one for enough to serve the
+        // rounds after it too, which then search again only when those went as well.
+        const ROUNDS: usize = 3;
+        for round in 0..ROUNDS {
+            let looked_for = if round == 0 { CANDIDATES } else { CANDIDATES * (ROUNDS - round) };
             // The areas holding goals each kind of agent could take, by rank.
             let mut areas: Vec<Vec<Vec<usize>>> = vec![vec![Vec::new(); RANKS]; AGENT_KINDS.len()];
             for (i, (_, gs)) in by_area.iter().enumerate() {
@@ -649,10 +654,13 @@ impl Centre {
                     }
                     let goal_places: Vec<AreaIdx> = goal_areas.iter().map(|&i| by_area[i].0).collect();
                     let agent_places: Vec<AreaIdx> = free.iter().map(|a| a.area).collect();
+                    let roads = Roads { city, blocked: &self.blocked, reach: &reach };
                     let found: Vec<(usize, usize, u64)> = if goal_areas.len() <= free.len() {
-                        nearest_pairs(city, &self.blocked, &reach, &goal_places, &agent_places)
+                        let key = (class, rank, true);
+                        nearest_pairs(&roads, &goal_places, &agent_places, &mut searches, key, looked_for)
                     } else {
-                        let found = nearest_pairs(city, &self.blocked, &reach, &agent_places, &goal_places);
+                        let key = (class, rank, false);
+                        let found = nearest_pairs(&roads, &agent_places, &goal_places, &mut searches, key, looked_for);
                         found.into_iter().map(|(a, g, length)| (g, a, length)).collect()
                     };
                     for (g, a, length) in found {
@@ -875,15 +883,45 @@ struct Candidate {
     current: usize,
 }
 
+/// The searches of one assignment, kept from one round to the next: (agent kind, rank, whether
+/// they start from goals, start) to the targets met, nearest first, and whether they are all
+/// it reaches. A later round's targets are some of an earlier round's (goals get taken, agents
+/// busy), and the order in which a search meets areas does not depend on which are targets,
+/// so the nearest of the fewer targets are the first of those met that are still targets.
+#[derive(Default)]
+struct Searches {
+    met: HashMap<(usize, usize, bool, AreaIdx), Met>,
+}
+
+/// What one search met: targets nearest first, with their path lengths, and whether they are
+/// all it reaches.
+struct Met {
+    targets: Vec<(AreaIdx, u64)>,
+    all: bool,
+}
+
+/// The known-passable roads, as the searches of an assignment walk them.
+#[derive(Clone, Copy)]
+struct Roads<'a> {
+    city: &'a City,
+    blocked: &'a [bool],
+    reach: &'a route::Reach,
+}
+
 /// For each of `from`, its [`CANDIDATES`] nearest of `to` along the known-passable roads, as
 /// (index in `from`, index in `to`, path length). Several of `to` may stand in one area.
+/// `key` (agent kind, rank, whether `from` are goals) names the searches in `searches`; a new
+/// search looks for `looked_for` targets (at least [`CANDIDATES`]), so that later rounds can
+/// read theirs off it.
 fn nearest_pairs(
-    city: &City,
-    blocked: &[bool],
-    reach: &route::Reach,
+    roads: &Roads,
     from: &[AreaIdx],
     to: &[AreaIdx],
+    searches: &mut Searches,
+    key: (usize, usize, bool),
+    looked_for: usize,
 ) -> Vec<(usize, usize, u64)> {
+    let Roads { city, blocked, reach } = *roads;
     // `to` by area, as lists threaded through `next` (no allocation per area): the search's
     // target test is then one array read.
     const END: u32 = u32::MAX;
@@ -899,17 +937,33 @@ fn nearest_pairs(
         next[j] = head[a.index()];
         head[a.index()] = j as u32;
     }
+    let is_target = |a: AreaIdx| head[a.index()] != END;
     let mut out = Vec::new();
     for (i, &start) in from.iter().enumerate() {
         // How many areas of `to` it reaches: the search stops at the last one it wants.
         let mut within: usize = reach.components(start).iter().map(|&c| by_component[c as usize]).sum();
-        if head[start.index()] != END && reach.components(start).is_empty() {
+        if is_target(start) && reach.components(start).is_empty() {
             within += 1;
         }
         if within == 0 {
             continue;
         }
-        let found = route::nearest_k(city, blocked, start, CANDIDATES.min(within), |a| head[a.index()] != END);
+        let wanted = CANDIDATES.min(within);
+        let id = (key.0, key.1, key.2, start);
+        let earlier: Option<Vec<(AreaIdx, u64)>> = searches.met.get(&id).and_then(|met| {
+            let still: Vec<(AreaIdx, u64)> =
+                met.targets.iter().copied().filter(|&(a, _)| is_target(a)).take(wanted).collect();
+            (still.len() == wanted || met.all).then_some(still)
+        });
+        let found = earlier.unwrap_or_else(|| {
+            let looked_for = looked_for.max(CANDIDATES).min(within);
+            let targets = route::nearest_k(city, blocked, start, looked_for, is_target);
+            let first = targets.iter().copied().take(wanted).collect();
+            // Fewer than looked for: it met every target it reaches.
+            let all = targets.len() < looked_for;
+            searches.met.insert(id, Met { targets, all });
+            first
+        });
         for (area, length) in found {
             let mut j = head[area.index()];
             while j != END {
@@ -924,4 +978,44 @@ fn nearest_pairs(
 /// An agent's kind as last reported (fire brigade when unknown: names only).
 fn known_kind(known: &CentreWorld, agent: u32) -> HumanKind {
     known.agent(agent).map_or(HumanKind::FireBrigade, |k| k.value.kind)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+
+    /// A later round reads its candidates off the searches of earlier ones: they must be those
+    /// a fresh search would find, for any targets taken in between.
+    #[test]
+    fn searches_kept_between_rounds_find_what_fresh_ones_would() {
+        let spec = crate::generate::Spec::preset("kobe").unwrap();
+        let generated = crate::generate::City::generate(&spec).unwrap();
+        let city = City::new(generated.map, generated.scenario, spec.settings(), crate::sim::Params::default());
+        let n = city.map.areas().len();
+        let mut rng = SplitMix64::new(7);
+        let mut pick =
+            |count: usize| -> Vec<AreaIdx> { (0..count).map(|_| AreaIdx(rng.below(n as u64) as u32)).collect() };
+        let blocked_areas = pick(n / 6);
+        let mut blocked = vec![false; n];
+        for a in blocked_areas {
+            blocked[a.index()] = true;
+        }
+        let reach = route::Reach::new(&city, &blocked);
+        let roads = Roads { city: &city, blocked: &blocked, reach: &reach };
+        let (from, mut to) = (pick(30), pick(120));
+        let mut kept = Searches::default();
+        let key = (0, 0, false);
+        let first = nearest_pairs(&roads, &from, &to, &mut kept, key, CANDIDATES);
+        assert!(first.len() > 30, "the searches find candidates");
+        for round in 1..4 {
+            // Take the targets some of the pairs found, as nearer agents would.
+            let found = nearest_pairs(&roads, &from, &to, &mut Searches::default(), key, CANDIDATES);
+            let taken: HashSet<usize> = found.iter().step_by(2).map(|&(_, j, _)| j).collect();
+            to = to.iter().enumerate().filter(|(j, _)| !taken.contains(j)).map(|(_, &a)| a).collect();
+            let fresh = nearest_pairs(&roads, &from, &to, &mut Searches::default(), key, CANDIDATES);
+            let read = nearest_pairs(&roads, &from, &to, &mut kept, key, CANDIDATES * (4 - round));
+            assert_eq!(read, fresh, "round {round}");
+        }
+    }
 }
