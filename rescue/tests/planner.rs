@@ -398,3 +398,34 @@ fn plans_from_reported_knowledge_are_plans_of_their_problems() {
         "{unplanned:?}"
     );
 }
+
+/// The centre's reach lets a plan to a place out of reach fail without searching the city; it
+/// must fail the same way, and every other plan be the same, as without it.
+#[test]
+fn plans_knowing_who_reaches_what_are_the_plans_without() {
+    for sim in [started(test_city()), reported(12).0] {
+        let city = sim.city();
+        let centre = omniscient(city, sim.world());
+        let mut blocked = vec![false; city.map.areas().len()];
+        for a in centre.blocked_roads(city) {
+            blocked[a.index()] = true;
+        }
+        let reach = rescue::sim::route::Reach::new(city, &blocked);
+        let roads = planner::KnownRoads { blocked: &blocked, reach: &reach };
+        let (mut same, mut no_path) = (0, 0);
+        for (agent, k) in centre.agents() {
+            for a in city.map.area_indices() {
+                let goal = match k.value.kind {
+                    HumanKind::PoliceForce if city.map.area(a).road().is_some() => Goal::Clear { road: a },
+                    _ => Goal::Scout { area: a },
+                };
+                let without = planner::plan(city, &centre, agent, &goal);
+                let knowing = planner::plan_knowing(city, &centre, roads, agent, &goal);
+                assert_eq!(knowing, without, "agent {agent}, {goal:?}");
+                same += 1;
+                no_path += usize::from(matches!(without, Err(PlanError::NoPath { .. })));
+            }
+        }
+        assert!(same > 100 && no_path > 0, "{same} plans, {no_path} out of reach");
+    }
+}

@@ -754,7 +754,9 @@ impl Centre {
                 p => p.clone(),
             };
             // The built-in planner needs no PDDL problem; an external one is given it.
-            let built_in = || planner::plan_knowing(city, known, &self.blocked, agent, &target);
+            let reach = self.reach.get_or_insert_with(|| route::Reach::new(city, &self.blocked));
+            let roads = planner::KnownRoads { blocked: &self.blocked, reach };
+            let built_in = || planner::plan_knowing(city, known, roads, agent, &target);
             let mut expansion = match &planner {
                 Planner::BuiltIn => built_in(),
                 external => planner::expand(city, known, agent, &target, external).map(|e| e.plan),

@@ -363,6 +363,8 @@ fn in_view(city: &City, at: AreaIdx, area: AreaIdx) -> bool {
 /// A plan being written: the steps, where the agent is after them, and the areas they touch.
 struct Builder<'s, 'c> {
     s: &'s Situation<'c>,
+    /// Who reaches what, when the centre keeps it.
+    reach: Option<&'c route::Reach>,
     me: String,
     at: AreaIdx,
     steps: Vec<PlanStep>,
@@ -395,6 +397,21 @@ impl Builder<'_, '_> {
         Ok(())
     }
 
+    /// The way to `target` or beside it (one of its neighbours). When the centre's reach shows
+    /// that none of them can be reached, it says so without searching the city: a search
+    /// reaches what shares a component with its start, and the start's neighbours.
+    fn go_beside(&mut self, what: &str, target: AreaIdx) -> Result<AreaIdx, PlanError> {
+        let map = &self.s.city.map;
+        if let Some(reach) = self.reach {
+            let from = self.at;
+            let may = |t: AreaIdx| reach.reaches(from, t) || map.neighbours(from).contains(&t);
+            if !may(target) && !map.neighbours(target).iter().any(|&t| may(t)) {
+                return Err(self.no_path(what.into()));
+            }
+        }
+        self.go_nearest(what, |a| a == target || map.neighbours(target).contains(&a))
+    }
+
     /// Dijkstra to the nearest of several areas.
     fn go_nearest(&mut self, what: &str, is_target: impl Fn(AreaIdx) -> bool) -> Result<AreaIdx, PlanError> {
         let (to, path) = route::nearest(self.s.city, &self.s.blocked, self.at, is_target)
@@ -422,31 +439,40 @@ pub fn plan(city: &City, centre: &CentreWorld, agent: u32, goal: &Goal) -> Resul
     built_in(city, centre, None, agent, goal).map(|(_, steps, _)| steps)
 }
 
-/// [`plan`], with the roads known blocked given as area flags (`CentreWorld::blocked_roads`
-/// as the command centre keeps them), so that a city of 100,000 buildings is not gone
-/// through again for every plan.
+/// What the command centre keeps of the roads, so that a plan need not work it out again: the
+/// areas known blocked (`CentreWorld::blocked_roads` as flags) and who reaches what along the
+/// rest.
+#[derive(Clone, Copy)]
+pub struct KnownRoads<'a> {
+    pub blocked: &'a [bool],
+    pub reach: &'a route::Reach,
+}
+
+/// [`plan`], with the roads as the centre keeps them, so that a city of 100,000 buildings is
+/// not gone through again for every plan, nor searched whole for a place out of reach.
 pub fn plan_knowing(
     city: &City,
     centre: &CentreWorld,
-    blocked: &[bool],
+    roads: KnownRoads,
     agent: u32,
     goal: &Goal,
 ) -> Result<Vec<PlanStep>, PlanError> {
-    built_in(city, centre, Some(blocked), agent, goal).map(|(_, steps, _)| steps)
+    built_in(city, centre, Some(roads), agent, goal).map(|(_, steps, _)| steps)
 }
 
 /// The situation, the built-in plan, and the areas the plan goes through or acts on.
 pub(crate) fn built_in<'c>(
     city: &'c City,
     centre: &CentreWorld,
-    known_blocked: Option<&'c [bool]>,
+    roads: Option<KnownRoads<'c>>,
     agent: u32,
     goal: &Goal,
 ) -> Result<(Situation<'c>, Vec<PlanStep>, Vec<AreaIdx>), PlanError> {
-    let s = Situation::new(city, centre, known_blocked, agent, goal)?;
-    let mut b = Builder { s: &s, me: pddl::agent_name(s.kind, agent), at: s.at, steps: Vec::new(), areas: vec![s.at] };
+    let s = Situation::new(city, centre, roads.map(|r| r.blocked), agent, goal)?;
+    let me = pddl::agent_name(s.kind, agent);
+    let reach = roads.map(|r| r.reach);
+    let mut b = Builder { s: &s, reach, me, at: s.at, steps: Vec::new(), areas: vec![s.at] };
     let map = &city.map;
-    let near = |target: AreaIdx| move |a: AreaIdx| a == target || map.neighbours(target).contains(&a);
     match s.target {
         Target::Civilian { id, area, buried, aboard } => {
             let deliver = matches!(s.goal, Goal::Rescue { deliver: true, .. });
@@ -472,7 +498,7 @@ pub(crate) fn built_in<'c>(
             }
         }
         Target::Road { road, debris: true } => {
-            b.go_nearest(&format!("road {} or beside it", map.area(road).id), near(road))?;
+            b.go_beside(&format!("road {} or beside it", map.area(road).id), road)?;
             b.act("clear", vec![b.here(), b.name(road)], Some(road));
         }
         Target::Building { building, burning: true } => {
@@ -486,7 +512,7 @@ pub(crate) fn built_in<'c>(
             b.act("extinguish", vec![b.here(), b.name(building)], Some(building));
         }
         Target::Area(area) => {
-            b.go_nearest(&format!("area {} or beside it", map.area(area).id), near(area))?;
+            b.go_beside(&format!("area {} or beside it", map.area(area).id), area)?;
             b.act("look", vec![b.here(), b.name(area)], Some(area));
         }
         // Known to hold already: nothing to do.
