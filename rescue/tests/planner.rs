@@ -411,7 +411,7 @@ fn plans_knowing_who_reaches_what_are_the_plans_without() {
             blocked[a.index()] = true;
         }
         let reach = rescue::sim::route::Reach::new(city, &blocked);
-        let roads = planner::KnownRoads { blocked: &blocked, reach: &reach };
+        let roads = rescue::sim::route::KnownRoads { blocked: &blocked, reach: &reach };
         let (mut same, mut no_path) = (0, 0);
         for (agent, k) in centre.agents() {
             for a in city.map.area_indices() {

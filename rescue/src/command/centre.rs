@@ -328,8 +328,7 @@ impl Centre {
         city: &City,
         known: &CentreWorld,
     ) -> Result<(), CentreError> {
-        let mut mirror = Mirror::new(knowledge, city)?;
-        mirror.update(city, known)?;
+        let mut mirror = Mirror::of(knowledge, city, known)?;
         if let Some(mut store) = self.mirror.kb_mut().take_store() {
             if let Err(e) = store.save(mirror.kb().knowledge()) {
                 // The file may hold the new rules by now: the old ones go back, or the store
@@ -361,9 +360,7 @@ impl Centre {
     /// mirror rebuilt from `known` with the rules as they are now, so that a correction uses
     /// the world as the centre saw it then.
     pub fn rewind(&mut self, city: &City, known: &CentreWorld, time: u32) -> Result<(), CentreError> {
-        let mut mirror = Mirror::new(self.mirror.kb().knowledge().clone(), city)?;
-        mirror.update(city, known)?;
-        self.install(mirror);
+        self.install(Mirror::of(self.mirror.kb().knowledge().clone(), city, known)?);
         match time.checked_sub(1) {
             Some(before) => self.goals.truncate(before),
             None => self.goals = Goals::new(),
@@ -383,7 +380,6 @@ impl Centre {
         self.settled.clear();
         self.blocked = vec![false; city.map.areas().len()];
         self.reach = None;
-        self.rules_changed();
         Ok(())
     }
 
@@ -585,15 +581,18 @@ impl Centre {
         if waiting.is_empty() {
             return;
         }
+        // The waiting goals by area, in the order their areas first come: `index[area]`
+        // indexes `by_area`.
         let mut by_area: Vec<(AreaIdx, Vec<GoalId>)> = Vec::new();
-        let mut index = HashMap::new();
+        let mut index = vec![u32::MAX; city.map.areas().len()];
         for &id in &waiting {
             if let Some(area) = self.about[id.0 as usize].area(known) {
-                let i = *index.entry(area).or_insert_with(|| {
+                let slot = &mut index[area.index()];
+                if *slot == u32::MAX {
+                    *slot = by_area.len() as u32;
                     by_area.push((area, Vec::new()));
-                    by_area.len() - 1
-                });
-                by_area[i].1.push(id);
+                }
+                by_area[*slot as usize].1.push(id);
             }
         }
         // The agents that may take a goal: able to act, not lost, free or on a goal of a rank
@@ -621,7 +620,8 @@ impl Centre {
             Some(r) => r,
             None => route::Reach::new(city, &self.blocked),
         };
-        let mut taken: HashSet<GoalId> = HashSet::new();
+        // By goal number: looked up for every waiting goal in every round.
+        let mut taken = vec![false; self.goals.all().len()];
         let mut busy: HashSet<u32> = HashSet::new();
         let mut searches = Searches::default();
         // Rounds: an agent whose candidates all went to nearer agents looks again. The first
@@ -633,7 +633,7 @@ impl Centre {
             // The areas holding goals each kind of agent could take, by rank.
             let mut areas: Vec<Vec<Vec<usize>>> = vec![vec![Vec::new(); RANKS]; AGENT_KINDS.len()];
             for (i, (_, gs)) in by_area.iter().enumerate() {
-                for &g in gs.iter().filter(|g| !taken.contains(g)) {
+                for &g in gs.iter().filter(|g| !taken[g.0 as usize]) {
                     for (class, &kind) in AGENT_KINDS.iter().enumerate() {
                         let list = &mut areas[class][self.rank(g).min(RANKS - 1)];
                         if self.about[g.0 as usize].can_be_done_by(kind) && list.last() != Some(&i) {
@@ -654,18 +654,19 @@ impl Centre {
                     }
                     let goal_places: Vec<AreaIdx> = goal_areas.iter().map(|&i| by_area[i].0).collect();
                     let agent_places: Vec<AreaIdx> = free.iter().map(|a| a.area).collect();
-                    let roads = Roads { city, blocked: &self.blocked, reach: &reach };
+                    let roads = route::KnownRoads { blocked: &self.blocked, reach: &reach };
                     let found: Vec<(usize, usize, u64)> = if goal_areas.len() <= free.len() {
                         let key = (class, rank, true);
-                        nearest_pairs(&roads, &goal_places, &agent_places, &mut searches, key, looked_for)
+                        nearest_pairs(city, roads, &goal_places, &agent_places, &mut searches, key, looked_for)
                     } else {
                         let key = (class, rank, false);
-                        let found = nearest_pairs(&roads, &agent_places, &goal_places, &mut searches, key, looked_for);
+                        let found =
+                            nearest_pairs(city, roads, &agent_places, &goal_places, &mut searches, key, looked_for);
                         found.into_iter().map(|(a, g, length)| (g, a, length)).collect()
                     };
                     for (g, a, length) in found {
                         let fits = |goal: &&GoalId| {
-                            !taken.contains(goal)
+                            !taken[goal.0 as usize]
                                 && self.rank(**goal) == rank
                                 && self.about[goal.0 as usize].can_be_done_by(kind)
                         };
@@ -681,11 +682,11 @@ impl Centre {
             pairs.sort_unstable();
             let mut starved: HashSet<u32> = pairs.iter().map(|p| p.3).collect();
             for (_, length, goal, agent) in pairs {
-                if taken.contains(&goal) || busy.contains(&agent) {
+                if taken[goal.0 as usize] || busy.contains(&agent) {
                     continue;
                 }
                 starved.remove(&agent);
-                taken.insert(goal);
+                taken[goal.0 as usize] = true;
                 busy.insert(agent);
                 let class = agents.iter().find(|a| a.id == agent).map_or(0, |a| a.class);
                 self.give(time, agent, AGENT_KINDS[class], goal, length, report);
@@ -755,7 +756,7 @@ impl Centre {
             };
             // The built-in planner needs no PDDL problem; an external one is given it.
             let reach = self.reach.get_or_insert_with(|| route::Reach::new(city, &self.blocked));
-            let roads = planner::KnownRoads { blocked: &self.blocked, reach };
+            let roads = route::KnownRoads { blocked: &self.blocked, reach };
             let built_in = || planner::plan_knowing(city, known, roads, agent, &target);
             let mut expansion = match &planner {
                 Planner::BuiltIn => built_in(),
@@ -902,28 +903,21 @@ struct Met {
     all: bool,
 }
 
-/// The known-passable roads, as the searches of an assignment walk them.
-#[derive(Clone, Copy)]
-struct Roads<'a> {
-    city: &'a City,
-    blocked: &'a [bool],
-    reach: &'a route::Reach,
-}
-
 /// For each of `from`, its [`CANDIDATES`] nearest of `to` along the known-passable roads, as
 /// (index in `from`, index in `to`, path length). Several of `to` may stand in one area.
 /// `key` (agent kind, rank, whether `from` are goals) names the searches in `searches`; a new
 /// search looks for `looked_for` targets (at least [`CANDIDATES`]), so that later rounds can
 /// read theirs off it.
 fn nearest_pairs(
-    roads: &Roads,
+    city: &City,
+    roads: route::KnownRoads,
     from: &[AreaIdx],
     to: &[AreaIdx],
     searches: &mut Searches,
     key: (usize, usize, bool),
     looked_for: usize,
 ) -> Vec<(usize, usize, u64)> {
-    let Roads { city, blocked, reach } = *roads;
+    let route::KnownRoads { blocked, reach } = roads;
     // `to` by area, as lists threaded through `next` (no allocation per area): the search's
     // target test is then one array read.
     const END: u32 = u32::MAX;
@@ -1004,19 +998,19 @@ mod tests {
             blocked[a.index()] = true;
         }
         let reach = route::Reach::new(&city, &blocked);
-        let roads = Roads { city: &city, blocked: &blocked, reach: &reach };
+        let roads = route::KnownRoads { blocked: &blocked, reach: &reach };
         let (from, mut to) = (pick(30), pick(120));
         let mut kept = Searches::default();
         let key = (0, 0, false);
-        let first = nearest_pairs(&roads, &from, &to, &mut kept, key, CANDIDATES);
+        let first = nearest_pairs(&city, roads, &from, &to, &mut kept, key, CANDIDATES);
         assert!(first.len() > 30, "the searches find candidates");
         for round in 1..4 {
             // Take the targets some of the pairs found, as nearer agents would.
-            let found = nearest_pairs(&roads, &from, &to, &mut Searches::default(), key, CANDIDATES);
+            let found = nearest_pairs(&city, roads, &from, &to, &mut Searches::default(), key, CANDIDATES);
             let taken: HashSet<usize> = found.iter().step_by(2).map(|&(_, j, _)| j).collect();
             to = to.iter().enumerate().filter(|(j, _)| !taken.contains(j)).map(|(_, &a)| a).collect();
-            let fresh = nearest_pairs(&roads, &from, &to, &mut Searches::default(), key, CANDIDATES);
-            let read = nearest_pairs(&roads, &from, &to, &mut kept, key, CANDIDATES * (4 - round));
+            let fresh = nearest_pairs(&city, roads, &from, &to, &mut Searches::default(), key, CANDIDATES);
+            let read = nearest_pairs(&city, roads, &from, &to, &mut kept, key, CANDIDATES * (4 - round));
             assert_eq!(read, fresh, "round {round}");
         }
     }

@@ -142,6 +142,13 @@ impl Mirror {
         Ok(Mirror { kb, revision: 0, names, written, humans: HashMap::new(), areas })
     }
 
+    /// A mirror deciding with these rules, holding what the centre knows now.
+    pub fn of(knowledge: Knowledge, city: &City, known: &CentreWorld) -> Result<Mirror, LiveError> {
+        let mut mirror = Mirror::new(knowledge, city)?;
+        mirror.update(city, known)?;
+        Ok(mirror)
+    }
+
     /// The built-in rules.
     pub fn builtin(city: &City) -> Mirror {
         Mirror::new(builtin_knowledge(), city).unwrap_or_else(|e| unreachable!("the built-in rules hold the city: {e}"))

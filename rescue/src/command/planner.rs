@@ -439,21 +439,12 @@ pub fn plan(city: &City, centre: &CentreWorld, agent: u32, goal: &Goal) -> Resul
     built_in(city, centre, None, agent, goal).map(|(_, steps, _)| steps)
 }
 
-/// What the command centre keeps of the roads, so that a plan need not work it out again: the
-/// areas known blocked (`CentreWorld::blocked_roads` as flags) and who reaches what along the
-/// rest.
-#[derive(Clone, Copy)]
-pub struct KnownRoads<'a> {
-    pub blocked: &'a [bool],
-    pub reach: &'a route::Reach,
-}
-
 /// [`plan`], with the roads as the centre keeps them, so that a city of 100,000 buildings is
 /// not gone through again for every plan, nor searched whole for a place out of reach.
 pub fn plan_knowing(
     city: &City,
     centre: &CentreWorld,
-    roads: KnownRoads,
+    roads: route::KnownRoads,
     agent: u32,
     goal: &Goal,
 ) -> Result<Vec<PlanStep>, PlanError> {
@@ -464,7 +455,7 @@ pub fn plan_knowing(
 pub(crate) fn built_in<'c>(
     city: &'c City,
     centre: &CentreWorld,
-    roads: Option<KnownRoads<'c>>,
+    roads: Option<route::KnownRoads<'c>>,
     agent: u32,
     goal: &Goal,
 ) -> Result<(Situation<'c>, Vec<PlanStep>, Vec<AreaIdx>), PlanError> {

@@ -227,6 +227,14 @@ pub fn length(city: &City, from: AreaIdx, path: &[AreaIdx]) -> u64 {
     total
 }
 
+/// The roads as the command centre knows them, kept between searches: the areas known blocked
+/// (`CentreWorld::blocked_roads` as flags) and who reaches what along the rest.
+#[derive(Debug, Clone, Copy)]
+pub struct KnownRoads<'a> {
+    pub blocked: &'a [bool],
+    pub reach: &'a Reach,
+}
+
 /// Which areas can reach which along passable paths, for the cost of one pass over the city:
 /// the components of the graph of areas not blocked. A blocked area is entered, never
 /// crossed, so it is reached from every component beside it, and an agent standing on one
