@@ -102,17 +102,23 @@ enum Command {
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
     },
-    /// Teach a knowledge base by correcting its decisions: interactively, or by replaying a
-    /// session file (`--script`). Kept rules are journaled beside the file at once.
+    /// Teach a knowledge base by correcting its decisions: interactively, by replaying a
+    /// session file (`--script`), or by carrying out again the corrections of a journal
+    /// (`--replay`). Kept rules are journaled beside the file at once.
     Train {
         /// The knowledge base (`.fs`); its journal (`.fs.journal`) is replayed first.
         file: PathBuf,
         /// Replay this session file instead of asking, and write the result to `-o`.
-        #[arg(long, requires = "output")]
+        #[arg(long, requires = "output", conflicts_with = "replay")]
         script: Option<PathBuf>,
         /// Where `--script` writes the trained knowledge base.
         #[arg(short = 'o', long = "output", requires = "script")]
         output: Option<PathBuf>,
+        /// Carry out the corrections of this journal (one moved aside as orphaned, when the
+        /// file was edited by hand) through knowledge acquisition, keep those that still
+        /// apply, say why the others do not, and save.
+        #[arg(long, value_name = "JOURNAL")]
+        replay: Option<PathBuf>,
     },
     /// Check and query the built-in rescue knowledge base (the examples of the language reference).
     Demo,
@@ -161,8 +167,9 @@ fn main() -> ExitCode {
         Command::Eval { file, frame, slot, cases, backend } => eval(&file, &frame, &slot, &cases, backend),
         Command::Demo => demo(),
         Command::EmitRust { file, output } => emit_rust(&file, output.as_deref()),
-        Command::Train { file, script, output } => match (script, output) {
-            (Some(script), Some(output)) => train::script(&file, &script, &output).map_err(UsageError),
+        Command::Train { file, script, output, replay } => match (script, output, replay) {
+            (Some(script), Some(output), _) => train::script(&file, &script, &output).map_err(UsageError),
+            (_, _, Some(journal)) => train::replay(&file, &journal).map_err(UsageError),
             _ => train::interactive(&file).map_err(UsageError),
         },
         Command::Build { file, output, header } => build(&file, output.as_deref(), header.as_deref()),

@@ -3,6 +3,7 @@
 
 use framescript::kb::Value;
 use framescript_runtime::acquire::Proposal;
+use framescript_runtime::reacquire::reacquire;
 use framescript_runtime::session::{self, Line, Subject};
 use framescript_runtime::store::{write_atomically, Store};
 use framescript_runtime::Knowledge;
@@ -10,10 +11,20 @@ use std::io::{BufRead, Write};
 use std::path::Path;
 use std::process::ExitCode;
 
+/// Opens the knowledge base at `path` with its journal, telling of a journal it found
+/// orphaned.
+fn open(path: &Path) -> Result<(Store, Knowledge), String> {
+    let (store, knowledge) = Store::open(path).map_err(|e| e.to_string())?;
+    if let Some(orphan) = store.orphaned() {
+        eprint!("{}", orphan.notice(path));
+    }
+    Ok((store, knowledge))
+}
+
 /// Replays `script` on the knowledge base at `path` and writes the result to `output`; on any
 /// error writes nothing and says where.
 pub fn script(path: &Path, script: &Path, output: &Path) -> Result<ExitCode, String> {
-    let (_, knowledge) = Store::open(path).map_err(|e| e.to_string())?;
+    let (_, knowledge) = open(path)?;
     let text = std::fs::read_to_string(script).map_err(|e| format!("cannot read `{}`: {e}", script.display()))?;
     let replay = session::replay(knowledge, &text);
     if let Some(e) = &replay.error {
@@ -27,6 +38,32 @@ pub fn script(path: &Path, script: &Path, output: &Path) -> Result<ExitCode, Str
     write_atomically(output, replay.knowledge.save_text().as_bytes()).map_err(|e| e.to_string())?;
     eprintln!("{} correction(s) replayed; wrote `{}`", replay.edits.len(), output.display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// Carries the corrections of `journal` out again on the knowledge base at `path`, through
+/// knowledge acquisition: each one kept is journaled at once, each one refused is reported with
+/// its reason, and the knowledge base is saved at the end. Exit 1 when any was refused.
+pub fn replay(path: &Path, journal: &Path) -> Result<ExitCode, String> {
+    let (mut store, mut knowledge) = open(path)?;
+    let edits = Store::journal_edits(journal).map_err(|e| e.to_string())?;
+    let mut refused = 0;
+    for (i, edit) in edits.iter().enumerate() {
+        match reacquire(&knowledge, edit) {
+            Ok((kept, made)) => {
+                store.record(&made).map_err(|e| format!("the correction could not be journaled: {e}"))?;
+                knowledge = kept;
+                println!("kept {}: {}", i + 1, made.describe());
+            }
+            Err(why) => {
+                refused += 1;
+                println!("refused {}: {}\n  {}", i + 1, edit.describe(), why.replace('\n', "\n  "));
+            }
+        }
+    }
+    store.save(&knowledge).map_err(|e| e.to_string())?;
+    let kept = edits.len() - refused;
+    eprintln!("{kept} of {} correction(s) kept, {refused} refused; saved `{}`", edits.len(), path.display());
+    Ok(if refused == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
 const HELP: &str = "\
@@ -43,7 +80,7 @@ commands:
 
 /// The interactive trainer over standard input and output.
 pub fn interactive(path: &Path) -> Result<ExitCode, String> {
-    let (mut store, mut knowledge) = Store::open(path).map_err(|e| e.to_string())?;
+    let (mut store, mut knowledge) = open(path)?;
     let stdin = std::io::stdin();
     let mut input = stdin.lock();
     let mut out = std::io::stdout();

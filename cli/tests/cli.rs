@@ -344,3 +344,83 @@ fn emit_rust_writes_the_code_of_frames() {
         String::from_utf8_lossy(&o.stderr)
     );
 }
+
+/// A correction journaled, the process killed before it saved, the file edited by hand: the
+/// next start moves the journal aside and says what it holds, and `--replay` carries the
+/// correction out again on the new text. Nothing is lost, and nothing is applied twice.
+#[test]
+fn train_keeps_corrections_across_a_hand_edit() {
+    use std::io::{BufRead, Write};
+    let dir = scratch("hand-edit");
+    let kb = dir.join("kb.fs");
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/golden/train/buildings.base.fs"), &kb).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fsc"))
+        .args(["train", kb.to_str().unwrap()])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    stdin
+        .write_all(
+            b"frame(b1, [building], [scouted: no]);\ncorrect b1 goal = scout pick scouted == no because building1\n",
+        )
+        .unwrap();
+    let mut lines = std::io::BufReader::new(child.stdout.take().unwrap()).lines();
+    assert!(lines.any(|l| l.unwrap().contains("kept")), "the correction is kept");
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let journal = std::fs::read_to_string(kb.with_file_name("kb.fs.journal")).unwrap();
+    assert_eq!(journal.lines().count(), 2, "{journal}");
+
+    // Edited by hand: a new value, and a comment.
+    let text = std::fs::read_to_string(&kb).unwrap().replace("[yes, no]", "[yes, no, partly]");
+    std::fs::write(&kb, format!("% edited by hand\n{text}")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_fsc"))
+        .args(["train", kb.to_str().unwrap()])
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    let orphan = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.to_string_lossy().contains("kb.fs.journal.orphaned-"))
+        .expect("the journal is moved aside");
+    assert_eq!(std::fs::read_to_string(&orphan).unwrap(), journal);
+    let err = err.replace(orphan.to_str().unwrap(), "ORPHAN").replace(kb.to_str().unwrap(), "kb.fs");
+    assert_eq!(
+        err,
+        "warning: kb.fs was changed by hand while its journal held 1 correction not yet saved; they were not \
+         applied, and the journal was moved to ORPHAN:\n  1. building goal: if this scouted == no then scout \
+         because building1\n  to apply them to the new text through knowledge acquisition: fsc train kb.fs \
+         --replay ORPHAN\n"
+    );
+    let saved = std::fs::read_to_string(&kb).unwrap();
+    assert!(saved.contains("partly") && !saved.contains("building1"), "{saved}");
+
+    // The command it gave.
+    let replay = |expect: i32| {
+        let o = fsc(&["train", kb.to_str().unwrap(), "--replay", orphan.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(expect), "{}", String::from_utf8_lossy(&o.stderr));
+        (stdout(&o), String::from_utf8_lossy(&o.stderr).replace(kb.to_str().unwrap(), "kb.fs"))
+    };
+    let (out, err) = replay(0);
+    assert_eq!(out, "kept 1: building goal: if this scouted == no then scout because building1\n");
+    assert_eq!(err, "1 of 1 correction(s) kept, 0 refused; saved `kb.fs`\n");
+    let saved = std::fs::read_to_string(&kb).unwrap();
+    assert!(
+        saved.contains("partly") && saved.contains("if this scouted == no then scout because building1"),
+        "{saved}"
+    );
+    // Again: the rules decide it already, and nothing is applied twice.
+    let (out, _) = replay(1);
+    assert!(
+        out.starts_with("refused 1: building goal: if this scouted == no then scout because building1\n  "),
+        "{out}"
+    );
+    assert!(out.contains("already"), "{out}");
+    assert_eq!(std::fs::read_to_string(&kb).unwrap(), saved);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -466,12 +466,7 @@ impl Proposal {
         let placement = if self.last_held { Placement::ExceptOf(self.last) } else { Placement::ElseOf(self.last) };
         let edit = Edit { frame: self.frame.clone(), slot: self.slot.clone(), placement, rule, case };
         let updated = knowledge.apply(&edit).map_err(AcquireError::Edit)?;
-        let rule_text = {
-            let mut t = String::new();
-            let chain = ast::Chain { rules: vec![edit.rule.clone()] };
-            format::format_chain(&mut t, &chain, 0);
-            t.trim_end().to_string()
-        };
+        let rule_text = edit.rule_text();
         // Stored cases are judged in the world the correction was made in.
         let judged = updated.in_world_of(knowledge);
         let changes = self.changes(knowledge, &judged, edit.case.as_ref().map(|c| c.id.text.as_str()));

@@ -57,6 +57,21 @@ impl fmt::Display for EditError {
 
 impl std::error::Error for EditError {}
 
+impl Edit {
+    /// The new rule as the formatter prints it.
+    pub fn rule_text(&self) -> String {
+        let mut text = String::new();
+        framescript::format::format_chain(&mut text, &Chain { rules: vec![self.rule.clone()] }, 0);
+        text.trim_end().to_string()
+    }
+
+    /// The correction in a line: the slot, the rule with its conclusion and cornerstone:
+    /// `building goal: if this fieryness == heating then douse because case_building_1`.
+    pub fn describe(&self) -> String {
+        format!("{} {}: {}", self.frame, self.slot, self.rule_text())
+    }
+}
+
 impl Knowledge {
     /// The knowledge with the edit made; `self` is unchanged.
     pub fn apply(&self, edit: &Edit) -> Result<Knowledge, EditError> {

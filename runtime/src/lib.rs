@@ -37,6 +37,7 @@ pub mod explain;
 pub mod goals;
 pub mod knowledge;
 pub mod live;
+pub mod reacquire;
 pub mod session;
 pub mod store;
 pub mod tree;

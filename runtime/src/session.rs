@@ -271,8 +271,9 @@ pub fn replay_line(
     Ok(())
 }
 
-/// Carries out one scripted correction.
-fn correct(knowledge: &Knowledge, c: &Correction) -> Result<(Knowledge, Edit), (&'static str, String)> {
+/// Carries out one scripted correction: the knowledge with it and its edit, or the error's
+/// code and message.
+pub(crate) fn correct(knowledge: &Knowledge, c: &Correction) -> Result<(Knowledge, Edit), (&'static str, String)> {
     let proposal = knowledge.propose_correction(c).map_err(|m| ("E0802", m))?;
     let written =
         c.picks.as_ref().ok_or(("E0802", "a scripted correction needs `pick COND [and COND ...]`".to_string()))?;

@@ -98,8 +98,10 @@ fn a_killed_saving_process_never_loses_an_accepted_update() {
                 acknowledged = acknowledged.max(n.trim().parse::<usize>().unwrap());
             }
         }
-        let (_, knowledge) =
+        let (store, knowledge) =
             Store::open(&path).unwrap_or_else(|e| panic!("round {round}: the store does not load: {e}"));
+        // A crash is never mistaken for a hand edit.
+        assert_eq!(store.orphaned(), None, "round {round}");
         for n in 1..=acknowledged {
             assert!(holds(&knowledge, n), "round {round}: update {n} was acknowledged but is lost");
         }
@@ -121,6 +123,8 @@ fn survives(name: &str, damage: impl FnOnce(&Path, &Knowledge, &mut Store)) {
     damage(&path, &k, &mut store);
     let (mut store, loaded) = Store::open(&path).unwrap();
     assert_eq!(loaded, k);
+    assert_eq!(store.orphaned(), None);
+    assert_eq!(orphans(&dir), Vec::<PathBuf>::new());
     let (k, e2) = update(loaded, 2);
     store.record(&e2).unwrap();
     let (_, loaded) = Store::open(&path).unwrap();
@@ -128,14 +132,108 @@ fn survives(name: &str, damage: impl FnOnce(&Path, &Knowledge, &mut Store)) {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The journals moved aside in `dir`.
+fn orphans(dir: &Path) -> Vec<PathBuf> {
+    let mut found: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.to_string_lossy().contains(".journal.orphaned-"))
+        .collect();
+    found.sort();
+    found
+}
+
 #[test]
-fn a_journal_left_from_before_a_save_is_not_replayed_twice() {
+fn a_journal_left_by_a_crash_between_the_renames_of_a_save_is_not_replayed_twice() {
     survives("stale", |path, k, store| {
-        let stale = std::fs::read(Store::journal_path(path)).unwrap();
-        store.save(k).unwrap();
-        // A crash between the rename of the text and the fresh journal leaves the old journal.
-        std::fs::write(Store::journal_path(path), &stale).unwrap();
+        // The fresh journal's temporary file cannot be made: the save stops after the rename
+        // of the text, leaving the old journal as a crash there would.
+        let mut name = Store::journal_path(path).file_name().unwrap().to_os_string();
+        name.push(format!(".tmp{}", std::process::id()));
+        let blocker = path.with_file_name(name);
+        std::fs::create_dir_all(blocker.join("in-the-way")).unwrap();
+        assert!(store.save(k).is_err());
+        std::fs::remove_dir_all(&blocker).unwrap();
+        assert_eq!(std::fs::read_to_string(path).unwrap(), k.save_text(), "the text was saved");
+        let journal = std::fs::read_to_string(Store::journal_path(path)).unwrap();
+        assert_eq!(journal.lines().count(), 3, "the old journal, its edit and the mark of the save: {journal}");
     });
+}
+
+/// A file edited by hand while its journal holds an edit: the journal is moved aside, never
+/// dropped, and its edit is carried out again through knowledge acquisition.
+#[test]
+fn a_journal_orphaned_by_a_hand_edit_is_moved_aside_and_its_edits_replayed() {
+    use framescript_runtime::reacquire::reacquire;
+    let dir = temp_dir("orphan");
+    let path = dir.join("kb.fs");
+    let k = Knowledge::parse("base", &base()).unwrap();
+    let mut store = Store::create(&path, &k).unwrap();
+    let (_, e1) = update(k, 1);
+    store.record(&e1).unwrap();
+    let journal = std::fs::read(Store::journal_path(&path)).unwrap();
+    drop(store);
+    let text = std::fs::read_to_string(&path).unwrap().replace("range [no, yes]", "range [no, yes, maybe]");
+    std::fs::write(&path, &text).unwrap();
+
+    let (mut store, loaded) = Store::open(&path).unwrap();
+    assert!(!holds(&loaded, 1), "the edit was made on another text: it is not replayed");
+    assert_eq!(loaded.save_text(), Knowledge::parse("edited", &text).unwrap().save_text());
+    let orphan = store.orphaned().expect("the journal is orphaned").clone();
+    assert_eq!(orphan.edits, vec![e1.clone()]);
+    assert_eq!(orphans(&dir), vec![orphan.path.clone()]);
+    assert_eq!(std::fs::read(&orphan.path).unwrap(), journal, "moved whole");
+    assert!(!Store::journal_path(&path).exists());
+    let notice = orphan.notice(&path);
+    assert!(notice.contains("1 correction not yet saved"), "{notice}");
+    assert!(notice.contains("thing goal: if this k == k1 then yes because c1"), "{notice}");
+    assert!(notice.contains(&format!("fsc train {} --replay {}", path.display(), orphan.path.display())), "{notice}");
+    assert_eq!(Store::journal_edits(&orphan.path).unwrap(), vec![e1.clone()]);
+
+    // Carried out again on the new text, and journaled there.
+    let (kept, made) = reacquire(&loaded, &e1).unwrap();
+    assert!(holds(&kept, 1) && kept.save_text().contains("maybe"));
+    store.record(&made).unwrap();
+    let (store, reloaded) = Store::open(&path).unwrap();
+    assert_eq!(reloaded, kept);
+    assert_eq!(store.orphaned(), None);
+    // Twice is refused: the rules already decide it.
+    let again = reacquire(&reloaded, &e1).unwrap_err();
+    assert!(again.contains("already"), "{again}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_edit_that_no_longer_applies_is_refused_with_the_reason() {
+    use framescript_runtime::reacquire::reacquire;
+    let k = Knowledge::parse("base", &base()).unwrap();
+    let (_, e1) = update(k, 1);
+    let text = base().replace("k0, k1, k2", "k0, k2");
+    let edited = Knowledge::parse("edited", &text).unwrap();
+    let why = reacquire(&edited, &e1).unwrap_err();
+    assert!(why.contains("its case `c1` no longer fits the frames"), "{why}");
+    // The same case, but the cornerstone now answers yes: nothing to correct.
+    let text = base().replace("if true then no because c0", "if true then yes because c0");
+    let why = reacquire(&Knowledge::parse("edited", &text).unwrap(), &e1).unwrap_err();
+    assert!(why.contains("already"), "{why}");
+}
+
+/// A hand edit after a save, with nothing journaled since, loses nothing: there is no orphan.
+#[test]
+fn a_hand_edit_after_a_save_moves_nothing_aside() {
+    let dir = temp_dir("edited-after-save");
+    let path = dir.join("kb.fs");
+    let k = Knowledge::parse("base", &base()).unwrap();
+    let mut store = Store::create(&path, &k).unwrap();
+    let (k, e1) = update(k, 1);
+    store.record(&e1).unwrap();
+    store.save(&k).unwrap();
+    std::fs::write(&path, format!("% edited\n{}", k.save_text())).unwrap();
+    let (store, loaded) = Store::open(&path).unwrap();
+    assert!(holds(&loaded, 1));
+    assert_eq!(store.orphaned(), None);
+    assert_eq!(orphans(&dir), Vec::<PathBuf>::new());
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
