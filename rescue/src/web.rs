@@ -6,7 +6,7 @@
 //!
 //! | request | answer |
 //! |---|---|
-//! | `GET /api/status` | the step, whether it runs, its speed, why it stopped (a step that failed), the rules file and the corrections journaled since the last save |
+//! | `GET /api/status` | the step, whether it runs, its speed, why it stopped (a step that failed), the rules file, the corrections journaled since the last save, and those of a journal found orphaned at start |
 //! | `POST /api/control` `{"action": "start" \| "pause" \| "step" \| "rewind", "to": T, "speed": S}` | the status after it |
 //! | `GET /api/map` | the map's geometry ([`MapView`]) |
 //! | `GET /api/known` | what the centre knows and its goals ([`KnownView`]) |
@@ -24,6 +24,25 @@
 //! | `GET /api/events` | a stream of events: `step` with each step's line, `stopped` with why a step failed |
 //!
 //! Every refusal, axum's own included, is `{"error": REASON}`.
+//!
+//! # Who may drive it
+//!
+//! The server binds to loopback, and trusts no other origin ([`Access`]): a page on another
+//! site must not step the run or overwrite the rules file, through the browser of the trainer
+//! or through DNS rebinding.
+//!
+//! - A request whose `Host` is not the address and port the server is bound to (or
+//!   `localhost` with that port) is refused with 403.
+//! - A request that changes anything (any method but `GET` and `HEAD`) whose `Origin` is not
+//!   the server's own, or, without `Origin`, whose `Sec-Fetch-Site` is neither `same-origin`
+//!   nor `none`, is refused with 403.
+//! - Each start makes a secret token, printed in the address to open (`/?token=TOKEN`). The
+//!   page's first load with it sets it as a cookie named after the port (cookies are scoped
+//!   by host, not port) and leads to `/`; scripts send `Authorization: Bearer TOKEN`. Every
+//!   request but the page's first needs it, with 403 otherwise. `--no-token` turns this off,
+//!   for scripted use on a trusted machine.
+//! - A request body above [`MAX_BODY`] bytes gets 413; at most [`MAX_EVENT_STREAMS`] event
+//!   streams are open at once (503 beyond).
 
 use crate::command::centre::{Centre, CentreError};
 use crate::command::run::StepLine;
@@ -44,6 +63,130 @@ use tokio::sync::broadcast;
 
 /// Steps a second when running, unless told otherwise.
 pub const DEFAULT_SPEED: f64 = 2.0;
+/// The largest request body taken, in bytes: a knowledge base loaded as text is the largest.
+pub const MAX_BODY: usize = 4 << 20;
+/// Event streams open at once, at most.
+pub const MAX_EVENT_STREAMS: usize = 64;
+
+/// Who may drive the server: requests naming the address it is bound to, from its own origin,
+/// with the token of this start (see the module docs).
+#[derive(Debug, Clone)]
+pub struct Access {
+    /// `Host` values of this server: its address and port, and `localhost` with the port.
+    hosts: Vec<String>,
+    /// The origins of its own pages.
+    origins: Vec<String>,
+    port: u16,
+    token: Option<String>,
+}
+
+impl Access {
+    /// Access to a server bound to `address`, with a fresh secret token.
+    pub fn new(address: std::net::SocketAddr) -> Result<Access, String> {
+        let mut bytes = [0u8; 24];
+        getrandom::fill(&mut bytes).map_err(|e| format!("cannot make a token: {e}"))?;
+        let token = bytes.iter().map(|b| format!("{b:02x}")).collect();
+        Ok(Access::with_token(address, Some(token)))
+    }
+
+    /// Access to a server bound to `address` with this token, or with none (`--no-token`).
+    pub fn with_token(address: std::net::SocketAddr, token: Option<String>) -> Access {
+        let port = address.port();
+        let hosts = vec![address.to_string(), format!("localhost:{port}")];
+        let origins = hosts.iter().map(|h| format!("http://{h}")).collect();
+        Access { hosts, origins, port, token }
+    }
+
+    /// The address to open in a browser: the page, with the token when there is one.
+    pub fn url(&self) -> String {
+        match &self.token {
+            Some(token) => format!("http://{}/?token={token}", self.hosts[0]),
+            None => format!("http://{}/", self.hosts[0]),
+        }
+    }
+
+    pub fn token(&self) -> Option<&str> {
+        self.token.as_deref()
+    }
+
+    /// The cookie holding the token: named after the port, as cookies are scoped by host.
+    pub fn cookie_name(&self) -> String {
+        format!("framescript_token_{}", self.port)
+    }
+
+    /// Why a request is refused, if it is.
+    fn refusal(&self, request: &axum::extract::Request) -> Option<Response> {
+        use axum::http::{header, Method};
+        let headers = request.headers();
+        let text = |name: header::HeaderName| headers.get(name).and_then(|v| v.to_str().ok());
+        let host = text(header::HOST).or_else(|| request.uri().authority().map(|a| a.as_str()));
+        if !host.is_some_and(|h| self.hosts.iter().any(|ours| ours.eq_ignore_ascii_case(h))) {
+            let reason = format!(
+                "the request is for host {}, not this server ({}): it is refused, as a page elsewhere could \
+                 have sent it",
+                host.map_or("(none)".to_string(), |h| format!("`{h}`")),
+                self.hosts.join(" or ")
+            );
+            return Some(Refusal(StatusCode::FORBIDDEN, reason).into_response());
+        }
+        if !matches!(*request.method(), Method::GET | Method::HEAD) {
+            let foreign = match (text(header::ORIGIN), text(header::HeaderName::from_static("sec-fetch-site"))) {
+                (Some(origin), _) => (!self.origins.iter().any(|o| o.eq_ignore_ascii_case(origin))).then_some(origin),
+                (None, Some(site)) => (site != "same-origin" && site != "none").then_some(site),
+                (None, None) => None,
+            };
+            if let Some(from) = foreign {
+                let reason =
+                    format!("a request from `{from}` may not change anything here: only this server's own page may");
+                return Some(Refusal(StatusCode::FORBIDDEN, reason).into_response());
+            }
+        }
+        let token = self.token.as_deref()?;
+        let bearer = text(header::AUTHORIZATION).and_then(|v| v.strip_prefix("Bearer ")).map(str::trim);
+        let cookie = headers
+            .get_all(header::COOKIE)
+            .iter()
+            .filter_map(|v| v.to_str().ok())
+            .flat_map(|v| v.split(';'))
+            .filter_map(|pair| pair.trim().split_once('='))
+            .find(|(name, _)| *name == self.cookie_name())
+            .map(|(_, value)| value);
+        if bearer.or(cookie).is_some_and(|given| same_secret(given, token)) {
+            return None;
+        }
+        // The page's first load: the token in the address becomes a cookie.
+        let in_query =
+            request.uri().query().into_iter().flat_map(|q| q.split('&')).find_map(|p| p.strip_prefix("token="));
+        if request.uri().path() == "/" && in_query.is_some_and(|given| same_secret(given, token)) {
+            let cookie = format!("{}={token}; Path=/; HttpOnly; SameSite=Strict", self.cookie_name());
+            return Some(
+                (StatusCode::SEE_OTHER, [(header::LOCATION, "/".to_string()), (header::SET_COOKIE, cookie)])
+                    .into_response(),
+            );
+        }
+        let reason = "this server needs the token it printed when it started: open the address it printed \
+                      (`/?token=...`), or send `Authorization: Bearer TOKEN`";
+        Some(Refusal(StatusCode::FORBIDDEN, reason.into()).into_response())
+    }
+}
+
+/// Compares a given secret with the token in time that does not depend on where they differ.
+fn same_secret(given: &str, token: &str) -> bool {
+    let (a, b) = (given.as_bytes(), token.as_bytes());
+    a.len() == b.len() && a.iter().zip(b).fold(0u8, |acc, (x, y)| acc | (x ^ y)) == 0
+}
+
+/// Refuses what [`Access`] refuses before any route sees it.
+async fn guard(
+    State(access): State<Arc<Access>>,
+    request: axum::extract::Request,
+    next: axum::middleware::Next,
+) -> Response {
+    match access.refusal(&request) {
+        Some(refusal) => refusal,
+        None => next.run(request).await,
+    }
+}
 
 /// The server's state: the run, and the proposals the trainer is choosing from.
 pub struct Session {
@@ -53,6 +196,8 @@ pub struct Session {
     proposals: HashMap<u64, Proposal>,
     next_proposal: u64,
     events: broadcast::Sender<Event>,
+    /// Event streams open now.
+    streams: Arc<std::sync::atomic::AtomicUsize>,
     /// Why the run stopped by itself, until it steps again.
     stopped: Option<String>,
 }
@@ -72,6 +217,7 @@ impl Session {
             proposals: HashMap::new(),
             next_proposal: 1,
             events,
+            streams: Arc::default(),
             stopped: None,
         }))
     }
@@ -120,6 +266,11 @@ impl Session {
             "stopped": self.stopped,
             "rules_file": store.map(|s| s.path().display().to_string()),
             "journaled": store.map(|s| s.pending()),
+            // Corrections of a journal found orphaned by a hand edit at start, moved aside.
+            "orphaned": store.and_then(|s| s.orphaned()).map(|o| serde_json::json!({
+                "journal": o.path.display().to_string(),
+                "corrections": o.edits.iter().map(|e| e.describe()).collect::<Vec<_>>(),
+            })),
         })
     }
 }
@@ -143,8 +294,8 @@ fn lock(state: &Shared) -> Result<std::sync::MutexGuard<'_, Session>, Refusal> {
     state.lock().map_err(|_| Refusal(StatusCode::INTERNAL_SERVER_ERROR, "the session failed earlier".into()))
 }
 
-/// The API's routes.
-pub fn router(state: Shared) -> Router {
+/// The API's routes, behind [`Access`].
+pub fn router(state: Shared, access: Access) -> Router {
     Router::new()
         .route("/api/status", get(status))
         .route("/api/control", post(control))
@@ -163,7 +314,9 @@ pub fn router(state: Shared) -> Router {
         .route("/", get(page))
         .route("/rules.fs", get(rules_file))
         .with_state(state)
+        .layer(axum::extract::DefaultBodyLimit::max(MAX_BODY))
         .layer(axum::middleware::map_response(json_errors))
+        .layer(axum::middleware::from_fn_with_state(Arc::new(access), guard))
 }
 
 /// axum's own refusals (a body that is not JSON, a field unknown, a path or query that does not
@@ -472,12 +625,36 @@ async fn rules_file(State(state): State<Shared>) -> Result<Response, Refusal> {
     Ok(([(axum::http::header::CONTENT_TYPE, "text/plain; charset=utf-8")], text).into_response())
 }
 
+/// An open event stream, counted while it lives.
+struct StreamSlot(Arc<std::sync::atomic::AtomicUsize>);
+
+impl Drop for StreamSlot {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, std::sync::atomic::Ordering::SeqCst);
+    }
+}
+
 async fn events(
     State(state): State<Shared>,
 ) -> Result<Sse<impl tokio_stream::Stream<Item = Result<Event, std::convert::Infallible>>>, Refusal> {
+    use std::sync::atomic::Ordering;
     use tokio_stream::StreamExt;
-    let receiver = lock(&state)?.events.subscribe();
-    let stream = tokio_stream::wrappers::BroadcastStream::new(receiver).filter_map(|event| event.ok()).map(Ok);
+    let s = lock(&state)?;
+    let taken =
+        s.streams.fetch_update(Ordering::SeqCst, Ordering::SeqCst, |n| (n < MAX_EVENT_STREAMS).then_some(n + 1));
+    if taken.is_err() {
+        return Err(Refusal(
+            StatusCode::SERVICE_UNAVAILABLE,
+            format!("{MAX_EVENT_STREAMS} event streams are open already: close one first"),
+        ));
+    }
+    let slot = StreamSlot(s.streams.clone());
+    let receiver = s.events.subscribe();
+    let stream = tokio_stream::wrappers::BroadcastStream::new(receiver).filter_map(|event| event.ok()).map(move |e| {
+        // The slot goes with the stream, when the client goes.
+        let _ = &slot;
+        Ok(e)
+    });
     Ok(Sse::new(stream).keep_alive(KeepAlive::default()))
 }
 

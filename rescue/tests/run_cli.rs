@@ -45,12 +45,77 @@ fn run_prints_a_line_per_step_and_a_summary() {
     assert!(summary.iter().any(|l| l == "late steps 0"), "{summary:?}");
 }
 
+/// JSON read as a parser that rejects an object with a repeated key reads it.
+struct Strict;
+
+impl<'de> serde::Deserialize<'de> for Strict {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Strict, D::Error> {
+        d.deserialize_any(Strict)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for Strict {
+    type Value = Strict;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("JSON")
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Strict, A::Error> {
+        let mut keys = std::collections::HashSet::new();
+        while let Some(key) = map.next_key::<String>()? {
+            if !keys.insert(key.clone()) {
+                return Err(serde::de::Error::custom(format!("the key {key:?} is repeated")));
+            }
+            map.next_value::<Strict>()?;
+        }
+        Ok(Strict)
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Strict, A::Error> {
+        while seq.next_element::<Strict>()?.is_some() {}
+        Ok(Strict)
+    }
+
+    fn visit_bool<E>(self, _: bool) -> Result<Strict, E> {
+        Ok(Strict)
+    }
+    fn visit_i64<E>(self, _: i64) -> Result<Strict, E> {
+        Ok(Strict)
+    }
+    fn visit_u64<E>(self, _: u64) -> Result<Strict, E> {
+        Ok(Strict)
+    }
+    fn visit_f64<E>(self, _: f64) -> Result<Strict, E> {
+        Ok(Strict)
+    }
+    fn visit_str<E>(self, _: &str) -> Result<Strict, E> {
+        Ok(Strict)
+    }
+    fn visit_unit<E>(self) -> Result<Strict, E> {
+        Ok(Strict)
+    }
+}
+
+#[test]
+fn the_strict_reader_rejects_a_repeated_key() {
+    assert!(serde_json::from_str::<Strict>(r#"{"a":[1,{"b":2,"c":null}],"d":"x"}"#).is_ok());
+    let err = serde_json::from_str::<Strict>(r#"{"time":0,"x":{"y":1},"time":0}"#).err().unwrap();
+    assert!(err.to_string().contains("\"time\" is repeated"), "{err}");
+    assert!(serde_json::from_str::<Strict>(r#"[{"a":1,"a":2}]"#).is_err());
+}
+
 #[test]
 fn run_json_and_plot() {
     let dir = tempfile::tempdir().unwrap();
     let plot = dir.path().join("run.svg");
     let (code, out, err) = rescue(&["run", TEST_DIR, "-n", "8", "--json", "--plot", plot.to_str().unwrap()]);
     assert_eq!((code, err.as_str()), (0, ""));
+    for (i, line) in out.lines().enumerate() {
+        if let Err(e) = serde_json::from_str::<Strict>(line) {
+            panic!("line {}: {e}: {line}", i + 1);
+        }
+    }
     let values: Vec<serde_json::Value> = out.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     assert_eq!(values.len(), 9);
     for (t, v) in values[..8].iter().enumerate() {
@@ -124,38 +189,50 @@ fn http(address: &str, request: &str, until: &str) -> String {
     String::from_utf8_lossy(&got).into_owned()
 }
 
-/// `rescue train` on the test map keeping its rules in `kb`, killed when dropped; and its address.
-struct Trainer(std::process::Child, String);
+/// `rescue train` on the test map keeping its rules in `kb`, killed when dropped; its address
+/// and its token, from the address it prints; and what it wrote to its standard error.
+struct Trainer(std::process::Child, String, String);
 
 impl Trainer {
     fn serve(kb: &std::path::Path) -> Trainer {
+        Trainer::serve_telling(kb, std::process::Stdio::inherit())
+    }
+
+    /// The same, with its standard error sent to `stderr`.
+    fn serve_telling(kb: &std::path::Path, stderr: std::process::Stdio) -> Trainer {
         use std::io::BufRead;
         let mut child = Command::new(env!("CARGO_BIN_EXE_rescue"))
             .args(["train", TEST_DIR, "--port", "0", "--kb"])
             .arg(kb)
             .stdout(std::process::Stdio::piped())
+            .stderr(stderr)
             .spawn()
             .unwrap();
         let mut line = String::new();
         std::io::BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).unwrap();
-        let address =
-            line.trim().strip_prefix("serving the trainer's interface on http://").and_then(|l| l.strip_suffix('/'));
-        let Some(address) = address.map(str::to_string) else {
+        let url = line.trim().strip_prefix("serving the trainer's interface on http://");
+        let Some((address, token)) = url.and_then(|u| u.split_once("/?token=")) else {
             let _ = child.kill();
             panic!("{line}");
         };
-        Trainer(child, address)
+        Trainer(child, address.to_string(), token.to_string())
+    }
+
+    /// The headers of a request from a script: this server's host, its token.
+    fn headers(&self) -> String {
+        format!("Host: {}\r\nAuthorization: Bearer {}\r\n", self.1, self.2)
     }
 
     fn get(&self, path: &str) -> String {
-        http(&self.1, &format!("GET {path} HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"), "")
+        http(&self.1, &format!("GET {path} HTTP/1.1\r\n{}Connection: close\r\n\r\n", self.headers()), "")
     }
 
     /// A JSON request; the answer's status line and body.
     fn post(&self, path: &str, body: &serde_json::Value) -> (String, serde_json::Value) {
         let body = body.to_string();
         let request = format!(
-            "POST {path} HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+            "POST {path} HTTP/1.1\r\n{}Connection: close\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+            self.headers(),
             body.len()
         );
         let answer = http(&self.1, &request, "");
@@ -177,6 +254,16 @@ fn train_serves_on_loopback_and_streams_each_step() {
     let kb = dir.path().join("trained.fs");
     let trainer = Trainer::serve(&kb);
     assert!(trainer.1.starts_with("127.0.0.1:"), "{}", trainer.1);
+    // Without its token, or for another host (DNS rebinding): 403.
+    let bare =
+        http(&trainer.1, &format!("GET /api/rules HTTP/1.1\r\nHost: {}\r\nConnection: close\r\n\r\n", trainer.1), "");
+    assert!(bare.starts_with("HTTP/1.1 403"), "{bare}");
+    let port = trainer.1.rsplit(':').next().unwrap();
+    let rebound = format!(
+        "GET /api/rules HTTP/1.1\r\nHost: evil.example:{port}\r\nAuthorization: Bearer {}\r\nConnection: close\r\n\r\n",
+        trainer.2
+    );
+    assert!(http(&trainer.1, &rebound, "").starts_with("HTTP/1.1 403"));
     let status = trainer.get("/api/status");
     assert!(status.starts_with("HTTP/1.1 200") && status.contains(r#""running":false"#), "{status}");
     // A knowledge base that did not exist is made from the built-in rules, and kept in.
@@ -185,8 +272,61 @@ fn train_serves_on_loopback_and_streams_each_step() {
     assert_eq!(std::fs::read_to_string(&kb).unwrap(), builtin);
     let (code, _) = trainer.post("/api/control", &serde_json::json!({ "action": "start", "speed": 20 }));
     assert_eq!(code, "HTTP/1.1 200 OK");
-    let events = http(&trainer.1, "GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n", "\"goals_total\"");
+    let events = http(&trainer.1, &format!("GET /api/events HTTP/1.1\r\n{}\r\n", trainer.headers()), "\"goals_total\"");
     assert!(events.contains("event: step") && events.contains("\"goals_total\""), "{events}");
+}
+
+/// The trainer's correction of building 247: scout it, as it was not scouted.
+const SCOUT_RULE: &str = "if this scouted == no then scout because building1";
+
+fn correct_building_247(trainer: &Trainer) {
+    let (code, proposal) =
+        trainer.post("/api/correct", &serde_json::json!({ "instance": "building_247", "goal": "scout" }));
+    assert_eq!(code, "HTTP/1.1 200 OK", "{proposal}");
+    let pick = proposal["differences"].as_array().unwrap().iter().position(|d| d["text"] == "this scouted == no");
+    let apply = serde_json::json!({ "proposal": proposal["proposal"], "picks": [pick.unwrap()], "case": "building1" });
+    let (code, kept) = trainer.post("/api/apply", &apply);
+    assert_eq!((code.as_str(), kept["rule"].as_str()), ("HTTP/1.1 200 OK", Some(SCOUT_RULE)));
+}
+
+/// A correction journaled, the server killed before a save, the file edited by hand: the next
+/// start moves the journal aside and says what it holds (on standard error and in the status),
+/// and its correction is carried out again on the new text.
+#[test]
+fn train_keeps_corrections_across_a_hand_edit() {
+    use framescript_runtime::store::Store;
+    let dir = tempfile::tempdir().unwrap();
+    let kb = dir.path().join("rules.fs");
+    std::fs::write(&kb, rescue::command::paper::UNTRAINED).unwrap();
+    {
+        let trainer = Trainer::serve(&kb);
+        trainer.post("/api/control", &serde_json::json!({ "action": "step" }));
+        correct_building_247(&trainer);
+    }
+    let edited = format!("% edited by hand\n{}", rescue::command::paper::UNTRAINED);
+    std::fs::write(&kb, &edited).unwrap();
+    let log = dir.path().join("stderr.txt");
+    let trainer = Trainer::serve_telling(&kb, std::fs::File::create(&log).unwrap().into());
+    let status = trainer.get("/api/status");
+    let body: serde_json::Value = serde_json::from_str(status.split_once("\r\n\r\n").unwrap().1).unwrap();
+    let orphan = std::path::PathBuf::from(body["orphaned"]["journal"].as_str().expect("the journal is moved aside"));
+    assert!(orphan.starts_with(dir.path()) && orphan.exists(), "{orphan:?}");
+    let described = format!("building goal: {SCOUT_RULE}");
+    assert_eq!(body["orphaned"]["corrections"], serde_json::json!([described]));
+    assert!(!trainer.get("/api/rules").contains(SCOUT_RULE), "made on another text: not replayed");
+    let told = std::fs::read_to_string(&log).unwrap();
+    assert!(told.contains(&format!("  1. {described}\n")), "{told}");
+    assert!(told.contains(&format!("fsc train {} --replay {}", kb.display(), orphan.display())), "{told}");
+    drop(trainer);
+    // As `fsc train --replay` does it.
+    let (mut store, knowledge) = Store::open(&kb).unwrap();
+    assert_eq!(store.orphaned(), None, "moved aside once");
+    let edits = Store::journal_edits(&orphan).unwrap();
+    let (kept, made) = framescript_runtime::reacquire::reacquire(&knowledge, &edits[0]).unwrap();
+    store.record(&made).unwrap();
+    store.save(&kept).unwrap();
+    let saved = std::fs::read_to_string(&kb).unwrap();
+    assert!(saved.contains(SCOUT_RULE), "{saved}");
 }
 
 #[test]
@@ -194,7 +334,7 @@ fn train_keeps_an_accepted_correction_through_a_crash() {
     let dir = tempfile::tempdir().unwrap();
     let kb = dir.path().join("rules.fs");
     std::fs::write(&kb, rescue::command::paper::UNTRAINED).unwrap();
-    let rule = "if this scouted == no then scout because building1";
+    let rule = SCOUT_RULE;
     {
         let trainer = Trainer::serve(&kb);
         trainer.post("/api/control", &serde_json::json!({ "action": "step" }));

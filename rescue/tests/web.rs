@@ -8,7 +8,7 @@ use http_body_util::BodyExt;
 use rescue::command::run::{RunOptions, System};
 use rescue::command::training::Training;
 use rescue::sim::{City, Params};
-use rescue::web::{router, Session, Shared};
+use rescue::web::{router, Access, Session, Shared};
 use serde_json::{json, Value};
 use tower::ServiceExt;
 
@@ -20,13 +20,39 @@ fn session(rules: &str) -> Shared {
     Session::new(Training::new(System::new(city, knowledge, &RunOptions::default()).unwrap()))
 }
 
-async fn call(state: &Shared, method: &str, path: &str, body: Option<Value>) -> (StatusCode, Value) {
-    let request = Request::builder().method(method).uri(path).header("content-type", "application/json");
-    let request = request.body(body.map_or_else(Body::empty, |b| Body::from(b.to_string()))).unwrap();
-    let response = router(state.clone()).oneshot(request).await.unwrap();
+/// The address the test server stands for, and its token.
+const ADDRESS: &str = "127.0.0.1:7878";
+const TOKEN: &str = "0123456789abcdef";
+
+fn guarded(state: &Shared) -> axum::Router {
+    router(state.clone(), Access::with_token(ADDRESS.parse().unwrap(), Some(TOKEN.into())))
+}
+
+/// A request as a script sends it: to this server, with its token.
+fn request(method: &str, path: &str) -> axum::http::request::Builder {
+    request_to(ADDRESS, method, path)
+}
+
+/// The same, naming `host` as the server it is for.
+fn request_to(host: &str, method: &str, path: &str) -> axum::http::request::Builder {
+    Request::builder()
+        .method(method)
+        .uri(path)
+        .header("host", host)
+        .header("authorization", format!("Bearer {TOKEN}"))
+        .header("content-type", "application/json")
+}
+
+async fn send(state: &Shared, request: Request<Body>) -> (StatusCode, Value) {
+    let response = guarded(state).oneshot(request).await.unwrap();
     let status = response.status();
     let bytes = response.into_body().collect().await.unwrap().to_bytes();
     (status, serde_json::from_slice(&bytes).unwrap_or(Value::Null))
+}
+
+async fn call(state: &Shared, method: &str, path: &str, body: Option<Value>) -> (StatusCode, Value) {
+    let request = request(method, path).body(body.map_or_else(Body::empty, |b| Body::from(b.to_string()))).unwrap();
+    send(state, request).await
 }
 
 #[tokio::test]
@@ -148,11 +174,8 @@ async fn malformed_requests_get_4xx_and_change_nothing() {
     }
     // Not JSON, JSON of the wrong shape, a path or route that does not parse: 4xx, with the
     // reason in the API's form.
-    let request = Request::builder().method("POST").uri("/api/control").header("content-type", "application/json");
-    let response = router(s.clone()).oneshot(request.body(Body::from("{oops")).unwrap()).await.unwrap();
-    assert_eq!(response.status(), StatusCode::BAD_REQUEST);
-    let bytes = response.into_body().collect().await.unwrap().to_bytes();
-    let answer: Value = serde_json::from_slice(&bytes).unwrap();
+    let (code, answer) = send(&s, request("POST", "/api/control").body(Body::from("{oops")).unwrap()).await;
+    assert_eq!(code, StatusCode::BAD_REQUEST);
     assert!(answer["error"].as_str().unwrap().starts_with("Failed to parse the request body as JSON"), "{answer}");
     let (code, answer) = call(&s, "POST", "/api/control", Some(json!({ "action": "step", "extra": 1 }))).await;
     assert_eq!(code, StatusCode::UNPROCESSABLE_ENTITY);
@@ -254,7 +277,7 @@ async fn two_goals_are_ordered_through_knowledge_acquisition_and_the_page_is_ser
     let text = |path: &'static str| {
         let s = s.clone();
         async move {
-            let response = router(s).oneshot(Request::builder().uri(path).body(Body::empty()).unwrap()).await.unwrap();
+            let response = guarded(&s).oneshot(request("GET", path).body(Body::empty()).unwrap()).await.unwrap();
             String::from_utf8(response.into_body().collect().await.unwrap().to_bytes().to_vec()).unwrap()
         }
     };
@@ -449,4 +472,120 @@ async fn rules_are_saved_to_their_file_and_loaded_from_the_interface() {
     assert!(message.ends_with("nor the old ones written back: they are no longer kept in the file"), "{message}");
     assert_eq!(call(&s, "GET", "/api/rules", None).await.1, before);
     assert_eq!(call(&s, "GET", "/api/status", None).await.1["rules_file"], Value::Null);
+}
+
+/// What a page elsewhere, or a program without the token, may try: each is refused with 403 and
+/// changes nothing.
+#[tokio::test]
+async fn requests_from_elsewhere_are_refused() {
+    let s = session(rescue::command::formulate::RULES);
+    let step = || Body::from(json!({ "action": "step" }).to_string());
+    let forbidden = |(code, answer): (StatusCode, Value)| {
+        assert_eq!(code, StatusCode::FORBIDDEN, "{answer}");
+        answer["error"].as_str().unwrap_or_default().to_string()
+    };
+    // DNS rebinding: a name that resolves to loopback, with this port.
+    let why =
+        forbidden(send(&s, request_to("evil.example:7878", "GET", "/api/rules").body(Body::empty()).unwrap()).await);
+    assert!(why.contains("`evil.example:7878`") && why.contains("127.0.0.1:7878 or localhost:7878"), "{why}");
+    // Another port of this host is another origin.
+    forbidden(send(&s, request_to("127.0.0.1:7879", "GET", "/api/status").body(Body::empty()).unwrap()).await);
+    let no_host = Request::builder().uri("/api/status").header("authorization", format!("Bearer {TOKEN}"));
+    forbidden(send(&s, no_host.body(Body::empty()).unwrap()).await);
+    // A state-changing request from another origin, or marked cross-site by the browser.
+    let why = forbidden(
+        send(&s, request("POST", "/api/control").header("origin", "http://evil.example").body(step()).unwrap()).await,
+    );
+    assert!(why.contains("http://evil.example"), "{why}");
+    forbidden(
+        send(&s, request("POST", "/api/control").header("origin", "http://localhost:7879").body(step()).unwrap()).await,
+    );
+    forbidden(
+        send(&s, request("POST", "/api/load").header("sec-fetch-site", "cross-site").body(Body::from("{}")).unwrap())
+            .await,
+    );
+    forbidden(
+        send(&s, request("POST", "/api/save").header("sec-fetch-site", "same-site").body(Body::empty()).unwrap()).await,
+    );
+    // Without the token, or with a wrong one: the API, the rules file and the page.
+    for path in ["/api/status", "/api/rules", "/rules.fs", "/api/events", "/", "/?token=wrong"] {
+        let bare = Request::builder().uri(path).header("host", ADDRESS);
+        let why = forbidden(send(&s, bare.body(Body::empty()).unwrap()).await);
+        assert!(why.contains("token"), "{path}: {why}");
+        let wrong =
+            Request::builder().uri(path).header("host", ADDRESS).header("authorization", "Bearer 0123456789abcdeX");
+        forbidden(send(&s, wrong.body(Body::empty()).unwrap()).await);
+    }
+    let cookie = Request::builder()
+        .uri("/api/status")
+        .header("host", ADDRESS)
+        .header("cookie", "framescript_token_7879=0123456789abcdef");
+    forbidden(send(&s, cookie.body(Body::empty()).unwrap()).await);
+    let bare = Request::builder()
+        .method("POST")
+        .uri("/api/control")
+        .header("host", ADDRESS)
+        .header("content-type", "application/json");
+    forbidden(send(&s, bare.body(step()).unwrap()).await);
+    // Nothing changed.
+    assert_eq!(call(&s, "GET", "/api/status", None).await.1["time"], 0);
+
+    // What is let in: its own origin, `localhost` with its port, the cookie the page's first load sets.
+    let own = request("POST", "/api/control")
+        .header("origin", "http://127.0.0.1:7878")
+        .header("sec-fetch-site", "same-origin");
+    assert_eq!(send(&s, own.body(step()).unwrap()).await.0, StatusCode::OK);
+    let local = request_to("localhost:7878", "POST", "/api/control").header("origin", "http://localhost:7878");
+    assert_eq!(send(&s, local.body(step()).unwrap()).await.0, StatusCode::OK);
+    assert_eq!(call(&s, "GET", "/api/status", None).await.1["time"], 2);
+    let first = Request::builder().uri(format!("/?token={TOKEN}")).header("host", ADDRESS);
+    let response = guarded(&s).oneshot(first.body(Body::empty()).unwrap()).await.unwrap();
+    assert_eq!(response.status(), StatusCode::SEE_OTHER);
+    assert_eq!(response.headers()["location"], "/");
+    let set = response.headers()["set-cookie"].to_str().unwrap().to_string();
+    assert_eq!(set, format!("framescript_token_7878={TOKEN}; Path=/; HttpOnly; SameSite=Strict"));
+    let cookie = format!("other=1; {}", set.split(';').next().unwrap());
+    for path in ["/", "/api/status", "/rules.fs"] {
+        let with = Request::builder().uri(path).header("host", ADDRESS).header("cookie", &cookie);
+        let response = guarded(&s).oneshot(with.body(Body::empty()).unwrap()).await.unwrap();
+        assert_eq!(response.status(), StatusCode::OK, "{path}");
+    }
+}
+
+#[tokio::test]
+async fn without_a_token_only_the_host_and_origin_are_checked() {
+    let s = session(rescue::command::formulate::RULES);
+    let open = router(s.clone(), Access::with_token(ADDRESS.parse().unwrap(), None));
+    let bare = Request::builder().uri("/api/status").header("host", ADDRESS);
+    assert_eq!(open.clone().oneshot(bare.body(Body::empty()).unwrap()).await.unwrap().status(), StatusCode::OK);
+    let elsewhere = Request::builder().uri("/api/status").header("host", "evil.example:7878");
+    assert_eq!(open.oneshot(elsewhere.body(Body::empty()).unwrap()).await.unwrap().status(), StatusCode::FORBIDDEN);
+}
+
+#[tokio::test]
+async fn a_body_too_large_is_413_and_event_streams_are_limited() {
+    let s = session(rescue::command::formulate::RULES);
+    let text = "% padding\n".repeat(rescue::web::MAX_BODY / 10 + 1);
+    let body = json!({ "text": text }).to_string();
+    let (code, answer) = send(&s, request("POST", "/api/load").body(Body::from(body)).unwrap()).await;
+    assert_eq!(code, StatusCode::PAYLOAD_TOO_LARGE, "{answer}");
+    assert!(answer["error"].as_str().is_some_and(|e| !e.is_empty()), "{answer}");
+    assert_eq!(
+        call(&s, "GET", "/api/rules", None).await.1["text"],
+        rescue::command::formulate::builtin_knowledge().save_text()
+    );
+    // Streams held open up to the limit; one more is refused; one closed frees its place.
+    let mut open = Vec::new();
+    for _ in 0..rescue::web::MAX_EVENT_STREAMS {
+        let response = guarded(&s).oneshot(request("GET", "/api/events").body(Body::empty()).unwrap()).await.unwrap();
+        assert_eq!(response.status(), StatusCode::OK);
+        open.push(response);
+    }
+    let response = guarded(&s).oneshot(request("GET", "/api/events").body(Body::empty()).unwrap()).await.unwrap();
+    assert_eq!(response.status(), StatusCode::SERVICE_UNAVAILABLE);
+    let answer: Value = serde_json::from_slice(&response.into_body().collect().await.unwrap().to_bytes()).unwrap();
+    assert!(answer["error"].as_str().unwrap().contains("64 event streams are open"), "{answer}");
+    open.pop();
+    let response = guarded(&s).oneshot(request("GET", "/api/events").body(Body::empty()).unwrap()).await.unwrap();
+    assert_eq!(response.status(), StatusCode::OK);
 }

@@ -54,6 +54,10 @@ struct TrainArgs {
     /// The port on 127.0.0.1 (0: any free one).
     #[arg(long, default_value_t = 7878)]
     port: u16,
+    /// Serve without the secret token of this start: any program on this machine can then
+    /// drive the run and overwrite the rules file. For scripts on a trusted machine.
+    #[arg(long)]
+    no_token: bool,
 }
 
 #[derive(Args)]
@@ -198,6 +202,10 @@ struct GenMapArgs {
     /// Split 40% fire brigades, 30% police forces, 30% ambulance teams.
     #[arg(long, short = 'a')]
     agents: Option<usize>,
+    /// The chance, in percent, that an agent starts inside a plain building, where a collapse
+    /// can bury it (15 by default).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(0..=100))]
+    agents_inside: Option<u32>,
     /// The same seed gives the same files; also written as random.seed in config/common.cfg.
     #[arg(long, short = 's', default_value_t = 1)]
     seed: u64,
@@ -290,6 +298,9 @@ fn gen_map(args: GenMapArgs) -> Result<(), String> {
     }
     if let Some(f) = args.max_floor {
         spec.max_floor = f;
+    }
+    if let Some(p) = args.agents_inside {
+        spec.agents_inside = p;
     }
     let city = City::generate(&spec).map_err(|e| e.to_string())?;
     city.write(&args.out, &spec.settings()).map_err(|e| e.to_string())?;
@@ -513,13 +524,18 @@ fn read_rules(path: Option<&std::path::Path>) -> Result<framescript_runtime::Kno
 }
 
 /// The trainer's knowledge base with its journal (corrections accepted after the last save
-/// come back); a file that does not exist yet is made from the built-in rules.
+/// come back; a journal orphaned by a hand edit is moved aside, and the user told what it
+/// holds); a file that does not exist yet is made from the built-in rules.
 fn open_or_create_rules(
     path: &std::path::Path,
 ) -> Result<(framescript_runtime::store::Store, framescript_runtime::Knowledge), String> {
     use framescript_runtime::store::Store;
     if path.exists() {
-        return Store::open(path).map_err(|e| e.to_string());
+        let (store, knowledge) = Store::open(path).map_err(|e| e.to_string())?;
+        if let Some(orphan) = store.orphaned() {
+            eprint!("{}", orphan.notice(path));
+        }
+        return Ok((store, knowledge));
     }
     let knowledge = rescue::command::formulate::builtin_knowledge();
     let store = Store::create(path, &knowledge).map_err(|e| e.to_string())?;
@@ -549,9 +565,18 @@ fn train(args: TrainArgs) -> Result<(), String> {
             .await
             .map_err(|e| format!("cannot listen on 127.0.0.1:{}: {e}", args.port))?;
         let address = listener.local_addr().map_err(|e| e.to_string())?;
-        println!("serving the trainer's interface on http://{address}/");
+        let access = if args.no_token {
+            eprintln!(
+                "warning: --no-token: any program on this machine can drive the run and overwrite the rules file"
+            );
+            rescue::web::Access::with_token(address, None)
+        } else {
+            rescue::web::Access::new(address)?
+        };
+        println!("serving the trainer's interface on {}", access.url());
         tokio::spawn(rescue::web::drive(state.clone()));
-        axum::serve(listener, rescue::web::router(state)).await.map_err(|e| format!("the server stopped: {e}"))
+        let router = rescue::web::router(state, access);
+        axum::serve(listener, router).await.map_err(|e| format!("the server stopped: {e}"))
     })
 }
 
