@@ -238,3 +238,94 @@ fn pyperplan_expands_the_centre_s_goals() {
     assert!(lines.iter().all(|l| !l.centre.late && l.refused == 0));
     assert!(lines.iter().any(|l| l.commands > 0));
 }
+
+/// The agents of every kind the earthquake buried, alive, by entity id.
+fn buried_agents(system: &System) -> Vec<(u32, HumanKind)> {
+    let world = system.sim.world();
+    world.humans.iter().filter(|h| h.kind.is_agent() && h.buriedness > 0 && h.alive()).map(|h| (h.id, h.kind)).collect()
+}
+
+/// Agents placed inside buildings, as real scenarios place them, and buried by the earthquake:
+/// ambulance teams dig out every one, never load one, and each goes back to work; no target's
+/// goals fail more than three times. (A city where debris does not shut the buried in for
+/// good: the rules of LANGUAGE.md 9.4 clear only roads beside agents and civilians, so in
+/// other cities some stay out of reach.)
+#[test]
+fn buried_agents_of_every_kind_are_dug_out_and_go_back_to_work() {
+    let spec = rescue::generate::Spec { agents_inside: 40, ..rescue::generate::Spec::new(300, 700, 30, 60, 22) };
+    let generated = rescue::generate::City::generate(&spec).unwrap();
+    let city = City::new(generated.map, generated.scenario, spec.settings(), Params::default());
+    let mut s = system(city, &RunOptions { seed: 22, ..RunOptions::default() });
+    let buried = buried_agents(&s);
+    for kind in [HumanKind::FireBrigade, HumanKind::PoliceForce, HumanKind::AmbulanceTeam] {
+        assert!(buried.iter().any(|&(_, k)| k == kind), "no {} is buried: {buried:?}", kind.name());
+    }
+    let mut dug_out: HashMap<u32, u32> = HashMap::new();
+    let mut working_after = 0;
+    for _ in 0..200 {
+        let line = s.step().expect("a step");
+        check(&s, &line);
+        for c in &line.centre.commands {
+            if let rescue::sim::Action::Load { human } = c.action {
+                assert!(buried.iter().all(|&(id, _)| id != human), "step {}: agent {human} loaded", line.time);
+            }
+            if dug_out.get(&c.agent).is_some_and(|&t| t < line.time) {
+                working_after += 1;
+            }
+        }
+        let world = s.sim.world();
+        for &(id, _) in &buried {
+            if world.humans[world.human_index(id).unwrap()].buriedness == 0 {
+                dug_out.entry(id).or_insert(line.time);
+            }
+        }
+    }
+    let left: Vec<_> = buried.iter().filter(|(id, _)| !dug_out.contains_key(id)).collect();
+    assert!(left.is_empty(), "still buried after 200 steps: {left:?}");
+    assert!(working_after > 0, "the agents dug out are given work");
+    for &(id, _) in &buried {
+        let target = format!("human_{id}");
+        let achieved = s.centre.goals().all().iter().any(|g| g.target == target && g.state == State::Achieved);
+        assert!(achieved, "{target}: its rescue goal is achieved");
+    }
+    let mut failed: HashMap<&str, usize> = HashMap::new();
+    for g in s.centre.goals().all().iter().filter(|g| g.state == State::Failed) {
+        *failed.entry(g.target.as_str()).or_default() += 1;
+    }
+    assert!(failed.values().all(|&n| n <= 3), "{failed:?}");
+}
+
+/// A planner that always fails: every goal's plans fail three times and the goal fails, once.
+/// It is not formulated again while nothing it depends on changes (what the centre knows of
+/// its target, or a road known blocked that opens); a scout target stays unknown, so its goal
+/// fails once in the whole run, not every few steps.
+#[cfg(unix)]
+#[test]
+fn a_goal_whose_plans_keep_failing_is_not_formulated_again_in_a_loop() {
+    use rescue::command::centre::Failure;
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let broken = dir.path().join("broken-planner");
+    std::fs::write(&broken, "#!/bin/sh\necho 'no plan today' >&2\nexit 3\n").unwrap();
+    std::fs::set_permissions(&broken, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let planner = Planner::External(rescue::command::external::External {
+        command: broken.display().to_string(),
+        dir: dir.path().to_path_buf(),
+        timeout: Duration::from_secs(30),
+    });
+    let options = RunOptions { deadline: Duration::from_secs(60), planner, ..RunOptions::default() };
+    let mut s = system(test_city_2017(), &options);
+    let lines = run(&mut s, 60);
+    let summary = Summary::of(&lines, s.civilians(), Duration::from_secs(60));
+    assert!(summary.failed >= 3, "goals failed: {summary:?}");
+    assert_eq!(summary.failed_by.get(&Failure::NoPlan), Some(&summary.failed), "{:?}", summary.failed_by);
+    let mut failed: HashMap<(&str, &str), usize> = HashMap::new();
+    for g in s.centre.goals().all().iter().filter(|g| g.state == State::Failed) {
+        assert!(g.history.last().unwrap().reason.starts_with("its plan failed 3 times: the planner"), "{g:?}");
+        *failed.entry((g.kind.as_str(), g.target.as_str())).or_default() += 1;
+    }
+    let scouts: Vec<(&str, usize)> =
+        failed.iter().filter(|((k, _), _)| *k == "scout").map(|((_, t), &n)| (*t, n)).collect();
+    assert!(scouts.len() >= 3, "{failed:?}");
+    assert!(scouts.iter().all(|&(_, n)| n == 1), "scout goals failed more than once: {scouts:?}");
+}

@@ -164,17 +164,25 @@ fn presets_round_trip() {
                 _ => {}
             }
         }
-        // Fires burn plain buildings; agents stand on roads or in their own service's centre.
+        // Fires burn plain buildings; agents stand on roads, in their own service's centre, or
+        // inside plain buildings (about `AGENTS_INSIDE` percent of them).
         let map = &loaded.map;
         let kind = |i: rescue::map::AreaIdx| map.area(i).building().map(|b| b.kind);
         assert!(loaded.scenario.fires.iter().all(|&f| kind(f) == Some(BuildingKind::Plain)));
+        let mut agents_inside = 0;
         for (agents, centre) in [
             (&loaded.scenario.fire_brigades, BuildingKind::FireStation),
             (&loaded.scenario.police_forces, BuildingKind::PoliceOffice),
             (&loaded.scenario.ambulance_teams, BuildingKind::AmbulanceCentre),
         ] {
-            assert!(agents.iter().all(|&at| map.area(at).is_road() || kind(at) == Some(centre)));
+            let plain = [Some(BuildingKind::Plain), Some(BuildingKind::GasStation)];
+            assert!(agents
+                .iter()
+                .all(|&at| map.area(at).is_road() || kind(at) == Some(centre) || plain.contains(&kind(at))));
+            agents_inside += agents.iter().filter(|&&at| plain.contains(&kind(at))).count();
         }
+        let share = agents_inside * 100 / spec.agents;
+        assert!((5..=30).contains(&share), "{name}: {agents_inside} of {} agents inside buildings", spec.agents);
         let inside = loaded.scenario.civilians.iter().filter(|&&at| map.area(at).is_building()).count();
         assert!(inside * 100 >= spec.civilians * 80, "{name}: {inside} of {} civilians inside", spec.civilians);
     }

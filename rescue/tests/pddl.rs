@@ -34,7 +34,7 @@ fn the_domain_as_text() {
 fn a_rescue_problem_as_text() {
     let sim = rescue_situation();
     let centre = omniscient(sim.city(), sim.world());
-    let goal = Goal::Rescue { civilian: 977, deliver: true };
+    let goal = Goal::Rescue { human: 977, deliver: true };
     let problem = pddl::problem(sim.city(), &centre, 984, &goal).unwrap();
     insta::assert_snapshot!("problem_rescue", problem.to_string());
     let plan = planner::plan(sim.city(), &centre, 984, &goal).unwrap();
@@ -87,7 +87,7 @@ fn a_blocked_road_is_entered_but_not_left() {
     let city = sim.city();
     let centre = omniscient(city, sim.world());
     assert!(centre.blocked_roads(city).contains(&area(city, 929)));
-    let problem = pddl::problem(city, &centre, 984, &Goal::Rescue { civilian: 977, deliver: false }).unwrap();
+    let problem = pddl::problem(city, &centre, 984, &Goal::Rescue { human: 977, deliver: false }).unwrap();
     let has = |a: &str, b: &str| problem.init.contains(&Atom::new("link", &[a, b]));
     assert!(has("road976", "road929"), "a blocked road can be entered");
     assert!(!has("road929", "road976"), "but not left");
@@ -97,7 +97,7 @@ fn a_blocked_road_is_entered_but_not_left() {
     let ambulance = world.human_index(984).unwrap();
     world.humans[ambulance].area = area(city, 929);
     let centre = omniscient(city, &world);
-    let problem = pddl::problem(city, &centre, 984, &Goal::Rescue { civilian: 977, deliver: false }).unwrap();
+    let problem = pddl::problem(city, &centre, 984, &Goal::Rescue { human: 977, deliver: false }).unwrap();
     assert!(problem.init.contains(&Atom::new("link", &["road929", "road976"])));
     assert!(problem.init.contains(&Atom::new("at", &["ambulance984", "road929"])));
 }
@@ -107,7 +107,7 @@ fn problems_hold_the_route_and_its_neighbours_only() {
     let sim = rescue_situation();
     let city = sim.city();
     let centre = omniscient(city, sim.world());
-    let problem = pddl::problem(city, &centre, 984, &Goal::Rescue { civilian: 977, deliver: true }).unwrap();
+    let problem = pddl::problem(city, &centre, 984, &Goal::Rescue { human: 977, deliver: true }).unwrap();
     let areas: Vec<&str> =
         problem.objects.iter().filter(|o| o.ty == "road" || o.ty == "building").map(|o| o.name.as_str()).collect();
     // The route 976, 975, 974, 254, 255 and what lies beside it; not the far side of the city.
@@ -128,15 +128,15 @@ fn write_for_writes_both_files() {
     let centre = omniscient(sim.city(), sim.world());
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("made/here");
-    let goal = Goal::Rescue { civilian: 977, deliver: true };
+    let goal = Goal::Rescue { human: 977, deliver: true };
     let (d, p) = pddl::write_for(sim.city(), &centre, 984, &goal, &out).unwrap();
     assert_eq!((d.clone(), p.clone()), (out.join("domain.pddl"), out.join("problem.pddl")));
     assert_eq!(std::fs::read_to_string(d).unwrap(), pddl::domain().to_string());
     let text = std::fs::read_to_string(p).unwrap();
     assert!(text.contains("(define (problem rescue-ambulance984-civilian977)"), "{text}");
     // A goal that cannot be expanded writes nothing and says why.
-    let goal = Goal::Rescue { civilian: 12345, deliver: false };
+    let goal = Goal::Rescue { human: 12345, deliver: false };
     let err = pddl::write_for(sim.city(), &centre, 984, &goal, &dir.path().join("no")).unwrap_err();
-    assert_eq!(err, PlanError::Target("the centre knows nothing of civilian 12345".into()));
+    assert_eq!(err, PlanError::Target("the centre knows nothing of human 12345".into()));
     assert!(!dir.path().join("no").exists());
 }

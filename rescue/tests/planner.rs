@@ -32,14 +32,14 @@ fn moves_through(plan: &[PlanStep], name: &str) -> bool {
 #[test]
 fn rescue_on_the_test_city() {
     let sim = situation();
-    let plan = plan_and_achieve(sim.clone(), 984, &Goal::Rescue { civilian: 977, deliver: true }, "deliver");
+    let plan = plan_and_achieve(sim.clone(), 984, &Goal::Rescue { human: 977, deliver: true }, "deliver");
     // Around the blocked road, not through it.
     assert!(!moves_through(&plan, "road975"), "{}", show(&plan));
     assert_eq!(
         plan.iter().filter(|s| s.name != "move").map(|s| s.name.as_str()).collect::<Vec<_>>(),
         ["rescue", "load", "unload"]
     );
-    let plan = plan_and_achieve(sim.clone(), 984, &Goal::Rescue { civilian: 977, deliver: false }, "dig out");
+    let plan = plan_and_achieve(sim.clone(), 984, &Goal::Rescue { human: 977, deliver: false }, "dig out");
     assert_eq!(plan.last().unwrap().name, "rescue");
     // Carrying another civilian, the ambulance first sets it down in the refuge beside it.
     let carrying = edit(&sim, |_, w| {
@@ -48,7 +48,7 @@ fn rescue_on_the_test_city() {
         w.humans[c].carried_by = Some(a as u32);
         w.humans[c].area = w.humans[a].area;
     });
-    let plan = plan_and_achieve(carrying, 984, &Goal::Rescue { civilian: 977, deliver: true }, "carrying");
+    let plan = plan_and_achieve(carrying, 984, &Goal::Rescue { human: 977, deliver: true }, "carrying");
     assert_eq!(
         plan[..2].iter().map(|s| s.to_string()).collect::<Vec<_>>(),
         ["(move ambulance984 road976 building255)", "(unload ambulance984 civilian978 building255)"]
@@ -61,8 +61,42 @@ fn rescue_on_the_test_city() {
         w.humans[c].carried_by = Some(a as u32);
         w.humans[c].area = w.humans[a].area;
     });
-    let plan = plan_and_achieve(aboard, 984, &Goal::Rescue { civilian: 977, deliver: true }, "aboard");
+    let plan = plan_and_achieve(aboard, 984, &Goal::Rescue { human: 977, deliver: true }, "aboard");
     assert_eq!(show(&plan), "(move ambulance984 road976 building255)\n(unload ambulance984 civilian977 building255)");
+}
+
+/// A buried agent of any kind is dug out as a civilian is, and never loaded: the plan is a
+/// plan of its problem, and carried out it leaves the agent unburied where it was.
+#[test]
+fn an_agent_of_any_kind_is_dug_out_and_left_to_act() {
+    let sim = situation();
+    let spot = sim.world().humans[sim.world().human_index(977).unwrap()].area;
+    for agent in [983, 982, 981] {
+        let kind = sim.world().humans[sim.world().human_index(agent).unwrap()].kind;
+        let buried = edit(&sim, |_, w| {
+            let h = human(w, agent);
+            h.buriedness = 5;
+            h.area = spot;
+        });
+        let goal = Goal::Rescue { human: agent, deliver: false };
+        let plan = plan_and_achieve(buried.clone(), 984, &goal, kind.name());
+        let name = pddl::human_name(kind, agent);
+        assert_eq!(
+            plan.last().unwrap().to_string(),
+            format!("(rescue ambulance984 {name} building254)"),
+            "{}",
+            show(&plan)
+        );
+        assert!(plan.iter().all(|s| s.name != "load" && s.args[0] == "ambulance984"), "{}", show(&plan));
+        let centre = omniscient(buried.city(), buried.world());
+        let problem = pddl::problem(buried.city(), &centre, 984, &goal).unwrap();
+        assert_eq!(problem.object_type(&name), Some(pddl::agent_type(kind)));
+        assert!(problem.init.contains(&pddl::Atom::new("human-at", &[&name, "building254"])), "{problem}");
+        assert!(
+            !problem.init.iter().any(|a| a.predicate == "at" && a.args[0] == name),
+            "only its agent moves: {problem}"
+        );
+    }
 }
 
 #[test]
@@ -132,7 +166,7 @@ fn the_built_in_planner_answers_within_the_step() {
     let buildings: Vec<AreaIdx> = city.buildings.iter().map(|b| b.area).step_by(75).collect();
     let mut cases = Vec::new();
     for &a in &k.agents(HumanKind::AmbulanceTeam) {
-        cases.extend(civilians.iter().map(|&c| (a, Goal::Rescue { civilian: c, deliver: true })));
+        cases.extend(civilians.iter().map(|&c| (a, Goal::Rescue { human: c, deliver: true })));
     }
     for &a in &k.agents(HumanKind::PoliceForce) {
         cases.extend(roads.iter().map(|&road| (a, Goal::Clear { road })));
@@ -189,7 +223,7 @@ fn what_cannot_be_planned_says_why() {
     let sim = situation();
     let city = sim.shared_city();
     let centre = omniscient(&city, sim.world());
-    let rescue = |civilian| Goal::Rescue { civilian, deliver: true };
+    let rescue = |civilian| Goal::Rescue { human: civilian, deliver: true };
     let err = |agent, goal: &Goal| planner::plan(&city, &centre, agent, goal).unwrap_err().to_string();
     assert_eq!(err(1, &rescue(977)), "the centre has no report of agent 1");
     assert_eq!(err(983, &rescue(977)), "only an ambulance team can rescue, and agent 983 is a police force");
@@ -197,8 +231,8 @@ fn what_cannot_be_planned_says_why() {
         err(984, &Goal::Douse { building: area(&city, 959) }),
         "only a fire brigade can douse, and agent 984 is an ambulance team"
     );
-    assert_eq!(err(984, &rescue(4242)), "the centre knows nothing of civilian 4242");
-    assert_eq!(err(984, &rescue(983)), "983 is a police force, not a civilian");
+    assert_eq!(err(984, &rescue(4242)), "the centre knows nothing of human 4242");
+    assert_eq!(err(984, &rescue(983)), "983 is a police force: only civilians are carried to a refuge");
     assert_eq!(err(983, &Goal::Clear { road: area(&city, 254) }), "area 254 is not a road");
     assert_eq!(err(982, &Goal::Douse { building: area(&city, 976) }), "area 976 is not a building");
     assert_eq!(err(983, &Goal::Scout { area: AreaIdx(100_000) }), "the map has no area index 100000");
@@ -211,7 +245,7 @@ fn what_cannot_be_planned_says_why() {
     });
     let centre = omniscient(&city, other.world());
     let err = |agent, goal: &Goal| planner::plan(&city, &centre, agent, goal).unwrap_err().to_string();
-    assert_eq!(err(984, &rescue(978)), "civilian 978 is dead, as last known");
+    assert_eq!(err(984, &rescue(978)), "human 978 is dead, as last known");
     assert_eq!(err(984, &rescue(979)), "civilian 979 is aboard ambulance 982");
     assert_eq!(err(983, &Goal::Scout { area: area(&city, 976) }), "agent 983 cannot act: it is buried, as last known");
     // The city as the earthquake left it: building 254 cannot be reached from road 976.
@@ -225,7 +259,7 @@ fn what_cannot_be_planned_says_why() {
 #[test]
 fn goals_parse_from_the_command_line() {
     let city = test_city();
-    assert_eq!(Goal::parse(&city, "rescue", 977, true), Ok(Goal::Rescue { civilian: 977, deliver: true }));
+    assert_eq!(Goal::parse(&city, "rescue", 977, true), Ok(Goal::Rescue { human: 977, deliver: true }));
     assert_eq!(Goal::parse(&city, "clear", 976, false), Ok(Goal::Clear { road: area(&city, 976) }));
     assert_eq!(Goal::parse(&city, "douse", 254, false), Ok(Goal::Douse { building: area(&city, 254) }));
     assert_eq!(Goal::parse(&city, "scout", 254, false), Ok(Goal::Scout { area: area(&city, 254) }));
@@ -243,7 +277,7 @@ fn goals_parse_from_the_command_line() {
 fn the_validator_rejects_what_is_no_plan() {
     let sim = situation();
     let centre = omniscient(sim.city(), sim.world());
-    let goal = Goal::Rescue { civilian: 977, deliver: true };
+    let goal = Goal::Rescue { human: 977, deliver: true };
     let ex = planner::expand(sim.city(), &centre, 984, &goal, &Planner::BuiltIn).unwrap();
     let domain = pddl::domain();
     let check = |plan: &[PlanStep]| planner::validate(&domain, &ex.problem, plan).map_err(|e| e.to_string());
@@ -326,7 +360,7 @@ fn execution_stops_at_debris_on_the_way_and_when_a_step_cannot_succeed() {
     // The centre believes the roads clear; in truth the earthquake's debris cuts the way.
     let sim = situation();
     let believed = omniscient(sim.city(), sim.world());
-    let goal = Goal::Rescue { civilian: 977, deliver: true };
+    let goal = Goal::Rescue { human: 977, deliver: true };
     let plan = planner::plan(sim.city(), &believed, 984, &goal).unwrap();
     let mut rubble = edit(&started(test_city()), |_, w| human(w, 977).buriedness = 3);
     let ex = planner::execute(&mut rubble, 984, &goal, &plan, 100).unwrap();

@@ -92,7 +92,7 @@ fn pyperplan_solves_problems_of_reported_knowledge() {
 fn files(dir: &Path) -> (PathBuf, PathBuf) {
     let sim = situation();
     let centre = omniscient(sim.city(), sim.world());
-    pddl::write_for(sim.city(), &centre, 984, &Goal::Rescue { civilian: 977, deliver: false }, dir).unwrap()
+    pddl::write_for(sim.city(), &centre, 984, &Goal::Rescue { human: 977, deliver: false }, dir).unwrap()
 }
 
 /// An executable shell script in `dir`.
@@ -143,7 +143,7 @@ fn bad_planners_give_clear_errors() {
     let nonsense = script(d, "nonsense", "echo '(fly ambulance984 road976)'");
     let sim = situation();
     let centre = omniscient(sim.city(), sim.world());
-    let goal = Goal::Rescue { civilian: 977, deliver: false };
+    let goal = Goal::Rescue { human: 977, deliver: false };
     let e = planner::expand(sim.city(), &centre, 984, &goal, &with(&nonsense, &d.join("x"))).unwrap_err();
     assert_eq!(
         e.to_string(),

@@ -85,6 +85,8 @@ fn on_kobe_a_rewound_run_goes_on_as_it_went() {
             "step {}",
             line.time
         );
+        // The very commands: the agents go on with their plans where they were.
+        assert_eq!(again.centre.commands, line.centre.commands, "step {}", line.time);
     }
     assert_eq!(t.system.sim.world().digest(), end);
 }

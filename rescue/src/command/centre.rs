@@ -28,7 +28,8 @@
 //!    before), one command per agent, from its plan ([`Dispatcher`]) judged by what the
 //!    centre knows. A plan that fails (a road on the way seen blocked, a step that can no
 //!    longer succeed, a command the simulator refused) is expanded again; after
-//!    [`MAX_REPLANS`] failures in a row the goal fails.
+//!    [`MAX_REPLANS`] failures in a row the goal fails, and it is not formulated again while
+//!    what the centre knows of its target stays as it was and no road known blocked opens.
 //!
 //! Goals are named in the [`Goals`] book by kind (`rescue`, `douse`, `clear`, `scout`) and the
 //! instance the rules decided them for (`human_1200`, `building_955`, `road_4117`); agents by
@@ -38,6 +39,7 @@ use super::formulate::{Formulated, GoalKind, Mirror, Target};
 use super::order::Order;
 use super::pddl;
 use super::planner::{self, Dispatcher, Planner, View};
+use super::withheld::Withheld;
 use crate::map::AreaIdx;
 use crate::sim::world::{fieryness, HumanKind};
 use crate::sim::{route, CentreWorld, City, Command, Refusal};
@@ -78,12 +80,12 @@ impl About {
         match (self.kind, self.target) {
             (GoalKind::Rescue, Target::Human(id)) => {
                 let civilian = known.human(id).is_some_and(|h| h.value.kind == HumanKind::Civilian);
-                planner::Goal::Rescue { civilian: id, deliver: civilian }
+                planner::Goal::Rescue { human: id, deliver: civilian }
             }
             (GoalKind::Douse, Target::Area(a)) => planner::Goal::Douse { building: a },
             (GoalKind::Clear, Target::Area(a)) => planner::Goal::Clear { road: a },
             (_, Target::Area(a)) => planner::Goal::Scout { area: a },
-            (_, Target::Human(id)) => planner::Goal::Rescue { civilian: id, deliver: false },
+            (_, Target::Human(id)) => planner::Goal::Rescue { human: id, deliver: false },
         }
     }
 
@@ -115,7 +117,7 @@ enum Standing {
 
 fn standing(city: &City, known: &CentreWorld, about: About) -> Standing {
     match about.goal(known) {
-        planner::Goal::Rescue { civilian, deliver } => match View::human(known, civilian) {
+        planner::Goal::Rescue { human, deliver } => match View::human(known, human) {
             Some(h) if !h.alive => Standing::Hopeless,
             Some(h) if h.buriedness == 0 && (!deliver || (h.carried_by.is_none() && city.is_refuge(h.area))) => {
                 Standing::Holds
@@ -141,6 +143,49 @@ fn standing(city: &City, known: &CentreWorld, about: About) -> Standing {
     }
 }
 
+/// Why a goal failed: the goal could no longer hold, or its plans failed [`MAX_REPLANS`] times
+/// in a row, the last time for this reason.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Failure {
+    /// The human is known dead.
+    HumanDead,
+    /// The building burnt out.
+    BurntOut,
+    /// A road on the plan's way was seen blocked.
+    RoadBlocked,
+    /// A step of the plan could no longer succeed.
+    StepImpossible,
+    /// The simulator refused a command of the plan.
+    Refused,
+    /// The plan was carried out, but its goal was not known to hold.
+    NotConfirmed,
+    /// The planner gave no plan that could be used.
+    NoPlan,
+}
+
+impl Failure {
+    /// The reason in words, as `rescue run` prints it.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Failure::HumanDead => "the human is known dead",
+            Failure::BurntOut => "the building burnt out",
+            Failure::RoadBlocked => "plans kept failing: a road on the way seen blocked",
+            Failure::StepImpossible => "plans kept failing: a step could no longer succeed",
+            Failure::Refused => "plans kept failing: the simulator refused a command",
+            Failure::NotConfirmed => "plans kept failing: carried out, not known to hold",
+            Failure::NoPlan => "plans kept failing: no usable plan",
+        }
+    }
+}
+
+/// Why a plan failed.
+#[derive(Debug, Clone)]
+struct PlanFailure {
+    cause: Failure,
+    why: String,
+}
+
 /// An agent's goal and the plan it carries out.
 #[derive(Debug, Clone)]
 struct Task {
@@ -150,9 +195,15 @@ struct Task {
     /// Plan failures in a row.
     failures: u32,
     /// Why the last plan failed.
-    last_failure: Option<String>,
+    last_failure: Option<PlanFailure>,
     /// Steps since the plan was carried out without its goal known to hold.
     waiting: u32,
+}
+
+impl Task {
+    fn new(goal: GoalId) -> Task {
+        Task { goal, dispatcher: None, failures: 0, last_failure: None, waiting: 0 }
+    }
 }
 
 /// What one step of the centre did.
@@ -167,6 +218,9 @@ pub struct StepReport {
     pub achieved: usize,
     pub failed: usize,
     pub dropped: usize,
+    /// The goals failed this step, by why.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub failed_by: BTreeMap<Failure, usize>,
     /// Goals deferred after the step.
     pub deferred: usize,
     /// Goals given an agent this step, and of those, taken from a lower goal.
@@ -187,6 +241,13 @@ pub struct StepReport {
     /// One command per agent with something to do.
     #[serde(skip)]
     pub commands: Vec<Command>,
+}
+
+impl StepReport {
+    fn fail(&mut self, why: Failure) {
+        self.failed += 1;
+        *self.failed_by.entry(why).or_default() += 1;
+    }
 }
 
 /// Where a step's time went, µs.
@@ -227,12 +288,11 @@ pub struct Centre {
     /// Agents lost, by entity id, with the step they were lost at: a report made after it
     /// brings one back.
     lost: HashMap<u32, u32>,
-    /// The (kind, instance) of goals that were achieved or failed while the rules still decide
-    /// them; not formulated again until the rules stop deciding them.
-    settled: HashMap<GoalKind, HashSet<String>>,
-    /// The roads known blocked, as area flags, and how often they changed.
+    /// The conclusions not formulated again for now: goals settled while still decided, and
+    /// goals given up.
+    withheld: Withheld,
+    /// The roads known blocked, as area flags.
     blocked: Vec<bool>,
-    blocked_changes: u64,
     /// Who reaches where through the roads known passable; worked out again when they change.
     reach: Option<route::Reach>,
     late_steps: u32,
@@ -251,9 +311,8 @@ impl Centre {
             deadline: DEFAULT_DEADLINE,
             tasks: BTreeMap::new(),
             lost: HashMap::new(),
-            settled: HashMap::new(),
+            withheld: Withheld::default(),
             blocked: vec![false; city.map.areas().len()],
-            blocked_changes: 0,
             reach: None,
             late_steps: 0,
         };
@@ -354,31 +413,33 @@ impl Centre {
         self.rules_changed();
     }
 
-    /// Goes back to the start of step `time`, with `known` what the centre knew then: the
-    /// goals book as it stood after step `time - 1` ([`Goals::truncate`]), the agents of the
-    /// goals active then on them again (their plans are made again at the next step), and the
-    /// mirror rebuilt from `known` with the rules as they are now, so that a correction uses
-    /// the world as the centre saw it then.
-    pub fn rewind(&mut self, city: &City, known: &CentreWorld, time: u32) -> Result<(), CentreError> {
+    /// What a rewind to the start of the next step needs that the goals book and what the
+    /// centre knows do not hold: each agent's task (its plan, how far it went, its failures)
+    /// and the agents lost.
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint { tasks: self.tasks.clone(), lost: self.lost.clone() }
+    }
+
+    /// Goes back to the start of step `time`, with `known` what the centre knew then and
+    /// `kept` its checkpoint from then: the goals book as it stood after step `time - 1`
+    /// ([`Goals::truncate`]), the agents' tasks and the conclusions withheld as they stood, the
+    /// roads known blocked from `known`, and the mirror rebuilt from `known` with the rules as
+    /// they are now, so that a correction uses the world as the centre saw it then.
+    pub fn rewind(&mut self, city: &City, known: &CentreWorld, time: u32, kept: Checkpoint) -> Result<(), CentreError> {
         self.install(Mirror::of(self.mirror.kb().knowledge().clone(), city, known)?);
         match time.checked_sub(1) {
             Some(before) => self.goals.truncate(before),
             None => self.goals = Goals::new(),
         }
         self.about.truncate(self.goals.all().len());
-        self.tasks = self
-            .goals
-            .all()
-            .iter()
-            .filter(|g| g.state.is_active())
-            .filter_map(|g| {
-                let agent = pddl::parse_human(g.agent.as_deref()?)?;
-                Some((agent, Task { goal: g.id, dispatcher: None, failures: 0, last_failure: None, waiting: 0 }))
-            })
-            .collect();
-        self.lost.clear();
-        self.settled.clear();
+        self.tasks = kept.tasks;
+        self.lost = kept.lost;
+        self.withheld.rewind(time);
+        // As the last step left them: from what the centre knew then.
         self.blocked = vec![false; city.map.areas().len()];
+        for a in known.blocked_roads(city) {
+            self.blocked[a.index()] = true;
+        }
         self.reach = None;
         Ok(())
     }
@@ -397,7 +458,10 @@ impl Centre {
             } else if let Some(task) = self.tasks.get_mut(&agent) {
                 task.dispatcher = None;
                 task.failures += 1;
-                task.last_failure = Some(format!("the simulator refused the command: {}", r.reason));
+                task.last_failure = Some(PlanFailure {
+                    cause: Failure::Refused,
+                    why: format!("the simulator refused the command: {}", r.reason),
+                });
             }
         }
     }
@@ -415,9 +479,9 @@ impl Centre {
         let mut report = StepReport { time, ..StepReport::default() };
         report.writes = self.mirror.update(city, known)?;
         let decided = self.mirror.goals()?;
-        let wanted = self.formulate(time, &decided, &mut report);
+        let wanted = self.formulate(known, time, &decided, &mut report);
         report.phases.formulate = took();
-        let blocked_changed = self.note_blocked(city, known);
+        let blocked_changed = self.note_blocked(city, known, time);
         self.evaluate(city, known, time, &wanted, blocked_changed, &mut report);
         self.lose_agents(known, time, &mut report);
         report.phases.evaluate = took();
@@ -438,19 +502,17 @@ impl Centre {
     }
 
     /// A goal for every decided conclusion; gives the goals decided now.
-    fn formulate(&mut self, time: u32, decided: &[Formulated], report: &mut StepReport) -> HashSet<GoalId> {
+    fn formulate(
+        &mut self,
+        known: &CentreWorld,
+        time: u32,
+        decided: &[Formulated],
+        report: &mut StepReport,
+    ) -> HashSet<GoalId> {
         let mut wanted = HashSet::with_capacity(decided.len());
-        // Conclusions settled while still decided stay settled until the rules stop deciding
-        // them: a buried human known dead is not given up on again every step.
-        if !self.settled.is_empty() {
-            let decided_now: HashSet<(GoalKind, &str)> =
-                decided.iter().map(|f| (f.kind, f.instance.as_str())).collect();
-            for (kind, instances) in &mut self.settled {
-                instances.retain(|i| decided_now.contains(&(*kind, i.as_str())));
-            }
-        }
+        self.withheld.keep_decided(time, decided);
         for f in decided {
-            if self.settled.get(&f.kind).is_some_and(|i| i.contains(&f.instance)) {
+            if self.withheld.withholds(time, known, f) {
                 continue;
             }
             // Found again: no reason to write.
@@ -470,15 +532,17 @@ impl Centre {
     }
 
     /// Updates the roads known blocked; whether they changed.
-    fn note_blocked(&mut self, city: &City, known: &CentreWorld) -> bool {
+    fn note_blocked(&mut self, city: &City, known: &CentreWorld, time: u32) -> bool {
         let mut now = vec![false; city.map.areas().len()];
         for a in known.blocked_roads(city) {
             now[a.index()] = true;
         }
         let changed = now != self.blocked;
         if changed {
+            if self.blocked.iter().zip(&now).any(|(&was, &is)| was && !is) {
+                self.withheld.road_opened(time);
+            }
             self.blocked = now;
-            self.blocked_changes += 1;
             self.reach = None;
         }
         changed
@@ -502,12 +566,12 @@ impl Centre {
                     self.goals.transition(time, id, State::Achieved, "holds as the centre knows it")
                 }
                 Standing::Hopeless => {
-                    report.failed += 1;
-                    let why = match about.kind {
-                        GoalKind::Rescue => "the human is known dead",
-                        _ => "the building burnt out",
+                    let failure = match about.kind {
+                        GoalKind::Rescue => Failure::HumanDead,
+                        _ => Failure::BurntOut,
                     };
-                    self.goals.transition(time, id, State::Failed, why)
+                    report.fail(failure);
+                    self.goals.transition(time, id, State::Failed, failure.describe())
                 }
                 Standing::Open if !wanted.contains(&id) && !state.is_active() => {
                     report.dropped += 1;
@@ -523,7 +587,7 @@ impl Centre {
             debug_assert!(done.is_ok(), "{done:?}");
             if wanted.contains(&id) {
                 let target = self.goals.get(id).map(|g| g.target.clone()).unwrap_or_default();
-                self.settled.entry(about.kind).or_default().insert(target);
+                self.withheld.settle(time, about.kind, target);
             }
             self.tasks.retain(|_, t| t.goal != id);
         }
@@ -715,7 +779,7 @@ impl Centre {
         };
         debug_assert!(assigned.is_ok(), "{assigned:?}");
         report.assigned += 1;
-        self.tasks.insert(agent, Task { goal, dispatcher: None, failures: 0, last_failure: None, waiting: 0 });
+        self.tasks.insert(agent, Task::new(goal));
     }
 
     /// Plans for every task without a plan, best goals first, until the deadline.
@@ -735,15 +799,18 @@ impl Centre {
             }
             let Some(task) = self.tasks.get(&agent) else { continue };
             if task.failures >= MAX_REPLANS {
-                let why = task.last_failure.clone().unwrap_or_default();
+                let last = task.last_failure.clone();
+                let (cause, why) = last.map_or((Failure::NoPlan, String::new()), |f| (f.cause, f.why));
                 let _ = self.goals.transition(
                     time,
                     goal,
                     State::Failed,
                     &format!("its plan failed {MAX_REPLANS} times: {why}"),
                 );
-                report.failed += 1;
+                report.fail(cause);
                 self.tasks.remove(&agent);
+                let (about, instance) = (self.about[goal.0 as usize], self.goals.get(goal).map(|g| g.target.clone()));
+                self.withheld.give_up(time, known, about.kind, instance.unwrap_or_default(), about.target);
                 continue;
             }
             let about = self.about[goal.0 as usize];
@@ -784,7 +851,7 @@ impl Centre {
                                 t.waiting = 0;
                             }
                         }
-                        Err(e) => self.fail_plan(agent, e.to_string()),
+                        Err(e) => self.fail_plan(agent, Failure::NoPlan, e.to_string()),
                     }
                 }
                 Err(planner::PlanError::NoPath { to, .. }) => {
@@ -797,16 +864,16 @@ impl Centre {
                         self.goals.lose_agent(time, &pddl::agent_name(known_kind(known, agent), agent), &e.to_string());
                     self.tasks.remove(&agent);
                 }
-                Err(e) => self.fail_plan(agent, e.to_string()),
+                Err(e) => self.fail_plan(agent, Failure::NoPlan, e.to_string()),
             }
         }
     }
 
-    fn fail_plan(&mut self, agent: u32, why: String) {
+    fn fail_plan(&mut self, agent: u32, cause: Failure, why: String) {
         if let Some(t) = self.tasks.get_mut(&agent) {
             t.dispatcher = None;
             t.failures += 1;
-            t.last_failure = Some(why);
+            t.last_failure = Some(PlanFailure { cause, why });
         }
     }
 
@@ -843,17 +910,19 @@ impl Centre {
                     // Carried out; the goal holds once the centre hears of it.
                     task.waiting += 1;
                     if task.waiting > CONFIRM_STEPS {
-                        failed.push((agent, "carried out, but its goal is not known to hold".to_string()));
+                        let why = "carried out, but its goal is not known to hold".to_string();
+                        failed.push((agent, Failure::NotConfirmed, why));
                     }
                 }
-                Err(why) => failed.push((agent, why)),
+                Err(planner::Broken::Blocked(why)) => failed.push((agent, Failure::RoadBlocked, why)),
+                Err(planner::Broken::Impossible(why)) => failed.push((agent, Failure::StepImpossible, why)),
             }
         }
         if failed.is_empty() {
             return commands;
         }
-        for (agent, why) in failed {
-            self.fail_plan(agent, why);
+        for (agent, cause, why) in failed {
+            self.fail_plan(agent, cause, why);
         }
         // Plan the failed ones again now, and send their first command, when time is left.
         if start.elapsed() < self.deadline {
@@ -874,6 +943,13 @@ impl Centre {
         commands.sort_by_key(|c| c.agent);
         commands
     }
+}
+
+/// The agents' tasks and the agents lost, before a step: see [`Centre::checkpoint`].
+#[derive(Debug, Clone)]
+pub struct Checkpoint {
+    tasks: BTreeMap<u32, Task>,
+    lost: HashMap<u32, u32>,
 }
 
 /// An agent that may take a goal.

@@ -3,7 +3,8 @@
 //! ([`planner`]) through PDDL ([`pddl`]), by the built-in planner or an external one
 //! ([`external`]); the centre's step puts them together ([`centre`]), [`run`] runs it with the
 //! simulator, [`trainer`] and [`paper`] train it by script, and [`view`] is what a trainer
-//! sees of it.
+//! sees of it. The conclusions the centre does not formulate again for now are kept in
+//! `withheld`.
 
 pub mod centre;
 pub mod external;
@@ -16,3 +17,4 @@ pub mod run;
 pub mod trainer;
 pub mod training;
 pub mod view;
+mod withheld;

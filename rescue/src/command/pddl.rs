@@ -7,14 +7,15 @@
 //! STRIPS with typing (`:strips :typing`), the fragment every classical planner reads,
 //! pyperplan included: positive preconditions only (pyperplan has no negative ones), no
 //! numbers, no conditional effects, no disjunctive goals, no constants. Types: `area` with
-//! `road` and `building`, `agent` with `ambulance`, `police` and `brigade`, and `civilian`.
+//! `road` and `building`, and `human` with `civilian` and `agent`, which has `ambulance`,
+//! `police` and `brigade`.
 //! Objects are named by kind and entity id (`road255`, `building300`, `ambulance1302`,
 //! `civilian1200`), as `rescue replay` names them.
 //!
 //! | action | parameters | what it says | dispatched as |
 //! |---|---|---|---|
 //! | `move` | agent, from, to | walk one link of the known passable graph | `Move` (runs of moves as one) |
-//! | `rescue` | ambulance, civilian, area | dig the civilian out | `Rescue`, repeated until buriedness 0 |
+//! | `rescue` | ambulance, human, area | dig a civilian or an agent out | `Rescue`, repeated until buriedness 0 |
 //! | `load` | ambulance, civilian, area | take it aboard (not buried, ambulance empty) | `Load` |
 //! | `unload` | ambulance, civilian, refuge | set it down in a refuge | `Unload` |
 //! | `extinguish` | brigade, stand, building | put a fire out from within reach | `Extinguish`, repeated until out |
@@ -37,7 +38,7 @@
 //!   `Params::impassable_share` or more, the simulator's own rule. Roads never seen are
 //!   assumed passable. A blocked road can be entered (a police force walks up to the debris it
 //!   clears) but not walked through, except the agent's own area and, for a rescue, the
-//!   civilian's area: an agent can always leave where it stands, and an ambulance must leave
+//!   human's area: an agent can always leave where it stands, and an ambulance must leave
 //!   the place it dug in. A police force does not plan to clear its own way: another `clear`
 //!   goal does that.
 //! - **Reach.** `in-reach` holds for the areas whose centroid lies within
@@ -48,7 +49,9 @@
 //!   within `clear.repair.distance` of the debris, left out); `in-view` for the area itself and
 //!   its neighbours, which perception always shows (a farther line of sight is not counted on).
 //! - **Delivery.** `unload` is only in a refuge, and says `delivered`: the goal "in any refuge"
-//!   needs no disjunction.
+//!   needs no disjunction. Only civilians are delivered; an agent dug out acts for itself.
+//! - **Where humans are.** `at` places the acting agent, `human-at` a human to dig out or
+//!   carry (a buried agent too), so that no plan moves anyone but its agent.
 //! - **One agent.** The problem has the agent, its target, the civilian it carries if any, and
 //!   the areas around its route; other agents and entities are left out.
 //!
@@ -297,13 +300,14 @@ fn schema(name: &str, parameters: &str, precondition: &str, add: &str, delete: &
 
 /// The rescue domain (see the module docs).
 pub fn domain() -> Domain {
-    let types = params("area agent civilian - object road building - area ambulance police brigade - agent");
+    let types =
+        params("area human - object road building - area civilian agent - human ambulance police brigade - agent");
     let predicates = [
         ("at", "?a - agent ?x - area"),
         ("link", "?x ?y - area"),
-        ("civ-at", "?c - civilian ?x - area"),
-        ("buried", "?c - civilian"),
-        ("unburied", "?c - civilian"),
+        ("human-at", "?h - human ?x - area"),
+        ("buried", "?h - human"),
+        ("unburied", "?h - human"),
         ("carrying", "?a - ambulance ?c - civilian"),
         ("empty", "?a - ambulance"),
         ("delivered", "?c - civilian"),
@@ -325,23 +329,23 @@ pub fn domain() -> Domain {
         schema("move", "?a - agent ?x ?y - area", "(at ?a ?x) (link ?x ?y)", "(at ?a ?y)", "(at ?a ?x)"),
         schema(
             "rescue",
-            "?a - ambulance ?c - civilian ?x - area",
-            "(at ?a ?x) (civ-at ?c ?x) (buried ?c)",
-            "(unburied ?c)",
-            "(buried ?c)",
+            "?a - ambulance ?h - human ?x - area",
+            "(at ?a ?x) (human-at ?h ?x) (buried ?h)",
+            "(unburied ?h)",
+            "(buried ?h)",
         ),
         schema(
             "load",
             "?a - ambulance ?c - civilian ?x - area",
-            "(at ?a ?x) (civ-at ?c ?x) (unburied ?c) (empty ?a)",
+            "(at ?a ?x) (human-at ?c ?x) (unburied ?c) (empty ?a)",
             "(carrying ?a ?c)",
-            "(civ-at ?c ?x) (empty ?a)",
+            "(human-at ?c ?x) (empty ?a)",
         ),
         schema(
             "unload",
             "?a - ambulance ?c - civilian ?x - building",
             "(at ?a ?x) (carrying ?a ?c) (is-refuge ?x)",
-            "(civ-at ?c ?x) (delivered ?c) (empty ?a)",
+            "(human-at ?c ?x) (delivered ?c) (empty ?a)",
             "(carrying ?a ?c)",
         ),
         schema(
@@ -378,7 +382,7 @@ pub fn parse_area(city: &City, name: &str) -> Option<AreaIdx> {
     (city.map.area(area).is_building() == building).then_some(area)
 }
 
-/// The PDDL type of an agent kind.
+/// The PDDL type of a human's kind.
 pub fn agent_type(kind: HumanKind) -> &'static str {
     match kind {
         HumanKind::AmbulanceTeam => "ambulance",
@@ -388,13 +392,14 @@ pub fn agent_type(kind: HumanKind) -> &'static str {
     }
 }
 
-/// An agent's object name: `ambulance1302` (by entity id).
-pub fn agent_name(kind: HumanKind, id: u32) -> String {
+/// A human's object name: `ambulance1302`, `civilian1200` (by entity id).
+pub fn human_name(kind: HumanKind, id: u32) -> String {
     format!("{}{id}", agent_type(kind))
 }
 
-pub fn civilian_name(id: u32) -> String {
-    format!("civilian{id}")
+/// An agent's object name: `ambulance1302`.
+pub fn agent_name(kind: HumanKind, id: u32) -> String {
+    human_name(kind, id)
 }
 
 /// The entity id in a human's object name (`ambulance1302`, `civilian1200`).
@@ -428,15 +433,16 @@ pub(crate) fn problem_of(s: &Situation, route: &[AreaIdx]) -> Problem {
     let me = agent_name(s.kind, s.agent);
     let mut objects = vec![Typed { name: me.clone(), ty: agent_type(s.kind).into() }];
     let mut init = vec![Atom::new("at", &[&me, &name(s.at)])];
-    let mut civilians = Vec::new();
-    if let Target::Civilian { id, .. } = s.target {
-        civilians.push(id);
+    let civilian = |id: u32| human_name(HumanKind::Civilian, id);
+    let mut humans = Vec::new();
+    if let Target::Human { id, kind, .. } = s.target {
+        humans.push((id, kind));
     }
-    if let Some(c) = s.carrying.filter(|&c| !civilians.contains(&c)) {
-        civilians.push(c);
+    if let Some(c) = s.carrying.filter(|&c| !humans.iter().any(|&(h, _)| h == c)) {
+        humans.push((c, HumanKind::Civilian));
     }
-    for &c in &civilians {
-        objects.push(Typed { name: civilian_name(c), ty: "civilian".into() });
+    for &(id, kind) in &humans {
+        objects.push(Typed { name: human_name(kind, id), ty: agent_type(kind).into() });
     }
     for ty in ["road", "building"] {
         for &a in &areas {
@@ -449,22 +455,22 @@ pub(crate) fn problem_of(s: &Situation, route: &[AreaIdx]) -> Problem {
         HumanKind::AmbulanceTeam => match s.carrying {
             None => init.push(Atom::new("empty", &[&me])),
             Some(c) => {
-                init.push(Atom::new("carrying", &[&me, &civilian_name(c)]));
-                if !matches!(s.target, Target::Civilian { id, .. } if id == c) {
-                    init.push(Atom::new("unburied", &[&civilian_name(c)]));
+                init.push(Atom::new("carrying", &[&me, &civilian(c)]));
+                if !matches!(s.target, Target::Human { id, .. } if id == c) {
+                    init.push(Atom::new("unburied", &[&civilian(c)]));
                 }
             }
         },
         HumanKind::FireBrigade if s.water > 0 => init.push(Atom::new("has-water", &[&me])),
         _ => {}
     }
-    // Leaving a blocked area: only from where the agent stands and where a civilian is dug out.
-    let civilian_area = match s.target {
-        Target::Civilian { area, aboard: false, .. } => Some(area),
+    // Leaving a blocked area: only from where the agent stands and where a human is dug out.
+    let human_area = match s.target {
+        Target::Human { area, aboard: false, .. } => Some(area),
         _ => None,
     };
     for &x in &areas {
-        if s.blocked[x.index()] && x != s.at && Some(x) != civilian_area {
+        if s.blocked[x.index()] && x != s.at && Some(x) != human_area {
             continue;
         }
         for &y in map.neighbours(x) {
@@ -483,10 +489,10 @@ pub(crate) fn problem_of(s: &Situation, route: &[AreaIdx]) -> Problem {
     }
     let near = |target: AreaIdx, x: AreaIdx| x == target || map.neighbours(target).contains(&x);
     let (goal, about) = match s.target {
-        Target::Civilian { id, area, buried, aboard } => {
-            let c = civilian_name(id);
+        Target::Human { id, kind, area, buried, aboard } => {
+            let c = human_name(kind, id);
             if !aboard {
-                init.push(Atom::new("civ-at", &[&c, &name(area)]));
+                init.push(Atom::new("human-at", &[&c, &name(area)]));
             }
             init.push(Atom::new(if buried { "buried" } else { "unburied" }, &[&c]));
             if !aboard && city.is_refuge(area) {
@@ -498,7 +504,8 @@ pub(crate) fn problem_of(s: &Situation, route: &[AreaIdx]) -> Problem {
                 goal.push(Atom::new("delivered", &[&c]));
             }
             let about = format!(
-                "civilian {id}{}, {}",
+                "{} {id}{}, {}",
+                kind.name(),
                 if aboard { " (aboard)" } else { "" },
                 if deliver { "dig out and deliver to a refuge" } else { "dig out" }
             );

@@ -15,9 +15,10 @@
 //! plan takes 65 µs on average and 0.2 ms at most in a release build, 0.12 ms and 0.4 ms with
 //! its PDDL problem. Per goal:
 //!
-//! - `rescue`: to the civilian's area, `rescue` if it is known buried, then with delivery
-//!   `load`, to the nearest refuge, `unload` (nothing to carry for one in a refuge already,
-//!   and nowhere to go for one neither buried nor to deliver). An ambulance that must deliver
+//! - `rescue`: to the human's area, `rescue` if it is known buried, then, for a civilian to
+//!   deliver, `load`, to the nearest refuge, `unload` (nothing to carry for one in a refuge
+//!   already, and nowhere to go for one neither buried nor to deliver). An agent is dug out
+//!   and left to act for itself: it is never loaded. An ambulance that must deliver
 //!   but carries someone else first takes that one to the nearest refuge; one that already
 //!   carries the civilian goes straight to a refuge.
 //! - `clear`: to the nearest area from which the road can be cleared (the road or a
@@ -43,7 +44,7 @@
 //! - `look` needs no command once the target is in view.
 //!
 //! A plan fails when a road on its way is seen blocked, or when a step can no longer succeed:
-//! the civilian died, the building burnt out, the tank ran dry with the fire still burning.
+//! the human died, the building burnt out, the tank ran dry with the fire still burning.
 //! The goal is then to be expanded again. [`execute`] runs a dispatcher over the true world in
 //! a [`Simulation`], up to a step limit, and reports whether the goal holds. Other agents get
 //! no commands, and the kernel's first `kernel.agents.ignoreuntil` steps are waited out.
@@ -60,9 +61,9 @@ use std::fmt;
 /// What an agent is to achieve.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub enum Goal {
-    /// An ambulance team digs out a buried civilian (entity id); with `deliver`, it then
-    /// carries it to a refuge.
-    Rescue { civilian: u32, deliver: bool },
+    /// An ambulance team digs out a buried human (entity id), civilian or agent, as RCRS
+    /// allows; with `deliver` (civilians only), it then carries it to a refuge.
+    Rescue { human: u32, deliver: bool },
     /// A police force clears a road's debris.
     Clear { road: AreaIdx },
     /// A fire brigade puts a building's fire out.
@@ -94,7 +95,7 @@ impl Goal {
         }
     }
 
-    /// A goal from its kind and its target's entity id (a civilian for `rescue`, a road for
+    /// A goal from its kind and its target's entity id (a human for `rescue`, a road for
     /// `clear`, a building for `douse`, any area for `scout`), as a command line gives them.
     pub fn parse(city: &City, kind: &str, target: u32, deliver: bool) -> Result<Goal, String> {
         let area = |what: &str, ok: fn(&crate::map::Area) -> bool| {
@@ -106,7 +107,7 @@ impl Goal {
             }
         };
         Ok(match kind {
-            "rescue" => Goal::Rescue { civilian: target, deliver },
+            "rescue" => Goal::Rescue { human: target, deliver },
             "clear" => Goal::Clear { road: area("road", |a| a.is_road())? },
             "douse" => Goal::Douse { building: area("building", |a| a.is_building())? },
             "scout" => Goal::Scout { area: area("area", |_| true)? },
@@ -118,8 +119,8 @@ impl Goal {
     pub fn describe(&self, city: &City) -> String {
         let id = |a: AreaIdx| city.map.area(a).id;
         match *self {
-            Goal::Rescue { civilian, deliver: false } => format!("rescue civilian {civilian}"),
-            Goal::Rescue { civilian, deliver: true } => format!("rescue civilian {civilian} and deliver it"),
+            Goal::Rescue { human, deliver: false } => format!("rescue human {human}"),
+            Goal::Rescue { human, deliver: true } => format!("rescue civilian {human} and deliver it"),
             Goal::Clear { road } => format!("clear road {}", id(road)),
             Goal::Douse { building } => format!("douse building {}", id(building)),
             Goal::Scout { area } => format!("scout area {}", id(area)),
@@ -236,9 +237,11 @@ pub(crate) struct Situation<'a> {
 /// The goal's target as the centre knows it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Target {
-    /// `aboard`: this agent carries it (then `area` is the agent's).
-    Civilian {
+    /// A human to dig out or deliver. `aboard`: this agent carries it (then `area` is the
+    /// agent's).
+    Human {
         id: u32,
+        kind: HumanKind,
         area: AreaIdx,
         buried: bool,
         aboard: bool,
@@ -284,27 +287,32 @@ impl<'a> Situation<'a> {
             }
         };
         let target = match *goal {
-            Goal::Rescue { civilian, .. } if own.carrying == Some(civilian) => {
-                Target::Civilian { id: civilian, area: own.area, buried: false, aboard: true }
+            Goal::Rescue { human, .. } if own.carrying == Some(human) => {
+                Target::Human { id: human, kind: HumanKind::Civilian, area: own.area, buried: false, aboard: true }
             }
-            Goal::Rescue { civilian, .. } => {
+            Goal::Rescue { human, deliver } => {
                 let h = centre
-                    .human(civilian)
-                    .ok_or_else(|| PlanError::Target(format!("the centre knows nothing of civilian {civilian}")))?
+                    .human(human)
+                    .ok_or_else(|| PlanError::Target(format!("the centre knows nothing of human {human}")))?
                     .value;
-                if h.kind != HumanKind::Civilian {
-                    return Err(PlanError::Target(format!("{civilian} is {}, not a civilian", article(h.kind.name()))));
+                if deliver && h.kind != HumanKind::Civilian {
+                    return Err(PlanError::Target(format!(
+                        "{human} is {}: only civilians are carried to a refuge",
+                        article(h.kind.name())
+                    )));
                 }
                 if !h.alive() {
-                    return Err(PlanError::Target(format!("civilian {civilian} is dead, as last known")));
+                    return Err(PlanError::Target(format!("human {human} is dead, as last known")));
                 }
                 match h.carried_by {
                     Some(by) if by != agent => {
-                        return Err(PlanError::Target(format!("civilian {civilian} is aboard ambulance {by}")));
+                        return Err(PlanError::Target(format!("civilian {human} is aboard ambulance {by}")));
                     }
                     // Seen aboard this agent by another, but not in its own newer report: the
                     // agent's own report says what it carries.
-                    _ => Target::Civilian { id: civilian, area: h.area, buried: h.buriedness > 0, aboard: false },
+                    _ => {
+                        Target::Human { id: human, kind: h.kind, area: h.area, buried: h.buriedness > 0, aboard: false }
+                    }
                 }
             }
             Goal::Clear { road } => {
@@ -465,27 +473,27 @@ pub(crate) fn built_in<'c>(
     let mut b = Builder { s: &s, reach, me, at: s.at, steps: Vec::new(), areas: vec![s.at] };
     let map = &city.map;
     match s.target {
-        Target::Civilian { id, area, buried, aboard } => {
+        Target::Human { id, kind, area, buried, aboard } => {
             let deliver = matches!(s.goal, Goal::Rescue { deliver: true, .. });
-            let c = pddl::civilian_name(id);
+            let h = pddl::human_name(kind, id);
             if deliver {
                 if let Some(other) = s.carrying.filter(|&o| o != id) {
                     b.go_nearest("a refuge, to set down the civilian aboard", |a| city.is_refuge(a))?;
-                    b.act("unload", vec![pddl::civilian_name(other), b.here()], None);
+                    b.act("unload", vec![pddl::human_name(HumanKind::Civilian, other), b.here()], None);
                 }
             }
             if !aboard && (buried || deliver) {
-                b.go_to(area, &format!("civilian {id}"))?;
+                b.go_to(area, &format!("{} {id}", kind.name()))?;
                 if buried {
-                    b.act("rescue", vec![c.clone(), b.here()], None);
+                    b.act("rescue", vec![h.clone(), b.here()], None);
                 }
                 if deliver && !city.is_refuge(area) {
-                    b.act("load", vec![c.clone(), b.here()], None);
+                    b.act("load", vec![h.clone(), b.here()], None);
                 }
             }
             if deliver && (aboard || !city.is_refuge(area)) {
                 b.go_nearest("a refuge", |a| city.is_refuge(a))?;
-                b.act("unload", vec![c, b.here()], None);
+                b.act("unload", vec![h, b.here()], None);
             }
         }
         Target::Road { road, debris: true } => {
@@ -512,7 +520,7 @@ pub(crate) fn built_in<'c>(
     // The problem names the target's area even when there is nothing to do.
     let (steps, mut areas) = (b.steps, b.areas);
     areas.push(match s.target {
-        Target::Civilian { area, .. } | Target::Area(area) => area,
+        Target::Human { area, .. } | Target::Area(area) => area,
         Target::Road { road, .. } => road,
         Target::Building { building, .. } => building,
     });
@@ -635,7 +643,7 @@ pub fn validate(domain: &Domain, problem: &Problem, plan: &[PlanStep]) -> Result
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Op {
     Move { to: AreaIdx },
-    Rescue { civilian: u32 },
+    Rescue { human: u32 },
     Load { civilian: u32 },
     Unload { civilian: u32, at: AreaIdx },
     Extinguish { building: AreaIdx },
@@ -645,7 +653,7 @@ enum Op {
 }
 
 impl Op {
-    /// The step of `agent`, checked: its action and arity, its agent, its areas and civilians.
+    /// The step of `agent`, checked: its action and arity, its agent, its areas and humans.
     fn of(city: &City, agent: u32, step: &PlanStep) -> Result<Op, String> {
         let arity = match step.name.as_str() {
             "refill" => 2,
@@ -659,12 +667,12 @@ impl Op {
             return Err(format!("it is not a step of agent {agent}"));
         }
         let area = |i: usize| pddl::parse_area(city, &step.args[i]).ok_or(format!("{} is no area", step.args[i]));
-        let civilian = || pddl::parse_human(&step.args[1]).ok_or(format!("{} is no civilian", step.args[1]));
+        let human = || pddl::parse_human(&step.args[1]).ok_or(format!("{} is no human", step.args[1]));
         Ok(match step.name.as_str() {
             "move" => Op::Move { to: area(2)? },
-            "rescue" => Op::Rescue { civilian: civilian()? },
-            "load" => Op::Load { civilian: civilian()? },
-            "unload" => Op::Unload { civilian: civilian()?, at: area(2)? },
+            "rescue" => Op::Rescue { human: human()? },
+            "load" => Op::Load { civilian: human()? },
+            "unload" => Op::Unload { civilian: human()?, at: area(2)? },
             "extinguish" => Op::Extinguish { building: area(2)? },
             "refill" => Op::Refill,
             "clear" => Op::Clear { road: area(2)? },
@@ -675,7 +683,7 @@ impl Op {
     fn action(self, city: &City) -> Action {
         match self {
             Op::Move { to } => Action::Move { to },
-            Op::Rescue { civilian } => Action::Rescue { human: civilian },
+            Op::Rescue { human } => Action::Rescue { human },
             Op::Load { civilian } => Action::Load { human: civilian },
             Op::Unload { .. } => Action::Unload,
             Op::Extinguish { building } => {
@@ -695,12 +703,12 @@ impl Op {
             if h.alive {
                 Ok(h)
             } else {
-                Err(format!("civilian {id} died"))
+                Err(format!("human {id} died"))
             }
         };
         Ok(match self {
             Op::Move { to } => me.area == to,
-            Op::Rescue { civilian } => human(civilian)?.buriedness == 0,
+            Op::Rescue { human: id } => human(id)?.buriedness == 0,
             Op::Load { civilian } => human(civilian)?.carried_by == Some(agent),
             Op::Unload { civilian, at } => {
                 let h = human(civilian)?;
@@ -810,6 +818,17 @@ impl View for CentreWorld {
     }
 }
 
+/// Why a plan can no longer be carried out: the goal is to be expanded again.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum Broken {
+    /// A road on the plan's way is known blocked.
+    #[error("{0}")]
+    Blocked(String),
+    /// A step can no longer succeed: its human died, its building burnt out, the tank ran dry.
+    #[error("{0}")]
+    Impossible(String),
+}
+
 /// Carries a plan out step by step for one agent: each call gives the agent's command for the
 /// world as a [`View`] sees it, skipping the steps whose effect holds. A run of moves is walked
 /// along the plan's path, as far as one step goes (the agent may have got further: the areas
@@ -817,8 +836,10 @@ impl View for CentreWorld {
 #[derive(Debug, Clone)]
 pub struct Dispatcher {
     agent: u32,
-    plan: Vec<PlanStep>,
-    ops: Vec<Op>,
+    /// Shared, so that a dispatcher is copied cheaply (a run under the trainer keeps every
+    /// agent's before each step).
+    plan: std::sync::Arc<[PlanStep]>,
+    ops: std::sync::Arc<[Op]>,
     next: usize,
 }
 
@@ -830,7 +851,7 @@ impl Dispatcher {
             .enumerate()
             .map(|(i, s)| Op::of(city, agent, s).map_err(|reason| s.bad(i, reason)))
             .collect::<Result<Vec<Op>, PlanError>>()?;
-        Ok(Dispatcher { agent, plan: plan.to_vec(), ops, next: 0 })
+        Ok(Dispatcher { agent, plan: plan.into(), ops: ops.into(), next: 0 })
     }
 
     /// Plan steps whose effect was reached.
@@ -843,9 +864,11 @@ impl Dispatcher {
     }
 
     /// The command for this step: `Ok(None)` when the plan is carried out, an error (with the
-    /// step) when a step can no longer succeed.
-    pub fn next(&mut self, city: &City, view: &dyn View) -> Result<Option<Action>, String> {
-        let me = view.agent(self.agent).ok_or(format!("nothing is known of agent {}", self.agent))?;
+    /// step) when a road on the way is known blocked or a step can no longer succeed.
+    pub fn next(&mut self, city: &City, view: &dyn View) -> Result<Option<Action>, Broken> {
+        let me = view
+            .agent(self.agent)
+            .ok_or_else(|| Broken::Impossible(format!("nothing is known of agent {}", self.agent)))?;
         while self.next < self.ops.len() {
             let i = self.next;
             if let Op::Move { .. } = self.ops[i] {
@@ -861,7 +884,10 @@ impl Dispatcher {
                     _ => false,
                 }) {
                     let id = city.map.area(*to).id;
-                    return Err(format!("plan step {i} {}: road {id} on the way is blocked", self.plan[i]));
+                    return Err(Broken::Blocked(format!(
+                        "plan step {i} {}: road {id} on the way is blocked",
+                        self.plan[i]
+                    )));
                 }
                 // Along the plan's own path, as far as one step walks: a road found blocked on
                 // the way is then seen, and the goal can be expanded again around it.
@@ -881,7 +907,7 @@ impl Dispatcher {
             match self.ops[i].holds(city, view, self.agent) {
                 Ok(true) => self.next += 1,
                 Ok(false) => return Ok(Some(self.ops[i].action(city))),
-                Err(reason) => return Err(format!("plan step {i} {}: {reason}", self.plan[i])),
+                Err(reason) => return Err(Broken::Impossible(format!("plan step {i} {}: {reason}", self.plan[i]))),
             }
         }
         Ok(None)
@@ -945,7 +971,7 @@ pub fn execute(
             Ok(Some(action)) => action,
             Ok(None) => break,
             Err(reason) => {
-                ex.stopped = Some(reason);
+                ex.stopped = Some(reason.to_string());
                 break;
             }
         };
@@ -964,13 +990,13 @@ pub fn execute(
     Ok(ex)
 }
 
-/// Whether `goal` holds in the true world: the civilian alive and unburied (and in a refuge,
+/// Whether `goal` holds in the true world: the human alive and unburied (and in a refuge,
 /// not aboard, with delivery), the road without debris, the building neither on fire nor
 /// burnt out, the area in view of `agent`.
 pub fn achieved(city: &City, world: &World, agent: u32, goal: &Goal) -> bool {
     let human = |id: u32| world.human_index(id).map(|i| &world.humans[i]);
     match *goal {
-        Goal::Rescue { civilian, deliver } => human(civilian).is_some_and(|h| {
+        Goal::Rescue { human: id, deliver } => human(id).is_some_and(|h| {
             h.alive() && h.buriedness == 0 && (!deliver || (h.carried_by.is_none() && city.is_refuge(h.area)))
         }),
         Goal::Clear { road } => road.index() < city.map.areas().len() && world.debris(road) == 0,

@@ -3,13 +3,14 @@
 //! ([`Centre`]), and the simulator moves the world on with those commands. What `rescue run`
 //! prints, the summary of a run, and its plot.
 
-use super::centre::{Centre, CentreError, StepReport};
+use super::centre::{Centre, CentreError, Failure, StepReport};
 use super::formulate::Mirror;
 use super::planner::Planner;
 use crate::sim::radio::Noise;
 use crate::sim::{City, HumanKind, Simulation, Uplink};
 use framescript_runtime::goals::State;
 use framescript_runtime::Knowledge;
+use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::time::Duration;
 
@@ -41,7 +42,8 @@ pub struct System {
 /// One step of a run, as printed.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct StepLine {
-    /// The step's time (the world's before the step).
+    /// The step's time (the world's before the step); the centre's report says it once.
+    #[serde(skip)]
     pub time: u32,
     #[serde(flatten)]
     pub centre: StepReport,
@@ -141,6 +143,8 @@ pub struct Summary {
     pub goals: usize,
     pub achieved: usize,
     pub failed: usize,
+    /// The goals failed, by why.
+    pub failed_by: BTreeMap<Failure, usize>,
     pub dropped: usize,
     pub civilians: usize,
     pub civilians_alive: u32,
@@ -165,6 +169,10 @@ impl Summary {
             goals: last.map_or(0, |l| l.goals_total),
             achieved: last.map_or(0, |l| l.achieved_total),
             failed: last.map_or(0, |l| l.failed_total),
+            failed_by: lines.iter().flat_map(|l| &l.centre.failed_by).fold(BTreeMap::new(), |mut all, (&why, &n)| {
+                *all.entry(why).or_default() += n;
+                all
+            }),
             dropped: lines.iter().map(|l| l.centre.dropped).sum(),
             civilians,
             civilians_alive: last.map_or(0, |l| l.civilians_alive),
@@ -181,10 +189,14 @@ impl Summary {
     /// The summary table.
     pub fn table(&self) -> String {
         let mut o = String::new();
-        let rows: [(&str, String); 9] = [
-            ("steps", self.steps.to_string()),
-            ("goals created", self.goals.to_string()),
-            ("achieved / failed / dropped", format!("{} / {} / {}", self.achieved, self.failed, self.dropped)),
+        let mut rows: Vec<(String, String)> = vec![
+            ("steps".into(), self.steps.to_string()),
+            ("goals created".into(), self.goals.to_string()),
+            ("achieved / failed / dropped".into(), format!("{} / {} / {}", self.achieved, self.failed, self.dropped)),
+        ];
+        // Each reason for failing under the count, indented.
+        rows.extend(self.failed_by.iter().map(|(why, n)| (format!("  {}", why.describe()), n.to_string())));
+        let more = [
             ("civilians alive", format!("{} of {}", self.civilians_alive, self.civilians)),
             ("civilians saved (alive in a refuge)", self.civilians_saved.to_string()),
             ("score", format!("{:.3}", self.score)),
@@ -195,6 +207,7 @@ impl Summary {
             ("deadline", format!("{:.0} ms", self.deadline_ms)),
             ("late steps", self.late_steps.to_string()),
         ];
+        rows.extend(more.map(|(k, v)| (k.to_string(), v)));
         let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
         for (k, v) in rows {
             let _ = writeln!(o, "{k:<width$}  {v}");

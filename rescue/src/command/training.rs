@@ -4,10 +4,11 @@
 //! the corrected rules.
 //!
 //! The simulator keeps its own history ([`Simulation::rewind`](crate::sim::Simulation::rewind));
-//! the centre's knowledge and the radio (its queue and its noise's generator) are kept here,
-//! one copy before each step; the goals book is cut back ([`Centre::rewind`]).
+//! the centre's knowledge, the radio (its queue and its noise's generator) and the centre's
+//! checkpoint (its agents' tasks) are kept here, one copy before each step; the goals book is
+//! cut back ([`Centre::rewind`]).
 
-use super::centre::CentreError;
+use super::centre::{CentreError, Checkpoint};
 use super::run::{StepLine, System};
 use crate::sim::centre::UplinkStats;
 use crate::sim::{CentreWorld, Radio};
@@ -15,8 +16,9 @@ use crate::sim::{CentreWorld, Radio};
 /// The run and what is needed to go back in it.
 pub struct Training {
     pub system: System,
-    /// Before step t: what the centre knew, the radio, the counts of reports.
-    before: Vec<(CentreWorld, Radio, UplinkStats)>,
+    /// Before step t: what the centre knew, the radio, the counts of reports, the centre's
+    /// checkpoint.
+    before: Vec<(CentreWorld, Radio, UplinkStats, Checkpoint)>,
 }
 
 /// Why a rewind could not be made.
@@ -47,7 +49,7 @@ impl Training {
     /// centre is as it was, so the trainer can load other rules and step again.
     pub fn step(&mut self) -> Result<StepLine, CentreError> {
         let u = &self.system.uplink;
-        let kept = (u.centre.clone(), u.radio.clone(), u.stats);
+        let kept = (u.centre.clone(), u.radio.clone(), u.stats, self.system.centre.checkpoint());
         match self.system.step() {
             Ok(line) => {
                 self.before.push(kept);
@@ -56,8 +58,9 @@ impl Training {
             Err(e) => {
                 let time = self.time();
                 let s = &mut self.system;
-                (s.uplink.centre, s.uplink.radio, s.uplink.stats) = kept;
-                s.centre.rewind(s.sim.city(), &s.uplink.centre, time)?;
+                let checkpoint;
+                (s.uplink.centre, s.uplink.radio, s.uplink.stats, checkpoint) = kept;
+                s.centre.rewind(s.sim.city(), &s.uplink.centre, time, checkpoint)?;
                 Err(e)
             }
         }
@@ -78,11 +81,11 @@ impl Training {
         if time == now {
             return Ok(());
         }
-        let (known, radio, stats) = self.before[(time - start) as usize].clone();
+        let (known, radio, stats, checkpoint) = self.before[(time - start) as usize].clone();
         let s = &mut self.system;
         // The centre first: it changes nothing unless its rules hold what it knew then. The
         // world's history is replayed only to a step it recorded, and is checked as it goes.
-        s.centre.rewind(s.sim.city(), &known, time)?;
+        s.centre.rewind(s.sim.city(), &known, time, checkpoint)?;
         s.sim.rewind(time)?;
         self.before.truncate((time - start) as usize);
         s.uplink.centre = known;

@@ -45,6 +45,9 @@ pub const MAX_HUMANS: usize = 10_000_000;
 /// proportions of RCRS competition scenarios).
 pub const AGENT_SHARES: [u32; 3] = [40, 30, 30];
 
+/// The chance, in percent, that a generated agent starts inside a plain building by default.
+pub const AGENTS_INSIDE: u32 = 15;
+
 /// The presets' names.
 pub const PRESETS: [&str; 2] = ["kobe", "montreal"];
 
@@ -56,6 +59,8 @@ pub struct Spec {
     pub civilians: usize,
     /// Split into fire brigades, police forces and ambulance teams by [`AGENT_SHARES`].
     pub agents: usize,
+    /// The chance, in percent, that an agent starts inside a plain building.
+    pub agents_inside: u32,
     pub seed: u64,
     pub refuges: usize,
     pub fire_stations: usize,
@@ -76,7 +81,7 @@ impl Spec {
     /// The counts, with the special buildings scaled to them: one refuge per 120 buildings (at
     /// least one from 10 buildings), one centre of each service from 40 buildings, one gas
     /// station per 150 buildings, one hydrant per 40 roads, no fires, floors up to 3 (5 from
-    /// 10,000 buildings).
+    /// 10,000 buildings), [`AGENTS_INSIDE`] percent of agents inside buildings.
     pub fn new(buildings: usize, roads: usize, civilians: usize, agents: usize, seed: u64) -> Spec {
         let centres = usize::from(buildings >= 40);
         Spec {
@@ -84,6 +89,7 @@ impl Spec {
             roads,
             civilians,
             agents,
+            agents_inside: AGENTS_INSIDE,
             seed,
             refuges: if buildings >= 10 { (buildings / 120).max(1) } else { 0 },
             fire_stations: centres,

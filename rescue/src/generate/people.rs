@@ -5,8 +5,10 @@
 //! buildings); hydrants are distinct road pieces and intersections (entrance pieces only if
 //! more hydrants are asked for than there are such roads). A refuge has one bed per 10 m² of
 //! its ground floor, 10 to 500. Civilians stand 85% in buildings that are not refuges or
-//! centres (several may share one) and the rest on roads; each agent starts in a centre of its
-//! own service one time in four when there is one, otherwise on a road.
+//! centres (several may share one) and the rest on roads. An agent starts inside a plain
+//! building with the chance `Spec::agents_inside` (real scenarios place some agents in
+//! buildings, where a collapse can bury them), else in a centre of its own service one time in
+//! four when there is one, else on a road.
 
 use super::layout::stream;
 use super::place::RoadKind;
@@ -94,8 +96,15 @@ pub(crate) fn populate(spec: &Spec, map: &mut Map, roads: &[RoadKind]) -> Scenar
     let mut placed = [Vec::new(), Vec::new(), Vec::new()];
     for ((count, centres), agents) in services.iter().zip(&mut placed) {
         for _ in 0..*count {
-            let in_centre = !centres.is_empty() && rng.below(4) == 0;
-            agents.push(any(&mut rng, if in_centre { centres } else { &streets }));
+            let inside = !hosts.is_empty() && rng.below(100) < u64::from(spec.agents_inside);
+            let pool = if inside {
+                &hosts
+            } else if !centres.is_empty() && rng.below(4) == 0 {
+                centres
+            } else {
+                &streets
+            };
+            agents.push(any(&mut rng, pool));
         }
     }
     let [fire_brigades, police_forces, ambulance_teams] = placed;

@@ -203,8 +203,8 @@ pub fn kobe_goals(k: &Kobe) -> Vec<(Simulation, u32, Goal, &'static str)> {
         .map(|h| h.id)
         .collect();
     let (ambulance, goal) =
-        k.pick(HumanKind::AmbulanceTeam, buried.iter().map(|&c| Goal::Rescue { civilian: c, deliver: true }));
-    let Goal::Rescue { civilian, .. } = goal else { unreachable!() };
+        k.pick(HumanKind::AmbulanceTeam, buried.iter().map(|&c| Goal::Rescue { human: c, deliver: true }));
+    let Goal::Rescue { human: civilian, .. } = goal else { unreachable!() };
     let sim = edit(&k.sim, |_, w| {
         let h = human(w, civilian);
         (h.injuries, h.damage) = ([0.0; 3], 0);
@@ -281,8 +281,8 @@ pub fn test_city_goals() -> Vec<(Simulation, u32, Goal, &'static str)> {
     let (douse, douse_goal) = fire(944, 273, 15_000);
     let (empty, empty_goal) = fire(940, 256, 0);
     vec![
-        (sim.clone(), 984, Goal::Rescue { civilian: 977, deliver: true }, "rescue and deliver"),
-        (sim.clone(), 984, Goal::Rescue { civilian: 977, deliver: false }, "rescue"),
+        (sim.clone(), 984, Goal::Rescue { human: 977, deliver: true }, "rescue and deliver"),
+        (sim.clone(), 984, Goal::Rescue { human: 977, deliver: false }, "rescue"),
         (sim.clone(), 983, Goal::Clear { road: area(&city, 975) }, "clear"),
         (douse, 982, douse_goal, "douse"),
         (empty, 982, empty_goal, "douse, empty tank"),
@@ -296,7 +296,7 @@ pub fn already_holding(city: &City) -> Vec<(u32, Goal)> {
     vec![
         (983, Goal::Clear { road: area(city, 279) }),
         (982, Goal::Douse { building: area(city, 959) }),
-        (984, Goal::Rescue { civilian: 978, deliver: false }),
+        (984, Goal::Rescue { human: 978, deliver: false }),
     ]
 }
 
@@ -322,7 +322,7 @@ pub fn known_goals(centre: &CentreWorld) -> Vec<(u32, Goal)> {
     for (id, own) in centre.agents() {
         let goals: Vec<Goal> = match own.value.kind {
             HumanKind::AmbulanceTeam => {
-                centre.buried().into_iter().map(|civilian| Goal::Rescue { civilian, deliver: true }).collect()
+                centre.buried().into_iter().map(|civilian| Goal::Rescue { human: civilian, deliver: true }).collect()
             }
             HumanKind::PoliceForce => centre.roads_with_debris().into_iter().map(|road| Goal::Clear { road }).collect(),
             HumanKind::FireBrigade => centre.fires().into_iter().map(|building| Goal::Douse { building }).collect(),
