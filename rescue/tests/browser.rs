@@ -166,8 +166,13 @@ async fn a_trainer_rewinds_corrects_a_buried_human_and_orders_two_goals_in_the_b
     // This run's screenshots only.
     let _ = std::fs::remove_dir_all(screenshots());
     std::fs::create_dir_all(screenshots()).unwrap();
+    // The address with this start's token: the page's first load keeps it as a cookie and
+    // leads to `/`, and every request of the page carries it from then on.
+    assert!(url.contains("/?token="), "{url}");
     client.goto(&url).await.unwrap();
     wait_for(&client, "return typeof map !== 'undefined' && map !== null && map.areas.length > 0", "the map").await;
+    let address = client.current_url().await.unwrap();
+    assert_eq!((address.path(), address.query()), ("/", None), "the token leaves the address bar");
     let kb = wait_for(&client, "return document.getElementById('kb').textContent || null", "the rules file").await;
     assert_eq!(kb, format!("rules in {} (0 corrections journaled since the last save)", rules.display()));
 

@@ -320,3 +320,22 @@ fn a_hundred_thousand_buildings() {
     assert_counts(&MapInfo::new(&loaded.map, &loaded.scenario), &spec);
     same_map(&city.map, &loaded.map);
 }
+
+/// As real scenarios place agents inside buildings, the presets' earthquakes bury agents of
+/// every kind in some runs.
+#[test]
+fn presets_bury_agents_of_every_kind_in_some_runs() {
+    use rescue::sim::{HumanKind, Params, Simulation};
+    for name in rescue::generate::PRESETS {
+        let spec = Spec::preset(name).unwrap();
+        let generated = rescue::generate::City::generate(&spec).unwrap();
+        let city = rescue::sim::City::new(generated.map, generated.scenario, spec.settings(), Params::default());
+        let mut kinds = std::collections::BTreeSet::new();
+        for seed in 1..=3 {
+            let sim = Simulation::new(city.clone(), seed);
+            kinds.extend(sim.world().humans.iter().filter(|h| h.kind.is_agent() && h.buriedness > 0).map(|h| h.kind));
+        }
+        let all = [HumanKind::FireBrigade, HumanKind::PoliceForce, HumanKind::AmbulanceTeam];
+        assert!(all.iter().all(|k| kinds.contains(k)), "{name}, seeds 1 to 3: only {kinds:?} buried");
+    }
+}

@@ -63,7 +63,7 @@ async fn the_trainer_steps_rewinds_and_sees_what_the_centre_knows() {
         (code, status),
         (
             StatusCode::OK,
-            json!({ "time": 0, "running": false, "speed": 2.0, "stopped": null, "rules_file": null, "journaled": null })
+            json!({ "time": 0, "running": false, "speed": 2.0, "stopped": null, "rules_file": null, "journaled": null, "orphaned": null })
         )
     );
     for _ in 0..5 {
