@@ -289,19 +289,26 @@ fn train_replays_a_session_into_a_new_file() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
-fn train_interactively_journals_and_saves() {
-    use std::io::Write;
-    let dir = scratch("interactive");
+/// `fsc train KB` in a scratch folder on a copy of the buildings of LANGUAGE.md 9.3, its input
+/// and output piped.
+fn interactive_trainer(name: &str) -> (std::path::PathBuf, std::path::PathBuf, std::process::Child) {
+    let dir = scratch(name);
     let kb = dir.join("kb.fs");
     std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/golden/train/buildings.base.fs"), &kb).unwrap();
-    let answers = "frame(b1, [building], [scouted: no, fieryness: unburnt]);\nask b1 goal\ncorrect b1 goal = scout\n1\nbuilding1\ny\nframe(b2, [building], [scouted: yes, fieryness: heating]);\ncorrect b2 goal = douse\n9\n2\n\nn\ncorrect b2 goal = douse pick fieryness == heating\nask b2 goal\nquit\n";
-    let mut child = Command::new(env!("CARGO_BIN_EXE_fsc"))
+    let child = Command::new(env!("CARGO_BIN_EXE_fsc"))
         .args(["train", kb.to_str().unwrap()])
         .stdin(std::process::Stdio::piped())
         .stdout(std::process::Stdio::piped())
         .spawn()
         .unwrap();
+    (dir, kb, child)
+}
+
+#[test]
+fn train_interactively_journals_and_saves() {
+    use std::io::Write;
+    let (dir, kb, mut child) = interactive_trainer("interactive");
+    let answers = "frame(b1, [building], [scouted: no, fieryness: unburnt]);\nask b1 goal\ncorrect b1 goal = scout\n1\nbuilding1\ny\nframe(b2, [building], [scouted: yes, fieryness: heating]);\ncorrect b2 goal = douse\n9\n2\n\nn\ncorrect b2 goal = douse pick fieryness == heating\nask b2 goal\nquit\n";
     child.stdin.take().unwrap().write_all(answers.as_bytes()).unwrap();
     let o = child.wait_with_output().unwrap();
     assert_eq!(o.status.code(), Some(0));
@@ -351,15 +358,7 @@ fn emit_rust_writes_the_code_of_frames() {
 #[test]
 fn train_keeps_corrections_across_a_hand_edit() {
     use std::io::{BufRead, Write};
-    let dir = scratch("hand-edit");
-    let kb = dir.join("kb.fs");
-    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/golden/train/buildings.base.fs"), &kb).unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_fsc"))
-        .args(["train", kb.to_str().unwrap()])
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
+    let (dir, kb, mut child) = interactive_trainer("hand-edit");
     let mut stdin = child.stdin.take().unwrap();
     stdin
         .write_all(

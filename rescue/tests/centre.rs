@@ -202,19 +202,25 @@ fn a_step_past_its_deadline_is_counted_late_and_plans_nothing_more() {
     assert_eq!(s.centre.late_steps(), 10);
 }
 
+/// An external planner that is this shell script, in `dir`.
+#[cfg(unix)]
+fn script_planner(dir: &std::path::Path, script: &str) -> Planner {
+    use std::os::unix::fs::PermissionsExt;
+    let path = dir.join("planner");
+    std::fs::write(&path, format!("#!/bin/sh\n{script}\n")).unwrap();
+    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755)).unwrap();
+    Planner::External(rescue::command::external::External {
+        command: path.display().to_string(),
+        dir: dir.to_path_buf(),
+        timeout: Duration::from_secs(30),
+    })
+}
+
 #[cfg(unix)]
 #[test]
 fn a_planner_too_slow_for_the_deadline_gives_way_to_the_built_in_plan() {
-    use std::os::unix::fs::PermissionsExt;
     let dir = tempfile::tempdir().unwrap();
-    let slow = dir.path().join("slow-planner");
-    std::fs::write(&slow, "#!/bin/sh\nsleep 5\n").unwrap();
-    std::fs::set_permissions(&slow, std::fs::Permissions::from_mode(0o755)).unwrap();
-    let planner = Planner::External(rescue::command::external::External {
-        command: slow.display().to_string(),
-        dir: dir.path().to_path_buf(),
-        timeout: Duration::from_secs(30),
-    });
+    let planner = script_planner(dir.path(), "sleep 5");
     let options = RunOptions { deadline: Duration::from_millis(300), planner, ..RunOptions::default() };
     let mut s = system(test_city_2017(), &options);
     let lines = run(&mut s, 4);
@@ -303,16 +309,8 @@ fn buried_agents_of_every_kind_are_dug_out_and_go_back_to_work() {
 #[test]
 fn a_goal_whose_plans_keep_failing_is_not_formulated_again_in_a_loop() {
     use rescue::command::centre::Failure;
-    use std::os::unix::fs::PermissionsExt;
     let dir = tempfile::tempdir().unwrap();
-    let broken = dir.path().join("broken-planner");
-    std::fs::write(&broken, "#!/bin/sh\necho 'no plan today' >&2\nexit 3\n").unwrap();
-    std::fs::set_permissions(&broken, std::fs::Permissions::from_mode(0o755)).unwrap();
-    let planner = Planner::External(rescue::command::external::External {
-        command: broken.display().to_string(),
-        dir: dir.path().to_path_buf(),
-        timeout: Duration::from_secs(30),
-    });
+    let planner = script_planner(dir.path(), "echo 'no plan today' >&2\nexit 3");
     let options = RunOptions { deadline: Duration::from_secs(60), planner, ..RunOptions::default() };
     let mut s = system(test_city_2017(), &options);
     let lines = run(&mut s, 60);
