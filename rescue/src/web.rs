@@ -92,7 +92,11 @@ impl Access {
     /// Access to a server bound to `address` with this token, or with none (`--no-token`).
     pub fn with_token(address: std::net::SocketAddr, token: Option<String>) -> Access {
         let port = address.port();
-        let hosts = vec![address.to_string(), format!("localhost:{port}")];
+        let mut hosts = vec![address.to_string(), format!("localhost:{port}")];
+        if port == 80 {
+            // Browsers leave the default port out of Host and Origin.
+            hosts.extend([address.ip().to_string(), "localhost".to_string()]);
+        }
         let origins = hosts.iter().map(|h| format!("http://{h}")).collect();
         Access { hosts, origins, port, token }
     }
@@ -119,7 +123,12 @@ impl Access {
         use axum::http::{header, Method};
         let headers = request.headers();
         let text = |name: header::HeaderName| headers.get(name).and_then(|v| v.to_str().ok());
-        let host = text(header::HOST).or_else(|| request.uri().authority().map(|a| a.as_str()));
+        // A Host header that is not text is no host of ours; without one (HTTP/2), the
+        // authority of the request's address.
+        let host = match headers.get(header::HOST) {
+            Some(v) => v.to_str().ok(),
+            None => request.uri().authority().map(|a| a.as_str()),
+        };
         if !host.is_some_and(|h| self.hosts.iter().any(|ours| ours.eq_ignore_ascii_case(h))) {
             let reason = format!(
                 "the request is for host {}, not this server ({}): it is refused, as a page elsewhere could \
@@ -142,16 +151,22 @@ impl Access {
             }
         }
         let token = self.token.as_deref()?;
-        let bearer = text(header::AUTHORIZATION).and_then(|v| v.strip_prefix("Bearer ")).map(str::trim);
-        let cookie = headers
+        // The scheme is case-insensitive (RFC 7235).
+        let bearer = text(header::AUTHORIZATION)
+            .and_then(|v| v.split_once(' '))
+            .filter(|(scheme, _)| scheme.eq_ignore_ascii_case("bearer"))
+            .map(|(_, token)| token.trim());
+        // Any cookie of the name: another server on this host may set one of its own first.
+        let name = self.cookie_name();
+        let mut cookies = headers
             .get_all(header::COOKIE)
             .iter()
             .filter_map(|v| v.to_str().ok())
             .flat_map(|v| v.split(';'))
             .filter_map(|pair| pair.trim().split_once('='))
-            .find(|(name, _)| *name == self.cookie_name())
+            .filter(|(n, _)| *n == name)
             .map(|(_, value)| value);
-        if bearer.or(cookie).is_some_and(|given| same_secret(given, token)) {
+        if bearer.is_some_and(|given| same_secret(given, token)) || cookies.any(|given| same_secret(given, token)) {
             return None;
         }
         // The page's first load: the token in the address becomes a cookie.

@@ -74,11 +74,30 @@ fn on_kobe_a_rewound_run_goes_on_as_it_went() {
     let g = rescue::generate::City::generate(&spec).unwrap();
     let city = City::new(g.map, g.scenario, spec.settings(), Params::default());
     let mut t = Training::new(System::new(city, builtin_knowledge(), &RunOptions::default()).unwrap());
-    let lines: Vec<_> = (0..40).map(|_| t.step().unwrap()).collect();
+    // Each goal's state, agent and, while it is carried out, plan after each step.
+    let book = |t: &Training| -> Vec<_> {
+        use framescript_runtime::goals::State;
+        let carried = |s: State| matches!(s, State::Expanded | State::Committed | State::Dispatched);
+        let goals = t.system.centre.goals().all();
+        goals
+            .iter()
+            .map(|g| (g.state, g.agent.clone(), if carried(g.state) { g.plan.clone() } else { vec![] }))
+            .collect()
+    };
+    let mut books = Vec::new();
+    let lines: Vec<_> = (0..40)
+        .map(|_| {
+            let line = t.step().unwrap();
+            books.push(book(&t));
+            line
+        })
+        .collect();
     let end = t.system.sim.world().digest();
     t.rewind(25).unwrap();
+    assert_eq!(book(&t), books[24], "the book as it stood, plans included");
     for line in &lines[25..] {
         let again = t.step().unwrap();
+        assert_eq!(book(&t), books[line.time as usize], "step {}", line.time);
         assert_eq!(
             (again.goals_total, again.achieved_total, again.commands),
             (line.goals_total, line.achieved_total, line.commands),

@@ -545,6 +545,13 @@ async fn requests_from_elsewhere_are_refused() {
     let set = response.headers()["set-cookie"].to_str().unwrap().to_string();
     assert_eq!(set, format!("framescript_token_7878={TOKEN}; Path=/; HttpOnly; SameSite=Strict"));
     let cookie = format!("other=1; {}", set.split(';').next().unwrap());
+    // A cookie of the name set first by another server on this host does not shut it out.
+    let cookie = format!("framescript_token_7878=other; {cookie}");
+    let lower = Request::builder()
+        .uri("/api/status")
+        .header("host", ADDRESS)
+        .header("authorization", format!("bearer {TOKEN}"));
+    assert_eq!(guarded(&s).oneshot(lower.body(Body::empty()).unwrap()).await.unwrap().status(), StatusCode::OK);
     for path in ["/", "/api/status", "/rules.fs"] {
         let with = Request::builder().uri(path).header("host", ADDRESS).header("cookie", &cookie);
         let response = guarded(&s).oneshot(with.body(Body::empty()).unwrap()).await.unwrap();
@@ -559,7 +566,20 @@ async fn without_a_token_only_the_host_and_origin_are_checked() {
     let bare = Request::builder().uri("/api/status").header("host", ADDRESS);
     assert_eq!(open.clone().oneshot(bare.body(Body::empty()).unwrap()).await.unwrap().status(), StatusCode::OK);
     let elsewhere = Request::builder().uri("/api/status").header("host", "evil.example:7878");
-    assert_eq!(open.oneshot(elsewhere.body(Body::empty()).unwrap()).await.unwrap().status(), StatusCode::FORBIDDEN);
+    assert_eq!(
+        open.clone().oneshot(elsewhere.body(Body::empty()).unwrap()).await.unwrap().status(),
+        StatusCode::FORBIDDEN
+    );
+    let foreign = Request::builder()
+        .method("POST")
+        .uri("/api/control")
+        .header("host", ADDRESS)
+        .header("origin", "http://evil.example")
+        .header("content-type", "application/json")
+        .body(Body::from(json!({ "action": "step" }).to_string()))
+        .unwrap();
+    assert_eq!(open.oneshot(foreign).await.unwrap().status(), StatusCode::FORBIDDEN);
+    assert_eq!(call(&s, "GET", "/api/status", None).await.1["time"], 0);
 }
 
 #[tokio::test]

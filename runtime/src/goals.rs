@@ -328,6 +328,14 @@ impl Goals {
         }
     }
 
+    /// Gives a goal back the plan its agent carries out, as it stood before a later one
+    /// replaced it (a rewind: [`Goals::truncate`] cannot know an earlier plan).
+    pub fn restore_plan(&mut self, id: GoalId, plan: Vec<String>) {
+        if let Some(g) = self.goals.get_mut(id.0 as usize) {
+            g.plan = plan;
+        }
+    }
+
     /// The agent is lost (dead, buried, out of contact): its goals go back to be selected
     /// again, with no agent. Gives them.
     pub fn lose_agent(&mut self, time: u32, agent: &str, why: &str) -> Vec<GoalId> {

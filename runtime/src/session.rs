@@ -263,7 +263,10 @@ pub fn replay_line(
             })?;
         }
         Line::Correct(c) => {
-            let (k, edit) = correct(knowledge, &c).map_err(|(code, m)| SessionError::new(code, m, span))?;
+            let (k, edit) = correct(knowledge, &c).map_err(|(code, m)| {
+                let m = if code == "E0804" { m + "\n(end the line with `accept` to accept)" } else { m };
+                SessionError::new(code, m, span)
+            })?;
             *knowledge = k;
             edits.push(edit);
         }
@@ -284,11 +287,7 @@ pub(crate) fn correct(knowledge: &Knowledge, c: &Correction) -> Result<(Knowledg
         .map_err(|e| ("E0803", e.to_string()))?;
     let update = proposal.apply(knowledge, &picks, c.because.as_deref()).map_err(|e| ("E0802", e.to_string()))?;
     if !update.changes.is_empty() && !c.accept {
-        return Err((
-            "E0804",
-            crate::acquire::AcquireError::Refused(update.changes).to_string()
-                + "\n(end the line with `accept` to accept)",
-        ));
+        return Err(("E0804", crate::acquire::AcquireError::Refused(update.changes).to_string()));
     }
     Ok((update.knowledge, update.edit))
 }

@@ -187,7 +187,13 @@ impl Store {
                 }
             }
         }
-        let store = Store { path: path.to_path_buf(), journal, base, open: None, valid, pending, orphan };
+        let mut store = Store { path: path.to_path_buf(), journal, base, open: None, valid, pending, orphan };
+        if store.valid.is_none() && store.journal.exists() {
+            // Left by a crash during a save: its edits are in the text. Replaced now, so that a
+            // hand edit before the next correction does not take them for unsaved ones. Where
+            // it cannot be (a folder without write access), the next correction replaces it.
+            let _ = store.write_fresh_journal();
+        }
         Ok((store, knowledge))
     }
 
@@ -195,14 +201,7 @@ impl Store {
     pub fn journal_edits(path: &Path) -> Result<Vec<Edit>, StoreError> {
         let log = Store::read_journal(path)?
             .ok_or_else(|| StoreError::Io(path.to_path_buf(), io::Error::from(io::ErrorKind::NotFound)))?;
-        Ok(log
-            .entries
-            .into_iter()
-            .filter_map(|(_, e)| match e {
-                Entry::Edit(edit) => Some(*edit),
-                Entry::Saving(_) => None,
-            })
-            .collect())
+        Ok(Store::edits_of(log))
     }
 
     /// Reads a journal; `None` when there is none.
@@ -247,13 +246,31 @@ impl Store {
     }
 
     /// Saves `knowledge` as a new file at `path` (replacing one there) with an empty journal.
+    /// A journal there that holds edits (its file gone) is moved aside first, as orphaned.
     pub fn create(path: &Path, knowledge: &Knowledge) -> Result<Store, StoreError> {
         let journal = Store::journal_path(path);
+        let edits = match Store::read_journal(&journal)? {
+            Some(log) => Store::edits_of(log),
+            None => Vec::new(),
+        };
+        let orphan = match edits.is_empty() {
+            true => None,
+            false => Some(Orphan { path: move_aside(&journal)?, edits }),
+        };
         let base = Base::of("");
-        let mut store =
-            Store { path: path.to_path_buf(), journal, base, open: None, valid: None, pending: 0, orphan: None };
+        let mut store = Store { path: path.to_path_buf(), journal, base, open: None, valid: None, pending: 0, orphan };
         store.save(knowledge)?;
         Ok(store)
+    }
+
+    fn edits_of(log: Journal) -> Vec<Edit> {
+        log.entries
+            .into_iter()
+            .filter_map(|(_, e)| match e {
+                Entry::Edit(edit) => Some(*edit),
+                Entry::Saving(_) => None,
+            })
+            .collect()
     }
 
     pub fn path(&self) -> &Path {

@@ -411,3 +411,50 @@ fn an_edit_after_a_save_that_could_not_start_its_journal_is_kept() {
     assert_eq!(loaded.save_text(), knowledge.save_text());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A crash between the renames of a save, a start without corrections, then a hand edit: the
+/// journal left by the crash was replaced at that start, so its saved edit is not taken for an
+/// unsaved one.
+#[test]
+fn a_journal_left_by_a_crash_is_replaced_at_the_next_start() {
+    let dir = temp_dir("crash-then-edit");
+    let path = dir.join("kb.fs");
+    let k = Knowledge::parse("base", &base()).unwrap();
+    let mut store = Store::create(&path, &k).unwrap();
+    let (k, e1) = update(k, 1);
+    store.record(&e1).unwrap();
+    let mut name = Store::journal_path(&path).file_name().unwrap().to_os_string();
+    name.push(format!(".tmp{}", std::process::id()));
+    let blocker = path.with_file_name(name);
+    std::fs::create_dir_all(blocker.join("in-the-way")).unwrap();
+    assert!(store.save(&k).is_err());
+    std::fs::remove_dir_all(&blocker).unwrap();
+    drop(store);
+    let (store, loaded) = Store::open(&path).unwrap();
+    assert_eq!((loaded, store.orphaned()), (k.clone(), None));
+    drop(store);
+    std::fs::write(&path, format!("% edited\n{}", k.save_text())).unwrap();
+    let (store, loaded) = Store::open(&path).unwrap();
+    assert!(holds(&loaded, 1));
+    assert_eq!(store.orphaned(), None);
+    assert_eq!(orphans(&dir), Vec::<PathBuf>::new());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The file gone, its journal holding an edit: making the file anew moves the journal aside.
+#[test]
+fn creating_a_file_whose_journal_holds_edits_moves_the_journal_aside() {
+    let dir = temp_dir("create-over-journal");
+    let path = dir.join("kb.fs");
+    let k = Knowledge::parse("base", &base()).unwrap();
+    let mut store = Store::create(&path, &k).unwrap();
+    let (_, e1) = update(k.clone(), 1);
+    store.record(&e1).unwrap();
+    drop(store);
+    std::fs::remove_file(&path).unwrap();
+    let store = Store::create(&path, &k).unwrap();
+    let orphan = store.orphaned().expect("moved aside");
+    assert_eq!(orphan.edits, vec![e1]);
+    assert_eq!(orphans(&dir), vec![orphan.path.clone()]);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -202,8 +202,8 @@ struct GenMapArgs {
     /// Split 40% fire brigades, 30% police forces, 30% ambulance teams.
     #[arg(long, short = 'a')]
     agents: Option<usize>,
-    /// The chance, in percent, that an agent starts inside a plain building, where a collapse
-    /// can bury it (15 by default).
+    /// The chance, in percent, that an agent starts inside a plain building or gas station,
+    /// where a collapse can bury it (15 by default).
     #[arg(long, value_parser = clap::value_parser!(u32).range(0..=100))]
     agents_inside: Option<u32>,
     /// The same seed gives the same files; also written as random.seed in config/common.cfg.
@@ -540,6 +540,9 @@ fn open_or_create_rules(
     let knowledge = rescue::command::formulate::builtin_knowledge();
     let store = Store::create(path, &knowledge).map_err(|e| e.to_string())?;
     eprintln!("{} did not exist: it now holds the built-in rules", path.display());
+    if let Some(orphan) = store.orphaned() {
+        eprint!("{}", orphan.notice(path));
+    }
     Ok((store, knowledge))
 }
 

@@ -433,6 +433,11 @@ impl Centre {
         }
         self.about.truncate(self.goals.all().len());
         self.tasks = kept.tasks;
+        for task in self.tasks.values() {
+            if let Some(d) = &task.dispatcher {
+                self.goals.restore_plan(task.goal, d.plan().iter().map(|s| s.to_string()).collect());
+            }
+        }
         self.lost = kept.lost;
         self.withheld.rewind(time);
         // As the last step left them: from what the centre knew then.

@@ -45,7 +45,8 @@ pub const MAX_HUMANS: usize = 10_000_000;
 /// proportions of RCRS competition scenarios).
 pub const AGENT_SHARES: [u32; 3] = [40, 30, 30];
 
-/// The chance, in percent, that a generated agent starts inside a plain building by default.
+/// The chance, in percent, that a generated agent starts inside a plain building or gas
+/// station by default.
 pub const AGENTS_INSIDE: u32 = 15;
 
 /// The presets' names.
@@ -59,7 +60,7 @@ pub struct Spec {
     pub civilians: usize,
     /// Split into fire brigades, police forces and ambulance teams by [`AGENT_SHARES`].
     pub agents: usize,
-    /// The chance, in percent, that an agent starts inside a plain building.
+    /// The chance, in percent, that an agent starts inside a plain building or gas station.
     pub agents_inside: u32,
     pub seed: u64,
     pub refuges: usize,

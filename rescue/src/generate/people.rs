@@ -6,7 +6,7 @@
 //! more hydrants are asked for than there are such roads). A refuge has one bed per 10 m² of
 //! its ground floor, 10 to 500. Civilians stand 85% in buildings that are not refuges or
 //! centres (several may share one) and the rest on roads. An agent starts inside a plain
-//! building with the chance `Spec::agents_inside` (real scenarios place some agents in
+//! building or gas station with the chance `Spec::agents_inside` (real scenarios place some agents in
 //! buildings, where a collapse can bury them), else in a centre of its own service one time in
 //! four when there is one, else on a road.
 
@@ -96,7 +96,8 @@ pub(crate) fn populate(spec: &Spec, map: &mut Map, roads: &[RoadKind]) -> Scenar
     let mut placed = [Vec::new(), Vec::new(), Vec::new()];
     for ((count, centres), agents) in services.iter().zip(&mut placed) {
         for _ in 0..*count {
-            let inside = !hosts.is_empty() && rng.below(100) < u64::from(spec.agents_inside);
+            // No draw without agents inside: such a city is the one it was before the share.
+            let inside = spec.agents_inside > 0 && !hosts.is_empty() && rng.below(100) < u64::from(spec.agents_inside);
             let pool = if inside {
                 &hosts
             } else if !centres.is_empty() && rng.below(4) == 0 {
