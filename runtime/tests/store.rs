@@ -143,17 +143,32 @@ fn orphans(dir: &Path) -> Vec<PathBuf> {
     found
 }
 
+/// A save stopped after the rename of its text, as a crash there would stop it: the fresh
+/// journal's temporary file cannot be made.
+fn save_stopped_after_the_text(path: &Path, store: &mut Store, k: &Knowledge) {
+    let mut name = Store::journal_path(path).file_name().unwrap().to_os_string();
+    name.push(format!(".tmp{}", std::process::id()));
+    let blocker = path.with_file_name(name);
+    std::fs::create_dir_all(blocker.join("in-the-way")).unwrap();
+    assert!(store.save(k).is_err());
+    std::fs::remove_dir_all(&blocker).unwrap();
+}
+
+/// `k` (holding update 1) edited by hand on disk: it loads with update 1, and no journal is
+/// taken for orphaned. Removes `dir`.
+fn edited_by_hand_nothing_is_orphaned(dir: &Path, path: &Path, k: &Knowledge) {
+    std::fs::write(path, format!("% edited\n{}", k.save_text())).unwrap();
+    let (store, loaded) = Store::open(path).unwrap();
+    assert!(holds(&loaded, 1));
+    assert_eq!(store.orphaned(), None);
+    assert_eq!(orphans(dir), Vec::<PathBuf>::new());
+    let _ = std::fs::remove_dir_all(dir);
+}
+
 #[test]
 fn a_journal_left_by_a_crash_between_the_renames_of_a_save_is_not_replayed_twice() {
     survives("stale", |path, k, store| {
-        // The fresh journal's temporary file cannot be made: the save stops after the rename
-        // of the text, leaving the old journal as a crash there would.
-        let mut name = Store::journal_path(path).file_name().unwrap().to_os_string();
-        name.push(format!(".tmp{}", std::process::id()));
-        let blocker = path.with_file_name(name);
-        std::fs::create_dir_all(blocker.join("in-the-way")).unwrap();
-        assert!(store.save(k).is_err());
-        std::fs::remove_dir_all(&blocker).unwrap();
+        save_stopped_after_the_text(path, store, k);
         assert_eq!(std::fs::read_to_string(path).unwrap(), k.save_text(), "the text was saved");
         let journal = std::fs::read_to_string(Store::journal_path(path)).unwrap();
         assert_eq!(journal.lines().count(), 3, "the old journal, its edit and the mark of the save: {journal}");
@@ -228,12 +243,7 @@ fn a_hand_edit_after_a_save_moves_nothing_aside() {
     let (k, e1) = update(k, 1);
     store.record(&e1).unwrap();
     store.save(&k).unwrap();
-    std::fs::write(&path, format!("% edited\n{}", k.save_text())).unwrap();
-    let (store, loaded) = Store::open(&path).unwrap();
-    assert!(holds(&loaded, 1));
-    assert_eq!(store.orphaned(), None);
-    assert_eq!(orphans(&dir), Vec::<PathBuf>::new());
-    let _ = std::fs::remove_dir_all(&dir);
+    edited_by_hand_nothing_is_orphaned(&dir, &path, &k);
 }
 
 #[test]
@@ -423,22 +433,12 @@ fn a_journal_left_by_a_crash_is_replaced_at_the_next_start() {
     let mut store = Store::create(&path, &k).unwrap();
     let (k, e1) = update(k, 1);
     store.record(&e1).unwrap();
-    let mut name = Store::journal_path(&path).file_name().unwrap().to_os_string();
-    name.push(format!(".tmp{}", std::process::id()));
-    let blocker = path.with_file_name(name);
-    std::fs::create_dir_all(blocker.join("in-the-way")).unwrap();
-    assert!(store.save(&k).is_err());
-    std::fs::remove_dir_all(&blocker).unwrap();
+    save_stopped_after_the_text(&path, &mut store, &k);
     drop(store);
     let (store, loaded) = Store::open(&path).unwrap();
     assert_eq!((loaded, store.orphaned()), (k.clone(), None));
     drop(store);
-    std::fs::write(&path, format!("% edited\n{}", k.save_text())).unwrap();
-    let (store, loaded) = Store::open(&path).unwrap();
-    assert!(holds(&loaded, 1));
-    assert_eq!(store.orphaned(), None);
-    assert_eq!(orphans(&dir), Vec::<PathBuf>::new());
-    let _ = std::fs::remove_dir_all(&dir);
+    edited_by_hand_nothing_is_orphaned(&dir, &path, &k);
 }
 
 /// The file gone, its journal holding an edit: making the file anew moves the journal aside.
