@@ -6,7 +6,6 @@ pub mod error;
 pub mod generate;
 mod load;
 pub mod map;
-pub mod rng;
 pub mod settings;
 pub mod sim;
 pub mod web;

@@ -3,8 +3,8 @@
 //! mutations come from a fixed seed, so a failure is reproducible by its iteration number.
 
 use rescue::map::{gml, scenario};
-use rescue::rng::SplitMix64;
 use rescue::settings::Settings;
+use splitmix::SplitMix64;
 use std::path::Path;
 
 const TEST_MAP: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/maps/test/map");

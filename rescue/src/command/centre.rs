@@ -1060,7 +1060,7 @@ fn known_kind(known: &CentreWorld, agent: u32) -> HumanKind {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::SplitMix64;
+    use splitmix::SplitMix64;
 
     /// A later round reads its candidates off the searches of earlier ones: they must be those
     /// a fresh search would find, for any targets taken in between.

@@ -20,7 +20,7 @@
 //! centimetres, so shared coordinates are exactly equal.
 
 use super::planar::{Rect, Side};
-use crate::rng::SplitMix64;
+use splitmix::SplitMix64;
 
 /// Lengths in centimetres.
 pub(crate) type Cm = i64;
@@ -207,7 +207,7 @@ impl Plan {
 pub(crate) fn stream(seed: u64, purpose: &[u64]) -> SplitMix64 {
     let mut rng = SplitMix64::new(seed);
     for &p in purpose {
-        let mixed = rng.next_u64() ^ p.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let mixed = rng.next_u64() ^ p.wrapping_mul(splitmix::GOLDEN_GAMMA);
         rng = SplitMix64::new(mixed);
     }
     rng

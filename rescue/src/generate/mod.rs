@@ -17,7 +17,7 @@
 //! few roads the city is one long street (pieces of at most 150 m, buildings on both sides), so
 //! `roads ≥ buildings / 30 + 1` always works and far fewer give [`GenError::TooFewRoads`], which
 //! names a road count that works. More roads than buildings need is never a problem: the grid
-//! grows and blocks stay empty (parks). Everything random comes from [`SplitMix64`](crate::rng::SplitMix64) streams of the
+//! grows and blocks stay empty (parks). Everything random comes from [`SplitMix64`](splitmix::SplitMix64) streams of the
 //! seed, so a seed always gives the same city (and byte-identical files).
 //!
 //! Sizes: time is O(n log n) in the number of areas (sorting the sides by line) and memory

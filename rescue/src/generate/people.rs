@@ -14,7 +14,7 @@ use super::layout::stream;
 use super::place::RoadKind;
 use super::Spec;
 use crate::map::{AreaIdx, BuildingKind, Map, Scenario};
-use crate::rng::SplitMix64;
+use splitmix::SplitMix64;
 
 /// Moves `n` elements drawn at random without repeats to the front of `pool` and returns them.
 fn pick<'a>(rng: &mut SplitMix64, pool: &'a mut [u32], n: usize) -> &'a [u32] {

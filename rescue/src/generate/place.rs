@@ -16,7 +16,7 @@ use super::layout::{
     MIN_PIECE,
 };
 use super::planar::{Rect, Side};
-use crate::rng::SplitMix64;
+use splitmix::SplitMix64;
 
 /// What a road rectangle is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -7,8 +7,8 @@
 //! order, so a seed always gives the same city here — but not the same city as a Java RCRS run.
 
 use super::model::Map;
-use crate::rng::SplitMix64;
 use crate::settings::Gis;
+use splitmix::SplitMix64;
 
 impl Map {
     /// Applies the config's floor and building-code placement with the given seed (usually

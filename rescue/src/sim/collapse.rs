@@ -19,7 +19,7 @@
 use super::city::{distance, City};
 use super::world::{Blockade, Cause, HumanKind, World};
 use crate::map::{Area, AreaIdx, Point};
-use crate::rng::SplitMix64;
+use splitmix::SplitMix64;
 use std::collections::HashMap;
 
 /// Collapses buildings with an earthquake of this intensity (1 for the main shock).

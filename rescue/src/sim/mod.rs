@@ -165,7 +165,7 @@ pub(crate) fn advance(city: &City, world: &mut World, commands: &[Command]) -> V
 }
 
 /// A Poisson draw (Knuth's method; the means here are small).
-fn poisson(rng: &mut crate::rng::SplitMix64, mean: f64) -> u32 {
+fn poisson(rng: &mut splitmix::SplitMix64, mean: f64) -> u32 {
     if mean <= 0.0 || !mean.is_finite() {
         return 0;
     }

@@ -497,7 +497,7 @@ pub fn perceive(city: &City, world: &World, human: usize) -> Observation {
 /// A uniform draw in `[0, 1)` fixed by its inputs (SplitMix64's mixing of their combination).
 fn draw(seed: u64, time: u32, id: u32) -> f64 {
     let mut r =
-        crate::rng::SplitMix64::new(seed ^ (u64::from(time) << 32 | u64::from(id)).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        splitmix::SplitMix64::new(seed ^ (u64::from(time) << 32 | u64::from(id)).wrapping_mul(splitmix::GOLDEN_GAMMA));
     r.unit()
 }
 

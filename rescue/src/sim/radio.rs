@@ -45,8 +45,8 @@
 use super::perception::{HelpCall, Observation, OwnState, SeenBlockade, SeenBuilding, SeenHuman, SeenRoad};
 use super::world::HumanKind;
 use crate::map::{AreaIdx, Point};
-use crate::rng::SplitMix64;
 use crate::settings::{self, ChannelKind, Settings};
+use splitmix::SplitMix64;
 use std::collections::BTreeMap;
 
 /// What goes over the radio.

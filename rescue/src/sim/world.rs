@@ -4,7 +4,7 @@
 
 use super::city::{BuildingSlot, City};
 use crate::map::{AreaIdx, Point};
-use crate::rng::SplitMix64;
+use splitmix::SplitMix64;
 
 /// RCRS's full health.
 pub const FULL_HP: u32 = 10_000;

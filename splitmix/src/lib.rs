@@ -1,9 +1,20 @@
-//! A small seeded random generator, so that everything random in the rescue domain (building
-//! placement now; the simulator later) is reproducible from one seed on every platform.
+//! One seeded random generator, so that everything random in the project (the rescue world,
+//! the compiler's test data) repeats exactly from one seed on every platform.
 //!
 //! It is SplitMix64 (Steele, Lea and Flood, 2014): one 64-bit state, an additive step and a
 //! mixing function; fast, statistically sound for simulation, not cryptographic. It does not
 //! reproduce Java's generators, so a run seeded like an RCRS run draws different values.
+
+/// The step SplitMix64 adds to its state: 2^64 divided by the golden ratio, odd.
+pub const GOLDEN_GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+
+/// SplitMix64's finaliser: a bijection of 64-bit words that spreads every input bit over the
+/// whole output, the same one hashers use to finish (`mix(state + GOLDEN_GAMMA)`).
+pub fn mix(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
 
 /// SplitMix64.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -19,11 +30,8 @@ impl SplitMix64 {
 
     /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.state = self.state.wrapping_add(GOLDEN_GAMMA);
+        mix(self.state)
     }
 
     /// A uniform integer in `0..bound` (`bound` > 0), without modulo bias (Lemire's method
