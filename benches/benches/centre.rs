@@ -4,10 +4,10 @@
 //! the kernel's one second, and the median of each part; the simulator and the agents'
 //! reports, which are not the centre's work, are left out of the times.
 
-use rescue::command::formulate::builtin_knowledge;
-use rescue::command::run::{RunOptions, StepLine, System};
-use rescue::generate::Spec;
-use rescue::sim::{City, Params};
+use rescue::run::{RunOptions, StepLine, System};
+use rescue_centre::formulate::builtin_knowledge;
+use rescue_world::generate::Spec;
+use rescue_world::sim::{City, Params};
 use std::time::Instant;
 
 fn quantile(v: &mut [u64], q: f64) -> f64 {
@@ -41,14 +41,14 @@ fn measure(name: &str, city: City, steps: u32) {
 }
 
 fn generated(spec: &Spec) -> City {
-    let city = rescue::generate::City::generate(spec).expect("a city of these counts");
+    let city = rescue_world::generate::GeneratedCity::generate(spec).expect("a city of these counts");
     City::new(city.map, city.scenario, spec.settings(), Params::default())
 }
 
 fn main() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/maps/test");
-    let options = rescue::LoadOptions { scenario: Some("scenario-2017.xml".into()), ..Default::default() };
-    let loaded = rescue::load_with(dir, &options).expect("the test map");
+    let options = rescue_world::LoadOptions { scenario: Some("scenario-2017.xml".into()), ..Default::default() };
+    let loaded = rescue_world::load_with(dir, &options).expect("the test map");
     measure("test", City::from_loaded(loaded, Params::default()), 300);
     for name in ["kobe", "montreal"] {
         measure(name, generated(&Spec::preset(name).expect("a preset")), 270);

@@ -3,8 +3,8 @@
 //! median and the slowest step, the simulation alone (fire, health, commands) and the policy
 //! that chooses the commands, separately.
 
-use rescue::generate::Spec;
-use rescue::sim::{City, Params, Policy, Simulation};
+use rescue_world::generate::Spec;
+use rescue_world::sim::{City, Params, Policy, Simulation};
 use std::time::{Duration, Instant};
 
 fn median(mut v: Vec<Duration>) -> Duration {
@@ -41,13 +41,13 @@ fn measure(name: &str, city: City, steps: u32) {
 
 /// A generated city as the simulator's.
 fn generated(spec: &Spec) -> City {
-    let city = rescue::generate::City::generate(spec).expect("a city of these counts");
+    let city = rescue_world::generate::GeneratedCity::generate(spec).expect("a city of these counts");
     City::new(city.map, city.scenario, spec.settings(), Params::default())
 }
 
 fn main() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/maps/test");
-    let loaded = rescue::load(dir).expect("the test map");
+    let loaded = rescue_world::load(dir).expect("the test map");
     measure("test", City::from_loaded(loaded, Params::default()), 300);
     for name in ["kobe", "montreal"] {
         measure(name, generated(&Spec::preset(name).expect("a preset")), 270);

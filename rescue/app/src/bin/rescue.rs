@@ -1,0 +1,627 @@
+//! `rescue`, the rescue domain's command line: `map-info` loads an RCRS map directory and
+//! prints what it holds, `gen-map` generates a city and writes it as one, `sim` runs the
+//! disaster simulator with the built-in policy, `replay` prints the world at a past step, and
+//! `pddl` writes the planning problem of an agent's goal and plans it, `run` runs the whole
+//! system (simulator, reports and the command centre's goal reasoning), `paper` the published
+//! experiment, and `train` serves the trainer's interface.
+
+use clap::{Args, Parser, Subcommand};
+use rescue_centre::plan::{self as planner, external, pddl};
+use rescue_world::generate::{GeneratedCity, Spec};
+use rescue_world::{LoadOptions, MapInfo};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "rescue", version, about = "RoboCup Rescue maps and simulation")]
+struct Cli {
+    #[command(subcommand)]
+    verb: Verb,
+}
+
+#[derive(Subcommand)]
+// What `rescue` is asked to do.
+enum Verb {
+    /// Load an RCRS map directory and print its counts; exit 1 with the located error if it is bad.
+    MapInfo(MapInfoArgs),
+    /// Generate a city with exactly the given counts and write it as an RCRS map directory.
+    GenMap(GenMapArgs),
+    /// Run the disaster simulator with the built-in policy; a line per step.
+    Sim(SimArgs),
+    /// Run as `sim` does up to a step, and print the world at that step, restored from history.
+    Replay(ReplayArgs),
+    /// Write the PDDL domain and problem of an agent's goal from what the centre knows at a
+    /// step, and print the plan (the built-in planner's, or an external planner's).
+    Pddl(PddlArgs),
+    /// Run the whole system: the simulator, the agents' reports over the radio, and the command
+    /// centre's goal reasoning with the rescue rules; a line per step and a summary.
+    Run(RunArgs),
+    /// The published experiment: rules trained by a scripted trainer on the test city, then
+    /// imported and extended on the Kobe preset, then run unchanged on the Montreal preset;
+    /// a table beside the paper's Table 2.
+    Paper(PaperArgs),
+    /// Serve the trainer's interface on 127.0.0.1, with the run under its control
+    /// (docs/trainer.md).
+    Train(TrainArgs),
+}
+
+#[derive(Args)]
+struct TrainArgs {
+    #[command(flatten)]
+    world: WorldArgs,
+    /// The rules, a FrameScript knowledge base (default: the built-in rescue rules).
+    #[arg(long)]
+    kb: Option<PathBuf>,
+    /// The port on 127.0.0.1 (0: any free one).
+    #[arg(long, default_value_t = 7878)]
+    port: u16,
+    /// Serve without the secret token of this start: any program on this machine can then
+    /// drive the run and overwrite the rules file. For scripts on a trusted machine.
+    #[arg(long)]
+    no_token: bool,
+}
+
+#[derive(Args)]
+struct PaperArgs {
+    /// The RCRS test map directory (its 2017 scenario is read: it has the fire the training needs).
+    dir: PathBuf,
+    /// The seed of every stage.
+    #[arg(long, short = 's', default_value_t = 1)]
+    seed: u64,
+    /// One JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Write the trained rules, as saved after each stage, into this folder.
+    #[arg(long)]
+    rules_out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct RunArgs {
+    #[command(flatten)]
+    world: WorldArgs,
+    /// The rules, a FrameScript knowledge base (default: the built-in rescue rules).
+    #[arg(long)]
+    kb: Option<PathBuf>,
+    /// Steps to run (default: the config's kernel.timesteps).
+    #[arg(long, short = 'n')]
+    steps: Option<u32>,
+    /// One JSON object per step, then the summary, instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Draw goals and step times over the run into this SVG file.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// An external planner, run with each goal's domain and problem files.
+    #[arg(long)]
+    planner: Option<String>,
+    /// The centre's deadline per step, ms.
+    #[arg(long, default_value_t = 1000)]
+    deadline_ms: u64,
+    /// Lose this share (0 to 1) of the radio messages, instead of the config's noise.
+    #[arg(long)]
+    drop: Option<f64>,
+}
+
+#[derive(Args)]
+struct PddlArgs {
+    #[command(flatten)]
+    world: WorldArgs,
+    /// The agent whose goal is expanded (entity id).
+    #[arg(long)]
+    agent: u32,
+    /// What the centre knows at this step: the built-in policy runs until then, its agents
+    /// reporting over the radio.
+    #[arg(long, short = 't', default_value_t = 10)]
+    step: u32,
+    /// rescue, clear, douse or scout.
+    #[arg(long)]
+    goal: String,
+    /// The target's entity id: a civilian, a road, a building, any area.
+    #[arg(long)]
+    target: u32,
+    /// With rescue: carry the civilian to a refuge.
+    #[arg(long)]
+    deliver: bool,
+    /// An external planner, run with the domain and problem files; its plan must validate.
+    #[arg(long)]
+    planner: Option<String>,
+    /// Where to write domain.pddl and problem.pddl.
+    #[arg(long, short = 'o', default_value = ".")]
+    out: PathBuf,
+}
+
+/// Where the city comes from: a map directory, or a preset generated in memory.
+#[derive(Args)]
+struct WorldArgs {
+    /// An RCRS map directory (the folder holding map.gml, or its parent holding map/ and config/).
+    dir: Option<PathBuf>,
+    /// A generated city of a published size instead: kobe or montreal (the default without DIR).
+    #[arg(long, conflicts_with = "dir")]
+    preset: Option<String>,
+    /// With DIR: the scenario file to read instead of the config's (a relative path is taken
+    /// inside the map folder), e.g. scenario-2017.xml.
+    #[arg(long, requires = "dir")]
+    scenario: Option<PathBuf>,
+    /// The simulation's seed: the earthquake, the fires, everything drawn at random.
+    #[arg(long, short = 's', default_value_t = 1)]
+    seed: u64,
+}
+
+#[derive(Args)]
+struct SimArgs {
+    #[command(flatten)]
+    world: WorldArgs,
+    /// Steps to run (default: the config's kernel.timesteps).
+    #[arg(long, short = 'n')]
+    steps: Option<u32>,
+    /// One JSON object per step instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct ReplayArgs {
+    #[command(flatten)]
+    world: WorldArgs,
+    /// The step to print (0 is the world right after the earthquake).
+    #[arg(long, short = 't')]
+    step: u32,
+    /// One JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct MapInfoArgs {
+    /// The folder holding map.gml and scenario.xml, or its parent holding map/ and config/.
+    dir: PathBuf,
+    /// Print one JSON object instead of `name: value` lines.
+    #[arg(long)]
+    json: bool,
+    /// Another scenario: a path, or a file name inside the map folder.
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+}
+
+/// Counts come from `--preset` or from `--buildings` and `--roads`; any count given explicitly
+/// overrides the preset's (or the defaults scaled to the counts).
+#[derive(Args)]
+struct GenMapArgs {
+    /// A published scenario size: kobe (757 buildings, 1602 roads, 200 civilians, 90 agents) or
+    /// montreal (927, 3059, 100, 36), with refuges, centres, gas stations, hydrants and fires.
+    #[arg(long)]
+    preset: Option<String>,
+    /// Buildings, refuges, centres and gas stations included.
+    #[arg(long, short = 'b')]
+    buildings: Option<usize>,
+    /// Road areas: intersections, road pieces and entrance pieces.
+    #[arg(long, short = 'r')]
+    roads: Option<usize>,
+    #[arg(long, short = 'c')]
+    civilians: Option<usize>,
+    /// Split 40% fire brigades, 30% police forces, 30% ambulance teams.
+    #[arg(long, short = 'a')]
+    agents: Option<usize>,
+    /// The chance, in percent, that an agent starts inside a plain building or gas station,
+    /// where a collapse can bury it (15 by default).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(0..=100))]
+    agents_inside: Option<u32>,
+    /// The same seed gives the same files; also written as random.seed in config/common.cfg.
+    #[arg(long, short = 's', default_value_t = 1)]
+    seed: u64,
+    #[arg(long)]
+    refuges: Option<usize>,
+    /// Fire stations, police offices and ambulance centres, dealt in that order.
+    #[arg(long)]
+    centres: Option<usize>,
+    #[arg(long)]
+    gas_stations: Option<usize>,
+    #[arg(long)]
+    hydrants: Option<usize>,
+    /// Buildings burning at the start.
+    #[arg(long)]
+    fires: Option<usize>,
+    /// Floors go from 1 to this.
+    #[arg(long)]
+    max_floor: Option<u32>,
+    /// The directory to write: DIR/map/map.gml, DIR/map/scenario.xml and DIR/config/.
+    #[arg(long, short = 'o')]
+    out: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.verb {
+        Verb::MapInfo(args) => map_info(args),
+        Verb::GenMap(args) => gen_map(args),
+        Verb::Sim(args) => sim(args),
+        Verb::Replay(args) => replay(args),
+        Verb::Pddl(args) => pddl_command(args),
+        Verb::Run(args) => run(args),
+        Verb::Paper(args) => paper(args),
+        Verb::Train(args) => train(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn map_info(args: MapInfoArgs) -> Result<(), String> {
+    // A scenario path that exists from here is meant from here; otherwise it names a file in
+    // the map folder (the library's rule for relative paths).
+    let scenario = args.scenario.map(|s| match std::env::current_dir() {
+        Ok(cwd) if s.is_relative() && s.exists() => cwd.join(s),
+        _ => s,
+    });
+    let loaded = rescue_world::load_with(&args.dir, &LoadOptions { scenario, ..LoadOptions::default() })
+        .map_err(|e| e.to_string())?;
+    let info = MapInfo::new(&loaded.map, &loaded.scenario);
+    if args.json {
+        let json = serde_json::to_string(&info).map_err(|e| e.to_string())?;
+        emit(&format!("{json}\n"))
+    } else {
+        emit(&info.to_text())
+    }
+}
+
+fn gen_map(args: GenMapArgs) -> Result<(), String> {
+    let mut spec = match (&args.preset, args.buildings, args.roads) {
+        (Some(name), _, _) => Spec::preset(name).ok_or_else(|| {
+            format!("unknown preset {name:?} (known: {})", rescue_world::generate::PRESETS.join(", "))
+        })?,
+        (None, Some(b), Some(r)) => Spec::new(b, r, 0, 0, args.seed),
+        (None, _, _) => return Err("gen-map needs --preset, or --buildings and --roads".into()),
+    };
+    // Explicit counts win over the preset's; the defaults of the others follow --buildings
+    // and --roads only without a preset.
+    spec.seed = args.seed;
+    let set = |slot: &mut usize, value: Option<usize>| {
+        if let Some(v) = value {
+            *slot = v;
+        }
+    };
+    set(&mut spec.buildings, args.buildings);
+    set(&mut spec.roads, args.roads);
+    set(&mut spec.civilians, args.civilians);
+    set(&mut spec.agents, args.agents);
+    set(&mut spec.refuges, args.refuges);
+    set(&mut spec.gas_stations, args.gas_stations);
+    set(&mut spec.hydrants, args.hydrants);
+    set(&mut spec.fires, args.fires);
+    if let Some(n) = args.centres {
+        spec.fire_stations = n.div_ceil(3);
+        spec.police_offices = (n + 1) / 3;
+        spec.ambulance_centres = n / 3;
+    }
+    if let Some(f) = args.max_floor {
+        spec.max_floor = f;
+    }
+    if let Some(p) = args.agents_inside {
+        spec.agents_inside = p;
+    }
+    let city = GeneratedCity::generate(&spec).map_err(|e| e.to_string())?;
+    city.write(&args.out, &spec.settings()).map_err(|e| e.to_string())?;
+    let info = MapInfo::new(&city.map, &city.scenario);
+    let l = &city.layout;
+    let plan = match l.blocks {
+        (0, 0) => format!("one street of {:.0} m", l.block_m),
+        (x, y) => format!("{x}x{y} blocks of ~{:.0} m", l.block_m),
+    };
+    emit(&format!(
+        "{}: {} buildings ({} refuges, {} centres, {} gas stations), {} roads ({} intersections, {} pieces, {} \
+         entrances, {} hydrants), {} civilians, {} agents ({} fire, {} police, {} ambulance), {} fires; {plan}, \
+         {:.0} x {:.0} m, seed {}\n",
+        args.out.display(),
+        info.buildings,
+        info.refuges,
+        info.centres,
+        info.gas_stations,
+        info.roads,
+        l.intersections,
+        l.pieces,
+        l.entrances,
+        info.hydrants,
+        info.civilians,
+        info.fire_brigades + info.police_forces + info.ambulance_teams,
+        info.fire_brigades,
+        info.police_forces,
+        info.ambulance_teams,
+        info.fires,
+        l.size_m.0,
+        l.size_m.1,
+        spec.seed,
+    ))
+}
+
+/// The city of a map directory, or of a preset generated in memory.
+fn open_city(args: &WorldArgs) -> Result<rescue_world::sim::City, String> {
+    let params = rescue_world::sim::Params::default();
+    if let Some(dir) = &args.dir {
+        let options = LoadOptions { scenario: args.scenario.clone(), ..LoadOptions::default() };
+        let loaded = rescue_world::load_with(dir, &options).map_err(|e| e.to_string())?;
+        return Ok(rescue_world::sim::City::from_loaded(loaded, params));
+    }
+    let name = args.preset.as_deref().unwrap_or("kobe");
+    let spec = Spec::preset(name)
+        .ok_or_else(|| format!("unknown preset {name:?} (known: {})", rescue_world::generate::PRESETS.join(", ")))?;
+    let city = GeneratedCity::generate(&spec).map_err(|e| e.to_string())?;
+    Ok(rescue_world::sim::City::new(city.map, city.scenario, spec.settings(), params))
+}
+
+/// Runs the built-in policy for `steps` steps, calling `each` after every step.
+fn run_policy(
+    sim: &mut rescue_world::sim::Simulation,
+    steps: u32,
+    mut each: impl FnMut(&rescue_world::sim::Simulation),
+) {
+    let policy = rescue_world::sim::Policy;
+    for _ in 0..steps {
+        let commands = policy.commands(sim.city(), sim.world());
+        sim.step(&commands);
+        each(sim);
+    }
+}
+
+fn sim(args: SimArgs) -> Result<(), String> {
+    use rescue_world::sim::report;
+    use std::io::{IsTerminal, Write};
+    let city = open_city(&args.world)?;
+    let steps = args.steps.unwrap_or(city.settings.kernel.timesteps);
+    let mut sim = rescue_world::sim::Simulation::new(city, args.world.seed);
+    let civilians = sim.world().humans.iter().filter(|h| !h.kind.is_agent()).count();
+    let bar = (!args.json && std::io::stderr().is_terminal()).then(|| {
+        let bar = indicatif::ProgressBar::new(u64::from(steps));
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps, {per_sec}, {eta} left")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    });
+    let mut out = std::io::stdout().lock();
+    // A line printed above the bar when there is one, so that the two do not mix.
+    let say = |line: String, out: &mut std::io::StdoutLock| match &bar {
+        Some(bar) if std::io::stdout().is_terminal() => bar.println(line),
+        _ => {
+            let _ = writeln!(out, "{line}");
+        }
+    };
+    if !args.json {
+        say(report::step_header(), &mut out);
+    }
+    let start = std::time::Instant::now();
+    run_policy(&mut sim, steps, |sim| {
+        let stats = sim.stats();
+        let line = if args.json {
+            serde_json::to_string(&stats).unwrap_or_default()
+        } else {
+            report::step_line(&stats, civilians)
+        };
+        say(line, &mut out);
+        if let Some(bar) = &bar {
+            bar.inc(1);
+        }
+    });
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    if !args.json {
+        let stats = sim.stats();
+        say(
+            format!(
+                "after {steps} steps ({:.1} ms): {}; world digest {:016x}",
+                start.elapsed().as_secs_f64() * 1e3,
+                report::summary(&stats, civilians),
+                sim.world().digest()
+            ),
+            &mut out,
+        );
+    }
+    Ok(())
+}
+
+fn replay(args: ReplayArgs) -> Result<(), String> {
+    let city = open_city(&args.world)?;
+    let mut sim = rescue_world::sim::Simulation::new(city, args.world.seed);
+    run_policy(&mut sim, args.step, |_| {});
+    let world = sim.restore(args.step).map_err(|e| e.to_string())?;
+    if args.json {
+        let json = rescue_world::sim::report::world_json(sim.city(), &world);
+        emit(&format!("{}\n", serde_json::to_string(&json).map_err(|e| e.to_string())?))
+    } else {
+        let text = rescue_world::sim::report::world_text(sim.city(), &world);
+        emit(&format!("{text}\nworld digest {:016x}\n", world.digest()))
+    }
+}
+
+fn pddl_command(args: PddlArgs) -> Result<(), String> {
+    let city = open_city(&args.world)?;
+    let mut sim = rescue_world::sim::Simulation::new(city, args.world.seed);
+    let mut uplink = rescue_centre::Uplink::new(sim.city(), args.world.seed);
+    run_policy(&mut sim, args.step, |sim| {
+        uplink.step(sim.city(), sim.world());
+    });
+    let goal = rescue_centre::goal::Goal::parse(sim.city(), &args.goal, args.target, args.deliver)?;
+    let (domain, problem) =
+        pddl::write_for(sim.city(), &uplink.centre, args.agent, &goal, &args.out).map_err(|e| e.to_string())?;
+    let planner = match args.planner {
+        Some(command) => planner::Planner::External(external::External {
+            command,
+            dir: args.out.clone(),
+            timeout: external::DEFAULT_TIMEOUT,
+        }),
+        None => planner::Planner::BuiltIn,
+    };
+    let expansion =
+        planner::expand(sim.city(), &uplink.centre, args.agent, &goal, &planner).map_err(|e| e.to_string())?;
+    let mut text = format!("{}\n{}\n", domain.display(), problem.display());
+    for step in &expansion.plan {
+        text.push_str(&format!("{step}\n"));
+    }
+    emit(&text)
+}
+
+fn run(args: RunArgs) -> Result<(), String> {
+    use rescue::run::{self, RunOptions, Summary, System};
+    let city = open_city(&args.world)?;
+    let steps = args.steps.unwrap_or(city.settings.kernel.timesteps);
+    let knowledge = read_rules(args.kb.as_deref())?;
+    if let Some(drop) = args.drop.filter(|d| !(0.0..=1.0).contains(d)) {
+        return Err(format!("--drop takes a share from 0 to 1, not {drop}"));
+    }
+    let planner = match args.planner {
+        Some(command) => planner::Planner::External(external::External {
+            command,
+            dir: std::env::temp_dir().join(format!("rescue-run-{}", std::process::id())),
+            timeout: external::DEFAULT_TIMEOUT,
+        }),
+        None => planner::Planner::BuiltIn,
+    };
+    let deadline = std::time::Duration::from_millis(args.deadline_ms);
+    let options = RunOptions { seed: args.world.seed, drop: args.drop, deadline, planner };
+    let mut system = System::new(city, knowledge, &options)?;
+    let civilians = system.civilians();
+    let mut text = String::new();
+    if !args.json {
+        text.push_str(&run::header());
+        text.push('\n');
+    }
+    let mut lines = Vec::new();
+    for _ in 0..steps {
+        let line = system.step().map_err(|e| e.to_string())?;
+        if args.json {
+            text.push_str(&serde_json::to_string(&line).map_err(|e| e.to_string())?);
+        } else {
+            text.push_str(&run::line(&line, civilians));
+        }
+        text.push('\n');
+        emit(&std::mem::take(&mut text))?;
+        lines.push(line);
+    }
+    let summary = Summary::of(&lines, civilians, deadline);
+    if let Some(path) = &args.plot {
+        let title = args
+            .world
+            .dir
+            .as_ref()
+            .map_or_else(|| args.world.preset.clone().unwrap_or_else(|| "kobe".into()), |d| d.display().to_string());
+        run::plot(&lines, path, &title)?;
+    }
+    if args.json {
+        emit(&format!("{}\n", serde_json::json!({ "summary": summary })))
+    } else {
+        emit(&format!("\n{}", summary.table()))
+    }
+}
+
+/// The rules in a file, or the built-in ones.
+fn read_rules(path: Option<&std::path::Path>) -> Result<framescript_runtime::Knowledge, String> {
+    match path {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            framescript_runtime::Knowledge::parse(&path.display().to_string(), &text).map_err(|e| e.to_string())
+        }
+        None => Ok(rescue_centre::formulate::builtin_knowledge()),
+    }
+}
+
+/// The trainer's knowledge base with its journal (corrections accepted after the last save
+/// come back; a journal orphaned by a hand edit is moved aside, and the user told what it
+/// holds); a file that does not exist yet is made from the built-in rules.
+fn open_or_create_rules(
+    path: &std::path::Path,
+) -> Result<(framescript_runtime::store::Store, framescript_runtime::Knowledge), String> {
+    use framescript_runtime::store::Store;
+    if path.exists() {
+        let (store, knowledge) = Store::open(path).map_err(|e| e.to_string())?;
+        if let Some(orphan) = store.orphaned() {
+            eprint!("{}", orphan.notice(path));
+        }
+        return Ok((store, knowledge));
+    }
+    let knowledge = rescue_centre::formulate::builtin_knowledge();
+    let store = Store::create(path, &knowledge).map_err(|e| e.to_string())?;
+    eprintln!("{} did not exist: it now holds the built-in rules", path.display());
+    if let Some(orphan) = store.orphaned() {
+        eprint!("{}", orphan.notice(path));
+    }
+    Ok((store, knowledge))
+}
+
+fn train(args: TrainArgs) -> Result<(), String> {
+    use rescue::{rewind::RewindableRun, run};
+    let city = open_city(&args.world)?;
+    let options = run::RunOptions { seed: args.world.seed, ..run::RunOptions::default() };
+    let (store, knowledge) = match &args.kb {
+        Some(path) => {
+            let (store, knowledge) = open_or_create_rules(path)?;
+            (Some(store), knowledge)
+        }
+        None => (None, rescue_centre::formulate::builtin_knowledge()),
+    };
+    let mut system = run::System::new(city, knowledge, &options)?;
+    if let Some(store) = store {
+        system.centre.mirror_mut().kb_mut().keep_in(store);
+    }
+    let state = rescue::web::Session::new(RewindableRun::new(system));
+    let runtime = tokio::runtime::Runtime::new().map_err(|e| format!("cannot start the server: {e}"))?;
+    runtime.block_on(async move {
+        let listener = tokio::net::TcpListener::bind(("127.0.0.1", args.port))
+            .await
+            .map_err(|e| format!("cannot listen on 127.0.0.1:{}: {e}", args.port))?;
+        let address = listener.local_addr().map_err(|e| e.to_string())?;
+        let access = if args.no_token {
+            eprintln!(
+                "warning: --no-token: any program on this machine can drive the run and overwrite the rules file"
+            );
+            rescue::web::Access::with_token(address, None)
+        } else {
+            rescue::web::Access::new(address)?
+        };
+        println!("serving the trainer's interface on {}", access.url());
+        tokio::spawn(rescue::web::drive(state.clone()));
+        let router = rescue::web::router(state, access);
+        axum::serve(listener, router).await.map_err(|e| format!("the server stopped: {e}"))
+    })
+}
+
+fn paper(args: PaperArgs) -> Result<(), String> {
+    use rescue::{paper, run::RunOptions};
+    let preset =
+        |name: &str| open_city(&WorldArgs { dir: None, preset: Some(name.into()), scenario: None, seed: args.seed });
+    let test = open_city(&WorldArgs {
+        dir: Some(args.dir.clone()),
+        preset: None,
+        scenario: Some(PathBuf::from("scenario-2017.xml")),
+        seed: args.seed,
+    })?;
+    let options = RunOptions { seed: args.seed, ..RunOptions::default() };
+    let experiment = paper::run(test, preset("kobe")?, preset("montreal")?, &options)?;
+    if let Some(dir) = &args.rules_out {
+        std::fs::create_dir_all(dir).map_err(|e| format!("cannot make {}: {e}", dir.display()))?;
+        for (stage, file) in experiment.stages.iter().zip(["after-test-city.fs", "after-kobe.fs", "after-montreal.fs"])
+        {
+            let path = dir.join(file);
+            std::fs::write(&path, &stage.rules).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        }
+    }
+    if args.json {
+        emit(&format!("{}\n", serde_json::to_string(&experiment).map_err(|e| e.to_string())?))
+    } else {
+        emit(&experiment.table())
+    }
+}
+
+/// Writes to standard output; a reader that went away (`rescue replay ... | head`) ends the
+/// output quietly, not with a panic.
+fn emit(text: &str) -> Result<(), String> {
+    use std::io::Write;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(format!("cannot write the output: {e}")),
+        _ => Ok(()),
+    }
+}

@@ -1,0 +1,834 @@
+//! The command centre's step: the goal reasoner of the published system, driven by the
+//! compiled rescue rules. Each step, from what the centre knows ([`CentreWorld`]) and nothing
+//! else:
+//!
+//! 1. **Formulate**: the centre's world is mirrored into instance frames and every decided
+//!    `goal` conclusion is a goal ([`Mirror`]), found again each step while it is decided.
+//! 2. **Evaluate**: an open goal whose condition holds as the centre knows it is achieved (the
+//!    civilian alive, dug out and, for civilians, delivered to a refuge; the road without known
+//!    debris; the fire known out; the building known); one that cannot hold any more fails (the
+//!    human known dead, the building burnt out); one the rules no longer decide and nobody
+//!    pursues is dropped. A pursued goal goes on until its plan ends: a civilian dug out is
+//!    no longer `unbury`, but is still to be carried to a refuge.
+//! 3. **Lose agents**: an agent whose last report says it is dead or buried, or whose last
+//!    report is older than [`LOST_AFTER`] steps, is lost: its goal goes back to be selected
+//!    again by another. It is used again once a report shows it can act.
+//! 4. **Select and assign**: every agent able to act and free, or pursuing a goal that the
+//!    goal order ranks below a waiting one it could do, gets the nearest waiting goal of the
+//!    best rank it can do (rescue: ambulance teams, clear: police forces, douse: fire
+//!    brigades, scout: anyone), nearest along the paths known passable. Pairs are taken
+//!    greedily by (rank, path length), so the best goals go first and each to its nearest
+//!    agent. Taking a busy agent preempts its lower goal, which waits to be selected again.
+//! 5. **Expand**: each assigned goal without a plan gets one ([`plan::expand`]); a goal with
+//!    no known path is deferred until the roads known blocked change. Expansion stops when the
+//!    step's deadline has passed: the step is counted late, and the goals left wait for the
+//!    next step. An external planner gets the time left as its timeout; when it has no plan in
+//!    time, the built-in planner's plan (the best found so far) is used.
+//! 6. **Dispatch**: from the step `kernel.agents.ignoreuntil` on (the kernel drops commands
+//!    before), one command per agent, from its plan ([`Dispatcher`]) judged by what the
+//!    centre knows. A plan that fails (a road on the way seen blocked, a step that can no
+//!    longer succeed, a command the simulator refused) is expanded again; after
+//!    [`MAX_REPLANS`] failures in a row the goal fails, and it is not formulated again while
+//!    what the centre knows of its target stays as it was and no road known blocked opens.
+//!
+//! Goals are named in the [`Goals`] book by kind (`rescue`, `douse`, `clear`, `scout`) and the
+//! instance the rules decided them for (`human_1200`, `building_955`, `road_4117`); agents by
+//! their PDDL names (`ambulance1302`).
+
+use crate::assign::{self, Candidate, WaitingGoal, AGENT_KINDS, RANKS};
+use crate::formulate::{Formulated, Mirror};
+use crate::goal::{Aim, Goal, GoalKind};
+use crate::known::CentreWorld;
+use crate::order::Order;
+use crate::plan::names;
+use crate::plan::{self, Dispatcher, Planner, View};
+use crate::withheld::Withheld;
+use framescript_runtime::goals::{GoalId, Goals, State};
+use framescript_runtime::live::LiveError;
+use rescue_world::sim::world::{fieryness, HumanKind};
+use rescue_world::sim::{route, City, Command, Refusal};
+use std::collections::{BTreeMap, HashMap, HashSet};
+use std::time::{Duration, Instant};
+
+/// Steps without a report after which an agent counts as out of contact.
+pub const LOST_AFTER: u32 = 10;
+/// Plan failures in a row after which a goal fails.
+pub const MAX_REPLANS: u32 = 3;
+/// Steps a carried-out plan may wait for the centre's knowledge to show its goal holds before
+/// it is expanded again.
+const CONFIRM_STEPS: u32 = 3;
+/// The instance the goal order is asked of.
+pub const ORDER: &str = "order";
+/// The deadline of a step by default: the kernel's think time.
+pub const DEFAULT_DEADLINE: Duration = Duration::from_secs(1);
+
+/// How a goal stands, as the centre knows the world.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Standing {
+    Holds,
+    Hopeless,
+    Open,
+}
+
+fn standing(city: &City, known: &CentreWorld, aim: Aim) -> Standing {
+    match aim.goal(known) {
+        Goal::Rescue { human, deliver } => match View::human(known, human) {
+            Some(h) if !h.alive => Standing::Hopeless,
+            Some(h) if h.buriedness == 0 && (!deliver || (h.carried_by.is_none() && city.is_refuge(h.area))) => {
+                Standing::Holds
+            }
+            _ => Standing::Open,
+        },
+        Goal::Clear { road } => match known.debris(road) {
+            Some(0) => Standing::Holds,
+            _ => Standing::Open,
+        },
+        Goal::Douse { building } => match known.fieryness(building) {
+            Some(fieryness::BURNT_OUT) => Standing::Hopeless,
+            Some(level) if !fieryness::on_fire(level) => Standing::Holds,
+            _ => Standing::Open,
+        },
+        Goal::Scout { area } => {
+            if known.building(area).is_some() || known.road(area).is_some() {
+                Standing::Holds
+            } else {
+                Standing::Open
+            }
+        }
+    }
+}
+
+/// Why a goal failed: the goal could no longer hold, or its plans failed [`MAX_REPLANS`] times
+/// in a row, the last time for this reason.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Failure {
+    /// The human is known dead.
+    HumanDead,
+    /// The building burnt out.
+    BurntOut,
+    /// A road on the plan's way was seen blocked.
+    RoadBlocked,
+    /// A step of the plan could no longer succeed.
+    StepImpossible,
+    /// The simulator refused a command of the plan.
+    Refused,
+    /// The plan was carried out, but its goal was not known to hold.
+    NotConfirmed,
+    /// The planner gave no plan that could be used.
+    NoPlan,
+}
+
+impl Failure {
+    /// The reason in words, as `rescue run` prints it.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Failure::HumanDead => "the human is known dead",
+            Failure::BurntOut => "the building burnt out",
+            Failure::RoadBlocked => "plans kept failing: a road on the way seen blocked",
+            Failure::StepImpossible => "plans kept failing: a step could no longer succeed",
+            Failure::Refused => "plans kept failing: the simulator refused a command",
+            Failure::NotConfirmed => "plans kept failing: carried out, not known to hold",
+            Failure::NoPlan => "plans kept failing: no usable plan",
+        }
+    }
+}
+
+/// Why a plan failed.
+#[derive(Debug, Clone)]
+struct PlanFailure {
+    cause: Failure,
+    why: String,
+}
+
+/// An agent's goal and the plan it carries out.
+#[derive(Debug, Clone)]
+struct Task {
+    goal: GoalId,
+    /// `None` until expanded, and again when the plan failed.
+    dispatcher: Option<Dispatcher>,
+    /// Plan failures in a row.
+    failures: u32,
+    /// Why the last plan failed.
+    last_failure: Option<PlanFailure>,
+    /// Steps since the plan was carried out without its goal known to hold.
+    waiting: u32,
+}
+
+impl Task {
+    fn new(goal: GoalId) -> Task {
+        Task { goal, dispatcher: None, failures: 0, last_failure: None, waiting: 0 }
+    }
+}
+
+/// What one step of the centre did.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct StepReport {
+    pub time: u32,
+    /// Goals new this step.
+    pub formulated: usize,
+    /// Goals selected, expanded, committed or dispatched after the step.
+    pub active: usize,
+    /// Goals achieved, failed, dropped this step.
+    pub achieved: usize,
+    pub failed: usize,
+    pub dropped: usize,
+    /// The goals failed this step, by why.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub failed_by: BTreeMap<Failure, usize>,
+    /// Goals deferred after the step.
+    pub deferred: usize,
+    /// Goals given an agent this step, and of those, taken from a lower goal.
+    pub assigned: usize,
+    pub preempted: usize,
+    /// Plans made this step (first plans and new ones after a failure).
+    pub expansions: usize,
+    pub replans: usize,
+    /// Agents lost this step.
+    pub lost: usize,
+    /// Slot values the mirror wrote.
+    pub writes: usize,
+    /// The step ran past its deadline.
+    pub late: bool,
+    /// Wall time of the step, µs, and of its parts.
+    pub micros: u64,
+    pub phases: Phases,
+    /// One command per agent with something to do.
+    #[serde(skip)]
+    pub commands: Vec<Command>,
+}
+
+impl StepReport {
+    fn fail(&mut self, why: Failure) {
+        self.failed += 1;
+        *self.failed_by.entry(why).or_default() += 1;
+    }
+}
+
+/// Where a step's time went, µs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Phases {
+    /// Mirroring the centre's world and deciding the goals.
+    pub formulate: u64,
+    /// Evaluating goals and losing agents.
+    pub evaluate: u64,
+    pub assign: u64,
+    pub expand: u64,
+    pub dispatch: u64,
+}
+
+/// Why a step could not be taken: the rules could not be asked.
+#[derive(Debug, thiserror::Error)]
+pub enum CentreError {
+    #[error("the rules cannot decide: {0}")]
+    Rules(#[from] LiveError),
+    #[error("the rules cannot be saved: {0}")]
+    Store(#[from] framescript_runtime::store::StoreError),
+    /// Neither the new rules nor the old could be written back: the file may hold either, so
+    /// corrections are no longer journaled to it.
+    #[error("the rules cannot be saved ({0}), nor the old ones written back: they are no longer kept in the file")]
+    StoreLost(framescript_runtime::store::StoreError),
+}
+
+/// The command centre.
+pub struct Centre {
+    mirror: Mirror,
+    order: Order,
+    goals: Goals,
+    /// What each goal is, by goal number.
+    aims: Vec<Aim>,
+    planner: Planner,
+    deadline: Duration,
+    tasks: BTreeMap<u32, Task>,
+    /// Agents lost, by entity id, with the step they were lost at: a report made after it
+    /// brings one back.
+    lost: HashMap<u32, u32>,
+    /// The conclusions not formulated again for now: goals settled while still decided, and
+    /// goals given up.
+    withheld: Withheld,
+    /// The roads known blocked, as area flags.
+    blocked: Vec<bool>,
+    /// Who reaches where through the roads known passable; worked out again when they change.
+    reach: Option<route::Reach>,
+    late_steps: u32,
+}
+
+impl Centre {
+    /// A centre deciding with the mirror's rules; the goal order is asked of the instance
+    /// `order` when the rules have one, else no kind comes before another.
+    pub fn new(mirror: Mirror, city: &City) -> Centre {
+        let mut centre = Centre {
+            mirror,
+            order: Order::none(),
+            goals: Goals::new(),
+            aims: Vec::new(),
+            planner: Planner::BuiltIn,
+            deadline: DEFAULT_DEADLINE,
+            tasks: BTreeMap::new(),
+            lost: HashMap::new(),
+            withheld: Withheld::default(),
+            blocked: vec![false; city.map.areas().len()],
+            reach: None,
+            late_steps: 0,
+        };
+        centre.rules_changed();
+        centre
+    }
+
+    /// Expands goals with this planner.
+    pub fn with_planner(mut self, planner: Planner) -> Centre {
+        self.planner = planner;
+        self
+    }
+
+    pub fn with_deadline(mut self, deadline: Duration) -> Centre {
+        self.deadline = deadline;
+        self
+    }
+
+    /// Asks the goal order again: after the rules changed. The order is asked of the instance
+    /// `order` of `goal_order`, made here when the rules have the frame but not the instance
+    /// (saved knowledge holds no instances); rules without the frame order nothing.
+    pub fn rules_changed(&mut self) {
+        let kb = self.mirror.kb_mut();
+        let has = |kb: &framescript_runtime::live::LiveKb| {
+            kb.instances_of("goal_order").is_ok_and(|i| i.iter().any(|n| n == ORDER))
+        };
+        if !has(kb) && kb.instances_of("goal_order").is_ok() {
+            let _ = kb.create(ORDER, &["goal_order"], &[]);
+        }
+        self.order = if has(kb) { Order::ask(kb, ORDER).unwrap_or_else(|_| Order::none()) } else { Order::none() };
+    }
+
+    pub fn goals(&self) -> &Goals {
+        &self.goals
+    }
+
+    pub fn order(&self) -> &Order {
+        &self.order
+    }
+
+    pub fn mirror(&self) -> &Mirror {
+        &self.mirror
+    }
+
+    pub fn mirror_mut(&mut self) -> &mut Mirror {
+        &mut self.mirror
+    }
+
+    /// Steps that ran past the deadline so far.
+    pub fn late_steps(&self) -> u32 {
+        self.late_steps
+    }
+
+    /// The kind of a goal formulated here.
+    pub fn kind_of(&self, goal: GoalId) -> Option<GoalKind> {
+        self.aims.get(goal.0 as usize).map(|a| a.kind)
+    }
+
+    /// The goal an agent pursues, by entity id.
+    pub fn task_of(&self, agent: u32) -> Option<GoalId> {
+        self.tasks.get(&agent).map(|t| t.goal)
+    }
+
+    /// Decides with other rules from now on (a knowledge base loaded by the trainer): the
+    /// mirror is built again from `known` with them, and the goal order asked again. The goals
+    /// book goes on; goals the new rules no longer decide are dropped at the next step. When
+    /// the rules are kept in a file, the new ones are saved to it first; if they cannot be,
+    /// nothing changes.
+    pub fn use_rules(
+        &mut self,
+        knowledge: framescript_runtime::Knowledge,
+        city: &City,
+        known: &CentreWorld,
+    ) -> Result<(), CentreError> {
+        let mut mirror = Mirror::of(knowledge, city, known)?;
+        if let Some(mut store) = self.mirror.kb_mut().take_store() {
+            if let Err(e) = store.save(mirror.kb().knowledge()) {
+                // The file may hold the new rules by now: the old ones go back, or the store
+                // goes, so that no correction is journaled against text it was not made on.
+                if store.save(self.mirror.kb().knowledge()).is_err() {
+                    return Err(CentreError::StoreLost(e));
+                }
+                self.mirror.kb_mut().keep_in(store);
+                return Err(e.into());
+            }
+            mirror.kb_mut().keep_in(store);
+        }
+        self.install(mirror);
+        Ok(())
+    }
+
+    /// Decides with `mirror` from now on, journaling where the old one did.
+    fn install(&mut self, mut mirror: Mirror) {
+        if let Some(store) = self.mirror.kb_mut().take_store() {
+            mirror.kb_mut().keep_in(store);
+        }
+        self.mirror = mirror;
+        self.rules_changed();
+    }
+
+    /// What a rewind to the start of the next step needs that the goals book and what the
+    /// centre knows do not hold: each agent's task (its plan, how far it went, its failures)
+    /// and the agents lost.
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint { tasks: self.tasks.clone(), lost: self.lost.clone() }
+    }
+
+    /// Goes back to the start of step `time`, with `known` what the centre knew then and
+    /// `kept` its checkpoint from then: the goals book as it stood after step `time - 1`
+    /// ([`Goals::truncate`]), the agents' tasks and the conclusions withheld as they stood, the
+    /// roads known blocked from `known`, and the mirror rebuilt from `known` with the rules as
+    /// they are now, so that a correction uses the world as the centre saw it then.
+    pub fn rewind(&mut self, city: &City, known: &CentreWorld, time: u32, kept: Checkpoint) -> Result<(), CentreError> {
+        self.install(Mirror::of(self.mirror.kb().knowledge().clone(), city, known)?);
+        match time.checked_sub(1) {
+            Some(before) => self.goals.truncate(before),
+            None => self.goals = Goals::new(),
+        }
+        self.aims.truncate(self.goals.all().len());
+        self.tasks = kept.tasks;
+        for task in self.tasks.values() {
+            if let Some(d) = &task.dispatcher {
+                self.goals.restore_plan(task.goal, d.plan().iter().map(|s| s.to_string()).collect());
+            }
+        }
+        self.lost = kept.lost;
+        self.withheld.rewind(time);
+        // As the last step left them: from what the centre knew then.
+        self.blocked = vec![false; city.map.areas().len()];
+        for a in known.blocked_roads(city) {
+            self.blocked[a.index()] = true;
+        }
+        self.reach = None;
+        Ok(())
+    }
+
+    /// The simulator refused these commands: their plans are made again next step. An agent
+    /// refused because it cannot act (dead or buried) is lost, and its goal waits for another.
+    pub fn refused(&mut self, time: u32, refusals: &[Refusal]) {
+        for r in refusals {
+            let agent = r.command.agent;
+            if r.agent_unable {
+                if let Some(task) = self.tasks.remove(&agent) {
+                    let name = self.goals.get(task.goal).and_then(|g| g.agent.clone()).unwrap_or_default();
+                    self.goals.lose_agent(time, &name, &r.reason.replace("the agent is ", ""));
+                }
+                self.lost.insert(agent, time);
+            } else if let Some(task) = self.tasks.get_mut(&agent) {
+                task.dispatcher = None;
+                task.failures += 1;
+                task.last_failure = Some(PlanFailure {
+                    cause: Failure::Refused,
+                    why: format!("the simulator refused the command: {}", r.reason),
+                });
+            }
+        }
+    }
+
+    /// One step at `time`, from what the centre knows.
+    pub fn step(&mut self, city: &City, known: &CentreWorld, time: u32) -> Result<StepReport, CentreError> {
+        let start = Instant::now();
+        let mut lap = start;
+        let mut took = || {
+            let now = Instant::now();
+            let micros = (now - lap).as_micros() as u64;
+            lap = now;
+            micros
+        };
+        let mut report = StepReport { time, ..StepReport::default() };
+        report.writes = self.mirror.update(city, known)?;
+        let decided = self.mirror.goals()?;
+        let wanted = self.formulate(known, time, &decided, &mut report);
+        report.phases.formulate = took();
+        let blocked_changed = self.note_blocked(city, known, time);
+        self.evaluate(city, known, time, &wanted, blocked_changed, &mut report);
+        self.lose_agents(known, time, &mut report);
+        report.phases.evaluate = took();
+        self.assign(city, known, time, &mut report);
+        report.phases.assign = took();
+        self.expand(city, known, time, start, &mut report);
+        report.phases.expand = took();
+        report.commands = self.dispatch(city, known, time, start, &mut report);
+        report.phases.dispatch = took();
+        report.active = self.goals.open().filter(|g| g.state.is_active()).count();
+        report.deferred = self.goals.count(State::Deferred);
+        report.late |= start.elapsed() > self.deadline;
+        if report.late {
+            self.late_steps += 1;
+        }
+        report.micros = start.elapsed().as_micros() as u64;
+        Ok(report)
+    }
+
+    /// A goal for every decided conclusion; gives the goals decided now.
+    fn formulate(
+        &mut self,
+        known: &CentreWorld,
+        time: u32,
+        decided: &[Formulated],
+        report: &mut StepReport,
+    ) -> HashSet<GoalId> {
+        let mut wanted = HashSet::with_capacity(decided.len());
+        self.withheld.keep_decided(time, decided);
+        for f in decided {
+            if self.withheld.withholds(time, known, f) {
+                continue;
+            }
+            // Found again: no reason to write.
+            if let Some(g) = self.goals.find(f.kind.name(), &f.instance) {
+                wanted.insert(g.id);
+                continue;
+            }
+            let reason = format!("the rules decide {} for {}", f.kind.name(), f.instance);
+            let (id, new) = self.goals.formulate(time, f.kind.name(), &f.instance, &reason);
+            if new {
+                self.aims.push(Aim { kind: f.kind, target: f.target });
+                report.formulated += 1;
+            }
+            wanted.insert(id);
+        }
+        wanted
+    }
+
+    /// Updates the roads known blocked; whether they changed.
+    fn note_blocked(&mut self, city: &City, known: &CentreWorld, time: u32) -> bool {
+        let mut now = vec![false; city.map.areas().len()];
+        for a in known.blocked_roads(city) {
+            now[a.index()] = true;
+        }
+        let changed = now != self.blocked;
+        if changed {
+            if self.blocked.iter().zip(&now).any(|(&was, &is)| was && !is) {
+                self.withheld.road_opened(time);
+            }
+            self.blocked = now;
+            self.reach = None;
+        }
+        changed
+    }
+
+    fn evaluate(
+        &mut self,
+        city: &City,
+        known: &CentreWorld,
+        time: u32,
+        wanted: &HashSet<GoalId>,
+        blocked_changed: bool,
+        report: &mut StepReport,
+    ) {
+        let open: Vec<(GoalId, State)> = self.goals.open().map(|g| (g.id, g.state)).collect();
+        for (id, state) in open {
+            let aim = self.aims[id.0 as usize];
+            let done = match standing(city, known, aim) {
+                Standing::Holds => {
+                    report.achieved += 1;
+                    self.goals.transition(time, id, State::Achieved, "holds as the centre knows it")
+                }
+                Standing::Hopeless => {
+                    let failure = match aim.kind {
+                        GoalKind::Rescue => Failure::HumanDead,
+                        _ => Failure::BurntOut,
+                    };
+                    report.fail(failure);
+                    self.goals.transition(time, id, State::Failed, failure.describe())
+                }
+                Standing::Open if !wanted.contains(&id) && !state.is_active() => {
+                    report.dropped += 1;
+                    self.goals.drop_goal(time, id, "the rules no longer decide it")
+                }
+                Standing::Open => {
+                    if state == State::Deferred && blocked_changed {
+                        let _ = self.goals.resume(time, id, "the roads known blocked changed");
+                    }
+                    continue;
+                }
+            };
+            debug_assert!(done.is_ok(), "{done:?}");
+            if wanted.contains(&id) {
+                let target = self.goals.get(id).map(|g| g.target.clone()).unwrap_or_default();
+                self.withheld.settle(time, aim.kind, target);
+            }
+            self.tasks.retain(|_, t| t.goal != id);
+        }
+    }
+
+    fn lose_agents(&mut self, known: &CentreWorld, time: u32, report: &mut StepReport) {
+        for (id, k) in known.agents() {
+            let own = &k.value;
+            let why = if own.hp == 0 {
+                Some("dead".to_string())
+            } else if own.buriedness > 0 {
+                Some("buried".to_string())
+            } else if time.saturating_sub(k.known_at) > LOST_AFTER {
+                Some(format!("no report for {} steps", time - k.known_at))
+            } else {
+                None
+            };
+            match why {
+                Some(why) if !self.lost.contains_key(&id) => {
+                    self.lost.insert(id, time);
+                    report.lost += 1;
+                    self.goals.lose_agent(time, &names::agent_name(own.kind, id), &why);
+                    self.tasks.remove(&id);
+                }
+                Some(_) => {}
+                None => {
+                    if self.lost.get(&id).is_some_and(|&at| k.known_at > at) {
+                        self.lost.remove(&id);
+                    }
+                }
+            }
+        }
+    }
+
+    fn rank(&self, id: GoalId) -> usize {
+        self.order.rank(self.aims[id.0 as usize].kind)
+    }
+
+    /// Gives free agents, and agents on goals ranked below a waiting one, the nearest waiting
+    /// goal of the best rank they can do (see the module docs).
+    ///
+    /// For each kind of agent and each rank, the pairs of (goal, agent) to weigh come from
+    /// searches along the known-passable roads, from whichever side is fewer: from each goal
+    /// to its nearest agents when goals are fewer, else from each agent to its nearest goals.
+    /// Who can reach what is counted by component first ([`route::Reach`]), so that a search
+    /// stops at its last candidate instead of exploring the city, and none starts when nothing
+    /// is within reach. Pairs are then taken greedily by (rank, path length).
+    fn assign(&mut self, city: &City, known: &CentreWorld, time: u32, report: &mut StepReport) {
+        let waiting: Vec<WaitingGoal> = self
+            .goals
+            .open()
+            .filter(|g| matches!(g.state, State::Formulated | State::Preempted))
+            .map(|g| {
+                let aim = self.aims[g.id.0 as usize];
+                WaitingGoal { id: g.id, kind: aim.kind, rank: self.rank(g.id), area: aim.target.area(known) }
+            })
+            .collect();
+        if waiting.is_empty() {
+            return;
+        }
+        let agents = self.candidates(known, &waiting);
+        if agents.is_empty() {
+            return;
+        }
+        let reach = match self.reach.take() {
+            Some(r) => r,
+            None => route::Reach::new(city, &self.blocked),
+        };
+        let roads = route::KnownRoads { blocked: &self.blocked, reach: &reach };
+        for choice in assign::choose(city, roads, &waiting, agents) {
+            self.give(time, choice.agent, choice.kind, choice.goal, choice.length, report);
+        }
+        self.reach = Some(reach);
+    }
+
+    /// The agents that may take a goal: able to act, not lost, free or on a goal of a rank
+    /// some waiting goal they could do is below.
+    fn candidates(&self, known: &CentreWorld, waiting: &[WaitingGoal]) -> Vec<Candidate> {
+        let best_for = assign::best_rank_for(waiting);
+        let mut agents = Vec::new();
+        for (id, k) in known.agents() {
+            let Some(class) = AGENT_KINDS.iter().position(|&a| a == k.value.kind) else { continue };
+            let current = self.tasks.get(&id).map_or(RANKS, |t| self.rank(t.goal));
+            if !self.lost.contains_key(&id) && best_for[class] < current {
+                agents.push(Candidate { id, class, area: k.value.area, current });
+            }
+        }
+        agents
+    }
+
+    /// Selects `goal` for `agent`, preempting the agent's current goal if it has one.
+    fn give(&mut self, time: u32, agent: u32, kind: HumanKind, goal: GoalId, length: u64, report: &mut StepReport) {
+        let name = names::agent_name(kind, agent);
+        let reason = format!("the nearest able agent, {:.0} m away", length as f64 / 1000.0);
+        let selected = self.goals.select(time, goal, "the best waiting goal by the goal order and travel");
+        let assigned = match self.tasks.get(&agent).map(|t| t.goal) {
+            Some(lower) => {
+                report.preempted += 1;
+                selected.and_then(|_| self.goals.preempt(time, lower, goal))
+            }
+            None => selected.and_then(|_| self.goals.assign(time, goal, &name, &reason)),
+        };
+        debug_assert!(assigned.is_ok(), "{assigned:?}");
+        report.assigned += 1;
+        self.tasks.insert(agent, Task::new(goal));
+    }
+
+    /// Plans for every task without a plan, best goals first, until the deadline.
+    fn expand(&mut self, city: &City, known: &CentreWorld, time: u32, start: Instant, report: &mut StepReport) {
+        let mut todo: Vec<(usize, GoalId, u32)> = self
+            .tasks
+            .iter()
+            .filter(|(_, t)| t.dispatcher.is_none())
+            .map(|(&agent, t)| (self.rank(t.goal), t.goal, agent))
+            .collect();
+        todo.sort_unstable();
+        for (_, goal, agent) in todo {
+            let left = self.deadline.saturating_sub(start.elapsed());
+            if left.is_zero() {
+                report.late = true;
+                break;
+            }
+            let Some(task) = self.tasks.get(&agent) else { continue };
+            if task.failures >= MAX_REPLANS {
+                let last = task.last_failure.clone();
+                let (cause, why) = last.map_or((Failure::NoPlan, String::new()), |f| (f.cause, f.why));
+                let _ = self.goals.transition(
+                    time,
+                    goal,
+                    State::Failed,
+                    &format!("its plan failed {MAX_REPLANS} times: {why}"),
+                );
+                report.fail(cause);
+                self.tasks.remove(&agent);
+                let (aim, instance) = (self.aims[goal.0 as usize], self.goals.get(goal).map(|g| g.target.clone()));
+                self.withheld.give_up(time, known, aim.kind, instance.unwrap_or_default(), aim.target);
+                continue;
+            }
+            let aim = self.aims[goal.0 as usize];
+            let target = aim.goal(known);
+            let planner = match &self.planner {
+                Planner::External(e) => {
+                    Planner::External(crate::plan::external::External { timeout: e.timeout.min(left), ..e.clone() })
+                }
+                p => p.clone(),
+            };
+            // The built-in planner needs no PDDL problem; an external one is given it.
+            let reach = self.reach.get_or_insert_with(|| route::Reach::new(city, &self.blocked));
+            let roads = route::KnownRoads { blocked: &self.blocked, reach };
+            let built_in = || plan::plan_knowing(city, known, roads, agent, &target);
+            let mut expansion = match &planner {
+                Planner::BuiltIn => built_in(),
+                external => plan::expand(city, known, agent, &target, external).map(|e| e.plan),
+            };
+            if matches!(expansion, Err(plan::PlanError::Timeout { .. })) {
+                // No plan in time: the built-in planner's is the best found so far.
+                report.late = true;
+                expansion = built_in();
+            }
+            let replan = task.failures > 0;
+            match expansion {
+                Ok(plan) => {
+                    let steps: Vec<String> = plan.iter().map(|s| s.to_string()).collect();
+                    let why = if replan { "planned again after its plan failed" } else { "planned" };
+                    let kept = self.goals.expand(time, goal, steps, why);
+                    let kept = kept.and_then(|_| self.goals.commit(time, goal, "its agent takes the plan"));
+                    debug_assert!(kept.is_ok(), "{kept:?}");
+                    match Dispatcher::new(city, agent, &plan) {
+                        Ok(d) => {
+                            report.expansions += 1;
+                            report.replans += usize::from(replan);
+                            if let Some(t) = self.tasks.get_mut(&agent) {
+                                t.dispatcher = Some(d);
+                                t.waiting = 0;
+                            }
+                        }
+                        Err(e) => self.fail_plan(agent, Failure::NoPlan, e.to_string()),
+                    }
+                }
+                Err(plan::PlanError::NoPath { to, .. }) => {
+                    let _ =
+                        self.goals.defer(time, goal, &format!("a path to {to} opens (the roads known blocked change)"));
+                    self.tasks.remove(&agent);
+                }
+                Err(e @ (plan::PlanError::UnknownAgent(_) | plan::PlanError::AgentCannotAct { .. })) => {
+                    let _ = self.goals.lose_agent(
+                        time,
+                        &names::agent_name(known_kind(known, agent), agent),
+                        &e.to_string(),
+                    );
+                    self.tasks.remove(&agent);
+                }
+                Err(e) => self.fail_plan(agent, Failure::NoPlan, e.to_string()),
+            }
+        }
+    }
+
+    fn fail_plan(&mut self, agent: u32, cause: Failure, why: String) {
+        if let Some(t) = self.tasks.get_mut(&agent) {
+            t.dispatcher = None;
+            t.failures += 1;
+            t.last_failure = Some(PlanFailure { cause, why });
+        }
+    }
+
+    /// One command per agent with a plan; plans that fail are expanded again at once while
+    /// the deadline allows, else next step.
+    fn dispatch(
+        &mut self,
+        city: &City,
+        known: &CentreWorld,
+        time: u32,
+        start: Instant,
+        report: &mut StepReport,
+    ) -> Vec<Command> {
+        let mut commands = Vec::new();
+        if time < city.settings.kernel.ignore_until {
+            // The kernel drops the commands of the first steps: plans wait for them to pass.
+            return commands;
+        }
+        let mut failed = Vec::new();
+        let agents: Vec<u32> = self.tasks.keys().copied().collect();
+        for agent in agents {
+            let Some(task) = self.tasks.get_mut(&agent) else { continue };
+            let Some(dispatcher) = task.dispatcher.as_mut() else { continue };
+            let goal = task.goal;
+            match dispatcher.next(city, known) {
+                Ok(Some(action)) => {
+                    task.waiting = 0;
+                    if self.goals.get(goal).is_some_and(|g| g.state == State::Committed) {
+                        let _ = self.goals.dispatch(time, goal, "its first command is sent");
+                    }
+                    commands.push(Command { agent, action });
+                }
+                Ok(None) => {
+                    // Carried out; the goal holds once the centre hears of it.
+                    task.waiting += 1;
+                    if task.waiting > CONFIRM_STEPS {
+                        let why = "carried out, but its goal is not known to hold".to_string();
+                        failed.push((agent, Failure::NotConfirmed, why));
+                    }
+                }
+                Err(plan::Broken::Blocked(why)) => failed.push((agent, Failure::RoadBlocked, why)),
+                Err(plan::Broken::Impossible(why)) => failed.push((agent, Failure::StepImpossible, why)),
+            }
+        }
+        if failed.is_empty() {
+            return commands;
+        }
+        for (agent, cause, why) in failed {
+            self.fail_plan(agent, cause, why);
+        }
+        // Plan the failed ones again now, and send their first command, when time is left.
+        if start.elapsed() < self.deadline {
+            self.expand(city, known, time, start, report);
+            for (&agent, task) in self.tasks.iter_mut() {
+                if commands.iter().any(|c| c.agent == agent) {
+                    continue;
+                }
+                let Some(d) = task.dispatcher.as_mut().filter(|d| d.done() == 0) else { continue };
+                if let Ok(Some(action)) = d.next(city, known) {
+                    if self.goals.get(task.goal).is_some_and(|g| g.state == State::Committed) {
+                        let _ = self.goals.dispatch(time, task.goal, "its first command is sent");
+                    }
+                    commands.push(Command { agent, action });
+                }
+            }
+        }
+        commands.sort_by_key(|c| c.agent);
+        commands
+    }
+}
+
+/// The agents' tasks and the agents lost, before a step: see [`Centre::checkpoint`].
+#[derive(Debug, Clone)]
+pub struct Checkpoint {
+    tasks: BTreeMap<u32, Task>,
+    lost: HashMap<u32, u32>,
+}
+
+/// An agent's kind as last reported (fire brigade when unknown: names only).
+fn known_kind(known: &CentreWorld, agent: u32) -> HumanKind {
+    known.agent(agent).map_or(HumanKind::FireBrigade, |k| k.value.kind)
+}

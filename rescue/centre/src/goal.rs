@@ -1,0 +1,200 @@
+//! The goal vocabulary, the one place that says what goals there are: the kinds of goal the
+//! rules conclude ([`GoalKind`]) with the conclusion, the goal-order frame and the agent of
+//! each, what a formulated goal is about ([`Target`], [`Aim`]), and what an agent is to
+//! achieve for it ([`Goal`]). Everything above it (formulation, the goal order, assignment,
+//! planning, dispatch) names goals only through these types.
+
+use crate::known::CentreWorld;
+use rescue_world::map::{Area, AreaIdx};
+use rescue_world::sim::{City, HumanKind};
+use std::fmt;
+
+/// What a decided conclusion asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GoalKind {
+    /// `unbury` of a human.
+    Rescue,
+    /// `douse` of a building.
+    Douse,
+    /// `unblock` of a road.
+    Clear,
+    /// `scout` of a building.
+    Scout,
+}
+
+/// The goal kinds, in the order messages list them.
+pub const GOAL_KINDS: [GoalKind; 4] = [GoalKind::Rescue, GoalKind::Clear, GoalKind::Douse, GoalKind::Scout];
+
+impl GoalKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            GoalKind::Rescue => "rescue",
+            GoalKind::Douse => "douse",
+            GoalKind::Clear => "clear",
+            GoalKind::Scout => "scout",
+        }
+    }
+
+    /// The kind a name ([`GoalKind::name`]) stands for.
+    pub fn parse(name: &str) -> Option<GoalKind> {
+        [GoalKind::Rescue, GoalKind::Douse, GoalKind::Clear, GoalKind::Scout].into_iter().find(|k| k.name() == name)
+    }
+
+    /// The kind of goal a rule's conclusion on an instance of `frame` asks for, if any.
+    pub fn of_conclusion(frame: &str, conclusion: &str) -> Option<GoalKind> {
+        match (frame, conclusion) {
+            ("human", "unbury") => Some(GoalKind::Rescue),
+            ("building", "douse") => Some(GoalKind::Douse),
+            ("building", "scout") => Some(GoalKind::Scout),
+            ("road", "unblock") => Some(GoalKind::Clear),
+            _ => None,
+        }
+    }
+
+    /// The generic frame of the goal order (`docs/language.md`, the rescue example's goal
+    /// order) this kind is an instance of.
+    pub fn frame(self) -> &'static str {
+        match self {
+            GoalKind::Rescue => "rescueGoal",
+            GoalKind::Douse => "douseGoal",
+            GoalKind::Clear => "clearGoal",
+            GoalKind::Scout => "scoutGoal",
+        }
+    }
+
+    /// The kind of agent the goal needs (`None`: any).
+    pub fn agent_kind(self) -> Option<HumanKind> {
+        match self {
+            GoalKind::Rescue => Some(HumanKind::AmbulanceTeam),
+            GoalKind::Clear => Some(HumanKind::PoliceForce),
+            GoalKind::Douse => Some(HumanKind::FireBrigade),
+            GoalKind::Scout => None,
+        }
+    }
+
+    /// Whether an agent of `kind` can pursue a goal of this kind.
+    pub fn can_be_done_by(self, kind: HumanKind) -> bool {
+        match self.agent_kind() {
+            Some(needed) => kind == needed,
+            None => kind.is_agent(),
+        }
+    }
+}
+
+impl fmt::Display for GoalKind {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// What a goal is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Target {
+    /// A human, by entity id.
+    Human(u32),
+    /// A building or road.
+    Area(AreaIdx),
+}
+
+impl Target {
+    /// Where an agent goes for it, as far as the centre knows.
+    pub fn area(self, known: &CentreWorld) -> Option<AreaIdx> {
+        match self {
+            Target::Human(id) => known.human(id).map(|h| h.value.area),
+            Target::Area(a) => Some(a),
+        }
+    }
+}
+
+/// A formulated goal in the domain's terms: its kind and what it is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Aim {
+    pub kind: GoalKind,
+    pub target: Target,
+}
+
+impl Aim {
+    /// The planner's goal. Civilians are carried to a refuge after they are dug out; agents
+    /// dug out go back to work.
+    pub fn goal(self, known: &CentreWorld) -> Goal {
+        match (self.kind, self.target) {
+            (GoalKind::Rescue, Target::Human(id)) => {
+                let civilian = known.human(id).is_some_and(|h| h.value.kind == HumanKind::Civilian);
+                Goal::Rescue { human: id, deliver: civilian }
+            }
+            (GoalKind::Douse, Target::Area(a)) => Goal::Douse { building: a },
+            (GoalKind::Clear, Target::Area(a)) => Goal::Clear { road: a },
+            (_, Target::Area(a)) => Goal::Scout { area: a },
+            (_, Target::Human(id)) => Goal::Rescue { human: id, deliver: false },
+        }
+    }
+}
+
+/// What an agent is to achieve.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum Goal {
+    /// An ambulance team digs out a buried human (entity id), civilian or agent, as RCRS
+    /// allows; with `deliver` (civilians only), it then carries it to a refuge.
+    Rescue { human: u32, deliver: bool },
+    /// A police force clears a road's debris.
+    Clear { road: AreaIdx },
+    /// A fire brigade puts a building's fire out.
+    Douse { building: AreaIdx },
+    /// Any agent goes to see an area.
+    Scout { area: AreaIdx },
+}
+
+impl Goal {
+    pub fn kind(&self) -> GoalKind {
+        match self {
+            Goal::Rescue { .. } => GoalKind::Rescue,
+            Goal::Clear { .. } => GoalKind::Clear,
+            Goal::Douse { .. } => GoalKind::Douse,
+            Goal::Scout { .. } => GoalKind::Scout,
+        }
+    }
+
+    /// The kind of agent the goal needs (`None`: any).
+    pub fn agent_kind(&self) -> Option<HumanKind> {
+        self.kind().agent_kind()
+    }
+
+    /// A goal from its kind and its target's entity id (a human for `rescue`, a road for
+    /// `clear`, a building for `douse`, any area for `scout`), as a command line gives them.
+    pub fn parse(city: &City, kind: &str, target: u32, deliver: bool) -> Result<Goal, String> {
+        let area = |what: &str, ok: fn(&Area) -> bool| {
+            let a = city.map.area_by_id(target).ok_or(format!("the map has no area {target}"))?;
+            if ok(city.map.area(a)) {
+                Ok(a)
+            } else {
+                Err(format!("area {target} is not a {what}"))
+            }
+        };
+        Ok(match kind {
+            "rescue" => Goal::Rescue { human: target, deliver },
+            "clear" => Goal::Clear { road: area("road", |a| a.is_road())? },
+            "douse" => Goal::Douse { building: area("building", |a| a.is_building())? },
+            "scout" => Goal::Scout { area: area("area", |_| true)? },
+            _ => {
+                return Err(format!(
+                    "unknown goal kind {kind:?} (known: {})",
+                    GOAL_KINDS.map(GoalKind::name).join(", ")
+                ))
+            }
+        })
+    }
+
+    /// The goal in words, entities by their ids: `rescue civilian 1200 and deliver it`.
+    pub fn describe(&self, city: &City) -> String {
+        let id = |a: AreaIdx| city.map.area(a).id;
+        match *self {
+            Goal::Rescue { human, deliver: false } => format!("rescue human {human}"),
+            Goal::Rescue { human, deliver: true } => format!("rescue civilian {human} and deliver it"),
+            Goal::Clear { road } => format!("clear road {}", id(road)),
+            Goal::Douse { building } => format!("douse building {}", id(building)),
+            Goal::Scout { area } => format!("scout area {}", id(area)),
+        }
+    }
+}

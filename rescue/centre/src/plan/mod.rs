@@ -1,0 +1,22 @@
+//! Planning: a goal of the centre expanded into a plan of ground PDDL actions for one agent,
+//! and the plan carried out. From the bottom up: the domain's object names ([`names`]), a plan's
+//! vocabulary ([`step`]), what the planner takes from the centre's world ([`situation`]), the
+//! built-in planner ([`built_in`]), the PDDL domain and problems ([`pddl`]), an external PDDL
+//! planner ([`external`]), the validator ([`validate`]), expansion by either planner
+//! ([`expand`]), and a plan carried out step by step ([`dispatch`]).
+
+pub mod built_in;
+pub mod dispatch;
+pub mod expand;
+pub mod external;
+pub mod names;
+pub mod pddl;
+pub mod situation;
+pub mod step;
+pub mod validate;
+
+pub use built_in::{plan, plan_knowing};
+pub use dispatch::{achieved, execute, AgentFacts, Broken, Dispatcher, Execution, HumanFacts, Truth, View};
+pub use expand::{expand, Expansion, Planner};
+pub use step::{Invalid, PlanError, PlanStep};
+pub use validate::validate;
