@@ -13,9 +13,11 @@
 //! Each stage reports the goals created beside the paper's, civilians saved, score and the
 //! centre's step times against the one-second limit.
 
-use crate::run::{RunOptions, StepLine, Summary, System};
-use crate::scripted_trainer::{ScriptedTrainer, Taught};
+use crate::run::{RulesDoNotFit, RunOptions, StepLine, Summary, System};
+use crate::scripted_trainer::{CorrectionRefused, ScriptedTrainer, Taught};
+use framescript_runtime::knowledge::Rejected;
 use framescript_runtime::Knowledge;
+use rescue_centre::centre::CentreError;
 use rescue_world::sim::City;
 use std::fmt::Write;
 
@@ -59,16 +61,16 @@ fn stage(
     steps: u32,
     trainer: Option<&mut ScriptedTrainer>,
     options: &RunOptions,
-) -> Result<Stage, String> {
-    let knowledge = Knowledge::parse(&format!("the rules for {name}"), rules).map_err(|e| e.to_string())?;
+) -> Result<Stage, PaperError> {
+    let knowledge = Knowledge::parse(&format!("the rules for {name}"), rules)?;
     let mut system = System::new(city, knowledge, options)?;
     let mut lines = Vec::with_capacity(steps as usize);
     let mut trainer = trainer;
     let before = trainer.as_ref().map_or(0, |t| t.taught().len());
     for _ in 0..steps {
-        let line = system.step().map_err(|e| e.to_string())?;
+        let line = system.step()?;
         if let Some(t) = trainer.as_deref_mut() {
-            t.watch(&mut system.centre, line.time).map_err(|e| e.to_string())?;
+            t.watch(&mut system.centre, line.time)?;
         }
         lines.push(line);
     }
@@ -84,8 +86,21 @@ fn stage(
     })
 }
 
+/// Why a stage of the experiment could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum PaperError {
+    #[error(transparent)]
+    Rules(#[from] Rejected),
+    #[error(transparent)]
+    Fit(#[from] RulesDoNotFit),
+    #[error(transparent)]
+    Step(#[from] CentreError),
+    #[error(transparent)]
+    Trainer(#[from] CorrectionRefused),
+}
+
 /// The whole experiment on these three cities.
-pub fn run(test_city: City, kobe: City, montreal: City, options: &RunOptions) -> Result<Experiment, String> {
+pub fn run(test_city: City, kobe: City, montreal: City, options: &RunOptions) -> Result<Experiment, PaperError> {
     let mut first = ScriptedTrainer::first_map();
     let test = stage(PUBLISHED[0].0, test_city, UNTRAINED, PUBLISHED[0].2, Some(&mut first), options)?;
     let mut second = ScriptedTrainer::second_map(&first);

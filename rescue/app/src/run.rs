@@ -4,6 +4,7 @@
 //! prints, the summary of a run, and its plot.
 
 use framescript_runtime::goals::State;
+use framescript_runtime::live::LiveError;
 use framescript_runtime::Knowledge;
 use rescue_centre::centre::{Centre, CentreError, Failure, StepReport};
 use rescue_centre::formulate::Mirror;
@@ -66,14 +67,14 @@ pub struct StepLine {
 
 impl System {
     /// A run of these rules on this city.
-    pub fn new(city: City, knowledge: Knowledge, options: &RunOptions) -> Result<System, String> {
+    pub fn new(city: City, knowledge: Knowledge, options: &RunOptions) -> Result<System, RulesDoNotFit> {
         let sim = Simulation::new(city, options.seed);
         // The radio's noise has a generator of its own: reports never change the world's draws.
         let mut uplink = Uplink::new(sim.city(), options.seed);
         if let Some(drop) = options.drop {
             uplink.radio.set_noise(Noise { drop, corrupt: 0.0 });
         }
-        let mirror = Mirror::new(knowledge, sim.city()).map_err(|e| format!("the rules cannot hold the city: {e}"))?;
+        let mirror = Mirror::new(knowledge, sim.city()).map_err(RulesDoNotFit)?;
         let centre =
             Centre::new(mirror, sim.city()).with_planner(options.planner.clone()).with_deadline(options.deadline);
         let civilians = sim.world().humans.iter().filter(|h| h.kind == HumanKind::Civilian).count();
@@ -219,7 +220,7 @@ impl Summary {
 
 /// Draws goals (created, active, achieved, failed) and the centre's step time over the run,
 /// as an SVG file.
-pub fn plot(lines: &[StepLine], path: &std::path::Path, title: &str) -> Result<(), String> {
+pub fn plot(lines: &[StepLine], path: &std::path::Path, title: &str) -> Result<(), PlotError> {
     use plotters::prelude::*;
     let draw = || -> Result<(), Box<dyn std::error::Error>> {
         let root = SVGBackend::new(path, (960, 720)).into_drawing_area();
@@ -260,5 +261,18 @@ pub fn plot(lines: &[StepLine], path: &std::path::Path, title: &str) -> Result<(
         root.present()?;
         Ok(())
     };
-    draw().map_err(|e| format!("cannot draw {}: {e}", path.display()))
+    draw().map_err(|e| PlotError { path: path.to_path_buf(), reason: e.to_string() })
+}
+
+/// The rules cannot mirror the city (an instance they cannot hold).
+#[derive(Debug, thiserror::Error)]
+#[error("the rules cannot hold the city: {0}")]
+pub struct RulesDoNotFit(#[source] pub LiveError);
+
+/// The plot could not be drawn or written; `reason` is the drawing library's message.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot draw {}: {reason}", path.display())]
+pub struct PlotError {
+    pub path: std::path::PathBuf,
+    pub reason: String,
 }

@@ -14,7 +14,9 @@
 //! did not show.
 
 use framescript::kb::Value;
+use framescript_runtime::acquire::AcquireError;
 use framescript_runtime::goals::State;
+use framescript_runtime::live::LiveError;
 use rescue_centre::centre::Centre;
 use rescue_centre::goal::GoalKind;
 use std::collections::HashSet;
@@ -74,7 +76,17 @@ pub struct Taught {
 pub struct CorrectionRefused {
     pub time: u32,
     pub line: String,
-    pub reason: String,
+    #[source]
+    pub reason: TeachError,
+}
+
+/// Why knowledge acquisition refused a lesson's correction.
+#[derive(Debug, thiserror::Error)]
+pub enum TeachError {
+    #[error(transparent)]
+    Acquire(#[from] AcquireError),
+    #[error(transparent)]
+    Live(#[from] LiveError),
 }
 
 /// The scripted trainer and what it still has to teach.
@@ -199,30 +211,27 @@ fn order_line(o: &OrderLesson) -> String {
     )
 }
 
-fn teach(centre: &mut Centre, instance: &str, lesson: &Lesson) -> Result<(), String> {
+fn teach(centre: &mut Centre, instance: &str, lesson: &Lesson) -> Result<(), TeachError> {
     let kb = centre.mirror_mut().kb_mut();
-    let proposal = kb.correct(instance, "goal", &[], Value::Atom(lesson.goal.into())).map_err(|e| e.to_string())?;
-    let picked =
-        picks(lesson).iter().map(|p| proposal.find(p)).collect::<Result<Vec<_>, _>>().map_err(|e| e.to_string())?;
+    let proposal = kb.correct(instance, "goal", &[], Value::Atom(lesson.goal.into()))?;
+    let picked = picks(lesson).iter().map(|p| proposal.find(p)).collect::<Result<Vec<_>, _>>()?;
     // The scripted trainer accepts the changes to stored cases that a rule brings: its lessons
     // are the published ones.
-    let update = kb.apply(&proposal, &picked, Some(lesson.case)).map_err(|e| e.to_string())?;
-    kb.commit(update).map_err(|e| e.to_string())
+    let update = kb.apply(&proposal, &picked, Some(lesson.case))?;
+    Ok(kb.commit(update)?)
 }
 
 /// Says that goals of kind `o.first` come before goals of kind `o.then`, through knowledge
 /// acquisition on the goal order (LANGUAGE.md 9.5), picking the two kinds; the centre's order
 /// is asked again.
-pub fn teach_order(centre: &mut Centre, o: &OrderLesson) -> Result<(), String> {
+pub fn teach_order(centre: &mut Centre, o: &OrderLesson) -> Result<(), TeachError> {
     let kb = centre.mirror_mut().kb_mut();
     let (a, b) = (o.first.frame(), o.then.frame());
-    let proposal = kb
-        .correct(rescue_centre::centre::ORDER, "before", &[a, b], Value::Atom("true".into()))
-        .map_err(|e| e.to_string())?;
+    let proposal = kb.correct(rescue_centre::centre::ORDER, "before", &[a, b], Value::Atom("true".into()))?;
     let wanted = [format!("GoalA == {a}"), format!("GoalB == {b}")];
-    let picked = wanted.iter().map(|p| proposal.find(p)).collect::<Result<Vec<_>, _>>().map_err(|e| e.to_string())?;
-    let update = kb.apply(&proposal, &picked, None).map_err(|e| e.to_string())?;
-    kb.commit(update).map_err(|e| e.to_string())?;
+    let picked = wanted.iter().map(|p| proposal.find(p)).collect::<Result<Vec<_>, _>>()?;
+    let update = kb.apply(&proposal, &picked, None)?;
+    kb.commit(update)?;
     centre.rules_changed();
     Ok(())
 }

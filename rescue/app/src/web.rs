@@ -80,11 +80,16 @@ pub struct Access {
     token: Option<String>,
 }
 
+/// The system gave no random bytes for a token.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot make a token: {0}")]
+pub struct NoToken(pub getrandom::Error);
+
 impl Access {
     /// Access to a server bound to `address`, with a fresh secret token.
-    pub fn new(address: std::net::SocketAddr) -> Result<Access, String> {
+    pub fn new(address: std::net::SocketAddr) -> Result<Access, NoToken> {
         let mut bytes = [0u8; 24];
-        getrandom::fill(&mut bytes).map_err(|e| format!("cannot make a token: {e}"))?;
+        getrandom::fill(&mut bytes).map_err(NoToken)?;
         let token = bytes.iter().map(|b| format!("{b:02x}")).collect();
         Ok(Access::with_token(address, Some(token)))
     }

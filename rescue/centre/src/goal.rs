@@ -163,13 +163,13 @@ impl Goal {
 
     /// A goal from its kind and its target's entity id (a human for `rescue`, a road for
     /// `clear`, a building for `douse`, any area for `scout`), as a command line gives them.
-    pub fn parse(city: &City, kind: &str, target: u32, deliver: bool) -> Result<Goal, String> {
-        let area = |what: &str, ok: fn(&Area) -> bool| {
-            let a = city.map.area_by_id(target).ok_or(format!("the map has no area {target}"))?;
+    pub fn parse(city: &City, kind: &str, target: u32, deliver: bool) -> Result<Goal, GoalParseError> {
+        let area = |what: &'static str, ok: fn(&Area) -> bool| {
+            let a = city.map.area_by_id(target).ok_or(GoalParseError::NoArea(target))?;
             if ok(city.map.area(a)) {
                 Ok(a)
             } else {
-                Err(format!("area {target} is not a {what}"))
+                Err(GoalParseError::WrongArea { target, what })
             }
         };
         Ok(match kind {
@@ -177,12 +177,7 @@ impl Goal {
             "clear" => Goal::Clear { road: area("road", |a| a.is_road())? },
             "douse" => Goal::Douse { building: area("building", |a| a.is_building())? },
             "scout" => Goal::Scout { area: area("area", |_| true)? },
-            _ => {
-                return Err(format!(
-                    "unknown goal kind {kind:?} (known: {})",
-                    GOAL_KINDS.map(GoalKind::name).join(", ")
-                ))
-            }
+            _ => return Err(GoalParseError::UnknownKind(kind.to_string())),
         })
     }
 
@@ -197,4 +192,15 @@ impl Goal {
             Goal::Scout { area } => format!("scout area {}", id(area)),
         }
     }
+}
+
+/// Why a goal given by its kind and target id is not one.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum GoalParseError {
+    #[error("the map has no area {0}")]
+    NoArea(u32),
+    #[error("area {target} is not a {what}")]
+    WrongArea { target: u32, what: &'static str },
+    #[error("unknown goal kind {0:?} (known: {known})", known = GOAL_KINDS.map(GoalKind::name).join(", "))]
+    UnknownKind(String),
 }

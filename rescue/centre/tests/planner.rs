@@ -264,11 +264,17 @@ fn goals_parse_from_the_command_line() {
     assert_eq!(Goal::parse(&city, "clear", 976, false), Ok(Goal::Clear { road: area(&city, 976) }));
     assert_eq!(Goal::parse(&city, "douse", 254, false), Ok(Goal::Douse { building: area(&city, 254) }));
     assert_eq!(Goal::parse(&city, "scout", 254, false), Ok(Goal::Scout { area: area(&city, 254) }));
-    assert_eq!(Goal::parse(&city, "clear", 254, false), Err("area 254 is not a road".into()));
-    assert_eq!(Goal::parse(&city, "douse", 976, false), Err("area 976 is not a building".into()));
-    assert_eq!(Goal::parse(&city, "scout", 1, false), Err("the map has no area 1".into()));
     assert_eq!(
-        Goal::parse(&city, "dance", 1, false),
+        Goal::parse(&city, "clear", 254, false).map_err(|e| e.to_string()),
+        Err("area 254 is not a road".into())
+    );
+    assert_eq!(
+        Goal::parse(&city, "douse", 976, false).map_err(|e| e.to_string()),
+        Err("area 976 is not a building".into())
+    );
+    assert_eq!(Goal::parse(&city, "scout", 1, false).map_err(|e| e.to_string()), Err("the map has no area 1".into()));
+    assert_eq!(
+        Goal::parse(&city, "dance", 1, false).map_err(|e| e.to_string()),
         Err("unknown goal kind \"dance\" (known: rescue, clear, douse, scout)".into())
     );
     assert_eq!(Goal::Clear { road: area(&city, 976) }.describe(&city), "clear road 976");

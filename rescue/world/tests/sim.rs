@@ -102,7 +102,7 @@ proptest::proptest! {
             let commands = Policy.commands(a.city(), a.world());
             a.step(&commands);
             b.step(&Policy.commands(b.city(), b.world()));
-            a.world().check(a.city()).map_err(proptest::test_runner::TestCaseError::fail)?;
+            a.world().check(a.city()).map_err(|e| proptest::test_runner::TestCaseError::fail(e.to_string()))?;
             proptest::prop_assert_eq!(a.world().digest(), b.world().digest());
         }
     }

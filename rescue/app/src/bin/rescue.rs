@@ -445,7 +445,8 @@ fn pddl_command(args: PddlArgs) -> Result<(), String> {
     run_policy(&mut sim, args.step, |sim| {
         uplink.step(sim.city(), sim.world());
     });
-    let goal = rescue_centre::goal::Goal::parse(sim.city(), &args.goal, args.target, args.deliver)?;
+    let goal = rescue_centre::goal::Goal::parse(sim.city(), &args.goal, args.target, args.deliver)
+        .map_err(|e| e.to_string())?;
     let (domain, problem) =
         pddl::write_for(sim.city(), &uplink.centre, args.agent, &goal, &args.out).map_err(|e| e.to_string())?;
     let planner = match args.planner {
@@ -483,7 +484,7 @@ fn run(args: RunArgs) -> Result<(), String> {
     };
     let deadline = std::time::Duration::from_millis(args.deadline_ms);
     let options = RunOptions { seed: args.world.seed, drop: args.drop, deadline, planner };
-    let mut system = System::new(city, knowledge, &options)?;
+    let mut system = System::new(city, knowledge, &options).map_err(|e| e.to_string())?;
     let civilians = system.civilians();
     let mut text = String::new();
     if !args.json {
@@ -509,7 +510,7 @@ fn run(args: RunArgs) -> Result<(), String> {
             .dir
             .as_ref()
             .map_or_else(|| args.world.preset.clone().unwrap_or_else(|| "kobe".into()), |d| d.display().to_string());
-        run::plot(&lines, path, &title)?;
+        run::plot(&lines, path, &title).map_err(|e| e.to_string())?;
     }
     if args.json {
         emit(&format!("{}\n", serde_json::json!({ "summary": summary })))
@@ -563,7 +564,7 @@ fn train(args: TrainArgs) -> Result<(), String> {
         }
         None => (None, rescue_centre::formulate::builtin_knowledge()),
     };
-    let mut system = run::System::new(city, knowledge, &options)?;
+    let mut system = run::System::new(city, knowledge, &options).map_err(|e| e.to_string())?;
     if let Some(store) = store {
         system.centre.mirror_mut().kb_mut().keep_in(store);
     }
@@ -580,7 +581,7 @@ fn train(args: TrainArgs) -> Result<(), String> {
             );
             rescue::web::Access::with_token(address, None)
         } else {
-            rescue::web::Access::new(address)?
+            rescue::web::Access::new(address).map_err(|e| e.to_string())?
         };
         println!("serving the trainer's interface on {}", access.url());
         tokio::spawn(rescue::web::drive(state.clone()));
@@ -600,7 +601,7 @@ fn paper(args: PaperArgs) -> Result<(), String> {
         seed: args.seed,
     })?;
     let options = RunOptions { seed: args.seed, ..RunOptions::default() };
-    let experiment = paper::run(test, preset("kobe")?, preset("montreal")?, &options)?;
+    let experiment = paper::run(test, preset("kobe")?, preset("montreal")?, &options).map_err(|e| e.to_string())?;
     if let Some(dir) = &args.rules_out {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot make {}: {e}", dir.display()))?;
         for (stage, file) in experiment.stages.iter().zip(["after-test-city.fs", "after-kobe.fs", "after-montreal.fs"])

@@ -268,47 +268,59 @@ impl World {
     }
 
     /// The invariants every step keeps; the first broken one, described.
-    pub fn check(&self, city: &City) -> Result<(), String> {
+    pub fn check(&self, city: &City) -> Result<(), BrokenInvariant> {
         let max_water = city.settings.fire.tank_maximum;
         for (i, p) in self.humans.iter().enumerate() {
             if p.hp > FULL_HP {
-                return Err(format!("human {} has {} HP", p.id, p.hp));
+                return Err(BrokenInvariant(format!("human {} has {} HP", p.id, p.hp)));
             }
             if p.water > max_water {
-                return Err(format!("fire brigade {} holds {} water, above the tank's {max_water}", p.id, p.water));
+                return Err(BrokenInvariant(format!(
+                    "fire brigade {} holds {} water, above the tank's {max_water}",
+                    p.id, p.water
+                )));
             }
             if p.area.index() >= city.map.areas().len() {
-                return Err(format!("human {} is in no area", p.id));
+                return Err(BrokenInvariant(format!("human {} is in no area", p.id)));
             }
             if let Some(a) = p.carried_by {
                 let Some(carrier) = self.humans.get(a as usize) else {
-                    return Err(format!("human {} is carried by nobody", p.id));
+                    return Err(BrokenInvariant(format!("human {} is carried by nobody", p.id)));
                 };
                 if carrier.carrying != Some(i as u32) {
-                    return Err(format!("human {} is carried by {}, which carries someone else", p.id, carrier.id));
+                    return Err(BrokenInvariant(format!(
+                        "human {} is carried by {}, which carries someone else",
+                        p.id, carrier.id
+                    )));
                 }
                 if carrier.area != p.area {
-                    return Err(format!("human {} is in two places: its own and its carrier's", p.id));
+                    return Err(BrokenInvariant(format!("human {} is in two places: its own and its carrier's", p.id)));
                 }
             }
             if let Some(c) = p.carrying {
                 if self.humans.get(c as usize).and_then(|c| c.carried_by) != Some(i as u32) {
-                    return Err(format!("ambulance {} carries a human that it does not hold", p.id));
+                    return Err(BrokenInvariant(format!("ambulance {} carries a human that it does not hold", p.id)));
                 }
             }
             if !p.alive() && p.damage != 0 {
-                return Err(format!("dead human {} still takes damage", p.id));
+                return Err(BrokenInvariant(format!("dead human {} still takes damage", p.id)));
             }
         }
         if !self.blockades.windows(2).all(|w| (w[0].road, w[0].id) < (w[1].road, w[1].id)) {
-            return Err("blockades are out of the order of their roads".into());
+            return Err(BrokenInvariant("blockades are out of the order of their roads".into()));
         }
         for (slot, b) in self.buildings.iter().enumerate() {
             if b.fuel < 0.0 || b.fuel > city.buildings[slot].fuel + 1e-6 || !b.temperature.is_finite() {
-                return Err(format!("building {} has fuel {} and temperature {}", slot, b.fuel, b.temperature));
+                return Err(BrokenInvariant(format!(
+                    "building {} has fuel {} and temperature {}",
+                    slot, b.fuel, b.temperature
+                )));
             }
             if b.fieryness > fieryness::BURNT_OUT || b.brokenness > 100 {
-                return Err(format!("building {slot} has fieryness {} and brokenness {}", b.fieryness, b.brokenness));
+                return Err(BrokenInvariant(format!(
+                    "building {slot} has fieryness {} and brokenness {}",
+                    b.fieryness, b.brokenness
+                )));
             }
         }
         Ok(())
@@ -337,3 +349,8 @@ impl Fnv {
         self.u64(x.to_bits());
     }
 }
+
+/// An invariant of the world that a step broke, described.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct BrokenInvariant(pub String);

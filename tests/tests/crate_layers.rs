@@ -1,0 +1,60 @@
+//! The crates depend on each other one way, as `ARCHITECTURE.md` draws them, and heavy or
+//! test-only dependencies stay where they belong. Read from the manifests, so that a new
+//! dependency that breaks a layer fails here rather than in a reader's head.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+/// The normal dependencies of the crate in `folder` (not dev- or build-dependencies: a test
+/// may use anything).
+fn dependencies(folder: &str) -> BTreeSet<String> {
+    let path = Path::new(ROOT).join(folder).join("Cargo.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let manifest: toml::Table = text.parse().unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    match manifest.get("dependencies") {
+        Some(toml::Value::Table(deps)) => deps.keys().cloned().collect(),
+        _ => BTreeSet::new(),
+    }
+}
+
+fn assert_none_of(folder: &str, forbidden: &[&str], why: &str) {
+    let deps = dependencies(folder);
+    let found: Vec<&&str> = forbidden.iter().filter(|d| deps.contains(**d)).collect();
+    assert!(found.is_empty(), "{folder} depends on {found:?}: {why}");
+}
+
+#[test]
+fn the_world_does_not_depend_on_framescript_or_the_centre() {
+    assert_none_of(
+        "rescue/world",
+        &["framescript", "framescript-runtime", "framescript-stdlib", "rescue-centre", "rescue"],
+        "the world is the simulator's and the map's, whoever reasons about it",
+    );
+}
+
+#[test]
+fn the_centre_does_not_depend_on_the_application() {
+    assert_none_of("rescue/centre", &["rescue"], "the application drives the centre, not the other way");
+}
+
+#[test]
+fn only_the_application_depends_on_the_command_line_and_the_server() {
+    let heavy = ["clap", "indicatif", "plotters", "axum", "tokio", "tokio-stream"];
+    for folder in ["rescue/world", "rescue/centre", "compiler", "runtime", "stdlib", "splitmix"] {
+        assert_none_of(folder, &heavy, "a library is used by more than one binary");
+    }
+}
+
+#[test]
+fn library_code_never_uses_test_fixtures() {
+    for folder in ["compiler", "runtime", "stdlib", "macros", "rescue/world", "rescue/centre", "rescue/app"] {
+        assert_none_of(folder, &["framescript-testkit"], "fixtures are for tests, benchmarks and `fsc bench`");
+    }
+}
+
+#[test]
+fn the_compiler_does_not_depend_on_the_runtime() {
+    assert_none_of("compiler", &["framescript-runtime"], "the runtime is built on the compiler");
+}
