@@ -62,7 +62,7 @@ fn stage(
     trainer: Option<&mut ScriptedTrainer>,
     options: &RunOptions,
 ) -> Result<Stage, PaperError> {
-    let knowledge = Knowledge::parse(&format!("the rules for {name}"), rules)?;
+    let knowledge = Knowledge::parse(&format!("the rules for {name}"), rules).map_err(Box::new)?;
     let mut system = System::new(city, knowledge, options)?;
     let mut lines = Vec::with_capacity(steps as usize);
     let mut trainer = trainer;
@@ -90,7 +90,7 @@ fn stage(
 #[derive(Debug, thiserror::Error)]
 pub enum PaperError {
     #[error(transparent)]
-    Rules(#[from] Rejected),
+    Rules(#[from] Box<Rejected>),
     #[error(transparent)]
     Fit(#[from] RulesDoNotFit),
     #[error(transparent)]

@@ -77,7 +77,7 @@ pub struct CorrectionRefused {
     pub time: u32,
     pub line: String,
     #[source]
-    pub reason: TeachError,
+    pub reason: Box<TeachError>,
 }
 
 /// Why knowledge acquisition refused a lesson's correction.
@@ -143,7 +143,7 @@ impl ScriptedTrainer {
                     teach(centre, &instance, &lesson).map_err(|reason| CorrectionRefused {
                         time,
                         line: line.clone(),
-                        reason,
+                        reason: Box::new(reason),
                     })?;
                     self.taught.push(Taught { time, line });
                     made += 1;
@@ -163,7 +163,11 @@ impl ScriptedTrainer {
         for o in seen {
             if !centre.order().before(o.first, o.then) {
                 let line = order_line(&o);
-                teach_order(centre, &o).map_err(|reason| CorrectionRefused { time, line: line.clone(), reason })?;
+                teach_order(centre, &o).map_err(|reason| CorrectionRefused {
+                    time,
+                    line: line.clone(),
+                    reason: Box::new(reason),
+                })?;
                 self.taught.push(Taught { time, line });
                 made += 1;
             }
