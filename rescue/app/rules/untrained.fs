@@ -1,6 +1,7 @@
 % The rescue rules before the published experiment's training (`rescue paper`): the human
-% rule of LANGUAGE.md 9.2 as its training gives it, and buildings, roads and the goal order
-% with nothing but their default rules. The scripted trainer teaches the rest (9.3 to 9.5).
+% rule of the rescue example (docs/language.md) as its training gives it, and buildings, roads
+% and the goal order with nothing but their default rules. The scripted trainer teaches the
+% rest.
 human ako object with
     type:
         range [agent, civilian]

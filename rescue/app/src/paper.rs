@@ -2,7 +2,7 @@
 //! city, then imported into larger ones.
 //!
 //! 1. **Test city**, 300 steps: the rules start untrained (`rules/untrained.fs`: the human rule
-//!    of LANGUAGE.md 9.2, and defaults elsewhere), and the scripted trainer
+//!    of the rescue example (`docs/language.md`), and defaults elsewhere), and the scripted trainer
 //!    ([`ScriptedTrainer::first_map`]) teaches 9.3, the first rule of 9.4 and 9.5 as the situations
 //!    arise. The city is the RCRS test map with its 2017 scenario, which has the fire and the
 //!    aftershock the training needs (the newer scenario has neither).

@@ -1,13 +1,14 @@
 //! The scripted trainer of the published experiment: it watches the command centre after every
 //! step, as the trainer of the paper watched the Expert GUI, and when the rules decide a goal
-//! it knows to be wrong it stops and corrects it through knowledge acquisition (LANGUAGE.md 5):
+//! it knows to be wrong it stops and corrects it through knowledge acquisition (`docs/language.md`, knowledge acquisition):
 //! it replaces the instance's `goal` with the right one, picks the differences its lesson
 //! names, and names the new cornerstone case. When two kinds of goals are open that the goal
 //! order leaves unordered and its lesson orders, it says which comes first. Each lesson is
 //! taught once, at the first step its situation arises: what the rules learn depends on what
 //! the city shows.
 //!
-//! The lessons are those of LANGUAGE.md 9.3 to 9.5; their case names are the published ones.
+//! The lessons are the building rules, the road rules and the goal order of the rescue example
+//! (`docs/language.md`); their case names are the published ones.
 //! On the first map (the test city) the trainer teaches the building rules, the first road
 //! rule and the goal order; on a second map, after the rules were saved and imported, the
 //! second road rule (blocked roads with civilians beside them), and whatever the first map
@@ -38,8 +39,8 @@ pub struct OrderLesson {
     pub then: GoalKind,
 }
 
-/// The lessons of LANGUAGE.md 9.3 (buildings), the first rule of 9.4 (roads) and 9.5 (the goal
-/// order), in the order they are checked each step.
+/// The lessons of the rescue example (`docs/language.md`): the building rules, the first road
+/// rule and the goal order, in the order they are checked each step.
 pub const FIRST_MAP: [Lesson; 5] = [
     Lesson { frame: "building", when: &[("scouted", "no")], goal: "scout", case: "building1" },
     Lesson { frame: "building", when: &[("fieryness", "heating")], goal: "douse", case: "case_building_1" },
@@ -48,7 +49,7 @@ pub const FIRST_MAP: [Lesson; 5] = [
     Lesson { frame: "road", when: &[("requested", "yes"), ("blocked", "yes")], goal: "unblock", case: "case_road_1" },
 ];
 
-/// The second rule of LANGUAGE.md 9.4, taught on the second map.
+/// The second road rule of the rescue example (`docs/language.md`), taught on the second map.
 pub const SECOND_MAP: [Lesson; 1] = [Lesson {
     frame: "road",
     when: &[("has_civilians", "yes"), ("blocked", "yes")],
@@ -56,7 +57,8 @@ pub const SECOND_MAP: [Lesson; 1] = [Lesson {
     case: "case_road_2",
 }];
 
-/// LANGUAGE.md 9.5: rescuing, clearing and dousing before scouting.
+/// The goal order of the rescue example (`docs/language.md`): rescuing, clearing and dousing
+/// before scouting.
 pub const ORDER: [OrderLesson; 3] = [
     OrderLesson { first: GoalKind::Rescue, then: GoalKind::Scout },
     OrderLesson { first: GoalKind::Clear, then: GoalKind::Scout },
@@ -226,7 +228,7 @@ fn teach(centre: &mut Centre, instance: &str, lesson: &Lesson) -> Result<(), Tea
 }
 
 /// Says that goals of kind `o.first` come before goals of kind `o.then`, through knowledge
-/// acquisition on the goal order (LANGUAGE.md 9.5), picking the two kinds; the centre's order
+/// acquisition on the goal order (the rescue example's goal order, `docs/language.md`), picking the two kinds; the centre's order
 /// is asked again.
 pub fn teach_order(centre: &mut Centre, o: &OrderLesson) -> Result<(), TeachError> {
     let kb = centre.mirror_mut().kb_mut();

@@ -545,7 +545,7 @@ struct OrderRequest {
 }
 
 /// Two goals, and which comes first: a correction of the goal order `before(A, B)` with the
-/// two goals' kinds as the case (LANGUAGE.md 5, last paragraph), applied like any other.
+/// two goals' kinds as the case (`docs/language.md`, knowledge acquisition), applied like any other.
 async fn order(State(state): State<Shared>, Json(o): Json<OrderRequest>) -> Answer {
     use framescript_runtime::goals::GoalId;
     let mut s = lock(&state)?;

@@ -15,7 +15,7 @@ use std::os::unix::process::CommandExt;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// The built-in rules without the human rule of LANGUAGE.md 9.2: a buried human's goal is `none`.
+/// The built-in rules without the human rule of the rescue example (`docs/language.md`): a buried human's goal is `none`.
 fn without_the_human_rule() -> String {
     let rule =
         "                except\n                if this buriedness == buried then unbury because case_brigade_1\n";

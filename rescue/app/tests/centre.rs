@@ -256,7 +256,7 @@ fn buried_agents(system: &System) -> Vec<(u32, HumanKind)> {
 /// Agents placed inside buildings, as real scenarios place them, and buried by the earthquake:
 /// ambulance teams dig out every one, never load one, and each goes back to work; no target's
 /// goals fail more than three times. (A city where debris does not shut the buried in for
-/// good: the rules of LANGUAGE.md 9.4 clear only roads beside agents and civilians, so in
+/// good: the road rules of `docs/language.md` clear only roads beside agents and civilians, so in
 /// other cities some stay out of reach.)
 #[test]
 fn buried_agents_of_every_kind_are_dug_out_and_go_back_to_work() {

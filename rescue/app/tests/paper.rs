@@ -1,5 +1,6 @@
-//! The published experiment (`rescue paper`): the scripted trainer teaches LANGUAGE.md 9.3 to
-//! 9.5 on the test city and the Kobe preset, and the rules then run unchanged on Montreal.
+//! The published experiment (`rescue paper`): the scripted trainer teaches the rescue example's
+//! building rules, road rules and goal order on the test city and the Kobe preset, and the
+//! rules then run unchanged on Montreal.
 
 use rescue::paper::{self, Experiment};
 use rescue::run::RunOptions;
@@ -46,7 +47,7 @@ fn order_of(rules: &str) -> Order {
 fn the_trainer_teaches_the_published_rules() {
     let e = experiment();
     let trained = &e.stages[1].rules;
-    // The building and road rules are those of LANGUAGE.md 9.3 and 9.4, rule for rule.
+    // The building and road rules are those of the rescue example (`docs/language.md`), rule for rule.
     for frame in ["human", "building", "road"] {
         assert_eq!(frame_block(trained, frame), frame_block(RULES, frame), "{frame}");
     }

@@ -64,7 +64,7 @@ fn the_known_view_shows_what_the_centre_knows_and_its_goals() {
 fn a_selected_instance_shows_its_slots_and_why_its_goal_is_what_it_is() {
     let mut s = System::new(test_city(), builtin_knowledge(), &RunOptions::default()).unwrap();
     s.step().unwrap();
-    // A building nobody has reported: not scouted, so the rules say scout (LANGUAGE.md 9.3).
+    // A building nobody has reported: not scouted, so the rules say scout (the building rules of `docs/language.md`).
     let unknown = s.sim.city().map.buildings().find(|(a, _, _)| s.uplink.centre.building(*a).is_none()).unwrap();
     let name = format!("building_{}", unknown.1.id);
     let view = rescue::view::InstanceView::of(&mut s.centre, &name).unwrap();

@@ -1,4 +1,4 @@
-% The built-in rescue rules: LANGUAGE.md 9.2 to 9.5 as training gives them (the golden replays
+% The built-in rescue rules: the rescue example of `docs/language.md` as training gives it (the golden replays
 % under tests/golden/train/), with their cornerstone cases. The command centre mirrors what it
 % knows into instances of human, building and road every step and reads their goals.
 human ako object with

@@ -4,7 +4,7 @@
 //! slots whose values changed are written, so the live knowledge base decides again only the
 //! instances whose inputs changed. Each decided conclusion other than `none` is one goal.
 //!
-//! How the centre's knowledge becomes slot values (the slots of LANGUAGE.md 9.2 to 9.4):
+//! How the centre's knowledge becomes slot values (the slots of the rescue example in `docs/language.md`):
 //!
 //! - a human seen or reported, `human_<id>`: `type` agent or civilian; `buriedness` buried
 //!   when above 0; `health` dead at 0 HP, critical below 3000, injured below full HP or with

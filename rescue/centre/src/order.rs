@@ -1,5 +1,5 @@
 //! The goal order: which kinds of goals come before which, as the `before(GoalA, GoalB)`
-//! relation of the rules says (LANGUAGE.md 9.5). The relation is over kinds, so it is asked
+//! relation of the rules says (the rescue example's goal order, `docs/language.md`). The relation is over kinds, so it is asked
 //! once for every pair and kept until the rules change. It is a partial order: kinds it does
 //! not order are equal, and selection breaks their ties by travel cost.
 

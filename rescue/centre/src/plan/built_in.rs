@@ -3,9 +3,7 @@
 //! (debris over `Params::impassable_share` of the road's area; roads never seen count as
 //! passable). Paths are the simulator's own searches ([`sim::route`](rescue_world::sim::route)) over
 //! that knowledge: A* to one area, Dijkstra to the nearest of several. It answers well within a
-//! step (the kernel's think time is 1 s): on the Kobe preset, over 944 goals of all kinds, a
-//! plan takes 65 µs on average and 0.2 ms at most in a release build, 0.12 ms and 0.4 ms with
-//! its PDDL problem. Per goal:
+//! step (the kernel's think time is 1 s; `docs/planning.md` has the figures). Per goal:
 //!
 //! - `rescue`: to the human's area, `rescue` if it is known buried, then, for a civilian to
 //!   deliver, `load`, to the nearest refuge, `unload` (nothing to carry for one in a refuge

@@ -62,10 +62,8 @@
 //! thus always a plan of the problem (tested), and an external planner can find another or a
 //! shorter route within a ring of one area around it, not a route far from it. This keeps
 //! problems small: pyperplan grounds `move` and `look` over all pairs of areas, so its time
-//! grows with the square of their number. On the Kobe preset (three quarters of its debris
-//! cleared, 944 goals of all kinds) problems have a median of 106 areas and at most 355;
-//! pyperplan 2.1 (breadth-first, its default) solves one of 40 areas in about 65 ms, of 270 in
-//! 0.4 s, of 320 in 0.5 s, mostly grounding. When the built-in planner finds no route there is
+//! grows with the square of their number (`docs/planning.md` gives the sizes and times
+//! measured). When the built-in planner finds no route there is
 //! no problem either: the error says which leg has no known passable path.
 
 use super::built_in::built_in;

@@ -21,8 +21,7 @@
 //! seed, so a seed always gives the same city (and byte-identical files).
 //!
 //! Sizes: time is O(n log n) in the number of areas (sorting the sides by line) and memory
-//! O(n); in a release build 100,000 buildings and 210,000 roads take about a second to generate
-//! and half a second to write (483 MB of GML).
+//! O(n); `README.md` gives the times measured.
 
 mod layout;
 mod people;
