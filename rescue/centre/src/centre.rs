@@ -1,35 +1,11 @@
 //! The command centre's step: the goal reasoner of the published system, driven by the
 //! compiled rescue rules. Each step, from what the centre knows ([`CentreWorld`]) and nothing
-//! else:
+//! else, in six phases:
 //!
-//! 1. **Formulate**: the centre's world is mirrored into instance frames and every decided
-//!    `goal` conclusion is a goal ([`Mirror`]), found again each step while it is decided.
-//! 2. **Evaluate**: an open goal whose condition holds as the centre knows it is achieved (the
-//!    civilian alive, dug out and, for civilians, delivered to a refuge; the road without known
-//!    debris; the fire known out; the building known); one that cannot hold any more fails (the
-//!    human known dead, the building burnt out); one the rules no longer decide and nobody
-//!    pursues is dropped. A pursued goal goes on until its plan ends: a civilian dug out is
-//!    no longer `unbury`, but is still to be carried to a refuge.
-//! 3. **Lose agents**: an agent whose last report says it is dead or buried, or whose last
-//!    report is older than [`LOST_AFTER`] steps, is lost: its goal goes back to be selected
-//!    again by another. It is used again once a report shows it can act.
-//! 4. **Select and assign**: every agent able to act and free, or pursuing a goal that the
-//!    goal order ranks below a waiting one it could do, gets the nearest waiting goal of the
-//!    best rank it can do (rescue: ambulance teams, clear: police forces, douse: fire
-//!    brigades, scout: anyone), nearest along the paths known passable. Pairs are taken
-//!    greedily by (rank, path length), so the best goals go first and each to its nearest
-//!    agent. Taking a busy agent preempts its lower goal, which waits to be selected again.
-//! 5. **Expand**: each assigned goal without a plan gets one ([`plan::expand`]); a goal with
-//!    no known path is deferred until the roads known blocked change. Expansion stops when the
-//!    step's deadline has passed: the step is counted late, and the goals left wait for the
-//!    next step. An external planner gets the time left as its timeout; when it has no plan in
-//!    time, the built-in planner's plan (the best found so far) is used.
-//! 6. **Dispatch**: from the step `kernel.agents.ignoreuntil` on (the kernel drops commands
-//!    before), one command per agent, from its plan ([`Dispatcher`]) judged by what the
-//!    centre knows. A plan that fails (a road on the way seen blocked, a step that can no
-//!    longer succeed, a command the simulator refused) is expanded again; after
-//!    [`MAX_REPLANS`] failures in a row the goal fails, and it is not formulated again while
-//!    what the centre knows of its target stays as it was and no road known blocked opens.
+//! formulate ([`Mirror`]), evaluate, lose agents (no report for [`LOST_AFTER`] steps),
+//! select and assign (`assign`), expand ([`plan::expand`]), dispatch ([`Dispatcher`]; a goal
+//! fails after [`MAX_REPLANS`] failed plans in a row). `docs/centre.md` ("One step") describes
+//! each phase and the choices made in it, in the one place they are described.
 //!
 //! Goals are named in the [`Goals`] book by kind (`rescue`, `douse`, `clear`, `scout`) and the
 //! instance the rules decided them for (`human_1200`, `building_955`, `road_4117`); agents by
@@ -657,14 +633,14 @@ impl Centre {
 
     /// Plans for every task without a plan, best goals first, until the deadline.
     fn expand(&mut self, city: &City, known: &CentreWorld, time: u32, start: Instant, report: &mut StepReport) {
-        let mut todo: Vec<(usize, GoalId, u32)> = self
+        let mut todo: Vec<Unplanned> = self
             .tasks
             .iter()
             .filter(|(_, t)| t.dispatcher.is_none())
-            .map(|(&agent, t)| (self.rank(t.goal), t.goal, agent))
+            .map(|(&agent, t)| Unplanned { rank: self.rank(t.goal), goal: t.goal, agent })
             .collect();
         todo.sort_unstable();
-        for (_, goal, agent) in todo {
+        for Unplanned { goal, agent, .. } in todo {
             let left = self.deadline.saturating_sub(start.elapsed());
             if left.is_zero() {
                 report.late = true;
@@ -826,6 +802,14 @@ impl Centre {
 pub struct Checkpoint {
     tasks: BTreeMap<u32, Task>,
     lost: HashMap<u32, u32>,
+}
+
+/// A task waiting for its plan: planned in this order, best rank first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+struct Unplanned {
+    rank: usize,
+    goal: GoalId,
+    agent: u32,
 }
 
 /// An agent's kind as last reported (fire brigade when unknown: names only).

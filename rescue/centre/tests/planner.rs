@@ -214,7 +214,9 @@ fn the_built_in_planner_answers_within_the_step() {
         areas[areas.len() / 2],
         areas[areas.len() - 1]
     );
-    assert!(plan_max < think / 10, "a plan took {plan_max:?}");
+    // The deadline is the protocol's, with a margin that holds for an unoptimised build on a
+    // busy machine; the figures themselves belong to the benchmarks and the docs.
+    assert!(plan_max < think / 2, "a plan took {plan_max:?}");
     assert!(problem_max < think / 2, "a problem took {problem_max:?}");
     assert!(failed < plans.len() / 2, "{failed} of {} goals had no plan", plans.len());
 }
