@@ -17,7 +17,7 @@ use crate::goal::{Aim, Goal, GoalKind};
 use crate::known::CentreWorld;
 use crate::order::Order;
 use crate::plan::names;
-use crate::plan::{self, Dispatcher, Planner, View};
+use crate::plan::{self, Dispatcher, Facts, Planner};
 use crate::withheld::Withheld;
 use framescript_runtime::goals::{GoalId, Goals, State};
 use framescript_runtime::live::LiveError;
@@ -48,7 +48,7 @@ enum Standing {
 
 fn standing(city: &City, known: &CentreWorld, aim: Aim) -> Standing {
     match aim.goal(known) {
-        Goal::Rescue { human, deliver } => match View::human(known, human) {
+        Goal::Rescue { human, deliver } => match Facts::human(known, human) {
             Some(h) if !h.alive => Standing::Hopeless,
             Some(h) if h.buriedness == 0 && (!deliver || (h.carried_by.is_none() && city.is_refuge(h.area))) => {
                 Standing::Holds

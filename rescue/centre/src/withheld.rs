@@ -12,7 +12,7 @@
 use crate::formulate::Formulated;
 use crate::goal::{GoalKind, Target};
 use crate::known::CentreWorld;
-use crate::plan::View;
+use crate::plan::Facts;
 use rescue_world::map::AreaIdx;
 use std::collections::{HashMap, HashSet};
 

@@ -1,10 +1,10 @@
 //! A [`Dispatcher`] gives an agent's command for each step from its plan, judging the plan's
-//! steps through a [`View`]: the true world ([`Truth`]) or the command centre's knowledge
+//! steps by their [`Facts`]: the true world ([`Truth`]) or the command centre's knowledge
 //! ([`CentreWorld`]). Each plan step is dispatched until its effect holds:
 //! - a run of moves is walked along the plan's own path, as far as one step goes;
 //! - the macro-actions `rescue`, `extinguish`, `refill` and `clear` are repeated until
 //!   buriedness is 0, the fire is out, the tank is full, the debris is gone;
-//! - `look` needs no command once the target is in view.
+//! - `look` needs no command once the target is in facts.
 //!
 //! A plan fails when a road on its way is seen blocked, or when a step can no longer succeed:
 //! the human died, the building burnt out, the tank ran dry with the fire still burning.
@@ -84,12 +84,12 @@ impl Op {
         }
     }
 
-    /// Whether the step's effect holds for `agent` as `view` sees the world; an error when it
+    /// Whether the step's effect holds for `agent` as `facts` give the world; an error when it
     /// never will.
-    fn holds(self, city: &City, view: &dyn View, agent: u32) -> Result<bool, String> {
-        let me = view.agent(agent).ok_or(format!("nothing is known of agent {agent}"))?;
+    fn holds(self, city: &City, facts: &dyn Facts, agent: u32) -> Result<bool, String> {
+        let me = facts.agent(agent).ok_or(format!("nothing is known of agent {agent}"))?;
         let human = |id: u32| {
-            let h = view.human(id).ok_or(format!("nothing is known of human {id}"))?;
+            let h = facts.human(id).ok_or(format!("nothing is known of human {id}"))?;
             if h.alive {
                 Ok(h)
             } else {
@@ -104,7 +104,7 @@ impl Op {
                 let h = human(civilian)?;
                 h.carried_by.is_none() && h.area == at
             }
-            Op::Extinguish { building } => match view.fieryness(building) {
+            Op::Extinguish { building } => match facts.fieryness(building) {
                 Some(fieryness::BURNT_OUT) => return Err(format!("building {} burnt out", city.map.area(building).id)),
                 Some(level) if !fieryness::on_fire(level) => true,
                 _ if me.water == 0 => {
@@ -113,7 +113,7 @@ impl Op {
                 _ => false,
             },
             Op::Refill => me.water >= city.settings.fire.tank_maximum,
-            Op::Clear { road } => view.debris(road) == Some(0),
+            Op::Clear { road } => facts.debris(road) == Some(0),
             Op::Look { area } => in_view(city, me.area, area),
         })
     }
@@ -122,7 +122,7 @@ impl Op {
 /// What judging a plan step needs to know of the world: the true world (for tests and
 /// experiments) or the command centre's knowledge of it ([`CentreWorld`]), so that one
 /// [`Dispatcher`] serves both.
-pub trait View {
+pub trait Facts {
     /// An agent's place, water and passenger.
     fn agent(&self, id: u32) -> Option<AgentFacts>;
     fn human(&self, id: u32) -> Option<HumanFacts>;
@@ -137,7 +137,7 @@ pub trait View {
     }
 }
 
-/// What a view tells of an agent.
+/// What the facts tell of an agent.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct AgentFacts {
     pub area: AreaIdx,
@@ -146,7 +146,7 @@ pub struct AgentFacts {
     pub carrying: Option<u32>,
 }
 
-/// What a view tells of a human.
+/// What the facts tell of a human.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct HumanFacts {
     pub alive: bool,
@@ -156,14 +156,14 @@ pub struct HumanFacts {
     pub carried_by: Option<u32>,
 }
 
-/// The true world, as a [`View`].
+/// The true world's facts.
 #[derive(Clone, Copy)]
 pub struct Truth<'a> {
     pub city: &'a City,
     pub world: &'a World,
 }
 
-impl View for Truth<'_> {
+impl Facts for Truth<'_> {
     fn agent(&self, id: u32) -> Option<AgentFacts> {
         let w = self.world;
         let h = &w.humans[w.human_index(id)?];
@@ -187,8 +187,8 @@ impl View for Truth<'_> {
     }
 }
 
-/// The command centre's knowledge, as a [`View`]: what it was last told.
-impl View for CentreWorld {
+/// The command centre's knowledge as facts: what it was last told.
+impl Facts for CentreWorld {
     fn agent(&self, id: u32) -> Option<AgentFacts> {
         let own = &CentreWorld::agent(self, id)?.value;
         Some(AgentFacts { area: own.area, water: own.water, carrying: own.carrying })
@@ -220,7 +220,7 @@ pub enum Broken {
 }
 
 /// Carries a plan out step by step for one agent: each call gives the agent's command for the
-/// world as a [`View`] sees it, skipping the steps whose effect holds. A run of moves is walked
+/// world as the [`Facts`] sees it, skipping the steps whose effect holds. A run of moves is walked
 /// along the plan's path, as far as one step goes (the agent may have got further: the areas
 /// of the run it is in are skipped); macro-actions repeat until their effect holds.
 #[derive(Debug, Clone)]
@@ -255,8 +255,8 @@ impl Dispatcher {
 
     /// The command for this step: `Ok(None)` when the plan is carried out, an error (with the
     /// step) when a road on the way is known blocked or a step can no longer succeed.
-    pub fn next(&mut self, city: &City, view: &dyn View) -> Result<Option<Action>, Broken> {
-        let me = view
+    pub fn next(&mut self, city: &City, facts: &dyn Facts) -> Result<Option<Action>, Broken> {
+        let me = facts
             .agent(self.agent)
             .ok_or_else(|| Broken::Impossible(format!("nothing is known of agent {}", self.agent)))?;
         while self.next < self.ops.len() {
@@ -270,7 +270,7 @@ impl Dispatcher {
                 // A road on the way now known blocked (but the last, which may be entered)
                 // makes the plan fail: the goal is to be expanded again around it.
                 if let Some(Op::Move { to }) = self.ops[i..end].iter().find(|o| match o {
-                    Op::Move { to } => view.blocked(city, *to),
+                    Op::Move { to } => facts.blocked(city, *to),
                     _ => false,
                 }) {
                     let id = city.map.area(*to).id;
@@ -294,7 +294,7 @@ impl Dispatcher {
                 }
                 return Ok(Some(self.ops[to].action(city)));
             }
-            match self.ops[i].holds(city, view, self.agent) {
+            match self.ops[i].holds(city, facts, self.agent) {
                 Ok(true) => self.next += 1,
                 Ok(false) => return Ok(Some(self.ops[i].action(city))),
                 Err(reason) => return Err(Broken::Impossible(format!("plan step {i} {}: {reason}", self.plan[i]))),
