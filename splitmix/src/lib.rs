@@ -49,6 +49,14 @@ impl SplitMix64 {
         }
     }
 
+    /// `next_u64() % bound` (`bound` 0 taken as 1): slightly biased towards small values
+    /// whenever `bound` does not divide 2^64. Kept for the compiler's fixtures (generated rule
+    /// bases, random inputs, the Rust back end's corpus), whose data must stay the same for a
+    /// seed; anything new draws with [`SplitMix64::below`].
+    pub fn below_by_modulo(&mut self, bound: u64) -> u64 {
+        self.next_u64() % bound.max(1)
+    }
+
     /// A uniform float in `[0, 1)`.
     pub fn unit(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
@@ -81,6 +89,14 @@ mod tests {
         let mut r = SplitMix64::new(1234567);
         assert_eq!(r.next_u64(), 6457827717110365317);
         assert_eq!(r.next_u64(), 3203168211198807973);
+    }
+
+    #[test]
+    fn modulo_draw_is_the_remainder_of_the_next_word() {
+        let (mut a, mut b) = (SplitMix64::new(99), SplitMix64::new(99));
+        for bound in [0, 1, 6, 20, 4001] {
+            assert_eq!(a.below_by_modulo(bound), b.next_u64() % bound.max(1));
+        }
     }
 
     #[test]
