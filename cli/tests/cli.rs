@@ -289,7 +289,7 @@ fn train_replays_a_session_into_a_new_file() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// `fsc train KB` in a scratch folder on a copy of the buildings of LANGUAGE.md 9.3, its input
+/// `fsc train KB` in a scratch folder on a copy of `tests/golden/buildings.fs`, its input
 /// and output piped.
 fn interactive_trainer(name: &str) -> (std::path::PathBuf, std::path::PathBuf, std::process::Child) {
     let dir = scratch(name);

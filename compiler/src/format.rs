@@ -1,4 +1,4 @@
-//! The canonical layout (LANGUAGE.md 4.2): one rule per line, `except` on a new line one level
+//! The canonical layout (`docs/language.md`, "Rules"): one rule per line, `except` on a new line one level
 //! deeper, the rules of a chain at the column of their `except`, each `else` on its own line at
 //! its chain's column. Printing and parsing again gives the same tree, for every tree.
 

@@ -1,4 +1,4 @@
-//! The reference interpreter (LANGUAGE.md 4.3): reads a slot of an instance — its stored value,
+//! The reference interpreter (`docs/language.md`, "Rules"): reads a slot of an instance — its stored value,
 //! else what its `if_needed` rules decide, else its `default` — and explains the answer. The
 //! rules of a chain are tried in a loop, so else chains of any length cost no stack; only except
 //! chains recurse, and the layout rule bounds their depth.

@@ -805,7 +805,7 @@ impl Emitter<'_> {
         Ok((cond, sets))
     }
 
-    /// A comparison; false when either side has no value (LANGUAGE.md 4.4), and an ordering
+    /// A comparison; false when either side has no value (`docs/language.md`, "Rules"), and an ordering
     /// between non-numbers is false ([`Value::compare`]).
     fn compare(
         &self,

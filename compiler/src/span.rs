@@ -31,7 +31,7 @@ impl From<chumsky::span::SimpleSpan> for Span {
     }
 }
 
-/// Width of a tab stop: a tab advances to the next multiple of this column (LANGUAGE 2).
+/// Width of a tab stop: a tab advances to the next multiple of this column.
 pub const TAB_WIDTH: usize = 8;
 
 /// Line starts of a text, for turning byte offsets into lines and columns.

@@ -1,4 +1,4 @@
-//! The formatter's promise (LANGUAGE.md 4.2): printing a tree and parsing it again gives the
+//! The formatter's promise: printing a tree and parsing it again gives the
 //! same tree, for every tree, and formatting is idempotent.
 //!
 //! A generator builds random syntactically valid programs directly as trees (spans all

@@ -1,4 +1,4 @@
-//! Knowledge acquisition (LANGUAGE.md 5): a trainer says a decided value should be another; the
+//! Knowledge acquisition (`docs/language.md`, "Knowledge acquisition"): a trainer says a decided value should be another; the
 //! system shows the cornerstone case of the rule that answered beside the current case, offers
 //! the differences, and turns the trainer's pick into a new rule placed under the rule evaluated
 //! last, checked against every stored cornerstone case first.
@@ -355,7 +355,7 @@ impl Knowledge {
     }
 }
 
-/// The differences of one slot (LANGUAGE.md 5, step 2).
+/// The differences of one slot, which the trainer picks the new rule's conditions from.
 fn differences(lhs: impl Fn() -> Operand, c: &Comparison) -> Vec<ast::Cond> {
     match (&c.current, &c.cornerstone) {
         (Some(a), Some(b)) if a == b => Vec::new(),

@@ -84,7 +84,7 @@ impl Knowledge {
         &self.program
     }
 
-    /// The saved form (LANGUAGE.md 6): generic frames with their rules, then the cornerstone
+    /// The saved form (`docs/language.md`, "Saving, journal and sessions"): generic frames with their rules, then the cornerstone
     /// cases, in the canonical layout. Instances are the world the knowledge was used in, not
     /// knowledge, and are not saved.
     pub fn save_text(&self) -> String {

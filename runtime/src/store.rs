@@ -1,4 +1,4 @@
-//! Saving and loading without losing an accepted update (LANGUAGE.md 6, and the journal).
+//! Saving and loading without losing an accepted update (`docs/language.md`, "Saving, journal and sessions").
 //!
 //! A knowledge base lives in `KB.fs` (canonical text) beside `KB.fs.journal`. Every accepted
 //! update is appended to the journal as one JSON line, behind the line's CRC-32, and synced

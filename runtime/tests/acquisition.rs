@@ -1,4 +1,4 @@
-//! Knowledge acquisition as LANGUAGE.md 5 describes it: the differences offered, the placement
+//! Knowledge acquisition as `docs/language.md` describes it: the differences offered, the placement
 //! of the new rule, the check of stored cases, and that a refused or failed update changes
 //! nothing.
 

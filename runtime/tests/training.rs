@@ -1,4 +1,4 @@
-//! Golden replays (LANGUAGE.md 9.2 to 9.5): starting from the default rules, replaying the
+//! Golden replays: starting from the default rules, replaying the
 //! trainer's corrections gives exactly the published rule bases. Each replay writes its saved
 //! knowledge base beside its session (`NAME.out.fs`), which is compared with the file there;
 //! `UPDATE_GOLDEN=1` rewrites them.

@@ -128,7 +128,7 @@ impl Checker<'_> {
         }
     }
 
-    /// Depth first, left to right, each ancestor once (LANGUAGE 3.1).
+    /// Depth first, left to right, each ancestor once.
     fn ancestry(&self, id: FrameId) -> Vec<FrameId> {
         let mut out = Vec::new();
         let mut stack = vec![id];

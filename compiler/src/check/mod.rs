@@ -1,4 +1,4 @@
-//! The checker (LANGUAGE.md 4.5): names, inheritance, ranges, types of conditions and
+//! The checker (`docs/language.md`, "Checking"): names, inheritance, ranges, types of conditions and
 //! conclusions, dependencies between decided slots, and unreachable rules. It reports every
 //! problem it finds and builds the [`KnowledgeBase`] that the back ends read.
 

@@ -324,9 +324,9 @@ const X64_LEAF_RETURN: [u8; 5] = [0xc3, 0xcc, 0xcc, 0xcc, 0xcc];
 /// Defines a per-instance entry point, without a frame where it needs none. Cranelift's x64
 /// back end gives every function a frame, leaves that never touch the stack too (no setting
 /// turns it off). Called once per instance in a loop, the frame's four instructions store
-/// and reload `rbp` on every call: buildings (LANGUAGE.md 9.3, a packed table) took 1.25 ns
-/// an instance with them and 1.1 without, in `cargo bench --bench rust_backend`, where
-/// rustc's code for the same rules takes 1.0. Where the compiled code keeps nothing
+/// and reload `rbp` on every call, a large share of a small rule set's time (the buildings of
+/// `tests/golden/buildings.fs`, a packed table, in `cargo bench --bench rust_backend`).
+/// Where the compiled code keeps nothing
 /// on the stack (no spill slots, saved registers, calls, relocations or traps), opens with
 /// exactly [`X64_FRAME_SETUP`] and closes every return (found by the source location that
 /// marks it) with exactly [`X64_FRAME_RETURN`], those bytes are overwritten in place, so that
@@ -363,8 +363,8 @@ fn define_leaf(module: &mut JITModule, id: FuncId, ctx: &mut Context) -> Result<
             bytes[r].copy_from_slice(&X64_LEAF_RETURN);
         }
         // A leaf that fits a cache line gets one of its own, so that the front end fetches
-        // the whole call at once: roads (LANGUAGE.md 9.4, 60 bytes) crossed a line at 16-byte
-        // alignment and took 1.4 ns an instance, 1.15 aligned.
+        // the whole call at once: the roads of `tests/golden/roads.fs` (60 bytes) cross a line
+        // at 16-byte alignment, and run measurably slower for it.
         if bytes.len() <= 64 {
             alignment = alignment.max(64);
         }

@@ -1,4 +1,4 @@
-//! The layout rule of LANGUAGE.md 4.2: which chain an `else` belongs to. An `else` extends the
+//! The layout rule (`docs/language.md`, "Rules"): which chain an `else` belongs to. An `else` extends the
 //! innermost open chain whose first keyword (its `except`, or the facet's first `if`) stands at
 //! a column no greater than the `else`'s; an `else` on the line where the previous rule ends
 //! extends the innermost chain. An `else` left of every chain extends the outermost one.

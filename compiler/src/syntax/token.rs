@@ -1,4 +1,4 @@
-//! Tokens of FrameScript (LANGUAGE.md section 2).
+//! Tokens of FrameScript (`docs/language.md`, "Lexical").
 
 use std::fmt;
 

@@ -1,4 +1,4 @@
-//! The live knowledge base (LANGUAGE.md 3 and 5, DESIGN.md's performance model): the knowledge
+//! The live knowledge base (`docs/language.md`, "The live knowledge base"): the knowledge
 //! (frames, rules, cases) with the instances of a world in columnar tables. Values are put,
 //! replaced and removed with range checks and daemons; rule-decided slots are read from
 //! decided columns that only the rows whose inputs changed are decided again for; a trainer's
@@ -686,7 +686,7 @@ impl LiveKb {
         explain(m.kb(), this, slot, &args).map_err(|e| LiveError::Query(e.to_string()))
     }
 
-    /// Starts a correction of a live instance's slot (LANGUAGE.md 5, steps 1 and 2).
+    /// Starts a correction of a live instance's slot: the proposal the trainer picks from.
     pub fn correct(&mut self, name: &str, slot: &str, args: &[&str], new: Value) -> Result<Proposal, AcquireError> {
         let args = args
             .iter()

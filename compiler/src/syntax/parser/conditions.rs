@@ -1,4 +1,4 @@
-//! Conditions (LANGUAGE.md 4.4): `or` below `and` below `not`; `exists F(X) and ...` takes the
+//! Conditions (`docs/language.md`, "Rules"): `or` below `and` below `not`; `exists F(X) and ...` takes the
 //! rest of its conjunction as its body.
 
 use super::{atom, ctrl, kw, number, value_atom, var, Error, TokenInput};
