@@ -16,8 +16,8 @@ const KNOWLEDGE_BASES: usize = 40;
 /// the instance found compared with a reference (`X == this friend`), conclusions naming the
 /// instance found (`g1(X)`), and a slot whose value is the instance found (`then X`).
 fn exists_corpus(corpus: &mut String) {
-    let mut rng = framescript::bench::Rng::new(0x9e37_79b9_7f4a_7c15);
-    let mut next = move |n: u64| rng.below(n);
+    let mut rng = splitmix::SplitMix64::new(0x9e37_79b9_7f4a_7c15);
+    let mut next = move |n: u64| rng.below_by_modulo(n);
     let mut table = Vec::new();
     for i in 0..EXISTS_KNOWLEDGE_BASES {
         let found = |next: &mut dyn FnMut(u64) -> u64| {

@@ -1,9 +1,9 @@
 //! Rule evaluation per entity, compile times and scaling; figures are medians of repeated runs.
 
-use framescript::bench::{generated_rule_base, long_chain, measure, scaling, time};
 use framescript::check::check_source;
 use framescript::ir::lower;
 use framescript::jit::{Options, RuleSetVersion};
+use framescript_testkit::{generated_rule_base, long_chain, measure, scaling, time};
 
 fn load(path: &str) -> framescript::kb::KnowledgeBase {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));

@@ -6,10 +6,10 @@ mod sets {
     include!(concat!(env!("OUT_DIR"), "/rust_rule_sets.rs"));
 }
 
-use framescript::bench::{instances, random_columns, time, Rng};
 use framescript::interp::Interpreter;
 use framescript::ir::lower;
 use framescript::jit::{Column, Options, RuleSetVersion};
+use framescript_testkit::{instances, random_columns, time, SplitMix64};
 use std::hint::black_box;
 
 macro_rules! compare {
@@ -19,7 +19,7 @@ macro_rules! compare {
         let kb = &checked.kb;
         let frame = kb.frame(sets::$m::FRAME).unwrap();
         let d = lower(kb, frame, "goal").unwrap();
-        let mut rng = Rng::new(1);
+        let mut rng = SplitMix64::new(1);
         let columns = random_columns(&d, n, &mut rng);
         // The same rows as structs.
         let mut items = vec![sets::$m::Subject::default(); n];

@@ -571,7 +571,7 @@ fn bench(path: &Path, frame_name: &str, slot: &str, entities: usize, scaling: bo
     if entities == 0 {
         return Err(UsageError("--entities must be at least 1".into()));
     }
-    let r = framescript::bench::measure(kb, frame, slot, entities, seed).map_err(UsageError)?;
+    let r = framescript_testkit::measure(kb, frame, slot, entities, seed).map_err(|e| UsageError(e.to_string()))?;
     if cfg!(debug_assertions) {
         println!("note: a debug build; build with --release for meaningful figures");
     }
@@ -592,7 +592,9 @@ fn bench(path: &Path, frame_name: &str, slot: &str, entities: usize, scaling: bo
     if scaling {
         let sizes = [1_000, 10_000, 100_000, 1_000_000, 10_000_000];
         println!("  {:>12}  {:>12}", "entities", "ns/entity");
-        for (n, ns) in framescript::bench::scaling(kb, frame, slot, &sizes, seed).map_err(UsageError)? {
+        for (n, ns) in
+            framescript_testkit::scaling(kb, frame, slot, &sizes, seed).map_err(|e| UsageError(e.to_string()))?
+        {
             println!("  {n:>12}  {ns:>12.3}");
         }
     }

@@ -1,11 +1,11 @@
 //! `fsc build` writes an object file and a header that a C program links against; its answers
 //! are the interpreter's.
 
-use framescript::bench::{instances, random_columns, Rng};
 use framescript::check::check_source;
 use framescript::interp::Interpreter;
 use framescript::ir::MISSING;
 use framescript::jit::Column;
+use framescript_testkit::{instances, random_columns, SplitMix64};
 use std::fmt::Write;
 use std::path::Path;
 use std::process::Command;
@@ -41,7 +41,7 @@ fn check_file(name: &str, frame_name: &str, slot: &str) {
     let frame = kb.frame(frame_name).unwrap();
     let d = framescript::ir::lower(kb, frame, slot).unwrap();
     let rows = 1000;
-    let columns = random_columns(&d, rows, &mut Rng::new(7));
+    let columns = random_columns(&d, rows, &mut SplitMix64::new(7));
     let interp = Interpreter::new(kb);
     let expected: Vec<u8> = instances(&d, &columns, frame, 0..rows)
         .iter()

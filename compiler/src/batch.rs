@@ -5,7 +5,10 @@
 //! other frame's live instances once per batch, by their own compiled tests.
 
 use crate::interp::Interpreter;
-use crate::ir::{self, ColumnKind, Decision, Source, TermArg, Unsupported, MISSING};
+use crate::ir::{
+    self, lower_with_dependencies, value_of, with_witness_tests, witness_name, ColumnKind, Decision, Source,
+    Unsupported, MISSING,
+};
 use crate::jit::{Column, Compiled, JitError, Options, RuleSetVersion};
 use crate::kb::{FrameId, Instance, KnowledgeBase, Value};
 
@@ -20,64 +23,6 @@ pub struct Plan {
 pub enum PlanError {
     Unsupported(Unsupported),
     Jit(JitError),
-}
-
-impl std::fmt::Display for PlanError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            PlanError::Unsupported(u) => write!(f, "no native form yet: {u}"),
-            PlanError::Jit(e) => e.fmt(f),
-        }
-    }
-}
-
-/// Lowers `slot` and every rule-decided slot it reads, dependencies first.
-pub fn lower_with_dependencies(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Vec<Decision>, Unsupported> {
-    let mut done: Vec<Decision> = Vec::new();
-    // Iterative post-order: (slot, whether its dependencies are already queued).
-    let mut stack = vec![(slot.to_string(), false)];
-    while let Some((s, expanded)) = stack.pop() {
-        if done.iter().any(|d| d.slot == s) {
-            continue;
-        }
-        let d = ir::lower(kb, frame, &s)?;
-        if expanded {
-            if s != slot && !d.terms.is_empty() {
-                return Err(Unsupported(format!("slot `{s}`, read by other rules, concludes terms")));
-            }
-            done.push(d);
-            continue;
-        }
-        stack.push((s, true));
-        for input in d.inputs.iter().filter(|i| i.decided) {
-            if !done.iter().any(|x| x.slot == input.slot) {
-                stack.push((input.slot.clone(), false));
-            }
-        }
-    }
-    Ok(done)
-}
-
-/// The name under which a version holds the test of a decision's `exists` number `k`.
-pub fn witness_name(slot: &str, k: usize) -> String {
-    format!("{slot}#exists{k}")
-}
-
-/// A decision followed by the tests of its `exists`, named by [`witness_name`]: what a version
-/// compiles for one slot.
-pub fn with_witness_tests(d: Decision) -> Vec<Decision> {
-    let mut all: Vec<Decision> = d
-        .witnesses
-        .iter()
-        .enumerate()
-        .map(|(k, w)| {
-            let mut test = (*w.test).clone();
-            test.slot = witness_name(&d.slot, k);
-            test
-        })
-        .collect();
-    all.push(d);
-    all
 }
 
 /// One instance to decide: the values it states and the arguments of a relation slot.
@@ -193,27 +138,6 @@ fn is_a(kb: &KnowledgeBase, v: &Value, frame: FrameId) -> bool {
         Value::Frame(name) => kb.frame(name).is_some_and(|f| kb.is_a(f, frame)),
         _ => false,
     }
-}
-
-/// The value an output code stands for, given the instance each `exists` found (by name).
-pub fn value_of(d: &Decision, code: u8, found: &[Option<&str>]) -> Option<Value> {
-    if code == MISSING {
-        return None;
-    }
-    let code = code as usize;
-    if let Some(v) = d.outputs.get(code) {
-        return Some(Value::Atom(v.clone()));
-    }
-    let term = d.terms.get(code - d.outputs.len())?;
-    let args = term
-        .args
-        .iter()
-        .map(|a| match a {
-            TermArg::Value(v) => Some(v.clone()),
-            TermArg::Witness(k) => found.get(*k).copied().flatten().map(|name| Value::Ref(name.to_string())),
-        })
-        .collect::<Option<Vec<_>>>()?;
-    Some(Value::Term(term.functor.clone(), args))
 }
 
 fn stated<'r>(row: &'r [(String, Value)], slot: &str) -> Option<&'r Value> {

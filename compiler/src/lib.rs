@@ -1,7 +1,6 @@
 //! The FrameScript compiler: parsing, checking, formatting and the reference interpreter.
 
 pub mod batch;
-pub mod bench;
 pub mod check;
 pub mod diagnostic;
 pub mod format;

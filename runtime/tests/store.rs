@@ -64,7 +64,7 @@ fn a_killed_saving_process_never_loses_an_accepted_update() {
     let dir = temp_dir("kill");
     let path = dir.join("kb.fs");
     Store::create(&path, &Knowledge::parse("base", &base()).unwrap()).unwrap();
-    let mut rng = framescript::bench::Rng::new(0x9e37_79b9_7f4a_7c15);
+    let mut rng = splitmix::SplitMix64::new(0x9e37_79b9_7f4a_7c15);
     let mut acknowledged = 0;
     for round in 0..40 {
         let mut child = Command::new(std::env::current_exe().unwrap())
@@ -75,7 +75,7 @@ fn a_killed_saving_process_never_loses_an_accepted_update() {
             .spawn()
             .unwrap();
         let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
-        let wanted = rng.below(6);
+        let wanted = rng.below_by_modulo(6);
         let mut seen = 0;
         while seen < wanted {
             match lines.next() {
@@ -89,7 +89,7 @@ fn a_killed_saving_process_never_loses_an_accepted_update() {
             }
         }
         // Kill at a random moment: in an append, a save, a rename, or between them.
-        std::thread::sleep(Duration::from_micros(rng.below(4000)));
+        std::thread::sleep(Duration::from_micros(rng.below_by_modulo(4000)));
         child.kill().unwrap();
         child.wait().unwrap();
         // Acknowledgements printed before the kill but not yet read count too.

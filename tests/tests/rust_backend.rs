@@ -15,8 +15,8 @@ const ENUMS: &[(&str, &[&str])] =
 
 #[test]
 fn generated_rust_agrees_with_the_interpreter() {
-    let mut rng = framescript::bench::Rng::new(0x2545_f491_4f6c_dd1d);
-    let mut next = move |n: u64| rng.below(n);
+    let mut rng = splitmix::SplitMix64::new(0x2545_f491_4f6c_dd1d);
+    let mut next = move |n: u64| rng.below_by_modulo(n);
     let mut pairs = 0;
     for (text, goal) in corpus::ALL {
         let (_, checked) = framescript::check::check_source(text);
@@ -58,8 +58,8 @@ fn generated_rust_agrees_with_the_interpreter() {
 
 #[test]
 fn generated_rust_looks_through_the_world_as_the_interpreter_does() {
-    let mut rng = framescript::bench::Rng::new(0x1234_5678_9abc_def1);
-    let mut next = move |n: u64| rng.below(n);
+    let mut rng = splitmix::SplitMix64::new(0x1234_5678_9abc_def1);
+    let mut next = move |n: u64| rng.below_by_modulo(n);
     let mut pairs = 0;
     let (mut picked, mut named) = (0, 0);
     const NAMES: [&str; 6] = ["o_0", "o_1", "o_2", "o_3", "o_4", "o_5"];

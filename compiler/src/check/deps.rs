@@ -1,6 +1,6 @@
 //! Slots decided by rules may feed other rules; a cycle of such slots is an error.
 
-use super::Checker;
+use super::checker::Checker;
 use crate::diagnostic::Diagnostic;
 use crate::kb::FrameId;
 

@@ -1,5 +1,6 @@
 //! Generic frames: declarations, inheritance (multiple parents, cycles), slots and facets.
 
+use super::checker::Checker;
 use super::suggest::did_you_mean;
 use super::Checker;
 use crate::diagnostic::Diagnostic;

@@ -1,7 +1,7 @@
 //! Instance frames and cornerstone cases: names, frames, and every value against its range.
 
+use super::checker::Checker;
 use super::suggest::did_you_mean;
-use super::Checker;
 use crate::diagnostic::Diagnostic;
 use crate::kb::Instance;
 use crate::syntax::ast::{InstanceKind, Item};

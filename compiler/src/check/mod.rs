@@ -2,6 +2,7 @@
 //! conclusions, dependencies between decided slots, and unreachable rules. It reports every
 //! problem it finds and builds the [`KnowledgeBase`] that the back ends read.
 
+mod checker;
 mod deps;
 mod frames;
 mod graph;
@@ -13,6 +14,7 @@ pub mod suggest;
 use crate::diagnostic::Diagnostic;
 use crate::kb::KnowledgeBase;
 use crate::syntax::ast::Program;
+use checker::Checker;
 
 /// The result of checking: the knowledge base (complete only when there are no errors) and
 /// every diagnostic, in source order.
@@ -24,18 +26,6 @@ pub struct Checked {
 impl Checked {
     pub fn has_errors(&self) -> bool {
         self.diagnostics.iter().any(Diagnostic::is_error)
-    }
-}
-
-pub(crate) struct Checker<'p> {
-    pub program: &'p Program,
-    pub kb: KnowledgeBase,
-    pub diagnostics: Vec<Diagnostic>,
-}
-
-impl Checker<'_> {
-    pub fn report(&mut self, d: Diagnostic) {
-        self.diagnostics.push(d);
     }
 }
 

@@ -6,7 +6,7 @@
 //! conditions on `this` slots and never warns wrongly; rule sets too large to enumerate are
 //! skipped.
 
-use super::Checker;
+use super::checker::Checker;
 use crate::diagnostic::Diagnostic;
 use crate::kb::{Chain, Cond, FrameId, KnowledgeBase, Operand, Range, RuleSet, Value};
 use std::collections::{BTreeMap, HashMap};

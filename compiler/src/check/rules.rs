@@ -1,6 +1,7 @@
 //! `if_needed` rules: every name in conditions and conclusions resolved, comparisons typed
 //! against slot ranges, variables scoped, conclusions checked against the slot's range.
 
+use super::checker::Checker;
 use super::suggest::did_you_mean;
 use super::Checker;
 use crate::diagnostic::Diagnostic;

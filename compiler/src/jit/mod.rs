@@ -4,6 +4,8 @@
 //! building a new version leaves the old one untouched, and dropping the last handle of a
 //! version frees its code.
 
+mod cost;
+mod packed;
 pub(crate) mod translate;
 
 use crate::ir::{ColumnKind, Decision, MISSING};
@@ -15,8 +17,9 @@ use cranelift_module::{default_libcall_names, FuncId, Linkage, Module, ModuleRel
 use std::fmt;
 use std::sync::LazyLock;
 
+pub use cost::Form;
 use translate::Entry;
-pub use translate::{Form, LANES};
+pub use translate::LANES;
 
 /// The host's instruction set, configured once per process: for run speed ([`Tier::Optimized`]),
 /// and for compile speed ([`Tier::Quick`]: no optimiser, single-pass register allocation).
@@ -225,6 +228,20 @@ impl Compiled {
         // Indexed rather than enumerated: rustc then keeps the loop's five values in
         // callee-saved registers without moving them around each call (7 instructions a row
         // instead of 12).
+    /// Whether the per-instance entry point opens without a frame (`Some(false)`: with
+    /// Cranelift's frame; `None`: not compiled, or neither), for the tests of `define_leaf`.
+    #[doc(hidden)]
+    #[cfg(target_arch = "x86_64")]
+    pub fn single_entry_is_leaf(&self) -> Option<bool> {
+        // SAFETY: the code is mapped readable and every entry point is longer than four bytes.
+        let start = unsafe { std::ptr::read(self.single? as *const [u8; 4]) };
+        match start {
+            X64_LEAF_SETUP => Some(true),
+            X64_FRAME_SETUP => Some(false),
+            _ => None,
+        }
+    }
+
         #[allow(clippy::needless_range_loop)]
         for row in 0..out.len() {
             // SAFETY: checked above: every column has `rows` rows.
@@ -387,36 +404,108 @@ impl Drop for RuleSetVersion {
     }
 }
 
-#[cfg(all(test, target_arch = "x86_64"))]
+#[cfg(test)]
 mod tests {
-    use super::*;
+    use super::packed::PackedTable;
+    use super::{Column, Form, Options, RuleSetVersion};
     use crate::check::check_source;
-    use crate::ir::lower;
+    use crate::ir::{lower, ColumnKind, Decision, MISSING};
 
-    /// The first bytes of a rule set's per-instance entry point.
-    fn entry_start(text: &str, frame: &str, form: Form) -> [u8; 4] {
-        let (_, checked) = check_source(text);
-        let kb = &checked.kb;
-        let d = lower(kb, kb.frame(frame).unwrap(), "goal").unwrap();
-        let version = RuleSetVersion::compile(vec![d], Options::form(form)).unwrap();
-        let single = version.function("goal").unwrap().single.unwrap();
-        // SAFETY: the code is mapped readable and holds more than four bytes.
-        unsafe { std::ptr::read(single as *const [u8; 4]) }
+    /// Every combination of codes (no value included) as rows of columns.
+    fn every_combination(d: &Decision) -> (Vec<Column>, usize) {
+        let sizes: Vec<usize> = d
+            .inputs
+            .iter()
+            .map(|i| match &i.kind {
+                ColumnKind::Code(values) => values.len() + 1,
+                ColumnKind::Number => unreachable!("code inputs only"),
+            })
+            .collect();
+        let rows: usize = sizes.iter().product();
+        let columns = (0..sizes.len())
+            .map(|k| {
+                let step: usize = sizes[..k].iter().product();
+                Column::Codes(
+                    (0..rows)
+                        .map(|r| {
+                            let i = r / step % sizes[k];
+                            if i == sizes[k] - 1 {
+                                MISSING
+                            } else {
+                                i as u8
+                            }
+                        })
+                        .collect(),
+                )
+            })
+            .collect();
+        (columns, rows)
     }
 
-    /// Small per-instance entry points are leaves without a frame, with constants after the
-    /// code (the number) or without (the packed table), in either form; larger ones keep it.
+    /// The packed table's answers are those of the branching form and of the vector form, for
+    /// every combination of inputs.
     #[test]
-    fn small_per_instance_entry_points_have_no_frame() {
-        let buildings = include_str!("../../../tests/golden/buildings.fs");
-        assert_eq!(entry_start(buildings, "building", Form::Selecting), X64_LEAF_SETUP);
-        let numbers =
-            "thing ako object with\n    x:\n        range number\n    goal:\n        range [low, high]\n        \
-                       if_needed\n            if this x > 2.5 then high because r1\n";
-        assert_eq!(entry_start(numbers, "thing", Form::Selecting), X64_LEAF_SETUP);
-        assert_eq!(entry_start(numbers, "thing", Form::Branching), X64_LEAF_SETUP);
-        // Fifty rules keep values in callee-saved registers: the frame stays.
-        let fifty = crate::bench::generated_rule_base(50, true, 5);
-        assert_eq!(entry_start(&fifty, "thing", Form::Branching), X64_FRAME_SETUP);
+    fn packed_tables_decide_as_the_other_forms() {
+        let texts = [
+            (include_str!("../../../tests/golden/buildings.fs"), "building"),
+            (include_str!("../../../tests/golden/roads.fs"), "road"),
+            // No default, so some combinations have no value; `!=`, `not`, `or` and `in`.
+            (
+                r"thing ako object with
+    a:
+        range [x, y, z]
+    b:
+        range [p, q]
+    goal:
+        range [one, two, three]
+        if_needed
+            if this a == x and not this b == p then one because r1
+                except
+                if this b != q then two because r2
+            else
+            if this b != q or this a in [y] then three because r3
+",
+                "thing",
+            ),
+            // One input.
+            (
+                r"thing ako object with
+    a:
+        range [x, y, z, w]
+    goal:
+        range [one, two]
+        if_needed
+            if this a in [y, w] then two because r1
+",
+                "thing",
+            ),
+        ];
+        let mut no_value = false;
+        for (text, frame) in texts {
+            let (_, checked) = check_source(text);
+            assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+            let kb = &checked.kb;
+            let d = lower(kb, kb.frame(frame).unwrap(), "goal").unwrap();
+            let table = PackedTable::of(&d).expect("a packed table");
+            no_value |= table.plus_one;
+            assert_eq!(Form::choose_single(&d), Form::Selecting);
+            let (columns, rows) = every_combination(&d);
+            let refs: Vec<&Column> = columns.iter().collect();
+            let decide = |form: Form, batch: bool| {
+                let version = RuleSetVersion::compile(vec![d.clone()], Options::form(form)).unwrap();
+                let f = version.function("goal").unwrap();
+                let mut out = vec![0u8; rows];
+                if batch {
+                    f.decide_batch(&refs, rows, &mut out).unwrap();
+                } else {
+                    f.decide_each(&refs, rows, &mut out).unwrap();
+                }
+                out
+            };
+            let packed = decide(Form::Selecting, false);
+            assert_eq!(packed, decide(Form::Branching, false), "{text}");
+            assert_eq!(packed, decide(Form::Selecting, true), "{text}");
+        }
+        assert!(no_value, "a table whose answers include no value");
     }
 }

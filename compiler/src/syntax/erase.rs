@@ -169,7 +169,7 @@ fn drain<'a>(work: &mut Vec<Node<'a>>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::syntax::parse;
+    use crate::syntax::parser::parse;
 
     #[test]
     fn layout_does_not_matter_after_erasure() {

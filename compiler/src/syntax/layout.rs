@@ -7,9 +7,28 @@
 //! groups recurse, and brackets nest at most [`super::lexer::MAX_NESTING`] deep.
 
 use super::ast::{Chain, Cond, Name, Rule, Term};
-use super::parser::{ChainItem, RuleHead};
 use crate::diagnostic::Diagnostic;
 use crate::span::{LineIndex, Span};
+
+/// What the parser reads, for this pass to place: `if COND then CONCL because TERM`, before its place in a chain is known.
+#[derive(Debug, Clone)]
+pub(crate) struct RuleHead {
+    pub cond: Cond,
+    pub concl: Term,
+    pub because: Option<Term>,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone)]
+pub(crate) enum ChainItem {
+    Rule(RuleHead),
+    Except(Span),
+    Else(Span, RuleHead),
+    /// `( CHAIN )`
+    Group(Vec<ChainItem>, Span),
+    /// A rule or `else` part that did not parse (already reported).
+    Broken(Span),
+}
 
 /// Except chains may nest this deep (a rule path of this many rules). Deeper input is refused,
 /// so that the recursive phases (checker, formatter, evaluator) have a known bound.

@@ -5,8 +5,7 @@
 //! slot's function only: first quickly, while an optimised build runs on another thread and
 //! is swapped in when it is ready.
 
-use framescript::batch::{value_of, with_witness_tests, witness_name};
-use framescript::ir::{self, ColumnKind, Decision, Source, MISSING};
+use framescript::ir::{self, value_of, with_witness_tests, witness_name, ColumnKind, Decision, Source, MISSING};
 use framescript::jit::{Column, Form, JitError, Options, RuleSetVersion, Tier};
 use framescript::kb::{FrameId, KnowledgeBase, Value};
 use std::collections::HashMap;

@@ -1,7 +1,7 @@
 //! Conditions (`docs/language.md`, "Rules"): `or` below `and` below `not`; `exists F(X) and ...` takes the
 //! rest of its conjunction as its body.
 
-use super::{atom, ctrl, kw, number, value_atom, var, Error, TokenInput};
+use super::primitives::{atom, ctrl, kw, number, value_atom, var, Error, TokenInput};
 use crate::span::Span;
 use crate::syntax::ast::{CmpOp, Cond, InSet, Operand};
 use crate::syntax::lexer::MAX_NESTING;

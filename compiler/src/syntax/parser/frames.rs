@@ -1,11 +1,11 @@
 //! Items of a file: generic frames with their slots and facets, instance frames and cases.
 
-use super::rules::chain;
-use super::terms::{string, term};
-use super::{
+use super::primitives::{
     atom, ctrl, facet_kw, facet_stop, item_head_ahead, kw, number, slot_head_ahead, value_atom, var, Context, Error,
     TokenInput,
 };
+use super::rules::chain;
+use super::terms::{string, term};
 use crate::span::Span;
 use crate::syntax::ast::*;
 use crate::syntax::token::{FacetWord, Keyword, Op, Token};
@@ -50,12 +50,13 @@ fn facet<'src, 'a: 'src, I: TokenInput<'src>>(
         daemon(FacetWord::IfReplaced, DaemonKind::IfReplaced),
         daemon(FacetWord::IfRemoved, DaemonKind::IfRemoved),
     ));
-    let broken = select! { Token::Facet(_) => () }.then(super::skip_until_ahead(facet_stop())).to(FacetKind::Error);
+    let broken =
+        select! { Token::Facet(_) => () }.then(super::primitives::skip_until_ahead(facet_stop())).to(FacetKind::Error);
     // A word that is not a facet, a slot or a frame: kept so the checker can name it.
     let unknown = atom()
         .and_is(slot_head_ahead().not())
         .and_is(item_head_ahead().not())
-        .then_ignore(super::skip_until_ahead(facet_stop()))
+        .then_ignore(super::primitives::skip_until_ahead(facet_stop()))
         .map(FacetKind::Unknown);
     let keyword = any().map_with(|_, e| Span::from(e.span())).rewind();
     keyword.then(known.recover_with(via_parser(broken)).or(unknown)).map_with(|(keyword, kind), e| Facet {

@@ -2,33 +2,13 @@
 //! pass ([`crate::syntax::layout`]) then decides which chain each `else` belongs to.
 
 use super::conditions::condition;
+use super::primitives::{ctrl, facet_stop, kw, Context, Error, TokenInput};
 use super::terms::term;
-use super::{ctrl, facet_stop, kw, Context, Error, TokenInput};
 use crate::span::Span;
-use crate::syntax::ast::{Chain, Cond, Term};
-use crate::syntax::layout;
+use crate::syntax::ast::{Chain, Cond};
+use crate::syntax::layout::{self, ChainItem, RuleHead};
 use crate::syntax::token::Keyword;
 use chumsky::prelude::*;
-
-/// `if COND then CONCL because TERM`, before its place in a chain is known.
-#[derive(Debug, Clone)]
-pub(crate) struct RuleHead {
-    pub cond: Cond,
-    pub concl: Term,
-    pub because: Option<Term>,
-    pub span: Span,
-}
-
-#[derive(Debug, Clone)]
-pub(crate) enum ChainItem {
-    Rule(RuleHead),
-    Except(Span),
-    Else(Span, RuleHead),
-    /// `( CHAIN )`
-    Group(Vec<ChainItem>, Span),
-    /// A rule or `else` part that did not parse (already reported).
-    Broken(Span),
-}
 
 fn rule_head<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, RuleHead, Error<'src>> + Clone {
     kw(Keyword::If)
@@ -60,7 +40,7 @@ fn chain_items<'src, I: TokenInput<'src>>() -> impl Parser<'src, I, Vec<ChainIte
             .then(rule_head().or(short_rule()))
             .map(|(s, r)| ChainItem::Else(s, r));
         let broken = choice((kw(Keyword::If), kw(Keyword::Else)))
-            .then(super::skip_until_ahead(rule_stop()))
+            .then(super::primitives::skip_until_ahead(rule_stop()))
             .map_with(|_, e| ChainItem::Broken(Span::from(e.span())));
         let except = kw(Keyword::Except).map_with(|_, e| ChainItem::Except(Span::from(e.span())));
         choice((rule.or(else_part).recover_with(via_parser(broken)), except, group))

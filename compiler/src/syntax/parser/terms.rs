@@ -1,6 +1,6 @@
 //! Terms: conclusions, `because` reasons, daemon actions and instance values.
 
-use super::{ctrl, number, value_atom, var, Error, TokenInput};
+use super::primitives::{ctrl, number, value_atom, var, Error, TokenInput};
 use crate::span::Span;
 use crate::syntax::ast::Term;
 use crate::syntax::token::Token;

@@ -1,167 +1,16 @@
-//! The decision IR: one `if_needed` rule set lowered to tests over columns, shared by every
-//! native back end. Each input is a column of the frame's table: an enumerated slot as `u8`
-//! codes (its range's index, [`MISSING`] for no value), a numeric slot as `f64` (NaN for no
-//! value). The output is the conclusion's code in the slot's range, or the default's code, or
-//! [`MISSING`].
+//! Lowering: a slot's rule set, as the checker resolved it, to a [`Decision`]; and the
+//! decisions a slot needs besides its own.
 
+use super::decision::{
+    Chain, ColumnKind, Decision, Expr, Input, Rule, Source, TermArg, TermOutput, Test, Witness, MAX_CODES, MISSING,
+};
 use crate::kb::{self, Concl, FrameId, KnowledgeBase, Operand, Range, RuleInfo, Value};
 use crate::syntax::ast::CmpOp;
 
-/// The code of "no value" in a code column.
-pub const MISSING: u8 = u8::MAX;
-/// Enumerated ranges up to this size fit a code column.
-pub const MAX_CODES: usize = MISSING as usize;
-
-#[derive(Debug, Clone, PartialEq)]
-pub enum ColumnKind {
-    /// `u8` codes into these values.
-    Code(Vec<String>),
-    /// `f64`, NaN for no value.
-    Number,
-}
-
-/// Where an input column's values come from.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Source {
-    /// A slot of `this`.
-    Slot,
-    /// For a relation slot: 1 where parameter `param` is (an instance of) `frame` or a
-    /// descendant, else 0.
-    IsA { param: usize, frame: FrameId },
-    /// 1 where `exists` [`Decision::witnesses`]`[k]` finds an instance, else 0; the same for
-    /// every row of a batch, since the witness's test reads only the other instance.
-    Exists(usize),
-}
-
-/// One input column.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Input {
-    /// The slot read, or a description of the test for other sources.
-    pub slot: String,
-    pub source: Source,
-    pub kind: ColumnKind,
-    /// The slot has rules of its own: where an instance stores no value, the caller fills the
-    /// column by deciding that slot first (its decision is in [`Decision::needs`]).
-    pub decided: bool,
-    /// The slot's `default`, which a read gives where nothing is stored and no rule decides:
-    /// the caller fills it in (a decided slot's own decision already yields its default).
-    pub default: Option<Value>,
-}
-
-/// A test of one or two columns. Every test is false when a column it reads has no value.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Test {
-    /// `column == code` (or `!=`).
-    Code {
-        input: usize,
-        negated: bool,
-        code: u8,
-    },
-    /// The column's code is one of these.
-    CodeIn {
-        input: usize,
-        codes: Vec<u8>,
-    },
-    /// The column has a value.
-    Present {
-        input: usize,
-    },
-    Number {
-        input: usize,
-        op: CmpOp,
-        value: f64,
-    },
-    NumberIn {
-        input: usize,
-        lo: f64,
-        hi: f64,
-    },
-    NumberColumns {
-        a: usize,
-        op: CmpOp,
-        b: usize,
-    },
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub enum Expr {
-    True,
-    False,
-    Test(Test),
-    Not(Box<Expr>),
-    And(Vec<Expr>),
-    Or(Vec<Expr>),
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct Rule {
-    /// Index into [`Decision::rules`].
-    pub id: usize,
-    pub cond: Expr,
-    /// The conclusion's code in the output range.
-    pub concl: u8,
-    pub except: Option<Chain>,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct Chain {
-    pub rules: Vec<Rule>,
-}
-
-/// One slot's rule set, lowered.
-#[derive(Debug, Clone)]
-pub struct Decision {
-    pub frame: FrameId,
-    pub slot: String,
-    pub inputs: Vec<Input>,
-    /// The slot's range: output codes below its length index it.
-    pub outputs: Vec<String>,
-    /// Conclusions with variables, `unbury(P)`: output code `outputs.len() + j` stands for
-    /// `terms[j]`.
-    pub terms: Vec<TermOutput>,
-    /// The `exists` tests whose answers (and first instance found) the rules use.
-    pub witnesses: Vec<Witness>,
-    /// The default's code, or [`MISSING`].
-    pub default: u8,
-    pub chain: Chain,
-    /// Number, text and cornerstone of every rule, for traces.
-    pub rules: Vec<RuleInfo>,
-    /// How many leaf tests the rules hold (the cost model's measure of work).
-    pub tests: usize,
-}
-
-/// A conclusion term: the functor (a value of the range) and its arguments.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TermOutput {
-    pub functor: String,
-    pub args: Vec<TermArg>,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub enum TermArg {
-    /// The instance that witness k found.
-    Witness(usize),
-    Value(Value),
-}
-
-/// `exists F(X) and BODY` where BODY reads only X: the first live instance of F (in creation
-/// order) for which `test` decides 1. `test` is itself a decision over F's table.
-#[derive(Debug, Clone)]
-pub struct Witness {
-    pub frame: FrameId,
-    pub var: kb::VarId,
-    pub test: Box<Decision>,
-}
-
 /// Why a rule set has no native form (yet): the interpreter serves it.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
 pub struct Unsupported(pub String);
-
-impl std::fmt::Display for Unsupported {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
 
 struct Lowering<'k> {
     kb: &'k KnowledgeBase,
@@ -225,8 +74,8 @@ pub fn lower(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Decision,
 /// conclude the same are one rule whose condition is either's (the first of them that holds
 /// answers, and both answer the same); and the tests of one enumerated input that an `or`
 /// joins are one set-membership test. Trained rule bases have both shapes often: each case a
-/// trainer adds for the same goal is a new rule beside the last (LANGUAGE.md 9.3's three
-/// `douse` rules are `fieryness in [heating, burning, inferno]`).
+/// trainer adds for the same goal is a new rule beside the last (the three `douse` rules of
+/// `tests/golden/buildings.fs` are `fieryness in [heating, burning, inferno]`).
 pub fn simplify(chain: Chain) -> Chain {
     let mut rules: Vec<Rule> = Vec::with_capacity(chain.rules.len());
     for rule in chain.rules {
@@ -558,6 +407,55 @@ impl Lowering<'_> {
             _ => Err(Unsupported("a slot of another instance".into())),
         }
     }
+}
+
+/// Lowers `slot` and every rule-decided slot it reads, dependencies first.
+pub fn lower_with_dependencies(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Vec<Decision>, Unsupported> {
+    let mut done: Vec<Decision> = Vec::new();
+    // Iterative post-order: (slot, whether its dependencies are already queued).
+    let mut stack = vec![(slot.to_string(), false)];
+    while let Some((s, expanded)) = stack.pop() {
+        if done.iter().any(|d| d.slot == s) {
+            continue;
+        }
+        let d = lower(kb, frame, &s)?;
+        if expanded {
+            if s != slot && !d.terms.is_empty() {
+                return Err(Unsupported(format!("slot `{s}`, read by other rules, concludes terms")));
+            }
+            done.push(d);
+            continue;
+        }
+        stack.push((s, true));
+        for input in d.inputs.iter().filter(|i| i.decided) {
+            if !done.iter().any(|x| x.slot == input.slot) {
+                stack.push((input.slot.clone(), false));
+            }
+        }
+    }
+    Ok(done)
+}
+
+/// The name under which a version holds the test of a decision's `exists` number `k`.
+pub fn witness_name(slot: &str, k: usize) -> String {
+    format!("{slot}#exists{k}")
+}
+
+/// A decision followed by the tests of its `exists`, named by [`witness_name`]: what a version
+/// compiles for one slot.
+pub fn with_witness_tests(d: Decision) -> Vec<Decision> {
+    let mut all: Vec<Decision> = d
+        .witnesses
+        .iter()
+        .enumerate()
+        .map(|(k, w)| {
+            let mut test = (*w.test).clone();
+            test.slot = witness_name(&d.slot, k);
+            test
+        })
+        .collect();
+    all.push(d);
+    all
 }
 
 #[cfg(test)]

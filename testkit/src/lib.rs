@@ -1,0 +1,13 @@
+//! What the compiler's tests and benchmarks share: generated rule bases, random input columns
+//! and the instances they stand for, all drawn from one seeded [`SplitMix64`] so that they
+//! repeat exactly; and the measurement of decision speed built on them, which `fsc bench` and
+//! `benches/` print. The compiler library itself holds no fixtures.
+
+pub mod inputs;
+pub mod rule_bases;
+pub mod speed;
+
+pub use inputs::{instances, random_columns};
+pub use rule_bases::{generated_rule_base, long_chain};
+pub use speed::{measure, scaling, time, MeasureError, Report};
+pub use splitmix::SplitMix64;
