@@ -8,7 +8,7 @@
 //! is a `Decided` value borrowing it. Decisions allocate nothing. Used by the `frames!` macro
 //! and by `fsc emit-rust`.
 
-use crate::kb::{Chain, Concl, Cond, FrameId, KnowledgeBase, Operand, Range, Slot, Value};
+use crate::kb::{Chain, Concl, Cond, FrameId, KnowledgeBase, Operand, Range, RuleSet, Slot, Value};
 use crate::syntax::ast::CmpOp;
 use std::fmt::Write;
 
@@ -16,10 +16,26 @@ use std::fmt::Write;
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Unsupported(pub String, pub Option<crate::span::Span>);
 
-impl std::fmt::Display for Unsupported {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
+/// How the reading method of a slot is written, which its deciding methods follow.
+#[derive(Clone, Copy)]
+struct Reading<'a> {
+    f: FrameId,
+    s: &'a Slot,
+    /// The frame's struct.
+    name: &'a str,
+    field: &'a str,
+    /// The receiver, the world parameter and the world argument, when the rules look through
+    /// the world.
+    this: &'static str,
+    param: &'static str,
+    arg: &'static str,
+    generics: &'static str,
+    /// The type read.
+    t: &'a str,
+    copy: bool,
+    world: bool,
+    /// The arity of the conclusion terms.
+    arity: usize,
 }
 
 /// An [`Unsupported`] without a place yet.
@@ -408,72 +424,7 @@ impl Emitter<'_> {
                 let _ = writeln!(o, "    /// The values of `{}`.\n    pub fn {field}(&self) -> &[{t}] {{\n        &self.{field}\n    }}\n", s.name);
                 continue;
             }
-            let world = self.uses_world(f, &s.name);
-            let arity = self.term_arity(s);
-            // Decisions that look through the world may answer with what it holds (a name, an
-            // instance found), so they borrow the instance and the world for as long.
-            let (this, param, arg) =
-                if world { ("&'w self", ", world: &'w [Named]", "world") } else { ("&self", "", "") };
-            let generics = if world || arity > 0 { "<'w>" } else { "" };
-            let t = self.read_type(s, world);
-            // Values that are not `Copy` (names, strings) are read as borrowed `&str`, so that
-            // no decision allocates.
-            let copy = self.is_copy(s);
-            let mut read = if copy { format!("self.{field}") } else { format!("self.{field}.as_deref()") };
-            if arity > 0 {
-                read.push_str(&format!(".map(|value| Decided {{ value, args: [None; {arity}] }})"));
-            }
-            if s.rule.is_some() {
-                read.push_str(&format!(".or_else(|| self.{}({arg}))", ident(&format!("decide_{}", s.name))));
-            }
-            if let Some(v) = &s.default {
-                let v = self.value(s, v)?;
-                let v = if arity > 0 { format!("Decided {{ value: {v}, args: [None; {arity}] }}") } else { v };
-                read.push_str(&format!(".or(Some({v}))"));
-            }
-            let _ = writeln!(
-                o,
-                "    /// `{}` as a condition reads it: stored, else decided by its rules, else its default.",
-                s.name
-            );
-            let _ =
-                writeln!(o, "    pub fn {field}{generics}({this}{param}) -> Option<{t}> {{\n        {read}\n    }}\n");
-            if let Some(rules) = &s.rule {
-                let decide = ident(&format!("decide_{}", s.name));
-                let _ = writeln!(
-                    o,
-                    "    /// What the rules of `{}` decide, whatever is stored (`None` when no rule concludes).",
-                    s.name
-                );
-                let _ = writeln!(
-                    o,
-                    "    #[allow(unused_mut, unused_assignments)]\n    pub fn {decide}{generics}({this}{param}) -> Option<{t}> {{"
-                );
-                let mut body = String::new();
-                self.bind_vars(&mut body, &rules.chain, 2);
-                self.chain(&mut body, f, s, &rules.chain, 2, &[])?;
-                o.push_str(&body);
-                let _ = writeln!(o, "        None\n    }}\n");
-                let batch = ident(&format!("{}_batch", s.name));
-                let _ = writeln!(
-                    o,
-                    "    /// `{}` of every instance of a slice; `out` has room for one value each.",
-                    s.name
-                );
-                let (batch_generics, items, out_t) = match (copy, world) {
-                    (_, true) => ("<'w>".to_string(), format!("&'w [{name}]"), t.clone()),
-                    (true, false) => (generics.to_string(), format!("&[{name}]"), t.clone()),
-                    (false, false) => {
-                        let lifetimes = if arity > 0 { "<'a, 'w>" } else { "<'a>" };
-                        (lifetimes.to_string(), format!("&'a [{name}]"), t.replace("&str", "&'a str"))
-                    }
-                };
-                let _ = writeln!(
-                    o,
-                    "    pub fn {batch}{batch_generics}(instances: {items}{param}, out: &mut [Option<{out_t}>]) {{"
-                );
-                let _ = writeln!(o, "        for (instance, out) in instances.iter().zip(out.iter_mut()) {{\n            *out = instance.{field}({arg});\n        }}\n    }}\n");
-            }
+            self.reader(&mut o, f, s, &name)?;
         }
         let _ = writeln!(o, "}}\n");
         self.out.push_str(&o);
@@ -481,6 +432,81 @@ impl Emitter<'_> {
     }
 
     /// A relation slot: a method taking its parameters as frames.
+    /// The method that reads a single-valued slot as a condition does, and for a slot with
+    /// rules the methods that decide it for one instance and for a slice.
+    fn reader(&self, o: &mut String, f: FrameId, s: &Slot, name: &str) -> Result<(), Unsupported> {
+        let field = ident(&s.name);
+        let world = self.uses_world(f, &s.name);
+        let arity = self.term_arity(s);
+        // Decisions that look through the world may answer with what it holds (a name, an
+        // instance found), so they borrow the instance and the world for as long.
+        let (this, param, arg) = if world { ("&'w self", ", world: &'w [Named]", "world") } else { ("&self", "", "") };
+        let generics = if world || arity > 0 { "<'w>" } else { "" };
+        let t = self.read_type(s, world);
+        // Values that are not `Copy` (names, strings) are read as borrowed `&str`, so that
+        // no decision allocates.
+        let copy = self.is_copy(s);
+        let mut read = if copy { format!("self.{field}") } else { format!("self.{field}.as_deref()") };
+        if arity > 0 {
+            read.push_str(&format!(".map(|value| Decided {{ value, args: [None; {arity}] }})"));
+        }
+        if s.rule.is_some() {
+            read.push_str(&format!(".or_else(|| self.{}({arg}))", ident(&format!("decide_{}", s.name))));
+        }
+        if let Some(v) = &s.default {
+            let v = self.value(s, v)?;
+            let v = if arity > 0 { format!("Decided {{ value: {v}, args: [None; {arity}] }}") } else { v };
+            read.push_str(&format!(".or(Some({v}))"));
+        }
+        let _ = writeln!(
+            o,
+            "    /// `{}` as a condition reads it: stored, else decided by its rules, else its default.",
+            s.name
+        );
+        let _ = writeln!(o, "    pub fn {field}{generics}({this}{param}) -> Option<{t}> {{\n        {read}\n    }}\n");
+        if let Some(rules) = &s.rule {
+            let reading = Reading { f, s, name, field: &field, this, param, arg, generics, t: &t, copy, world, arity };
+            self.decider(o, rules, &reading)?;
+        }
+        Ok(())
+    }
+
+    /// The methods that decide a slot by its rules: for one instance, and for a slice.
+    fn decider(&self, o: &mut String, rules: &RuleSet, r: &Reading<'_>) -> Result<(), Unsupported> {
+        let Reading { f, s, name, field, this, param, arg, generics, t, copy, world, arity } = *r;
+        let decide = ident(&format!("decide_{}", s.name));
+        let _ = writeln!(
+            o,
+            "    /// What the rules of `{}` decide, whatever is stored (`None` when no rule concludes).",
+            s.name
+        );
+        let _ = writeln!(
+            o,
+            "    #[allow(unused_mut, unused_assignments)]\n    pub fn {decide}{generics}({this}{param}) -> Option<{t}> {{"
+        );
+        let mut body = String::new();
+        self.bind_vars(&mut body, &rules.chain, 2);
+        self.chain(&mut body, f, s, &rules.chain, 2, &[])?;
+        o.push_str(&body);
+        let _ = writeln!(o, "        None\n    }}\n");
+        let batch = ident(&format!("{}_batch", s.name));
+        let _ = writeln!(o, "    /// `{}` of every instance of a slice; `out` has room for one value each.", s.name);
+        let (batch_generics, items, out_t) = match (copy, world) {
+            (_, true) => ("<'w>".to_string(), format!("&'w [{name}]"), t.to_string()),
+            (true, false) => (generics.to_string(), format!("&[{name}]"), t.to_string()),
+            (false, false) => {
+                let lifetimes = if arity > 0 { "<'a, 'w>" } else { "<'a>" };
+                (lifetimes.to_string(), format!("&'a [{name}]"), t.replace("&str", "&'a str"))
+            }
+        };
+        let _ = writeln!(
+            o,
+            "    pub fn {batch}{batch_generics}(instances: {items}{param}, out: &mut [Option<{out_t}>]) {{"
+        );
+        let _ = writeln!(o, "        for (instance, out) in instances.iter().zip(out.iter_mut()) {{\n            *out = instance.{field}({arg});\n        }}\n    }}\n");
+        Ok(())
+    }
+
     fn relation(&self, o: &mut String, f: FrameId, s: &Slot) -> Result<(), Unsupported> {
         let world = self.uses_world(f, &s.name);
         let t = self.read_type(s, world);

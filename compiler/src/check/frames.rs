@@ -2,7 +2,6 @@
 
 use super::checker::Checker;
 use super::suggest::did_you_mean;
-use super::Checker;
 use crate::diagnostic::Diagnostic;
 use crate::kb::{Frame, FrameId, Range, Slot, Value};
 use crate::span::Span;
@@ -429,62 +428,11 @@ impl Checker<'_> {
             let values: Option<Vec<Value>> = items.iter().map(|i| self.value(i, slot, what)).collect();
             return values.map(Value::List);
         }
-        let help_text = slot.help.clone();
-        let outside = |this: &mut Self, message: String, label: String, help: Option<String>| {
-            this.report(
-                Diagnostic::error("E0211", message, t.span())
-                    .with_label(label)
-                    .with_help_opt(help_text.clone().or(help)),
-            );
-            None
-        };
         match (&slot.range, t) {
             (Range::Any, t) => Some(term_value(t)),
-            (Range::Enum(values), Term::Atom(a)) => {
-                if values.contains(&a.text) {
-                    Some(Value::Atom(a.text.clone()))
-                } else {
-                    let help = did_you_mean(&a.text, values.iter().map(String::as_str));
-                    outside(
-                        self,
-                        format!("`{}` is not in the range of slot `{}`", a.text, slot.name),
-                        format!("{what} must be one of [{}]", values.join(", ")),
-                        help,
-                    )
-                }
-            }
-            (Range::Enum(values), other) => outside(
-                self,
-                format!("slot `{}` holds one of [{}], not {}", slot.name, values.join(", "), describe(other)),
-                format!("{what} must be one of [{}]", values.join(", ")),
-                None,
-            ),
+            (Range::Enum(values), t) => self.enum_value(t, values, slot, what),
             (Range::Number | Range::Integer | Range::Interval(..), Term::Number(n, span)) => {
-                if let Range::Integer = slot.range {
-                    if n.fract() != 0.0 {
-                        self.report(
-                            Diagnostic::error("E0214", format!("slot `{}` holds integers, not {n}", slot.name), *span)
-                                .with_label("not an integer")
-                                .with_help_opt(help_text.or_else(|| Some(format!("write {}", n.round())))),
-                        );
-                        return None;
-                    }
-                }
-                if let Range::Interval(lo, hi) = slot.range {
-                    if *n < lo || *n > hi {
-                        self.report(
-                            Diagnostic::error(
-                                "E0213",
-                                format!("{n} is outside the range {lo} .. {hi} of slot `{}`", slot.name),
-                                *span,
-                            )
-                            .with_label(format!("must lie in {lo} .. {hi}"))
-                            .with_help_opt(help_text.or_else(|| Some(format!("give a number from {lo} to {hi}")))),
-                        );
-                        return None;
-                    }
-                }
-                Some(Value::Number(*n))
+                self.number_value(*n, *span, slot)
             }
             (Range::Number | Range::Integer | Range::Interval(..), other) => {
                 self.report(
@@ -494,41 +442,11 @@ impl Checker<'_> {
                         other.span(),
                     )
                     .with_label(format!("{what} must be a number"))
-                    .with_help_opt(help_text),
+                    .with_help_opt(slot.help.clone()),
                 );
                 None
             }
-            (Range::Frame(f), Term::Atom(a)) => {
-                let frame = *f;
-                match self.kb.instance(&a.text) {
-                    Some(i) if self.kb.instance_is_a(i, frame) => Some(Value::Ref(a.text.clone())),
-                    Some(_) => {
-                        self.report(
-                            Diagnostic::error(
-                                "E0215",
-                                format!("`{}` is not an instance of `{}`", a.text, self.kb.frames[frame].name),
-                                a.span,
-                            )
-                            .with_label(format!("slot `{}` refers to a `{}`", slot.name, self.kb.frames[frame].name))
-                            .with_help_opt(help_text),
-                        );
-                        None
-                    }
-                    None => {
-                        let names: Vec<&str> = self.kb.instance_ids.keys().map(String::as_str).collect();
-                        let help = did_you_mean(&a.text, names);
-                        self.report(
-                            Diagnostic::error("E0215", format!("no instance named `{}`", a.text), a.span)
-                                .with_label(format!(
-                                    "slot `{}` refers to an instance of `{}`",
-                                    slot.name, self.kb.frames[frame].name
-                                ))
-                                .with_help_opt(help.or(help_text)),
-                        );
-                        None
-                    }
-                }
-            }
+            (Range::Frame(f), Term::Atom(a)) => self.instance_value(a, *f, slot),
             (Range::Frame(f), other) => {
                 let name = self.kb.frames[*f].name.clone();
                 self.report(
@@ -538,7 +456,90 @@ impl Checker<'_> {
                         other.span(),
                     )
                     .with_label("not an instance name")
+                    .with_help_opt(slot.help.clone()),
+                );
+                None
+            }
+        }
+    }
+
+    /// A value of an enumerated slot: one of its names.
+    fn enum_value(&mut self, t: &Term, values: &[String], slot: &Slot, what: &str) -> Option<Value> {
+        let (message, help) = match t {
+            Term::Atom(a) if values.contains(&a.text) => return Some(Value::Atom(a.text.clone())),
+            Term::Atom(a) => (
+                format!("`{}` is not in the range of slot `{}`", a.text, slot.name),
+                did_you_mean(&a.text, values.iter().map(String::as_str)),
+            ),
+            other => {
+                (format!("slot `{}` holds one of [{}], not {}", slot.name, values.join(", "), describe(other)), None)
+            }
+        };
+        self.report(
+            Diagnostic::error("E0211", message, t.span())
+                .with_label(format!("{what} must be one of [{}]", values.join(", ")))
+                .with_help_opt(slot.help.clone().or(help)),
+        );
+        None
+    }
+
+    /// A value of a numeric slot: an integer where it holds integers, inside its interval.
+    fn number_value(&mut self, n: f64, span: Span, slot: &Slot) -> Option<Value> {
+        let help_text = slot.help.clone();
+        if let Range::Integer = slot.range {
+            if n.fract() != 0.0 {
+                self.report(
+                    Diagnostic::error("E0214", format!("slot `{}` holds integers, not {n}", slot.name), span)
+                        .with_label("not an integer")
+                        .with_help_opt(help_text.or_else(|| Some(format!("write {}", n.round())))),
+                );
+                return None;
+            }
+        }
+        if let Range::Interval(lo, hi) = slot.range {
+            if n < lo || n > hi {
+                self.report(
+                    Diagnostic::error(
+                        "E0213",
+                        format!("{n} is outside the range {lo} .. {hi} of slot `{}`", slot.name),
+                        span,
+                    )
+                    .with_label(format!("must lie in {lo} .. {hi}"))
+                    .with_help_opt(help_text.or_else(|| Some(format!("give a number from {lo} to {hi}")))),
+                );
+                return None;
+            }
+        }
+        Some(Value::Number(n))
+    }
+
+    /// A value of a slot that refers to instances of `frame`: the name of one.
+    fn instance_value(&mut self, a: &ast::Name, frame: FrameId, slot: &Slot) -> Option<Value> {
+        let help_text = slot.help.clone();
+        match self.kb.instance(&a.text) {
+            Some(i) if self.kb.instance_is_a(i, frame) => Some(Value::Ref(a.text.clone())),
+            Some(_) => {
+                self.report(
+                    Diagnostic::error(
+                        "E0215",
+                        format!("`{}` is not an instance of `{}`", a.text, self.kb.frames[frame].name),
+                        a.span,
+                    )
+                    .with_label(format!("slot `{}` refers to a `{}`", slot.name, self.kb.frames[frame].name))
                     .with_help_opt(help_text),
+                );
+                None
+            }
+            None => {
+                let names: Vec<&str> = self.kb.instance_ids.keys().map(String::as_str).collect();
+                let help = did_you_mean(&a.text, names);
+                self.report(
+                    Diagnostic::error("E0215", format!("no instance named `{}`", a.text), a.span)
+                        .with_label(format!(
+                            "slot `{}` refers to an instance of `{}`",
+                            slot.name, self.kb.frames[frame].name
+                        ))
+                        .with_help_opt(help.or(help_text)),
                 );
                 None
             }

@@ -3,7 +3,6 @@
 
 use super::checker::Checker;
 use super::suggest::did_you_mean;
-use super::Checker;
 use crate::diagnostic::Diagnostic;
 use crate::format;
 use crate::kb::{self, Concl, FrameId, Operand, Range, RuleInfo, RuleSet, Value};
@@ -159,20 +158,7 @@ impl Checker<'_> {
         Some(match c {
             ast::Cond::True(_) => kb::Cond::True,
             ast::Cond::False(_) => kb::Cond::False,
-            ast::Cond::And(cs) => {
-                let mut out = Vec::new();
-                let mut ok = true;
-                for c in cs {
-                    match self.cond(c, scope, top) {
-                        Some(c) => out.push(c),
-                        None => ok = false,
-                    }
-                }
-                if !ok {
-                    return None;
-                }
-                kb::Cond::And(out)
-            }
+            ast::Cond::And(cs) => self.conjunction(cs, scope, top)?,
             ast::Cond::Or(cs) => {
                 let out: Vec<Option<kb::Cond>> = cs.iter().map(|c| self.scoped(c, scope)).collect();
                 kb::Cond::Or(out.into_iter().collect::<Option<Vec<_>>>()?)
@@ -186,137 +172,175 @@ impl Checker<'_> {
             ast::Cond::In { operand, set, span } => {
                 let o = self.operand(operand, scope)?;
                 match set {
-                    InSet::List(items) => {
-                        let mut values = Vec::new();
-                        for item in items {
-                            let rhs = self.const_operand(item)?;
-                            if let kb::Cond::Cmp(_, _, Operand::Const(v)) = self.comparison(
-                                Typed { op: o.op.clone(), ty: o.ty.clone(), span: o.span },
-                                CmpOp::Eq,
-                                rhs,
-                                *span,
-                            )? {
-                                values.push(v);
-                            }
-                        }
-                        kb::Cond::InList(o.op, values)
-                    }
-                    InSet::Interval { lo, hi } => {
-                        if !self.numeric(&o.ty) {
-                            self.report(
-                                Diagnostic::error(
-                                    "E0221",
-                                    format!("`in {lo} .. {hi}` needs a number, but {} is not numeric", what(&o.ty)),
-                                    o.span,
-                                )
-                                .with_label("not a number")
-                                .with_help(
-                                    "an interval test needs a slot whose range is `number`, `integer` or `LO .. HI`",
-                                ),
-                            );
-                            return None;
-                        }
-                        kb::Cond::InInterval(o.op, *lo, *hi)
-                    }
+                    InSet::List(items) => self.in_list(o, items, *span)?,
+                    InSet::Interval { lo, hi } => self.in_interval(o, *lo, *hi)?,
                 }
             }
-            ast::Cond::Exists { frame, var, body, .. } => {
-                let f = self.resolve_frame(frame, "`exists` ranges over its instances")?;
-                if scope.lookup(&var.text).is_some() {
-                    self.report(
-                        Diagnostic::error("E0234", format!("variable `{}` is already bound", var.text), var.span)
-                            .with_label("bound again here")
-                            .with_help("use a new variable name"),
-                    );
-                    return None;
-                }
-                let id = scope.next;
-                scope.next += 1;
-                let depth = scope.vars.len();
-                scope.vars.push((var.text.clone(), id, f));
-                let body = match body {
-                    Some(b) => Some(Box::new(self.cond(b, scope, top)?)),
-                    None => None,
-                };
-                if !top {
-                    scope.vars.truncate(depth);
-                }
-                kb::Cond::Exists(f, id, body)
-            }
-            ast::Cond::Test { functor, arg, span } => {
-                let Some((var, vf)) = scope.lookup(&arg.text) else {
-                    self.unknown_var(arg, scope);
-                    return None;
-                };
-                if let Some(f) = self.kb.frame(&functor.text) {
-                    return Some(kb::Cond::IsA(var, f));
-                }
-                let holders: Vec<(FrameId, String)> = self
-                    .kb
-                    .visible_slots(vf)
-                    .into_iter()
-                    .filter(|(_, s)| matches!(&s.range, Range::Enum(vs) if vs.contains(&functor.text)))
-                    .map(|(f, s)| (f, s.name.clone()))
-                    .collect();
-                match holders.len() {
-                    1 => {
-                        let (decl, slot) = holders.into_iter().next().expect("one");
-                        scope.reads.push((decl, slot.clone()));
-                        kb::Cond::Cmp(
-                            Operand::SlotOf(Box::new(Operand::Var(var)), slot),
-                            CmpOp::Eq,
-                            Operand::Const(Value::Atom(functor.text.clone())),
-                        )
-                    }
-                    0 => {
-                        let mut candidates: Vec<String> = self.kb.frames.iter().map(|f| f.name.clone()).collect();
-                        for (_, s) in self.kb.visible_slots(vf) {
-                            if let Range::Enum(vs) = &s.range {
-                                candidates.extend(vs.iter().cloned());
-                            }
-                        }
-                        let help = did_you_mean(&functor.text, candidates.iter().map(String::as_str));
-                        self.report(
-                            Diagnostic::error(
-                                "E0231",
-                                format!(
-                                    "`{}({})` is neither a frame test nor a slot value of `{}`",
-                                    functor.text, arg.text, self.kb.frames[vf].name
-                                ),
-                                *span,
-                            )
-                            .with_label(format!(
-                                "`{}` is no frame and in no range of `{}`'s slots",
-                                functor.text, self.kb.frames[vf].name
-                            ))
-                            .with_help_opt(help),
-                        );
-                        return None;
-                    }
-                    _ => {
-                        let names: Vec<String> = holders.iter().map(|(_, s)| format!("`{s}`")).collect();
-                        self.report(
-                            Diagnostic::error(
-                                "E0232",
-                                format!(
-                                    "`{}` is in the range of several slots of `{}`: {}",
-                                    functor.text,
-                                    self.kb.frames[vf].name,
-                                    names.join(", ")
-                                ),
-                                functor.span,
-                            )
-                            .with_label("ambiguous")
-                            .with_help(format!(
-                                "say which slot you mean: `{} of {} == {}`",
-                                holders[0].1, arg.text, functor.text
-                            )),
-                        );
-                        return None;
-                    }
-                }
-            }
+            ast::Cond::Exists { frame, var, body, .. } => self.exists(frame, var, body.as_deref(), scope, top)?,
+            ast::Cond::Test { functor, arg, span } => self.functor_test(functor, arg, *span, scope)?,
         })
+    }
+
+    /// Every part checked, so that each reports its own errors.
+    fn conjunction(&mut self, cs: &[ast::Cond], scope: &mut Scope, top: bool) -> Option<kb::Cond> {
+        let mut out = Vec::new();
+        let mut ok = true;
+        for c in cs {
+            match self.cond(c, scope, top) {
+                Some(c) => out.push(c),
+                None => ok = false,
+            }
+        }
+        if !ok {
+            return None;
+        }
+        Some(kb::Cond::And(out))
+    }
+
+    /// `OPERAND in [A, B, ...]`: each item typed as `OPERAND == ITEM` would be.
+    fn in_list(&mut self, o: Typed, items: &[Term], span: Span) -> Option<kb::Cond> {
+        let mut values = Vec::new();
+        for item in items {
+            let rhs = self.const_operand(item)?;
+            if let kb::Cond::Cmp(_, _, Operand::Const(v)) =
+                self.comparison(Typed { op: o.op.clone(), ty: o.ty.clone(), span: o.span }, CmpOp::Eq, rhs, span)?
+            {
+                values.push(v);
+            }
+        }
+        Some(kb::Cond::InList(o.op, values))
+    }
+
+    /// `OPERAND in LO .. HI`, for numeric operands only.
+    fn in_interval(&mut self, o: Typed, lo: f64, hi: f64) -> Option<kb::Cond> {
+        if !self.numeric(&o.ty) {
+            self.report(
+                Diagnostic::error(
+                    "E0221",
+                    format!("`in {lo} .. {hi}` needs a number, but {} is not numeric", what(&o.ty)),
+                    o.span,
+                )
+                .with_label("not a number")
+                .with_help("an interval test needs a slot whose range is `number`, `integer` or `LO .. HI`"),
+            );
+            return None;
+        }
+        Some(kb::Cond::InInterval(o.op, lo, hi))
+    }
+
+    /// `exists FRAME(VAR) [and BODY]`: the variable is bound in the body, and for the
+    /// conclusion too on the path to it (`top`).
+    fn exists(
+        &mut self,
+        frame: &ast::Name,
+        var: &ast::Name,
+        body: Option<&ast::Cond>,
+        scope: &mut Scope,
+        top: bool,
+    ) -> Option<kb::Cond> {
+        let f = self.resolve_frame(frame, "`exists` ranges over its instances")?;
+        if scope.lookup(&var.text).is_some() {
+            self.report(
+                Diagnostic::error("E0234", format!("variable `{}` is already bound", var.text), var.span)
+                    .with_label("bound again here")
+                    .with_help("use a new variable name"),
+            );
+            return None;
+        }
+        let id = scope.next;
+        scope.next += 1;
+        let depth = scope.vars.len();
+        scope.vars.push((var.text.clone(), id, f));
+        let body = match body {
+            Some(b) => Some(Box::new(self.cond(b, scope, top)?)),
+            None => None,
+        };
+        if !top {
+            scope.vars.truncate(depth);
+        }
+        Some(kb::Cond::Exists(f, id, body))
+    }
+
+    /// `NAME(VAR)`: a frame test, or short for `SLOT of VAR == NAME` where exactly one slot of
+    /// the variable's frame has `NAME` in its range.
+    fn functor_test(
+        &mut self,
+        functor: &ast::Name,
+        arg: &ast::Name,
+        span: Span,
+        scope: &mut Scope,
+    ) -> Option<kb::Cond> {
+        let Some((var, vf)) = scope.lookup(&arg.text) else {
+            self.unknown_var(arg, scope);
+            return None;
+        };
+        if let Some(f) = self.kb.frame(&functor.text) {
+            return Some(kb::Cond::IsA(var, f));
+        }
+        let holders: Vec<(FrameId, String)> = self
+            .kb
+            .visible_slots(vf)
+            .into_iter()
+            .filter(|(_, s)| matches!(&s.range, Range::Enum(vs) if vs.contains(&functor.text)))
+            .map(|(f, s)| (f, s.name.clone()))
+            .collect();
+        match holders.len() {
+            1 => {
+                let (decl, slot) = holders.into_iter().next().expect("one");
+                scope.reads.push((decl, slot.clone()));
+                Some(kb::Cond::Cmp(
+                    Operand::SlotOf(Box::new(Operand::Var(var)), slot),
+                    CmpOp::Eq,
+                    Operand::Const(Value::Atom(functor.text.clone())),
+                ))
+            }
+            0 => {
+                let mut candidates: Vec<String> = self.kb.frames.iter().map(|f| f.name.clone()).collect();
+                for (_, s) in self.kb.visible_slots(vf) {
+                    if let Range::Enum(vs) = &s.range {
+                        candidates.extend(vs.iter().cloned());
+                    }
+                }
+                let help = did_you_mean(&functor.text, candidates.iter().map(String::as_str));
+                self.report(
+                    Diagnostic::error(
+                        "E0231",
+                        format!(
+                            "`{}({})` is neither a frame test nor a slot value of `{}`",
+                            functor.text, arg.text, self.kb.frames[vf].name
+                        ),
+                        span,
+                    )
+                    .with_label(format!(
+                        "`{}` is no frame and in no range of `{}`'s slots",
+                        functor.text, self.kb.frames[vf].name
+                    ))
+                    .with_help_opt(help),
+                );
+                None
+            }
+            _ => {
+                let names: Vec<String> = holders.iter().map(|(_, s)| format!("`{s}`")).collect();
+                self.report(
+                    Diagnostic::error(
+                        "E0232",
+                        format!(
+                            "`{}` is in the range of several slots of `{}`: {}",
+                            functor.text,
+                            self.kb.frames[vf].name,
+                            names.join(", ")
+                        ),
+                        functor.span,
+                    )
+                    .with_label("ambiguous")
+                    .with_help(format!(
+                        "say which slot you mean: `{} of {} == {}`",
+                        holders[0].1, arg.text, functor.text
+                    )),
+                );
+                None
+            }
+        }
     }
 
     /// A condition whose bindings do not reach the conclusion (under `or` and `not`).
@@ -436,8 +460,26 @@ impl Checker<'_> {
 
     /// Types a comparison, and resolves what it means (a value test, an instance test).
     fn comparison(&mut self, l: Typed, op: CmpOp, r: Typed, span: Span) -> Option<kb::Cond> {
+        if !self.ordered_sides_are_numbers(&l, op, &r) {
+            return None;
+        }
+        // Put the more informative side on the left; the meaning is symmetric for == and !=.
+        let swap = matches!((&l.ty, &r.ty), (Ty::Atom(_) | Ty::Number, Ty::Slot { .. } | Ty::Var(_)));
+        let (l, r, op) = if swap { (r, l, op.flipped()) } else { (l, r, op) };
+        if self.sides_mismatch(&l, &r, span) {
+            return None;
+        }
+        if let (Ty::Var(_) | Ty::Slot { range: Range::Frame(_), .. }, Ty::Atom(a)) = (&l.ty, &r.ty) {
+            let a = a.clone();
+            return self.compare_with_name(l, op, a, &r);
+        }
+        Some(kb::Cond::Cmp(l.op, op, r.op))
+    }
+
+    /// An ordering (`<`, `>=`, ...) needs numbers on both sides; reports the side that is not.
+    fn ordered_sides_are_numbers(&mut self, l: &Typed, op: CmpOp, r: &Typed) -> bool {
         if op.is_ordering() && !(self.numeric(&l.ty) && self.numeric(&r.ty)) {
-            let bad = if self.numeric(&l.ty) { &r } else { &l };
+            let bad = if self.numeric(&l.ty) { r } else { l };
             self.report(
                 Diagnostic::error(
                     "E0221",
@@ -452,11 +494,14 @@ impl Checker<'_> {
                     _ => "ordering comparisons need numeric slots or numbers".to_string(),
                 }),
             );
-            return None;
+            return false;
         }
-        // Put the more informative side on the left; the meaning is symmetric for == and !=.
-        let swap = matches!((&l.ty, &r.ty), (Ty::Atom(_) | Ty::Number, Ty::Slot { .. } | Ty::Var(_)));
-        let (l, r, op) = if swap { (r, l, op.flipped()) } else { (l, r, op) };
+        true
+    }
+
+    /// Reports sides that cannot be compared: a name outside an enumerated range, names
+    /// against numbers, slots of different ranges.
+    fn sides_mismatch(&mut self, l: &Typed, r: &Typed, span: Span) -> bool {
         match (&l.ty, &r.ty) {
             (Ty::Slot { name, range: Range::Enum(values) }, Ty::Atom(a)) if !values.contains(a) => {
                 let help = did_you_mean(a, values.iter().map(String::as_str));
@@ -465,7 +510,7 @@ impl Checker<'_> {
                         .with_label(format!("`{name}` is one of [{}]", values.join(", ")))
                         .with_help_opt(help.or_else(|| Some(format!("compare with one of [{}]", values.join(", "))))),
                 );
-                return None;
+                return true;
             }
             (Ty::Slot { name, range: Range::Enum(a) }, Ty::Slot { name: other, range: Range::Enum(b) }) => {
                 let same = a.len() == b.len() && a.iter().all(|v| b.contains(v));
@@ -477,7 +522,7 @@ impl Checker<'_> {
                                 "an enumerated slot compares only with atoms of its range or a slot of the same range",
                             ),
                     );
-                    return None;
+                    return true;
                 }
             }
             (Ty::Slot { name, range: Range::Enum(values) }, Ty::Number) => {
@@ -486,7 +531,7 @@ impl Checker<'_> {
                         .with_label(format!("`{name}` is one of [{}]", values.join(", ")))
                         .with_help("compare it with one of the names of its range"),
                 );
-                return None;
+                return true;
             }
             (Ty::Slot { name, range: Range::Number | Range::Integer | Range::Interval(..) }, Ty::Atom(a)) => {
                 self.report(
@@ -494,7 +539,7 @@ impl Checker<'_> {
                         .with_label("a name, not a number")
                         .with_help("compare it with a number"),
                 );
-                return None;
+                return true;
             }
             (Ty::Slot { name, range: Range::Enum(_) }, Ty::Slot { name: other, range })
             | (Ty::Slot { name: other, range }, Ty::Slot { name, range: Range::Enum(_) })
@@ -507,54 +552,49 @@ impl Checker<'_> {
                             "an enumerated slot compares only with atoms of its range or a slot of the same range",
                         ),
                 );
-                return None;
-            }
-            (Ty::Var(_) | Ty::Slot { range: Range::Frame(_), .. }, Ty::Atom(a)) => {
-                let a = a.clone();
-                let frame_of = |ty: &Ty| match ty {
-                    Ty::Var(f) | Ty::Slot { range: Range::Frame(f), .. } => *f,
-                    _ => 0,
-                };
-                if let (Operand::Var(v), Some(f)) = (&l.op, self.kb.frame(&a)) {
-                    // `GoalA == rescueGoal`: GoalA is a rescueGoal.
-                    if !matches!(op, CmpOp::Eq | CmpOp::Ne) {
-                        return None;
-                    }
-                    let isa = kb::Cond::IsA(*v, f);
-                    return Some(if op == CmpOp::Eq { isa } else { kb::Cond::Not(Box::new(isa)) });
-                }
-                match self.kb.instance(&a) {
-                    Some(_) => {
-                        return Some(kb::Cond::Cmp(l.op, op, Operand::Const(Value::Ref(a))));
-                    }
-                    None => {
-                        let frame = frame_of(&l.ty);
-                        let mut names: Vec<String> = self.kb.instance_ids.keys().cloned().collect();
-                        names.extend(
-                            self.kb
-                                .frames
-                                .iter()
-                                .filter(|g| self.kb.is_a(self.kb.frame(&g.name).unwrap_or(0), frame))
-                                .map(|g| g.name.clone()),
-                        );
-                        let help = did_you_mean(&a, names.iter().map(String::as_str));
-                        self.report(
-                            Diagnostic::error("E0218", format!("`{a}` is neither an instance nor a frame"), r.span)
-                                .with_label(format!("{} refers to a `{}`", what(&l.ty), self.kb.frames[frame].name))
-                                .with_help_opt(help.or_else(|| {
-                                    Some(
-                                        "compare with an instance name, or with a frame to test what the variable is"
-                                            .to_string(),
-                                    )
-                                })),
-                        );
-                        return None;
-                    }
-                }
+                return true;
             }
             _ => {}
         }
-        Some(kb::Cond::Cmp(l.op, op, r.op))
+        false
+    }
+
+    /// An instance, or a frame, compared by name: `X == station1`, or `GoalA == rescueGoal`
+    /// (GoalA is a rescueGoal).
+    fn compare_with_name(&mut self, l: Typed, op: CmpOp, a: String, r: &Typed) -> Option<kb::Cond> {
+        let frame_of = |ty: &Ty| match ty {
+            Ty::Var(f) | Ty::Slot { range: Range::Frame(f), .. } => *f,
+            _ => 0,
+        };
+        if let (Operand::Var(v), Some(f)) = (&l.op, self.kb.frame(&a)) {
+            // `GoalA == rescueGoal`: GoalA is a rescueGoal.
+            if !matches!(op, CmpOp::Eq | CmpOp::Ne) {
+                return None;
+            }
+            let isa = kb::Cond::IsA(*v, f);
+            return Some(if op == CmpOp::Eq { isa } else { kb::Cond::Not(Box::new(isa)) });
+        }
+        if self.kb.instance(&a).is_some() {
+            return Some(kb::Cond::Cmp(l.op, op, Operand::Const(Value::Ref(a))));
+        }
+        let frame = frame_of(&l.ty);
+        let mut names: Vec<String> = self.kb.instance_ids.keys().cloned().collect();
+        names.extend(
+            self.kb
+                .frames
+                .iter()
+                .filter(|g| self.kb.is_a(self.kb.frame(&g.name).unwrap_or(0), frame))
+                .map(|g| g.name.clone()),
+        );
+        let help = did_you_mean(&a, names.iter().map(String::as_str));
+        self.report(
+            Diagnostic::error("E0218", format!("`{a}` is neither an instance nor a frame"), r.span)
+                .with_label(format!("{} refers to a `{}`", what(&l.ty), self.kb.frames[frame].name))
+                .with_help_opt(help.or_else(|| {
+                    Some("compare with an instance name, or with a frame to test what the variable is".to_string())
+                })),
+        );
+        None
     }
 
     fn conclusion(&mut self, t: &Term, slot: &kb::Slot, scope: &Scope) -> Option<Concl> {

@@ -130,11 +130,7 @@ impl Layout<'_> {
                     expect_rule = false;
                 }
                 ChainItem::Rule(head) => {
-                    self.diagnostics.push(
-                        Diagnostic::error("E0102", "two rules in a row without `else` or `except`", head.span)
-                            .with_label("this rule follows the previous one directly")
-                            .with_help("write `else` before it to try it when the rule above fails, or `except` to refine the rule above"),
-                    );
+                    self.diagnostics.push(rules_in_a_row(head.span));
                     let (span, end) = (head.span, head.span.end);
                     self.attach_else(&mut stack, span, rule_from(head), last_end_line);
                     last_end_line = self.line(end);
@@ -144,15 +140,7 @@ impl Layout<'_> {
                     last_end_line = self.line(span.end);
                 }
                 ChainItem::Group(_, span) => {
-                    self.diagnostics.push(
-                        Diagnostic::error(
-                            "E0103",
-                            "a parenthesised chain must follow `except` or start the facet",
-                            span,
-                        )
-                        .with_label("this group has no place in the chain")
-                        .with_help("write `except` before it"),
-                    );
+                    self.diagnostics.push(group_out_of_place(span));
                 }
                 ChainItem::Except(span) => {
                     if expect_rule {
@@ -160,19 +148,11 @@ impl Layout<'_> {
                         continue;
                     }
                     if stack.last().is_some_and(|c| c.closed) {
-                        self.diagnostics.push(
-                            Diagnostic::error("E0103", "`except` after a parenthesised chain", span)
-                                .with_label("there is no rule here for it to refine")
-                                .with_help("put the `except` inside the parentheses, after the rule it refines"),
-                        );
+                        self.diagnostics.push(except_after_group(span));
                         continue;
                     }
                     if stack.len() >= MAX_EXCEPT_DEPTH {
-                        self.diagnostics.push(
-                            Diagnostic::error("E0105", "except chains nested too deeply", span)
-                                .with_label(format!("this chain is more than {MAX_EXCEPT_DEPTH} levels deep"))
-                                .with_help("a rule path this long cannot be maintained; restructure the rules"),
-                        );
+                        self.diagnostics.push(nested_too_deeply(span));
                         break;
                     }
                     stack.push(Open { column: self.column(span), rules: Vec::new(), closed: false });
@@ -221,4 +201,28 @@ impl Layout<'_> {
             .with_label(format!("a rule should follow this `{word}`"))
             .with_help("write `if CONDITION then CONCLUSION` after it")
     }
+}
+
+fn rules_in_a_row(span: Span) -> Diagnostic {
+    Diagnostic::error("E0102", "two rules in a row without `else` or `except`", span)
+        .with_label("this rule follows the previous one directly")
+        .with_help("write `else` before it to try it when the rule above fails, or `except` to refine the rule above")
+}
+
+fn group_out_of_place(span: Span) -> Diagnostic {
+    Diagnostic::error("E0103", "a parenthesised chain must follow `except` or start the facet", span)
+        .with_label("this group has no place in the chain")
+        .with_help("write `except` before it")
+}
+
+fn except_after_group(span: Span) -> Diagnostic {
+    Diagnostic::error("E0103", "`except` after a parenthesised chain", span)
+        .with_label("there is no rule here for it to refine")
+        .with_help("put the `except` inside the parentheses, after the rule it refines")
+}
+
+fn nested_too_deeply(span: Span) -> Diagnostic {
+    Diagnostic::error("E0105", "except chains nested too deeply", span)
+        .with_label(format!("this chain is more than {MAX_EXCEPT_DEPTH} levels deep"))
+        .with_help("a rule path this long cannot be maintained; restructure the rules")
 }
