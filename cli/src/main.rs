@@ -375,19 +375,9 @@ fn json_value(kb: &KnowledgeBase, frame: usize, key: &str, v: &serde_json::Value
         serde_json::Value::Bool(b) => Value::Atom(b.to_string()),
         other => return Err(format!("slot `{key}`: cannot use {other} as a value")),
     };
-    let ok = match (&slot.range, &value) {
-        (Range::Any, _) => true,
-        (Range::Enum(vs), Value::Atom(a)) => vs.contains(a),
-        (Range::Number, Value::Number(_)) => true,
-        (Range::Integer, Value::Number(n)) => n.fract() == 0.0,
-        (Range::Interval(lo, hi), Value::Number(n)) => n >= lo && n <= hi,
-        (Range::Frame(f), Value::Ref(r)) => kb.instance(r).is_some_and(|i| kb.instance_is_a(i, *f)),
-        _ => false,
-    };
-    if !ok {
+    if !slot.range.admits(kb, &value) {
         let range = match &slot.range {
-            Range::Enum(vs) => format!("one of [{}]", vs.join(", ")),
-            Range::Frame(f) => format!("an instance of `{}`", kb.frames[*f].name),
+            Range::Enum(_) | Range::Frame(_) => slot.range.phrase(kb),
             _ => "a number in its range".to_string(),
         };
         return Err(format!("slot `{key}` must be {range}, not {v}"));

@@ -56,7 +56,7 @@ pub fn replay(path: &Path, journal: &Path) -> Result<ExitCode, String> {
             }
             Err(why) => {
                 refused += 1;
-                println!("refused {}: {}\n  {}", i + 1, edit.describe(), why.replace('\n', "\n  "));
+                println!("refused {}: {}\n  {}", i + 1, edit.describe(), why.to_string().replace('\n', "\n  "));
             }
         }
     }
@@ -170,7 +170,7 @@ fn ask(knowledge: &Knowledge, command: &str, out: &mut impl Write) {
     // The same subjects as a correction: `ask ID SLOT` or `ask SLOT(A, B)`.
     let correction = session::parse_line(&format!("correct {rest} = x pick x"), 0);
     let target = match correction {
-        Ok(Line::Correct(c)) => knowledge.target(&c),
+        Ok(Line::Correct(c)) => knowledge.target(&c).map_err(|e| e.to_string()),
         _ => Err("expected `ask ID SLOT` or `ask SLOT(A, B)`".to_string()),
     };
     match target.and_then(|t| {

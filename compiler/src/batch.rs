@@ -19,9 +19,11 @@ pub struct Plan {
     order: Vec<String>,
 }
 
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum PlanError {
+    #[error("no native form yet: {0}")]
     Unsupported(Unsupported),
+    #[error(transparent)]
     Jit(JitError),
 }
 

@@ -57,25 +57,14 @@ pub struct Decision {
 }
 
 /// Errors of a query, before any rule runs.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum QueryError {
+    #[error("`{}` has no slot `{slot}`", .frames.join(", "))]
     UnknownSlot { slot: String, frames: Vec<String> },
+    #[error("slot `{slot}` takes {expected} argument(s), {given} given")]
     WrongArguments { slot: String, expected: usize, given: usize },
+    #[error("`{0}` is neither an instance nor a frame")]
     UnknownArgument(String),
-}
-
-impl std::fmt::Display for QueryError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            QueryError::UnknownSlot { slot, frames } => {
-                write!(f, "`{}` has no slot `{slot}`", frames.join(", "))
-            }
-            QueryError::WrongArguments { slot, expected, given } => {
-                write!(f, "slot `{slot}` takes {expected} argument(s), {given} given")
-            }
-            QueryError::UnknownArgument(a) => write!(f, "`{a}` is neither an instance nor a frame"),
-        }
-    }
 }
 
 pub struct Interpreter<'kb> {

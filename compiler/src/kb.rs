@@ -76,6 +76,49 @@ impl Range {
     pub fn is_numeric(&self) -> bool {
         matches!(self, Range::Number | Range::Integer | Range::Interval(..))
     }
+
+    /// Whether a value lies in the range: what a put, a correction and an input must respect.
+    /// A compound term lies in an enumerated range when its functor does.
+    pub fn admits(&self, kb: &KnowledgeBase, v: &Value) -> bool {
+        match (self, v) {
+            (Range::Any, _) => true,
+            (Range::Enum(vs), Value::Atom(a)) => vs.contains(a),
+            (Range::Enum(vs), Value::Term(f, _)) => vs.contains(f),
+            (Range::Number, Value::Number(_)) => true,
+            (Range::Integer, Value::Number(n)) => n.fract() == 0.0,
+            (Range::Interval(lo, hi), Value::Number(n)) => lo <= n && n <= hi,
+            (Range::Frame(f), Value::Ref(name)) => kb.instance(name).is_some_and(|i| kb.instance_is_a(i, *f)),
+            _ => false,
+        }
+    }
+
+    /// The range as a refusal names it: `[a, b]`, `number`, `integer`, `0 .. 10`, a frame's
+    /// name, and `anything` for no range.
+    pub fn text(&self, kb: &KnowledgeBase) -> String {
+        match self {
+            Range::Any => "anything".into(),
+            Range::Enum(v) => format!("[{}]", v.join(", ")),
+            Range::Number => "number".into(),
+            Range::Integer => "integer".into(),
+            Range::Interval(lo, hi) => format!("{lo} .. {hi}"),
+            Range::Frame(f) => kb.frames[*f].name.clone(),
+        }
+    }
+
+    /// The range as what a value must be, in a sentence, around [`Range::text`]: `one of
+    /// [a, b]`, `a number`, `a number in 0 .. 10`, `an instance of `f``, and `untyped` for
+    /// no range.
+    pub fn phrase(&self, kb: &KnowledgeBase) -> String {
+        let text = self.text(kb);
+        match self {
+            Range::Any => "untyped".into(),
+            Range::Enum(_) => format!("one of {text}"),
+            Range::Number => format!("a {text}"),
+            Range::Integer => format!("an {text}"),
+            Range::Interval(..) => format!("a number in {text}"),
+            Range::Frame(_) => format!("an instance of `{text}`"),
+        }
+    }
 }
 
 #[derive(Debug, Clone)]

@@ -58,17 +58,24 @@ pub fn decisions(kb: &KnowledgeBase) -> (Vec<Decision>, Vec<(String, String)>) {
     (out, skipped)
 }
 
-pub fn build(kb: &KnowledgeBase, source_name: &str) -> Result<Artifact, String> {
+/// Why an object file could not be built: Cranelift refused a setting or the host, or could
+/// not compile or write a function. The message is Cranelift's own.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct ObjectError(pub String);
+
+fn cranelift(e: impl std::fmt::Display) -> ObjectError {
+    ObjectError(e.to_string())
+}
+
+pub fn build(kb: &KnowledgeBase, source_name: &str) -> Result<Artifact, ObjectError> {
     let (decisions, skipped) = decisions(kb);
     let mut flags = settings::builder();
-    flags.set("opt_level", "speed").map_err(|e| e.to_string())?;
+    flags.set("opt_level", "speed").map_err(cranelift)?;
     // Position-independent, so the object links into PIE executables and shared libraries.
-    flags.set("is_pic", "true").map_err(|e| e.to_string())?;
-    let isa = cranelift_native::builder()
-        .map_err(|e| e.to_string())?
-        .finish(settings::Flags::new(flags))
-        .map_err(|e| e.to_string())?;
-    let builder = ObjectBuilder::new(isa, "framescript", default_libcall_names()).map_err(|e| e.to_string())?;
+    flags.set("is_pic", "true").map_err(cranelift)?;
+    let isa = cranelift_native::builder().map_err(cranelift)?.finish(settings::Flags::new(flags)).map_err(cranelift)?;
+    let builder = ObjectBuilder::new(isa, "framescript", default_libcall_names()).map_err(cranelift)?;
     let mut module = ObjectModule::new(builder);
     let mut ctx = module.make_context();
     let mut fctx = cranelift_frontend::FunctionBuilderContext::new();
@@ -78,12 +85,12 @@ pub fn build(kb: &KnowledgeBase, source_name: &str) -> Result<Artifact, String> 
             [(Entry::Batch { scalar_tail: true }, Form::choose(d), batch), (Entry::One, Form::choose_single(d), one)]
         {
             translate::function(&mut module, &mut ctx, &mut fctx, d, form, entry);
-            let id = module.declare_function(&name, Linkage::Export, &ctx.func.signature).map_err(|e| e.to_string())?;
-            module.define_function(id, &mut ctx).map_err(|e| format!("{e:?}"))?;
+            let id = module.declare_function(&name, Linkage::Export, &ctx.func.signature).map_err(cranelift)?;
+            module.define_function(id, &mut ctx).map_err(|e| ObjectError(format!("{e:?}")))?;
             module.clear_context(&mut ctx);
         }
     }
-    let object = module.finish().emit().map_err(|e| e.to_string())?;
+    let object = module.finish().emit().map_err(cranelift)?;
     let header = header(kb, &decisions, source_name);
     Ok(Artifact { object, header, skipped, decisions })
 }

@@ -13,7 +13,8 @@ use crate::syntax::ast::CmpOp;
 use std::fmt::Write;
 
 /// Why a knowledge base has no Rust form yet, and the rule where that shows (when a rule).
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
 pub struct Unsupported(pub String, pub Option<crate::span::Span>);
 
 /// How the reading method of a slot is written, which its deciding methods follow.
@@ -431,7 +432,6 @@ impl Emitter<'_> {
         Ok(())
     }
 
-    /// A relation slot: a method taking its parameters as frames.
     /// The method that reads a single-valued slot as a condition does, and for a slot with
     /// rules the methods that decide it for one instance and for a slice.
     fn reader(&self, o: &mut String, f: FrameId, s: &Slot, name: &str) -> Result<(), Unsupported> {
@@ -507,6 +507,7 @@ impl Emitter<'_> {
         Ok(())
     }
 
+    /// A relation slot: a method taking its parameters as frames.
     fn relation(&self, o: &mut String, f: FrameId, s: &Slot) -> Result<(), Unsupported> {
         let world = self.uses_world(f, &s.name);
         let t = self.read_type(s, world);

@@ -88,101 +88,47 @@ pub struct Update {
     pub changes: Vec<CaseChange>,
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum AcquireError {
+    #[error("{0}")]
     UnknownSlot(String),
-    NoRules {
-        slot: String,
-    },
-    OutOfRange {
-        slot: String,
-        value: String,
-        range: String,
-        help: Option<String>,
-    },
-    AlreadyDecided {
-        slot: String,
-        value: String,
-    },
+    #[error("slot `{slot}` has no `if_needed` rules to correct")]
+    NoRules { slot: String },
+    #[error("`{value}` is outside the range of `{slot}`: {range}{}", help_line(.help))]
+    OutOfRange { slot: String, value: String, range: String, help: Option<String> },
+    #[error("`{slot}` is already decided `{value}`: there is nothing to correct")]
+    AlreadyDecided { slot: String, value: String },
+    #[error("no difference picked: the new rule needs at least one condition")]
     NothingPicked,
     /// The name given for the new case is no atom, or names something already.
+    #[error("{0}")]
     BadCaseName(String),
-    NotOffered {
-        pick: String,
-        offered: Vec<String>,
-    },
+    #[error("`{pick}` is not one of the offered differences:{}", numbered(.offered))]
+    NotOffered { pick: String, offered: Vec<String> },
+    #[error(transparent)]
     Edit(crate::edit::EditError),
     /// The update would change stored cases and was not accepted.
+    #[error("refused: the new rule would change the answers of stored cases:{}", lines(.0))]
     Refused(Vec<CaseChange>),
 }
 
-impl fmt::Display for AcquireError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            AcquireError::UnknownSlot(m) | AcquireError::BadCaseName(m) => f.write_str(m),
-            AcquireError::NoRules { slot } => write!(f, "slot `{slot}` has no `if_needed` rules to correct"),
-            AcquireError::OutOfRange { slot, value, range, help } => {
-                write!(f, "`{value}` is outside the range of `{slot}`: {range}")?;
-                if let Some(h) = help {
-                    write!(f, "\nhelp: {h}")?;
-                }
-                Ok(())
-            }
-            AcquireError::AlreadyDecided { slot, value } => {
-                write!(f, "`{slot}` is already decided `{value}`: there is nothing to correct")
-            }
-            AcquireError::NothingPicked => {
-                f.write_str("no difference picked: the new rule needs at least one condition")
-            }
-            AcquireError::NotOffered { pick, offered } => {
-                write!(f, "`{pick}` is not one of the offered differences:")?;
-                for (i, o) in offered.iter().enumerate() {
-                    write!(f, "\n  {}. {o}", i + 1)?;
-                }
-                Ok(())
-            }
-            AcquireError::Edit(e) => e.fmt(f),
-            AcquireError::Refused(changes) => {
-                f.write_str("refused: the new rule would change the answers of stored cases:")?;
-                for c in changes {
-                    write!(f, "\n  {c}")?;
-                }
-                Ok(())
-            }
-        }
-    }
+/// A help on a line of its own after a refusal, or nothing.
+pub(crate) fn help_line(help: &Option<String>) -> String {
+    help.as_ref().map_or(String::new(), |h| format!("\nhelp: {h}"))
 }
 
-impl std::error::Error for AcquireError {}
+/// Each offered difference on a line of its own, numbered from 1.
+fn numbered(offered: &[String]) -> String {
+    offered.iter().enumerate().map(|(i, o)| format!("\n  {}. {o}", i + 1)).collect()
+}
+
+/// Each changed case on a line of its own.
+fn lines(changes: &[CaseChange]) -> String {
+    changes.iter().map(|c| format!("\n  {c}")).collect()
+}
 
 fn name(text: &str) -> Name {
     Name::new(text, Span::default())
-}
-
-/// The text of a range, for refusals.
-pub fn range_text(kb: &KnowledgeBase, r: &Range) -> String {
-    match r {
-        Range::Any => "anything".into(),
-        Range::Enum(v) => format!("[{}]", v.join(", ")),
-        Range::Number => "number".into(),
-        Range::Integer => "integer".into(),
-        Range::Interval(lo, hi) => format!("{} .. {}", format::number(*lo), format::number(*hi)),
-        Range::Frame(f) => kb.frames[*f].name.clone(),
-    }
-}
-
-/// Whether a value lies in a slot's range (what a put and a correction must respect).
-pub fn in_range(kb: &KnowledgeBase, r: &Range, v: &Value) -> bool {
-    match (r, v) {
-        (Range::Any, _) => true,
-        (Range::Enum(vs), Value::Atom(a)) => vs.contains(a),
-        (Range::Enum(vs), Value::Term(f, _)) => vs.contains(f),
-        (Range::Number, Value::Number(_)) => true,
-        (Range::Integer, Value::Number(n)) => n.fract() == 0.0,
-        (Range::Interval(lo, hi), Value::Number(n)) => lo <= n && n <= hi,
-        (Range::Frame(f), Value::Ref(name)) => kb.instance(name).is_some_and(|i| kb.instance_is_a(i, *f)),
-        _ => false,
-    }
 }
 
 fn value_term(v: &Value) -> Option<Term> {
@@ -224,11 +170,11 @@ impl Knowledge {
         let kb = self.kb();
         let (frame, decl) = self.declaration(&target.instance, &target.slot)?;
         let rules = decl.rule.as_ref().ok_or_else(|| AcquireError::NoRules { slot: target.slot.clone() })?;
-        if !in_range(kb, &decl.range, &new) {
+        if !decl.range.admits(kb, &new) {
             return Err(AcquireError::OutOfRange {
                 slot: target.slot.clone(),
                 value: new.to_string(),
-                range: range_text(kb, &decl.range),
+                range: decl.range.text(kb),
                 help: decl.help.clone(),
             });
         }

@@ -38,24 +38,15 @@ pub struct Edit {
     pub case: Option<InstanceDecl>,
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum EditError {
     /// The frame, the slot, its rules or the rule numbered do not exist.
+    #[error("{0}")]
     NoPlace(String),
     /// The knowledge with the edit does not check.
+    #[error("the edited knowledge base does not check:\n{0}")]
     Check(Rejected),
 }
-
-impl fmt::Display for EditError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            EditError::NoPlace(m) => f.write_str(m),
-            EditError::Check(r) => write!(f, "the edited knowledge base does not check:\n{r}"),
-        }
-    }
-}
-
-impl std::error::Error for EditError {}
 
 impl Edit {
     /// The new rule as the formatter prints it.

@@ -20,21 +20,21 @@ pub struct Knowledge {
 }
 
 /// A text or tree that does not check, with its diagnostics rendered against the text.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{}", self.render())]
 pub struct Rejected {
     pub name: String,
     pub text: String,
     pub diagnostics: Vec<Diagnostic>,
 }
 
-impl fmt::Display for Rejected {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+impl Rejected {
+    /// The errors rendered against the text, as the error prints.
+    fn render(&self) -> String {
         let errors: Vec<Diagnostic> = self.diagnostics.iter().filter(|d| d.is_error()).cloned().collect();
-        f.write_str(&SourceFile::new(self.name.clone(), self.text.clone()).render_all(&errors, false))
+        SourceFile::new(self.name.clone(), self.text.clone()).render_all(&errors, false)
     }
 }
-
-impl std::error::Error for Rejected {}
 
 impl Knowledge {
     /// Checks a text. Diagnostics point into the text as given; what is kept is its canonical
@@ -144,16 +144,10 @@ impl fmt::Debug for Knowledge {
     }
 }
 
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// JSON that is no program, or a program that does not check; the message says which.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
 pub struct JsonError(pub String);
-
-impl fmt::Display for JsonError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for JsonError {}
 
 /// Frames, then instances, then cases; the sort is stable, so each keeps its order.
 fn item_order(item: &Item) -> u8 {

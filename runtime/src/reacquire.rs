@@ -6,20 +6,38 @@
 //! applies is refused with the reason; one that does is placed where acquisition places it
 //! now, which need not be where it was placed on the old text.
 
-use crate::edit::Edit;
+use crate::edit::{Edit, EditError};
 use crate::knowledge::Knowledge;
 use crate::session::{self, Correction, Subject};
 use framescript::format;
 use framescript::kb::Value;
 use framescript::syntax::ast::{Cond, InstanceKind, Name, Term};
 
+/// Why an edit no longer applies.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum ReacquireError {
+    /// Its conclusion, as printed, is no value.
+    #[error("its conclusion `{0}` is not a value a trainer gives")]
+    NotAValue(String),
+    /// Its case no longer checks against the frames; the first error found.
+    #[error("its case `{case}` no longer fits the frames: {first}")]
+    CaseMisfits { case: String, first: String },
+    #[error("it names no cornerstone case to ask again")]
+    NoCase,
+    /// Asked again, the correction is not carried out; the message says why.
+    #[error("{0}")]
+    Correction(String),
+    #[error(transparent)]
+    Apply(EditError),
+}
+
 /// Carries `edit` out again on `knowledge`: the knowledge with the new rule, and the edit as
 /// made now (to journal). An error says why the edit no longer applies; nothing changes then.
-pub fn reacquire(knowledge: &Knowledge, edit: &Edit) -> Result<(Knowledge, Edit), String> {
+pub fn reacquire(knowledge: &Knowledge, edit: &Edit) -> Result<(Knowledge, Edit), ReacquireError> {
     let value = match &edit.rule.concl {
         Term::Atom(n) => Value::Atom(n.text.clone()),
         Term::Number(x, _) => Value::Number(*x),
-        other => return Err(format!("its conclusion `{}` is not a value a trainer gives", format::term(other))),
+        other => return Err(ReacquireError::NotAValue(format::term(other))),
     };
     let picks: Vec<String> = match &edit.rule.cond {
         Cond::And(conds) => conds.iter().map(format::condition).collect(),
@@ -40,18 +58,18 @@ pub fn reacquire(knowledge: &Knowledge, edit: &Edit) -> Result<(Knowledge, Edit)
             decl.id = Name { text: id.clone(), ..decl.id };
             let world = knowledge.with_instance(decl).map_err(|r| {
                 let first = r.diagnostics.iter().find(|d| d.is_error()).map_or(String::new(), |d| d.message.clone());
-                format!("its case `{}` no longer fits the frames: {first}", case.id.text)
+                ReacquireError::CaseMisfits { case: case.id.text.clone(), first }
             })?;
             (world, Subject::Instance(id), Some(case.id.text.clone()))
         }
         (None, Some(Term::Compound { functor, args, .. })) if functor.text == edit.slot => {
             (knowledge.clone(), Subject::Relation(args.iter().map(format::term).collect()), None)
         }
-        (None, _) => return Err("it names no cornerstone case to ask again".into()),
+        (None, _) => return Err(ReacquireError::NoCase),
     };
     let correction = Correction { subject, slot: edit.slot.clone(), value, picks: Some(picks), because, accept: false };
-    let (_, made) = session::correct(&world, &correction).map_err(|(_, message)| message)?;
+    let (_, made) = session::correct(&world, &correction).map_err(|f| ReacquireError::Correction(f.message))?;
     // Applied to the knowledge itself, so that the instance asked stays out of it.
-    let kept = knowledge.apply(&made).map_err(|e| e.to_string())?;
+    let kept = knowledge.apply(&made).map_err(ReacquireError::Apply)?;
     Ok((kept, made))
 }

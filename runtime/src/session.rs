@@ -13,15 +13,14 @@
 //! right value, and the picked differences; `because ID` names the new cornerstone case
 //! (a fresh `case_FRAME_N` otherwise), and a final `accept` accepts changes to stored cases.
 
-use crate::acquire::{Proposal, Target};
+use crate::acquire::{AcquireError, Proposal, Target};
 use crate::edit::Edit;
 use crate::knowledge::Knowledge;
 use framescript::diagnostic::{Diagnostic, SourceFile};
-use framescript::interp::Interpreter;
+use framescript::interp::{Interpreter, QueryError};
 use framescript::kb::{Instance, Value};
 use framescript::span::Span;
 use framescript::syntax::ast::{InstanceDecl, InstanceKind, Item};
-use std::fmt;
 
 /// What a correction is about.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,7 +51,8 @@ pub enum Line {
 }
 
 /// A session line that cannot be read or carried out, with its place.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{}", .diagnostic.message)]
 pub struct SessionError {
     pub diagnostic: Box<Diagnostic>,
 }
@@ -67,9 +67,31 @@ impl SessionError {
     }
 }
 
-impl fmt::Display for SessionError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.diagnostic.message)
+/// Why a correction has no target, or no proposal to pick from.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum CorrectionError {
+    #[error("no instance `{0}`")]
+    NoInstance(String),
+    #[error("no relation slot `{slot}` with {params} parameters")]
+    NoRelation { slot: String, params: usize },
+    /// An argument of the relation names neither an instance nor a frame.
+    #[error(transparent)]
+    Argument(QueryError),
+    #[error(transparent)]
+    Acquire(AcquireError),
+}
+
+/// A scripted correction not carried out: the code of its diagnostic, and the message.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{message}")]
+pub(crate) struct Failure {
+    pub code: &'static str,
+    pub message: String,
+}
+
+impl Failure {
+    fn new(code: &'static str, message: impl ToString) -> Failure {
+        Failure { code, message: message.to_string() }
     }
 }
 
@@ -100,28 +122,32 @@ pub fn parse_line(line: &str, start: usize) -> Result<Line, SessionError> {
             span,
         ));
     };
-    parse_correction(rest.trim()).map(Line::Correct).map_err(|m| SessionError::new("E0800", m, span))
+    parse_correction(rest.trim(), span).map(Line::Correct)
 }
 
-fn parse_correction(text: &str) -> Result<Correction, String> {
-    let (head, tail) = text.split_once('=').ok_or("a correction needs `= VALUE`")?;
+fn parse_correction(text: &str, span: Span) -> Result<Correction, SessionError> {
+    let bad = |message: String| SessionError::new("E0800", message, span);
+    let missing = |message: &str| bad(message.to_string());
+    let (head, tail) = text.split_once('=').ok_or_else(|| missing("a correction needs `= VALUE`"))?;
     let tail = tail.strip_prefix('=').unwrap_or(tail).trim();
     let head = head.trim();
     let (subject, slot) = if let Some((slot, args)) = head.split_once('(') {
-        let args = args.strip_suffix(')').ok_or("a relation needs its arguments in brackets: `before(g1, g2)`")?;
+        let args = args
+            .strip_suffix(')')
+            .ok_or_else(|| missing("a relation needs its arguments in brackets: `before(g1, g2)`"))?;
         let args: Vec<String> = args.split(',').map(|a| a.trim().to_string()).collect();
         if args.iter().any(String::is_empty) {
-            return Err("an argument of the relation is empty".into());
+            return Err(missing("an argument of the relation is empty"));
         }
         (Subject::Relation(args), slot.trim().to_string())
     } else {
         match head.split_whitespace().collect::<Vec<_>>().as_slice() {
             [instance, slot] => (Subject::Instance(instance.to_string()), slot.to_string()),
-            _ => return Err("expected `correct INSTANCE SLOT = VALUE`".into()),
+            _ => return Err(missing("expected `correct INSTANCE SLOT = VALUE`")),
         }
     };
     let mut words: Vec<&str> = tail.split_whitespace().collect();
-    let value = words.first().copied().ok_or("a correction needs the right value after `=`")?;
+    let value = words.first().copied().ok_or_else(|| missing("a correction needs the right value after `=`"))?;
     words.remove(0);
     let value = match value.parse::<f64>() {
         Ok(n) => Value::Number(n),
@@ -133,9 +159,9 @@ fn parse_correction(text: &str) -> Result<Correction, String> {
     }
     let because = match words.iter().rposition(|w| *w == "because") {
         Some(i) => {
-            let id = words.get(i + 1).ok_or("`because` needs the name of the new case")?.to_string();
+            let id = words.get(i + 1).ok_or_else(|| missing("`because` needs the name of the new case"))?.to_string();
             if words.len() > i + 2 {
-                return Err(format!("unexpected `{}` after the case name", words[i + 2]));
+                return Err(bad(format!("unexpected `{}` after the case name", words[i + 2])));
             }
             words.truncate(i);
             Some(id)
@@ -148,11 +174,11 @@ fn parse_correction(text: &str) -> Result<Correction, String> {
             let text = conds.join(" ");
             let picks: Vec<String> = text.split(" and ").map(|c| c.trim().to_string()).collect();
             if picks.iter().any(String::is_empty) {
-                return Err("`pick` needs one or more conditions joined by `and`".into());
+                return Err(missing("`pick` needs one or more conditions joined by `and`"));
             }
             Some(picks)
         }
-        Some((w, _)) => return Err(format!("expected `pick` after the value, found `{w}`")),
+        Some((w, _)) => return Err(bad(format!("expected `pick` after the value, found `{w}`"))),
     };
     Ok(Correction { subject, slot, value, picks, because, accept })
 }
@@ -175,11 +201,11 @@ impl Knowledge {
     }
 
     /// The target a correction names.
-    pub fn target(&self, c: &Correction) -> Result<Target, String> {
+    pub fn target(&self, c: &Correction) -> Result<Target, CorrectionError> {
         let kb = self.kb();
         match &c.subject {
             Subject::Instance(name) => {
-                let instance = kb.instance(name).ok_or_else(|| format!("no instance `{name}`"))?.clone();
+                let instance = kb.instance(name).ok_or_else(|| CorrectionError::NoInstance(name.clone()))?.clone();
                 Ok(Target { instance, slot: c.slot.clone(), args: Vec::new() })
             }
             Subject::Relation(args) => {
@@ -187,7 +213,7 @@ impl Knowledge {
                     .frames
                     .iter()
                     .position(|f| f.slots.iter().any(|s| s.name == c.slot && s.params.len() == args.len()))
-                    .ok_or_else(|| format!("no relation slot `{}` with {} parameters", c.slot, args.len()))?;
+                    .ok_or_else(|| CorrectionError::NoRelation { slot: c.slot.clone(), params: args.len() })?;
                 let this =
                     kb.instances.iter().find(|i| kb.instance_is_a(i, frame)).cloned().unwrap_or_else(|| Instance {
                         name: kb.frames[frame].name.clone(),
@@ -196,17 +222,19 @@ impl Knowledge {
                         span: Span::default(),
                     });
                 let interp = Interpreter::new(kb);
-                let args =
-                    args.iter().map(|a| interp.argument(a).map_err(|e| e.to_string())).collect::<Result<_, _>>()?;
+                let args = args
+                    .iter()
+                    .map(|a| interp.argument(a).map_err(CorrectionError::Argument))
+                    .collect::<Result<_, _>>()?;
                 Ok(Target { instance: this, slot: c.slot.clone(), args })
             }
         }
     }
 
     /// The first half of a correction: the proposal the trainer picks from.
-    pub fn propose_correction(&self, c: &Correction) -> Result<Proposal, String> {
+    pub fn propose_correction(&self, c: &Correction) -> Result<Proposal, CorrectionError> {
         let target = self.target(c)?;
-        self.propose(target, c.value.clone()).map_err(|e| e.to_string())
+        self.propose(target, c.value.clone()).map_err(CorrectionError::Acquire)
     }
 }
 
@@ -263,8 +291,8 @@ pub fn replay_line(
             })?;
         }
         Line::Correct(c) => {
-            let (k, edit) = correct(knowledge, &c).map_err(|(code, m)| {
-                let m = if code == "E0804" { m + "\n(end the line with `accept` to accept)" } else { m };
+            let (k, edit) = correct(knowledge, &c).map_err(|Failure { code, message }| {
+                let m = if code == "E0804" { message + "\n(end the line with `accept` to accept)" } else { message };
                 SessionError::new(code, m, span)
             })?;
             *knowledge = k;
@@ -274,20 +302,21 @@ pub fn replay_line(
     Ok(())
 }
 
-/// Carries out one scripted correction: the knowledge with it and its edit, or the error's
-/// code and message.
-pub(crate) fn correct(knowledge: &Knowledge, c: &Correction) -> Result<(Knowledge, Edit), (&'static str, String)> {
-    let proposal = knowledge.propose_correction(c).map_err(|m| ("E0802", m))?;
-    let written =
-        c.picks.as_ref().ok_or(("E0802", "a scripted correction needs `pick COND [and COND ...]`".to_string()))?;
+/// Carries out one scripted correction: the knowledge with it and its edit.
+pub(crate) fn correct(knowledge: &Knowledge, c: &Correction) -> Result<(Knowledge, Edit), Failure> {
+    let proposal = knowledge.propose_correction(c).map_err(|e| Failure::new("E0802", e))?;
+    let written = c
+        .picks
+        .as_ref()
+        .ok_or_else(|| Failure::new("E0802", "a scripted correction needs `pick COND [and COND ...]`"))?;
     let picks = written
         .iter()
         .map(|p| proposal.find(p))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| ("E0803", e.to_string()))?;
-    let update = proposal.apply(knowledge, &picks, c.because.as_deref()).map_err(|e| ("E0802", e.to_string()))?;
+        .map_err(|e| Failure::new("E0803", e))?;
+    let update = proposal.apply(knowledge, &picks, c.because.as_deref()).map_err(|e| Failure::new("E0802", e))?;
     if !update.changes.is_empty() && !c.accept {
-        return Err(("E0804", crate::acquire::AcquireError::Refused(update.changes).to_string()));
+        return Err(Failure::new("E0804", AcquireError::Refused(update.changes)));
     }
     Ok((update.knowledge, update.edit))
 }

@@ -23,35 +23,21 @@
 use crate::edit::Edit;
 use crate::knowledge::Knowledge;
 use serde::{Deserialize, Serialize};
-use std::fmt;
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum StoreError {
+    #[error("{}: {}", .0.display(), .1)]
     Io(PathBuf, io::Error),
     /// The saved text does not check.
+    #[error("{0}")]
     Text(crate::knowledge::Rejected),
     /// A journal line is not an edit, or its edit no longer applies.
-    Journal {
-        path: PathBuf,
-        line: usize,
-        message: String,
-    },
+    #[error("{}:{line}: {message}", .path.display())]
+    Journal { path: PathBuf, line: usize, message: String },
 }
-
-impl fmt::Display for StoreError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            StoreError::Io(p, e) => write!(f, "{}: {e}", p.display()),
-            StoreError::Text(r) => r.fmt(f),
-            StoreError::Journal { path, line, message } => write!(f, "{}:{line}: {message}", path.display()),
-        }
-    }
-}
-
-impl std::error::Error for StoreError {}
 
 /// The first line of a journal: which text it extends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -166,7 +166,7 @@ fn bad_corrections_are_clear_errors() {
 fn an_answer_already_right_or_a_value_outside_the_range_changes_nothing() {
     let k = knowledge(CYLINDER);
     let e = k.propose_correction(&correction("correct c1 size = small")).unwrap_err();
-    assert_eq!(e, "`size` is already decided `small`: there is nothing to correct");
+    assert_eq!(e.to_string(), "`size` is already decided `small`: there is nothing to correct");
     let p = k.propose_correction(&correction("correct c1 size = large")).unwrap();
     assert!(p.apply(&k, &[], None).is_err(), "picking nothing is an error");
     let u = p.apply(&k, &[0, 1], Some("cyl1")).unwrap();

@@ -214,7 +214,7 @@ fn a_journal_orphaned_by_a_hand_edit_is_moved_aside_and_its_edits_replayed() {
     assert_eq!(store.orphaned(), None);
     // Twice is refused: the rules already decide it.
     let again = reacquire(&reloaded, &e1).unwrap_err();
-    assert!(again.contains("already"), "{again}");
+    assert!(again.to_string().contains("already"), "{again}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -226,11 +226,11 @@ fn an_edit_that_no_longer_applies_is_refused_with_the_reason() {
     let text = base().replace("k0, k1, k2", "k0, k2");
     let edited = Knowledge::parse("edited", &text).unwrap();
     let why = reacquire(&edited, &e1).unwrap_err();
-    assert!(why.contains("its case `c1` no longer fits the frames"), "{why}");
+    assert!(why.to_string().contains("its case `c1` no longer fits the frames"), "{why}");
     // The same case, but the cornerstone now answers yes: nothing to correct.
     let text = base().replace("if true then no because c0", "if true then yes because c0");
     let why = reacquire(&Knowledge::parse("edited", &text).unwrap(), &e1).unwrap_err();
-    assert!(why.contains("already"), "{why}");
+    assert!(why.to_string().contains("already"), "{why}");
 }
 
 /// A hand edit after a save, with nothing journaled since, loses nothing: there is no orphan.

@@ -598,7 +598,7 @@ impl Checker<'_> {
     }
 
     fn conclusion(&mut self, t: &Term, slot: &kb::Slot, scope: &Scope) -> Option<Concl> {
-        let range_text = range_text(&slot.range, &self.kb);
+        let range_text = slot.range.phrase(&self.kb);
         let bad = |this: &mut Self, message: String, help: Option<String>| {
             this.report(
                 Diagnostic::error("E0220", message, t.span())
@@ -626,12 +626,7 @@ impl Checker<'_> {
                 Some(Concl::Value(Value::Atom(a.text.clone())))
             }
             (Range::Number | Range::Integer | Range::Interval(..), Term::Number(n, _)) => {
-                let ok = match slot.range {
-                    Range::Integer => n.fract() == 0.0,
-                    Range::Interval(lo, hi) => *n >= lo && *n <= hi,
-                    _ => true,
-                };
-                if !ok {
+                if !slot.range.admits(&self.kb, &Value::Number(*n)) {
                     return bad(self, format!("conclusion {n} is not in the range of slot `{}`", slot.name), None);
                 }
                 Some(Concl::Value(Value::Number(*n)))
@@ -698,17 +693,6 @@ fn what(ty: &Ty) -> String {
         Ty::Var(_) => "a variable".to_string(),
         Ty::Atom(a) => format!("`{a}`"),
         Ty::Number => "a number".to_string(),
-    }
-}
-
-pub(crate) fn range_text(r: &Range, kb: &kb::KnowledgeBase) -> String {
-    match r {
-        Range::Any => "untyped".to_string(),
-        Range::Enum(vs) => format!("one of [{}]", vs.join(", ")),
-        Range::Number => "a number".to_string(),
-        Range::Integer => "an integer".to_string(),
-        Range::Interval(lo, hi) => format!("a number in {lo} .. {hi}"),
-        Range::Frame(f) => format!("an instance of `{}`", kb.frames[*f].name),
     }
 }
 

@@ -24,11 +24,12 @@ pub use translate::LANES;
 /// The host's instruction set, configured once per process: for run speed ([`Tier::Optimized`]),
 /// and for compile speed ([`Tier::Quick`]: no optimiser, single-pass register allocation).
 /// `is_pic` is off and libcalls are not colocated, as the JIT's own constructors set.
-static FAST_ISA: LazyLock<Result<OwnedTargetIsa, String>> = LazyLock::new(|| host_isa(&[("opt_level", "speed")]));
-static QUICK_ISA: LazyLock<Result<OwnedTargetIsa, String>> =
+static FAST_ISA: LazyLock<Result<OwnedTargetIsa, JitError>> = LazyLock::new(|| host_isa(&[("opt_level", "speed")]));
+static QUICK_ISA: LazyLock<Result<OwnedTargetIsa, JitError>> =
     LazyLock::new(|| host_isa(&[("opt_level", "none"), ("regalloc_algorithm", "single_pass")]));
 
-fn host_isa(flags: &[(&str, &str)]) -> Result<OwnedTargetIsa, String> {
+fn host_isa(flags: &[(&str, &str)]) -> Result<OwnedTargetIsa, JitError> {
+    let codegen = |e: &dyn fmt::Display| JitError::Codegen(e.to_string());
     let mut b = settings::builder();
     for (k, v) in flags.iter().chain(&[
         ("use_colocated_libcalls", "false"),
@@ -36,9 +37,9 @@ fn host_isa(flags: &[(&str, &str)]) -> Result<OwnedTargetIsa, String> {
         // The IR is well-formed by construction; the tests run the verifier (debug builds).
         ("enable_verifier", if cfg!(debug_assertions) { "true" } else { "false" }),
     ]) {
-        b.set(k, v).map_err(|e| e.to_string())?;
+        b.set(k, v).map_err(|e| codegen(&e))?;
     }
-    cranelift_native::builder().map_err(|e| e.to_string())?.finish(settings::Flags::new(b)).map_err(|e| e.to_string())
+    cranelift_native::builder().map_err(|e| codegen(&e))?.finish(settings::Flags::new(b)).map_err(|e| codegen(&e))
 }
 
 /// Rule sets with more tests than this are compiled for compile speed rather than run speed.
@@ -134,23 +135,14 @@ impl Column {
     }
 }
 
-#[derive(Debug)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum JitError {
+    #[error("code generation failed: {0}")]
     Codegen(String),
     /// The columns given do not match the decision's inputs.
+    #[error("wrong input columns: {0}")]
     Columns(String),
 }
-
-impl fmt::Display for JitError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            JitError::Codegen(m) => write!(f, "code generation failed: {m}"),
-            JitError::Columns(m) => write!(f, "wrong input columns: {m}"),
-        }
-    }
-}
-
-impl std::error::Error for JitError {}
 
 /// One compiled decision function.
 pub struct Compiled {
@@ -228,6 +220,14 @@ impl Compiled {
         // Indexed rather than enumerated: rustc then keeps the loop's five values in
         // callee-saved registers without moving them around each call (7 instructions a row
         // instead of 12).
+        #[allow(clippy::needless_range_loop)]
+        for row in 0..out.len() {
+            // SAFETY: checked above: every column has `rows` rows.
+            out[row] = unsafe { single(bases, row as u64) };
+        }
+        Ok(())
+    }
+
     /// Whether the per-instance entry point opens without a frame (`Some(false)`: with
     /// Cranelift's frame; `None`: not compiled, or neither), for the tests of `define_leaf`.
     #[doc(hidden)]
@@ -240,14 +240,6 @@ impl Compiled {
             X64_FRAME_SETUP => Some(false),
             _ => None,
         }
-    }
-
-        #[allow(clippy::needless_range_loop)]
-        for row in 0..out.len() {
-            // SAFETY: checked above: every column has `rows` rows.
-            out[row] = unsafe { single(bases, row as u64) };
-        }
-        Ok(())
     }
 
     /// The value a code stands for.
@@ -273,7 +265,7 @@ impl RuleSetVersion {
         let largest = decisions.iter().map(|d| d.tests).max().unwrap_or(0);
         let quick = options.tier == Tier::Quick || largest > HUGE_TESTS;
         let isa = if quick { &*QUICK_ISA } else { &*FAST_ISA };
-        let isa = isa.as_ref().map_err(|e| JitError::Codegen(e.clone()))?.clone();
+        let isa = isa.as_ref().map_err(JitError::clone)?.clone();
         let builder = JITBuilder::with_isa(isa, default_libcall_names());
         let mut module = JITModule::new(builder);
         let mut ctx = module.make_context();

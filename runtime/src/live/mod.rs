@@ -7,7 +7,7 @@
 mod decide;
 pub mod table;
 
-use crate::acquire::{in_range, range_text, AcquireError, Proposal, Target, Update};
+use crate::acquire::{help_line, AcquireError, Proposal, Target, Update};
 use crate::explain::{explain, Explanation};
 use crate::knowledge::Knowledge;
 use decide::{decide_native, decider, input_column, reads, witness_rows, Cache, Decider, Deciders, Reads};
@@ -19,56 +19,38 @@ use framescript::kb::{FrameId, Instance, KnowledgeBase, Slot, Value};
 use framescript::span::Span;
 use framescript::syntax::ast::{DaemonKind, Term};
 use std::collections::HashMap;
-use std::fmt;
 use table::{Data, Kind, Table};
 
 /// How deep daemons may set off other daemons.
 const MAX_DAEMON_DEPTH: usize = 16;
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LiveError {
+    #[error("no live instance `{0}`")]
     UnknownInstance(String),
+    #[error("no generic frame `{0}`")]
     UnknownFrame(String),
+    #[error("`{0}` already names an instance")]
     NameTaken(String),
-    UnknownSlot {
-        instance: String,
-        slot: String,
-    },
-    OutOfRange {
-        instance: String,
-        slot: String,
-        value: String,
-        range: String,
-        help: Option<String>,
-    },
+    #[error("`{instance}` has no slot `{slot}`")]
+    UnknownSlot { instance: String, slot: String },
+    #[error("refused: `{value}` is outside the range of `{instance}`'s slot `{slot}`: {range}{}", help_line(.help))]
+    OutOfRange { instance: String, slot: String, value: String, range: String, help: Option<String> },
+    #[error("{0}")]
     Daemon(String),
+    #[error("{0}")]
     Query(String),
+    #[error("{0}")]
     Jit(String),
     /// The correction could not be journaled, so it was not kept.
+    #[error("not kept: the journal could not be written: {0}")]
     Journal(String),
 }
 
-impl fmt::Display for LiveError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            LiveError::UnknownInstance(i) => write!(f, "no live instance `{i}`"),
-            LiveError::UnknownFrame(n) => write!(f, "no generic frame `{n}`"),
-            LiveError::NameTaken(n) => write!(f, "`{n}` already names an instance"),
-            LiveError::UnknownSlot { instance, slot } => write!(f, "`{instance}` has no slot `{slot}`"),
-            LiveError::OutOfRange { instance, slot, value, range, help } => {
-                write!(f, "refused: `{value}` is outside the range of `{instance}`'s slot `{slot}`: {range}")?;
-                if let Some(h) = help {
-                    write!(f, "\nhelp: {h}")?;
-                }
-                Ok(())
-            }
-            LiveError::Daemon(m) | LiveError::Query(m) | LiveError::Jit(m) => f.write_str(m),
-            LiveError::Journal(m) => write!(f, "not kept: the journal could not be written: {m}"),
-        }
-    }
-}
-
-impl std::error::Error for LiveError {}
+/// Why the interpreter, not native code, serves a slot.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct Interpreted(pub String);
 
 /// Which back end decides rule-decided slots.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -201,11 +183,11 @@ impl LiveKb {
     }
 
     /// The tier serving a slot seen from a frame, or why the interpreter serves it.
-    pub fn serving(&self, frame: &str, slot: &str) -> Option<Result<Tier, String>> {
+    pub fn serving(&self, frame: &str, slot: &str) -> Option<Result<Tier, Interpreted>> {
         let f = self.kb().frame(frame)?;
         match self.deciders.by_slot.get(&(f, slot.to_string()))? {
             Decider::Native(n) => Some(Ok(n.tier)),
-            Decider::Interpreted(why) => Some(Err(why.clone())),
+            Decider::Interpreted(why) => Some(Err(Interpreted(why.clone()))),
         }
     }
 
@@ -317,12 +299,12 @@ impl LiveKb {
             _ => unreachable!(),
         };
         for item in items {
-            if !in_range(self.kb(), &decl.range, item) {
+            if !decl.range.admits(self.kb(), item) {
                 return Err(LiveError::OutOfRange {
                     instance: name.to_string(),
                     slot: slot.to_string(),
                     value: item.to_string(),
-                    range: range_text(self.kb(), &decl.range),
+                    range: decl.range.text(self.kb()),
                     help: decl.help.clone(),
                 });
             }
