@@ -375,19 +375,9 @@ fn json_value(kb: &KnowledgeBase, frame: usize, key: &str, v: &serde_json::Value
         serde_json::Value::Bool(b) => Value::Atom(b.to_string()),
         other => return Err(format!("slot `{key}`: cannot use {other} as a value")),
     };
-    let ok = match (&slot.range, &value) {
-        (Range::Any, _) => true,
-        (Range::Enum(vs), Value::Atom(a)) => vs.contains(a),
-        (Range::Number, Value::Number(_)) => true,
-        (Range::Integer, Value::Number(n)) => n.fract() == 0.0,
-        (Range::Interval(lo, hi), Value::Number(n)) => n >= lo && n <= hi,
-        (Range::Frame(f), Value::Ref(r)) => kb.instance(r).is_some_and(|i| kb.instance_is_a(i, *f)),
-        _ => false,
-    };
-    if !ok {
+    if !slot.range.admits(kb, &value) {
         let range = match &slot.range {
-            Range::Enum(vs) => format!("one of [{}]", vs.join(", ")),
-            Range::Frame(f) => format!("an instance of `{}`", kb.frames[*f].name),
+            Range::Enum(_) | Range::Frame(_) => slot.range.phrase(kb),
             _ => "a number in its range".to_string(),
         };
         return Err(format!("slot `{key}` must be {range}, not {v}"));
@@ -571,7 +561,7 @@ fn bench(path: &Path, frame_name: &str, slot: &str, entities: usize, scaling: bo
     if entities == 0 {
         return Err(UsageError("--entities must be at least 1".into()));
     }
-    let r = framescript::bench::measure(kb, frame, slot, entities, seed).map_err(UsageError)?;
+    let r = framescript_testkit::measure(kb, frame, slot, entities, seed).map_err(|e| UsageError(e.to_string()))?;
     if cfg!(debug_assertions) {
         println!("note: a debug build; build with --release for meaningful figures");
     }
@@ -592,7 +582,9 @@ fn bench(path: &Path, frame_name: &str, slot: &str, entities: usize, scaling: bo
     if scaling {
         let sizes = [1_000, 10_000, 100_000, 1_000_000, 10_000_000];
         println!("  {:>12}  {:>12}", "entities", "ns/entity");
-        for (n, ns) in framescript::bench::scaling(kb, frame, slot, &sizes, seed).map_err(UsageError)? {
+        for (n, ns) in
+            framescript_testkit::scaling(kb, frame, slot, &sizes, seed).map_err(|e| UsageError(e.to_string()))?
+        {
             println!("  {n:>12}  {ns:>12.3}");
         }
     }

@@ -540,7 +540,6 @@ fn rings(root: &Path) -> Vec<Ring> {
 }
 
 #[test]
-#[ignore = "the workspace still has module rings; run with --ignored to list them"]
 fn no_module_cycles_in_the_workspace() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
     let rings = rings(root);

@@ -4,6 +4,8 @@
 //! building a new version leaves the old one untouched, and dropping the last handle of a
 //! version frees its code.
 
+mod cost;
+mod packed;
 pub(crate) mod translate;
 
 use crate::ir::{ColumnKind, Decision, MISSING};
@@ -15,17 +17,19 @@ use cranelift_module::{default_libcall_names, FuncId, Linkage, Module, ModuleRel
 use std::fmt;
 use std::sync::LazyLock;
 
+pub use cost::Form;
 use translate::Entry;
-pub use translate::{Form, LANES};
+pub use translate::LANES;
 
 /// The host's instruction set, configured once per process: for run speed ([`Tier::Optimized`]),
 /// and for compile speed ([`Tier::Quick`]: no optimiser, single-pass register allocation).
 /// `is_pic` is off and libcalls are not colocated, as the JIT's own constructors set.
-static FAST_ISA: LazyLock<Result<OwnedTargetIsa, String>> = LazyLock::new(|| host_isa(&[("opt_level", "speed")]));
-static QUICK_ISA: LazyLock<Result<OwnedTargetIsa, String>> =
+static FAST_ISA: LazyLock<Result<OwnedTargetIsa, JitError>> = LazyLock::new(|| host_isa(&[("opt_level", "speed")]));
+static QUICK_ISA: LazyLock<Result<OwnedTargetIsa, JitError>> =
     LazyLock::new(|| host_isa(&[("opt_level", "none"), ("regalloc_algorithm", "single_pass")]));
 
-fn host_isa(flags: &[(&str, &str)]) -> Result<OwnedTargetIsa, String> {
+fn host_isa(flags: &[(&str, &str)]) -> Result<OwnedTargetIsa, JitError> {
+    let codegen = |e: &dyn fmt::Display| JitError::Codegen(e.to_string());
     let mut b = settings::builder();
     for (k, v) in flags.iter().chain(&[
         ("use_colocated_libcalls", "false"),
@@ -33,9 +37,9 @@ fn host_isa(flags: &[(&str, &str)]) -> Result<OwnedTargetIsa, String> {
         // The IR is well-formed by construction; the tests run the verifier (debug builds).
         ("enable_verifier", if cfg!(debug_assertions) { "true" } else { "false" }),
     ]) {
-        b.set(k, v).map_err(|e| e.to_string())?;
+        b.set(k, v).map_err(|e| codegen(&e))?;
     }
-    cranelift_native::builder().map_err(|e| e.to_string())?.finish(settings::Flags::new(b)).map_err(|e| e.to_string())
+    cranelift_native::builder().map_err(|e| codegen(&e))?.finish(settings::Flags::new(b)).map_err(|e| codegen(&e))
 }
 
 /// Rule sets with more tests than this are compiled for compile speed rather than run speed.
@@ -131,23 +135,14 @@ impl Column {
     }
 }
 
-#[derive(Debug)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum JitError {
+    #[error("code generation failed: {0}")]
     Codegen(String),
     /// The columns given do not match the decision's inputs.
+    #[error("wrong input columns: {0}")]
     Columns(String),
 }
-
-impl fmt::Display for JitError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            JitError::Codegen(m) => write!(f, "code generation failed: {m}"),
-            JitError::Columns(m) => write!(f, "wrong input columns: {m}"),
-        }
-    }
-}
-
-impl std::error::Error for JitError {}
 
 /// One compiled decision function.
 pub struct Compiled {
@@ -233,6 +228,20 @@ impl Compiled {
         Ok(())
     }
 
+    /// Whether the per-instance entry point opens without a frame (`Some(false)`: with
+    /// Cranelift's frame; `None`: not compiled, or neither), for the tests of `define_leaf`.
+    #[doc(hidden)]
+    #[cfg(target_arch = "x86_64")]
+    pub fn single_entry_is_leaf(&self) -> Option<bool> {
+        // SAFETY: the code is mapped readable and every entry point is longer than four bytes.
+        let start = unsafe { std::ptr::read(self.single? as *const [u8; 4]) };
+        match start {
+            X64_LEAF_SETUP => Some(true),
+            X64_FRAME_SETUP => Some(false),
+            _ => None,
+        }
+    }
+
     /// The value a code stands for.
     pub fn value_of(&self, code: u8) -> Option<&str> {
         (code != MISSING).then(|| self.decision.outputs.get(code as usize).map(String::as_str)).flatten()
@@ -256,7 +265,7 @@ impl RuleSetVersion {
         let largest = decisions.iter().map(|d| d.tests).max().unwrap_or(0);
         let quick = options.tier == Tier::Quick || largest > HUGE_TESTS;
         let isa = if quick { &*QUICK_ISA } else { &*FAST_ISA };
-        let isa = isa.as_ref().map_err(|e| JitError::Codegen(e.clone()))?.clone();
+        let isa = isa.as_ref().map_err(JitError::clone)?.clone();
         let builder = JITBuilder::with_isa(isa, default_libcall_names());
         let mut module = JITModule::new(builder);
         let mut ctx = module.make_context();
@@ -324,9 +333,9 @@ const X64_LEAF_RETURN: [u8; 5] = [0xc3, 0xcc, 0xcc, 0xcc, 0xcc];
 /// Defines a per-instance entry point, without a frame where it needs none. Cranelift's x64
 /// back end gives every function a frame, leaves that never touch the stack too (no setting
 /// turns it off). Called once per instance in a loop, the frame's four instructions store
-/// and reload `rbp` on every call: buildings (LANGUAGE.md 9.3, a packed table) took 1.25 ns
-/// an instance with them and 1.1 without, in `cargo bench --bench rust_backend`, where
-/// rustc's code for the same rules takes 1.0. Where the compiled code keeps nothing
+/// and reload `rbp` on every call, a large share of a small rule set's time (the buildings of
+/// `tests/golden/buildings.fs`, a packed table, in `cargo bench --bench rust_backend`).
+/// Where the compiled code keeps nothing
 /// on the stack (no spill slots, saved registers, calls, relocations or traps), opens with
 /// exactly [`X64_FRAME_SETUP`] and closes every return (found by the source location that
 /// marks it) with exactly [`X64_FRAME_RETURN`], those bytes are overwritten in place, so that
@@ -363,8 +372,8 @@ fn define_leaf(module: &mut JITModule, id: FuncId, ctx: &mut Context) -> Result<
             bytes[r].copy_from_slice(&X64_LEAF_RETURN);
         }
         // A leaf that fits a cache line gets one of its own, so that the front end fetches
-        // the whole call at once: roads (LANGUAGE.md 9.4, 60 bytes) crossed a line at 16-byte
-        // alignment and took 1.4 ns an instance, 1.15 aligned.
+        // the whole call at once: the roads of `tests/golden/roads.fs` (60 bytes) cross a line
+        // at 16-byte alignment, and run measurably slower for it.
         if bytes.len() <= 64 {
             alignment = alignment.max(64);
         }
@@ -387,36 +396,108 @@ impl Drop for RuleSetVersion {
     }
 }
 
-#[cfg(all(test, target_arch = "x86_64"))]
+#[cfg(test)]
 mod tests {
-    use super::*;
+    use super::packed::PackedTable;
+    use super::{Column, Form, Options, RuleSetVersion};
     use crate::check::check_source;
-    use crate::ir::lower;
+    use crate::ir::{lower, ColumnKind, Decision, MISSING};
 
-    /// The first bytes of a rule set's per-instance entry point.
-    fn entry_start(text: &str, frame: &str, form: Form) -> [u8; 4] {
-        let (_, checked) = check_source(text);
-        let kb = &checked.kb;
-        let d = lower(kb, kb.frame(frame).unwrap(), "goal").unwrap();
-        let version = RuleSetVersion::compile(vec![d], Options::form(form)).unwrap();
-        let single = version.function("goal").unwrap().single.unwrap();
-        // SAFETY: the code is mapped readable and holds more than four bytes.
-        unsafe { std::ptr::read(single as *const [u8; 4]) }
+    /// Every combination of codes (no value included) as rows of columns.
+    fn every_combination(d: &Decision) -> (Vec<Column>, usize) {
+        let sizes: Vec<usize> = d
+            .inputs
+            .iter()
+            .map(|i| match &i.kind {
+                ColumnKind::Code(values) => values.len() + 1,
+                ColumnKind::Number => unreachable!("code inputs only"),
+            })
+            .collect();
+        let rows: usize = sizes.iter().product();
+        let columns = (0..sizes.len())
+            .map(|k| {
+                let step: usize = sizes[..k].iter().product();
+                Column::Codes(
+                    (0..rows)
+                        .map(|r| {
+                            let i = r / step % sizes[k];
+                            if i == sizes[k] - 1 {
+                                MISSING
+                            } else {
+                                i as u8
+                            }
+                        })
+                        .collect(),
+                )
+            })
+            .collect();
+        (columns, rows)
     }
 
-    /// Small per-instance entry points are leaves without a frame, with constants after the
-    /// code (the number) or without (the packed table), in either form; larger ones keep it.
+    /// The packed table's answers are those of the branching form and of the vector form, for
+    /// every combination of inputs.
     #[test]
-    fn small_per_instance_entry_points_have_no_frame() {
-        let buildings = include_str!("../../../tests/golden/buildings.fs");
-        assert_eq!(entry_start(buildings, "building", Form::Selecting), X64_LEAF_SETUP);
-        let numbers =
-            "thing ako object with\n    x:\n        range number\n    goal:\n        range [low, high]\n        \
-                       if_needed\n            if this x > 2.5 then high because r1\n";
-        assert_eq!(entry_start(numbers, "thing", Form::Selecting), X64_LEAF_SETUP);
-        assert_eq!(entry_start(numbers, "thing", Form::Branching), X64_LEAF_SETUP);
-        // Fifty rules keep values in callee-saved registers: the frame stays.
-        let fifty = crate::bench::generated_rule_base(50, true, 5);
-        assert_eq!(entry_start(&fifty, "thing", Form::Branching), X64_FRAME_SETUP);
+    fn packed_tables_decide_as_the_other_forms() {
+        let texts = [
+            (include_str!("../../../tests/golden/buildings.fs"), "building"),
+            (include_str!("../../../tests/golden/roads.fs"), "road"),
+            // No default, so some combinations have no value; `!=`, `not`, `or` and `in`.
+            (
+                r"thing ako object with
+    a:
+        range [x, y, z]
+    b:
+        range [p, q]
+    goal:
+        range [one, two, three]
+        if_needed
+            if this a == x and not this b == p then one because r1
+                except
+                if this b != q then two because r2
+            else
+            if this b != q or this a in [y] then three because r3
+",
+                "thing",
+            ),
+            // One input.
+            (
+                r"thing ako object with
+    a:
+        range [x, y, z, w]
+    goal:
+        range [one, two]
+        if_needed
+            if this a in [y, w] then two because r1
+",
+                "thing",
+            ),
+        ];
+        let mut no_value = false;
+        for (text, frame) in texts {
+            let (_, checked) = check_source(text);
+            assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+            let kb = &checked.kb;
+            let d = lower(kb, kb.frame(frame).unwrap(), "goal").unwrap();
+            let table = PackedTable::of(&d).expect("a packed table");
+            no_value |= table.plus_one;
+            assert_eq!(Form::choose_single(&d), Form::Selecting);
+            let (columns, rows) = every_combination(&d);
+            let refs: Vec<&Column> = columns.iter().collect();
+            let decide = |form: Form, batch: bool| {
+                let version = RuleSetVersion::compile(vec![d.clone()], Options::form(form)).unwrap();
+                let f = version.function("goal").unwrap();
+                let mut out = vec![0u8; rows];
+                if batch {
+                    f.decide_batch(&refs, rows, &mut out).unwrap();
+                } else {
+                    f.decide_each(&refs, rows, &mut out).unwrap();
+                }
+                out
+            };
+            let packed = decide(Form::Selecting, false);
+            assert_eq!(packed, decide(Form::Branching, false), "{text}");
+            assert_eq!(packed, decide(Form::Selecting, true), "{text}");
+        }
+        assert!(no_value, "a table whose answers include no value");
     }
 }
