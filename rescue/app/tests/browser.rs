@@ -57,6 +57,14 @@ async fn wait_for(client: &Client, script: &str, what: &str) -> serde_json::Valu
     }
 }
 
+/// Waits until the rule marked fired in the rule trees is `rule`.
+async fn fired_rule(client: &Client, rule: &str) {
+    let script = format!(
+        "const f = document.querySelector('#trees .fired'); return f !== null && f.getAttribute('data-rule') === '{rule}'"
+    );
+    wait_for(client, &script, &format!("the fired rule {rule}")).await;
+}
+
 fn screenshots() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/screenshots")
 }
@@ -224,8 +232,7 @@ async fn a_trainer_rewinds_corrects_a_buried_human_and_orders_two_goals_in_the_b
     wait_for(&client, &shown, "the selected human").await;
     assert_eq!(client.find(Locator::Id("goal-value")).await.unwrap().text().await.unwrap(), "none");
     // In the human's rule tree, the default rule answered.
-    let fired = client.find(Locator::Css("#trees .fired")).await.unwrap();
-    assert_eq!(fired.attr("data-rule").await.unwrap().as_deref(), Some("human.goal.1"));
+    fired_rule(&client, "human.goal.1").await;
     screenshot_of(&client, "map-view", "3-map").await;
 
     // The correction: unbury, with the buriedness difference.
@@ -268,8 +275,9 @@ async fn a_trainer_rewinds_corrects_a_buried_human_and_orders_two_goals_in_the_b
     .await;
     let rescue = format!("return known.goals.some(g => g.kind === 'rescue' && g.target === 'human_{id}')");
     wait_for(&client, &rescue, "the rescue goal").await;
-    let fired = client.find(Locator::Css("#trees .fired")).await.unwrap();
-    assert_eq!(fired.attr("data-rule").await.unwrap().as_deref(), Some("human.goal.2"));
+    // Read in the page in one go: the trees are drawn again as the step's events arrive, so an
+    // element found a moment before may be gone.
+    fired_rule(&client, "human.goal.2").await;
 
     // A goal explained: its history, and the rule beside its cornerstone.
     let first_rescue = client
