@@ -158,8 +158,15 @@ pub struct RuleSet {
     pub vars: usize,
     /// Every rule, in pre-order (the order of the source), for traces.
     pub rules: Vec<RuleInfo>,
-    /// The slots the rules read, as (declaring frame, slot name): what a decision depends on.
-    pub reads: Vec<(FrameId, String)>,
+    /// The slots the rules read: what a decision depends on.
+    pub reads: Vec<DeclaredSlot>,
+}
+
+/// A slot named by the frame that declares it.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct DeclaredSlot {
+    pub frame: FrameId,
+    pub slot: String,
 }
 
 #[derive(Debug, Clone, Serialize)]

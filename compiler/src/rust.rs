@@ -8,7 +8,7 @@
 //! is a `Decided` value borrowing it. Decisions allocate nothing. Used by the `frames!` macro
 //! and by `fsc emit-rust`.
 
-use crate::kb::{Chain, Concl, Cond, FrameId, KnowledgeBase, Operand, Range, RuleSet, Slot, Value};
+use crate::kb::{Chain, Concl, Cond, DeclaredSlot, FrameId, KnowledgeBase, Operand, Range, RuleSet, Slot, Value};
 use crate::syntax::ast::CmpOp;
 use std::fmt::Write;
 
@@ -109,9 +109,9 @@ struct Emitter<'k> {
     out: String,
     /// Rule-decided slots (by declaring frame) that look at other instances, directly or
     /// through the slots they read: their functions take the world, `&[Instance]`.
-    world: Vec<(FrameId, String)>,
+    world: Vec<DeclaredSlot>,
     /// Slots read of instances that `exists` found: `Instance` gets an accessor for each.
-    accessors: std::cell::RefCell<Vec<(FrameId, String)>>,
+    accessors: std::cell::RefCell<Vec<DeclaredSlot>>,
     /// The frame of each variable bound by `exists` in the rule set being written.
     vars: std::cell::RefCell<Vec<(usize, FrameId)>>,
     /// The sets of multivalued slots that the condition being written compares, with the name
@@ -145,14 +145,14 @@ pub fn emit(kb: &KnowledgeBase) -> Result<String, Unsupported> {
 }
 
 /// The rule-decided slots that need the world (see [`Emitter::world`]).
-fn needs_world(kb: &KnowledgeBase) -> Vec<(FrameId, String)> {
-    let mut out: Vec<(FrameId, String)> = Vec::new();
+fn needs_world(kb: &KnowledgeBase) -> Vec<DeclaredSlot> {
+    let mut out: Vec<DeclaredSlot> = Vec::new();
     loop {
         let before = out.len();
         for (f, frame) in kb.frames.iter().enumerate() {
             for slot in &frame.slots {
                 let Some(rules) = &slot.rule else { continue };
-                let key = (f, slot.name.clone());
+                let key = DeclaredSlot { frame: f, slot: slot.name.clone() };
                 if out.contains(&key) {
                     continue;
                 }
@@ -224,7 +224,9 @@ impl Emitter<'_> {
 
     /// Whether the slot seen from `f` is decided by looking at other instances.
     fn uses_world(&self, f: FrameId, slot: &str) -> bool {
-        self.kb.slot(f, slot).is_some_and(|(declaring, _)| self.world.iter().any(|(d, s)| *d == declaring && s == slot))
+        self.kb
+            .slot(f, slot)
+            .is_some_and(|(declaring, _)| self.world.iter().any(|w| w.frame == declaring && w.slot == slot))
     }
 
     /// Every instance as one type, in creation order: what `exists` looks through.
@@ -240,7 +242,7 @@ impl Emitter<'_> {
             let _ = writeln!(o, "            Instance::{0}(_) => Frame::{0},", camel(&f.name));
         }
         let _ = writeln!(o, "        }}\n    }}\n");
-        for (declaring, slot) in self.accessors.borrow().iter() {
+        for DeclaredSlot { frame: declaring, slot } in self.accessors.borrow().iter() {
             let decl = kb.frames[*declaring].slots.iter().find(|s| &s.name == slot).expect("declared");
             let world = self.uses_world(*declaring, slot);
             let (generics, this, param, arg) =
@@ -688,7 +690,7 @@ impl Emitter<'_> {
                         "the multivalued slot `{slot}` of another instance has no Rust form yet"
                     )));
                 }
-                let key = (declaring, slot.clone());
+                let key = DeclaredSlot { frame: declaring, slot: slot.clone() };
                 if !self.accessors.borrow().contains(&key) {
                     self.accessors.borrow_mut().push(key);
                 }

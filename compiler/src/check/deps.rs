@@ -22,7 +22,7 @@ impl Checker<'_> {
             .iter()
             .map(|&(f, i)| {
                 let rule = self.kb.frames[f].slots[i].rule.as_ref().expect("nodes have rules");
-                rule.reads.iter().filter_map(|(rf, name)| index(*rf, name, &self.kb)).collect()
+                rule.reads.iter().filter_map(|r| index(r.frame, &r.slot, &self.kb)).collect()
             })
             .collect();
         let found = super::graph::cycles(&edges, 0..nodes.len());

@@ -28,18 +28,25 @@ struct SlotType {
     range: Range,
 }
 
+/// A variable in scope: its name, its id and the frame of the instance it is bound to.
+struct BoundVar {
+    name: String,
+    id: kb::VarId,
+    frame: FrameId,
+}
+
 struct Scope {
-    /// Visible variables: name, id, frame.
-    vars: Vec<(String, kb::VarId, FrameId)>,
+    /// Visible variables, the innermost last.
+    vars: Vec<BoundVar>,
     next: kb::VarId,
     frame: FrameId,
     /// Slots read, as (declaring frame, slot name).
-    reads: Vec<(FrameId, String)>,
+    reads: Vec<kb::DeclaredSlot>,
 }
 
 impl Scope {
     fn lookup(&self, name: &str) -> Option<(kb::VarId, FrameId)> {
-        self.vars.iter().rev().find(|(n, _, _)| n == name).map(|(_, id, f)| (*id, *f))
+        self.vars.iter().rev().find(|v| v.name == name).map(|v| (v.id, v.frame))
     }
 }
 
@@ -75,7 +82,7 @@ impl Checker<'_> {
                 for (name, pf) in &slot.params {
                     let id = scope.next;
                     scope.next += 1;
-                    scope.vars.push((name.clone(), id, *pf));
+                    scope.vars.push(BoundVar { name: name.clone(), id, frame: *pf });
                 }
                 let mut infos = Vec::new();
                 let resolved = self.chain(chain, &slot, &mut scope, &mut infos);
@@ -142,7 +149,7 @@ impl Checker<'_> {
     }
 
     fn unknown_var(&mut self, v: &ast::Name, scope: &Scope) {
-        let help = did_you_mean(&v.text, scope.vars.iter().map(|(n, _, _)| n.as_str())).unwrap_or_else(|| {
+        let help = did_you_mean(&v.text, scope.vars.iter().map(|v| v.name.as_str())).unwrap_or_else(|| {
             format!("bind it with `exists FRAME({}) and ...`, or declare it as a parameter of the slot", v.text)
         });
         self.report(
@@ -250,7 +257,7 @@ impl Checker<'_> {
         let id = scope.next;
         scope.next += 1;
         let depth = scope.vars.len();
-        scope.vars.push((var.text.clone(), id, f));
+        scope.vars.push(BoundVar { name: var.text.clone(), id, frame: f });
         let body = match body {
             Some(b) => Some(Box::new(self.cond(b, scope, top)?)),
             None => None,
@@ -277,17 +284,18 @@ impl Checker<'_> {
         if let Some(f) = self.kb.frame(&functor.text) {
             return Some(kb::Cond::IsA(var, f));
         }
-        let holders: Vec<(FrameId, String)> = self
+        let holders: Vec<kb::DeclaredSlot> = self
             .kb
             .visible_slots(vf)
             .into_iter()
             .filter(|(_, s)| matches!(&s.range, Range::Enum(vs) if vs.contains(&functor.text)))
-            .map(|(f, s)| (f, s.name.clone()))
+            .map(|(frame, s)| kb::DeclaredSlot { frame, slot: s.name.clone() })
             .collect();
         match holders.len() {
             1 => {
-                let (decl, slot) = holders.into_iter().next().expect("one");
-                scope.reads.push((decl, slot.clone()));
+                let held = holders.into_iter().next().expect("one");
+                let slot = held.slot.clone();
+                scope.reads.push(held);
                 Some(kb::Cond::Cmp(
                     Operand::SlotOf(Box::new(Operand::Var(var)), slot),
                     CmpOp::Eq,
@@ -320,7 +328,7 @@ impl Checker<'_> {
                 None
             }
             _ => {
-                let names: Vec<String> = holders.iter().map(|(_, s)| format!("`{s}`")).collect();
+                let names: Vec<String> = holders.iter().map(|h| format!("`{}`", h.slot)).collect();
                 self.report(
                     Diagnostic::error(
                         "E0232",
@@ -335,7 +343,7 @@ impl Checker<'_> {
                     .with_label("ambiguous")
                     .with_help(format!(
                         "say which slot you mean: `{} of {} == {}`",
-                        holders[0].1, arg.text, functor.text
+                        holders[0].slot, arg.text, functor.text
                     )),
                 );
                 None
@@ -355,7 +363,7 @@ impl Checker<'_> {
     fn slot_of_frame(&mut self, frame: FrameId, name: &ast::Name, scope: &mut Scope) -> Option<SlotType> {
         match self.kb.slot(frame, &name.text) {
             Some((decl, slot)) => {
-                scope.reads.push((decl, slot.name.clone()));
+                scope.reads.push(kb::DeclaredSlot { frame: decl, slot: slot.name.clone() });
                 Some(SlotType { name: slot.name.clone(), range: slot.range.clone() })
             }
             None => {

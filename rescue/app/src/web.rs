@@ -248,7 +248,7 @@ impl Session {
 
     /// One step, told to every listener; a step that fails stops the run (it stays at the
     /// step's start) and says why.
-    fn step(&mut self) -> Result<StepLine, String> {
+    fn step(&mut self) -> Result<StepLine, StepFailed> {
         match self.training.step() {
             Ok(line) => {
                 self.stopped = None;
@@ -257,12 +257,13 @@ impl Session {
                     .send(Event::default().event("step").data(serde_json::to_string(&line).unwrap_or_default()));
                 Ok(line)
             }
-            Err(e) => {
-                let why = format!("step {} failed: {e}", self.training.time());
+            Err(error) => {
+                let failed = StepFailed { time: self.training.time(), error: Box::new(error) };
+                let why = failed.to_string();
                 self.running = false;
                 self.stopped = Some(why.clone());
-                let _ = self.events.send(Event::default().event("stopped").data(why.clone()));
-                Err(why)
+                let _ = self.events.send(Event::default().event("stopped").data(why));
+                Err(failed)
             }
         }
     }
@@ -293,6 +294,14 @@ impl Session {
             })),
         })
     }
+}
+
+/// A step of the run that failed; the run stays at the step's start.
+#[derive(Debug, thiserror::Error)]
+#[error("step {time} failed: {error}")]
+struct StepFailed {
+    time: u32,
+    error: Box<CentreError>,
 }
 
 /// A 4xx or 5xx answer with its reason.
@@ -394,7 +403,7 @@ async fn control(State(state): State<Shared>, Json(c): Json<Control>) -> Answer 
             "start" => s.running = true,
             "pause" => s.running = false,
             "step" => {
-                s.step().map_err(|e| Rejection(StatusCode::INTERNAL_SERVER_ERROR, e))?;
+                s.step().map_err(|e| Rejection(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()))?;
                 s.running = false;
             }
             _ => {

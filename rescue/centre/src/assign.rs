@@ -189,15 +189,16 @@ impl Round<'_> {
                 let goal_places: Vec<AreaIdx> = goal_areas.iter().map(|&i| self.by_area[i].0).collect();
                 let agent_places: Vec<AreaIdx> = free.iter().map(|a| a.area).collect();
                 let (city, roads) = (self.city, self.roads);
-                let found: Vec<(usize, usize, u64)> = if goal_areas.len() <= free.len() {
-                    let key = SearchKey { class, rank, from_goals: true };
+                // Searched from the fewer side; `from` then indexes goal areas or agents.
+                let from_goals = goal_areas.len() <= free.len();
+                let key = SearchKey { class, rank, from_goals };
+                let found = if from_goals {
                     nearest_pairs(city, roads, &goal_places, &agent_places, searches, key, looked_for)
                 } else {
-                    let key = SearchKey { class, rank, from_goals: false };
-                    let found = nearest_pairs(city, roads, &agent_places, &goal_places, searches, key, looked_for);
-                    found.into_iter().map(|(a, g, length)| (g, a, length)).collect()
+                    nearest_pairs(city, roads, &agent_places, &goal_places, searches, key, looked_for)
                 };
-                for (g, a, length) in found {
+                for Near { from, to, length } in found {
+                    let (g, a) = if from_goals { (from, to) } else { (to, from) };
                     let fits = |w: &&usize| {
                         let goal = &self.waiting[**w];
                         !self.taken[**w] && goal.rank == rank && goal.kind.can_be_done_by(kind)
@@ -239,8 +240,16 @@ struct Met {
     all: bool,
 }
 
-/// For each of `from`, its [`CANDIDATES`] nearest of `to` along the known-passable roads, as
-/// (index in `from`, index in `to`, path length). Several of `to` may stand in one area.
+/// One of `to` near one of `from`, by their indices, and the path's length between them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Near {
+    from: usize,
+    to: usize,
+    length: u64,
+}
+
+/// For each of `from`, its [`CANDIDATES`] nearest of `to` along the known-passable roads.
+/// Several of `to` may stand in one area.
 /// `key` names the searches in `searches`; a new
 /// search looks for `looked_for` targets (at least [`CANDIDATES`]), so that later rounds can
 /// read theirs off it.
@@ -252,7 +261,7 @@ fn nearest_pairs(
     searches: &mut Searches,
     key: SearchKey,
     looked_for: usize,
-) -> Vec<(usize, usize, u64)> {
+) -> Vec<Near> {
     let route::KnownRoads { blocked, reach } = roads;
     // `to` by area, as lists threaded through `next` (no allocation per area): the search's
     // target test is then one array read.
@@ -299,7 +308,7 @@ fn nearest_pairs(
         for (area, length) in found {
             let mut j = head[area.index()];
             while j != END {
-                out.push((i, j as usize, length));
+                out.push(Near { from: i, to: j as usize, length });
                 j = next[j as usize];
             }
         }
@@ -339,7 +348,7 @@ mod tests {
         for round in 1..4 {
             // Take the targets some of the pairs found, as nearer agents would.
             let found = nearest_pairs(&city, roads, &from, &to, &mut Searches::default(), key, CANDIDATES);
-            let taken: HashSet<usize> = found.iter().step_by(2).map(|&(_, j, _)| j).collect();
+            let taken: HashSet<usize> = found.iter().step_by(2).map(|near| near.to).collect();
             to = to.iter().enumerate().filter(|(j, _)| !taken.contains(j)).map(|(_, &a)| a).collect();
             let fresh = nearest_pairs(&city, roads, &from, &to, &mut Searches::default(), key, CANDIDATES);
             let read = nearest_pairs(&city, roads, &from, &to, &mut kept, key, CANDIDATES * (4 - round));

@@ -22,7 +22,7 @@ use crate::withheld::Withheld;
 use framescript_runtime::goals::{GoalId, Goals, State};
 use framescript_runtime::live::LiveError;
 use rescue_world::sim::world::{fieryness, HumanKind};
-use rescue_world::sim::{route, City, Command, Refusal};
+use rescue_world::sim::{route, City, Command, Refusal, RefusalReason};
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::time::{Duration, Instant};
 
@@ -385,10 +385,10 @@ impl Centre {
     pub fn refused(&mut self, time: u32, refusals: &[Refusal]) {
         for r in refusals {
             let agent = r.command.agent;
-            if r.agent_unable {
+            if let RefusalReason::AgentUnable(inability) = r.reason {
                 if let Some(task) = self.tasks.remove(&agent) {
                     let name = self.goals.get(task.goal).and_then(|g| g.agent.clone()).unwrap_or_default();
-                    self.goals.lose_agent(time, &name, &r.reason.replace("the agent is ", ""));
+                    self.goals.lose_agent(time, &name, &inability.to_string());
                 }
                 self.lost.insert(agent, time);
             } else if let Some(task) = self.tasks.get_mut(&agent) {
@@ -700,7 +700,7 @@ impl Centre {
                                 t.waiting = 0;
                             }
                         }
-                        Err(e) => self.fail_plan(agent, Failure::NoPlan, e.to_string()),
+                        Err(e) => self.fail_plan(agent, PlanFailure { cause: Failure::NoPlan, why: e.to_string() }),
                     }
                 }
                 Err(plan::PlanError::NoPath { to, .. }) => {
@@ -716,16 +716,16 @@ impl Centre {
                     );
                     self.tasks.remove(&agent);
                 }
-                Err(e) => self.fail_plan(agent, Failure::NoPlan, e.to_string()),
+                Err(e) => self.fail_plan(agent, PlanFailure { cause: Failure::NoPlan, why: e.to_string() }),
             }
         }
     }
 
-    fn fail_plan(&mut self, agent: u32, cause: Failure, why: String) {
+    fn fail_plan(&mut self, agent: u32, failure: PlanFailure) {
         if let Some(t) = self.tasks.get_mut(&agent) {
             t.dispatcher = None;
             t.failures += 1;
-            t.last_failure = Some(PlanFailure { cause, why });
+            t.last_failure = Some(failure);
         }
     }
 
@@ -763,18 +763,23 @@ impl Centre {
                     task.waiting += 1;
                     if task.waiting > CONFIRM_STEPS {
                         let why = "carried out, but its goal is not known to hold".to_string();
-                        failed.push((agent, Failure::NotConfirmed, why));
+                        failed.push((agent, PlanFailure { cause: Failure::NotConfirmed, why }));
                     }
                 }
-                Err(plan::Broken::Blocked(why)) => failed.push((agent, Failure::RoadBlocked, why)),
-                Err(plan::Broken::Impossible(why)) => failed.push((agent, Failure::StepImpossible, why)),
+                Err(broken) => {
+                    let cause = match broken {
+                        plan::Broken::Blocked { .. } => Failure::RoadBlocked,
+                        plan::Broken::Impossible { .. } | plan::Broken::AgentUnknown(_) => Failure::StepImpossible,
+                    };
+                    failed.push((agent, PlanFailure { cause, why: broken.to_string() }));
+                }
             }
         }
         if failed.is_empty() {
             return commands;
         }
-        for (agent, cause, why) in failed {
-            self.fail_plan(agent, cause, why);
+        for (agent, failure) in failed {
+            self.fail_plan(agent, failure);
         }
         // Plan the failed ones again now, and send their first command, when time is left.
         if start.elapsed() < self.deadline {

@@ -1,6 +1,6 @@
 //! The command centre's world: what the centre believes, built only from the reports its agents
 //! get through the radio and from what it sees itself, never from the true [`World`] but
-//! through [`perception`](super::perception). Per entity it keeps the last known values, the
+//! through [`perception`](rescue_world::sim::perception). Per entity it keeps the last known values, the
 //! step they were seen at (`known_at`), who saw them and a revision number, so that a goal
 //! reasoner can mirror it into rule-engine instances each step and copy only what changed
 //! ([`CentreWorld::changed_since`]).

@@ -3,7 +3,7 @@
 
 use rescue_world::map::{AreaIdx, Building, BuildingKind, FaceEdge, Map, MapBuilder};
 use rescue_world::sim::world::{fieryness, Blockade, HumanKind};
-use rescue_world::sim::{Action, City, Command, Params, Simulation};
+use rescue_world::sim::{Action, City, Command, Params, Refusal, Simulation};
 use rescue_world::{Scenario, Settings};
 use std::collections::HashMap;
 
@@ -140,7 +140,7 @@ fn a_hose_reaches_50_m_and_no_further() {
     let brigade = s.world().humans[0].id;
     let refusals = s.step(&[Command { agent: brigade, action: Action::Extinguish { building: far, water: 3000 } }]);
     assert_eq!(refusals.len(), 1);
-    assert_eq!(refusals[0].reason, "the building is 51 m away, beyond the 50 m a hose reaches");
+    assert_eq!(refusals[0].reason.to_string(), "the building is 51 m away, beyond the 50 m a hose reaches");
 }
 
 #[test]
@@ -166,7 +166,7 @@ fn police_clear_debris_at_their_rate_and_the_road_opens() {
     }
     assert_eq!(s2.world().debris(middle), 0);
     let refusals = s2.step(std::slice::from_ref(&clear));
-    assert_eq!(refusals[0].reason, "no debris within reach on that road");
+    assert_eq!(refusals[0].reason.to_string(), "no debris within reach on that road");
 }
 
 #[test]
@@ -182,11 +182,11 @@ fn an_ambulance_digs_out_loads_carries_and_unloads_into_a_refuge() {
     let (civilian, ambulance) = (s.world().humans[0].id, s.world().humans[1].id);
     let order = |action| Command { agent: ambulance, action };
     let r = s.step(&[order(Action::Rescue { human: civilian })]);
-    assert_eq!(r[0].reason, format!("{civilian} is not here"));
+    assert_eq!(r[0].reason.to_string(), format!("{civilian} is not here"));
     assert!(s.step(&[order(Action::Move { to: house })]).is_empty());
     assert_eq!(s.world().humans[1].area, house);
     let r = s.step(&[order(Action::Load { human: civilian })]);
-    assert_eq!(r[0].reason, format!("{civilian} is still buried"));
+    assert_eq!(r[0].reason.to_string(), format!("{civilian} is still buried"));
     for _ in 0..2 {
         assert!(s.step(&[order(Action::Rescue { human: civilian })]).is_empty());
     }
@@ -221,17 +221,18 @@ fn commands_the_kernel_would_drop_change_nothing() {
         Command { agent: ids[2], action: Action::Rest },
         Command { agent: 12345, action: Action::Rest },
     ]);
-    let reasons: Vec<&str> = refusals.iter().map(|r| r.reason.as_str()).collect();
+    let reasons: Vec<String> = refusals.iter().map(|r| r.reason.to_string()).collect();
     assert_eq!(
         reasons,
         [
-            &*format!("{} is a civilian", ids[0]),
-            "one command per agent per step: the first counts",
-            "the agent is buried",
-            "no agent has id 12345",
-            "only a police force can do that, not a fire brigade",
+            format!("{} is a civilian", ids[0]),
+            "one command per agent per step: the first counts".into(),
+            "the agent is buried".into(),
+            "no agent has id 12345".into(),
+            "only a police force can do that, not a fire brigade".into(),
         ]
     );
+    assert_eq!(refusals.iter().map(Refusal::agent_unable).collect::<Vec<_>>(), [false, false, true, false, false]);
     assert_eq!(s.world().humans[1].area, before.humans[1].area);
     assert_eq!(s.world().humans.iter().map(|h| h.kind).collect::<Vec<_>>()[1], HumanKind::FireBrigade);
 }

@@ -135,7 +135,7 @@ pub fn reads(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Reads {
     while let Some(s) = work.pop() {
         let Some((_, decl)) = kb.slot(frame, &s) else { continue };
         let Some(rules) = &decl.rule else { continue };
-        for (_, read) in &rules.reads {
+        for read in rules.reads.iter().map(|r| &r.slot) {
             if !out.slots.contains(read) {
                 out.slots.push(read.clone());
                 work.push(read.clone());
@@ -261,8 +261,34 @@ pub fn witness_rows(
     Ok(out.into_iter().map(|c| c == 1).collect())
 }
 
-/// Deciders by (frame, slot), shared by the tables whose instances see the slot from that frame.
+/// Deciders by the slot as a frame's instances see it, shared by the tables of that frame.
 #[derive(Default)]
 pub struct Deciders {
-    pub by_slot: HashMap<(FrameId, String), Decider>,
+    pub by_slot: HashMap<FrameSlot, Decider>,
+}
+
+/// A slot as the instances of a frame see it (declared there or inherited).
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct FrameSlot {
+    pub frame: FrameId,
+    pub slot: String,
+}
+
+impl FrameSlot {
+    pub fn new(frame: FrameId, slot: &str) -> FrameSlot {
+        FrameSlot { frame, slot: slot.to_string() }
+    }
+}
+
+/// The column of one slot in one table.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct TableSlot {
+    pub table: usize,
+    pub slot: String,
+}
+
+impl TableSlot {
+    pub fn new(table: usize, slot: &str) -> TableSlot {
+        TableSlot { table, slot: slot.to_string() }
+    }
 }

@@ -10,7 +10,9 @@ pub mod table;
 use crate::acquire::{help_line, AcquireError, Proposal, Target, Update};
 use crate::explain::{explain, Explanation};
 use crate::knowledge::Knowledge;
-use decide::{decide_native, decider, input_column, reads, witness_rows, Cache, Decider, Deciders, Reads};
+use decide::{
+    decide_native, decider, input_column, reads, witness_rows, Cache, Decider, Deciders, FrameSlot, Reads, TableSlot,
+};
 use framescript::interp::Interpreter;
 use framescript::ir::{ColumnKind, MISSING};
 use framescript::jit::Column;
@@ -71,8 +73,8 @@ pub struct LiveKb {
     /// Whether a rebuilt slot is optimised on another thread (else it stays quick).
     optimise_in_background: bool,
     deciders: Deciders,
-    caches: HashMap<(usize, String), Cache>,
-    reads: HashMap<(FrameId, String), Reads>,
+    caches: HashMap<TableSlot, Cache>,
+    reads: HashMap<FrameSlot, Reads>,
     /// The knowledge with the live instances, for the interpreter; rebuilt when needed.
     mirror: Option<Knowledge>,
     /// What `print` daemons printed, in order.
@@ -185,7 +187,7 @@ impl LiveKb {
     /// The tier serving a slot seen from a frame, or why the interpreter serves it.
     pub fn serving(&self, frame: &str, slot: &str) -> Option<Result<Tier, Interpreted>> {
         let f = self.kb().frame(frame)?;
-        match self.deciders.by_slot.get(&(f, slot.to_string()))? {
+        match self.deciders.by_slot.get(&FrameSlot::new(f, slot))? {
             Decider::Native(n) => Some(Ok(n.tier)),
             Decider::Interpreted(why) => Some(Err(Interpreted(why.clone()))),
         }
@@ -230,7 +232,7 @@ impl LiveKb {
         let row = self.tables[t].push(name, self.next_seq);
         self.next_seq += 1;
         self.index.insert(name.to_string(), (t, row));
-        for ((ct, _), cache) in &mut self.caches {
+        for (TableSlot { table: ct, .. }, cache) in &mut self.caches {
             if *ct == t {
                 cache.grow();
             }
@@ -252,12 +254,12 @@ impl LiveKb {
         self.mirror = None;
         let frames = self.tables[t].frames.clone();
         let kb = self.knowledge.kb();
-        for ((ct, decided), cache) in &mut self.caches {
+        for (TableSlot { table: ct, slot: decided }, cache) in &mut self.caches {
             let (frame, _) = match frames.iter().find_map(|&f| kb.slot(f, decided).map(|d| (f, d))) {
                 Some(found) if *ct == t => found,
                 _ => continue,
             };
-            let r = self.reads.entry((frame, decided.clone())).or_insert_with(|| reads(kb, frame, decided));
+            let r = self.reads.entry(FrameSlot::new(frame, decided)).or_insert_with(|| reads(kb, frame, decided));
             if decided == slot || r.slots.iter().any(|s| s == slot) {
                 cache.mark(row);
             }
@@ -269,10 +271,10 @@ impl LiveKb {
     fn changed_others(&mut self) {
         self.mirror = None;
         let kb = self.knowledge.kb();
-        for ((t, decided), cache) in &mut self.caches {
+        for (TableSlot { table: t, slot: decided }, cache) in &mut self.caches {
             let frame = self.tables[*t].frames.iter().copied().find(|&f| kb.slot(f, decided).is_some());
             let Some(frame) = frame else { continue };
-            let r = self.reads.entry((frame, decided.clone())).or_insert_with(|| reads(kb, frame, decided));
+            let r = self.reads.entry(FrameSlot::new(frame, decided)).or_insert_with(|| reads(kb, frame, decided));
             if r.others {
                 cache.mark_all();
             }
@@ -557,7 +559,7 @@ impl LiveKb {
         }
         if decl.rule.is_some() {
             self.refresh(t, slot)?;
-            return Ok(self.caches[&(t, slot.to_string())].values[row].clone());
+            return Ok(self.caches[&TableSlot::new(t, slot)].values[row].clone());
         }
         Ok(decl.default.clone())
     }
@@ -588,7 +590,7 @@ impl LiveKb {
             if decl.rule.is_some() && decl.params.is_empty() {
                 self.refresh(t, slot)?;
             }
-            let decided = if decl.rule.is_some() { self.caches.get(&(t, slot.to_string())) } else { None };
+            let decided = if decl.rule.is_some() { self.caches.get(&TableSlot::new(t, slot)) } else { None };
             let table = &self.tables[t];
             let column = table.column(slot).map(|c| &table.columns[c]);
             for row in (0..table.len()).filter(|&r| table.alive[r]) {
@@ -698,10 +700,16 @@ impl LiveKb {
         }
         let slot = update.edit.slot.clone();
         self.knowledge = update.knowledge;
-        let keys: Vec<(FrameId, String)> = self.deciders.by_slot.keys().filter(|(_, s)| *s == slot).cloned().collect();
-        for (frame, s) in keys {
-            let d = decider(self.knowledge.kb(), frame, &s, self.backend == Backend::Jit, self.optimise_in_background);
-            self.deciders.by_slot.insert((frame, s), d);
+        let keys: Vec<FrameSlot> = self.deciders.by_slot.keys().filter(|k| k.slot == slot).cloned().collect();
+        for key in keys {
+            let d = decider(
+                self.knowledge.kb(),
+                key.frame,
+                &key.slot,
+                self.backend == Backend::Jit,
+                self.optimise_in_background,
+            );
+            self.deciders.by_slot.insert(key, d);
         }
         // Other slots keep their functions: they read this slot's column, not its rules.
         // The world is the same: the interpreter's view keeps its instances.
@@ -713,7 +721,7 @@ impl LiveKb {
 
     /// Decides the stale rows of one decided column, after the columns it reads.
     fn refresh(&mut self, t: usize, slot: &str) -> Result<(), LiveError> {
-        let key = (t, slot.to_string());
+        let key = TableSlot::new(t, slot);
         let rows = self.tables[t].len();
         let cache = self.caches.entry(key.clone()).or_insert_with(|| Cache::new(rows));
         if !cache.stale {
@@ -721,7 +729,7 @@ impl LiveKb {
         }
         let Some((frame, decl)) = self.declaration(t, slot) else { return Ok(()) };
         let cache_values = decl.cache;
-        let dkey = (frame, slot.to_string());
+        let dkey = FrameSlot::new(frame, slot);
         if !self.deciders.by_slot.contains_key(&dkey) {
             let d =
                 decider(self.knowledge.kb(), frame, slot, self.backend == Backend::Jit, self.optimise_in_background);
@@ -761,7 +769,7 @@ impl LiveKb {
 
     /// The values of the stale rows of (t, slot), in row order.
     fn refresh_with(&mut self, t: usize, slot: &str, d: &mut Decider) -> Result<Vec<Option<Value>>, LiveError> {
-        let key = (t, slot.to_string());
+        let key = TableSlot::new(t, slot);
         let rows: Vec<usize> = {
             let c = &self.caches[&key];
             (0..c.dirty.len()).filter(|&r| c.dirty[r] && self.tables[t].alive[r]).collect()
@@ -803,7 +811,7 @@ impl LiveKb {
         let stored = table.column(input.slot.as_str()).map(|c| &table.columns[c]);
         let fill = |r: usize| -> Option<Value> {
             if input.decided {
-                self.caches.get(&(t, input.slot.clone())).and_then(|c| c.values[r].clone())
+                self.caches.get(&TableSlot::new(t, &input.slot)).and_then(|c| c.values[r].clone())
             } else {
                 input.default.clone()
             }
@@ -845,7 +853,7 @@ impl LiveKb {
     fn read_input(&self, t: usize, row: usize, input: &framescript::ir::Input) -> Option<Value> {
         self.tables[t].get(row, &input.slot).or_else(|| {
             if input.decided {
-                self.caches.get(&(t, input.slot.clone())).and_then(|c| c.values[row].clone())
+                self.caches.get(&TableSlot::new(t, &input.slot)).and_then(|c| c.values[row].clone())
             } else {
                 input.default.clone()
             }

@@ -14,17 +14,17 @@
 
 use super::names;
 use super::situation::in_view;
-use super::step::{PlanError, PlanStep};
+use super::step::{BadStepReason, PlanError, PlanStep};
 use crate::goal::Goal;
 use crate::known::CentreWorld;
-use rescue_world::map::AreaIdx;
+use rescue_world::map::{AreaIdx, GmlId};
 use rescue_world::sim::world::fieryness;
 use rescue_world::sim::{route, Action, City, Command, Refusal, Simulation, World};
 
 impl PlanStep {
     /// The simulator's action that carries the step out (once; see [`execute`] for repeats).
     pub fn action(&self, city: &City) -> Result<Action, PlanError> {
-        let agent = self.agent().ok_or_else(|| self.bad(0, "its first argument is no agent".into()))?;
+        let agent = self.agent().ok_or_else(|| self.bad(0, BadStepReason::NoAgent))?;
         Op::of(city, agent, self).map(|op| op.action(city)).map_err(|reason| self.bad(0, reason))
     }
 }
@@ -44,20 +44,22 @@ enum Op {
 
 impl Op {
     /// The step of `agent`, checked: its action and arity, its agent, its areas and humans.
-    fn of(city: &City, agent: u32, step: &PlanStep) -> Result<Op, String> {
+    fn of(city: &City, agent: u32, step: &PlanStep) -> Result<Op, BadStepReason> {
         let arity = match step.name.as_str() {
             "refill" => 2,
             "move" | "rescue" | "load" | "unload" | "extinguish" | "clear" | "look" => 3,
-            other => return Err(format!("the domain has no action {other}")),
+            other => return Err(BadStepReason::NoSuchAction(other.to_string())),
         };
         if step.args.len() != arity {
-            return Err(format!("{} takes {arity} arguments, not {}", step.name, step.args.len()));
+            return Err(BadStepReason::Arity { action: step.name.clone(), arity, given: step.args.len() });
         }
         if step.agent() != Some(agent) {
-            return Err(format!("it is not a step of agent {agent}"));
+            return Err(BadStepReason::OtherAgent(agent));
         }
-        let area = |i: usize| names::parse_area(city, &step.args[i]).ok_or(format!("{} is no area", step.args[i]));
-        let human = || names::parse_human(&step.args[1]).ok_or(format!("{} is no human", step.args[1]));
+        let area = |i: usize| {
+            names::parse_area(city, &step.args[i]).ok_or_else(|| BadStepReason::NoArea(step.args[i].clone()))
+        };
+        let human = || names::parse_human(&step.args[1]).ok_or_else(|| BadStepReason::NoHuman(step.args[1].clone()));
         Ok(match step.name.as_str() {
             "move" => Op::Move { to: area(2)? },
             "rescue" => Op::Rescue { human: human()? },
@@ -86,14 +88,14 @@ impl Op {
 
     /// Whether the step's effect holds for `agent` as `facts` give the world; an error when it
     /// never will.
-    fn holds(self, city: &City, facts: &dyn Facts, agent: u32) -> Result<bool, String> {
-        let me = facts.agent(agent).ok_or(format!("nothing is known of agent {agent}"))?;
+    fn holds(self, city: &City, facts: &dyn Facts, agent: u32) -> Result<bool, Hopeless> {
+        let me = facts.agent(agent).ok_or(Hopeless::UnknownAgent(agent))?;
         let human = |id: u32| {
-            let h = facts.human(id).ok_or(format!("nothing is known of human {id}"))?;
+            let h = facts.human(id).ok_or(Hopeless::UnknownHuman(id))?;
             if h.alive {
                 Ok(h)
             } else {
-                Err(format!("human {id} died"))
+                Err(Hopeless::Died(id))
             }
         };
         Ok(match self {
@@ -105,11 +107,9 @@ impl Op {
                 h.carried_by.is_none() && h.area == at
             }
             Op::Extinguish { building } => match facts.fieryness(building) {
-                Some(fieryness::BURNT_OUT) => return Err(format!("building {} burnt out", city.map.area(building).id)),
+                Some(fieryness::BURNT_OUT) => return Err(Hopeless::BurntOut(city.map.area(building).id)),
                 Some(level) if !fieryness::on_fire(level) => true,
-                _ if me.water == 0 => {
-                    return Err("the tank ran dry with the fire still burning: expand the goal again".into())
-                }
+                _ if me.water == 0 => return Err(Hopeless::TankDry),
                 _ => false,
             },
             Op::Refill => me.water >= city.settings.fire.tank_maximum,
@@ -212,11 +212,29 @@ impl Facts for CentreWorld {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum Broken {
     /// A road on the plan's way is known blocked.
+    #[error("plan step {index} {step}: road {road} on the way is blocked")]
+    Blocked { index: usize, step: String, road: GmlId },
+    /// A step can no longer succeed.
+    #[error("plan step {index} {step}: {why}")]
+    Impossible { index: usize, step: String, why: Hopeless },
+    /// The facts have lost the plan's agent.
     #[error("{0}")]
-    Blocked(String),
-    /// A step can no longer succeed: its human died, its building burnt out, the tank ran dry.
-    #[error("{0}")]
-    Impossible(String),
+    AgentUnknown(Hopeless),
+}
+
+/// Why a plan step will never succeed.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum Hopeless {
+    #[error("nothing is known of agent {0}")]
+    UnknownAgent(u32),
+    #[error("nothing is known of human {0}")]
+    UnknownHuman(u32),
+    #[error("human {0} died")]
+    Died(u32),
+    #[error("building {0} burnt out")]
+    BurntOut(GmlId),
+    #[error("the tank ran dry with the fire still burning: expand the goal again")]
+    TankDry,
 }
 
 /// Carries a plan out step by step for one agent: each call gives the agent's command for the
@@ -256,9 +274,7 @@ impl Dispatcher {
     /// The command for this step: `Ok(None)` when the plan is carried out, an error (with the
     /// step) when a road on the way is known blocked or a step can no longer succeed.
     pub fn next(&mut self, city: &City, facts: &dyn Facts) -> Result<Option<Action>, Broken> {
-        let me = facts
-            .agent(self.agent)
-            .ok_or_else(|| Broken::Impossible(format!("nothing is known of agent {}", self.agent)))?;
+        let me = facts.agent(self.agent).ok_or(Broken::AgentUnknown(Hopeless::UnknownAgent(self.agent)))?;
         while self.next < self.ops.len() {
             let i = self.next;
             if let Op::Move { .. } = self.ops[i] {
@@ -273,11 +289,8 @@ impl Dispatcher {
                     Op::Move { to } => facts.blocked(city, *to),
                     _ => false,
                 }) {
-                    let id = city.map.area(*to).id;
-                    return Err(Broken::Blocked(format!(
-                        "plan step {i} {}: road {id} on the way is blocked",
-                        self.plan[i]
-                    )));
+                    let road = city.map.area(*to).id;
+                    return Err(Broken::Blocked { index: i, step: self.plan[i].to_string(), road });
                 }
                 // Along the plan's own path, as far as one step walks: a road found blocked on
                 // the way is then seen, and the goal can be expanded again around it.
@@ -297,7 +310,7 @@ impl Dispatcher {
             match self.ops[i].holds(city, facts, self.agent) {
                 Ok(true) => self.next += 1,
                 Ok(false) => return Ok(Some(self.ops[i].action(city))),
-                Err(reason) => return Err(Broken::Impossible(format!("plan step {i} {}: {reason}", self.plan[i]))),
+                Err(why) => return Err(Broken::Impossible { index: i, step: self.plan[i].to_string(), why }),
             }
         }
         Ok(None)

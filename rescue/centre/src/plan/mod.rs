@@ -16,7 +16,7 @@ pub mod step;
 pub mod validate;
 
 pub use built_in::{plan, plan_knowing};
-pub use dispatch::{achieved, execute, AgentFacts, Broken, Dispatcher, Execution, Facts, HumanFacts, Truth};
+pub use dispatch::{achieved, execute, AgentFacts, Broken, Dispatcher, Execution, Facts, Hopeless, HumanFacts, Truth};
 pub use expand::{expand, Expansion, Planner};
-pub use step::{Invalid, PlanError, PlanStep};
+pub use step::{BadStepReason, Invalid, PlanError, PlanStep};
 pub use validate::validate;

@@ -33,7 +33,7 @@ impl PlanStep {
         self.args.first().and_then(|a| names::parse_human(a))
     }
 
-    pub(crate) fn bad(&self, index: usize, reason: String) -> PlanError {
+    pub(crate) fn bad(&self, index: usize, reason: BadStepReason) -> PlanError {
         PlanError::BadStep { index, step: self.to_string(), reason }
     }
 }
@@ -77,9 +77,26 @@ pub enum PlanError {
     #[error("the planner `{command}` wrote a malformed plan step ({source_name}, line {line}): {text:?}")]
     Malformed { command: String, source_name: String, line: usize, text: String },
     #[error("plan step {index} {step}: {reason}")]
-    BadStep { index: usize, step: String, reason: String },
+    BadStep { index: usize, step: String, reason: BadStepReason },
     #[error("the plan of `{command}` is not valid: {invalid}")]
     Invalid { command: String, invalid: Invalid },
+}
+
+/// Why a plan step is not a step of the rescue domain for its agent.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum BadStepReason {
+    #[error("its first argument is no agent")]
+    NoAgent,
+    #[error("the domain has no action {0}")]
+    NoSuchAction(String),
+    #[error("{action} takes {arity} arguments, not {given}")]
+    Arity { action: String, arity: usize, given: usize },
+    #[error("it is not a step of agent {0}")]
+    OtherAgent(u32),
+    #[error("{0} is no area")]
+    NoArea(String),
+    #[error("{0} is no human")]
+    NoHuman(String),
 }
 
 /// `an ambulance team`, `a police force`.

@@ -91,7 +91,7 @@ impl Hasher for PointHasher {
 
 /// One side of a face on its line. `high` means the face lies above (or right of) the line.
 #[derive(Clone, Copy)]
-struct Entry {
+struct SideOnLine {
     vertical: bool,
     coord: Cm,
     high: bool,
@@ -130,16 +130,16 @@ pub(crate) fn planarize(faces: &[Face]) -> Planar {
 }
 
 /// Every side of every face, by line, then side, then position.
-fn sorted_sides(faces: &[Face]) -> Vec<Entry> {
+fn sorted_sides(faces: &[Face]) -> Vec<SideOnLine> {
     let mut entries = Vec::with_capacity(faces.len() * 4);
     for (f, face) in faces.iter().enumerate() {
         let (r, face) = (face.rect, f as u32);
         debug_assert!(0 <= r.x0 && r.x0 < r.x1 && r.x1 <= Cm::from(u32::MAX), "bad rectangle {r:?}");
         debug_assert!(0 <= r.y0 && r.y0 < r.y1 && r.y1 <= Cm::from(u32::MAX), "bad rectangle {r:?}");
-        entries.push(Entry { vertical: false, coord: r.y0, high: true, lo: r.x0, hi: r.x1, face });
-        entries.push(Entry { vertical: false, coord: r.y1, high: false, lo: r.x0, hi: r.x1, face });
-        entries.push(Entry { vertical: true, coord: r.x0, high: true, lo: r.y0, hi: r.y1, face });
-        entries.push(Entry { vertical: true, coord: r.x1, high: false, lo: r.y0, hi: r.y1, face });
+        entries.push(SideOnLine { vertical: false, coord: r.y0, high: true, lo: r.x0, hi: r.x1, face });
+        entries.push(SideOnLine { vertical: false, coord: r.y1, high: false, lo: r.x0, hi: r.x1, face });
+        entries.push(SideOnLine { vertical: true, coord: r.x0, high: true, lo: r.y0, hi: r.y1, face });
+        entries.push(SideOnLine { vertical: true, coord: r.x1, high: false, lo: r.y0, hi: r.y1, face });
     }
     // One packed key compares faster than a tuple (coordinates are non-negative and below 2³²
     // cm).
@@ -198,7 +198,7 @@ impl<'f> Cutter<'f> {
     /// The sides on one line (`group`, all of one `vertical` and `coord`): cut where any of
     /// them starts or ends, an edge for every piece some face has, and each side's pieces
     /// with the face across.
-    fn line(&mut self, group: &[Entry]) {
+    fn line(&mut self, group: &[SideOnLine]) {
         let (vertical, coord) = (group[0].vertical, group[0].coord);
         self.cuts.clear();
         self.cuts.extend(group.iter().flat_map(|e| [e.lo, e.hi]));

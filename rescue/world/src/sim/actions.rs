@@ -50,9 +50,82 @@ pub struct Command {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Refusal {
     pub command: Command,
-    pub reason: String,
+    pub reason: RefusalReason,
+}
+
+impl Refusal {
     /// The agent itself cannot act (dead or buried), whatever it is told.
-    pub agent_unable: bool,
+    pub fn agent_unable(&self) -> bool {
+        matches!(self.reason, RefusalReason::AgentUnable(_))
+    }
+}
+
+/// Why the simulator carried out no part of a command. The text is the one the run's report
+/// and the centre's goal history show.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RefusalReason {
+    #[error("no agent has id {0}")]
+    NoSuchAgent(u32),
+    #[error("{0} is a civilian")]
+    Civilian(u32),
+    #[error("one command per agent per step: the first counts")]
+    SecondCommand,
+    #[error("the kernel ignores commands of the first {0} steps (kernel.agents.ignoreuntil)")]
+    IgnoredUntil(u32),
+    #[error("the agent is {0}")]
+    AgentUnable(Inability),
+    #[error("only a {} can do that, not a {}", .wanted.name(), .actual.name())]
+    WrongKind { wanted: HumanKind, actual: HumanKind },
+    #[error("no area {0}")]
+    NoSuchArea(u32),
+    #[error("the target is not a building")]
+    NotABuilding,
+    /// `distance` in millimetres, `reach` in metres.
+    #[error("the building is {:.0} m away, beyond the {reach} m a hose reaches", .distance / 1e3)]
+    OutOfReach { distance: f64, reach: u32 },
+    #[error("the tank is empty")]
+    TankEmpty,
+    #[error("no debris within reach on that road")]
+    NoDebrisInReach,
+    #[error("no human has id {0}")]
+    NoSuchHuman(u32),
+    #[error("{0} is not here")]
+    NotHere(u32),
+    #[error("{0} is dead")]
+    TargetDead(u32),
+    #[error("{0} is not buried")]
+    NotBuried(u32),
+    #[error("the ambulance already carries someone")]
+    AlreadyCarrying,
+    #[error("{0} is not a civilian")]
+    NotACivilian(u32),
+    #[error("{0} is still buried")]
+    StillBuried(u32),
+    #[error("{0} is already aboard an ambulance")]
+    AlreadyAboard(u32),
+    #[error("the ambulance carries nobody")]
+    CarriesNobody,
+    #[error("no path leads there")]
+    NoPath,
+}
+
+// A distance is never NaN, so equality is total.
+impl Eq for RefusalReason {}
+
+/// Why an agent cannot act at all.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Inability {
+    Dead,
+    Buried,
+}
+
+impl std::fmt::Display for Inability {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Inability::Dead => "dead",
+            Inability::Buried => "buried",
+        })
+    }
 }
 
 /// Water poured on each building slot this step, for the fire model.
@@ -65,24 +138,21 @@ pub fn apply(city: &City, world: &mut World, commands: &[Command]) -> (Water, Ve
     let mut water = Vec::new();
     let mut chosen: Vec<Option<&Command>> = vec![None; world.humans.len()];
     for c in commands {
-        let refuse = |reason: String| Refusal { command: c.clone(), reason, agent_unable: false };
+        let refuse = |reason: RefusalReason| Refusal { command: c.clone(), reason };
         let Some(i) = world.human_index(c.agent) else {
-            refusals.push(refuse(format!("no agent has id {}", c.agent)));
+            refusals.push(refuse(RefusalReason::NoSuchAgent(c.agent)));
             continue;
         };
         if world.humans[i].kind == HumanKind::Civilian {
-            refusals.push(refuse(format!("{} is a civilian", c.agent)));
+            refusals.push(refuse(RefusalReason::Civilian(c.agent)));
         } else if chosen[i].is_some() {
-            refusals.push(refuse("one command per agent per step: the first counts".into()));
+            refusals.push(refuse(RefusalReason::SecondCommand));
         } else if world.time < city.settings.kernel.ignore_until {
-            refusals.push(refuse(format!(
-                "the kernel ignores commands of the first {} steps (kernel.agents.ignoreuntil)",
-                city.settings.kernel.ignore_until
-            )));
+            refusals.push(refuse(RefusalReason::IgnoredUntil(city.settings.kernel.ignore_until)));
         } else if !world.humans[i].alive() {
-            refusals.push(Refusal { agent_unable: true, ..refuse("the agent is dead".into()) });
+            refusals.push(refuse(RefusalReason::AgentUnable(Inability::Dead)));
         } else if world.humans[i].buriedness > 0 {
-            refusals.push(Refusal { agent_unable: true, ..refuse("the agent is buried".into()) });
+            refusals.push(refuse(RefusalReason::AgentUnable(Inability::Buried)));
         } else {
             chosen[i] = Some(c);
         }
@@ -93,27 +163,27 @@ pub fn apply(city: &City, world: &mut World, commands: &[Command]) -> (Water, Ve
             continue;
         }
         if let Err(reason) = act(city, world, i, &c.action, &mut water) {
-            refusals.push(Refusal { command: (*c).clone(), reason, agent_unable: false });
+            refusals.push(Refusal { command: (*c).clone(), reason });
         }
     }
     let blocked = world.blocked_areas(city);
     for (i, c) in chosen.iter().enumerate() {
         let Some(c @ Command { action: Action::Move { to }, .. }) = c else { continue };
         if let Err(reason) = walk(city, world, &blocked, i, *to) {
-            refusals.push(Refusal { command: (*c).clone(), reason, agent_unable: false });
+            refusals.push(Refusal { command: (*c).clone(), reason });
         }
     }
     (water, refusals)
 }
 
-fn act(city: &City, world: &mut World, i: usize, action: &Action, water: &mut Water) -> Result<(), String> {
+fn act(city: &City, world: &mut World, i: usize, action: &Action, water: &mut Water) -> Result<(), RefusalReason> {
     let agent = &world.humans[i];
     let kind = agent.kind;
     let need = |wanted: HumanKind| {
         if kind == wanted {
             Ok(())
         } else {
-            Err(format!("only a {} can do that, not a {}", wanted.name(), kind.name()))
+            Err(RefusalReason::WrongKind { wanted, actual: kind })
         }
     };
     let here = agent.area;
@@ -121,19 +191,15 @@ fn act(city: &City, world: &mut World, i: usize, action: &Action, water: &mut Wa
         Action::Rest | Action::Move { .. } => Ok(()),
         Action::Extinguish { building, water: amount } => {
             need(HumanKind::FireBrigade)?;
-            let slot = city.slot(valid(city, building)?).ok_or("the target is not a building")?;
+            let slot = city.slot(valid(city, building)?).ok_or(RefusalReason::NotABuilding)?;
             let reach = distance(city.position(here), city.position(building));
             let max = city.settings.fire.extinguish_max_distance;
             if reach > f64::from(max) {
-                return Err(format!(
-                    "the building is {:.0} m away, beyond the {} m a hose reaches",
-                    reach / 1e3,
-                    max / 1000
-                ));
+                return Err(RefusalReason::OutOfReach { distance: reach, reach: max / 1000 });
             }
             let poured = amount.min(world.humans[i].water).min(city.settings.fire.extinguish_max_sum);
             if poured == 0 {
-                return Err("the tank is empty".into());
+                return Err(RefusalReason::TankEmpty);
             }
             world.humans[i].water -= poured;
             water.push((slot, f64::from(poured)));
@@ -163,7 +229,7 @@ fn act(city: &City, world: &mut World, i: usize, action: &Action, water: &mut Wa
             if found {
                 Ok(())
             } else {
-                Err("no debris within reach on that road".into())
+                Err(RefusalReason::NoDebrisInReach)
             }
         }
         Action::Rescue { human } => {
@@ -171,7 +237,7 @@ fn act(city: &City, world: &mut World, i: usize, action: &Action, water: &mut Wa
             let t = target(world, human, here)?;
             let victim = &mut world.humans[t];
             if victim.buriedness == 0 {
-                return Err(format!("{human} is not buried"));
+                return Err(RefusalReason::NotBuried(human));
             }
             victim.buriedness -= 1;
             Ok(())
@@ -179,18 +245,18 @@ fn act(city: &City, world: &mut World, i: usize, action: &Action, water: &mut Wa
         Action::Load { human } => {
             need(HumanKind::AmbulanceTeam)?;
             if world.humans[i].carrying.is_some() {
-                return Err("the ambulance already carries someone".into());
+                return Err(RefusalReason::AlreadyCarrying);
             }
             let t = target(world, human, here)?;
             let victim = &world.humans[t];
             if victim.kind != HumanKind::Civilian {
-                return Err(format!("{human} is not a civilian"));
+                return Err(RefusalReason::NotACivilian(human));
             }
             if victim.buriedness > 0 {
-                return Err(format!("{human} is still buried"));
+                return Err(RefusalReason::StillBuried(human));
             }
             if victim.carried_by.is_some() {
-                return Err(format!("{human} is already aboard an ambulance"));
+                return Err(RefusalReason::AlreadyAboard(human));
             }
             world.humans[t].carried_by = Some(i as u32);
             world.humans[t].in_bed = false;
@@ -199,7 +265,7 @@ fn act(city: &City, world: &mut World, i: usize, action: &Action, water: &mut Wa
         }
         Action::Unload => {
             need(HumanKind::AmbulanceTeam)?;
-            let t = world.humans[i].carrying.take().ok_or("the ambulance carries nobody")?;
+            let t = world.humans[i].carrying.take().ok_or(RefusalReason::CarriesNobody)?;
             world.humans[t as usize].carried_by = None;
             world.humans[t as usize].area = here;
             Ok(())
@@ -208,29 +274,29 @@ fn act(city: &City, world: &mut World, i: usize, action: &Action, water: &mut Wa
 }
 
 /// An area of this map.
-fn valid(city: &City, area: AreaIdx) -> Result<AreaIdx, String> {
+fn valid(city: &City, area: AreaIdx) -> Result<AreaIdx, RefusalReason> {
     if area.index() < city.map.areas().len() {
         Ok(area)
     } else {
-        Err(format!("no area {}", area.0))
+        Err(RefusalReason::NoSuchArea(area.0))
     }
 }
 
 /// The human with entity id `id`, in area `here` and alive.
-fn target(world: &World, id: u32, here: AreaIdx) -> Result<usize, String> {
-    let t = world.human_index(id).ok_or(format!("no human has id {id}"))?;
+fn target(world: &World, id: u32, here: AreaIdx) -> Result<usize, RefusalReason> {
+    let t = world.human_index(id).ok_or(RefusalReason::NoSuchHuman(id))?;
     let h = &world.humans[t];
     if h.area != here {
-        return Err(format!("{id} is not here"));
+        return Err(RefusalReason::NotHere(id));
     }
     if !h.alive() {
-        return Err(format!("{id} is dead"));
+        return Err(RefusalReason::TargetDead(id));
     }
     Ok(t)
 }
 
 /// Walks agent `i` towards `to` as far as one step goes, with whoever it carries.
-fn walk(city: &City, world: &mut World, blocked: &[bool], i: usize, to: AreaIdx) -> Result<(), String> {
+fn walk(city: &City, world: &mut World, blocked: &[bool], i: usize, to: AreaIdx) -> Result<(), RefusalReason> {
     let to = valid(city, to)?;
     let from = world.humans[i].area;
     // With debris in every way, the agent walks the shortest way regardless, into the first
@@ -240,7 +306,7 @@ fn walk(city: &City, world: &mut World, blocked: &[bool], i: usize, to: AreaIdx)
         Some(path) => path,
         None => {
             let open = vec![false; blocked.len()];
-            let mut path = route::path(city, &open, from, to).ok_or("no path leads there")?;
+            let mut path = route::path(city, &open, from, to).ok_or(RefusalReason::NoPath)?;
             if let Some(stop) = path.iter().position(|a| blocked[a.index()]) {
                 path.truncate(stop + 1);
             }

@@ -21,7 +21,7 @@ mod stats;
 mod step;
 pub mod world;
 
-pub use actions::{Action, Command, Refusal};
+pub use actions::{Action, Command, Inability, Refusal, RefusalReason};
 pub use city::City;
 pub use history::{History, RestoreError};
 pub use params::Params;
