@@ -43,6 +43,37 @@ enum Verb {
     /// Serve the trainer's interface on 127.0.0.1, with the run under its control
     /// (docs/trainer.md).
     Train(TrainArgs),
+    /// Serve the simulator as an RCRS kernel: agents connect with the competition's protocol,
+    /// sense each step and send their commands (docs/rcrs.md).
+    Kernel(KernelArgs),
+}
+
+#[derive(Args)]
+struct KernelArgs {
+    #[command(flatten)]
+    world: WorldArgs,
+    /// The port agents connect to.
+    #[arg(long, short = 'p', default_value_t = rescue_kernel::kernel::DEFAULT_PORT)]
+    port: u16,
+    /// The address to listen on; anything but a loopback address lets other machines connect.
+    #[arg(long, default_value = "127.0.0.1")]
+    bind: std::net::IpAddr,
+    /// Steps to run (default: the config's kernel.timesteps).
+    #[arg(long, short = 'n')]
+    steps: Option<u32>,
+    /// Milliseconds agents have for their commands each step (default: the config's
+    /// kernel.agents.think-time).
+    #[arg(long)]
+    think_ms: Option<u64>,
+    /// Seconds to wait for every entity to have an agent before starting anyway.
+    #[arg(long, default_value_t = 60.0)]
+    start_after: f64,
+    /// End each step's think time once every connected agent has sent its action.
+    #[arg(long)]
+    step_when_ready: bool,
+    /// One JSON object per step and for the summary instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args)]
@@ -241,6 +272,7 @@ fn main() -> ExitCode {
         Verb::Run(args) => run(args),
         Verb::Paper(args) => paper(args),
         Verb::Train(args) => train(args),
+        Verb::Kernel(args) => kernel(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -336,6 +368,66 @@ fn gen_map(args: GenMapArgs) -> Result<(), String> {
         l.size_m.1,
         spec.seed,
     ))
+}
+
+/// The city, and the config its agents are told: a map directory's own config over the
+/// settings' full config, or a preset's.
+fn open_city_and_config(
+    args: &WorldArgs,
+) -> Result<(rescue_world::sim::City, std::collections::BTreeMap<String, String>), String> {
+    let city = open_city(args)?;
+    let mut config = rescue_world::map::write::config_of(&city.settings).map_err(|e| e.to_string())?;
+    if let Some(dir) = &args.dir {
+        let options = LoadOptions { scenario: args.scenario.clone(), ..LoadOptions::default() };
+        let own = rescue_world::load_with(dir, &options).map_err(|e| e.to_string())?.config;
+        for key in own.keys() {
+            config.set(key, own.get(key).unwrap_or_default());
+        }
+    }
+    Ok((city, config.keys().map(|k| (k.to_string(), config.get(k).unwrap_or_default().to_string())).collect()))
+}
+
+fn kernel(args: KernelArgs) -> Result<(), String> {
+    let (city, config) = open_city_and_config(&args.world)?;
+    if !args.bind.is_loopback() {
+        eprintln!(
+            "warning: listening on {}: agents on other machines can connect, and nothing checks who they are",
+            args.bind
+        );
+    }
+    if !(args.start_after.is_finite() && args.start_after >= 0.0) {
+        return Err(format!("--start-after must be seconds, 0 or more, not {}", args.start_after));
+    }
+    let steps = args.steps.unwrap_or(city.settings.kernel.timesteps);
+    let think =
+        std::time::Duration::from_millis(args.think_ms.unwrap_or(u64::from(city.settings.kernel.think_time_ms)));
+    let mut options = rescue_kernel::KernelOptions::new(steps, think);
+    options.bind = args.bind;
+    options.port = args.port;
+    options.start_after = std::time::Duration::from_secs_f64(args.start_after);
+    options.step_when_ready = args.step_when_ready;
+    let kernel = rescue_kernel::Kernel::bind(city, config, args.world.seed, options).map_err(|e| e.to_string())?;
+    eprintln!("kernel: listening on {}", kernel.local_addr());
+    let json = args.json;
+    let summary = kernel.run(|l| {
+        if json {
+            println!("{}", serde_json::to_string(l).unwrap_or_default());
+        } else {
+            println!(
+                "step {:>3}: {} agents, {} commands received, {} applied, {} refused, {} late, {} ignored, score {:.4}, {} civilians alive",
+                l.time, l.agents, l.received, l.applied, l.refused, l.late, l.ignored, l.score, l.civilians_alive
+            );
+        }
+    });
+    if json {
+        println!("{}", serde_json::to_string(&summary).unwrap_or_default());
+    } else {
+        println!(
+            "{} steps: score {:.4}, {} civilians alive; {} connections, at most {} agents at once, {} bad-peer events; digest {:016x}",
+            summary.steps, summary.score, summary.civilians_alive, summary.connections, summary.most_agents, summary.bad_peer_events, summary.digest
+        );
+    }
+    Ok(())
 }
 
 /// The city of a map directory, or of a preset generated in memory.

@@ -218,6 +218,19 @@ impl Cfg {
     }
 }
 
+/// The config of `settings`, key by key, as the files [`write_config`] writes give it: what a
+/// kernel tells its agents of a run whose config is not on disk.
+pub fn config_of(settings: &Settings) -> Result<Config> {
+    let mut config = Config::new();
+    for (name, cfg) in config_files(settings) {
+        // The files are read one by one here, so their includes of each other are left out.
+        let text: String =
+            cfg.0.lines().filter(|l| !l.trim_start().starts_with("!include")).map(|l| format!("{l}\n")).collect();
+        config.read_str(&text, Path::new(name))?;
+    }
+    Ok(config)
+}
+
 /// Writes `settings` as config files in `dir` and checks that they read back as `settings`.
 pub fn write_config(dir: &Path, settings: &Settings) -> Result<()> {
     let files = config_files(settings);
