@@ -35,6 +35,18 @@ fn the_world_does_not_depend_on_framescript_or_the_centre() {
 }
 
 #[test]
+fn the_protocol_and_the_kernel_know_the_world_but_not_framescript_or_the_centre() {
+    for folder in ["rescue/rcrs", "rescue/kernel"] {
+        assert_none_of(
+            folder,
+            &["framescript", "framescript-runtime", "rescue-centre", "rescue"],
+            "the kernel serves the world to any team, whoever reasons for it",
+        );
+    }
+    assert_none_of("rescue/world", &["rescue-rcrs", "rescue-kernel"], "the world does not know the protocol");
+}
+
+#[test]
 fn the_centre_does_not_depend_on_the_application() {
     assert_none_of("rescue/centre", &["rescue"], "the application drives the centre, not the other way");
 }
@@ -42,14 +54,26 @@ fn the_centre_does_not_depend_on_the_application() {
 #[test]
 fn only_the_application_depends_on_the_command_line_and_the_server() {
     let heavy = ["clap", "indicatif", "plotters", "axum", "tokio", "tokio-stream"];
-    for folder in ["rescue/world", "rescue/centre", "compiler", "runtime", "stdlib", "splitmix"] {
+    for folder in
+        ["rescue/world", "rescue/rcrs", "rescue/kernel", "rescue/centre", "compiler", "runtime", "stdlib", "splitmix"]
+    {
         assert_none_of(folder, &heavy, "a library is used by more than one binary");
     }
 }
 
 #[test]
 fn library_code_never_uses_test_fixtures() {
-    for folder in ["compiler", "runtime", "stdlib", "macros", "rescue/world", "rescue/centre", "rescue/app"] {
+    for folder in [
+        "compiler",
+        "runtime",
+        "stdlib",
+        "macros",
+        "rescue/world",
+        "rescue/rcrs",
+        "rescue/kernel",
+        "rescue/centre",
+        "rescue/app",
+    ] {
         assert_none_of(folder, &["framescript-testkit"], "fixtures are for tests, benchmarks and `fsc bench`");
     }
 }

@@ -285,13 +285,12 @@ async fn a_trainer_rewinds_corrects_a_buried_human_and_orders_two_goals_in_the_b
         .await
         .unwrap();
     client.find(Locator::Id("goal-kind")).await.unwrap().select_by_value("rescue").await.unwrap();
-    client
-        .find(Locator::Css(&format!("tr.goal[data-id=\"{first_rescue}\"] td:nth-child(3)")))
-        .await
-        .unwrap()
-        .click()
-        .await
-        .unwrap();
+    // Found and clicked in the page in one go, once the filtered table shows it: the table is
+    // drawn again when the filter changes and when a step's events arrive.
+    let click = format!(
+        "const c = document.querySelector('tr.goal[data-id=\"{first_rescue}\"] td:nth-child(3)'); if (c === null) return false; c.click(); return true"
+    );
+    wait_for(&client, &click, "the rescue goal's row").await;
     let title =
         wait_for(&client, "const t = document.getElementById('goal-title'); return t && t.textContent", "the goal")
             .await;

@@ -71,8 +71,9 @@ pub struct StepLine {
     pub agents: usize,
     /// Commands received for this step, messages included.
     pub received: usize,
-    /// Actions the simulator carried out.
+    /// Actions the simulator carried out, and how many of each command.
     pub applied: usize,
+    pub applied_by_command: BTreeMap<&'static str, usize>,
     /// Actions the simulator refused, or that name no entity of the world.
     pub refused: usize,
     /// Commands for the step before, arrived after its think time.
@@ -248,7 +249,7 @@ impl Kernel {
             self.pump(end);
         }
         let collected = self.collected.take().unwrap_or_default();
-        let (applied, refused) = self.apply(&collected);
+        let (applied_by_command, refused) = self.apply(&collected);
         let score = self.sim.score();
         let agents = self.acknowledged();
         self.most_agents = self.most_agents.max(agents);
@@ -256,7 +257,8 @@ impl Kernel {
             time,
             agents,
             received: collected.received,
-            applied,
+            applied: applied_by_command.values().sum(),
+            applied_by_command,
             refused,
             late: collected.late,
             ignored: collected.ignored,
@@ -308,7 +310,8 @@ impl Kernel {
     }
 
     /// Carries out the collected commands: messages on the radio, actions in the simulator.
-    fn apply(&mut self, collected: &Collected) -> (usize, usize) {
+    /// Gives the actions carried out by command, and the count refused.
+    fn apply(&mut self, collected: &Collected) -> (BTreeMap<&'static str, usize>, usize) {
         let city = self.sim.city();
         let world = self.sim.world();
         for e in &self.controlled.entities {
@@ -320,9 +323,16 @@ impl Kernel {
         }
         let voice = self.radio.channels().iter().position(|c| matches!(c.kind, ChannelKind::Voice { .. }));
         let mut commands = Vec::new();
+        let mut names = Vec::new();
         let mut refused = 0;
+        // Before kernel.agents.ignoreuntil the kernel drops every command, messages too; the
+        // simulator refuses the actions itself.
+        let quiet = world.time < city.settings.kernel.ignore_until;
         for (entity, act) in &collected.commands {
             let from = *entity as u32;
+            if quiet && !act.is_action() {
+                continue;
+            }
             let said = match act {
                 Act::Say { message } | Act::Tell { message } => match voice {
                     Some(v) => self.radio.send(from, v, &RadioMessage::Raw(message.clone())).map(drop),
@@ -347,7 +357,10 @@ impl Kernel {
                         continue;
                     };
                     match translate::action(city, world, i, act) {
-                        Ok(action) => commands.push(Command { agent: from, action }),
+                        Ok(action) => {
+                            commands.push(Command { agent: from, action });
+                            names.push(act.urn().name());
+                        }
                         Err(e) => {
                             report_untranslatable(*entity, act, &e);
                             refused += 1;
@@ -361,6 +374,16 @@ impl Kernel {
             }
         }
         let refusals = self.sim.step(&commands);
+        let mut applied = BTreeMap::new();
+        let mut refused_left: Vec<&Command> = refusals.iter().map(|r| &r.command).collect();
+        for (c, name) in commands.iter().zip(names) {
+            match refused_left.iter().position(|r| *r == c) {
+                Some(k) => {
+                    refused_left.swap_remove(k);
+                }
+                None => *applied.entry(name).or_insert(0) += 1,
+            }
+        }
         for r in &refusals {
             eprintln!("kernel: agent {}: refused: {}", r.command.agent, r.reason);
         }
@@ -378,7 +401,7 @@ impl Kernel {
                 act,
             });
         }
-        (commands.len() - refusals.len().min(commands.len()), refused + refusals.len())
+        (applied, refused + refusals.len())
     }
 
     /// Handles the proxies' events until `until`.
