@@ -1,8 +1,8 @@
 //! Conformance with the reference client: rcrs-core-python's launcher connects a fire brigade,
 //! a police force and an ambulance team to `rescue kernel` on the test city, plus one fire
 //! brigade too many. Each gets KA_CONNECT_OK, acknowledges and is sensed every step; their
-//! moves and the police force's clears act in the simulator; the extra one is told "No more
-//! agents".
+//! moves and the police force's clears act in the simulator, as the kernel's record shows, and
+//! the record replays to the kernel's last world; the extra one is told "No more agents".
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
@@ -53,8 +53,11 @@ fn the_reference_agents_connect_sense_and_act_through_the_kernel() {
     let client = tempfile::tempdir().unwrap();
     // The launcher writes logs/ where it runs.
     copy_dir(&Path::new(SHARED).join("rcrs/rcrs-core-python"), client.path());
+    let record = client.path().join("run.record");
     let mut kernel = Command::new(env!("CARGO_BIN_EXE_rescue"))
         .args(["kernel", &format!("{SHARED}/maps/test"), "--port", "0", "--steps", &STEPS.to_string()])
+        .arg("--record")
+        .arg(&record)
         .args(["--think-ms", "30000", "--start-after", "120", "--step-when-ready", "--json"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -114,4 +117,26 @@ fn the_reference_agents_connect_sense_and_act_through_the_kernel() {
     }
     let fire = std::fs::read_to_string(logs.join("firebrigadeAgent.log")).unwrap();
     assert!(fire.contains("No more agents"), "{fire}");
+
+    // The record: the moves and clears the simulator was given, and a replay to the last step
+    // ends in the kernel's last world.
+    let recorded = rescue::record::Record::read(&record).unwrap();
+    assert_eq!(recorded.steps.len(), STEPS);
+    let given = |action: &str| {
+        recorded
+            .steps
+            .iter()
+            .flat_map(|s| &s.commands)
+            .filter(|c| serde_json::to_value(c).unwrap()["action"] == action)
+            .count()
+    };
+    assert!(given("move") > 0 && given("clear") > 0, "{recorded:?}");
+    let replayed = Command::new(env!("CARGO_BIN_EXE_rescue"))
+        .args(["replay", "--step", &STEPS.to_string(), "--record"])
+        .arg(&record)
+        .output()
+        .unwrap();
+    assert!(replayed.status.success(), "{}", String::from_utf8_lossy(&replayed.stderr));
+    let end = &lines[STEPS]["digest"];
+    assert!(String::from_utf8_lossy(&replayed.stdout).ends_with(&format!("world digest {}\n", end.as_str().unwrap())));
 }

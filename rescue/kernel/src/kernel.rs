@@ -82,6 +82,12 @@ pub struct StepLine {
     pub ignored: usize,
     pub score: f64,
     pub civilians_alive: u32,
+    /// The world's digest after the step ([`rescue_world::sim::World::digest`]), in hex.
+    pub digest: String,
+    /// The commands handed to the simulator, in its order: with the seed and the map, what a
+    /// replay needs.
+    #[serde(skip)]
+    pub commands: Vec<Command>,
 }
 
 /// The run's end.
@@ -95,8 +101,8 @@ pub struct RunSummary {
     pub most_agents: usize,
     /// Peers' mistakes logged and ignored.
     pub bad_peer_events: u64,
-    /// The world's digest at the end, for replays.
-    pub digest: u64,
+    /// The world's digest at the end, in hex.
+    pub digest: String,
 }
 
 enum State {
@@ -249,7 +255,7 @@ impl Kernel {
             self.pump(end);
         }
         let collected = self.collected.take().unwrap_or_default();
-        let (applied_by_command, refused) = self.apply(&collected);
+        let (commands, applied_by_command, refused) = self.apply(&collected);
         let score = self.sim.score();
         let agents = self.acknowledged();
         self.most_agents = self.most_agents.max(agents);
@@ -264,6 +270,8 @@ impl Kernel {
             ignored: collected.ignored,
             score: score.total,
             civilians_alive: score.civilians_alive,
+            digest: format!("{:016x}", self.sim.world().digest()),
+            commands,
         }
     }
 
@@ -310,8 +318,9 @@ impl Kernel {
     }
 
     /// Carries out the collected commands: messages on the radio, actions in the simulator.
-    /// Gives the actions carried out by command, and the count refused.
-    fn apply(&mut self, collected: &Collected) -> (BTreeMap<&'static str, usize>, usize) {
+    /// Gives the simulator's commands, the actions carried out by command, and the count
+    /// refused.
+    fn apply(&mut self, collected: &Collected) -> (Vec<Command>, BTreeMap<&'static str, usize>, usize) {
         let city = self.sim.city();
         let world = self.sim.world();
         for e in &self.controlled.entities {
@@ -401,7 +410,8 @@ impl Kernel {
                 act,
             });
         }
-        (applied, refused + refusals.len())
+        let refused = refused + refusals.len();
+        (commands, applied, refused)
     }
 
     /// Handles the proxies' events until `until`.
@@ -580,7 +590,7 @@ impl Kernel {
             connections: self.connection_count,
             most_agents: self.most_agents,
             bad_peer_events: self.bad_peer_events,
-            digest: self.sim.world().digest(),
+            digest: format!("{:016x}", self.sim.world().digest()),
         }
     }
 }

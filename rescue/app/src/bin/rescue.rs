@@ -74,6 +74,10 @@ struct KernelArgs {
     /// One JSON object per step and for the summary instead of text.
     #[arg(long)]
     json: bool,
+    /// Write what a replay needs (the city's source, the seed, each step's commands and the
+    /// world's digest after it); `rescue replay --record FILE --step T` restores a step.
+    #[arg(long)]
+    record: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -198,6 +202,10 @@ struct ReplayArgs {
     /// The step to print (0 is the world right after the earthquake).
     #[arg(long, short = 't')]
     step: u32,
+    /// Restore the step from the record of a kernel run (`rescue kernel --record`) instead of
+    /// running the built-in policy; the record names the city and the seed.
+    #[arg(long, conflicts_with_all = ["dir", "preset", "scenario"])]
+    record: Option<PathBuf>,
     /// One JSON object instead of text.
     #[arg(long)]
     json: bool,
@@ -407,9 +415,23 @@ fn kernel(args: KernelArgs) -> Result<(), String> {
     options.start_after = std::time::Duration::from_secs_f64(args.start_after);
     options.step_when_ready = args.step_when_ready;
     let kernel = rescue_kernel::Kernel::bind(city, config, args.world.seed, options).map_err(|e| e.to_string())?;
+    let mut recorder = match &args.record {
+        Some(path) => Some(
+            rescue::record::Recorder::create(path, city_source(&args.world)?, args.world.seed, kernel.simulation())
+                .map_err(|e| e.to_string())?,
+        ),
+        None => None,
+    };
     eprintln!("kernel: listening on {}", kernel.local_addr());
     let json = args.json;
+    let mut record_failed = None;
     let summary = kernel.run(|l| {
+        if let Some(r) = recorder.as_mut() {
+            if let Err(e) = r.step(l) {
+                record_failed = Some(e.to_string());
+                recorder = None;
+            }
+        }
         if json {
             println!("{}", serde_json::to_string(l).unwrap_or_default());
         } else {
@@ -423,11 +445,26 @@ fn kernel(args: KernelArgs) -> Result<(), String> {
         println!("{}", serde_json::to_string(&summary).unwrap_or_default());
     } else {
         println!(
-            "{} steps: score {:.4}, {} civilians alive; {} connections, at most {} agents at once, {} bad-peer events; digest {:016x}",
+            "{} steps: score {:.4}, {} civilians alive; {} connections, at most {} agents at once, {} bad-peer events; digest {}",
             summary.steps, summary.score, summary.civilians_alive, summary.connections, summary.most_agents, summary.bad_peer_events, summary.digest
         );
     }
-    Ok(())
+    match record_failed {
+        Some(e) => Err(format!("the record stopped: {e}")),
+        None => Ok(()),
+    }
+}
+
+/// Where the city of these arguments comes from, for a record; a map directory by its
+/// absolute path.
+fn city_source(args: &WorldArgs) -> Result<rescue::record::CitySource, String> {
+    Ok(match &args.dir {
+        Some(dir) => rescue::record::CitySource::Dir {
+            dir: std::fs::canonicalize(dir).map_err(|e| format!("{}: {e}", dir.display()))?,
+            scenario: args.scenario.clone(),
+        },
+        None => rescue::record::CitySource::Preset { name: args.preset.clone().unwrap_or_else(|| "kobe".into()) },
+    })
 }
 
 /// The city of a map directory, or of a preset generated in memory.
@@ -517,9 +554,23 @@ fn sim(args: SimArgs) -> Result<(), String> {
 }
 
 fn replay(args: ReplayArgs) -> Result<(), String> {
-    let city = open_city(&args.world)?;
-    let mut sim = rescue_world::sim::Simulation::new(city, args.world.seed);
-    run_policy(&mut sim, args.step, |_| {});
+    let sim = match &args.record {
+        Some(path) => {
+            let record = rescue::record::Record::read(path).map_err(|e| e.to_string())?;
+            let (dir, scenario, preset) = match &record.header.source {
+                rescue::record::CitySource::Dir { dir, scenario } => (Some(dir.clone()), scenario.clone(), None),
+                rescue::record::CitySource::Preset { name } => (None, None, Some(name.clone())),
+            };
+            let city = open_city(&WorldArgs { dir, preset, scenario, seed: record.header.seed })?;
+            record.replay(path, city, args.step).map_err(|e| e.to_string())?
+        }
+        None => {
+            let city = open_city(&args.world)?;
+            let mut sim = rescue_world::sim::Simulation::new(city, args.world.seed);
+            run_policy(&mut sim, args.step, |_| {});
+            sim
+        }
+    };
     let world = sim.restore(args.step).map_err(|e| e.to_string())?;
     if args.json {
         let json = rescue_world::sim::report::world_json(sim.city(), &world);
