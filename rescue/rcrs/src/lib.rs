@@ -7,6 +7,7 @@
 pub mod entity;
 pub mod frame;
 pub mod message;
+pub mod rebuild;
 pub mod translate;
 pub mod urn;
 

@@ -175,3 +175,55 @@ fn commands_become_the_simulators_actions() {
         );
     }
 }
+
+/// A map and the map rebuilt from the initial world a kernel sends of it.
+fn assert_rebuilds(city: &rescue_world::sim::City) {
+    let world = rescue_world::sim::World::new(city, 1);
+    let agent = world.humans.iter().find(|h| h.kind.is_agent()).unwrap().id as i32;
+    let entities = translate::initial_world(city, &world, agent);
+    let map = rescue_rcrs::rebuild::map_of(&entities).unwrap();
+    assert_eq!(map.areas().len(), city.map.areas().len());
+    for (a, b) in city.map.areas().iter().zip(map.areas()) {
+        assert_eq!((a.id, &a.kind, a.centroid), (b.id, &b.kind, b.centroid));
+        // RCRS sends a building's ground area, not a road's, which is computed again.
+        if a.is_building() {
+            assert_eq!(a.ground_area, b.ground_area);
+        } else {
+            assert!(a.ground_area.abs_diff(b.ground_area) <= 1, "{a:?} {b:?}");
+        }
+        assert_eq!(a.edges.len(), b.edges.len());
+        for (x, y) in a.edges.iter().zip(&b.edges) {
+            assert_eq!((x.start, x.end), (y.start, y.end));
+            let id = |m: &rescue_world::Map, n: Option<rescue_world::map::AreaIdx>| n.map(|n| m.area(n).id);
+            assert_eq!(id(&city.map, x.neighbour), id(&map, y.neighbour));
+        }
+    }
+    for i in city.map.area_indices() {
+        assert_eq!(city.map.neighbours(i), map.neighbours(i));
+    }
+}
+
+#[test]
+fn the_map_rebuilt_from_an_initial_world_is_the_kernels_map() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/maps/test");
+    let loaded = rescue_world::load(dir).unwrap();
+    assert_rebuilds(&rescue_world::sim::City::from_loaded(loaded, rescue_world::sim::Params::default()));
+    let spec = rescue_world::generate::Spec::preset("kobe").unwrap();
+    let g = rescue_world::generate::GeneratedCity::generate(&spec).unwrap();
+    assert_rebuilds(&rescue_world::sim::City::new(
+        g.map,
+        g.scenario,
+        spec.settings(),
+        rescue_world::sim::Params::default(),
+    ));
+}
+
+#[test]
+fn the_settings_read_back_from_the_config_a_kernel_sends() {
+    let spec = rescue_world::generate::Spec::preset("montreal").unwrap();
+    let settings = spec.settings();
+    let config = rescue_world::map::write::config_of(&settings).unwrap();
+    let sent: BTreeMap<String, String> =
+        config.keys().map(|k| (k.to_string(), config.get(k).unwrap().to_string())).collect();
+    assert_eq!(rescue_rcrs::rebuild::settings_of(&sent).unwrap(), settings);
+}

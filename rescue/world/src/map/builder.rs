@@ -108,6 +108,9 @@ pub struct MapBuilder {
     areas: Vec<PendingArea>,
     area_ids: IdMap<AreaIdx>,
     building_count: usize,
+    /// Nodes come in the kernel's millimetres, already shifted (a map rebuilt from what a
+    /// kernel sent), rather than in the file's units.
+    kernel_units: bool,
 }
 
 /// The next index of a vector, as a u32 (maps beyond 4 billion elements cannot be indexed).
@@ -118,6 +121,18 @@ fn next_index(len: usize) -> u32 {
 impl MapBuilder {
     pub fn new() -> MapBuilder {
         MapBuilder::default()
+    }
+
+    /// A builder whose nodes are given in the kernel's integer millimetres (see
+    /// [`MapBuilder::add_node_mm`]): they keep their positions exactly.
+    pub fn in_kernel_units() -> MapBuilder {
+        MapBuilder { kernel_units: true, ..MapBuilder::default() }
+    }
+
+    /// Adds a node at a point in the kernel's millimetres; for a builder made by
+    /// [`MapBuilder::in_kernel_units`].
+    pub fn add_node_mm(&mut self, id: GmlId, at: Point) -> Result<NodeIdx, BuildError> {
+        self.add_node(id, f64::from(at.x) / 1000.0, f64::from(at.y) / 1000.0)
     }
 
     /// Adds a node at (`x_m`, `y_m`) in the file's units.
@@ -227,11 +242,16 @@ impl MapBuilder {
         if span_m * 1000.0 > f64::from(i32::MAX) {
             return Err(BuildError::TooLarge { span_m });
         }
-        // The kernel's ScaleConversion: (v - min) * 1000, truncated toward zero.
+        // The kernel's ScaleConversion: (v - min) * 1000, truncated toward zero; nodes given in
+        // millimetres are whole numbers of them, rounded back from metres.
         let mm = |x_m: f64, y_m: f64| ((x_m - bounds.min_x) * 1000.0, (y_m - bounds.min_y) * 1000.0);
         for n in &mut self.nodes {
-            let (x, y) = mm(n.x_m, n.y_m);
-            n.pos = Point { x: x as i32, y: y as i32 };
+            n.pos = if self.kernel_units {
+                Point { x: (n.x_m * 1000.0).round() as i32, y: (n.y_m * 1000.0).round() as i32 }
+            } else {
+                let (x, y) = mm(n.x_m, n.y_m);
+                Point { x: x as i32, y: y as i32 }
+            };
         }
 
         let mut areas = Vec::with_capacity(self.areas.len());

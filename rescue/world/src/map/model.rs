@@ -310,6 +310,16 @@ impl Map {
         self.areas[idx.index()].building_mut()
     }
 
+    /// Sets an area's centroid and ground area: a map rebuilt from a kernel's entities takes
+    /// the kernel's (`X`, `Y`, `BUILDING_AREA_GROUND`), computed from the file's coordinates
+    /// rather than from the whole millimetres sent.
+    pub fn set_measures(&mut self, idx: AreaIdx, centroid: Point, ground_area: Option<u32>) {
+        if let Some(a) = self.areas.get_mut(idx.index()) {
+            a.centroid = centroid;
+            a.ground_area = ground_area.unwrap_or(a.ground_area);
+        }
+    }
+
     /// Marks road `idx` as a hydrant or not; false if it is not a road.
     pub fn set_hydrant(&mut self, idx: AreaIdx, hydrant: bool) -> bool {
         match &mut self.areas[idx.index()].kind {
