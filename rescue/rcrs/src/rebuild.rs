@@ -4,9 +4,12 @@
 //! neighbours and building attributes, so the map is the kernel's map. (A road's ground area,
 //! which RCRS does not send, is computed from the millimetres and may differ by 1 m².)
 
-use crate::entity::{Entity, Value};
+use crate::entity::{ChangeSet, Entity, EntityId, Value};
+use crate::message::{Act, AgentCommand};
+use crate::translate::human_kind;
 use crate::urn::{EntityUrn, PropertyUrn as P};
-use rescue_world::map::{Building, BuildingKind, FaceEdge, GmlId, Map, MapBuilder, Point};
+use rescue_world::map::{AreaIdx, Building, BuildingKind, FaceEdge, GmlId, Map, MapBuilder, Point};
+use rescue_world::sim::perception::{HelpCall, Observation, OwnState, SeenBlockade, SeenBuilding, SeenHuman, SeenRoad};
 use rescue_world::{Config, Settings};
 use std::collections::{BTreeMap, HashMap};
 
@@ -21,6 +24,10 @@ pub enum RebuildError {
     Map(String),
     #[error("the config: {0}")]
     Config(String),
+    #[error("KA_SENSE of agent {0} does not hold the agent itself with its POSITION")]
+    NoSelf(EntityId),
+    #[error("entity {entity}'s POSITION {position} is no area or human of this map")]
+    NoPosition { entity: EntityId, position: i32 },
 }
 
 fn area_kind(urn: EntityUrn) -> Option<Option<BuildingKind>> {
@@ -122,4 +129,99 @@ pub fn settings_of(config: &BTreeMap<String, String>) -> Result<Settings, Rebuil
         c.set(k, v);
     }
     Settings::from_config(&c).map_err(|e| RebuildError::Config(e.to_string()))
+}
+
+/// What an agent's `KA_SENSE` says it perceives, as the world's [`Observation`]: the inverse of
+/// [`translate::perceived`](crate::translate::perceived), with the help calls among what it
+/// heard (a civilian's `AK_SAY` "Help").
+pub fn observation_of(
+    map: &Map,
+    time: u32,
+    me: EntityId,
+    updates: &ChangeSet,
+    hearing: &[AgentCommand],
+) -> Result<Observation, RebuildError> {
+    let area_of = |id: i32| u32::try_from(id).ok().and_then(|g| map.area_by_id(g));
+    let uint = |e: &Entity, urn: P| e.int(urn).and_then(|v| u32::try_from(v).ok()).unwrap_or(0);
+    let own_entity = updates.changes.iter().find(|e| e.id == me);
+    let own_entity = own_entity.filter(|e| e.int(P::POSITION).is_some()).ok_or(RebuildError::NoSelf(me))?;
+    let own_position = own_entity.int(P::POSITION).unwrap_or_default();
+    let from = area_of(own_position).ok_or(RebuildError::NoPosition { entity: me, position: own_position })?;
+    let carried =
+        |by: EntityId| updates.changes.iter().find(|e| e.id != by && e.int(P::POSITION) == Some(by)).map(|e| e.id);
+    let own = human_kind(own_entity.urn).map(|kind| OwnState {
+        id: me as u32,
+        kind,
+        area: from,
+        hp: uint(own_entity, P::HP),
+        damage: uint(own_entity, P::DAMAGE),
+        buriedness: uint(own_entity, P::BURIEDNESS),
+        stamina: uint(own_entity, P::STAMINA),
+        water: uint(own_entity, P::WATER_QUANTITY),
+        carrying: carried(me).map(|c| c as u32),
+    });
+    let mut obs = Observation::empty(time, from);
+    obs.own = own;
+    // Where each human in the change set is, by its POSITION: an area, or a carrier.
+    let area_of_human = |e: &Entity| -> Result<(AreaIdx, Option<u32>), RebuildError> {
+        let position = e.int(P::POSITION).unwrap_or_default();
+        if let Some(a) = area_of(position) {
+            return Ok((a, None));
+        }
+        let carrier = updates.changes.iter().find(|c| c.id == position && human_kind(c.urn).is_some());
+        let at = carrier.and_then(|c| c.int(P::POSITION)).and_then(area_of);
+        match at {
+            Some(a) => Ok((a, Some(position as u32))),
+            None => Err(RebuildError::NoPosition { entity: e.id, position }),
+        }
+    };
+    for e in &updates.changes {
+        let Some(area) = area_of(e.id).filter(|_| e.urn != EntityUrn::BLOCKADE && human_kind(e.urn).is_none()) else {
+            if let Some(kind) = human_kind(e.urn).filter(|_| e.id != me) {
+                let (area, carried_by) = area_of_human(e)?;
+                obs.humans.push(SeenHuman {
+                    id: e.id as u32,
+                    kind,
+                    area,
+                    carried_by,
+                    hp: uint(e, P::HP),
+                    damage: uint(e, P::DAMAGE),
+                    buriedness: uint(e, P::BURIEDNESS),
+                });
+            }
+            continue;
+        };
+        if let Some(fieryness) = e.int(P::FIERYNESS) {
+            obs.buildings.push(SeenBuilding {
+                area,
+                fieryness: u8::try_from(fieryness).unwrap_or(0),
+                temperature: uint(e, P::TEMPERATURE),
+                brokenness: u8::try_from(uint(e, P::BROKENNESS)).unwrap_or(0),
+            });
+        }
+        if let Some(ids) = e.ints(P::BLOCKADES) {
+            let blockades = ids
+                .iter()
+                .filter_map(|id| updates.changes.iter().find(|b| b.id == *id && b.urn == EntityUrn::BLOCKADE))
+                .map(|b| SeenBlockade {
+                    id: b.id as u32,
+                    repair_cost: uint(b, P::REPAIR_COST),
+                    x: b.int(P::X).unwrap_or_default(),
+                    y: b.int(P::Y).unwrap_or_default(),
+                })
+                .collect();
+            obs.roads.push(SeenRoad { area, blockades });
+        }
+    }
+    for h in hearing {
+        if matches!(&h.act, Act::Say { message } if message == b"Help") {
+            obs.calls.push(HelpCall { civilian: h.agent as u32 });
+        }
+    }
+    obs.buildings.sort_by_key(|b| b.area);
+    obs.roads.sort_by_key(|r| r.area);
+    obs.humans.sort_by_key(|h| h.id);
+    obs.calls.sort_by_key(|c| c.civilian);
+    obs.calls.dedup();
+    Ok(obs)
 }

@@ -227,3 +227,42 @@ fn the_settings_read_back_from_the_config_a_kernel_sends() {
         config.keys().map(|k| (k.to_string(), config.get(k).unwrap().to_string())).collect();
     assert_eq!(rescue_rcrs::rebuild::settings_of(&sent).unwrap(), settings);
 }
+
+/// What every agent perceives, sent as a KA_SENSE and read back, is what it perceived.
+#[test]
+fn a_sense_reads_back_as_the_observation_it_was_made_of() {
+    let spec = rescue_world::generate::Spec::preset("kobe").unwrap();
+    let g = rescue_world::generate::GeneratedCity::generate(&spec).unwrap();
+    let city = rescue_world::sim::City::new(g.map, g.scenario, spec.settings(), rescue_world::sim::Params::default());
+    let mut sim = rescue_world::sim::Simulation::new(city, 2);
+    let sight = rescue_world::sim::perception::Sight::new(sim.city());
+    let (mut humans, mut blockades, mut calls) = (0, 0, 0);
+    for t in 0..40 {
+        if t % 8 == 0 {
+            let (city, world) = (sim.city(), sim.world());
+            let scene = sight.scene(city, world);
+            for (i, h) in world.humans.iter().enumerate().filter(|(_, h)| h.kind.is_agent()) {
+                let seen = scene.human(i);
+                let updates = translate::perceived(city, world, Some(i), &seen);
+                let hearing: Vec<AgentCommand> = seen
+                    .calls
+                    .iter()
+                    .map(|c| AgentCommand {
+                        agent: c.civilian as i32,
+                        time: t,
+                        act: Act::Say { message: b"Help".to_vec() },
+                    })
+                    .collect();
+                let back = rescue_rcrs::rebuild::observation_of(&city.map, seen.time, h.id as i32, &updates, &hearing)
+                    .unwrap();
+                assert_eq!(back, seen, "agent {} at {t}", h.id);
+                humans += seen.humans.len();
+                blockades += seen.roads.iter().map(|r| r.blockades.len()).sum::<usize>();
+                calls += seen.calls.len();
+            }
+        }
+        let commands = rescue_world::sim::Policy.commands(sim.city(), sim.world());
+        sim.step(&commands);
+    }
+    assert!(humans > 0 && blockades > 0 && calls > 0, "{humans} humans, {blockades} blockades, {calls} calls seen");
+}
