@@ -17,7 +17,7 @@ use crate::goal::{Aim, Goal, GoalKind};
 use crate::known::CentreWorld;
 use crate::order::Order;
 use crate::plan::names;
-use crate::plan::{self, Dispatcher, Facts, Planner};
+use crate::plan::{self, Dispatcher, Facts, PlanStep, Planner};
 use crate::withheld::Withheld;
 use framescript_runtime::goals::{GoalId, Goals, State};
 use framescript_runtime::live::LiveError;
@@ -305,6 +305,13 @@ impl Centre {
     /// The goal an agent pursues, by entity id.
     pub fn task_of(&self, agent: u32) -> Option<GoalId> {
         self.tasks.get(&agent).map(|t| t.goal)
+    }
+
+    /// Each agent with a task, its goal and the plan it carries out (`None` while the goal
+    /// waits for a plan), by entity id: what a centre that cannot command directly tells its
+    /// agents.
+    pub fn plans(&self) -> impl Iterator<Item = (u32, GoalId, Option<&[PlanStep]>)> + '_ {
+        self.tasks.iter().map(|(&agent, t)| (agent, t.goal, t.dispatcher.as_ref().map(|d| d.plan())))
     }
 
     /// Decides with other rules from now on (a knowledge base loaded by the trainer): the

@@ -334,10 +334,14 @@ impl Kernel {
         let mut commands = Vec::new();
         let mut names = Vec::new();
         let mut refused = 0;
+        // In the order of the entities, each agent's in the order sent: the radio's draws and
+        // the simulator's order do not depend on which agent's commands came first.
+        let mut ordered: Vec<&(EntityId, Act)> = collected.commands.iter().collect();
+        ordered.sort_by_key(|(entity, _)| *entity);
         // Before kernel.agents.ignoreuntil the kernel drops every command, messages too; the
         // simulator refuses the actions itself.
         let quiet = world.time < city.settings.kernel.ignore_until;
-        for (entity, act) in &collected.commands {
+        for (entity, act) in ordered {
             let from = *entity as u32;
             if quiet && !act.is_action() {
                 continue;
@@ -361,6 +365,10 @@ impl Kernel {
                 }
                 _ => {
                     let Some(Body::Human(i)) = self.controlled.get(*entity).map(|e| e.body) else {
+                        // A centre's rest says it is done for the step; nothing else is its to do.
+                        if *act == Act::Rest {
+                            continue;
+                        }
                         eprintln!("kernel: agent {entity}: a centre cannot {}", act.urn());
                         refused += 1;
                         continue;

@@ -46,6 +46,31 @@ enum Verb {
     /// Serve the simulator as an RCRS kernel: agents connect with the competition's protocol,
     /// sense each step and send their commands (docs/rcrs.md).
     Kernel(KernelArgs),
+    /// Play on an RCRS kernel (this one's or the competition's) as a team: one agent per
+    /// entity the kernel gives, the command centre's rules deciding the goals (docs/rcrs.md).
+    Team(TeamArgs),
+}
+
+#[derive(Args)]
+struct TeamArgs {
+    /// The kernel's host.
+    #[arg(long, default_value = "127.0.0.1")]
+    host: String,
+    /// The kernel's port.
+    #[arg(long, short = 'p', default_value_t = rescue_kernel::kernel::DEFAULT_PORT)]
+    port: u16,
+    /// The rules, a FrameScript knowledge base (default: the built-in rescue rules).
+    #[arg(long)]
+    kb: Option<PathBuf>,
+    /// Seconds to wait for the kernel to listen.
+    #[arg(long, default_value_t = 300.0)]
+    connect_timeout: f64,
+    /// Seconds an agent waits for the kernel's next message, the start of the run included.
+    #[arg(long, default_value_t = 600.0)]
+    read_timeout: f64,
+    /// One JSON object instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args)]
@@ -281,6 +306,7 @@ fn main() -> ExitCode {
         Verb::Paper(args) => paper(args),
         Verb::Train(args) => train(args),
         Verb::Kernel(args) => kernel(args),
+        Verb::Team(args) => team(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -453,6 +479,50 @@ fn kernel(args: KernelArgs) -> Result<(), String> {
         Some(e) => Err(format!("the record stopped: {e}")),
         None => Ok(()),
     }
+}
+
+fn team(args: TeamArgs) -> Result<(), String> {
+    let knowledge = read_rules(args.kb.as_deref())?;
+    let seconds = |s: f64, what: &str| {
+        if s.is_finite() && s > 0.0 {
+            Ok(std::time::Duration::from_secs_f64(s))
+        } else {
+            Err(format!("{what} must be seconds above 0, not {s}"))
+        }
+    };
+    use std::net::ToSocketAddrs;
+    let kernel = (args.host.as_str(), args.port)
+        .to_socket_addrs()
+        .map_err(|e| format!("{}:{}: {e}", args.host, args.port))?
+        .next()
+        .ok_or_else(|| format!("{}:{} has no address", args.host, args.port))?;
+    let options = rescue_team::TeamOptions {
+        kernel,
+        connect_timeout: seconds(args.connect_timeout, "--connect-timeout")?,
+        read_timeout: seconds(args.read_timeout, "--read-timeout")?,
+    };
+    let run = rescue_team::play(&options, &knowledge).map_err(|e| e.to_string())?;
+    let mut latencies: Vec<u64> = run.agents.iter().flat_map(|a| a.latencies_us.iter().copied()).collect();
+    latencies.sort_unstable();
+    let at =
+        |q: f64| latencies.get(((latencies.len() as f64 * q) as usize).min(latencies.len().saturating_sub(1))).copied();
+    if args.json {
+        let value = serde_json::json!({ "agents": run.agents, "latency_us_p50": at(0.5), "latency_us_p99": at(0.99) });
+        return emit(&format!("{value}\n"));
+    }
+    let mut text = String::new();
+    for a in &run.agents {
+        let centre = if a.hosted_centre { ", hosted the centre" } else { "" };
+        text.push_str(&format!("{} {}: {} steps, {} actions{centre}\n", a.urn, a.id, a.steps, a.actions));
+    }
+    let ms = |v: Option<u64>| v.map_or("-".to_string(), |us| format!("{:.3}", us as f64 / 1000.0));
+    text.push_str(&format!(
+        "{} agents; per agent and step, from KA_SENSE to its last command: p50 {} ms, p99 {} ms\n",
+        run.agents.len(),
+        ms(at(0.5)),
+        ms(at(0.99))
+    ));
+    emit(&text)
 }
 
 /// Where the city of these arguments comes from, for a record; a map directory by its

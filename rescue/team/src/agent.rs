@@ -1,0 +1,311 @@
+//! One agent of the team, on its own thread with its own connection and its own state: its
+//! map, rebuilt from its initial world; what it has seen itself; and the plan it carries out.
+//!
+//! Each step a platoon agent reports what it perceived to the centre on the first radio
+//! channel, and dispatches its plan over what it knows itself (`Dispatcher`), so that the
+//! centre's plans are carried out on fresh facts although they reach the agent a step late.
+//! The agent that hosts the centre (the first centre building, or without one the platoon agent
+//! with the smallest id, as every agent can tell from its initial world) merges the reports it
+//! hears and its own perception into the centre's world, runs the centre's step with the rules,
+//! and sends each agent a new plan when its goal or plan changed.
+
+use crate::plans::{self, PlanFor, TeamMessage};
+use crate::TeamError;
+use framescript_runtime::Knowledge;
+use rescue_centre::formulate::Mirror;
+use rescue_centre::plan::{Dispatcher, PlanStep};
+use rescue_centre::{Centre, CentreWorld};
+use rescue_rcrs::rebuild::{map_of, observation_of, settings_of};
+use rescue_rcrs::{read_frame, write_frame, Act, AgentCommand, Entity, EntityId, EntityUrn, Message};
+use rescue_world::map::AreaIdx;
+use rescue_world::settings::ChannelKind;
+use rescue_world::sim::radio::{self, Radio};
+use rescue_world::sim::{route, Action, City, Params};
+use rescue_world::Scenario;
+use std::collections::BTreeMap;
+use std::net::TcpStream;
+use std::time::{Duration, Instant};
+
+/// An agent the kernel gave the team.
+#[derive(Debug)]
+pub struct Joined {
+    pub stream: TcpStream,
+    pub id: EntityId,
+    pub urn: EntityUrn,
+    pub entities: Vec<Entity>,
+    pub config: BTreeMap<String, String>,
+}
+
+/// How one agent's run went.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct AgentRun {
+    pub id: EntityId,
+    pub urn: String,
+    pub hosted_centre: bool,
+    /// Steps sensed, and commands sent.
+    pub steps: u32,
+    pub actions: u32,
+    /// Per step, from its `KA_SENSE` read to its last command written, µs.
+    pub latencies_us: Vec<u64>,
+}
+
+fn is_centre(urn: EntityUrn) -> bool {
+    matches!(urn, EntityUrn::FIRE_STATION | EntityUrn::POLICE_OFFICE | EntityUrn::AMBULANCE_CENTRE)
+}
+
+fn is_platoon(urn: EntityUrn) -> bool {
+    matches!(urn, EntityUrn::FIRE_BRIGADE | EntityUrn::POLICE_FORCE | EntityUrn::AMBULANCE_TEAM)
+}
+
+/// The entity that hosts the centre's reasoning, as every agent finds it in its initial world.
+pub fn host_of(entities: &[Entity]) -> Option<EntityId> {
+    let centre = entities.iter().filter(|e| is_centre(e.urn)).map(|e| e.id).min();
+    centre.or_else(|| entities.iter().filter(|e| is_platoon(e.urn)).map(|e| e.id).min())
+}
+
+/// The centre's reasoning, in the agent that hosts it.
+struct Host {
+    centre: Centre,
+    known: CentreWorld,
+    /// The plan each agent was last sent, by entity id.
+    sent: BTreeMap<u32, (u32, Vec<PlanStep>)>,
+}
+
+struct Agent {
+    stream: TcpStream,
+    id: EntityId,
+    city: City,
+    /// What it saw itself.
+    own: CentreWorld,
+    host: Option<Host>,
+    /// The first radio channel, and the bytes a message may hold on it.
+    channel: Option<(usize, usize)>,
+    dispatcher: Option<(u32, Dispatcher)>,
+}
+
+/// Plays `joined` to the end of the run.
+pub fn play(joined: Joined, knowledge: &Knowledge, read_timeout: Duration) -> Result<AgentRun, TeamError> {
+    let Joined { stream, id, urn, entities, config } = joined;
+    let map = map_of(&entities).map_err(TeamError::Rebuild)?;
+    let settings = settings_of(&config).map_err(TeamError::Rebuild)?;
+    let city = City::new(map, Scenario::default(), settings, Params::default());
+    let host = if host_of(&entities) == Some(id) {
+        let mirror = Mirror::new(knowledge.clone(), &city).map_err(|e| TeamError::Rules(e.to_string()))?;
+        Some(Host { centre: Centre::new(mirror, &city), known: CentreWorld::new(&city), sent: BTreeMap::new() })
+    } else {
+        None
+    };
+    let channel = channel_of(&city);
+    stream.set_read_timeout(Some(read_timeout)).map_err(|e| TeamError::Io(e.to_string()))?;
+    let own = CentreWorld::new(&city);
+    let mut agent = Agent { stream, id, city, own, host, channel, dispatcher: None };
+    let mut run = AgentRun {
+        id,
+        urn: urn.name().to_string(),
+        hosted_centre: agent.host.is_some(),
+        steps: 0,
+        actions: 0,
+        latencies_us: Vec::new(),
+    };
+    loop {
+        let bytes = read_frame(&mut agent.stream, rescue_rcrs::frame::DEFAULT_LIMIT)
+            .map_err(|e| TeamError::Kernel(format!("agent {id}: {e}")))?;
+        let message = Message::decode(&bytes).map_err(|e| TeamError::Kernel(format!("agent {id}: {e}")))?;
+        match message {
+            Message::Sense { agent: to, time, updates, hearing } if to == id => {
+                let start = Instant::now();
+                let acted = agent.step(time, &updates, &hearing)?;
+                run.steps += 1;
+                run.actions += u32::from(acted);
+                run.latencies_us.push(start.elapsed().as_micros() as u64);
+            }
+            Message::Shutdown => return Ok(run),
+            other => return Err(TeamError::Kernel(format!("agent {id}: the kernel sent {} mid-run", other.name()))),
+        }
+    }
+}
+
+/// The first radio channel and the room a message has on it.
+fn channel_of(city: &City) -> Option<(usize, usize)> {
+    let radio = Radio::new(&city.settings, 0);
+    let channel = radio.first_radio_channel()?;
+    let ChannelKind::Radio { bandwidth } = radio.channels()[channel].kind else { return None };
+    // The kernel frames the bytes again (tag, length, checksum); a tag of the team's own.
+    let overhead = radio::frame_len(&radio::Message::Raw(vec![0; bandwidth as usize])) - bandwidth as usize + 1;
+    Some((channel, (bandwidth as usize).saturating_sub(overhead)))
+}
+
+impl Agent {
+    /// One step: what it perceived and heard, the centre's step if it hosts it, its report or
+    /// plans, its action. Gives whether it sent an action.
+    fn step(
+        &mut self,
+        time: i32,
+        updates: &rescue_rcrs::ChangeSet,
+        hearing: &[AgentCommand],
+    ) -> Result<bool, TeamError> {
+        // The world's time of what KA_SENSE at `time` shows: the step before it.
+        let seen_at = (time - 1).max(0) as u32;
+        // A platoon agent senses itself; a centre senses nothing of the street.
+        let seen = if updates.changes.iter().any(|e| e.id == self.id) {
+            Some(observation_of(&self.city.map, seen_at, self.id, updates, hearing).map_err(TeamError::Rebuild)?)
+        } else {
+            None
+        };
+        if let Some(obs) = &seen {
+            self.own.merge(self.id as u32, obs);
+        }
+        let me = self.id as u32;
+        for h in hearing {
+            let (Act::Speak { message, .. } | Act::Say { message }) = &h.act else { continue };
+            match plans::decode(message) {
+                Ok(TeamMessage::Report(obs)) => {
+                    if let Some(host) = &mut self.host {
+                        host.known.merge(h.agent as u32, &obs);
+                    }
+                }
+                Ok(TeamMessage::Plans(list)) => {
+                    for p in list.into_iter().filter(|p| p.agent == me) {
+                        self.take_plan(p.goal, &p.steps);
+                    }
+                }
+                // Civilians' calls and other teams' messages.
+                Err(_) => {}
+            }
+        }
+        let mut out = Vec::new();
+        if self.channel.is_some() {
+            // Channels are heard from the step after the subscription, and none is taken
+            // before kernel.agents.ignoreuntil: asked for every step.
+            let (channel, _) = self.channel.unwrap_or_default();
+            out.push(Act::Subscribe { channels: vec![channel as i32] });
+        }
+        if self.host.is_some() {
+            out.extend(self.run_centre(seen.as_ref(), seen_at)?);
+        } else if let (Some(obs), Some((channel, room))) = (&seen, self.channel) {
+            let (report, _) = radio::fit(obs, room);
+            out.push(Act::Speak { channel: channel as i32, message: plans::report(&report) });
+        }
+        let action = match (&seen, &mut self.dispatcher) {
+            (Some(_), Some((_, d))) => match d.next(&self.city, &self.own) {
+                Ok(Some(action)) => Some(action),
+                Ok(None) | Err(_) => {
+                    self.dispatcher = None;
+                    None
+                }
+            },
+            _ => None,
+        };
+        // Its action last: a kernel that steps when every agent acted has its messages by then.
+        // A centre rests.
+        let acted = seen.is_some();
+        out.push(match &seen {
+            Some(obs) => self.act_of(obs.from, action.unwrap_or(Action::Rest)),
+            None => Act::Rest,
+        });
+        for act in out {
+            let m = Message::Command(AgentCommand { agent: self.id, time, act });
+            write_frame(&mut self.stream, &m.encode())
+                .map_err(|e| TeamError::Kernel(format!("agent {}: {e}", self.id)))?;
+        }
+        Ok(acted)
+    }
+
+    fn take_plan(&mut self, goal: u32, steps: &[PlanStep]) {
+        if self.dispatcher.as_ref().is_some_and(|(g, d)| *g == goal && d.plan() == steps) {
+            return;
+        }
+        self.dispatcher = match steps {
+            [] => None,
+            _ => Dispatcher::new(&self.city, self.id as u32, steps).ok().map(|d| (goal, d)),
+        };
+    }
+
+    /// The centre's step on what it knows; gives the plans message for the other agents.
+    fn run_centre(&mut self, seen: Option<&rescue_world::sim::Observation>, time: u32) -> Result<Vec<Act>, TeamError> {
+        let Some(host) = &mut self.host else { return Ok(Vec::new()) };
+        if let Some(obs) = seen {
+            host.known.merge(self.id as u32, obs);
+        }
+        host.centre.step(&self.city, &host.known, time).map_err(|e| TeamError::Centre(e.to_string()))?;
+        let me = self.id as u32;
+        let mut changed = Vec::new();
+        let mut own = None;
+        let mut tasked = Vec::new();
+        for (agent, goal, plan) in host.centre.plans() {
+            tasked.push(agent);
+            let Some(plan) = plan else { continue };
+            if agent == me {
+                own = Some((goal.0, plan.to_vec()));
+                continue;
+            }
+            if host.sent.get(&agent).is_some_and(|(g, p)| *g == goal.0 && p == plan) {
+                continue;
+            }
+            changed.push(PlanFor { agent, goal: goal.0, steps: plan.to_vec() });
+        }
+        for (&agent, (goal, _)) in &host.sent {
+            if !tasked.contains(&agent) {
+                changed.push(PlanFor { agent, goal: *goal, steps: Vec::new() });
+            }
+        }
+        if let Some((goal, plan)) = own {
+            self.take_plan(goal, &plan);
+        } else if !tasked.contains(&me) {
+            self.dispatcher = None;
+        }
+        let Some(host) = &mut self.host else { return Ok(Vec::new()) };
+        let Some((channel, room)) = self.channel else { return Ok(Vec::new()) };
+        // As many changed plans as one message holds; the rest go in the next steps.
+        let mut fitting = Vec::new();
+        let mut bytes = plans::plans(&[]).unwrap_or_default();
+        for p in changed {
+            fitting.push(p);
+            match plans::plans(&fitting) {
+                Some(b) if b.len() <= room => bytes = b,
+                _ => {
+                    fitting.pop();
+                }
+            }
+        }
+        if fitting.is_empty() {
+            return Ok(Vec::new());
+        }
+        for p in &fitting {
+            if p.steps.is_empty() {
+                host.sent.remove(&p.agent);
+            } else {
+                host.sent.insert(p.agent, (p.goal, p.steps.clone()));
+            }
+        }
+        Ok(vec![Act::Speak { channel: channel as i32, message: bytes }])
+    }
+
+    /// The command of a simulator action, from where the agent stands.
+    fn act_of(&self, at: AreaIdx, action: Action) -> Act {
+        let city = &self.city;
+        let id = |a: AreaIdx| city.map.area(a).id as EntityId;
+        match action {
+            Action::Move { to } => {
+                let mut blocked = vec![false; city.map.areas().len()];
+                for r in self.own.blocked_roads(city) {
+                    blocked[r.index()] = true;
+                }
+                let path = route::path(city, &blocked, at, to).unwrap_or_else(|| vec![to]);
+                Act::Move { path: std::iter::once(at).chain(path).map(id).collect(), destination: None }
+            }
+            Action::Clear { road } => match self.own.road(road).and_then(|k| k.value.blockades.first()) {
+                Some(b) => Act::Clear { target: b.id as EntityId },
+                None => {
+                    let c = city.map.area(road).centroid;
+                    Act::ClearArea { x: c.x, y: c.y }
+                }
+            },
+            Action::Extinguish { building, water } => Act::Extinguish { target: id(building), water: water as i32 },
+            Action::Rescue { human } => Act::Rescue { target: human as EntityId },
+            Action::Load { human } => Act::Load { target: human as EntityId },
+            Action::Unload => Act::Unload,
+            Action::Rest => Act::Rest,
+        }
+    }
+}

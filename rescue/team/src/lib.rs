@@ -1,0 +1,163 @@
+//! The project's goal reasoner as a team of RCRS agents ([`agent`]): one connection and one
+//! thread per entity the kernel gives, the command centre's knowledge only from what its own
+//! agent senses and the reports it hears on the radio, its plans sent back the same way
+//! ([`plans`]). [`play`] joins a kernel as real teams do, asking for each type of entity until
+//! the kernel has no more of it, and plays until the kernel shuts the run down.
+
+pub mod agent;
+pub mod plans;
+
+use agent::{AgentRun, Joined};
+use framescript_runtime::Knowledge;
+use rescue_rcrs::{read_frame, write_frame, EntityUrn, Message};
+use std::net::{SocketAddr, TcpStream};
+use std::time::{Duration, Instant};
+
+/// How the team joins.
+#[derive(Debug, Clone)]
+pub struct TeamOptions {
+    pub kernel: SocketAddr,
+    /// How long to wait for the kernel to listen (RCRS allows minutes for it to start).
+    pub connect_timeout: Duration,
+    /// How long an agent waits for the kernel's next message (the start included).
+    pub read_timeout: Duration,
+}
+
+/// Why the team stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum TeamError {
+    #[error("no kernel at {addr} within {seconds} s: {error}")]
+    NoKernel { addr: SocketAddr, seconds: f64, error: String },
+    #[error("the kernel gave the team no entity")]
+    NoEntities,
+    #[error("{0}")]
+    Kernel(String),
+    #[error("the initial world: {0}")]
+    Rebuild(rescue_rcrs::rebuild::RebuildError),
+    #[error("the rules do not fit the map: {0}")]
+    Rules(String),
+    #[error("the centre's step failed: {0}")]
+    Centre(String),
+    #[error("{0}")]
+    Io(String),
+}
+
+/// How the team's run went, agent by agent.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TeamRun {
+    pub agents: Vec<AgentRun>,
+}
+
+/// The entity types a team asks for, one connection each, in this order.
+pub const REQUESTED: [EntityUrn; 6] = [
+    EntityUrn::FIRE_BRIGADE,
+    EntityUrn::POLICE_FORCE,
+    EntityUrn::AMBULANCE_TEAM,
+    EntityUrn::FIRE_STATION,
+    EntityUrn::POLICE_OFFICE,
+    EntityUrn::AMBULANCE_CENTRE,
+];
+
+/// Joins the kernel with as many agents as it gives and plays the run with `knowledge`.
+pub fn play(options: &TeamOptions, knowledge: &Knowledge) -> Result<TeamRun, TeamError> {
+    let mut joined = Vec::new();
+    let mut request_id = 0;
+    let mut first = true;
+    for urn in REQUESTED {
+        loop {
+            request_id += 1;
+            let mut stream = if first { wait_for_kernel(options)? } else { connect(options)? };
+            first = false;
+            match join(&mut stream, request_id, urn, options)? {
+                Some((id, entities, config)) => joined.push(Joined { stream, id, urn, entities, config }),
+                None => break,
+            }
+        }
+    }
+    if joined.is_empty() {
+        return Err(TeamError::NoEntities);
+    }
+    let threads: Vec<_> = joined
+        .into_iter()
+        .map(|j| {
+            let (knowledge, timeout) = (knowledge.clone(), options.read_timeout);
+            std::thread::spawn(move || agent::play(j, &knowledge, timeout))
+        })
+        .collect();
+    let mut agents = Vec::new();
+    let mut failed = None;
+    for t in threads {
+        match t.join() {
+            Ok(Ok(run)) => agents.push(run),
+            Ok(Err(e)) => failed = failed.or(Some(e)),
+            Err(_) => failed = failed.or(Some(TeamError::Kernel("an agent's thread panicked".into()))),
+        }
+    }
+    match failed {
+        Some(e) => Err(e),
+        None => Ok(TeamRun { agents }),
+    }
+}
+
+fn connect(options: &TeamOptions) -> Result<TcpStream, TeamError> {
+    let s = TcpStream::connect_timeout(&options.kernel, Duration::from_secs(10)).map_err(|e| TeamError::NoKernel {
+        addr: options.kernel,
+        seconds: 10.0,
+        error: e.to_string(),
+    })?;
+    s.set_nodelay(true).map_err(|e| TeamError::Io(e.to_string()))?;
+    s.set_read_timeout(Some(options.read_timeout)).map_err(|e| TeamError::Io(e.to_string()))?;
+    Ok(s)
+}
+
+/// The first connection, tried again until the kernel listens or the connect timeout passes.
+fn wait_for_kernel(options: &TeamOptions) -> Result<TcpStream, TeamError> {
+    let start = Instant::now();
+    loop {
+        match connect(options) {
+            Ok(s) => return Ok(s),
+            Err(e) if start.elapsed() >= options.connect_timeout => {
+                let error = match e {
+                    TeamError::NoKernel { error, .. } => error,
+                    other => other.to_string(),
+                };
+                return Err(TeamError::NoKernel {
+                    addr: options.kernel,
+                    seconds: options.connect_timeout.as_secs_f64(),
+                    error,
+                });
+            }
+            Err(_) => std::thread::sleep(Duration::from_millis(200)),
+        }
+    }
+}
+
+type Offer = (rescue_rcrs::EntityId, Vec<rescue_rcrs::Entity>, std::collections::BTreeMap<String, String>);
+
+/// Asks for an entity of `urn`: `None` when the kernel has no more.
+fn join(
+    stream: &mut TcpStream,
+    request_id: i32,
+    urn: EntityUrn,
+    options: &TeamOptions,
+) -> Result<Option<Offer>, TeamError> {
+    let kernel = |e: String| TeamError::Kernel(format!("joining as {urn}: {e}"));
+    let connect = Message::Connect {
+        request_id,
+        version: rescue_rcrs::message::VERSION,
+        name: "rescue-team".into(),
+        requested: vec![urn],
+    };
+    write_frame(stream, &connect.encode()).map_err(|e| kernel(e.to_string()))?;
+    let _ = options;
+    let bytes = read_frame(stream, rescue_rcrs::frame::DEFAULT_LIMIT).map_err(|e| kernel(e.to_string()))?;
+    match Message::decode(&bytes).map_err(|e| kernel(e.to_string()))? {
+        Message::ConnectOk { request_id: r, agent, entities, config } if r == request_id => {
+            write_frame(stream, &Message::Acknowledge { request_id, agent }.encode())
+                .map_err(|e| kernel(e.to_string()))?;
+            Ok(Some((agent, entities, config)))
+        }
+        Message::ConnectError { request_id: r, .. } if r == request_id => Ok(None),
+        other => Err(kernel(format!("the kernel answered {}", other.name()))),
+    }
+}
