@@ -43,7 +43,12 @@ fn the_protocol_and_the_kernel_know_the_world_but_not_framescript_or_the_centre(
             "the kernel serves the world to any team, whoever reasons for it",
         );
     }
-    assert_none_of("rescue/world", &["rescue-rcrs", "rescue-kernel"], "the world does not know the protocol");
+    assert_none_of(
+        "rescue/world",
+        &["rescue-rcrs", "rescue-kernel", "rescue-team"],
+        "the world does not know the protocol",
+    );
+    assert_none_of("rescue/team", &["rescue-kernel", "rescue"], "the team plays on any kernel, with no way into it");
 }
 
 #[test]

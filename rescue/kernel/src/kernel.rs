@@ -37,6 +37,9 @@ pub struct KernelOptions {
     pub frame_limit: usize,
     /// An agent that does not acknowledge `KA_CONNECT_OK` within this loses its entity.
     pub acknowledge_within: Duration,
+    /// Replaces the config's radio noise: this share of every message lost (0 to 1), none
+    /// corrupted; for experiments.
+    pub radio_drop: Option<f64>,
 }
 
 impl KernelOptions {
@@ -50,6 +53,7 @@ impl KernelOptions {
             step_when_ready: false,
             frame_limit: rescue_rcrs::frame::DEFAULT_LIMIT,
             acknowledge_within: Duration::from_secs(30),
+            radio_drop: None,
         }
     }
 }
@@ -82,6 +86,8 @@ pub struct StepLine {
     pub ignored: usize,
     pub score: f64,
     pub civilians_alive: u32,
+    /// Civilians alive in a refuge.
+    pub civilians_saved: u32,
     /// The world's digest after the step ([`rescue_world::sim::World::digest`]), in hex.
     pub digest: String,
     /// The commands handed to the simulator, in its order: with the seed and the map, what a
@@ -96,6 +102,7 @@ pub struct RunSummary {
     pub steps: u32,
     pub score: f64,
     pub civilians_alive: u32,
+    pub civilians_saved: u32,
     /// Connections over the run, and the most agents acknowledged at once.
     pub connections: u64,
     pub most_agents: usize,
@@ -184,7 +191,10 @@ impl Kernel {
         let stopped = Arc::new(AtomicBool::new(false));
         accept_in_background(listener, options.frame_limit, send, stopped.clone()).map_err(KernelError::Accept)?;
         let sight = Sight::new(&city);
-        let radio = Radio::new(&city.settings, seed);
+        let mut radio = Radio::new(&city.settings, seed);
+        if let Some(drop) = options.radio_drop {
+            radio.set_noise(rescue_world::sim::radio::Noise { drop, corrupt: 0.0 });
+        }
         let sim = Simulation::new(city, seed);
         let controlled = Controlled::new(sim.city(), sim.world());
         Ok(Kernel {
@@ -270,6 +280,7 @@ impl Kernel {
             ignored: collected.ignored,
             score: score.total,
             civilians_alive: score.civilians_alive,
+            civilians_saved: self.sim.stats().civilians_in_refuges,
             digest: format!("{:016x}", self.sim.world().digest()),
             commands,
         }
@@ -595,6 +606,7 @@ impl Kernel {
             steps: self.sim.world().time,
             score: score.total,
             civilians_alive: score.civilians_alive,
+            civilians_saved: self.sim.stats().civilians_in_refuges,
             connections: self.connection_count,
             most_agents: self.most_agents,
             bad_peer_events: self.bad_peer_events,

@@ -9,8 +9,8 @@
 //! hears and its own perception into the centre's world, runs the centre's step with the rules,
 //! and sends each agent a new plan when its goal or plan changed.
 
+use crate::error::TeamError;
 use crate::plans::{self, PlanFor, TeamMessage};
-use crate::TeamError;
 use framescript_runtime::Knowledge;
 use rescue_centre::formulate::Mirror;
 use rescue_centre::plan::{Dispatcher, PlanStep};
@@ -47,6 +47,9 @@ pub struct AgentRun {
     pub actions: u32,
     /// Per step, from its `KA_SENSE` read to its last command written, µs.
     pub latencies_us: Vec<u64>,
+    /// For the agent that hosted the centre: whose observations the centre's world holds at
+    /// the end, by entity id (its own agent's, and those of the agents whose reports it heard).
+    pub centre_sources: Option<Vec<u32>>,
 }
 
 fn is_centre(urn: EntityUrn) -> bool {
@@ -63,12 +66,22 @@ pub fn host_of(entities: &[Entity]) -> Option<EntityId> {
     centre.or_else(|| entities.iter().filter(|e| is_platoon(e.urn)).map(|e| e.id).min())
 }
 
+/// Steps after which a plan is sent again, for the case the radio lost it.
+const RESEND_AFTER: u32 = 10;
+
 /// The centre's reasoning, in the agent that hosts it.
 struct Host {
     centre: Centre,
     known: CentreWorld,
-    /// The plan each agent was last sent, by entity id.
-    sent: BTreeMap<u32, (u32, Vec<PlanStep>)>,
+    /// The plan each agent was last sent and when, by entity id.
+    sent: BTreeMap<u32, Sent>,
+}
+
+/// A plan sent to an agent.
+struct Sent {
+    goal: u32,
+    steps: Vec<PlanStep>,
+    at: u32,
 }
 
 struct Agent {
@@ -106,6 +119,7 @@ pub fn play(joined: Joined, knowledge: &Knowledge, read_timeout: Duration) -> Re
         steps: 0,
         actions: 0,
         latencies_us: Vec::new(),
+        centre_sources: None,
     };
     loop {
         let bytes = read_frame(&mut agent.stream, rescue_rcrs::frame::DEFAULT_LIMIT)
@@ -119,10 +133,27 @@ pub fn play(joined: Joined, knowledge: &Knowledge, read_timeout: Duration) -> Re
                 run.actions += u32::from(acted);
                 run.latencies_us.push(start.elapsed().as_micros() as u64);
             }
-            Message::Shutdown => return Ok(run),
+            Message::Shutdown => {
+                run.centre_sources = agent.host.as_ref().map(|h| sources(&h.known));
+                return Ok(run);
+            }
             other => return Err(TeamError::Kernel(format!("agent {id}: the kernel sent {} mid-run", other.name()))),
         }
     }
+}
+
+/// The observers of everything a centre's world holds.
+fn sources(known: &CentreWorld) -> Vec<u32> {
+    let mut by: Vec<u32> = known
+        .buildings()
+        .map(|(_, k)| k.by)
+        .chain(known.roads().map(|(_, k)| k.by))
+        .chain(known.humans().map(|(_, k)| k.by))
+        .chain(known.agents().map(|(_, k)| k.by))
+        .collect();
+    by.sort_unstable();
+    by.dedup();
+    by
 }
 
 /// The first radio channel and the room a message has on it.
@@ -229,7 +260,10 @@ impl Agent {
         }
         host.centre.step(&self.city, &host.known, time).map_err(|e| TeamError::Centre(e.to_string()))?;
         let me = self.id as u32;
+        // New plans and stops first; then, oldest first, plans sent a while ago again, as the
+        // radio may have lost them.
         let mut changed = Vec::new();
+        let mut again = Vec::new();
         let mut own = None;
         let mut tasked = Vec::new();
         for (agent, goal, plan) in host.centre.plans() {
@@ -239,16 +273,23 @@ impl Agent {
                 own = Some((goal.0, plan.to_vec()));
                 continue;
             }
-            if host.sent.get(&agent).is_some_and(|(g, p)| *g == goal.0 && p == plan) {
-                continue;
+            let p = PlanFor { agent, goal: goal.0, steps: plan.to_vec() };
+            match host.sent.get(&agent) {
+                Some(s) if s.goal == goal.0 && s.steps == plan => {
+                    if s.at + RESEND_AFTER <= time {
+                        again.push((s.at, p));
+                    }
+                }
+                _ => changed.push(p),
             }
-            changed.push(PlanFor { agent, goal: goal.0, steps: plan.to_vec() });
         }
-        for (&agent, (goal, _)) in &host.sent {
+        for (&agent, s) in &host.sent {
             if !tasked.contains(&agent) {
-                changed.push(PlanFor { agent, goal: *goal, steps: Vec::new() });
+                changed.push(PlanFor { agent, goal: s.goal, steps: Vec::new() });
             }
         }
+        again.sort_by_key(|(at, p)| (*at, p.agent));
+        changed.extend(again.into_iter().map(|(_, p)| p));
         if let Some((goal, plan)) = own {
             self.take_plan(goal, &plan);
         } else if !tasked.contains(&me) {
@@ -275,7 +316,7 @@ impl Agent {
             if p.steps.is_empty() {
                 host.sent.remove(&p.agent);
             } else {
-                host.sent.insert(p.agent, (p.goal, p.steps.clone()));
+                host.sent.insert(p.agent, Sent { goal: p.goal, steps: p.steps.clone(), at: time });
             }
         }
         Ok(vec![Act::Speak { channel: channel as i32, message: bytes }])

@@ -5,9 +5,11 @@
 //! the kernel has no more of it, and plays until the kernel shuts the run down.
 
 pub mod agent;
+pub mod error;
 pub mod plans;
 
 use agent::{AgentRun, Joined};
+pub use error::TeamError;
 use framescript_runtime::Knowledge;
 use rescue_rcrs::{read_frame, write_frame, EntityUrn, Message};
 use std::net::{SocketAddr, TcpStream};
@@ -21,25 +23,6 @@ pub struct TeamOptions {
     pub connect_timeout: Duration,
     /// How long an agent waits for the kernel's next message (the start included).
     pub read_timeout: Duration,
-}
-
-/// Why the team stopped.
-#[derive(Debug, thiserror::Error)]
-pub enum TeamError {
-    #[error("no kernel at {addr} within {seconds} s: {error}")]
-    NoKernel { addr: SocketAddr, seconds: f64, error: String },
-    #[error("the kernel gave the team no entity")]
-    NoEntities,
-    #[error("{0}")]
-    Kernel(String),
-    #[error("the initial world: {0}")]
-    Rebuild(rescue_rcrs::rebuild::RebuildError),
-    #[error("the rules do not fit the map: {0}")]
-    Rules(String),
-    #[error("the centre's step failed: {0}")]
-    Centre(String),
-    #[error("{0}")]
-    Io(String),
 }
 
 /// How the team's run went, agent by agent.

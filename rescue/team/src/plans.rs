@@ -1,7 +1,8 @@
 //! What goes over the radio between the team's agents: an agent's report (what it perceived,
 //! in the world's radio encoding) and the centre's plans for its agents. Each message starts
 //! with a tag byte; a plan's steps are packed as an action number and, per argument, a kind
-//! byte and the entity id as a LEB128 varint, so a plan of 30 moves takes about 100 bytes.
+//! byte and the entity id as a LEB128 varint (the plan's own agent, every step's first
+//! argument, is one byte), so a plan of 30 moves takes about 200 bytes.
 
 use rescue_centre::plan::PlanStep;
 use rescue_world::sim::perception::Observation;
@@ -46,6 +47,8 @@ pub enum TeamMessageError {
 const ACTIONS: [&str; 8] = ["move", "rescue", "load", "unload", "extinguish", "refill", "clear", "look"];
 /// The prefixes of PDDL object names (`road255`, `ambulance1302`), numbered.
 const KINDS: [&str; 6] = ["road", "building", "ambulance", "police", "brigade", "civilian"];
+/// The kind byte that stands for the plan's own agent.
+const OWN_AGENT: u8 = 0xff;
 
 pub fn report(obs: &Observation) -> Vec<u8> {
     let mut out = vec![REPORT];
@@ -61,18 +64,32 @@ pub fn plans(plans: &[PlanFor]) -> Option<Vec<u8>> {
         put(&mut out, u64::from(p.agent));
         put(&mut out, u64::from(p.goal));
         put(&mut out, p.steps.len() as u64);
+        let own = p.steps.first().and_then(|s| s.args.first());
+        if let Some(own) = own {
+            put_name(&mut out, own)?;
+        }
         for s in &p.steps {
             out.push(ACTIONS.iter().position(|a| *a == s.name)? as u8);
             out.push(s.args.len() as u8);
             for a in &s.args {
-                let digits = a.trim_start_matches(|c: char| c.is_ascii_alphabetic());
-                let kind = KINDS.iter().position(|k| *k == &a[..a.len() - digits.len()])?;
-                out.push(kind as u8);
-                put(&mut out, digits.parse().ok()?);
+                if Some(a) == own {
+                    out.push(OWN_AGENT);
+                } else {
+                    put_name(&mut out, a)?;
+                }
             }
         }
     }
     Some(out)
+}
+
+/// An object name as its kind's number and its entity id.
+fn put_name(out: &mut Vec<u8>, name: &str) -> Option<()> {
+    let digits = name.trim_start_matches(|c: char| c.is_ascii_alphabetic());
+    let kind = KINDS.iter().position(|k| *k == &name[..name.len() - digits.len()])?;
+    out.push(kind as u8);
+    put(out, digits.parse().ok()?);
+    Some(())
 }
 
 pub fn decode(bytes: &[u8]) -> Result<TeamMessage, TeamMessageError> {
@@ -91,7 +108,8 @@ pub fn decode(bytes: &[u8]) -> Result<TeamMessage, TeamMessageError> {
                 let agent = r.int()? as u32;
                 let goal = r.int()? as u32;
                 let count = r.int()?;
-                let mut steps = Vec::new();
+                let mut steps: Vec<PlanStep> = Vec::new();
+                let own = if count > 0 { Some(r.name()?) } else { None };
                 for _ in 0..count {
                     let action = r.byte()?;
                     let name = ACTIONS.get(action as usize).ok_or(TeamMessageError::UnknownAction(action))?;
@@ -99,8 +117,11 @@ pub fn decode(bytes: &[u8]) -> Result<TeamMessage, TeamMessageError> {
                     let mut args = Vec::with_capacity(arity as usize);
                     for _ in 0..arity {
                         let kind = r.byte()?;
-                        let prefix = KINDS.get(kind as usize).ok_or(TeamMessageError::UnknownKind(kind))?;
-                        args.push(format!("{prefix}{}", r.int()?));
+                        if kind == OWN_AGENT {
+                            args.push(own.clone().ok_or(TeamMessageError::UnknownKind(kind))?);
+                        } else {
+                            args.push(r.name_of_kind(kind)?);
+                        }
                     }
                     steps.push(PlanStep { name: name.to_string(), args });
                 }
@@ -127,6 +148,16 @@ fn put(out: &mut Vec<u8>, mut v: u64) {
 struct Reader<'a>(&'a [u8]);
 
 impl Reader<'_> {
+    fn name(&mut self) -> Result<String, TeamMessageError> {
+        let kind = self.byte()?;
+        self.name_of_kind(kind)
+    }
+
+    fn name_of_kind(&mut self, kind: u8) -> Result<String, TeamMessageError> {
+        let prefix = KINDS.get(kind as usize).ok_or(TeamMessageError::UnknownKind(kind))?;
+        Ok(format!("{prefix}{}", self.int()?))
+    }
+
     fn byte(&mut self) -> Result<u8, TeamMessageError> {
         let (&b, rest) = self.0.split_first().ok_or(TeamMessageError::Truncated)?;
         self.0 = rest;
@@ -143,5 +174,37 @@ impl Reader<'_> {
             }
         }
         Err(TeamMessageError::Truncated)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn step(text: &str) -> PlanStep {
+        PlanStep::parse(text).unwrap()
+    }
+
+    #[test]
+    fn plans_decode_to_themselves() {
+        let plans = vec![
+            PlanFor {
+                agent: 2627,
+                goal: 759,
+                steps: vec![
+                    step("(move ambulance2627 road2197 road1268)"),
+                    step("(rescue ambulance2627 civilian2529 building329)"),
+                    step("(load ambulance2627 civilian2529 building329)"),
+                    step("(unload ambulance2627 civilian2529 building587)"),
+                ],
+            },
+            PlanFor { agent: 5, goal: 1, steps: vec![] },
+            PlanFor { agent: 7, goal: 2, steps: vec![step("(refill brigade7 building12)")] },
+        ];
+        let bytes = super::plans(&plans).unwrap();
+        assert_eq!(decode(&bytes), Ok(TeamMessage::Plans(plans)));
+        assert_eq!(decode(&bytes[..bytes.len() - 1]), Err(TeamMessageError::Truncated));
+        assert_eq!(decode(&[]), Err(TeamMessageError::Empty));
+        assert_eq!(decode(b"Zx"), Err(TeamMessageError::UnknownTag(b'Z')));
     }
 }

@@ -103,6 +103,10 @@ struct KernelArgs {
     /// world's digest after it); `rescue replay --record FILE --step T` restores a step.
     #[arg(long)]
     record: Option<PathBuf>,
+    /// Lose every radio message with this probability, instead of the config's noise (as
+    /// `rescue run --drop`).
+    #[arg(long)]
+    drop: Option<f64>,
 }
 
 #[derive(Args)]
@@ -440,6 +444,10 @@ fn kernel(args: KernelArgs) -> Result<(), String> {
     options.port = args.port;
     options.start_after = std::time::Duration::from_secs_f64(args.start_after);
     options.step_when_ready = args.step_when_ready;
+    if let Some(drop) = args.drop.filter(|d| !(0.0..=1.0).contains(d)) {
+        return Err(format!("--drop takes a share from 0 to 1, not {drop}"));
+    }
+    options.radio_drop = args.drop;
     let kernel = rescue_kernel::Kernel::bind(city, config, args.world.seed, options).map_err(|e| e.to_string())?;
     let mut recorder = match &args.record {
         Some(path) => Some(
@@ -462,8 +470,8 @@ fn kernel(args: KernelArgs) -> Result<(), String> {
             println!("{}", serde_json::to_string(l).unwrap_or_default());
         } else {
             println!(
-                "step {:>3}: {} agents, {} commands received, {} applied, {} refused, {} late, {} ignored, score {:.4}, {} civilians alive",
-                l.time, l.agents, l.received, l.applied, l.refused, l.late, l.ignored, l.score, l.civilians_alive
+                "step {:>3}: {} agents, {} commands received, {} applied, {} refused, {} late, {} ignored, score {:.4}, {} civilians alive, {} saved",
+                l.time, l.agents, l.received, l.applied, l.refused, l.late, l.ignored, l.score, l.civilians_alive, l.civilians_saved
             );
         }
     });
@@ -471,8 +479,8 @@ fn kernel(args: KernelArgs) -> Result<(), String> {
         println!("{}", serde_json::to_string(&summary).unwrap_or_default());
     } else {
         println!(
-            "{} steps: score {:.4}, {} civilians alive; {} connections, at most {} agents at once, {} bad-peer events; digest {}",
-            summary.steps, summary.score, summary.civilians_alive, summary.connections, summary.most_agents, summary.bad_peer_events, summary.digest
+            "{} steps: score {:.4}, {} civilians alive, {} saved; {} connections, at most {} agents at once, {} bad-peer events; digest {}",
+            summary.steps, summary.score, summary.civilians_alive, summary.civilians_saved, summary.connections, summary.most_agents, summary.bad_peer_events, summary.digest
         );
     }
     match record_failed {
