@@ -12,7 +12,7 @@ use std::time::Instant;
 
 fn quantile(v: &mut [u64], q: f64) -> f64 {
     v.sort_unstable();
-    v[((v.len() - 1) as f64 * q).round() as usize] as f64 / 1e3
+    rescue_world::stats::quantile(v, q).unwrap_or(0) as f64 / 1e3
 }
 
 fn measure(name: &str, city: City, steps: u32) {

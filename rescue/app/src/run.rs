@@ -164,7 +164,7 @@ impl Summary {
     pub fn of(lines: &[StepLine], civilians: usize, deadline: Duration) -> Summary {
         let mut ms: Vec<f64> = lines.iter().map(|l| l.centre.micros as f64 / 1e3).collect();
         ms.sort_by(f64::total_cmp);
-        let at = |q: f64| if ms.is_empty() { 0.0 } else { ms[((ms.len() - 1) as f64 * q).round() as usize] };
+        let at = |q: f64| rescue_world::stats::quantile(&ms, q).unwrap_or(0.0);
         let last = lines.last();
         Summary {
             steps: lines.len(),

@@ -94,24 +94,31 @@ fn near(a: f64, b: f64, share: f64) -> bool {
 }
 
 /// A whole run of a preset over the kernel against the in-process run. The team's centre
-/// learns of the city a step late and its agents learn their plans a step late, over a lossy
-/// radio of 1 kB per sender and step (docs/rcrs.md): the runs agree within 10% on the score and
-/// the civilians alive; fewer civilians are delivered to refuges.
+/// learns of the city a step late and its agents learn their plans a step later, over a lossy
+/// radio of 1 kB per sender and step (docs/rcrs.md): on this seed the runs agree within 5% on
+/// the score and the civilians alive, and the civilians delivered to refuges differ by no more
+/// than 3% of the city's civilians.
 fn compare(name: &str) {
     let steps = 300;
-    let (score, alive, saved) = in_process(preset(name), 1, steps);
+    let city = preset(name);
+    let civilians = city.scenario.civilians.len() as f64;
+    let (score, alive, saved) = in_process(city, 1, steps);
     let (summary, _, _) = play(preset(name), 1, steps, None);
     eprintln!(
         "{name}, {steps} steps: in process score {score:.3}, {alive} alive, {saved} saved; over the kernel score {:.3}, {} alive, {} saved",
         summary.score, summary.civilians_alive, summary.civilians_saved
     );
-    assert!(near(summary.score, score, 0.10), "{name}: score {} against {score}", summary.score);
+    assert!(near(summary.score, score, 0.05), "{name}: score {} against {score}", summary.score);
     assert!(
-        near(f64::from(summary.civilians_alive), f64::from(alive), 0.10),
+        near(f64::from(summary.civilians_alive), f64::from(alive), 0.05),
         "{name}: {} alive against {alive}",
         summary.civilians_alive
     );
-    assert!(summary.civilians_saved <= saved + 3, "{name}: {} saved against {saved}", summary.civilians_saved);
+    assert!(
+        f64::from(summary.civilians_saved.abs_diff(saved)) <= 0.03 * civilians,
+        "{name}: {} saved against {saved}",
+        summary.civilians_saved
+    );
 }
 
 #[test]

@@ -90,6 +90,9 @@ pub struct StepLine {
     pub civilians_saved: u32,
     /// The world's digest after the step ([`rescue_world::sim::World::digest`]), in hex.
     pub digest: String,
+    /// The kernel's own work for the step, µs: perceiving, translating and sending the senses,
+    /// applying the commands and stepping the simulator; waiting for agents left out.
+    pub work_us: u64,
     /// The commands handed to the simulator, in its order: with the seed and the map, what a
     /// replay needs.
     #[serde(skip)]
@@ -108,6 +111,11 @@ pub struct RunSummary {
     pub most_agents: usize,
     /// Peers' mistakes logged and ignored.
     pub bad_peer_events: u64,
+    /// The kernel's own work per step ([`StepLine::work_us`]): median and p99, µs; and per
+    /// agent sensed, the whole run's work over the agents of every step.
+    pub work_us_p50: u64,
+    pub work_us_p99: u64,
+    pub work_us_per_agent: f64,
     /// The world's digest at the end, in hex.
     pub digest: String,
 }
@@ -173,6 +181,8 @@ pub struct Kernel {
     connection_count: u64,
     most_agents: usize,
     bad_peer_events: u64,
+    /// Each step's own work, µs, and the agents it sensed.
+    work: Vec<(u64, usize)>,
 }
 
 impl Kernel {
@@ -213,6 +223,7 @@ impl Kernel {
             collected: None,
             connection_count: 0,
             most_agents: 0,
+            work: Vec::new(),
             bad_peer_events: 0,
         })
     }
@@ -258,15 +269,22 @@ impl Kernel {
     /// One step: sense, collect until the think time (or every agent acted), apply, score.
     fn step(&mut self) -> StepLine {
         let time = self.sim.world().time + 1;
+        let sensing = Instant::now();
         self.sense(time);
+        let sensed = self.acknowledged();
+        let mut work = sensing.elapsed();
         self.collected = Some(Collected { time, ..Collected::default() });
         let end = Instant::now() + self.options.think;
         while Instant::now() < end && !self.all_acted() {
             self.pump(end);
         }
+        let applying = Instant::now();
         let collected = self.collected.take().unwrap_or_default();
         let (commands, applied_by_command, refused) = self.apply(&collected);
         let score = self.sim.score();
+        work += applying.elapsed();
+        let work_us = work.as_micros() as u64;
+        self.work.push((work_us, sensed));
         let agents = self.acknowledged();
         self.most_agents = self.most_agents.max(agents);
         StepLine {
@@ -282,6 +300,7 @@ impl Kernel {
             civilians_alive: score.civilians_alive,
             civilians_saved: self.sim.stats().civilians_in_refuges,
             digest: format!("{:016x}", self.sim.world().digest()),
+            work_us,
             commands,
         }
     }
@@ -602,6 +621,10 @@ impl Kernel {
         // Wakes the accepting thread, which then sees that the kernel stopped.
         let _ = TcpStream::connect_timeout(&self.addr, Duration::from_millis(200));
         let score = self.sim.score();
+        let mut work: Vec<u64> = self.work.iter().map(|w| w.0).collect();
+        work.sort_unstable();
+        let at = |q: f64| rescue_world::stats::quantile(&work, q).unwrap_or(0);
+        let agent_steps: usize = self.work.iter().map(|w| w.1).sum();
         RunSummary {
             steps: self.sim.world().time,
             score: score.total,
@@ -610,6 +633,9 @@ impl Kernel {
             connections: self.connection_count,
             most_agents: self.most_agents,
             bad_peer_events: self.bad_peer_events,
+            work_us_p50: at(0.5),
+            work_us_p99: at(0.99),
+            work_us_per_agent: work.iter().sum::<u64>() as f64 / agent_steps.max(1) as f64,
             digest: format!("{:016x}", self.sim.world().digest()),
         }
     }

@@ -30,6 +30,8 @@ use std::time::{Duration, Instant};
 #[derive(Debug)]
 pub struct Joined {
     pub stream: TcpStream,
+    /// The `AK_CONNECT` that got the entity, to acknowledge.
+    pub request_id: i32,
     pub id: EntityId,
     pub urn: EntityUrn,
     pub entities: Vec<Entity>,
@@ -45,11 +47,22 @@ pub struct AgentRun {
     /// Steps sensed, and commands sent.
     pub steps: u32,
     pub actions: u32,
-    /// Per step, from its `KA_SENSE` read to its last command written, µs.
-    pub latencies_us: Vec<u64>,
+    /// Per step, when its `KA_SENSE` was read and its last command written.
+    #[serde(skip)]
+    pub timeline: Vec<StepTimes>,
     /// For the agent that hosted the centre: whose observations the centre's world holds at
     /// the end, by entity id (its own agent's, and those of the agents whose reports it heard).
     pub centre_sources: Option<Vec<u32>>,
+}
+
+/// When an agent read a step's `KA_SENSE` and wrote its last command for it, in µs since the
+/// team's clock started: every agent of a team shares one, so the team's own latency per step
+/// can be told from them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StepTimes {
+    pub time: i32,
+    pub sensed_us: u64,
+    pub done_us: u64,
 }
 
 fn is_centre(urn: EntityUrn) -> bool {
@@ -96,9 +109,14 @@ struct Agent {
     dispatcher: Option<(u32, Dispatcher)>,
 }
 
-/// Plays `joined` to the end of the run.
-pub fn play(joined: Joined, knowledge: &Knowledge, read_timeout: Duration) -> Result<AgentRun, TeamError> {
-    let Joined { stream, id, urn, entities, config } = joined;
+/// Plays `joined` to the end of the run; `clock` is the team's, for the timeline.
+pub fn play(
+    joined: Joined,
+    knowledge: &Knowledge,
+    read_timeout: Duration,
+    clock: Instant,
+) -> Result<AgentRun, TeamError> {
+    let Joined { mut stream, request_id, id, urn, entities, config } = joined;
     let map = map_of(&entities).map_err(TeamError::Rebuild)?;
     let settings = settings_of(&config).map_err(TeamError::Rebuild)?;
     let city = City::new(map, Scenario::default(), settings, Params::default());
@@ -110,6 +128,10 @@ pub fn play(joined: Joined, knowledge: &Knowledge, read_timeout: Duration) -> Re
     };
     let channel = channel_of(&city);
     stream.set_read_timeout(Some(read_timeout)).map_err(|e| TeamError::Io(e.to_string()))?;
+    // Only now, its map and rules built, is the agent ready: as RCRS agents precompute before
+    // they acknowledge, so that the kernel does not start stepping while they are busy.
+    write_frame(&mut stream, &Message::Acknowledge { request_id, agent: id }.encode())
+        .map_err(|e| TeamError::Kernel(format!("agent {id}: {e}")))?;
     let own = CentreWorld::new(&city);
     let mut agent = Agent { stream, id, city, own, host, channel, dispatcher: None };
     let mut run = AgentRun {
@@ -118,20 +140,20 @@ pub fn play(joined: Joined, knowledge: &Knowledge, read_timeout: Duration) -> Re
         hosted_centre: agent.host.is_some(),
         steps: 0,
         actions: 0,
-        latencies_us: Vec::new(),
+        timeline: Vec::new(),
         centre_sources: None,
     };
     loop {
         let bytes = read_frame(&mut agent.stream, rescue_rcrs::frame::DEFAULT_LIMIT)
             .map_err(|e| TeamError::Kernel(format!("agent {id}: {e}")))?;
+        let sensed_us = clock.elapsed().as_micros() as u64;
         let message = Message::decode(&bytes).map_err(|e| TeamError::Kernel(format!("agent {id}: {e}")))?;
         match message {
             Message::Sense { agent: to, time, updates, hearing } if to == id => {
-                let start = Instant::now();
                 let acted = agent.step(time, &updates, &hearing)?;
                 run.steps += 1;
                 run.actions += u32::from(acted);
-                run.latencies_us.push(start.elapsed().as_micros() as u64);
+                run.timeline.push(StepTimes { time, sensed_us, done_us: clock.elapsed().as_micros() as u64 });
             }
             Message::Shutdown => {
                 run.centre_sources = agent.host.as_ref().map(|h| sources(&h.known));
@@ -273,9 +295,9 @@ impl Agent {
                 own = Some((goal.0, plan.to_vec()));
                 continue;
             }
-            let p = PlanFor { agent, goal: goal.0, steps: plan.to_vec() };
+            let p = PlanFor { agent, goal: goal.0, steps: plans::compact(plan) };
             match host.sent.get(&agent) {
-                Some(s) if s.goal == goal.0 && s.steps == plan => {
+                Some(s) if s.goal == goal.0 && s.steps == p.steps => {
                     if s.at + RESEND_AFTER <= time {
                         again.push((s.at, p));
                     }

@@ -12,6 +12,7 @@ use agent::{AgentRun, Joined};
 pub use error::TeamError;
 use framescript_runtime::Knowledge;
 use rescue_rcrs::{read_frame, write_frame, EntityUrn, Message};
+use std::collections::BTreeMap;
 use std::net::{SocketAddr, TcpStream};
 use std::time::{Duration, Instant};
 
@@ -31,6 +32,29 @@ pub struct TeamRun {
     pub agents: Vec<AgentRun>,
 }
 
+impl TeamRun {
+    /// Per agent and step, from its `KA_SENSE` read to its last command written, µs, sorted.
+    pub fn agent_latencies_us(&self) -> Vec<u64> {
+        let mut v: Vec<u64> =
+            self.agents.iter().flat_map(|a| a.timeline.iter().map(|t| t.done_us - t.sensed_us)).collect();
+        v.sort_unstable();
+        v
+    }
+
+    /// Per step, the team's latency: from the last `KA_SENSE` any agent read to the last command
+    /// any agent wrote, µs, sorted. This is what a kernel's think time has to cover.
+    pub fn step_latencies_us(&self) -> Vec<u64> {
+        let mut by_step: BTreeMap<i32, (u64, u64)> = BTreeMap::new();
+        for t in self.agents.iter().flat_map(|a| &a.timeline) {
+            let e = by_step.entry(t.time).or_insert((0, 0));
+            *e = (e.0.max(t.sensed_us), e.1.max(t.done_us));
+        }
+        let mut v: Vec<u64> = by_step.values().map(|(sensed, done)| done.saturating_sub(*sensed)).collect();
+        v.sort_unstable();
+        v
+    }
+}
+
 /// The entity types a team asks for, one connection each, in this order.
 pub const REQUESTED: [EntityUrn; 6] = [
     EntityUrn::FIRE_BRIGADE,
@@ -41,34 +65,27 @@ pub const REQUESTED: [EntityUrn; 6] = [
     EntityUrn::AMBULANCE_CENTRE,
 ];
 
-/// Joins the kernel with as many agents as it gives and plays the run with `knowledge`.
+/// Joins the kernel with as many agents as it gives and plays the run with `knowledge`. Each
+/// agent's thread starts as soon as the kernel gives it its entity, so agents build their state
+/// while the others join.
 pub fn play(options: &TeamOptions, knowledge: &Knowledge) -> Result<TeamRun, TeamError> {
-    let mut joined = Vec::new();
-    let mut request_id = 0;
-    let mut first = true;
-    for urn in REQUESTED {
-        loop {
-            request_id += 1;
-            let mut stream = if first { wait_for_kernel(options)? } else { connect(options)? };
-            first = false;
-            match join(&mut stream, request_id, urn, options)? {
-                Some((id, entities, config)) => joined.push(Joined { stream, id, urn, entities, config }),
-                None => break,
-            }
+    let clock = Instant::now();
+    let mut threads = Vec::new();
+    let mut streams = Vec::new();
+    let joining = join_all(options, |j| {
+        streams.push(j.stream.try_clone().map_err(|e| TeamError::Io(e.to_string()))?);
+        let (knowledge, timeout) = (knowledge.clone(), options.read_timeout);
+        threads.push(std::thread::spawn(move || agent::play(j, &knowledge, timeout, clock)));
+        Ok(())
+    });
+    if joining.is_err() {
+        // The agents already playing stop with their connections.
+        for s in &streams {
+            let _ = s.shutdown(std::net::Shutdown::Both);
         }
     }
-    if joined.is_empty() {
-        return Err(TeamError::NoEntities);
-    }
-    let threads: Vec<_> = joined
-        .into_iter()
-        .map(|j| {
-            let (knowledge, timeout) = (knowledge.clone(), options.read_timeout);
-            std::thread::spawn(move || agent::play(j, &knowledge, timeout))
-        })
-        .collect();
     let mut agents = Vec::new();
-    let mut failed = None;
+    let mut failed = joining.err();
     for t in threads {
         match t.join() {
             Ok(Ok(run)) => agents.push(run),
@@ -78,8 +95,28 @@ pub fn play(options: &TeamOptions, knowledge: &Knowledge) -> Result<TeamRun, Tea
     }
     match failed {
         Some(e) => Err(e),
+        None if agents.is_empty() => Err(TeamError::NoEntities),
         None => Ok(TeamRun { agents }),
     }
+}
+
+/// Asks for each type in turn until the kernel has no more of it, handing each entity given to
+/// `start`.
+fn join_all(options: &TeamOptions, mut start: impl FnMut(Joined) -> Result<(), TeamError>) -> Result<(), TeamError> {
+    let mut request_id = 0;
+    let mut first = true;
+    for urn in REQUESTED {
+        loop {
+            request_id += 1;
+            let mut stream = if first { wait_for_kernel(options)? } else { connect(options)? };
+            first = false;
+            match join(&mut stream, request_id, urn)? {
+                Some((id, entities, config)) => start(Joined { stream, request_id, id, urn, entities, config })?,
+                None => break,
+            }
+        }
+    }
+    Ok(())
 }
 
 fn connect(options: &TeamOptions) -> Result<TcpStream, TeamError> {
@@ -118,12 +155,7 @@ fn wait_for_kernel(options: &TeamOptions) -> Result<TcpStream, TeamError> {
 type Offer = (rescue_rcrs::EntityId, Vec<rescue_rcrs::Entity>, std::collections::BTreeMap<String, String>);
 
 /// Asks for an entity of `urn`: `None` when the kernel has no more.
-fn join(
-    stream: &mut TcpStream,
-    request_id: i32,
-    urn: EntityUrn,
-    options: &TeamOptions,
-) -> Result<Option<Offer>, TeamError> {
+fn join(stream: &mut TcpStream, request_id: i32, urn: EntityUrn) -> Result<Option<Offer>, TeamError> {
     let kernel = |e: String| TeamError::Kernel(format!("joining as {urn}: {e}"));
     let connect = Message::Connect {
         request_id,
@@ -132,12 +164,10 @@ fn join(
         requested: vec![urn],
     };
     write_frame(stream, &connect.encode()).map_err(|e| kernel(e.to_string()))?;
-    let _ = options;
     let bytes = read_frame(stream, rescue_rcrs::frame::DEFAULT_LIMIT).map_err(|e| kernel(e.to_string()))?;
     match Message::decode(&bytes).map_err(|e| kernel(e.to_string()))? {
+        // The agent acknowledges once it has built its state from what it was given.
         Message::ConnectOk { request_id: r, agent, entities, config } if r == request_id => {
-            write_frame(stream, &Message::Acknowledge { request_id, agent }.encode())
-                .map_err(|e| kernel(e.to_string()))?;
             Ok(Some((agent, entities, config)))
         }
         Message::ConnectError { request_id: r, .. } if r == request_id => Ok(None),

@@ -2,7 +2,8 @@
 //! in the world's radio encoding) and the centre's plans for its agents. Each message starts
 //! with a tag byte; a plan's steps are packed as an action number and, per argument, a kind
 //! byte and the entity id as a LEB128 varint (the plan's own agent, every step's first
-//! argument, is one byte), so a plan of 30 moves takes about 200 bytes.
+//! argument, is one byte); with each run of moves sent as one ([`compact`]), a plan takes
+//! about 23 bytes.
 
 use rescue_centre::plan::PlanStep;
 use rescue_world::sim::perception::Observation;
@@ -53,6 +54,23 @@ const OWN_AGENT: u8 = 0xff;
 pub fn report(obs: &Observation) -> Vec<u8> {
     let mut out = vec![REPORT];
     out.extend(radio::frame(&Message::Report(obs.clone())));
+    out
+}
+
+/// A plan as the radio carries it: each run of moves as one move from the run's start to its
+/// end. The agent routes each move itself over the roads it knows and sends the whole path in
+/// its `AK_MOVE`, so it needs only where a run ends; the radio carries five times the plans in
+/// the same bytes.
+pub fn compact(steps: &[PlanStep]) -> Vec<PlanStep> {
+    let mut out: Vec<PlanStep> = Vec::with_capacity(steps.len());
+    for s in steps {
+        match out.last_mut() {
+            Some(last) if last.name == "move" && s.name == "move" && s.args.len() == 3 && last.args.len() == 3 => {
+                last.args[2] = s.args[2].clone();
+            }
+            _ => out.push(s.clone()),
+        }
+    }
     out
 }
 
@@ -183,6 +201,21 @@ mod tests {
 
     fn step(text: &str) -> PlanStep {
         PlanStep::parse(text).unwrap()
+    }
+
+    #[test]
+    fn a_run_of_moves_is_sent_as_one() {
+        let plan = [
+            step("(move police7 road1 road2)"),
+            step("(move police7 road2 road3)"),
+            step("(move police7 road3 road4)"),
+            step("(clear police7 road5 road4)"),
+            step("(move police7 road4 road5)"),
+        ];
+        let sent = compact(&plan);
+        let text: Vec<String> = sent.iter().map(ToString::to_string).collect();
+        assert_eq!(text, ["(move police7 road1 road4)", "(clear police7 road5 road4)", "(move police7 road4 road5)"]);
+        assert_eq!(compact(&sent), sent);
     }
 
     #[test]

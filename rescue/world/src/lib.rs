@@ -10,6 +10,7 @@ mod load;
 pub mod map;
 pub mod settings;
 pub mod sim;
+pub mod stats;
 
 pub use config::Config;
 pub use error::{Error, Result};

@@ -93,6 +93,10 @@ struct KernelArgs {
     /// Seconds to wait for every entity to have an agent before starting anyway.
     #[arg(long, default_value_t = 60.0)]
     start_after: f64,
+    /// Seconds an agent has to acknowledge KA_CONNECT_OK before it loses its entity (agents
+    /// that precompute over a large map need more).
+    #[arg(long, default_value_t = 30.0)]
+    acknowledge_within: f64,
     /// End each step's think time once every connected agent has sent its action.
     #[arg(long)]
     step_when_ready: bool,
@@ -436,6 +440,9 @@ fn kernel(args: KernelArgs) -> Result<(), String> {
     if !(args.start_after.is_finite() && args.start_after >= 0.0) {
         return Err(format!("--start-after must be seconds, 0 or more, not {}", args.start_after));
     }
+    if !(args.acknowledge_within.is_finite() && args.acknowledge_within > 0.0) {
+        return Err(format!("--acknowledge-within must be seconds above 0, not {}", args.acknowledge_within));
+    }
     let steps = args.steps.unwrap_or(city.settings.kernel.timesteps);
     let think =
         std::time::Duration::from_millis(args.think_ms.unwrap_or(u64::from(city.settings.kernel.think_time_ms)));
@@ -443,6 +450,7 @@ fn kernel(args: KernelArgs) -> Result<(), String> {
     options.bind = args.bind;
     options.port = args.port;
     options.start_after = std::time::Duration::from_secs_f64(args.start_after);
+    options.acknowledge_within = std::time::Duration::from_secs_f64(args.acknowledge_within);
     options.step_when_ready = args.step_when_ready;
     if let Some(drop) = args.drop.filter(|d| !(0.0..=1.0).contains(d)) {
         return Err(format!("--drop takes a share from 0 to 1, not {drop}"));
@@ -482,6 +490,12 @@ fn kernel(args: KernelArgs) -> Result<(), String> {
             "{} steps: score {:.4}, {} civilians alive, {} saved; {} connections, at most {} agents at once, {} bad-peer events; digest {}",
             summary.steps, summary.score, summary.civilians_alive, summary.civilians_saved, summary.connections, summary.most_agents, summary.bad_peer_events, summary.digest
         );
+        println!(
+            "the kernel's own work per step: p50 {:.3} ms, p99 {:.3} ms; {:.1} µs per agent and step",
+            summary.work_us_p50 as f64 / 1e3,
+            summary.work_us_p99 as f64 / 1e3,
+            summary.work_us_per_agent
+        );
     }
     match record_failed {
         Some(e) => Err(format!("the record stopped: {e}")),
@@ -510,12 +524,16 @@ fn team(args: TeamArgs) -> Result<(), String> {
         read_timeout: seconds(args.read_timeout, "--read-timeout")?,
     };
     let run = rescue_team::play(&options, &knowledge).map_err(|e| e.to_string())?;
-    let mut latencies: Vec<u64> = run.agents.iter().flat_map(|a| a.latencies_us.iter().copied()).collect();
-    latencies.sort_unstable();
-    let at =
-        |q: f64| latencies.get(((latencies.len() as f64 * q) as usize).min(latencies.len().saturating_sub(1))).copied();
+    let (agent, step) = (run.agent_latencies_us(), run.step_latencies_us());
+    let at = rescue_world::stats::quantile;
     if args.json {
-        let value = serde_json::json!({ "agents": run.agents, "latency_us_p50": at(0.5), "latency_us_p99": at(0.99) });
+        let value = serde_json::json!({
+            "agents": run.agents,
+            "agent_latency_us_p50": at(&agent, 0.5),
+            "agent_latency_us_p99": at(&agent, 0.99),
+            "step_latency_us_p50": at(&step, 0.5),
+            "step_latency_us_p99": at(&step, 0.99),
+        });
         return emit(&format!("{value}\n"));
     }
     let mut text = String::new();
@@ -525,10 +543,13 @@ fn team(args: TeamArgs) -> Result<(), String> {
     }
     let ms = |v: Option<u64>| v.map_or("-".to_string(), |us| format!("{:.3}", us as f64 / 1000.0));
     text.push_str(&format!(
-        "{} agents; per agent and step, from KA_SENSE to its last command: p50 {} ms, p99 {} ms\n",
+        "{} agents; per step, from the last KA_SENSE read to the last command sent: p50 {} ms, p99 {} ms; \
+         per agent and step: p50 {} ms, p99 {} ms\n",
         run.agents.len(),
-        ms(at(0.5)),
-        ms(at(0.99))
+        ms(at(&step, 0.5)),
+        ms(at(&step, 0.99)),
+        ms(at(&agent, 0.5)),
+        ms(at(&agent, 0.99)),
     ));
     emit(&text)
 }
