@@ -27,7 +27,9 @@ fn measure(name: &str, spec: &Spec, steps: u32) {
     let mut options = KernelOptions::new(steps, Duration::from_millis(1000));
     options.port = 0;
     options.step_when_ready = true;
-    options.start_after = Duration::from_secs(120);
+    // Joining takes minutes at 20,000 buildings (each KA_CONNECT_OK carries the whole map): the
+    // kernel must not start before the whole team has joined, or the runs differ.
+    options.start_after = Duration::from_secs(900);
     let kernel = Kernel::bind(city, config, 1, options).expect("a kernel on loopback");
     let addr = kernel.local_addr();
     let kernel = std::thread::spawn(move || {
