@@ -8,7 +8,7 @@
 
 use rescue_centre::formulate::builtin_knowledge;
 use rescue_kernel::{Kernel, KernelOptions};
-use rescue_team::TeamOptions;
+use rescue_team::{Bandwidth, TeamOptions};
 use rescue_world::generate::{GeneratedCity, Spec};
 use rescue_world::sim::{City, Params};
 use rescue_world::stats::quantile;
@@ -38,7 +38,7 @@ fn measure(name: &str, spec: &Spec, steps: u32) {
         (summary, lines)
     });
     let team =
-        TeamOptions { kernel: addr, connect_timeout: Duration::from_secs(30), read_timeout: Duration::from_secs(600) };
+        TeamOptions { kernel: addr, connect_timeout: Duration::from_secs(30), read_timeout: Duration::from_secs(600), bandwidth: Bandwidth::Shared };
     let run = rescue_team::play(&team, &builtin_knowledge()).expect("the team plays");
     let (summary, lines) = kernel.join().expect("the kernel's run");
     let (step, agent) = (run.step_latencies_us(), run.agent_latencies_us());

@@ -10,7 +10,7 @@ use rescue_centre::centre::{Centre, CentreError, Failure, StepReport};
 use rescue_centre::formulate::Mirror;
 use rescue_centre::plan::Planner;
 use rescue_centre::Uplink;
-use rescue_world::sim::radio::Noise;
+use rescue_world::sim::radio::{Budget, Noise};
 use rescue_world::sim::{City, HumanKind, Simulation};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -23,13 +23,19 @@ pub struct RunOptions {
     pub seed: u64,
     /// Every radio message is lost with this probability, instead of the config's noise.
     pub drop: Option<f64>,
+    /// Whose bytes a radio channel's bandwidth limits (`Budget::PerChannel`: as rcrs-server).
+    pub budget: Budget,
     pub deadline: Duration,
     pub planner: Planner,
 }
 
 impl Default for RunOptions {
     fn default() -> RunOptions {
-        RunOptions { seed: 1, drop: None, deadline: rescue_centre::centre::DEFAULT_DEADLINE, planner: Planner::BuiltIn }
+        RunOptions {
+            seed: 1,
+            drop: None,
+            budget: Budget::PerSender,
+            deadline: rescue_centre::centre::DEFAULT_DEADLINE, planner: Planner::BuiltIn }
     }
 }
 
@@ -74,6 +80,7 @@ impl System {
         if let Some(drop) = options.drop {
             uplink.radio.set_noise(Noise { drop, corrupt: 0.0 });
         }
+        uplink.radio.set_budget(options.budget);
         let mirror = Mirror::new(knowledge, sim.city()).map_err(RulesDoNotFit)?;
         let centre =
             Centre::new(mirror, sim.city()).with_planner(options.planner.clone()).with_deadline(options.deadline);

@@ -4,7 +4,8 @@
 
 use rescue::run::{RunOptions, System};
 use rescue_kernel::{Kernel, KernelOptions, RunSummary, StepLine};
-use rescue_team::{TeamOptions, TeamRun};
+use rescue_team::{Bandwidth, TeamOptions, TeamRun};
+use rescue_world::sim::radio::Budget;
 use rescue_world::sim::{City, Params};
 use std::time::Duration;
 
@@ -21,7 +22,7 @@ fn preset(name: &str) -> City {
 }
 
 /// A kernel of `city` and the team on it, each to the end of the run.
-fn play(city: City, seed: u64, steps: u32, drop: Option<f64>) -> (RunSummary, Vec<StepLine>, TeamRun) {
+fn play(city: City, seed: u64, steps: u32, drop: Option<f64>, bandwidth: Bandwidth) -> (RunSummary, Vec<StepLine>, TeamRun) {
     let config = rescue_world::map::write::config_of(&city.settings).unwrap();
     let config = config.keys().map(|k| (k.to_string(), config.get(k).unwrap().to_string())).collect();
     // A generous think time, with the step ending once every agent acted: no figure here
@@ -31,11 +32,13 @@ fn play(city: City, seed: u64, steps: u32, drop: Option<f64>) -> (RunSummary, Ve
     options.step_when_ready = true;
     options.start_after = Duration::from_secs(120);
     options.radio_drop = drop;
+    options.radio_budget = budget(bandwidth);
     let kernel = Kernel::bind(city, config, seed, options).unwrap();
     let team = TeamOptions {
         kernel: kernel.local_addr(),
         connect_timeout: Duration::from_secs(30),
         read_timeout: Duration::from_secs(300),
+        bandwidth,
     };
     let run = std::thread::spawn(move || {
         let mut lines = Vec::new();
@@ -50,7 +53,7 @@ fn play(city: City, seed: u64, steps: u32, drop: Option<f64>) -> (RunSummary, Ve
 #[test]
 fn on_the_test_city_every_agent_connects_and_acts_every_step() {
     let steps = 20;
-    let (summary, lines, team) = play(test_city(), 1, steps, None);
+    let (summary, lines, team) = play(test_city(), 1, steps, None, Bandwidth::Shared);
     assert_eq!(summary.steps, steps);
     assert_eq!(team.agents.len(), 3);
     for a in &team.agents {
@@ -71,14 +74,14 @@ fn on_the_test_city_every_agent_connects_and_acts_every_step() {
 
 #[test]
 fn with_every_radio_message_lost_the_centre_knows_only_its_own_agents_senses() {
-    let (_, _, team) = play(test_city(), 1, 15, Some(1.0));
+    let (_, _, team) = play(test_city(), 1, 15, Some(1.0), Bandwidth::Shared);
     let host = team.agents.iter().find(|a| a.hosted_centre).unwrap();
     assert_eq!(host.centre_sources.as_deref(), Some(&[host.id as u32][..]));
 }
 
 /// The in-process run of the same city, seed and radio settings.
-fn in_process(city: City, seed: u64, steps: u32) -> (f64, u32, u32) {
-    let options = RunOptions { seed, ..RunOptions::default() };
+fn in_process(city: City, seed: u64, steps: u32, bandwidth: Bandwidth) -> (f64, u32, u32) {
+    let options = RunOptions { seed, budget: budget(bandwidth), ..RunOptions::default() };
     let mut system = System::new(city, rescue_centre::formulate::builtin_knowledge(), &options).unwrap();
     let mut last = None;
     for _ in 0..steps {
@@ -86,6 +89,14 @@ fn in_process(city: City, seed: u64, steps: u32) -> (f64, u32, u32) {
     }
     let l = last.unwrap();
     (l.score, l.civilians_alive, l.civilians_saved)
+}
+
+/// The radio's count of bandwidth that `bandwidth` is the team's side of.
+fn budget(bandwidth: Bandwidth) -> Budget {
+    match bandwidth {
+        Bandwidth::Shared => Budget::PerChannel,
+        Bandwidth::PerSender => Budget::PerSender,
+    }
 }
 
 /// Within `share` of each other, or of the larger of the two for counts near 0.
@@ -98,14 +109,14 @@ fn near(a: f64, b: f64, share: f64) -> bool {
 /// radio of 1 kB per sender and step (docs/rcrs.md): on this seed the runs agree within 5% on
 /// the score and the civilians alive, and the civilians delivered to refuges differ by no more
 /// than 3% of the city's civilians.
-fn compare(name: &str) {
+fn compare(name: &str, bandwidth: Bandwidth) {
     let steps = 300;
     let city = preset(name);
     let civilians = city.scenario.civilians.len() as f64;
-    let (score, alive, saved) = in_process(city, 1, steps);
-    let (summary, _, _) = play(preset(name), 1, steps, None);
+    let (score, alive, saved) = in_process(city, 1, steps, bandwidth);
+    let (summary, _, _) = play(preset(name), 1, steps, None, bandwidth);
     eprintln!(
-        "{name}, {steps} steps: in process score {score:.3}, {alive} alive, {saved} saved; over the kernel score {:.3}, {} alive, {} saved",
+        "{name}, {bandwidth:?}, {steps} steps: in process score {score:.3}, {alive} alive, {saved} saved; over the kernel score {:.3}, {} alive, {} saved",
         summary.score, summary.civilians_alive, summary.civilians_saved
     );
     assert!(near(summary.score, score, 0.05), "{name}: score {} against {score}", summary.score);
@@ -123,10 +134,20 @@ fn compare(name: &str) {
 
 #[test]
 fn on_kobe_the_team_comes_out_near_the_in_process_run() {
-    compare("kobe");
+    compare("kobe", Bandwidth::PerSender);
+}
+
+#[test]
+fn on_kobe_with_the_bandwidth_shared_the_team_comes_out_near_the_in_process_run() {
+    compare("kobe", Bandwidth::Shared);
 }
 
 #[test]
 fn on_montreal_the_team_comes_out_near_the_in_process_run() {
-    compare("montreal");
+    compare("montreal", Bandwidth::PerSender);
+}
+
+#[test]
+fn on_montreal_with_the_bandwidth_shared_the_team_comes_out_near_the_in_process_run() {
+    compare("montreal", Bandwidth::Shared);
 }

@@ -11,6 +11,7 @@ pub mod goal;
 pub mod known;
 pub mod order;
 pub mod plan;
+pub mod report;
 pub mod uplink;
 mod withheld;
 

@@ -2,14 +2,19 @@
 //! living agent perceives, fits its observation to the bandwidth it has left ([`radio::fit`]) and
 //! sends it to the centre on the first radio channel; the centre looks around its building, if
 //! it has one; the radio delivers; the centre merges what arrived into what it knows
-//! ([`CentreWorld`]). Everything is deterministic for the radio's seed.
+//! ([`CentreWorld`]). When the channel's bandwidth is shared by all its senders
+//! ([`Budget::PerChannel`], as in RCRS), the agents take turns and report what they have not
+//! told yet ([`crate::report`]). Everything is deterministic for the radio's seed.
 
 use crate::known::CentreWorld;
+use crate::report::{Reporter, Turns};
 use rescue_world::map::AreaIdx;
 use rescue_world::sim::perception::Sight;
-use rescue_world::sim::radio::{self, Message, Radio};
+use rescue_world::sim::radio::{self, Budget, Message, Radio};
 use rescue_world::sim::world::World;
+use rescue_world::settings::ChannelKind;
 use rescue_world::sim::City;
+use std::collections::BTreeMap;
 
 /// Counts of the reporting loop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
@@ -37,6 +42,8 @@ pub struct Uplink {
     /// The centre's building: the first fire station, police office or ambulance centre.
     pub home: Option<AreaIdx>,
     pub stats: UplinkStats,
+    /// What each agent has told, by entity id, when the bandwidth is shared.
+    reporters: BTreeMap<u32, Reporter>,
 }
 
 impl Uplink {
@@ -60,6 +67,7 @@ impl Uplink {
             centre_id,
             home,
             stats: UplinkStats::default(),
+            reporters: BTreeMap::new(),
         }
     }
 
@@ -69,11 +77,22 @@ impl Uplink {
     pub fn step(&mut self, city: &City, world: &World) -> usize {
         let scene = self.sight.scene(city, world);
         if let Some(channel) = self.channel {
+            let turns = self.turns(world, channel);
             for (i, h) in world.humans.iter().enumerate() {
                 if !h.kind.is_agent() || !h.alive() {
                     continue;
                 }
-                let (report, left_out) = radio::fit(&scene.human(i), self.radio.room(h.id, channel));
+                let room = self.radio.room(h.id, channel);
+                let (report, left_out) = match &turns {
+                    None => radio::fit(&scene.human(i), room),
+                    Some((turns, ranks)) => {
+                        let Some(&rank) = ranks.get(&h.id) else { continue };
+                        if !turns.reports_at(rank, world.time) {
+                            continue;
+                        }
+                        self.reporters.entry(h.id).or_default().report(&scene.human(i), room.min(turns.room))
+                    }
+                };
                 self.stats.trimmed += left_out as u64;
                 match self.radio.send(h.id, channel, &Message::Report(report)) {
                     Ok(_) => self.stats.reports += 1,
@@ -88,5 +107,18 @@ impl Uplink {
         let n = self.centre.receive(self.centre_id, &delivered);
         self.stats.merged += n as u64;
         n
+    }
+
+    /// With the channel's bandwidth shared, the agents' turns and their ranks by entity id
+    /// (every agent of the world, alive or not, in the order of their ids).
+    fn turns(&self, world: &World, channel: usize) -> Option<(Turns, BTreeMap<u32, usize>)> {
+        if self.radio.budget() != Budget::PerChannel {
+            return None;
+        }
+        let ChannelKind::Radio { bandwidth } = self.radio.channels()[channel].kind else { return None };
+        let mut ids: Vec<u32> = world.humans.iter().filter(|h| h.kind.is_agent()).map(|h| h.id).collect();
+        ids.sort_unstable();
+        let turns = Turns::new(ids.len(), bandwidth as usize, 0);
+        Some((turns, ids.into_iter().enumerate().map(|(rank, id)| (id, rank)).collect()))
     }
 }

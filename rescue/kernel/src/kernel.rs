@@ -8,8 +8,10 @@ use rescue_rcrs::translate::{self, Untranslatable};
 use rescue_rcrs::{Act, AgentCommand, ChangeSet, EntityId, EntityUrn, Message};
 use rescue_world::settings::ChannelKind;
 use rescue_world::sim::perception::Sight;
-use rescue_world::sim::radio::Message as RadioMessage;
-use rescue_world::sim::{City, Command, Radio, Simulation};
+use rescue_world::sim::radio::{Budget, Message as RadioMessage};
+use rescue_world::map::BuildingKind;
+use rescue_world::sim::world::World;
+use rescue_world::sim::{City, Command, HumanKind, Radio, Simulation};
 use std::collections::{BTreeMap, BTreeSet};
 use std::net::{IpAddr, SocketAddr, TcpListener, TcpStream};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -40,6 +42,9 @@ pub struct KernelOptions {
     /// Replaces the config's radio noise: this share of every message lost (0 to 1), none
     /// corrupted; for experiments.
     pub radio_drop: Option<f64>,
+    /// Whose bytes a radio channel's bandwidth limits: all senders' together, first come first
+    /// served, as rcrs-server counts it (the default), or each sender's, as `rescue run` does.
+    pub radio_budget: Budget,
 }
 
 impl KernelOptions {
@@ -54,6 +59,7 @@ impl KernelOptions {
             frame_limit: rescue_rcrs::frame::DEFAULT_LIMIT,
             acknowledge_within: Duration::from_secs(30),
             radio_drop: None,
+            radio_budget: Budget::PerChannel,
         }
     }
 }
@@ -205,8 +211,10 @@ impl Kernel {
         if let Some(drop) = options.radio_drop {
             radio.set_noise(rescue_world::sim::radio::Noise { drop, corrupt: 0.0 });
         }
+        radio.set_budget(options.radio_budget);
         let sim = Simulation::new(city, seed);
         let controlled = Controlled::new(sim.city(), sim.world());
+        let config = with_agent_counts(config, sim.city(), sim.world());
         Ok(Kernel {
             sim,
             sight,
@@ -690,4 +698,22 @@ fn accept_in_background(
         }
     })?;
     Ok(())
+}
+
+/// `config` with the scenario's agents of each type, as rcrs-server adds them to the config it
+/// sends agents (`scenario.agents.fb` and the like), so that a team knows its size.
+fn with_agent_counts(mut config: BTreeMap<String, String>, city: &City, world: &World) -> BTreeMap<String, String> {
+    let humans = |kind: HumanKind| world.humans.iter().filter(|h| h.kind == kind).count();
+    let buildings = |kind: BuildingKind| city.map.buildings().filter(|(_, _, b)| b.kind == kind).count();
+    for (key, n) in [
+        ("scenario.agents.fb", humans(HumanKind::FireBrigade)),
+        ("scenario.agents.pf", humans(HumanKind::PoliceForce)),
+        ("scenario.agents.at", humans(HumanKind::AmbulanceTeam)),
+        ("scenario.agents.fs", buildings(BuildingKind::FireStation)),
+        ("scenario.agents.po", buildings(BuildingKind::PoliceOffice)),
+        ("scenario.agents.ac", buildings(BuildingKind::AmbulanceCentre)),
+    ] {
+        config.insert(key.to_string(), n.to_string());
+    }
+    config
 }

@@ -14,6 +14,7 @@ use crate::plans::{self, PlanFor, TeamMessage};
 use framescript_runtime::Knowledge;
 use rescue_centre::formulate::Mirror;
 use rescue_centre::plan::{Dispatcher, PlanStep};
+use rescue_centre::report::{Reporter, Turns};
 use rescue_centre::{Centre, CentreWorld};
 use rescue_rcrs::rebuild::{map_of, observation_of, settings_of};
 use rescue_rcrs::{read_frame, write_frame, Act, AgentCommand, Entity, EntityId, EntityUrn, Message};
@@ -104,16 +105,48 @@ struct Agent {
     /// What it saw itself.
     own: CentreWorld,
     host: Option<Host>,
-    /// The first radio channel, and the bytes a message may hold on it.
-    channel: Option<(usize, usize)>,
+    /// None: the config has no radio channel.
+    channels: Option<Channels>,
+    /// What it has told the centre.
+    reporter: Reporter,
     dispatcher: Option<(u32, Dispatcher)>,
 }
 
-/// Plays `joined` to the end of the run; `clock` is the team's, for the timeline.
+/// How the team shares a radio channel's bandwidth.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Bandwidth {
+    /// All senders on a channel share its bandwidth, first come first served, as rcrs-server
+    /// counts it: the reporters take turns.
+    #[default]
+    Shared,
+    /// Each sender may put the whole bandwidth on a channel each step (`rescue kernel
+    /// --bandwidth per-sender`): every agent reports every step.
+    PerSender,
+}
+
+/// The team's use of the radio: the centre's plans on the first radio channel, which every
+/// platoon agent listens to; the reports on the second, which only the centre's host listens
+/// to, or on the first too when the config has one radio channel (then each kind of message
+/// has half the bandwidth, when it is shared).
+#[derive(Debug, Clone)]
+struct Channels {
+    plans: usize,
+    reports: usize,
+    /// Bytes a plans message may hold.
+    plans_room: usize,
+    /// Bytes a report may hold (in [`radio::report_frame_len`]'s count).
+    report_room: usize,
+    /// With the bandwidth shared: the reporters' turns and this agent's rank among them.
+    turns: Option<(Turns, usize)>,
+}
+
+/// Plays `joined` to the end of the run, sharing the radio as `bandwidth` says; `clock` is the
+/// team's, for the timeline.
 pub fn play(
     joined: Joined,
     knowledge: &Knowledge,
     read_timeout: Duration,
+    bandwidth: Bandwidth,
     clock: Instant,
 ) -> Result<AgentRun, TeamError> {
     let Joined { mut stream, request_id, id, urn, entities, config } = joined;
@@ -126,14 +159,14 @@ pub fn play(
     } else {
         None
     };
-    let channel = channel_of(&city);
+    let channels = channels_of(&city, &entities, id, bandwidth);
     stream.set_read_timeout(Some(read_timeout)).map_err(|e| TeamError::Io(e.to_string()))?;
     // Only now, its map and rules built, is the agent ready: as RCRS agents precompute before
     // they acknowledge, so that the kernel does not start stepping while they are busy.
     write_frame(&mut stream, &Message::Acknowledge { request_id, agent: id }.encode())
         .map_err(|e| TeamError::Kernel(format!("agent {id}: {e}")))?;
     let own = CentreWorld::new(&city);
-    let mut agent = Agent { stream, id, city, own, host, channel, dispatcher: None };
+    let mut agent = Agent { stream, id, city, own, host, channels, reporter: Reporter::default(), dispatcher: None };
     let mut run = AgentRun {
         id,
         urn: urn.name().to_string(),
@@ -178,14 +211,38 @@ fn sources(known: &CentreWorld) -> Vec<u32> {
     by
 }
 
-/// The first radio channel and the room a message has on it.
-fn channel_of(city: &City) -> Option<(usize, usize)> {
+/// The channels and rooms of the agent `me`, one of the platoon agents of `entities` (all of
+/// them report but the centre's host).
+fn channels_of(city: &City, entities: &[Entity], me: EntityId, bandwidth: Bandwidth) -> Option<Channels> {
     let radio = Radio::new(&city.settings, 0);
-    let channel = radio.first_radio_channel()?;
-    let ChannelKind::Radio { bandwidth } = radio.channels()[channel].kind else { return None };
-    // The kernel frames the bytes again (tag, length, checksum); a tag of the team's own.
-    let overhead = radio::frame_len(&radio::Message::Raw(vec![0; bandwidth as usize])) - bandwidth as usize + 1;
-    Some((channel, (bandwidth as usize).saturating_sub(overhead)))
+    let radios: Vec<(usize, usize)> = radio
+        .channels()
+        .iter()
+        .enumerate()
+        .filter_map(|(i, c)| match c.kind {
+            ChannelKind::Radio { bandwidth } => Some((i, bandwidth as usize)),
+            ChannelKind::Voice { .. } => None,
+        })
+        .collect();
+    let &(plans, plans_bytes) = radios.first()?;
+    let &(reports, report_bytes) = radios.get(1).unwrap_or(&radios[0]);
+    let shared = bandwidth == Bandwidth::Shared;
+    let halve = |bytes: usize| if shared && reports == plans { bytes / 2 } else { bytes };
+    // The kernel frames a message again (tag, length, checksum); and a tag of the team's own.
+    let overhead = |bytes: usize| radio::frame_len(&radio::Message::Raw(vec![0; bytes])) - bytes + 1;
+    let plans_room = halve(plans_bytes).saturating_sub(overhead(plans_bytes));
+    let host = host_of(entities);
+    let mut reporters: Vec<EntityId> =
+        entities.iter().filter(|e| is_platoon(e.urn) && Some(e.id) != host).map(|e| e.id).collect();
+    reporters.sort_unstable();
+    let (report_room, turns) = if shared {
+        let turns = Turns::new(reporters.len(), halve(report_bytes), overhead(report_bytes));
+        let rank = reporters.iter().position(|&r| r == me).unwrap_or(0);
+        (turns.room, Some((turns, rank)))
+    } else {
+        (report_bytes.saturating_sub(overhead(report_bytes)), None)
+    };
+    Some(Channels { plans, reports, plans_room, report_room, turns })
 }
 
 impl Agent {
@@ -227,17 +284,25 @@ impl Agent {
             }
         }
         let mut out = Vec::new();
-        if self.channel.is_some() {
+        if let Some(c) = &self.channels {
             // Channels are heard from the step after the subscription, and none is taken
-            // before kernel.agents.ignoreuntil: asked for every step.
-            let (channel, _) = self.channel.unwrap_or_default();
-            out.push(Act::Subscribe { channels: vec![channel as i32] });
+            // before kernel.agents.ignoreuntil: asked for every step. The host hears the
+            // reports; the others, the plans.
+            let listen = if self.host.is_some() { c.reports } else { c.plans };
+            out.push(Act::Subscribe { channels: vec![listen as i32] });
         }
         if self.host.is_some() {
             out.extend(self.run_centre(seen.as_ref(), seen_at)?);
-        } else if let (Some(obs), Some((channel, room))) = (&seen, self.channel) {
-            let (report, _) = radio::fit(obs, room);
-            out.push(Act::Speak { channel: channel as i32, message: plans::report(&report) });
+        } else if let (Some(obs), Some(c)) = (&seen, &self.channels) {
+            let report = match c.turns {
+                Some((turns, rank)) => {
+                    turns.reports_at(rank, time.max(0) as u32).then(|| self.reporter.report(obs, c.report_room).0)
+                }
+                None => Some(radio::fit(obs, c.report_room).0),
+            };
+            if let Some(report) = report {
+                out.push(Act::Speak { channel: c.reports as i32, message: plans::report(&report) });
+            }
         }
         let action = match (&seen, &mut self.dispatcher) {
             (Some(_), Some((_, d))) => match d.next(&self.city, &self.own) {
@@ -318,7 +383,7 @@ impl Agent {
             self.dispatcher = None;
         }
         let Some(host) = &mut self.host else { return Ok(Vec::new()) };
-        let Some((channel, room)) = self.channel else { return Ok(Vec::new()) };
+        let Some(Channels { plans: channel, plans_room: room, .. }) = self.channels else { return Ok(Vec::new()) };
         // As many changed plans as one message holds; the rest go in the next steps.
         let mut fitting = Vec::new();
         let mut bytes = plans::plans(&[]).unwrap_or_default();

@@ -8,6 +8,7 @@ pub mod agent;
 pub mod error;
 pub mod plans;
 
+pub use agent::Bandwidth;
 use agent::{AgentRun, Joined};
 pub use error::TeamError;
 use framescript_runtime::Knowledge;
@@ -24,6 +25,8 @@ pub struct TeamOptions {
     pub connect_timeout: Duration,
     /// How long an agent waits for the kernel's next message (the start included).
     pub read_timeout: Duration,
+    /// How the kernel counts a radio channel's bandwidth.
+    pub bandwidth: Bandwidth,
 }
 
 /// How the team's run went, agent by agent.
@@ -74,8 +77,8 @@ pub fn play(options: &TeamOptions, knowledge: &Knowledge) -> Result<TeamRun, Tea
     let mut streams = Vec::new();
     let joining = join_all(options, |j| {
         streams.push(j.stream.try_clone().map_err(|e| TeamError::Io(e.to_string()))?);
-        let (knowledge, timeout) = (knowledge.clone(), options.read_timeout);
-        threads.push(std::thread::spawn(move || agent::play(j, &knowledge, timeout, clock)));
+        let (knowledge, timeout, bandwidth) = (knowledge.clone(), options.read_timeout, options.bandwidth);
+        threads.push(std::thread::spawn(move || agent::play(j, &knowledge, timeout, bandwidth, clock)));
         Ok(())
     });
     if joining.is_err() {

@@ -3,14 +3,14 @@
 
 use rescue_rcrs::frame::{read_frame, write_frame};
 use rescue_rcrs::{translate, Message};
-use rescue_team::{TeamError, TeamOptions};
+use rescue_team::{Bandwidth, TeamError, TeamOptions};
 use std::net::{SocketAddr, TcpListener, TcpStream};
 use std::time::Duration;
 
 const TEST_CITY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/maps/test");
 
 fn options(kernel: SocketAddr) -> TeamOptions {
-    TeamOptions { kernel, connect_timeout: Duration::from_secs(1), read_timeout: Duration::from_secs(2) }
+    TeamOptions { kernel, connect_timeout: Duration::from_secs(1), read_timeout: Duration::from_secs(2), bandwidth: Bandwidth::Shared }
 }
 
 fn play(kernel: SocketAddr) -> TeamError {

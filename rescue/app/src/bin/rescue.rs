@@ -51,6 +51,22 @@ enum Verb {
     Team(TeamArgs),
 }
 
+/// Whose bytes a radio channel's bandwidth limits.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum BandwidthArg {
+    Shared,
+    PerSender,
+}
+
+impl BandwidthArg {
+    fn budget(self) -> rescue_world::sim::radio::Budget {
+        match self {
+            BandwidthArg::Shared => rescue_world::sim::radio::Budget::PerChannel,
+            BandwidthArg::PerSender => rescue_world::sim::radio::Budget::PerSender,
+        }
+    }
+}
+
 #[derive(Args)]
 struct TeamArgs {
     /// The kernel's host.
@@ -68,6 +84,10 @@ struct TeamArgs {
     /// Seconds an agent waits for the kernel's next message, the start of the run included.
     #[arg(long, default_value_t = 600.0)]
     read_timeout: f64,
+    /// How the kernel counts a radio channel's bandwidth: shared by all its senders, as
+    /// rcrs-server does (the agents then take turns to report), or per sender.
+    #[arg(long, value_enum, default_value_t = BandwidthArg::Shared)]
+    bandwidth: BandwidthArg,
     /// One JSON object instead of text.
     #[arg(long)]
     json: bool,
@@ -111,6 +131,10 @@ struct KernelArgs {
     /// `rescue run --drop`).
     #[arg(long)]
     drop: Option<f64>,
+    /// Whose bytes a radio channel's bandwidth limits: all its senders' together, first come
+    /// first served, as rcrs-server counts it; or each sender's, as `rescue run` does by default.
+    #[arg(long, value_enum, default_value_t = BandwidthArg::Shared)]
+    bandwidth: BandwidthArg,
 }
 
 #[derive(Args)]
@@ -169,6 +193,10 @@ struct RunArgs {
     /// Lose this share (0 to 1) of the radio messages, instead of the config's noise.
     #[arg(long)]
     drop: Option<f64>,
+    /// Whose bytes a radio channel's bandwidth limits: each sender's, or all its senders'
+    /// together, first come first served, as rcrs-server counts it (the agents then take turns).
+    #[arg(long, value_enum, default_value_t = BandwidthArg::PerSender)]
+    bandwidth: BandwidthArg,
 }
 
 #[derive(Args)]
@@ -456,6 +484,7 @@ fn kernel(args: KernelArgs) -> Result<(), String> {
         return Err(format!("--drop takes a share from 0 to 1, not {drop}"));
     }
     options.radio_drop = args.drop;
+    options.radio_budget = args.bandwidth.budget();
     let kernel = rescue_kernel::Kernel::bind(city, config, args.world.seed, options).map_err(|e| e.to_string())?;
     let mut recorder = match &args.record {
         Some(path) => Some(
@@ -522,6 +551,10 @@ fn team(args: TeamArgs) -> Result<(), String> {
         kernel,
         connect_timeout: seconds(args.connect_timeout, "--connect-timeout")?,
         read_timeout: seconds(args.read_timeout, "--read-timeout")?,
+        bandwidth: match args.bandwidth {
+            BandwidthArg::Shared => rescue_team::Bandwidth::Shared,
+            BandwidthArg::PerSender => rescue_team::Bandwidth::PerSender,
+        },
     };
     let run = rescue_team::play(&options, &knowledge).map_err(|e| e.to_string())?;
     let (agent, step) = (run.agent_latencies_us(), run.step_latencies_us());
@@ -725,7 +758,8 @@ fn run(args: RunArgs) -> Result<(), String> {
         None => planner::Planner::BuiltIn,
     };
     let deadline = std::time::Duration::from_millis(args.deadline_ms);
-    let options = RunOptions { seed: args.world.seed, drop: args.drop, deadline, planner };
+    let options =
+        RunOptions { seed: args.world.seed, drop: args.drop, budget: args.bandwidth.budget(), deadline, planner };
     let mut system = System::new(city, knowledge, &options).map_err(|e| e.to_string())?;
     let civilians = system.civilians();
     let mut text = String::new();

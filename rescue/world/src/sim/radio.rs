@@ -255,6 +255,10 @@ impl Radio {
         }
     }
 
+    pub fn budget(&self) -> Budget {
+        self.budget
+    }
+
     pub fn set_budget(&mut self, budget: Budget) {
         self.budget = budget;
     }
