@@ -37,8 +37,12 @@ fn measure(name: &str, spec: &Spec, steps: u32) {
         let summary = kernel.run(|l| lines.push((l.time, l.work_us, l.late)));
         (summary, lines)
     });
-    let team =
-        TeamOptions { kernel: addr, connect_timeout: Duration::from_secs(30), read_timeout: Duration::from_secs(600), bandwidth: Bandwidth::Shared };
+    let team = TeamOptions {
+        kernel: addr,
+        connect_timeout: Duration::from_secs(30),
+        read_timeout: Duration::from_secs(600),
+        bandwidth: Bandwidth::Shared,
+    };
     let run = rescue_team::play(&team, &builtin_knowledge()).expect("the team plays");
     let (summary, lines) = kernel.join().expect("the kernel's run");
     let (step, agent) = (run.step_latencies_us(), run.agent_latencies_us());

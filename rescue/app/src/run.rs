@@ -35,7 +35,9 @@ impl Default for RunOptions {
             seed: 1,
             drop: None,
             budget: Budget::PerSender,
-            deadline: rescue_centre::centre::DEFAULT_DEADLINE, planner: Planner::BuiltIn }
+            deadline: rescue_centre::centre::DEFAULT_DEADLINE,
+            planner: Planner::BuiltIn,
+        }
     }
 }
 

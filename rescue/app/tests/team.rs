@@ -5,7 +5,6 @@
 use rescue::run::{RunOptions, System};
 use rescue_kernel::{Kernel, KernelOptions, RunSummary, StepLine};
 use rescue_team::{Bandwidth, TeamOptions, TeamRun};
-use rescue_world::sim::radio::Budget;
 use rescue_world::sim::{City, Params};
 use std::time::Duration;
 
@@ -22,7 +21,13 @@ fn preset(name: &str) -> City {
 }
 
 /// A kernel of `city` and the team on it, each to the end of the run.
-fn play(city: City, seed: u64, steps: u32, drop: Option<f64>, bandwidth: Bandwidth) -> (RunSummary, Vec<StepLine>, TeamRun) {
+fn play(
+    city: City,
+    seed: u64,
+    steps: u32,
+    drop: Option<f64>,
+    bandwidth: Bandwidth,
+) -> (RunSummary, Vec<StepLine>, TeamRun) {
     let config = rescue_world::map::write::config_of(&city.settings).unwrap();
     let config = config.keys().map(|k| (k.to_string(), config.get(k).unwrap().to_string())).collect();
     // A generous think time, with the step ending once every agent acted: no figure here
@@ -32,7 +37,7 @@ fn play(city: City, seed: u64, steps: u32, drop: Option<f64>, bandwidth: Bandwid
     options.step_when_ready = true;
     options.start_after = Duration::from_secs(120);
     options.radio_drop = drop;
-    options.radio_budget = budget(bandwidth);
+    options.radio_budget = bandwidth.budget();
     let kernel = Kernel::bind(city, config, seed, options).unwrap();
     let team = TeamOptions {
         kernel: kernel.local_addr(),
@@ -81,7 +86,7 @@ fn with_every_radio_message_lost_the_centre_knows_only_its_own_agents_senses() {
 
 /// The in-process run of the same city, seed and radio settings.
 fn in_process(city: City, seed: u64, steps: u32, bandwidth: Bandwidth) -> (f64, u32, u32) {
-    let options = RunOptions { seed, budget: budget(bandwidth), ..RunOptions::default() };
+    let options = RunOptions { seed, budget: bandwidth.budget(), ..RunOptions::default() };
     let mut system = System::new(city, rescue_centre::formulate::builtin_knowledge(), &options).unwrap();
     let mut last = None;
     for _ in 0..steps {
@@ -91,14 +96,6 @@ fn in_process(city: City, seed: u64, steps: u32, bandwidth: Bandwidth) -> (f64, 
     (l.score, l.civilians_alive, l.civilians_saved)
 }
 
-/// The radio's count of bandwidth that `bandwidth` is the team's side of.
-fn budget(bandwidth: Bandwidth) -> Budget {
-    match bandwidth {
-        Bandwidth::Shared => Budget::PerChannel,
-        Bandwidth::PerSender => Budget::PerSender,
-    }
-}
-
 /// Within `share` of each other, or of the larger of the two for counts near 0.
 fn near(a: f64, b: f64, share: f64) -> bool {
     (a - b).abs() <= share * a.abs().max(b.abs()).max(1.0)
@@ -106,7 +103,9 @@ fn near(a: f64, b: f64, share: f64) -> bool {
 
 /// A whole run of a preset over the kernel against the in-process run. The team's centre
 /// learns of the city a step late and its agents learn their plans a step later, over a lossy
-/// radio of 1 kB per sender and step (docs/rcrs.md): on this seed the runs agree within 5% on
+/// radio of 1 kB a step, each sender's or shared by all (docs/rcrs.md); with it shared, the
+/// team's agents carry out their plans over their own senses where the in-process centre
+/// steers them by what it heard. On this seed the runs agree within 5% on
 /// the score and the civilians alive, and the civilians delivered to refuges differ by no more
 /// than 3% of the city's civilians.
 fn compare(name: &str, bandwidth: Bandwidth) {

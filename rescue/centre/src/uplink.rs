@@ -9,10 +9,10 @@
 use crate::known::CentreWorld;
 use crate::report::{Reporter, Turns};
 use rescue_world::map::AreaIdx;
+use rescue_world::settings::ChannelKind;
 use rescue_world::sim::perception::Sight;
 use rescue_world::sim::radio::{self, Budget, Message, Radio};
 use rescue_world::sim::world::World;
-use rescue_world::settings::ChannelKind;
 use rescue_world::sim::City;
 use std::collections::BTreeMap;
 

@@ -124,6 +124,16 @@ pub enum Bandwidth {
     PerSender,
 }
 
+impl Bandwidth {
+    /// The radio's count of bandwidth that this is the team's side of.
+    pub fn budget(self) -> radio::Budget {
+        match self {
+            Bandwidth::Shared => radio::Budget::PerChannel,
+            Bandwidth::PerSender => radio::Budget::PerSender,
+        }
+    }
+}
+
 /// The team's use of the radio: the centre's plans on the first radio channel, which every
 /// platoon agent listens to; the reports on the second, which only the centre's host listens
 /// to, or on the first too when the config has one radio channel (then each kind of message

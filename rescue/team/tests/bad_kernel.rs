@@ -10,7 +10,12 @@ use std::time::Duration;
 const TEST_CITY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/maps/test");
 
 fn options(kernel: SocketAddr) -> TeamOptions {
-    TeamOptions { kernel, connect_timeout: Duration::from_secs(1), read_timeout: Duration::from_secs(2), bandwidth: Bandwidth::Shared }
+    TeamOptions {
+        kernel,
+        connect_timeout: Duration::from_secs(1),
+        read_timeout: Duration::from_secs(2),
+        bandwidth: Bandwidth::Shared,
+    }
 }
 
 fn play(kernel: SocketAddr) -> TeamError {

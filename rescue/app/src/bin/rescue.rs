@@ -59,11 +59,15 @@ enum BandwidthArg {
 }
 
 impl BandwidthArg {
-    fn budget(self) -> rescue_world::sim::radio::Budget {
+    fn team(self) -> rescue_team::Bandwidth {
         match self {
-            BandwidthArg::Shared => rescue_world::sim::radio::Budget::PerChannel,
-            BandwidthArg::PerSender => rescue_world::sim::radio::Budget::PerSender,
+            BandwidthArg::Shared => rescue_team::Bandwidth::Shared,
+            BandwidthArg::PerSender => rescue_team::Bandwidth::PerSender,
         }
+    }
+
+    fn budget(self) -> rescue_world::sim::radio::Budget {
+        self.team().budget()
     }
 }
 
@@ -551,10 +555,7 @@ fn team(args: TeamArgs) -> Result<(), String> {
         kernel,
         connect_timeout: seconds(args.connect_timeout, "--connect-timeout")?,
         read_timeout: seconds(args.read_timeout, "--read-timeout")?,
-        bandwidth: match args.bandwidth {
-            BandwidthArg::Shared => rescue_team::Bandwidth::Shared,
-            BandwidthArg::PerSender => rescue_team::Bandwidth::PerSender,
-        },
+        bandwidth: args.bandwidth.team(),
     };
     let run = rescue_team::play(&options, &knowledge).map_err(|e| e.to_string())?;
     let (agent, step) = (run.agent_latencies_us(), run.step_latencies_us());
