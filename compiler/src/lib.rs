@@ -2,7 +2,7 @@
 
 pub mod batch;
 pub mod check;
-pub mod diagnostic;
+pub use diagnostics::diagnostic;
 pub mod format;
 pub mod interp;
 pub mod ir;
@@ -10,5 +10,5 @@ pub mod jit;
 pub mod kb;
 pub mod object;
 pub mod rust;
-pub mod span;
+pub use diagnostics::span;
 pub mod syntax;

@@ -4,6 +4,7 @@
 //! server ([`web`]). The `rescue` command is `src/bin/rescue.rs`.
 
 pub mod paper;
+pub mod pddl_plan;
 pub mod record;
 pub mod rewind;
 pub mod run;

@@ -49,6 +49,41 @@ enum Verb {
     /// Play on an RCRS kernel (this one's or the competition's) as a team: one agent per
     /// entity the kernel gives, the command centre's rules deciding the goals (docs/rcrs.md).
     Team(TeamArgs),
+    /// Plan a PDDL domain and problem with the project's planner (docs/planner.md): the plan on
+    /// standard output, validated; exit 1 for bad PDDL or no plan, 2 for usage or files, 3 out
+    /// of time.
+    Plan(PlanArgs),
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum SearchArg {
+    /// Greedy best-first search, lazy, with preferred operators: a plan quickly.
+    Gbfs,
+    /// A*: an optimal plan.
+    Astar,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum HeuristicArg {
+    Ff,
+    Add,
+    Max,
+    Lmcut,
+    Blind,
+}
+
+#[derive(Args)]
+struct PlanArgs {
+    domain: PathBuf,
+    problem: PathBuf,
+    #[arg(long, value_enum, default_value_t = SearchArg::Gbfs)]
+    search: SearchArg,
+    /// Default: ff for gbfs, lmcut for astar.
+    #[arg(long, value_enum)]
+    heuristic: Option<HeuristicArg>,
+    /// Give up after this many milliseconds.
+    #[arg(long)]
+    timeout: Option<u64>,
 }
 
 /// Whose bytes a radio channel's bandwidth limits.
@@ -347,6 +382,7 @@ fn main() -> ExitCode {
         Verb::Train(args) => train(args),
         Verb::Kernel(args) => kernel(args),
         Verb::Team(args) => team(args),
+        Verb::Plan(args) => return plan(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -355,6 +391,35 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+fn plan(args: PlanArgs) -> ExitCode {
+    use pddl_planner::search::{Algorithm, HeuristicKind};
+    let algorithm = match args.search {
+        SearchArg::Gbfs => Algorithm::Gbfs,
+        SearchArg::Astar => Algorithm::Astar,
+    };
+    let heuristic = match (args.heuristic, algorithm) {
+        (Some(HeuristicArg::Ff), _) | (None, Algorithm::Gbfs) => HeuristicKind::Ff,
+        (Some(HeuristicArg::Add), _) => HeuristicKind::Add,
+        (Some(HeuristicArg::Max), _) => HeuristicKind::Max,
+        (Some(HeuristicArg::Lmcut), _) | (None, Algorithm::Astar) => HeuristicKind::LmCut,
+        (Some(HeuristicArg::Blind), _) => HeuristicKind::Blind,
+    };
+    let request = rescue::pddl_plan::Request {
+        domain: args.domain,
+        problem: args.problem,
+        algorithm,
+        heuristic,
+        timeout: args.timeout.map(std::time::Duration::from_millis),
+    };
+    let (ending, printed) = rescue::pddl_plan::plan(&request);
+    eprint!("{}", printed.err);
+    if let Err(e) = emit(&printed.out) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    ExitCode::from(ending as u8)
 }
 
 fn map_info(args: MapInfoArgs) -> Result<(), String> {

@@ -1,0 +1,498 @@
+//! Grounding by relaxed reachability: the atoms reachable from the initial state when deletes
+//! are ignored, and every action instance whose positive preconditions are among them. It is
+//! semi-naive: each atom, when first reached, is joined with the action schemas that have a
+//! precondition on its predicate, the other preconditions looked up among the atoms reached so
+//! far through an index by predicate, argument position and object. Static predicates (in no
+//! action's effects) are evaluated here and left out of the task; so are negative preconditions
+//! on atoms that are never reached, which always hold.
+//!
+//! The domain and problem must have passed [`crate::check`]: names here are looked up without
+//! diagnostics, and a name that is missing makes grounding fail with [`GroundError`].
+
+use crate::ast::{Atom, Cost, Domain, Literal, Problem, Term};
+use crate::task::{FactId, Operator, Task};
+use std::collections::{HashMap, HashSet};
+
+/// Why a checked domain and problem could not be grounded.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum GroundError {
+    #[error("`{0}` is not declared (check the domain and problem first)")]
+    Undeclared(String),
+}
+
+type Obj = u32;
+type Pred = u32;
+/// A ground atom: its predicate, then its arguments.
+type Key = Box<[u32]>;
+
+/// A term of a schema: a parameter by position, or an object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Slot {
+    Param(usize),
+    Object(Obj),
+}
+
+#[derive(Debug, Clone)]
+struct SchemaAtom {
+    pred: Pred,
+    args: Vec<Slot>,
+}
+
+#[derive(Debug, Clone)]
+struct Schema {
+    name: String,
+    /// Per parameter, which objects it may take.
+    allowed: Vec<Vec<bool>>,
+    /// Objects of each parameter's type, in order, for parameters no precondition binds.
+    candidates: Vec<Vec<Obj>>,
+    positive: Vec<SchemaAtom>,
+    negative: Vec<SchemaAtom>,
+    equal: Vec<(Slot, Slot)>,
+    not_equal: Vec<(Slot, Slot)>,
+    add: Vec<SchemaAtom>,
+    del: Vec<SchemaAtom>,
+    cost: Option<Result<u64, SchemaAtom>>,
+}
+
+/// The grounding's own counts, for statistics.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct GroundStats {
+    /// Atoms reached in the relaxation, static ones included.
+    pub reached: usize,
+    /// Action instances whose positive preconditions were reached.
+    pub instances: usize,
+}
+
+/// Grounds a checked domain and problem.
+pub fn ground(domain: &Domain, problem: &Problem) -> Result<(Task, GroundStats), GroundError> {
+    Grounder::new(domain, problem)?.run()
+}
+
+struct Grounder<'a> {
+    problem: &'a Problem,
+    objects: Vec<String>,
+    object_ids: HashMap<String, Obj>,
+    predicates: Vec<String>,
+    predicate_ids: HashMap<String, Pred>,
+    fluent: Vec<bool>,
+    functions: HashMap<String, u32>,
+    schemas: Vec<Schema>,
+    /// Per predicate, the schema preconditions on it: (schema, index in `positive`).
+    triggers: Vec<Vec<(usize, usize)>>,
+    reached: HashSet<Key>,
+    /// Per predicate, the argument tuples reached, in order.
+    extent: Vec<Vec<Box<[Obj]>>>,
+    /// (predicate, position, object) → indices into `extent`.
+    index: HashMap<(Pred, u32, Obj), Vec<u32>>,
+    queue: Vec<Key>,
+    instances: Vec<(usize, Box<[Obj]>)>,
+    seen_instances: HashSet<(usize, Box<[Obj]>)>,
+    values: HashMap<Key, u64>,
+}
+
+impl<'a> Grounder<'a> {
+    fn new(domain: &'a Domain, problem: &'a Problem) -> Result<Grounder<'a>, GroundError> {
+        let all: Vec<_> = problem.all_objects(domain).collect();
+        let objects: Vec<String> = all.iter().map(|o| o.name.text.clone()).collect();
+        let object_ids: HashMap<String, Obj> = objects.iter().enumerate().map(|(i, n)| (n.clone(), i as Obj)).collect();
+        let predicates: Vec<String> = domain.predicates.iter().map(|p| p.name.text.clone()).collect();
+        let predicate_ids: HashMap<String, Pred> =
+            predicates.iter().enumerate().map(|(i, n)| (n.clone(), i as Pred)).collect();
+        let functions: HashMap<String, u32> =
+            domain.functions.iter().enumerate().map(|(i, f)| (f.name.text.clone(), i as u32)).collect();
+        let mut fluent = vec![false; predicates.len()];
+        for a in &domain.actions {
+            for atom in a.add.iter().chain(&a.del) {
+                let p = *predicate_ids.get(&atom.predicate.text).ok_or_else(|| undeclared(&atom.predicate.text))?;
+                fluent[p as usize] = true;
+            }
+        }
+        let of_type = |ty: &str| -> Vec<Obj> {
+            all.iter().enumerate().filter(|(_, o)| domain.is_a(&o.ty.text, ty)).map(|(i, _)| i as Obj).collect()
+        };
+        let mut g = Grounder {
+            problem,
+            objects,
+            object_ids,
+            predicates,
+            predicate_ids,
+            fluent,
+            functions,
+            schemas: Vec::new(),
+            triggers: Vec::new(),
+            reached: HashSet::new(),
+            extent: Vec::new(),
+            index: HashMap::new(),
+            queue: Vec::new(),
+            instances: Vec::new(),
+            seen_instances: HashSet::new(),
+            values: HashMap::new(),
+        };
+        g.triggers = vec![Vec::new(); g.predicates.len()];
+        g.extent = vec![Vec::new(); g.predicates.len()];
+        for a in &domain.actions {
+            let params: HashMap<&str, usize> =
+                a.params.iter().enumerate().map(|(i, p)| (p.name.text.as_str(), i)).collect();
+            let candidates: Vec<Vec<Obj>> = a.params.iter().map(|p| of_type(&p.ty.text)).collect();
+            let mut allowed = vec![vec![false; g.objects.len()]; a.params.len()];
+            for (i, c) in candidates.iter().enumerate() {
+                for &o in c {
+                    allowed[i][o as usize] = true;
+                }
+            }
+            let mut s = Schema {
+                name: a.name.text.clone(),
+                allowed,
+                candidates,
+                positive: Vec::new(),
+                negative: Vec::new(),
+                equal: Vec::new(),
+                not_equal: Vec::new(),
+                add: Vec::new(),
+                del: Vec::new(),
+                cost: None,
+            };
+            for l in &a.precondition {
+                match l {
+                    Literal::Holds(atom) => s.positive.push(g.schema_atom(&params, atom)?),
+                    Literal::NotHolds(atom) => s.negative.push(g.schema_atom(&params, atom)?),
+                    Literal::Equal(x, y) => s.equal.push((g.slot(&params, x)?, g.slot(&params, y)?)),
+                    Literal::NotEqual(x, y) => s.not_equal.push((g.slot(&params, x)?, g.slot(&params, y)?)),
+                }
+            }
+            for atom in &a.add {
+                s.add.push(g.schema_atom(&params, atom)?);
+            }
+            for atom in &a.del {
+                s.del.push(g.schema_atom(&params, atom)?);
+            }
+            s.cost = match &a.cost {
+                None => None,
+                Some(Cost::Number(n, _)) => Some(Ok(*n)),
+                Some(Cost::Function(f)) => Some(Err(g.function_atom(&params, f)?)),
+            };
+            let id = g.schemas.len();
+            for (k, atom) in s.positive.iter().enumerate() {
+                g.triggers[atom.pred as usize].push((id, k));
+            }
+            g.schemas.push(s);
+        }
+        for a in &problem.assignments {
+            let f =
+                *g.functions.get(&a.function.predicate.text).ok_or_else(|| undeclared(&a.function.predicate.text))?;
+            let mut key = vec![f];
+            for t in &a.function.args {
+                key.push(g.object(t.name().text.as_str())?);
+            }
+            g.values.insert(key.into_boxed_slice(), a.value);
+        }
+        Ok(g)
+    }
+
+    fn object(&self, name: &str) -> Result<Obj, GroundError> {
+        self.object_ids.get(name).copied().ok_or_else(|| undeclared(name))
+    }
+
+    fn slot(&self, params: &HashMap<&str, usize>, t: &Term) -> Result<Slot, GroundError> {
+        match t {
+            Term::Var(n) => params.get(n.text.as_str()).map(|&i| Slot::Param(i)).ok_or_else(|| undeclared(&n.text)),
+            Term::Object(n) => Ok(Slot::Object(self.object(&n.text)?)),
+        }
+    }
+
+    fn schema_atom(&self, params: &HashMap<&str, usize>, atom: &Atom) -> Result<SchemaAtom, GroundError> {
+        let pred = *self.predicate_ids.get(&atom.predicate.text).ok_or_else(|| undeclared(&atom.predicate.text))?;
+        let args = atom.args.iter().map(|t| self.slot(params, t)).collect::<Result<_, _>>()?;
+        Ok(SchemaAtom { pred, args })
+    }
+
+    fn function_atom(&self, params: &HashMap<&str, usize>, atom: &Atom) -> Result<SchemaAtom, GroundError> {
+        let pred = *self.functions.get(&atom.predicate.text).ok_or_else(|| undeclared(&atom.predicate.text))?;
+        let args = atom.args.iter().map(|t| self.slot(params, t)).collect::<Result<_, _>>()?;
+        Ok(SchemaAtom { pred, args })
+    }
+
+    fn reach(&mut self, key: Key) {
+        if self.reached.contains(&key) {
+            return;
+        }
+        let pred = key[0];
+        let args: Box<[Obj]> = key[1..].into();
+        let at = self.extent[pred as usize].len() as u32;
+        for (pos, &o) in args.iter().enumerate() {
+            self.index.entry((pred, pos as u32, o)).or_default().push(at);
+        }
+        self.extent[pred as usize].push(args);
+        self.reached.insert(key.clone());
+        self.queue.push(key);
+    }
+
+    fn run(mut self) -> Result<(Task, GroundStats), GroundError> {
+        for atom in &self.problem.init {
+            let pred = *self.predicate_ids.get(&atom.predicate.text).ok_or_else(|| undeclared(&atom.predicate.text))?;
+            let mut key = vec![pred];
+            for t in &atom.args {
+                key.push(self.object(&t.name().text)?);
+            }
+            self.reach(key.into_boxed_slice());
+        }
+        let init: HashSet<Key> = self.reached.clone();
+        // Schemas without positive preconditions hold from the start.
+        for s in 0..self.schemas.len() {
+            if self.schemas[s].positive.is_empty() {
+                let binding = vec![None; self.schemas[s].allowed.len()];
+                self.extend(s, binding, &[], &init);
+            }
+        }
+        let mut next = 0;
+        while next < self.queue.len() {
+            let key = self.queue[next].clone();
+            next += 1;
+            let triggers = self.triggers[key[0] as usize].clone();
+            for (s, k) in triggers {
+                let mut binding = vec![None; self.schemas[s].allowed.len()];
+                if !bind(&self.schemas[s], &self.schemas[s].positive[k], &key[1..], &mut binding) {
+                    continue;
+                }
+                let rest: Vec<usize> = (0..self.schemas[s].positive.len()).filter(|&i| i != k).collect();
+                self.extend(s, binding, &rest, &init);
+            }
+        }
+        Ok(self.task(&init))
+    }
+
+    /// Every completion of `binding` over the positive preconditions `rest` (reached atoms),
+    /// then the parameters still free (objects of their type), kept when the static
+    /// conditions hold; each new instance's adds are reached.
+    fn extend(&mut self, s: usize, binding: Vec<Option<Obj>>, rest: &[usize], init: &HashSet<Key>) {
+        let mut found = Vec::new();
+        self.join(s, binding, rest, &mut found);
+        for args in found {
+            let schema = &self.schemas[s];
+            if !self.static_conditions(schema, &args, init) {
+                continue;
+            }
+            let instance = (s, args.clone().into_boxed_slice());
+            if !self.seen_instances.insert(instance.clone()) {
+                continue;
+            }
+            let adds: Vec<Key> = schema.add.iter().map(|a| ground_key(a, &args)).collect();
+            self.instances.push(instance);
+            for key in adds {
+                self.reach(key);
+            }
+        }
+    }
+
+    fn join(&self, s: usize, binding: Vec<Option<Obj>>, rest: &[usize], found: &mut Vec<Vec<Obj>>) {
+        let schema = &self.schemas[s];
+        let Some((&k, tail)) = rest.split_first() else {
+            self.free(schema, binding, 0, found);
+            return;
+        };
+        let atom = &schema.positive[k];
+        let value = |slot: &Slot, b: &[Option<Obj>]| match *slot {
+            Slot::Object(o) => Some(o),
+            Slot::Param(i) => b[i],
+        };
+        // The atom's first bound argument narrows the candidates through the index.
+        let bound = atom.args.iter().enumerate().find_map(|(pos, sl)| value(sl, &binding).map(|o| (pos as u32, o)));
+        let extent = &self.extent[atom.pred as usize];
+        let try_tuple = |tuple: &[Obj], found: &mut Vec<Vec<Obj>>| {
+            let mut b = binding.clone();
+            if bind(schema, atom, tuple, &mut b) {
+                self.join(s, b, tail, found);
+            }
+        };
+        match bound {
+            Some((pos, o)) => {
+                if let Some(list) = self.index.get(&(atom.pred, pos, o)) {
+                    for &i in list {
+                        try_tuple(&extent[i as usize], found);
+                    }
+                }
+            }
+            None => {
+                for tuple in extent {
+                    try_tuple(tuple, found);
+                }
+            }
+        }
+    }
+
+    /// Binds the parameters no precondition bound, over the objects of their types.
+    fn free(&self, schema: &Schema, mut binding: Vec<Option<Obj>>, from: usize, found: &mut Vec<Vec<Obj>>) {
+        match (from..binding.len()).find(|&i| binding[i].is_none()) {
+            None => found.push(binding.into_iter().map(|b| b.unwrap_or_default()).collect()),
+            Some(i) => {
+                for &o in &schema.candidates[i] {
+                    binding[i] = Some(o);
+                    self.free(schema, binding.clone(), i + 1, found);
+                }
+            }
+        }
+    }
+
+    fn static_conditions(&self, schema: &Schema, args: &[Obj], init: &HashSet<Key>) -> bool {
+        let v = |s: &Slot| match *s {
+            Slot::Object(o) => o,
+            Slot::Param(i) => args[i],
+        };
+        schema.equal.iter().all(|(a, b)| v(a) == v(b))
+            && schema.not_equal.iter().all(|(a, b)| v(a) != v(b))
+            && schema
+                .negative
+                .iter()
+                .filter(|a| !self.fluent[a.pred as usize])
+                .all(|a| !init.contains(&ground_key(a, args)))
+    }
+
+    /// The task over the reached fluent atoms and the instances found.
+    fn task(self, init: &HashSet<Key>) -> (Task, GroundStats) {
+        let stats = GroundStats { reached: self.reached.len(), instances: self.instances.len() };
+        let mut facts: Vec<String> = Vec::new();
+        let mut ids: HashMap<Key, FactId> = HashMap::new();
+        let mut fact = |key: &Key, facts: &mut Vec<String>| -> FactId {
+            *ids.entry(key.clone()).or_insert_with(|| {
+                facts.push(self.atom_name(key));
+                FactId(facts.len() as u32 - 1)
+            })
+        };
+        // Facts numbered in the order they were reached.
+        let fluent_reached: Vec<&Key> = self.queue.iter().filter(|k| self.fluent[k[0] as usize]).collect();
+        for key in &fluent_reached {
+            fact(key, &mut facts);
+        }
+        let mut operators = Vec::with_capacity(self.instances.len());
+        for (s, args) in &self.instances {
+            let schema = &self.schemas[*s];
+            let cost = match (&schema.cost, self.problem.minimize_cost) {
+                (_, false) => 1,
+                (None, true) => 0,
+                (Some(Ok(n)), true) => *n,
+                (Some(Err(f)), true) => match self.values.get(&ground_key(f, args)) {
+                    Some(&v) => v,
+                    // An action whose cost is undefined cannot be taken.
+                    None => continue,
+                },
+            };
+            let sorted = |mut v: Vec<FactId>| {
+                v.sort_unstable();
+                v.dedup();
+                v
+            };
+            let keys = |atoms: &[SchemaAtom]| -> Vec<Key> { atoms.iter().map(|a| ground_key(a, args)).collect() };
+            let pre = keys(&schema.positive).into_iter().filter(|k| self.fluent[k[0] as usize]);
+            let pre: Vec<FactId> = pre.map(|k| fact(&k, &mut facts)).collect();
+            let pre_false =
+                keys(&schema.negative).into_iter().filter(|k| self.reached.contains(k) && self.fluent[k[0] as usize]);
+            let pre_false: Vec<FactId> = pre_false.map(|k| fact(&k, &mut facts)).collect();
+            let add: Vec<FactId> = keys(&schema.add).iter().map(|k| fact(k, &mut facts)).collect();
+            let del = keys(&schema.del).into_iter().filter(|k| self.reached.contains(k));
+            let del: Vec<FactId> = del.map(|k| fact(&k, &mut facts)).collect();
+            let arg_names: Vec<&str> = args.iter().map(|&o| self.objects[o as usize].as_str()).collect();
+            let name = match arg_names.is_empty() {
+                true => format!("({})", schema.name),
+                false => format!("({} {})", schema.name, arg_names.join(" ")),
+            };
+            operators.push(Operator {
+                name,
+                pre: sorted(pre),
+                pre_false: sorted(pre_false),
+                add: sorted(add),
+                del: sorted(del),
+                cost,
+            });
+        }
+        let mut init_facts: Vec<FactId> =
+            init.iter().filter(|k| self.fluent[k[0] as usize]).map(|k| fact(k, &mut facts)).collect();
+        init_facts.sort_unstable();
+        let (mut goal, mut goal_false) = (Vec::new(), Vec::new());
+        let mut impossible = false;
+        for l in &self.problem.goal {
+            match l {
+                Literal::Holds(a) | Literal::NotHolds(a) => {
+                    let Ok(key) = self.ground_atom(a) else {
+                        impossible = true;
+                        continue;
+                    };
+                    let positive = matches!(l, Literal::Holds(_));
+                    if !self.fluent[key[0] as usize] {
+                        impossible |= init.contains(&key) != positive;
+                    } else if positive {
+                        // Possibly never reached: a fact no operator adds, and no plan.
+                        goal.push(fact(&key, &mut facts));
+                    } else if self.reached.contains(&key) {
+                        goal_false.push(fact(&key, &mut facts));
+                    }
+                }
+                Literal::Equal(x, y) => impossible |= x.name().text != y.name().text,
+                Literal::NotEqual(x, y) => impossible |= x.name().text == y.name().text,
+            }
+        }
+        if impossible {
+            facts.push("(the goal cannot hold)".to_string());
+            goal.push(FactId(facts.len() as u32 - 1));
+        }
+        goal.sort_unstable();
+        goal.dedup();
+        goal_false.sort_unstable();
+        goal_false.dedup();
+        (Task { facts, operators, init: init_facts, goal, goal_false }, stats)
+    }
+
+    fn ground_atom(&self, a: &Atom) -> Result<Key, GroundError> {
+        let pred = *self.predicate_ids.get(&a.predicate.text).ok_or_else(|| undeclared(&a.predicate.text))?;
+        let mut key = vec![pred];
+        for t in &a.args {
+            key.push(self.object(&t.name().text)?);
+        }
+        Ok(key.into_boxed_slice())
+    }
+
+    fn atom_name(&self, key: &Key) -> String {
+        let mut s = format!("({}", self.predicates[key[0] as usize]);
+        for &o in &key[1..] {
+            s.push(' ');
+            s.push_str(&self.objects[o as usize]);
+        }
+        s.push(')');
+        s
+    }
+}
+
+fn undeclared(name: &str) -> GroundError {
+    GroundError::Undeclared(name.to_string())
+}
+
+/// Binds `atom`'s parameters to `tuple`, consistently with `binding` and the parameters' types.
+fn bind(schema: &Schema, atom: &SchemaAtom, tuple: &[Obj], binding: &mut [Option<Obj>]) -> bool {
+    if tuple.len() != atom.args.len() {
+        return false;
+    }
+    for (slot, &o) in atom.args.iter().zip(tuple) {
+        match *slot {
+            Slot::Object(c) if c != o => return false,
+            Slot::Object(_) => {}
+            Slot::Param(i) => match binding[i] {
+                Some(b) if b != o => return false,
+                Some(_) => {}
+                None if schema.allowed[i][o as usize] => binding[i] = Some(o),
+                None => return false,
+            },
+        }
+    }
+    true
+}
+
+fn ground_key(atom: &SchemaAtom, args: &[Obj]) -> Key {
+    let mut key = Vec::with_capacity(atom.args.len() + 1);
+    key.push(atom.pred);
+    for s in &atom.args {
+        key.push(match *s {
+            Slot::Object(o) => o,
+            Slot::Param(i) => args[i],
+        });
+    }
+    key.into_boxed_slice()
+}

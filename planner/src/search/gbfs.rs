@@ -1,0 +1,107 @@
+//! Lazy greedy best-first search, as Fast Downward's `lazy_greedy` with preferred operators:
+//! a successor goes into the open lists with its parent's heuristic value and is evaluated
+//! only when taken out, which saves evaluating the many successors never taken. There are two
+//! open lists, one of all successors and one of those reached by preferred operators; they take
+//! turns, and each time the best heuristic value so far improves the preferred list is given
+//! 1000 more turns.
+
+use std::time::Instant;
+
+use super::heuristic::Heuristic;
+use super::open_list::OpenList;
+use super::space::{SearchSpace, StateId};
+use super::successors::SuccessorGenerator;
+use super::{out_of_time, Outcome, Searched, Stats};
+use crate::task::{OpId, Task};
+
+/// How many more turns the preferred list gets on progress.
+const BOOST: i64 = 1000;
+
+/// A successor waiting to be generated: the parent and the operator to apply in it.
+type Pending = (StateId, OpId);
+
+/// The two open lists and whose turn it is: the list taken from least often comes next (the
+/// list of all successors on a tie), and a boost counts as turns the preferred list owes.
+struct Alternation {
+    lists: [OpenList<u64, Pending>; 2],
+    taken: [i64; 2],
+}
+
+const ALL: usize = 0;
+const PREFERRED: usize = 1;
+
+impl Alternation {
+    fn new() -> Alternation {
+        Alternation { lists: [OpenList::new(), OpenList::new()], taken: [0, 0] }
+    }
+
+    fn pop(&mut self) -> Option<Pending> {
+        let next = (0..2).filter(|&i| !self.lists[i].is_empty()).min_by_key(|&i| self.taken[i])?;
+        self.taken[next] += 1;
+        self.lists[next].pop()
+    }
+
+    fn boost_preferred(&mut self) {
+        self.taken[PREFERRED] -= BOOST;
+    }
+}
+
+pub fn search(task: &Task, heuristic: &mut dyn Heuristic, deadline: Option<Instant>) -> Searched {
+    let mut stats = Stats::default();
+    let outcome = run(task, heuristic, deadline, &mut stats);
+    Searched { outcome, stats }
+}
+
+fn run(task: &Task, heuristic: &mut dyn Heuristic, deadline: Option<Instant>, stats: &mut Stats) -> Outcome {
+    let successors = SuccessorGenerator::new(task);
+    // A state is in the space once taken from the open lists: the space is the closed set.
+    let mut space = SearchSpace::new();
+    let mut open = Alternation::new();
+    let mut best_h = u64::MAX;
+    let mut applicable = Vec::new();
+    let mut is_preferred = vec![false; task.operators.len()];
+    let mut next = Some(space.insert(task.initial_state(), None).0);
+    let mut step = 0u64;
+    loop {
+        if out_of_time(step, deadline) {
+            return Outcome::OutOfTime;
+        }
+        step += 1;
+        let id = match next.take() {
+            Some(id) => id,
+            None => {
+                let Some((parent, op)) = open.pop() else { return Outcome::Unsolvable };
+                let state = task.apply(space.state(parent), op);
+                match space.insert(state, Some((parent, op))) {
+                    (id, true) => id,
+                    (_, false) => continue,
+                }
+            }
+        };
+        let state = space.state(id);
+        if task.is_goal(state) {
+            return Outcome::Plan(space.plan_to(id));
+        }
+        stats.evaluated += 1;
+        let Some(h) = heuristic.value(state) else { continue };
+        if h < best_h {
+            best_h = h;
+            open.boost_preferred();
+        }
+        stats.expanded += 1;
+        successors.applicable(task, state, &mut applicable);
+        for &op in heuristic.preferred() {
+            is_preferred[op.index()] = true;
+        }
+        for &op in &applicable {
+            stats.generated += 1;
+            open.lists[ALL].push(h, (id, op));
+            if is_preferred[op.index()] {
+                open.lists[PREFERRED].push(h, (id, op));
+            }
+        }
+        for &op in heuristic.preferred() {
+            is_preferred[op.index()] = false;
+        }
+    }
+}

@@ -1,0 +1,30 @@
+//! h_add: the sum of the goal facts' relaxed costs, each fact's cost the cheapest way to reach
+//! it with an operator costing its own cost plus the sum of its preconditions'. Informative but
+//! not admissible, as it counts operators shared by several facts more than once.
+
+use super::exploration::{Combine, Exploration, INFINITE};
+use super::relaxed::RelaxedTask;
+use super::Heuristic;
+use crate::task::{State, Task};
+
+/// The additive heuristic for one task.
+#[derive(Debug, Clone)]
+pub struct Additive {
+    relaxed: RelaxedTask,
+    exploration: Exploration,
+}
+
+impl Additive {
+    pub fn new(task: &Task) -> Additive {
+        let relaxed = RelaxedTask::new(task);
+        let exploration = Exploration::new(&relaxed);
+        Additive { relaxed, exploration }
+    }
+}
+
+impl Heuristic for Additive {
+    fn value(&mut self, state: &State) -> Option<u64> {
+        self.exploration.run(&self.relaxed, state, &self.relaxed.costs, Combine::Sum, true);
+        Some(self.exploration.fact_cost[self.relaxed.goal as usize]).filter(|&h| h != INFINITE)
+    }
+}

@@ -1,0 +1,111 @@
+//! The relaxed exploration the heuristics share: a Dijkstra-style sweep that gives each fact
+//! its cost in the delete relaxation from a state, with an operator's cost combined from its
+//! preconditions' by sum (h_add) or maximum (h_max). Facts come out of a binary heap cheapest
+//! first, and an operator fires once its last precondition comes out, so each is looked at
+//! once per precondition.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::relaxed::{Index, RelaxedTask};
+use crate::task::State;
+
+/// The cost of what the relaxation cannot reach.
+pub const INFINITE: u64 = u64::MAX;
+
+/// No operator or fact.
+pub const NONE: Index = Index::MAX;
+
+/// How an operator's preconditions' costs make the cost of applying it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Combine {
+    Sum,
+    Max,
+}
+
+/// The buffers of an exploration, kept between calls so that one allocates nothing; and its
+/// results, read after [`Exploration::run`].
+#[derive(Debug, Clone)]
+pub struct Exploration {
+    /// Each fact's relaxed cost, [`INFINITE`] if unreached.
+    pub fact_cost: Vec<u64>,
+    /// The operator that reached each fact most cheaply: its best supporter, [`NONE`] for the
+    /// facts of the state (and those unreached).
+    pub supporter: Vec<Index>,
+    /// For each operator that fired, the precondition whose coming out fired it, which has the
+    /// highest cost of its preconditions: its h_max supporter. [`NONE`] if it did not fire.
+    pub trigger: Vec<Index>,
+    /// Each operator's preconditions not yet out of the heap.
+    unsatisfied: Vec<u32>,
+    /// Each operator's preconditions' costs combined so far.
+    accumulated: Vec<u64>,
+    heap: BinaryHeap<Reverse<(u64, Index)>>,
+}
+
+impl Exploration {
+    pub fn new(relaxed: &RelaxedTask) -> Exploration {
+        Exploration {
+            fact_cost: vec![INFINITE; relaxed.facts],
+            supporter: vec![NONE; relaxed.facts],
+            trigger: vec![NONE; relaxed.ops.len()],
+            unsatisfied: vec![0; relaxed.ops.len()],
+            accumulated: vec![0; relaxed.ops.len()],
+            heap: BinaryHeap::new(),
+        }
+    }
+
+    /// Explores from `state` with operators costing `costs`. With `stop_at_goal`, stops once
+    /// the goal fact's cost is known, leaving costier facts possibly unexplored.
+    pub fn run(&mut self, relaxed: &RelaxedTask, state: &State, costs: &[u64], combine: Combine, stop_at_goal: bool) {
+        self.fact_cost.fill(INFINITE);
+        self.supporter.fill(NONE);
+        self.trigger.fill(NONE);
+        self.accumulated.fill(0);
+        for (op, unsatisfied) in self.unsatisfied.iter_mut().enumerate() {
+            *unsatisfied = relaxed.pre(op as Index).len() as u32;
+        }
+        self.heap.clear();
+        self.reach(relaxed.always, 0, NONE);
+        for f in state.facts() {
+            self.reach(f.0, 0, NONE);
+        }
+        while let Some(Reverse((cost, fact))) = self.heap.pop() {
+            if cost > self.fact_cost[fact as usize] {
+                continue;
+            }
+            if stop_at_goal && fact == relaxed.goal {
+                break;
+            }
+            for &op in relaxed.pre_of(fact) {
+                let o = op as usize;
+                self.accumulated[o] = match combine {
+                    Combine::Sum => add(self.accumulated[o], cost),
+                    Combine::Max => self.accumulated[o].max(cost),
+                };
+                self.unsatisfied[o] -= 1;
+                if self.unsatisfied[o] == 0 {
+                    self.trigger[o] = fact;
+                    let applied = add(self.accumulated[o], costs[o]);
+                    for &effect in relaxed.add(op) {
+                        self.reach(effect, applied, op);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Records that `fact` can be had at `cost` through `supporter`, if that is cheaper.
+    fn reach(&mut self, fact: Index, cost: u64, supporter: Index) {
+        if cost < self.fact_cost[fact as usize] {
+            self.fact_cost[fact as usize] = cost;
+            self.supporter[fact as usize] = supporter;
+            self.heap.push(Reverse((cost, fact)));
+        }
+    }
+}
+
+/// The sum of two finite costs, kept below [`INFINITE`] so that a huge cost is not taken for
+/// unreachable.
+fn add(a: u64, b: u64) -> u64 {
+    a.saturating_add(b).min(INFINITE - 1)
+}

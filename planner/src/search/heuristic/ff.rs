@@ -1,0 +1,92 @@
+//! h_FF: the cost of a relaxed plan, read back from h_add's best supporters from the goal, each
+//! operator counted once however many facts it supports. The plan's operators that apply in
+//! the state are its preferred operators: the likely first steps.
+
+use super::exploration::{Combine, Exploration, INFINITE, NONE};
+use super::relaxed::{Index, RelaxedTask};
+use super::Heuristic;
+use crate::task::{OpId, State, Task};
+
+/// The FF heuristic for one task.
+#[derive(Debug, Clone)]
+pub struct Ff<'a> {
+    task: &'a Task,
+    relaxed: RelaxedTask,
+    exploration: Exploration,
+    /// Which facts and relaxed operators the plan being read back has met; cleared after (the
+    /// facts met are the goal and the plan's operators' preconditions).
+    fact_seen: Vec<bool>,
+    op_in_plan: Vec<bool>,
+    /// The relaxed plan's operators, in the order met.
+    plan: Vec<Index>,
+    /// Facts whose supporters are still to be added to the plan.
+    pending: Vec<Index>,
+    preferred: Vec<OpId>,
+}
+
+impl<'a> Ff<'a> {
+    pub fn new(task: &'a Task) -> Ff<'a> {
+        let relaxed = RelaxedTask::new(task);
+        let exploration = Exploration::new(&relaxed);
+        Ff {
+            task,
+            fact_seen: vec![false; relaxed.facts],
+            op_in_plan: vec![false; relaxed.ops.len()],
+            relaxed,
+            exploration,
+            plan: Vec::new(),
+            pending: Vec::new(),
+            preferred: Vec::new(),
+        }
+    }
+
+    /// Fills `plan` from the goal fact back through best supporters, after an exploration.
+    fn extract_plan(&mut self) {
+        self.pending.push(self.relaxed.goal);
+        while let Some(fact) = self.pending.pop() {
+            if std::mem::replace(&mut self.fact_seen[fact as usize], true) {
+                continue;
+            }
+            let op = self.exploration.supporter[fact as usize];
+            if op == NONE || std::mem::replace(&mut self.op_in_plan[op as usize], true) {
+                continue;
+            }
+            self.plan.push(op);
+            self.pending.extend_from_slice(self.relaxed.pre(op));
+        }
+    }
+}
+
+impl Heuristic for Ff<'_> {
+    fn value(&mut self, state: &State) -> Option<u64> {
+        self.preferred.clear();
+        self.exploration.run(&self.relaxed, state, &self.relaxed.costs, Combine::Sum, true);
+        if self.exploration.fact_cost[self.relaxed.goal as usize] == INFINITE {
+            return None;
+        }
+        self.extract_plan();
+        let mut cost = 0u64;
+        for &op in &self.plan {
+            cost = cost.saturating_add(self.relaxed.costs[op as usize]);
+            if let Some(source) = self.relaxed.ops[op as usize].source {
+                if self.task.applicable(state, source) {
+                    self.preferred.push(source);
+                }
+            }
+        }
+        self.preferred.sort_unstable();
+        for &op in &self.plan {
+            self.op_in_plan[op as usize] = false;
+            for &f in self.relaxed.pre(op) {
+                self.fact_seen[f as usize] = false;
+            }
+        }
+        self.fact_seen[self.relaxed.goal as usize] = false;
+        self.plan.clear();
+        Some(cost)
+    }
+
+    fn preferred(&self) -> &[OpId] {
+        &self.preferred
+    }
+}

@@ -1,0 +1,31 @@
+//! h_max: the relaxed cost of the costliest goal fact, each fact's cost the cheapest way to
+//! reach it with an operator costing its own cost plus its costliest precondition's.
+//! Admissible, since any plan must reach every goal fact, and every fact through a chain of
+//! operators at least that costly.
+
+use super::exploration::{Combine, Exploration, INFINITE};
+use super::relaxed::RelaxedTask;
+use super::Heuristic;
+use crate::task::{State, Task};
+
+/// The max heuristic for one task.
+#[derive(Debug, Clone)]
+pub struct Max {
+    relaxed: RelaxedTask,
+    exploration: Exploration,
+}
+
+impl Max {
+    pub fn new(task: &Task) -> Max {
+        let relaxed = RelaxedTask::new(task);
+        let exploration = Exploration::new(&relaxed);
+        Max { relaxed, exploration }
+    }
+}
+
+impl Heuristic for Max {
+    fn value(&mut self, state: &State) -> Option<u64> {
+        self.exploration.run(&self.relaxed, state, &self.relaxed.costs, Combine::Max, true);
+        Some(self.exploration.fact_cost[self.relaxed.goal as usize]).filter(|&h| h != INFINITE)
+    }
+}

@@ -1,0 +1,150 @@
+//! The delete relaxation of a task, laid out for the heuristics' explorations: negative
+//! preconditions and delete effects dropped, two artificial facts added, everything in flat
+//! arrays so that an exploration walks memory in order.
+//!
+//! The artificial facts: `always`, which holds in every state and is the precondition of each
+//! operator that has none (so that every operator is triggered by some fact), and `goal`, the
+//! sole effect of an artificial goal operator of cost 0 whose preconditions are the goal's
+//! facts (so that a goal is one fact, and LM-cut's justification graph has one target).
+
+use crate::task::{FactId, OpId, Task};
+
+/// A fact or operator of the relaxed task, by index.
+pub type Index = u32;
+
+/// The delete relaxation of a task.
+#[derive(Debug, Clone)]
+pub struct RelaxedTask {
+    /// The task's facts, then `always`, then `goal`.
+    pub facts: usize,
+    pub always: Index,
+    pub goal: Index,
+    /// The operators with effects (the others cannot help in a relaxation), then the goal
+    /// operator, last.
+    pub ops: Vec<RelaxedOp>,
+    /// The operators' costs, apart so that LM-cut can work on a copy.
+    pub costs: Vec<u64>,
+    pre: Vec<Index>,
+    add: Vec<Index>,
+    /// `pre_of[pre_of_starts[f]..pre_of_starts[f + 1]]`: the operators with `f` as precondition.
+    pre_of_starts: Vec<usize>,
+    pre_of: Vec<Index>,
+    /// Likewise the operators with `f` as effect.
+    achievers_starts: Vec<usize>,
+    achievers: Vec<Index>,
+}
+
+/// A relaxed operator: ranges into the flat lists of its [`RelaxedTask`].
+#[derive(Debug, Clone)]
+pub struct RelaxedOp {
+    pre: (usize, usize),
+    add: (usize, usize),
+    /// The task's operator, or `None` for the goal operator.
+    pub source: Option<OpId>,
+}
+
+impl RelaxedTask {
+    pub fn new(task: &Task) -> RelaxedTask {
+        let n = task.facts.len();
+        let always = index(n);
+        let goal = index(n + 1);
+        let mut relaxed = RelaxedTask {
+            facts: n + 2,
+            always,
+            goal,
+            ops: Vec::new(),
+            costs: Vec::new(),
+            pre: Vec::new(),
+            add: Vec::new(),
+            pre_of_starts: Vec::new(),
+            pre_of: Vec::new(),
+            achievers_starts: Vec::new(),
+            achievers: Vec::new(),
+        };
+        for (i, o) in task.operators.iter().enumerate() {
+            if !o.add.is_empty() {
+                relaxed.push_op(&set(&o.pre), &set(&o.add), o.cost, Some(OpId(index(i))));
+            }
+        }
+        relaxed.push_op(&set(&task.goal), &[goal], 0, None);
+        let (pre_of_starts, pre_of) = invert(relaxed.facts, relaxed.ops.iter().map(|o| &relaxed.pre[o.pre.0..o.pre.1]));
+        let (achievers_starts, achievers) =
+            invert(relaxed.facts, relaxed.ops.iter().map(|o| &relaxed.add[o.add.0..o.add.1]));
+        relaxed.pre_of_starts = pre_of_starts;
+        relaxed.pre_of = pre_of;
+        relaxed.achievers_starts = achievers_starts;
+        relaxed.achievers = achievers;
+        relaxed
+    }
+
+    fn push_op(&mut self, pre: &[Index], add: &[Index], cost: u64, source: Option<OpId>) {
+        let pre_start = self.pre.len();
+        if pre.is_empty() {
+            self.pre.push(self.always);
+        } else {
+            self.pre.extend_from_slice(pre);
+        }
+        let add_start = self.add.len();
+        self.add.extend_from_slice(add);
+        self.ops.push(RelaxedOp { pre: (pre_start, self.pre.len()), add: (add_start, self.add.len()), source });
+        self.costs.push(cost);
+    }
+
+    /// The operator's preconditions: never empty.
+    pub fn pre(&self, op: Index) -> &[Index] {
+        let (start, end) = self.ops[op as usize].pre;
+        &self.pre[start..end]
+    }
+
+    pub fn add(&self, op: Index) -> &[Index] {
+        let (start, end) = self.ops[op as usize].add;
+        &self.add[start..end]
+    }
+
+    /// The operators with `fact` as a precondition.
+    pub fn pre_of(&self, fact: Index) -> &[Index] {
+        &self.pre_of[self.pre_of_starts[fact as usize]..self.pre_of_starts[fact as usize + 1]]
+    }
+
+    /// The operators with `fact` as an effect.
+    pub fn achievers(&self, fact: Index) -> &[Index] {
+        &self.achievers[self.achievers_starts[fact as usize]..self.achievers_starts[fact as usize + 1]]
+    }
+}
+
+/// `i` as an index into the relaxed task.
+fn index(i: usize) -> Index {
+    Index::try_from(i).expect("a task's facts and operators are numbered by u32")
+}
+
+/// The facts as relaxed indices, sorted and without repeats (which the explorations' counts of
+/// unsatisfied preconditions rely on), whether or not the task kept its lists so.
+fn set(facts: &[FactId]) -> Vec<Index> {
+    let mut set: Vec<Index> = facts.iter().map(|f| f.0).collect();
+    set.sort_unstable();
+    set.dedup();
+    set
+}
+
+/// From each operator's list of facts, each fact's list of operators, as start offsets and
+/// one flat list.
+fn invert<'a>(facts: usize, lists: impl Iterator<Item = &'a [Index]> + Clone) -> (Vec<usize>, Vec<Index>) {
+    let mut starts = vec![0usize; facts + 1];
+    for list in lists.clone() {
+        for &f in list {
+            starts[f as usize + 1] += 1;
+        }
+    }
+    for f in 0..facts {
+        starts[f + 1] += starts[f];
+    }
+    let mut filled = starts.clone();
+    let mut flat = vec![0; starts[facts]];
+    for (op, list) in lists.enumerate() {
+        for &f in list {
+            flat[filled[f as usize]] = index(op);
+            filled[f as usize] += 1;
+        }
+    }
+    (starts, flat)
+}

@@ -1,0 +1,61 @@
+//! Finding the operators that apply in a state without looking at every operator: each
+//! operator is indexed under one of its preconditions, so only those indexed under facts that
+//! hold (and those without preconditions) need checking.
+
+use crate::task::{FactId, OpId, State, Task};
+
+/// The operators of a task, indexed under one precondition each.
+#[derive(Debug, Clone)]
+pub struct SuccessorGenerator {
+    /// `by_fact[starts[f]..starts[f + 1]]` are the operators indexed under fact `f`.
+    starts: Vec<usize>,
+    by_fact: Vec<OpId>,
+    /// The operators with no positive precondition, which are candidates in every state.
+    unconditioned: Vec<OpId>,
+}
+
+impl SuccessorGenerator {
+    /// Indexes each operator under the precondition fewest operators have: a fact specific to
+    /// few operators (a ball's position rather than a free gripper) tends to rule out the most.
+    pub fn new(task: &Task) -> SuccessorGenerator {
+        let facts = task.facts.len();
+        let mut uses = vec![0usize; facts];
+        for o in &task.operators {
+            for f in &o.pre {
+                uses[f.index()] += 1;
+            }
+        }
+        let key = |pre: &[FactId]| pre.iter().copied().min_by_key(|f| (uses[f.index()], *f));
+        let mut starts = vec![0usize; facts + 1];
+        let mut unconditioned = Vec::new();
+        for (i, o) in task.operators.iter().enumerate() {
+            match key(&o.pre) {
+                Some(f) => starts[f.index() + 1] += 1,
+                None => unconditioned.push(OpId(i as u32)),
+            }
+        }
+        for f in 0..facts {
+            starts[f + 1] += starts[f];
+        }
+        let mut filled = starts.clone();
+        let mut by_fact = vec![OpId(0); starts[facts]];
+        for (i, o) in task.operators.iter().enumerate() {
+            if let Some(f) = key(&o.pre) {
+                by_fact[filled[f.index()]] = OpId(i as u32);
+                filled[f.index()] += 1;
+            }
+        }
+        SuccessorGenerator { starts, by_fact, unconditioned }
+    }
+
+    /// Puts into `out` the operators that apply in `state`, by increasing id.
+    pub fn applicable(&self, task: &Task, state: &State, out: &mut Vec<OpId>) {
+        out.clear();
+        out.extend_from_slice(&self.unconditioned);
+        for f in state.facts() {
+            out.extend_from_slice(&self.by_fact[self.starts[f.index()]..self.starts[f.index() + 1]]);
+        }
+        out.sort_unstable();
+        out.retain(|&op| task.applicable(state, op));
+    }
+}
