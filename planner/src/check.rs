@@ -3,7 +3,7 @@
 //! with. Each finding is a diagnostic at the use, pointing at the declaration where one helps.
 
 use crate::ast::{Action, Atom, Cost, Domain, Literal, Name, Problem, Signature, Term, Typed, OBJECT};
-use diagnostics::Diagnostic;
+use diagnostics::{Diagnostic, Span};
 use std::collections::HashMap;
 
 /// What is wrong with a domain on its own.
@@ -35,12 +35,23 @@ pub fn domain(d: &Domain) -> Vec<Diagnostic> {
 
 /// What is wrong with a problem of a (well-formed) domain.
 pub fn problem(d: &Domain, p: &Problem) -> Vec<Diagnostic> {
-    let mut c = Checker::default();
+    let mut c = Checker { in_problem: true, ..Checker::default() };
     if p.domain.text != d.name.text {
         let message = format!("the problem is of the domain `{}`, not `{}`", p.domain.text, d.name.text);
         c.diagnostics.push(Diagnostic::warning("P0209", message, p.domain.span).with_label("another domain's name"));
     }
-    c.unique(p.all_objects(d).map(|o| &o.name), "object");
+    c.unique(p.objects.iter().map(|o| &o.name), "object");
+    for o in &p.objects {
+        if d.constants.iter().any(|k| k.name.text == o.name.text) {
+            let message = format!("the object `{}` is declared twice", o.name.text);
+            c.diagnostics.push(
+                Diagnostic::error("P0201", message, o.name.span)
+                    .with_label("declared again here")
+                    .with_note("it is first declared a constant of the domain")
+                    .with_help("rename one"),
+            );
+        }
+    }
     for o in &p.objects {
         c.ty(d, &o.ty);
     }
@@ -67,9 +78,22 @@ enum Kind {
 #[derive(Default)]
 struct Checker {
     diagnostics: Vec<Diagnostic>,
+    /// The diagnostics are of the problem, so they cannot point at the domain's declarations:
+    /// a span is read as a place in the text of the diagnostic's own file.
+    in_problem: bool,
 }
 
 impl Checker {
+    /// `d` pointing at a declaration of the domain, or saying where it is when that is in
+    /// another text.
+    fn declared_at(&self, d: Diagnostic, span: Span, label: String, note: String) -> Diagnostic {
+        if self.in_problem {
+            d.with_note(note)
+        } else {
+            d.with_secondary(span, label)
+        }
+    }
+
     fn unique<'a>(&mut self, names: impl Iterator<Item = &'a Name>, what: &str) {
         let mut seen: HashMap<&str, &Name> = HashMap::new();
         for n in names {
@@ -184,11 +208,10 @@ impl Checker {
                 if sig.params.len() == 1 { "" } else { "s" },
                 atom.args.len()
             );
-            self.diagnostics.push(
-                Diagnostic::error("P0205", message, atom.span)
-                    .with_label("wrong number of arguments")
-                    .with_secondary(sig.name.span, "declared here"),
-            );
+            let d = Diagnostic::error("P0205", message, atom.span).with_label("wrong number of arguments");
+            let note = format!("`{}` is declared in the domain", sig.name.text);
+            let d = self.declared_at(d, sig.name.span, "declared here".into(), note);
+            self.diagnostics.push(d);
             return;
         }
         for ((arg, declared), param) in atom.args.iter().zip(types).zip(&sig.params) {
@@ -196,15 +219,18 @@ impl Checker {
             // A parameter of a supertype may still be bound to an object that fits; only
             // types that can never meet are refused.
             let (ty, want) = (declared.ty.text.as_str(), param.ty.text.as_str());
+            // An undeclared type is reported once, where it is declared.
+            if !d.has_type(ty) || !d.has_type(want) {
+                continue;
+            }
             let fits = d.is_a(ty, want) || (matches!(arg, Term::Var(_)) && d.is_a(want, ty)) || want == OBJECT;
             if !fits {
                 let n = arg.name();
                 let message = format!("`{}` is a {ty}, and `{}` wants a {want} here", n.text, sig.name.text);
-                self.diagnostics.push(
-                    Diagnostic::error("P0206", message, n.span)
-                        .with_label(format!("a {ty}"))
-                        .with_secondary(param.ty.span, format!("a {want} here")),
-                );
+                let d = Diagnostic::error("P0206", message, n.span).with_label(format!("a {ty}"));
+                let note = format!("the domain declares `{}` with a {want} there", sig.name.text);
+                let d = self.declared_at(d, param.ty.span, format!("a {want} here"), note);
+                self.diagnostics.push(d);
             }
         }
     }

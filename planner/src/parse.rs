@@ -425,10 +425,10 @@ impl Reader {
         }
         match domain {
             Some(d) => p.domain = d,
-            None => self.error(at, "the problem names no domain: `(:domain NAME)`", "here"),
+            None => self.error(p.name.span, "the problem names no domain: `(:domain NAME)`", "this problem"),
         }
         if goal.is_none() {
-            self.error(at, "the problem has no goal: `(:goal CONDITION)`", "here");
+            self.error(p.name.span, "the problem has no goal: `(:goal CONDITION)`", "this problem");
         }
         Some(p)
     }

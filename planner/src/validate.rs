@@ -48,6 +48,10 @@ pub fn read_plan(text: &str) -> Result<Vec<Step>, Invalid> {
         }
         let malformed = || Invalid::Malformed { line: i + 1, text: raw.trim().to_string() };
         let inner = line.strip_prefix('(').and_then(|l| l.strip_suffix(')')).ok_or_else(malformed)?;
+        // One step a line, of names only.
+        if inner.contains(['(', ')']) {
+            return Err(malformed());
+        }
         let mut words = inner.split_whitespace().map(str::to_lowercase);
         let action = words.next().ok_or_else(malformed)?;
         steps.push(Step { action, args: words.collect(), line: i + 1 });

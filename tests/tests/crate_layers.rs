@@ -87,3 +87,24 @@ fn library_code_never_uses_test_fixtures() {
 fn the_compiler_does_not_depend_on_the_runtime() {
     assert_none_of("compiler", &["framescript-runtime"], "the runtime is built on the compiler");
 }
+
+#[test]
+fn the_planner_and_the_diagnostics_stand_on_their_own() {
+    let project = [
+        "framescript",
+        "framescript-runtime",
+        "framescript-stdlib",
+        "rescue-world",
+        "rescue-centre",
+        "rescue-rcrs",
+        "rescue-kernel",
+        "rescue-team",
+        "rescue",
+    ];
+    assert_none_of("planner", &project, "the planner is domain-independent and usable on its own");
+    assert_none_of("diagnostics", &project, "the compiler and the planner both report through it");
+    assert_none_of("diagnostics", &["pddl-planner"], "the planner is built on it");
+    for folder in ["planner", "diagnostics"] {
+        assert_none_of(folder, &["clap", "indicatif", "plotters", "axum", "tokio"], "a library of its own");
+    }
+}

@@ -8,7 +8,6 @@ use rescue_centre::CentreWorld;
 use rescue_world::map::AreaIdx;
 use rescue_world::sim::perception::{Observation, OwnState, SeenBlockade, SeenBuilding, SeenHuman, SeenRoad};
 use rescue_world::sim::{City, Human, HumanKind, Params, Simulation, World};
-use std::path::PathBuf;
 
 pub fn test_city() -> City {
     let loaded =
@@ -98,27 +97,10 @@ pub fn show(plan: &[PlanStep]) -> String {
     plan.iter().map(|s| s.to_string()).collect::<Vec<_>>().join("\n")
 }
 
-/// pyperplan: `$PYPERPLAN`, else the virtual environment `.ci/run` makes. `None` (after a
-/// note) when it is not there; under CI (`CI` set) its absence fails the test.
-pub fn pyperplan() -> Option<PathBuf> {
-    let root = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
-    let path = std::env::var_os("PYPERPLAN")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target/pyperplan-venv/bin/pyperplan"));
-    if path.is_file() {
-        return Some(path);
-    }
-    let message = format!(
-        "pyperplan is not at {} (set PYPERPLAN, or run: python3 -m venv target/pyperplan-venv && \
-         target/pyperplan-venv/bin/pip install pyperplan==2.1)",
-        path.display()
-    );
-    if std::env::var_os("CI").is_some() {
-        panic!("{message}; .ci/run installs it");
-    }
-    eprintln!("note: skipped: {message}");
-    None
-}
+#[path = "../../../../planner/tests/support/pyperplan.rs"]
+mod pyperplan_location;
+#[allow(unused_imports)] // not every test that shares this support plans with pyperplan
+pub use pyperplan_location::pyperplan;
 
 pub fn area(city: &City, id: u32) -> AreaIdx {
     city.map.area_by_id(id).unwrap_or_else(|| panic!("no area {id}"))
