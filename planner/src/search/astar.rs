@@ -4,11 +4,12 @@
 
 use std::time::Instant;
 
+use super::clock::out_of_time;
 use super::heuristic::Heuristic;
 use super::open_list::OpenList;
+use super::outcome::{Outcome, Searched, Stats};
 use super::space::{SearchSpace, StateId};
 use super::successors::SuccessorGenerator;
-use super::{out_of_time, Outcome, Searched, Stats};
 use crate::task::Task;
 
 /// A state's h when it is a dead end.

@@ -3,8 +3,8 @@
 //! not admissible, as it counts operators shared by several facts more than once.
 
 use super::exploration::{Combine, Exploration, INFINITE};
+use super::interface::Heuristic;
 use super::relaxed::RelaxedTask;
-use super::Heuristic;
 use crate::task::{State, Task};
 
 /// The additive heuristic for one task.

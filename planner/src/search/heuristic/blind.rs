@@ -2,7 +2,7 @@
 //! state that is not a goal needs at least one operator. Admissible, and next to no guidance:
 //! A* with it is uniform-cost search.
 
-use super::Heuristic;
+use super::interface::Heuristic;
 use crate::task::{State, Task};
 
 /// The blind heuristic for one task.

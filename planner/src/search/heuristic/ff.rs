@@ -3,8 +3,8 @@
 //! the state are its preferred operators: the likely first steps.
 
 use super::exploration::{Combine, Exploration, INFINITE, NONE};
+use super::interface::Heuristic;
 use super::relaxed::{Index, RelaxedTask};
-use super::Heuristic;
 use crate::task::{OpId, State, Task};
 
 /// The FF heuristic for one task.

@@ -4,8 +4,8 @@
 //! operators at least that costly.
 
 use super::exploration::{Combine, Exploration, INFINITE};
+use super::interface::Heuristic;
 use super::relaxed::RelaxedTask;
-use super::Heuristic;
 use crate::task::{State, Task};
 
 /// The max heuristic for one task.

@@ -8,8 +8,8 @@
 //! least h_max, which is the first cut's cost or more.
 
 use super::exploration::{Combine, Exploration, INFINITE, NONE};
+use super::interface::Heuristic;
 use super::relaxed::{Index, RelaxedTask};
-use super::Heuristic;
 use crate::task::{State, Task};
 
 /// Where a fact stands in the current round's justification graph.

@@ -8,6 +8,7 @@ mod blind;
 mod exploration;
 mod ff;
 mod hmax;
+mod interface;
 mod lmcut;
 mod relaxed;
 
@@ -15,23 +16,11 @@ pub use additive::Additive;
 pub use blind::Blind;
 pub use ff::Ff;
 pub use hmax::Max;
+pub use interface::Heuristic;
 pub use lmcut::LmCut;
 
-use super::HeuristicKind;
-use crate::task::{OpId, State, Task};
-
-/// A heuristic bound to one task.
-pub trait Heuristic {
-    /// The estimate for `state`, a state of the task, or `None` when the goal cannot be reached
-    /// from it even in the relaxation: a dead end.
-    fn value(&mut self, state: &State) -> Option<u64>;
-
-    /// The operators the last [`Heuristic::value`] call found worth trying first, by
-    /// increasing id, all applicable in that state. Only h_FF finds any.
-    fn preferred(&self) -> &[OpId] {
-        &[]
-    }
-}
+use super::options::HeuristicKind;
+use crate::task::{State, Task};
 
 /// The heuristic of that kind for `task`.
 pub fn create(task: &Task, kind: HeuristicKind) -> Box<dyn Heuristic + '_> {
