@@ -72,6 +72,22 @@ pub fn write_frame(w: &mut impl Write, bytes: &[u8]) -> io::Result<()> {
     w.flush()
 }
 
+/// Whether an I/O error means the peer has closed the connection: a reset, or a write after
+/// it closed.
+pub fn closed_by_peer(e: &io::Error) -> bool {
+    matches!(e.kind(), io::ErrorKind::ConnectionReset | io::ErrorKind::ConnectionAborted | io::ErrorKind::BrokenPipe)
+}
+
+/// A failed write's error as a read would name it, so that a peer that closed is told as
+/// [`FrameError::Closed`] whichever way round it was found.
+pub fn write_error(e: io::Error) -> FrameError {
+    if closed_by_peer(&e) {
+        FrameError::Closed
+    } else {
+        FrameError::Io(e)
+    }
+}
+
 /// Fills `buf` as far as the stream goes.
 fn read_full(r: &mut impl Read, buf: &mut [u8]) -> Result<Filled, FrameError> {
     let mut got = 0;
@@ -80,6 +96,8 @@ fn read_full(r: &mut impl Read, buf: &mut [u8]) -> Result<Filled, FrameError> {
             Ok(0) => return Ok(Filled::Ended(got)),
             Ok(n) => got += n,
             Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
+            // A peer that closed with data unread resets the connection: closed all the same.
+            Err(e) if closed_by_peer(&e) => return Ok(Filled::Ended(got)),
             Err(e) if matches!(e.kind(), io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut) => {
                 return Ok(Filled::TimedOut(got))
             }

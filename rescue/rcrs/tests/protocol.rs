@@ -99,6 +99,32 @@ fn bad_frames_are_named() {
     assert!(matches!(read_frame(&mut &[0, 0, 1, 0][..], 100), Err(FrameError::TooLarge { size: 256, limit: 100 })));
 }
 
+/// A connection the peer reset after `before` bytes.
+struct Reset {
+    before: Vec<u8>,
+}
+
+impl std::io::Read for Reset {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        if self.before.is_empty() {
+            return Err(std::io::Error::from(std::io::ErrorKind::ConnectionReset));
+        }
+        let n = buf.len().min(self.before.len());
+        buf[..n].copy_from_slice(&self.before[..n]);
+        self.before.drain(..n);
+        Ok(n)
+    }
+}
+
+#[test]
+fn a_reset_connection_is_a_closed_one() {
+    assert!(matches!(read_frame(&mut Reset { before: Vec::new() }, 100), Err(FrameError::Closed)));
+    let cut = read_frame(&mut Reset { before: vec![0, 0, 0, 9, 1, 2] }, 100);
+    assert!(matches!(cut, Err(FrameError::Truncated { expected: 9, got: 2 })), "{cut:?}");
+    let write = rescue_rcrs::frame::write_error(std::io::Error::from(std::io::ErrorKind::BrokenPipe));
+    assert_eq!(write.to_string(), "the connection is closed");
+}
+
 #[test]
 fn bad_messages_are_named() {
     use prost::Message as _;

@@ -16,6 +16,7 @@ use rescue_centre::formulate::Mirror;
 use rescue_centre::plan::{Dispatcher, PlanStep};
 use rescue_centre::report::{Reporter, Turns};
 use rescue_centre::{Centre, CentreWorld};
+use rescue_rcrs::frame::write_error;
 use rescue_rcrs::rebuild::{map_of, observation_of, settings_of};
 use rescue_rcrs::{read_frame, write_frame, Act, AgentCommand, Entity, EntityId, EntityUrn, Message};
 use rescue_world::map::AreaIdx;
@@ -174,7 +175,7 @@ pub fn play(
     // Only now, its map and rules built, is the agent ready: as RCRS agents precompute before
     // they acknowledge, so that the kernel does not start stepping while they are busy.
     write_frame(&mut stream, &Message::Acknowledge { request_id, agent: id }.encode())
-        .map_err(|e| TeamError::Kernel(format!("agent {id}: {e}")))?;
+        .map_err(|e| TeamError::Kernel(format!("agent {id}: {}", write_error(e))))?;
     let own = CentreWorld::new(&city);
     let mut agent = Agent { stream, id, city, own, host, channels, reporter: Reporter::default(), dispatcher: None };
     let mut run = AgentRun {
@@ -334,7 +335,7 @@ impl Agent {
         for act in out {
             let m = Message::Command(AgentCommand { agent: self.id, time, act });
             write_frame(&mut self.stream, &m.encode())
-                .map_err(|e| TeamError::Kernel(format!("agent {}: {e}", self.id)))?;
+                .map_err(|e| TeamError::Kernel(format!("agent {}: {}", self.id, write_error(e))))?;
         }
         Ok(acted)
     }

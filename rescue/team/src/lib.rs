@@ -12,6 +12,7 @@ pub use agent::Bandwidth;
 use agent::{AgentRun, Joined};
 pub use error::TeamError;
 use framescript_runtime::Knowledge;
+use rescue_rcrs::frame::write_error;
 use rescue_rcrs::{read_frame, write_frame, EntityUrn, Message};
 use std::collections::BTreeMap;
 use std::net::{SocketAddr, TcpStream};
@@ -166,7 +167,7 @@ fn join(stream: &mut TcpStream, request_id: i32, urn: EntityUrn) -> Result<Optio
         name: "rescue-team".into(),
         requested: vec![urn],
     };
-    write_frame(stream, &connect.encode()).map_err(|e| kernel(e.to_string()))?;
+    write_frame(stream, &connect.encode()).map_err(|e| kernel(write_error(e).to_string()))?;
     let bytes = read_frame(stream, rescue_rcrs::frame::DEFAULT_LIMIT).map_err(|e| kernel(e.to_string()))?;
     match Message::decode(&bytes).map_err(|e| kernel(e.to_string()))? {
         // The agent acknowledges once it has built its state from what it was given.
