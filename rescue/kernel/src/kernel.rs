@@ -278,7 +278,7 @@ impl Kernel {
     fn step(&mut self) -> StepLine {
         let time = self.sim.world().time + 1;
         let sensing = Instant::now();
-        self.sense(time);
+        self.sense(time, None);
         let sensed = self.acknowledged();
         let mut work = sensing.elapsed();
         self.collected = Some(Collected { time, ..Collected::default() });
@@ -319,12 +319,16 @@ impl Kernel {
             && self.connections.values().filter_map(Connection::entity).all(|e| c.acted.contains(&e))
     }
 
-    /// Sends every acknowledged agent what it perceives and heard.
-    fn sense(&mut self, time: u32) {
+    /// Sends every acknowledged agent, or only the one on connection `only`, what it perceives
+    /// and heard.
+    fn sense(&mut self, time: u32, only: Option<u64>) {
         let (city, world) = (self.sim.city(), self.sim.world());
         let scene = self.sight.scene(city, world);
         let mut failed = Vec::new();
         for (&id, c) in self.connections.iter_mut() {
+            if only.is_some_and(|o| o != id) {
+                continue;
+            }
             let Some(entity) = c.entity() else { continue };
             let Some(e) = self.controlled.get(entity) else { continue };
             let mut hearing = self.heard.remove(&(entity as u32)).unwrap_or_default();
@@ -507,6 +511,11 @@ impl Kernel {
                     if matches!(ch.kind, ChannelKind::Voice { .. }) {
                         let _ = self.radio.subscribe(entity as u32, i);
                     }
+                }
+                // An agent that joins during a step is sensed at once, so that it acts in this
+                // step and a step that waits for every agent waits for it knowing it was told.
+                if let Some(time) = self.collected.as_ref().map(|c| c.time) {
+                    self.sense(time, Some(connection));
                 }
             }
             (Message::Command(command), State::Acknowledged { entity }) => {

@@ -61,6 +61,28 @@ impl Client {
         Client { stream, id: agent }
     }
 
+    /// Joins as `urn` once the kernel has freed an entity of it: the kernel hears of a
+    /// disconnection on another thread than of the next connection, so it may refuse at first.
+    /// Gives the client and the connections it took.
+    fn join_once_free(addr: SocketAddr, urn: EntityUrn) -> (Client, u64) {
+        for attempt in 1..=100 {
+            let mut stream = Client::open(addr);
+            send(
+                &mut stream,
+                &Message::Connect { request_id: 7, version: 2, name: "test".into(), requested: vec![urn] },
+            );
+            match recv(&mut stream) {
+                Message::ConnectOk { request_id: 7, agent, .. } => {
+                    send(&mut stream, &Message::Acknowledge { request_id: 7, agent });
+                    return (Client { stream, id: agent }, attempt);
+                }
+                Message::ConnectError { .. } => std::thread::sleep(Duration::from_millis(50)),
+                other => panic!("not an answer to AK_CONNECT: {other:?}"),
+            }
+        }
+        panic!("the kernel never freed an entity of {urn:?}")
+    }
+
     /// The next KA_SENSE: its time and what was heard.
     fn sense(&mut self) -> Option<(i32, Vec<AgentCommand>)> {
         match recv(&mut self.stream) {
@@ -266,15 +288,18 @@ fn an_agent_that_disconnects_frees_its_entity_for_a_later_one() {
     let mut c = all_three(addr);
     let ambulance = c[2].id;
     let mut replaced = false;
+    let mut attempts = 0;
     while let Some((t, _)) = c[0].sense() {
         c[1].sense().unwrap();
         if t == 2 {
             // The ambulance team's agent goes; a new one takes its entity over.
             let old = c.pop().unwrap();
             drop(old);
-            std::thread::sleep(Duration::from_millis(200));
-            let new = Client::join(addr, EntityUrn::AMBULANCE_TEAM);
+            let (mut new, connections) = Client::join_once_free(addr, EntityUrn::AMBULANCE_TEAM);
+            attempts = connections;
             assert_eq!(new.id, ambulance);
+            // Joined while step 2 waits for the others, it is sensed for step 2 at once.
+            assert_eq!(new.sense().map(|(time, _)| time), Some(2));
             c.push(new);
             replaced = true;
         } else {
@@ -288,5 +313,5 @@ fn an_agent_that_disconnects_frees_its_entity_for_a_later_one() {
     let (summary, lines) = run.join().unwrap();
     assert_eq!(lines.len(), 6);
     assert_eq!(lines[5].agents, 3, "{lines:?}");
-    assert_eq!(summary.connections, 4);
+    assert_eq!(summary.connections, 3 + attempts);
 }
