@@ -120,6 +120,16 @@ pub struct Problem {
     pub minimize_cost: bool,
 }
 
+impl std::fmt::Display for Atom {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "({}", self.predicate.text)?;
+        for t in &self.args {
+            write!(f, " {}", t.name().text)?;
+        }
+        write!(f, ")")
+    }
+}
+
 impl Domain {
     pub fn action(&self, name: &str) -> Option<&Action> {
         self.actions.iter().find(|a| a.name.text == name)

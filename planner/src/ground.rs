@@ -6,6 +6,13 @@
 //! action's effects) are evaluated here and left out of the task; so are negative preconditions
 //! on atoms that are never reached, which always hold.
 //!
+//! [`ground_shared`] grounds once for variants of a problem that differ only in their initial
+//! states (a planner asked for several agents, each from where it stands): it grounds from the
+//! union of their initial states, and keeps as facts the atoms of static predicates that some
+//! variant has and the problem does not, so that each variant's task is the shared operators
+//! with its own initial state and goal ([`Shared::task`]). An operator that no variant can apply
+//! costs only memory; a variant's search never reaches it.
+//!
 //! The domain and problem must have passed [`crate::check`]: names here are looked up without
 //! diagnostics, and a name that is missing makes grounding fail with [`GroundError`].
 
@@ -18,6 +25,10 @@ use std::collections::{HashMap, HashSet};
 pub enum GroundError {
     #[error("`{0}` is not declared (check the domain and problem first)")]
     Undeclared(String),
+    /// A variant's atom that was not among those grounded for: operators it enables may be
+    /// missing.
+    #[error("the atom {0} was not among the initial atoms grounded for")]
+    NotGrounded(String),
 }
 
 type Obj = u32;
@@ -65,7 +76,119 @@ pub struct GroundStats {
 
 /// Grounds a checked domain and problem.
 pub fn ground(domain: &Domain, problem: &Problem) -> Result<(Task, GroundStats), GroundError> {
-    Grounder::new(domain, problem)?.run()
+    let (mut shared, stats) = ground_shared(domain, problem, &[])?;
+    shared.task(&[], &problem.goal)?;
+    Ok((shared.task, stats))
+}
+
+/// Grounds a checked domain and problem for every variant of it whose initial state adds the
+/// atoms of one of `variants` to the problem's (see the module docs). The atoms are of the
+/// problem's objects.
+pub fn ground_shared(
+    domain: &Domain,
+    problem: &Problem,
+    variants: &[&[Atom]],
+) -> Result<(Shared, GroundStats), GroundError> {
+    Grounder::new(domain, problem)?.run(variants)
+}
+
+/// A grounding shared by variants of a problem (see the module docs).
+#[derive(Debug, Clone)]
+pub struct Shared {
+    task: Task,
+    predicate_ids: HashMap<String, Pred>,
+    object_ids: HashMap<String, Obj>,
+    fluent: Vec<bool>,
+    /// Atoms of static predicates that some variant has and the problem does not: facts here.
+    varying: HashSet<Key>,
+    /// The problem's own initial atoms.
+    common: HashSet<Key>,
+    /// Its initial facts.
+    common_init: Vec<FactId>,
+    reached: HashSet<Key>,
+    ids: HashMap<Key, FactId>,
+    /// The fact no operator adds, for a goal that cannot hold.
+    never: Option<FactId>,
+}
+
+impl Shared {
+    /// The task of the variant whose initial state adds `variant` to the problem's, with `goal`
+    /// as its goal. The operators are the same for every variant; the task is reused.
+    pub fn task(&mut self, variant: &[Atom], goal: &[Literal]) -> Result<&Task, GroundError> {
+        let mut own: HashSet<Key> = HashSet::with_capacity(variant.len());
+        let mut init = self.common_init.clone();
+        for a in variant {
+            let key = self.key(a)?;
+            if self.fluent[key[0] as usize] || self.varying.contains(&key) {
+                match self.ids.get(&key) {
+                    Some(&f) => init.push(f),
+                    None => return Err(GroundError::NotGrounded(a.to_string())),
+                }
+            } else if !self.common.contains(&key) {
+                return Err(GroundError::NotGrounded(a.to_string()));
+            }
+            own.insert(key);
+        }
+        init.sort_unstable();
+        init.dedup();
+        let (mut positive, mut negative) = (Vec::new(), Vec::new());
+        let mut impossible = false;
+        for l in goal {
+            match l {
+                Literal::Holds(a) | Literal::NotHolds(a) => {
+                    let holds = matches!(l, Literal::Holds(_));
+                    let Ok(key) = self.key(a) else {
+                        impossible |= holds;
+                        continue;
+                    };
+                    if self.fluent[key[0] as usize] {
+                        match (self.ids.get(&key), holds) {
+                            (Some(&f), true) => positive.push(f),
+                            (Some(&f), false) if self.reached.contains(&key) => negative.push(f),
+                            // Never reached: it never holds.
+                            (None, true) => impossible = true,
+                            _ => {}
+                        }
+                    } else {
+                        let initially = self.common.contains(&key) || own.contains(&key);
+                        impossible |= initially != holds;
+                    }
+                }
+                Literal::Equal(x, y) => impossible |= x.name().text != y.name().text,
+                Literal::NotEqual(x, y) => impossible |= x.name().text == y.name().text,
+            }
+        }
+        if impossible {
+            let task = &mut self.task;
+            let never = *self.never.get_or_insert_with(|| {
+                task.facts.push("(the goal cannot hold)".to_string());
+                FactId(task.facts.len() as u32 - 1)
+            });
+            positive.push(never);
+        }
+        positive.sort_unstable();
+        positive.dedup();
+        negative.sort_unstable();
+        negative.dedup();
+        self.task.init = init;
+        self.task.goal = positive;
+        self.task.goal_false = negative;
+        Ok(&self.task)
+    }
+
+    /// The task as last set by [`Shared::task`].
+    pub fn current(&self) -> &Task {
+        &self.task
+    }
+
+    fn key(&self, a: &Atom) -> Result<Key, GroundError> {
+        let pred = *self.predicate_ids.get(&a.predicate.text).ok_or_else(|| undeclared(&a.predicate.text))?;
+        let mut key = vec![pred];
+        for t in &a.args {
+            key.push(*self.object_ids.get(&t.name().text).ok_or_else(|| undeclared(&t.name().text))?);
+        }
+        Ok(key.into_boxed_slice())
+    }
 }
 
 struct Grounder<'a> {
@@ -88,6 +211,8 @@ struct Grounder<'a> {
     instances: Vec<(usize, Box<[Obj]>)>,
     seen_instances: HashSet<(usize, Box<[Obj]>)>,
     values: HashMap<Key, u64>,
+    /// See [`Shared::varying`].
+    varying: HashSet<Key>,
 }
 
 impl<'a> Grounder<'a> {
@@ -127,6 +252,7 @@ impl<'a> Grounder<'a> {
             instances: Vec::new(),
             seen_instances: HashSet::new(),
             values: HashMap::new(),
+            varying: HashSet::new(),
         };
         g.triggers = vec![Vec::new(); g.predicates.len()];
         g.extent = vec![Vec::new(); g.predicates.len()];
@@ -227,15 +353,21 @@ impl<'a> Grounder<'a> {
         self.queue.push(key);
     }
 
-    fn run(mut self) -> Result<(Task, GroundStats), GroundError> {
+    fn run(mut self, variants: &[&[Atom]]) -> Result<(Shared, GroundStats), GroundError> {
         for atom in &self.problem.init {
-            let pred = *self.predicate_ids.get(&atom.predicate.text).ok_or_else(|| undeclared(&atom.predicate.text))?;
-            let mut key = vec![pred];
-            for t in &atom.args {
-                key.push(self.object(&t.name().text)?);
-            }
-            self.reach(key.into_boxed_slice());
+            let key = self.ground_atom(atom)?;
+            self.reach(key);
         }
+        let common: HashSet<Key> = self.reached.clone();
+        let mut varying = HashSet::new();
+        for atom in variants.iter().flat_map(|v| v.iter()) {
+            let key = self.ground_atom(atom)?;
+            if !self.fluent[key[0] as usize] && !common.contains(&key) {
+                varying.insert(key.clone());
+            }
+            self.reach(key);
+        }
+        self.varying = varying;
         let init: HashSet<Key> = self.reached.clone();
         // Schemas without positive preconditions hold from the start.
         for s in 0..self.schemas.len() {
@@ -258,7 +390,7 @@ impl<'a> Grounder<'a> {
                 self.extend(s, binding, &rest, &init);
             }
         }
-        Ok(self.task(&init))
+        Ok(self.shared(common))
     }
 
     /// Every completion of `binding` over the positive preconditions `rest` (reached atoms),
@@ -344,11 +476,18 @@ impl<'a> Grounder<'a> {
                 .negative
                 .iter()
                 .filter(|a| !self.fluent[a.pred as usize])
-                .all(|a| !init.contains(&ground_key(a, args)))
+                .map(|a| ground_key(a, args))
+                .all(|k| self.varying.contains(&k) || !init.contains(&k))
     }
 
-    /// The task over the reached fluent atoms and the instances found.
-    fn task(self, init: &HashSet<Key>) -> (Task, GroundStats) {
+    /// Whether an atom is a fact of the task: of a fluent predicate, or varying.
+    fn is_fact(&self, key: &Key) -> bool {
+        self.fluent[key[0] as usize] || self.varying.contains(key)
+    }
+
+    /// The shared grounding: the reached facts and the instances found, the problem's own
+    /// initial state as the task's until a variant is asked for.
+    fn shared(self, common: HashSet<Key>) -> (Shared, GroundStats) {
         let stats = GroundStats { reached: self.reached.len(), instances: self.instances.len() };
         let mut facts: Vec<String> = Vec::new();
         let mut ids: HashMap<Key, FactId> = HashMap::new();
@@ -359,8 +498,7 @@ impl<'a> Grounder<'a> {
             })
         };
         // Facts numbered in the order they were reached.
-        let fluent_reached: Vec<&Key> = self.queue.iter().filter(|k| self.fluent[k[0] as usize]).collect();
-        for key in &fluent_reached {
+        for key in self.queue.iter().filter(|k| self.is_fact(k)) {
             fact(key, &mut facts);
         }
         let mut operators = Vec::with_capacity(self.instances.len());
@@ -382,10 +520,9 @@ impl<'a> Grounder<'a> {
                 v
             };
             let keys = |atoms: &[SchemaAtom]| -> Vec<Key> { atoms.iter().map(|a| ground_key(a, args)).collect() };
-            let pre = keys(&schema.positive).into_iter().filter(|k| self.fluent[k[0] as usize]);
+            let pre = keys(&schema.positive).into_iter().filter(|k| self.is_fact(k));
             let pre: Vec<FactId> = pre.map(|k| fact(&k, &mut facts)).collect();
-            let pre_false =
-                keys(&schema.negative).into_iter().filter(|k| self.reached.contains(k) && self.fluent[k[0] as usize]);
+            let pre_false = keys(&schema.negative).into_iter().filter(|k| self.reached.contains(k) && self.is_fact(k));
             let pre_false: Vec<FactId> = pre_false.map(|k| fact(&k, &mut facts)).collect();
             let add: Vec<FactId> = keys(&schema.add).iter().map(|k| fact(k, &mut facts)).collect();
             let del = keys(&schema.del).into_iter().filter(|k| self.reached.contains(k));
@@ -404,41 +541,23 @@ impl<'a> Grounder<'a> {
                 cost,
             });
         }
-        let mut init_facts: Vec<FactId> =
-            init.iter().filter(|k| self.fluent[k[0] as usize]).map(|k| fact(k, &mut facts)).collect();
-        init_facts.sort_unstable();
-        let (mut goal, mut goal_false) = (Vec::new(), Vec::new());
-        let mut impossible = false;
-        for l in &self.problem.goal {
-            match l {
-                Literal::Holds(a) | Literal::NotHolds(a) => {
-                    let Ok(key) = self.ground_atom(a) else {
-                        impossible = true;
-                        continue;
-                    };
-                    let positive = matches!(l, Literal::Holds(_));
-                    if !self.fluent[key[0] as usize] {
-                        impossible |= init.contains(&key) != positive;
-                    } else if positive {
-                        // Possibly never reached: a fact no operator adds, and no plan.
-                        goal.push(fact(&key, &mut facts));
-                    } else if self.reached.contains(&key) {
-                        goal_false.push(fact(&key, &mut facts));
-                    }
-                }
-                Literal::Equal(x, y) => impossible |= x.name().text != y.name().text,
-                Literal::NotEqual(x, y) => impossible |= x.name().text == y.name().text,
-            }
-        }
-        if impossible {
-            facts.push("(the goal cannot hold)".to_string());
-            goal.push(FactId(facts.len() as u32 - 1));
-        }
-        goal.sort_unstable();
-        goal.dedup();
-        goal_false.sort_unstable();
-        goal_false.dedup();
-        (Task { facts, operators, init: init_facts, goal, goal_false }, stats)
+        let mut common_init: Vec<FactId> =
+            common.iter().filter(|k| self.fluent[k[0] as usize]).map(|k| fact(k, &mut facts)).collect();
+        common_init.sort_unstable();
+        let task = Task { facts, operators, init: common_init.clone(), goal: Vec::new(), goal_false: Vec::new() };
+        let shared = Shared {
+            task,
+            predicate_ids: self.predicate_ids,
+            object_ids: self.object_ids,
+            fluent: self.fluent,
+            varying: self.varying,
+            common,
+            common_init,
+            reached: self.reached,
+            ids,
+            never: None,
+        };
+        (shared, stats)
     }
 
     fn ground_atom(&self, a: &Atom) -> Result<Key, GroundError> {

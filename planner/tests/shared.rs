@@ -1,0 +1,183 @@
+//! A grounding shared by variants of one problem: each variant's task finds plans of the same
+//! optimal cost as the variant grounded on its own, the plans validate against the variant as
+//! written, and an atom not grounded for is refused.
+
+use pddl_planner::ast::{Atom, Literal, Problem};
+use pddl_planner::ground::{self, GroundError};
+use pddl_planner::search::{search, Algorithm, HeuristicKind, Options, Outcome};
+use pddl_planner::task::Task;
+use pddl_planner::validate::{self, Step};
+
+/// A walker on a grid whose doors (`open`, static) and start (`at`, fluent) vary, with a key
+/// to pick up on the way (`key-at` fluent, `has-key` needed at the goal in some variants) and
+/// a negative precondition on a static predicate (`not (pit ?y)`).
+const DOMAIN: &str = "(define (domain walk)
+  (:requirements :strips :typing :negative-preconditions)
+  (:types cell)
+  (:predicates (at ?x - cell) (link ?x ?y - cell) (open ?x - cell) (pit ?x - cell)
+               (key-at ?x - cell) (has-key) (fast))
+  (:action step :parameters (?x ?y - cell)
+    :precondition (and (at ?x) (link ?x ?y) (open ?x) (not (pit ?y)))
+    :effect (and (at ?y) (not (at ?x))))
+  (:action jump :parameters (?x ?y - cell)
+    :precondition (and (fast) (at ?x) (link ?x ?y))
+    :effect (and (at ?y) (not (at ?x))))
+  (:action take :parameters (?x - cell)
+    :precondition (and (at ?x) (key-at ?x))
+    :effect (and (has-key) (not (key-at ?x)))))";
+
+const SIDE: usize = 5;
+
+fn cell(x: usize, y: usize) -> String {
+    format!("c{x}-{y}")
+}
+
+/// The common part: the cells, their links, a key, a pit; no start, no doors.
+fn problem_text() -> String {
+    let mut objects = String::new();
+    let mut init = String::new();
+    for x in 0..SIDE {
+        for y in 0..SIDE {
+            objects.push_str(&format!(" {}", cell(x, y)));
+            for (dx, dy) in [(1, 0), (0, 1), (-1, 0), (0, -1)] {
+                let (a, b) = (x as i64 + dx, y as i64 + dy);
+                if (0..SIDE as i64).contains(&a) && (0..SIDE as i64).contains(&b) {
+                    init.push_str(&format!(" (link {} {})", cell(x, y), cell(a as usize, b as usize)));
+                }
+            }
+        }
+    }
+    init.push_str(&format!(" (key-at {}) (pit {})", cell(4, 0), cell(2, 2)));
+    format!(
+        "(define (problem walk-1) (:domain walk) (:objects{objects} - cell) (:init{init}) (:goal (and (at {}))))",
+        cell(4, 4)
+    )
+}
+
+/// A variant: where it starts, which cells are open, whether it is fast, whether the goal also
+/// wants the key.
+struct Variant {
+    start: (usize, usize),
+    closed: Vec<(usize, usize)>,
+    fast: bool,
+    key: bool,
+}
+
+impl Variant {
+    fn atoms_text(&self) -> String {
+        let mut t = format!("(at {})", cell(self.start.0, self.start.1));
+        for x in 0..SIDE {
+            for y in 0..SIDE {
+                if !self.closed.contains(&(x, y)) {
+                    t.push_str(&format!(" (open {})", cell(x, y)));
+                }
+            }
+        }
+        if self.fast {
+            t.push_str(" (fast)");
+        }
+        t
+    }
+
+    fn goal_text(&self) -> String {
+        format!("(at {}){}", cell(4, 4), if self.key { " (has-key)" } else { "" })
+    }
+
+    /// The variant as a problem of its own.
+    fn problem_text(&self) -> String {
+        problem_text()
+            .replace("(:init", &format!("(:init {}", self.atoms_text()))
+            .replace(&format!("(:goal (and (at {})))", cell(4, 4)), &format!("(:goal (and {}))", self.goal_text()))
+    }
+}
+
+fn variants() -> Vec<Variant> {
+    vec![
+        Variant { start: (0, 0), closed: vec![], fast: false, key: false },
+        Variant { start: (0, 4), closed: vec![(1, 3), (2, 3), (3, 3)], fast: false, key: true },
+        Variant { start: (3, 1), closed: vec![(3, 2), (4, 1)], fast: false, key: false },
+        // Walled in: no plan unless fast.
+        Variant { start: (0, 0), closed: vec![(0, 0)], fast: false, key: false },
+        Variant { start: (0, 0), closed: vec![(0, 0)], fast: true, key: true },
+        // Beside the pit, which the way must go round.
+        Variant { start: (2, 1), closed: vec![], fast: false, key: true },
+    ]
+}
+
+fn read(problem: &str) -> (pddl_planner::ast::Domain, Problem) {
+    let r = pddl_planner::read(DOMAIN, problem);
+    assert!(r.diagnostics.iter().all(|(_, d)| !d.is_error()), "{:?}", r.diagnostics);
+    (r.domain.unwrap(), r.problem.unwrap())
+}
+
+/// The atoms of `(:init ...)` and `(:goal (and ...))` of a problem made of `init` and `goal`.
+fn parts(init: &str, goal: &str) -> (Vec<Atom>, Vec<Literal>) {
+    let text = problem_text()
+        .replace("(:init", &format!("(:init {init}"))
+        .replace(&format!("(:goal (and (at {})))", cell(4, 4)), &format!("(:goal (and {goal}))"));
+    let (_, p) = read(&text);
+    let (_, common) = read(&problem_text());
+    // Atoms compare with their spans: compare them as text.
+    let common: Vec<String> = common.init.iter().map(Atom::to_string).collect();
+    let own = p.init.into_iter().filter(|a| !common.contains(&a.to_string())).collect();
+    (own, p.goal)
+}
+
+fn optimal(task: &Task) -> Outcome {
+    let options = Options { algorithm: Algorithm::Astar, heuristic: HeuristicKind::LmCut, deadline: None };
+    search(task, &options).unwrap().outcome
+}
+
+fn steps(task: &Task, plan: &[pddl_planner::task::OpId]) -> Vec<Step> {
+    let text: Vec<String> = plan.iter().map(|&op| task.operator(op).name.clone()).collect();
+    validate::read_plan(&text.join("\n")).unwrap()
+}
+
+#[test]
+fn each_variant_plans_as_if_grounded_alone() {
+    let (domain, common) = read(&problem_text());
+    let variants = variants();
+    let own: Vec<(Vec<Atom>, Vec<Literal>)> = variants.iter().map(|v| parts(&v.atoms_text(), &v.goal_text())).collect();
+    let atoms: Vec<&[Atom]> = own.iter().map(|(a, _)| a.as_slice()).collect();
+    let (mut shared, _) = ground::ground_shared(&domain, &common, &atoms).unwrap();
+    let mut solved = 0;
+    for (i, (v, (atoms, goal))) in variants.iter().zip(&own).enumerate() {
+        let (_, alone_problem) = read(&v.problem_text());
+        let (alone, _) = ground::ground(&domain, &alone_problem).unwrap();
+        let task = shared.task(atoms, goal).unwrap();
+        match (optimal(task), optimal(&alone)) {
+            (Outcome::Plan(p), Outcome::Plan(q)) => {
+                assert_eq!(task.cost(&p), alone.cost(&q), "variant {i}");
+                let cost = validate::validate(&domain, &alone_problem, &steps(task, &p));
+                assert_eq!(cost, Ok(alone.cost(&q)), "variant {i}");
+                solved += 1;
+            }
+            (a, b) => assert_eq!(a, b, "variant {i}"),
+        }
+    }
+    // Every variant but the walled-in slow one has a plan.
+    assert_eq!(solved, variants.len() - 1);
+}
+
+#[test]
+fn an_atom_not_grounded_for_is_refused() {
+    let (domain, common) = read(&problem_text());
+    let v = &variants()[0];
+    let (atoms, goal) = parts(&v.atoms_text(), &v.goal_text());
+    let (mut shared, _) = ground::ground_shared(&domain, &common, &[&atoms]).unwrap();
+    let (fast, _) = parts("(fast)", &v.goal_text());
+    let e = shared.task(&fast, &goal).unwrap_err();
+    assert_eq!(e, GroundError::NotGrounded("(fast)".into()));
+    // A fluent atom the relaxation never reached from the variants grounded for.
+    let (key, _) = parts(&format!("(key-at {})", cell(0, 1)), &v.goal_text());
+    assert_eq!(shared.task(&key, &goal).unwrap_err(), GroundError::NotGrounded(format!("(key-at {})", cell(0, 1))));
+}
+
+#[test]
+fn without_variants_it_is_the_problem_grounded() {
+    let (domain, common) = read(&Variant { start: (1, 1), closed: vec![], fast: false, key: true }.problem_text());
+    let (alone, _) = ground::ground(&domain, &common).unwrap();
+    let (mut shared, _) = ground::ground_shared(&domain, &common, &[]).unwrap();
+    let task = shared.task(&[], &common.goal).unwrap();
+    assert_eq!(task, &alone);
+}
