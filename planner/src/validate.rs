@@ -64,68 +64,116 @@ type Ground = (String, Vec<String>);
 /// Checks `plan`; gives its cost (the sum of its actions' costs, or its length without a
 /// cost metric).
 pub fn validate(domain: &Domain, problem: &Problem, plan: &[Step]) -> Result<u64, Invalid> {
-    let types: HashMap<&str, &str> =
-        problem.all_objects(domain).map(|o| (o.name.text.as_str(), o.ty.text.as_str())).collect();
-    let values: HashMap<Ground, u64> = problem.assignments.iter().map(|a| (ground(&a.function), a.value)).collect();
-    let mut state: HashSet<Ground> = problem.init.iter().map(ground).collect();
-    let mut cost = 0;
-    for (index, step) in plan.iter().enumerate() {
-        let fail = |reason: String| Invalid::Step { index, step: step.clone(), reason };
-        let action = domain.action(&step.action).ok_or_else(|| fail("the domain has no such action".into()))?;
-        if action.params.len() != step.args.len() {
-            return Err(fail(format!("the action takes {} arguments", action.params.len())));
-        }
-        let mut binding: HashMap<&str, &str> = HashMap::new();
-        for (p, a) in action.params.iter().zip(&step.args) {
-            let ty = types.get(a.as_str()).ok_or_else(|| fail(format!("there is no object {a}")))?;
-            if !domain.is_a(ty, &p.ty.text) {
-                return Err(fail(format!("{a} is a {ty}, and {} is a {}", p.name.text, p.ty.text)));
-            }
-            binding.insert(&p.name.text, a);
-        }
-        let value = |t: &Term| -> String {
-            match t {
-                Term::Var(n) => binding.get(n.text.as_str()).map_or_else(|| n.text.clone(), |v| v.to_string()),
-                Term::Object(n) => n.text.clone(),
-            }
-        };
-        let bound = |a: &Atom| -> Ground { (a.predicate.text.clone(), a.args.iter().map(value).collect()) };
-        for l in &action.precondition {
-            if !holds(l, &state, &bound, &value) {
-                return Err(fail(format!("its precondition {} does not hold", show(l, &bound, &value))));
-            }
-        }
-        cost += match (&action.cost, problem.minimize_cost) {
-            (_, false) => 1,
-            (None, true) => 0,
-            (Some(Cost::Number(n, _)), true) => *n,
-            (Some(Cost::Function(f)), true) => {
-                let key = bound(f);
-                *values.get(&key).ok_or_else(|| fail(format!("its cost ({} ...) has no value", key.0)))?
-            }
-        };
-        for a in &action.del {
-            state.remove(&bound(a));
-        }
-        for a in &action.add {
-            state.insert(bound(a));
-        }
+    Validator::new(domain, problem).validate_variant(&[], &problem.goal, plan)
+}
+
+/// A problem made ready for checking many plans, each of a variant of it whose initial state
+/// adds atoms of its own and whose goal is its own (as [`crate::ground::ground_shared`] plans
+/// them): the problem's initial state is read once.
+pub struct Validator<'a> {
+    domain: &'a Domain,
+    problem: &'a Problem,
+    types: HashMap<&'a str, &'a str>,
+    values: HashMap<Ground, u64>,
+    init: HashSet<Ground>,
+}
+
+/// A state as changes to the problem's initial one.
+struct Overlay<'v> {
+    base: &'v HashSet<Ground>,
+    added: HashSet<Ground>,
+    removed: HashSet<Ground>,
+}
+
+impl Overlay<'_> {
+    fn contains(&self, g: &Ground) -> bool {
+        self.added.contains(g) || (self.base.contains(g) && !self.removed.contains(g))
     }
-    let same = |a: &Atom| ground(a);
-    let objects = |t: &Term| t.name().text.clone();
-    for l in &problem.goal {
-        if !holds(l, &state, &same, &objects) {
-            return Err(Invalid::GoalUnmet(show(l, &same, &objects)));
-        }
+
+    fn insert(&mut self, g: Ground) {
+        self.removed.remove(&g);
+        self.added.insert(g);
     }
-    Ok(cost)
+
+    fn remove(&mut self, g: Ground) {
+        self.added.remove(&g);
+        self.removed.insert(g);
+    }
+}
+
+impl<'a> Validator<'a> {
+    pub fn new(domain: &'a Domain, problem: &'a Problem) -> Validator<'a> {
+        let types = problem.all_objects(domain).map(|o| (o.name.text.as_str(), o.ty.text.as_str())).collect();
+        let values = problem.assignments.iter().map(|a| (ground(&a.function), a.value)).collect();
+        let init = problem.init.iter().map(ground).collect();
+        Validator { domain, problem, types, values, init }
+    }
+
+    /// Checks `plan` from the problem's initial state with `extra` added, to `goal`; gives its
+    /// cost.
+    pub fn validate_variant(&self, extra: &[Atom], goal: &[Literal], plan: &[Step]) -> Result<u64, Invalid> {
+        let (domain, problem) = (self.domain, self.problem);
+        let mut state =
+            Overlay { base: &self.init, added: extra.iter().map(ground).collect(), removed: HashSet::new() };
+        let mut cost = 0;
+        for (index, step) in plan.iter().enumerate() {
+            let fail = |reason: String| Invalid::Step { index, step: step.clone(), reason };
+            let action = domain.action(&step.action).ok_or_else(|| fail("the domain has no such action".into()))?;
+            if action.params.len() != step.args.len() {
+                return Err(fail(format!("the action takes {} arguments", action.params.len())));
+            }
+            let mut binding: HashMap<&str, &str> = HashMap::new();
+            for (p, a) in action.params.iter().zip(&step.args) {
+                let ty = self.types.get(a.as_str()).ok_or_else(|| fail(format!("there is no object {a}")))?;
+                if !domain.is_a(ty, &p.ty.text) {
+                    return Err(fail(format!("{a} is a {ty}, and {} is a {}", p.name.text, p.ty.text)));
+                }
+                binding.insert(&p.name.text, a);
+            }
+            let value = |t: &Term| -> String {
+                match t {
+                    Term::Var(n) => binding.get(n.text.as_str()).map_or_else(|| n.text.clone(), |v| v.to_string()),
+                    Term::Object(n) => n.text.clone(),
+                }
+            };
+            let bound = |a: &Atom| -> Ground { (a.predicate.text.clone(), a.args.iter().map(value).collect()) };
+            for l in &action.precondition {
+                if !holds(l, &state, &bound, &value) {
+                    return Err(fail(format!("its precondition {} does not hold", show(l, &bound, &value))));
+                }
+            }
+            cost += match (&action.cost, problem.minimize_cost) {
+                (_, false) => 1,
+                (None, true) => 0,
+                (Some(Cost::Number(n, _)), true) => *n,
+                (Some(Cost::Function(f)), true) => {
+                    let key = bound(f);
+                    *self.values.get(&key).ok_or_else(|| fail(format!("its cost ({} ...) has no value", key.0)))?
+                }
+            };
+            for a in &action.del {
+                state.remove(bound(a));
+            }
+            for a in &action.add {
+                state.insert(bound(a));
+            }
+        }
+        let same = |a: &Atom| ground(a);
+        let objects = |t: &Term| t.name().text.clone();
+        for l in goal {
+            if !holds(l, &state, &same, &objects) {
+                return Err(Invalid::GoalUnmet(show(l, &same, &objects)));
+            }
+        }
+        Ok(cost)
+    }
 }
 
 fn ground(a: &Atom) -> Ground {
     (a.predicate.text.clone(), a.args.iter().map(|t| t.name().text.clone()).collect())
 }
 
-fn holds(l: &Literal, state: &HashSet<Ground>, atom: &dyn Fn(&Atom) -> Ground, term: &dyn Fn(&Term) -> String) -> bool {
+fn holds(l: &Literal, state: &Overlay, atom: &dyn Fn(&Atom) -> Ground, term: &dyn Fn(&Term) -> String) -> bool {
     match l {
         Literal::Holds(a) => state.contains(&atom(a)),
         Literal::NotHolds(a) => !state.contains(&atom(a)),

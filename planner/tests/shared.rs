@@ -1,6 +1,6 @@
 //! A grounding shared by variants of one problem: each variant's task finds plans of the same
 //! optimal cost as the variant grounded on its own, the plans validate against the variant as
-//! written, and an atom not grounded for is refused.
+//! written and as a variant of the common problem, and an atom not grounded for is refused.
 
 use pddl_planner::ast::{Atom, Literal, Problem};
 use pddl_planner::ground::{self, GroundError};
@@ -140,6 +140,7 @@ fn each_variant_plans_as_if_grounded_alone() {
     let own: Vec<(Vec<Atom>, Vec<Literal>)> = variants.iter().map(|v| parts(&v.atoms_text(), &v.goal_text())).collect();
     let atoms: Vec<&[Atom]> = own.iter().map(|(a, _)| a.as_slice()).collect();
     let (mut shared, _) = ground::ground_shared(&domain, &common, &atoms).unwrap();
+    let validator = validate::Validator::new(&domain, &common);
     let mut solved = 0;
     for (i, (v, (atoms, goal))) in variants.iter().zip(&own).enumerate() {
         let (_, alone_problem) = read(&v.problem_text());
@@ -148,8 +149,11 @@ fn each_variant_plans_as_if_grounded_alone() {
         match (optimal(task), optimal(&alone)) {
             (Outcome::Plan(p), Outcome::Plan(q)) => {
                 assert_eq!(task.cost(&p), alone.cost(&q), "variant {i}");
-                let cost = validate::validate(&domain, &alone_problem, &steps(task, &p));
+                let plan = steps(task, &p);
+                let cost = validate::validate(&domain, &alone_problem, &plan);
                 assert_eq!(cost, Ok(alone.cost(&q)), "variant {i}");
+                // Checked as a variant of the common problem, the same.
+                assert_eq!(validator.validate_variant(atoms, goal, &plan), cost, "variant {i}");
                 solved += 1;
             }
             (a, b) => assert_eq!(a, b, "variant {i}"),
