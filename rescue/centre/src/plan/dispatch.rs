@@ -12,6 +12,7 @@
 //! a [`Simulation`], up to a step limit, and reports whether the goal holds. Other agents get
 //! no commands, and the kernel's first `kernel.agents.ignoreuntil` steps are waited out.
 
+use super::domain::{RescueDomain, StepKind};
 use super::names;
 use super::situation::in_view;
 use super::step::{BadStepReason, PlanError, PlanStep};
@@ -22,10 +23,13 @@ use rescue_world::sim::world::fieryness;
 use rescue_world::sim::{route, Action, City, Command, Refusal, Simulation, World};
 
 impl PlanStep {
-    /// The simulator's action that carries the step out (once; see [`execute`] for repeats).
+    /// The simulator's action that carries the step out (once; see [`execute`] for repeats),
+    /// as the shipped domain has it.
     pub fn action(&self, city: &City) -> Result<Action, PlanError> {
         let agent = self.agent().ok_or_else(|| self.bad(0, BadStepReason::NoAgent))?;
-        Op::of(city, agent, self).map(|op| op.action(city)).map_err(|reason| self.bad(0, reason))
+        Op::of(city, RescueDomain::shipped_ref(), agent, self)
+            .map(|op| op.action(city))
+            .map_err(|reason| self.bad(0, reason))
     }
 }
 
@@ -43,32 +47,31 @@ enum Op {
 }
 
 impl Op {
-    /// The step of `agent`, checked: its action and arity, its agent, its areas and humans.
-    fn of(city: &City, agent: u32, step: &PlanStep) -> Result<Op, BadStepReason> {
-        let arity = match step.name.as_str() {
-            "refill" => 2,
-            "move" | "rescue" | "load" | "unload" | "extinguish" | "clear" | "look" => 3,
-            other => return Err(BadStepReason::NoSuchAction(other.to_string())),
-        };
+    /// The step of `agent`, checked against `domain`: its action and arity (the agent first,
+    /// then the action's parameters), its agent, its areas and humans.
+    fn of(city: &City, domain: &RescueDomain, agent: u32, step: &PlanStep) -> Result<Op, BadStepReason> {
+        let no_such = || BadStepReason::NoSuchAction(step.name.clone());
+        let kind = domain.kind(&step.name).ok_or_else(no_such)?;
+        let arity = domain.arity(&step.name).ok_or_else(no_such)? + 1;
         if step.args.len() != arity {
             return Err(BadStepReason::Arity { action: step.name.clone(), arity, given: step.args.len() });
         }
         if step.agent() != Some(agent) {
             return Err(BadStepReason::OtherAgent(agent));
         }
-        let area = |i: usize| {
-            names::parse_area(city, &step.args[i]).ok_or_else(|| BadStepReason::NoArea(step.args[i].clone()))
-        };
-        let human = || names::parse_human(&step.args[1]).ok_or_else(|| BadStepReason::NoHuman(step.args[1].clone()));
-        Ok(match step.name.as_str() {
-            "move" => Op::Move { to: area(2)? },
-            "rescue" => Op::Rescue { human: human()? },
-            "load" => Op::Load { civilian: human()? },
-            "unload" => Op::Unload { civilian: human()?, at: area(2)? },
-            "extinguish" => Op::Extinguish { building: area(2)? },
-            "refill" => Op::Refill,
-            "clear" => Op::Clear { road: area(2)? },
-            _ => Op::Look { area: area(2)? },
+        // Parameter `p` of the action is argument `p + 1` of the step.
+        let arg = |p: usize| step.args.get(p + 1).map(String::as_str).unwrap_or_default();
+        let area = |p: usize| names::parse_area(city, arg(p)).ok_or_else(|| BadStepReason::NoArea(arg(p).into()));
+        let human = |p: usize| names::parse_human(arg(p)).ok_or_else(|| BadStepReason::NoHuman(arg(p).into()));
+        Ok(match kind {
+            StepKind::Move { to } => Op::Move { to: area(to)? },
+            StepKind::Rescue { human: h } => Op::Rescue { human: human(h)? },
+            StepKind::Load { civilian } => Op::Load { civilian: human(civilian)? },
+            StepKind::Unload { civilian, at } => Op::Unload { civilian: human(civilian)?, at: area(at)? },
+            StepKind::Extinguish { building } => Op::Extinguish { building: area(building)? },
+            StepKind::Refill => Op::Refill,
+            StepKind::Clear { road } => Op::Clear { road: area(road)? },
+            StepKind::Look { area: a } => Op::Look { area: area(a)? },
         })
     }
 
@@ -252,12 +255,23 @@ pub struct Dispatcher {
 }
 
 impl Dispatcher {
-    /// Checks every step: an error when one is not this agent's step of the rescue domain.
+    /// Checks every step: an error when one is not this agent's step of the shipped rescue
+    /// domain.
     pub fn new(city: &City, agent: u32, plan: &[PlanStep]) -> Result<Dispatcher, PlanError> {
+        Dispatcher::in_domain(city, RescueDomain::shipped_ref(), agent, plan)
+    }
+
+    /// Checks every step: an error when one is not this agent's step of `domain`.
+    pub fn in_domain(
+        city: &City,
+        domain: &RescueDomain,
+        agent: u32,
+        plan: &[PlanStep],
+    ) -> Result<Dispatcher, PlanError> {
         let ops = plan
             .iter()
             .enumerate()
-            .map(|(i, s)| Op::of(city, agent, s).map_err(|reason| s.bad(i, reason)))
+            .map(|(i, s)| Op::of(city, domain, agent, s).map_err(|reason| s.bad(i, reason)))
             .collect::<Result<Vec<Op>, PlanError>>()?;
         Ok(Dispatcher { agent, plan: plan.into(), ops: ops.into(), next: 0 })
     }
@@ -343,8 +357,20 @@ pub fn execute(
     plan: &[PlanStep],
     max_steps: u32,
 ) -> Result<Execution, PlanError> {
+    execute_in(sim, RescueDomain::shipped_ref(), agent, goal, plan, max_steps)
+}
+
+/// [`execute`], for a plan of `domain`.
+pub fn execute_in(
+    sim: &mut Simulation,
+    domain: &RescueDomain,
+    agent: u32,
+    goal: &Goal,
+    plan: &[PlanStep],
+    max_steps: u32,
+) -> Result<Execution, PlanError> {
     let city = sim.shared_city();
-    let mut dispatcher = Dispatcher::new(&city, agent, plan)?;
+    let mut dispatcher = Dispatcher::in_domain(&city, domain, agent, plan)?;
     let me = sim.world().human_index(agent).ok_or(PlanError::UnknownAgent(agent))?;
     let mut ex = Execution::default();
     loop {

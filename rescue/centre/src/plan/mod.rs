@@ -7,16 +7,22 @@
 
 pub mod built_in;
 pub mod dispatch;
+pub mod domain;
 pub mod expand;
 pub mod external;
 pub mod names;
 pub mod pddl;
+pub mod problem;
 pub mod situation;
 pub mod step;
+pub mod step_planner;
 pub mod validate;
 
 pub use built_in::{plan, plan_knowing};
-pub use dispatch::{achieved, execute, AgentFacts, Broken, Dispatcher, Execution, Facts, Hopeless, HumanFacts, Truth};
+pub use dispatch::{
+    achieved, execute, execute_in, AgentFacts, Broken, Dispatcher, Execution, Facts, Hopeless, HumanFacts, Truth,
+};
+pub use domain::RescueDomain;
 pub use expand::{expand, Expansion, Planner};
 pub use step::{BadStepReason, Invalid, PlanError, PlanStep};
 pub use validate::validate;

@@ -80,6 +80,13 @@ pub enum PlanError {
     BadStep { index: usize, step: String, reason: BadStepReason },
     #[error("the plan of `{command}` is not valid: {invalid}")]
     Invalid { command: String, invalid: Invalid },
+    /// The domain and the step's problems could not be grounded or searched.
+    #[error("the PDDL planner cannot plan: {0}")]
+    Ground(String),
+    #[error("the PDDL planner proved there is no plan, as the centre knows the world")]
+    Unsolvable,
+    #[error("the PDDL planner's plan is not valid: {0}")]
+    NotValid(String),
 }
 
 /// Why a plan step is not a step of the rescue domain for its agent.

@@ -1,0 +1,71 @@
+//! A step's plans through PDDL: the step's problems ([`StepProblems`]) grounded once, each
+//! agent's plan searched (lazy greedy best-first search with h_FF and preferred operators)
+//! until a deadline, checked by the validator against the agent's problem as written, and
+//! written as plan steps with the agent first, as the dispatcher and the goals' histories name
+//! them.
+
+use super::domain::RescueDomain;
+use super::problem::StepProblems;
+use super::step::{PlanError, PlanStep};
+use pddl_planner::ground::{self, GroundStats, Shared};
+use pddl_planner::search::{self, Algorithm, HeuristicKind, Options, Outcome};
+use pddl_planner::validate::{self, Validator};
+use std::time::Instant;
+
+/// What the planner is called in errors.
+const PLANNER: &str = "pddl-planner";
+
+/// The step's problems, grounded, ready to plan for each agent.
+pub struct StepPlanner<'a> {
+    problems: &'a StepProblems,
+    shared: Shared,
+    validator: Validator<'a>,
+    pub grounded: GroundStats,
+}
+
+impl<'a> StepPlanner<'a> {
+    /// Grounds the step's problems once for all their variants.
+    pub fn new(domain: &'a RescueDomain, problems: &'a StepProblems) -> Result<StepPlanner<'a>, PlanError> {
+        let variants: Vec<&[pddl_planner::ast::Atom]> =
+            problems.variants.iter().flatten().map(|v| v.init.as_slice()).collect();
+        let (shared, grounded) = ground::ground_shared(&domain.ast, &problems.common, &variants)
+            .map_err(|e| PlanError::Ground(e.to_string()))?;
+        let validator = Validator::new(&domain.ast, &problems.common);
+        Ok(StepPlanner { problems, shared, validator, grounded })
+    }
+
+    /// The plan of variant `i`, its steps named with `me` first; by `deadline` or out of time.
+    pub fn plan(&mut self, i: usize, me: &str, deadline: Instant) -> Result<Vec<PlanStep>, PlanError> {
+        let variant = match self.problems.variants.get(i) {
+            Some(Ok(v)) => v,
+            Some(Err(e)) => return Err(e.clone()),
+            None => return Err(PlanError::Ground(format!("the step has no problem {i}"))),
+        };
+        let start = Instant::now();
+        let task = self.shared.task(&variant.init, &variant.goal).map_err(|e| PlanError::Ground(e.to_string()))?;
+        let options = Options { algorithm: Algorithm::Gbfs, heuristic: HeuristicKind::Ff, deadline: Some(deadline) };
+        let searched = search::search(task, &options).map_err(|e| PlanError::Ground(e.to_string()))?;
+        let ops = match searched.outcome {
+            Outcome::Plan(ops) => ops,
+            Outcome::Unsolvable => return Err(PlanError::Unsolvable),
+            Outcome::OutOfTime => {
+                let seconds = deadline.saturating_duration_since(start).as_secs_f64();
+                return Err(PlanError::Timeout { command: PLANNER.into(), seconds });
+            }
+        };
+        let text: Vec<&str> = ops.iter().map(|&op| task.operator(op).name.as_str()).collect();
+        let steps = validate::read_plan(&text.join("\n")).map_err(|e| PlanError::NotValid(e.to_string()))?;
+        self.validator
+            .validate_variant(&variant.init, &variant.goal, &steps)
+            .map_err(|e| PlanError::NotValid(e.to_string()))?;
+        Ok(steps
+            .into_iter()
+            .map(|s| {
+                let mut args = Vec::with_capacity(s.args.len() + 1);
+                args.push(me.to_string());
+                args.extend(s.args);
+                PlanStep { name: s.action, args }
+            })
+            .collect())
+    }
+}

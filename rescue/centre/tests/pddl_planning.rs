@@ -1,0 +1,147 @@
+//! The centre's planning through PDDL: the shipped rescue domain reads and says how each action
+//! is carried out; the step's problems, grounded once, give every goal kind a plan that the
+//! validator accepts and that, carried out in the simulator, achieves its goal; a changed
+//! domain changes the plans; a domain the centre cannot carry out is refused with diagnostics.
+
+mod planner_support;
+
+use planner_support::*;
+use rescue_centre::goal::Goal;
+use rescue_centre::plan::domain::{RescueDomain, StepKind, SHIPPED};
+use rescue_centre::plan::problem::StepProblems;
+use rescue_centre::plan::step_planner::StepPlanner;
+use rescue_centre::plan::{self, names, PlanError, PlanStep};
+use rescue_world::sim::Simulation;
+use std::time::{Duration, Instant};
+
+fn plan_all(sim: &Simulation, domain: &RescueDomain, goals: &[(u32, Goal)]) -> Vec<Result<Vec<PlanStep>, PlanError>> {
+    let city = sim.city();
+    let centre = omniscient(city, sim.world());
+    let problems = StepProblems::new(city, domain, &centre, None, goals, sim.world().time);
+    let mut planner = StepPlanner::new(domain, &problems).unwrap();
+    goals
+        .iter()
+        .enumerate()
+        .map(|(i, (agent, _))| {
+            let kind = centre.agent(*agent).map(|k| k.value.kind).unwrap();
+            let me = names::agent_name(kind, *agent);
+            planner.plan(i, &me, Instant::now() + Duration::from_secs(30))
+        })
+        .collect()
+}
+
+#[test]
+fn the_shipped_domain_says_how_each_action_is_carried_out() {
+    let d = RescueDomain::shipped();
+    assert_eq!(d.text, SHIPPED);
+    let kinds: Vec<(&str, Option<StepKind>)> =
+        ["move", "rescue", "load", "unload", "extinguish", "refill", "clear", "look", "fly"]
+            .map(|a| (a, d.kind(a)))
+            .into();
+    assert_eq!(
+        kinds,
+        [
+            ("move", Some(StepKind::Move { to: 1 })),
+            ("rescue", Some(StepKind::Rescue { human: 0 })),
+            ("load", Some(StepKind::Load { civilian: 0 })),
+            ("unload", Some(StepKind::Unload { civilian: 0, at: 1 })),
+            ("extinguish", Some(StepKind::Extinguish { building: 1 })),
+            ("refill", Some(StepKind::Refill)),
+            ("clear", Some(StepKind::Clear { road: 1 })),
+            ("look", Some(StepKind::Look { area: 1 })),
+            ("fly", None),
+        ]
+    );
+}
+
+#[test]
+fn every_goal_kind_is_planned_in_one_grounding_and_achieved() {
+    let sim = situation();
+    let city = sim.shared_city();
+    let fire = area(&city, 944);
+    let burning = edit(&sim, |c, w| {
+        rescue_world::sim::fire::ignite(c, w, c.slot(fire).unwrap());
+        human(w, 982).area = area(c, 273);
+    });
+    let goals = [
+        (984, Goal::Rescue { human: 977, deliver: true }),
+        (983, Goal::Clear { road: area(&city, 975) }),
+        (982, Goal::Douse { building: fire }),
+    ];
+    let plans = plan_all(&burning, RescueDomain::shipped_ref(), &goals);
+    for ((agent, goal), plan) in goals.iter().zip(plans) {
+        let plan = plan.unwrap_or_else(|e| panic!("{goal:?}: {e}"));
+        assert!(plan.iter().all(|s| s.agent() == Some(*agent)), "{}", show(&plan));
+        execute_ok(&mut burning.clone(), *agent, goal, &plan, &format!("{goal:?}"));
+    }
+    // Around the blocked road, not through it, and the whole rescue.
+    let plans = plan_all(&sim, RescueDomain::shipped_ref(), &goals[..1]);
+    let plan = plans[0].as_ref().unwrap();
+    assert!(!plan.iter().any(|s| s.name == "move" && s.args[1..].iter().any(|a| a == "road975")), "{}", show(plan));
+    let acts: Vec<&str> = plan.iter().filter(|s| s.name != "move").map(|s| s.name.as_str()).collect();
+    assert_eq!(acts, ["rescue", "load", "unload"]);
+    // Any agent scouts, and where it stands it only looks.
+    let scouts = [(983, Goal::Scout { area: area(&city, 298) }), (984, Goal::Scout { area: area(&city, 976) })];
+    let plans = plan_all(&sim, RescueDomain::shipped_ref(), &scouts);
+    let far = plans[0].as_ref().unwrap();
+    assert_eq!(far.last().unwrap().name, "look");
+    execute_ok(&mut sim.clone(), 983, &scouts[0].1, far, "scout");
+    assert_eq!(show(plans[1].as_ref().unwrap()), "(look ambulance984 road976 road976)");
+}
+
+#[test]
+fn a_changed_domain_changes_the_plans() {
+    let sim = situation();
+    let goal = [(984, Goal::Rescue { human: 977, deliver: true })];
+    let shipped = plan_all(&sim, RescueDomain::shipped_ref(), &goal).remove(0).unwrap();
+    // Without the refuge precondition, the ambulance sets the civilian down where it dug.
+    let anywhere = SHIPPED.replace("(and (at ?x) (carrying ?c) (is-refuge ?x))", "(and (at ?x) (carrying ?c))");
+    assert_ne!(anywhere, SHIPPED);
+    let domain = RescueDomain::parse("anywhere.pddl", &anywhere).unwrap();
+    let plan = plan_all(&sim, &domain, &goal).remove(0).unwrap();
+    let tail: Vec<String> = plan.iter().rev().take(3).rev().map(|s| s.to_string()).collect();
+    assert_eq!(
+        tail,
+        [
+            "(rescue ambulance984 civilian977 building254)",
+            "(load ambulance984 civilian977 building254)",
+            "(unload ambulance984 civilian977 building254)"
+        ],
+        "{}",
+        show(&plan)
+    );
+    assert!(plan.len() < shipped.len());
+    // A new action: an ambulance that carries a civilian may take any link, blocked or not.
+    let carry_out = SHIPPED.replace(
+        "  (:action rescue",
+        "  (:action carry-out\n    :parameters (?c - civilian ?x ?y - area)\n    \
+         :precondition (and (ambulance) (at ?x) (carrying ?c) (link ?x ?y))\n    \
+         :effect (and (at ?y) (not (at ?x))))\n\n  (:action rescue",
+    );
+    let domain = RescueDomain::parse("carry-out.pddl", &carry_out).unwrap();
+    assert_eq!(domain.kind("carry-out"), Some(StepKind::Move { to: 2 }));
+    let plan = plan_all(&sim, &domain, &goal).remove(0).unwrap();
+    assert!(plan.iter().any(|s| s.name == "carry-out"), "{}", show(&plan));
+    // It is carried out as a move; the dispatcher still refuses to walk through a road known
+    // blocked, so the plan stops there and its goal is expanded again.
+    let ex = plan::execute_in(&mut sim.clone(), &domain, 984, &goal[0].1, &plan, 400).unwrap();
+    let stop = ex.stopped.unwrap_or_default();
+    assert!(stop.ends_with("road 975 on the way is blocked"), "{stop}\n{}", show(&plan));
+}
+
+#[test]
+fn a_domain_the_centre_cannot_carry_out_is_refused() {
+    let dance = SHIPPED.replace(
+        "  (:action rescue",
+        "  (:action dance\n    :parameters (?x - area)\n    :precondition (at ?x)\n    :effect (open ?x))\n\n  (:action rescue",
+    );
+    let e = RescueDomain::parse("dance.pddl", &dance).unwrap_err();
+    assert!(e.rendered.contains("[R0104] Error: `dance` adds nothing the centre can carry out"), "{}", e.rendered);
+    assert!(e.rendered.contains("dance.pddl:"), "{}", e.rendered);
+    let wrong = SHIPPED.replace("(at ?x - area)\n", "(at ?a - agent ?x - area)\n");
+    let e = RescueDomain::parse("wrong.pddl", &wrong).unwrap_err();
+    assert!(e.rendered.contains("[R0101] Error: the centre fills `at` as (at ?area)"), "{}", e.rendered);
+    let broken = SHIPPED.replace("(:action move", "(:action");
+    let e = RescueDomain::parse("broken.pddl", &broken).unwrap_err();
+    assert!(e.rendered.contains("broken.pddl:"), "{}", e.rendered);
+}
