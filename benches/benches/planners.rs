@@ -89,7 +89,7 @@ fn ours(domain: &Path, problem: &Path, algorithm: Algorithm, heuristic: Heuristi
     let read = pddl_planner::read(&text(domain), &text(problem));
     let (domain, problem) = (read.domain?, read.problem?);
     let (task, _) = ground::ground(&domain, &problem).ok()?;
-    let options = Options { algorithm, heuristic, deadline: Some(start + limit) };
+    let options = Options { algorithm, heuristic, deadline: Some(start + limit), lookahead: false };
     let Outcome::Plan(ops) = search::search(&task, &options).ok()?.outcome else { return None };
     let plan: String = ops.iter().map(|&op| format!("{}\n", task.operator(op).name)).collect();
     let cost = validate::validate(&domain, &problem, &validate::read_plan(&plan).ok()?).ok()?;

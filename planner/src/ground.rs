@@ -18,7 +18,7 @@
 
 use crate::ast::{Atom, Cost, Domain, Literal, Problem, Term};
 use crate::task::{FactId, Operator, Task};
-use std::collections::{HashMap, HashSet};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 
 /// Why a checked domain and problem could not be grounded.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -115,7 +115,7 @@ impl Shared {
     /// The task of the variant whose initial state adds `variant` to the problem's, with `goal`
     /// as its goal. The operators are the same for every variant; the task is reused.
     pub fn task(&mut self, variant: &[Atom], goal: &[Literal]) -> Result<&Task, GroundError> {
-        let mut own: HashSet<Key> = HashSet::with_capacity(variant.len());
+        let mut own: HashSet<Key> = HashSet::with_capacity_and_hasher(variant.len(), Default::default());
         let mut init = self.common_init.clone();
         for a in variant {
             let key = self.key(a)?;
@@ -245,14 +245,14 @@ impl<'a> Grounder<'a> {
             functions,
             schemas: Vec::new(),
             triggers: Vec::new(),
-            reached: HashSet::new(),
+            reached: HashSet::default(),
             extent: Vec::new(),
-            index: HashMap::new(),
+            index: HashMap::default(),
             queue: Vec::new(),
             instances: Vec::new(),
-            seen_instances: HashSet::new(),
-            values: HashMap::new(),
-            varying: HashSet::new(),
+            seen_instances: HashSet::default(),
+            values: HashMap::default(),
+            varying: HashSet::default(),
         };
         g.triggers = vec![Vec::new(); g.predicates.len()];
         g.extent = vec![Vec::new(); g.predicates.len()];
@@ -359,7 +359,7 @@ impl<'a> Grounder<'a> {
             self.reach(key);
         }
         let common: HashSet<Key> = self.reached.clone();
-        let mut varying = HashSet::new();
+        let mut varying = HashSet::default();
         for atom in variants.iter().flat_map(|v| v.iter()) {
             let key = self.ground_atom(atom)?;
             if !self.fluent[key[0] as usize] && !common.contains(&key) {
@@ -376,18 +376,23 @@ impl<'a> Grounder<'a> {
                 self.extend(s, binding, &[], &init);
             }
         }
+        // Per schema and trigger, the other positive preconditions, to join in this order.
+        let rests: Vec<Vec<Vec<usize>>> = self
+            .schemas
+            .iter()
+            .map(|s| (0..s.positive.len()).map(|k| (0..s.positive.len()).filter(|&i| i != k).collect()).collect())
+            .collect();
         let mut next = 0;
         while next < self.queue.len() {
             let key = self.queue[next].clone();
             next += 1;
-            let triggers = self.triggers[key[0] as usize].clone();
-            for (s, k) in triggers {
+            for t in 0..self.triggers[key[0] as usize].len() {
+                let (s, k) = self.triggers[key[0] as usize][t];
                 let mut binding = vec![None; self.schemas[s].allowed.len()];
                 if !bind(&self.schemas[s], &self.schemas[s].positive[k], &key[1..], &mut binding) {
                     continue;
                 }
-                let rest: Vec<usize> = (0..self.schemas[s].positive.len()).filter(|&i| i != k).collect();
-                self.extend(s, binding, &rest, &init);
+                self.extend(s, binding, &rests[s][k], &init);
             }
         }
         Ok(self.shared(common))
@@ -417,9 +422,15 @@ impl<'a> Grounder<'a> {
     }
 
     fn join(&self, s: usize, binding: Vec<Option<Obj>>, rest: &[usize], found: &mut Vec<Vec<Obj>>) {
+        let mut binding = binding;
+        self.join_into(s, &mut binding, rest, found);
+    }
+
+    /// [`Grounder::join`] on one binding, each tuple's bindings undone after it.
+    fn join_into(&self, s: usize, binding: &mut Vec<Option<Obj>>, rest: &[usize], found: &mut Vec<Vec<Obj>>) {
         let schema = &self.schemas[s];
         let Some((&k, tail)) = rest.split_first() else {
-            self.free(schema, binding, 0, found);
+            self.free(schema, binding.clone(), 0, found);
             return;
         };
         let atom = &schema.positive[k];
@@ -428,25 +439,42 @@ impl<'a> Grounder<'a> {
             Slot::Param(i) => b[i],
         };
         // The atom's first bound argument narrows the candidates through the index.
-        let bound = atom.args.iter().enumerate().find_map(|(pos, sl)| value(sl, &binding).map(|o| (pos as u32, o)));
+        let bound = atom.args.iter().enumerate().find_map(|(pos, sl)| value(sl, binding).map(|o| (pos as u32, o)));
         let extent = &self.extent[atom.pred as usize];
-        let try_tuple = |tuple: &[Obj], found: &mut Vec<Vec<Obj>>| {
-            let mut b = binding.clone();
-            if bind(schema, atom, tuple, &mut b) {
-                self.join(s, b, tail, found);
+        let try_tuple = |tuple: &[Obj], binding: &mut Vec<Option<Obj>>, found: &mut Vec<Vec<Obj>>| {
+            if binding.len() > 64 {
+                // Too many parameters for the mask: bind a copy.
+                let mut b = binding.clone();
+                if bind(schema, atom, tuple, &mut b) {
+                    self.join_into(s, &mut b, tail, found);
+                }
+                return;
+            }
+            // The parameters this atom binds now, to unbind after.
+            let unbound: u64 = atom.args.iter().fold(0, |m, sl| match *sl {
+                Slot::Param(i) if binding[i].is_none() => m | 1 << i,
+                _ => m,
+            });
+            if bind(schema, atom, tuple, binding) {
+                self.join_into(s, binding, tail, found);
+            }
+            for (i, b) in binding.iter_mut().enumerate() {
+                if unbound >> i & 1 == 1 {
+                    *b = None;
+                }
             }
         };
         match bound {
             Some((pos, o)) => {
                 if let Some(list) = self.index.get(&(atom.pred, pos, o)) {
                     for &i in list {
-                        try_tuple(&extent[i as usize], found);
+                        try_tuple(&extent[i as usize], binding, found);
                     }
                 }
             }
             None => {
                 for tuple in extent {
-                    try_tuple(tuple, found);
+                    try_tuple(tuple, binding, found);
                 }
             }
         }
@@ -490,7 +518,7 @@ impl<'a> Grounder<'a> {
     fn shared(self, common: HashSet<Key>) -> (Shared, GroundStats) {
         let stats = GroundStats { reached: self.reached.len(), instances: self.instances.len() };
         let mut facts: Vec<String> = Vec::new();
-        let mut ids: HashMap<Key, FactId> = HashMap::new();
+        let mut ids: HashMap<Key, FactId> = HashMap::default();
         let mut fact = |key: &Key, facts: &mut Vec<String>| -> FactId {
             *ids.entry(key.clone()).or_insert_with(|| {
                 facts.push(self.atom_name(key));

@@ -5,7 +5,7 @@
 //! what the metric says; at the end the goal holds.
 
 use crate::ast::{Atom, Cost, Domain, Literal, Problem, Term};
-use std::collections::{HashMap, HashSet};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 use std::fmt;
 
 /// A step of a plan as text: `(action arg ...)`, in lower case.
@@ -114,7 +114,7 @@ impl<'a> Validator<'a> {
     pub fn validate_variant(&self, extra: &[Atom], goal: &[Literal], plan: &[Step]) -> Result<u64, Invalid> {
         let (domain, problem) = (self.domain, self.problem);
         let mut state =
-            Overlay { base: &self.init, added: extra.iter().map(ground).collect(), removed: HashSet::new() };
+            Overlay { base: &self.init, added: extra.iter().map(ground).collect(), removed: HashSet::default() };
         let mut cost = 0;
         for (index, step) in plan.iter().enumerate() {
             let fail = |reason: String| Invalid::Step { index, step: step.clone(), reason };
@@ -122,7 +122,7 @@ impl<'a> Validator<'a> {
             if action.params.len() != step.args.len() {
                 return Err(fail(format!("the action takes {} arguments", action.params.len())));
             }
-            let mut binding: HashMap<&str, &str> = HashMap::new();
+            let mut binding: HashMap<&str, &str> = HashMap::default();
             for (p, a) in action.params.iter().zip(&step.args) {
                 let ty = self.types.get(a.as_str()).ok_or_else(|| fail(format!("there is no object {a}")))?;
                 if !domain.is_a(ty, &p.ty.text) {

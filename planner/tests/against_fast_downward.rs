@@ -34,7 +34,7 @@ fn ours(
     let read = pddl_planner::read(&text(domain_file), &text(problem_file));
     let (domain, problem) = (read.domain.expect("a domain"), read.problem.expect("a problem"));
     let (task, _) = ground::ground(&domain, &problem).expect("grounds");
-    let options = Options { algorithm, heuristic, deadline: Some(Instant::now() + LIMIT) };
+    let options = Options { algorithm, heuristic, deadline: Some(Instant::now() + LIMIT), lookahead: false };
     let Outcome::Plan(ops) = search::search(&task, &options).expect("searches").outcome else { return None };
     let plan: String = ops.iter().map(|&op| format!("{}\n", task.operator(op).name)).collect();
     let steps = validate::read_plan(&plan).expect("reads back");

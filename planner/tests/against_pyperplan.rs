@@ -31,7 +31,7 @@ fn read(domain: &Path, problem: &Path) -> (Domain, Problem) {
 /// This planner's plan as text and its cost, validated.
 fn ours(domain: &Domain, problem: &Problem, algorithm: Algorithm, heuristic: HeuristicKind) -> Option<(String, u64)> {
     let (task, _) = ground::ground(domain, problem).expect("grounds");
-    let options = Options { algorithm, heuristic, deadline: Some(Instant::now() + LIMIT) };
+    let options = Options { algorithm, heuristic, deadline: Some(Instant::now() + LIMIT), lookahead: false };
     let Outcome::Plan(ops) = search::search(&task, &options).expect("searches").outcome else { return None };
     let text: String = ops.iter().map(|&op| format!("{}\n", task.operator(op).name)).collect();
     let steps = validate::read_plan(&text).expect("reads back");

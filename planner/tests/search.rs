@@ -46,7 +46,7 @@ fn task(fact_count: usize, operators: Vec<Operator>, init: &[u32], goal: &[u32],
 }
 
 fn run(task: &Task, algorithm: Algorithm, heuristic: HeuristicKind) -> Searched {
-    search(task, &Options { algorithm, heuristic, deadline: None }).expect("the options are valid")
+    search(task, &Options { algorithm, heuristic, deadline: None, lookahead: false }).expect("the options are valid")
 }
 
 /// The plan's cost if it applies step by step from the initial state and ends in a goal state.
@@ -183,7 +183,8 @@ fn a_deadline_already_past_runs_out_of_time() {
     let now = Instant::now();
     let deadline = Some(now.checked_sub(Duration::from_secs(1)).unwrap_or(now));
     for (algorithm, heuristic) in [(Algorithm::Gbfs, HeuristicKind::Ff), (Algorithm::Astar, HeuristicKind::LmCut)] {
-        let searched = search(&task, &Options { algorithm, heuristic, deadline }).expect("the options are valid");
+        let searched = search(&task, &Options { algorithm, heuristic, deadline, lookahead: false })
+            .expect("the options are valid");
         assert_eq!(searched.outcome, Outcome::OutOfTime, "{algorithm:?}");
     }
 }
@@ -192,7 +193,7 @@ fn a_deadline_already_past_runs_out_of_time() {
 fn a_deadline_far_off_does_not_stop_a_search() {
     let task = gripper(2);
     let deadline = Some(Instant::now() + Duration::from_secs(3600));
-    let options = Options { algorithm: Algorithm::Astar, heuristic: HeuristicKind::LmCut, deadline };
+    let options = Options { algorithm: Algorithm::Astar, heuristic: HeuristicKind::LmCut, deadline, lookahead: false };
     let searched = search(&task, &options).expect("the options are valid");
     assert!(matches!(searched.outcome, Outcome::Plan(_)));
 }
@@ -201,7 +202,7 @@ fn a_deadline_far_off_does_not_stop_a_search() {
 fn astar_refuses_inadmissible_heuristics() {
     let task = gripper(1);
     for heuristic in [HeuristicKind::Ff, HeuristicKind::Add] {
-        let options = Options { algorithm: Algorithm::Astar, heuristic, deadline: None };
+        let options = Options { algorithm: Algorithm::Astar, heuristic, deadline: None, lookahead: false };
         assert_eq!(search(&task, &options), Err(SearchError::InadmissibleHeuristic(heuristic)));
     }
 }
@@ -209,15 +210,22 @@ fn astar_refuses_inadmissible_heuristics() {
 #[test]
 fn a_task_naming_a_missing_fact_is_an_error() {
     let task = task(2, vec![op("(o)", &[0], &[], &[5], &[], 1)], &[0], &[1], &[]);
-    let options = Options { algorithm: Algorithm::Gbfs, heuristic: HeuristicKind::Ff, deadline: None };
+    let options =
+        Options { algorithm: Algorithm::Gbfs, heuristic: HeuristicKind::Ff, deadline: None, lookahead: false };
     assert_eq!(search(&task, &options), Err(SearchError::FactOutOfRange { fact: FactId(5), facts: 2 }));
 }
 
-/// Every search with every heuristic it accepts, and what it found.
+/// Every search with every heuristic it accepts (and GBFS h_FF with a lookahead), and what it
+/// found.
 fn all_searches(task: &Task) -> Vec<(Algorithm, HeuristicKind, Searched)> {
     let gbfs = ALL_HEURISTICS.map(|kind| (Algorithm::Gbfs, kind));
     let astar = ADMISSIBLE.map(|kind| (Algorithm::Astar, kind));
-    gbfs.into_iter().chain(astar).map(|(algorithm, kind)| (algorithm, kind, run(task, algorithm, kind))).collect()
+    let mut all: Vec<_> =
+        gbfs.into_iter().chain(astar).map(|(algorithm, kind)| (algorithm, kind, run(task, algorithm, kind))).collect();
+    // GBFS with h_FF and a lookahead, which applies relaxed plans as they go.
+    let options = Options { algorithm: Algorithm::Gbfs, heuristic: HeuristicKind::Ff, deadline: None, lookahead: true };
+    all.push((Algorithm::Gbfs, HeuristicKind::Ff, search(task, &options).expect("the options are valid")));
+    all
 }
 
 #[test]

@@ -124,7 +124,8 @@ fn parts(init: &str, goal: &str) -> (Vec<Atom>, Vec<Literal>) {
 }
 
 fn optimal(task: &Task) -> Outcome {
-    let options = Options { algorithm: Algorithm::Astar, heuristic: HeuristicKind::LmCut, deadline: None };
+    let options =
+        Options { algorithm: Algorithm::Astar, heuristic: HeuristicKind::LmCut, deadline: None, lookahead: false };
     search(task, &options).unwrap().outcome
 }
 

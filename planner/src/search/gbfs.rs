@@ -4,6 +4,12 @@
 //! open lists, one of all successors and one of those reached by preferred operators; they take
 //! turns, and each time the best heuristic value so far improves the preferred list is given
 //! 1000 more turns.
+//!
+//! With a lookahead (Vidal's YAHSP), each evaluated state's relaxed plan is tried at once: its
+//! operators are applied in order for as long as one applies, and the state reached is the next
+//! to evaluate. A road graph's relaxed plan is its route, so a route costs one evaluation
+//! instead of one per road. The states passed through are met but not expanded: one reached
+//! again from the open lists is expanded then, so no state is lost to the search.
 
 use std::time::Instant;
 
@@ -47,13 +53,19 @@ impl Alternation {
     }
 }
 
-pub fn search(task: &Task, heuristic: &mut dyn Heuristic, deadline: Option<Instant>) -> Searched {
+pub fn search(task: &Task, heuristic: &mut dyn Heuristic, deadline: Option<Instant>, lookahead: bool) -> Searched {
     let mut stats = Stats::default();
-    let outcome = run(task, heuristic, deadline, &mut stats);
+    let outcome = run(task, heuristic, deadline, lookahead, &mut stats);
     Searched { outcome, stats }
 }
 
-fn run(task: &Task, heuristic: &mut dyn Heuristic, deadline: Option<Instant>, stats: &mut Stats) -> Outcome {
+fn run(
+    task: &Task,
+    heuristic: &mut dyn Heuristic,
+    deadline: Option<Instant>,
+    lookahead: bool,
+    stats: &mut Stats,
+) -> Outcome {
     let successors = SuccessorGenerator::new(task);
     // A state is in the space once taken from the open lists: the space is the closed set.
     let mut space = SearchSpace::new();
@@ -75,6 +87,8 @@ fn run(task: &Task, heuristic: &mut dyn Heuristic, deadline: Option<Instant>, st
                 let state = task.apply(space.state(parent), op);
                 match space.insert(state, Some((parent, op))) {
                     (id, true) => id,
+                    // Passed through by a lookahead, never expanded.
+                    (id, false) if !space.is_expanded(id) => id,
                     (_, false) => continue,
                 }
             }
@@ -90,6 +104,8 @@ fn run(task: &Task, heuristic: &mut dyn Heuristic, deadline: Option<Instant>, st
             open.boost_preferred();
         }
         stats.expanded += 1;
+        space.set_expanded(id);
+        let state = space.state(id);
         successors.applicable(task, state, &mut applicable);
         for &op in heuristic.preferred() {
             is_preferred[op.index()] = true;
@@ -104,5 +120,46 @@ fn run(task: &Task, heuristic: &mut dyn Heuristic, deadline: Option<Instant>, st
         for &op in heuristic.preferred() {
             is_preferred[op.index()] = false;
         }
+        if lookahead {
+            match look_ahead(task, &mut space, id, heuristic.relaxed_plan()) {
+                Ahead::Goal(at) => return Outcome::Plan(space.plan_to(at)),
+                Ahead::New(at) => next = Some(at),
+                Ahead::Nowhere => {}
+            }
+        }
+    }
+}
+
+/// Where a lookahead got to.
+enum Ahead {
+    /// A goal state, on the way or at the end.
+    Goal(StateId),
+    /// A state not met before, to evaluate next.
+    New(StateId),
+    /// Nowhere new.
+    Nowhere,
+}
+
+/// Applies the relaxed plan's operators from state `from`, each time the first that applies,
+/// each once, recording the states passed through.
+fn look_ahead(task: &Task, space: &mut SearchSpace, from: StateId, relaxed_plan: &[OpId]) -> Ahead {
+    let mut left: Vec<OpId> = relaxed_plan.to_vec();
+    let mut at = from;
+    let mut new = false;
+    let mut state = space.state(from).clone();
+    while let Some(k) = left.iter().position(|&op| task.applicable(&state, op)) {
+        let op = left.remove(k);
+        state = task.apply(&state, op);
+        let (id, is_new) = space.insert(state.clone(), Some((at, op)));
+        at = id;
+        new = is_new;
+        if task.is_goal(&state) {
+            return Ahead::Goal(at);
+        }
+    }
+    if at != from && new {
+        Ahead::New(at)
+    } else {
+        Ahead::Nowhere
     }
 }

@@ -26,7 +26,7 @@ pub fn search(task: &Task, options: &Options) -> Result<Searched, SearchError> {
     check_fact_ids(task)?;
     let mut heuristic = heuristic::create(task, options.heuristic);
     Ok(match options.algorithm {
-        Algorithm::Gbfs => gbfs::search(task, heuristic.as_mut(), options.deadline),
+        Algorithm::Gbfs => gbfs::search(task, heuristic.as_mut(), options.deadline, options.lookahead),
         Algorithm::Astar => astar::search(task, heuristic.as_mut(), options.deadline),
     })
 }

@@ -40,4 +40,14 @@ pub struct Options {
     pub heuristic: HeuristicKind,
     /// When to give up with [`Outcome::OutOfTime`]; `None` searches until done.
     pub deadline: Option<Instant>,
+    /// GBFS only: after each evaluation, apply as much of the relaxed plan as applies, in
+    /// order, and go on from the state it reaches (a lookahead, as YAHSP does). With h_FF only.
+    pub lookahead: bool,
+}
+
+impl Options {
+    /// `algorithm` with `heuristic`, no deadline, no lookahead.
+    pub fn new(algorithm: Algorithm, heuristic: HeuristicKind) -> Options {
+        Options { algorithm, heuristic, deadline: None, lookahead: false }
+    }
 }

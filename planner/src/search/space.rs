@@ -23,6 +23,9 @@ pub struct SearchSpace {
     states: Vec<Rc<State>>,
     /// How each state was reached; `None` for the initial state.
     parents: Vec<Option<(StateId, OpId)>>,
+    /// Whether each state's successors were generated: a state a lookahead passed through is
+    /// met but not expanded.
+    expanded: Vec<bool>,
 }
 
 impl SearchSpace {
@@ -40,7 +43,16 @@ impl SearchSpace {
         self.ids.insert(Rc::clone(&state), id);
         self.states.push(state);
         self.parents.push(parent);
+        self.expanded.push(false);
         (id, true)
+    }
+
+    pub fn is_expanded(&self, id: StateId) -> bool {
+        self.expanded[id.index()]
+    }
+
+    pub fn set_expanded(&mut self, id: StateId) {
+        self.expanded[id.index()] = true;
     }
 
     pub fn state(&self, id: StateId) -> &State {

@@ -16,6 +16,8 @@ pub struct Request {
     pub algorithm: Algorithm,
     pub heuristic: HeuristicKind,
     pub timeout: Option<Duration>,
+    /// GBFS: apply each relaxed plan as far as it applies.
+    pub lookahead: bool,
 }
 
 /// How it ended, as the command's exit status.
@@ -65,6 +67,10 @@ fn run(request: &Request, printed: &mut Printed) -> Ending {
         ));
         return Ending::Usage;
     }
+    if request.lookahead && (request.algorithm != Algorithm::Gbfs || request.heuristic != HeuristicKind::Ff) {
+        printed.err.push_str("error: a lookahead applies h_FF's relaxed plans: it needs --search gbfs with ff\n");
+        return Ending::Usage;
+    }
     let read = pddl_planner::read(&domain_text, &problem_text);
     let domain_file = SourceFile::new(request.domain.display().to_string(), domain_text);
     let problem_file = SourceFile::new(request.problem.display().to_string(), problem_text);
@@ -94,7 +100,8 @@ fn run(request: &Request, printed: &mut Printed) -> Ending {
         grounded.reached,
         ground_time.as_secs_f64()
     ));
-    let options = Options { algorithm: request.algorithm, heuristic: request.heuristic, deadline };
+    let options =
+        Options { algorithm: request.algorithm, heuristic: request.heuristic, deadline, lookahead: request.lookahead };
     let searched = match search::search(&task, &options) {
         Ok(s) => s,
         Err(e) => {

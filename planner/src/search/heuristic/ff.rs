@@ -22,6 +22,9 @@ pub struct Ff<'a> {
     /// Facts whose supporters are still to be added to the plan.
     pending: Vec<Index>,
     preferred: Vec<OpId>,
+    /// The relaxed plan's operators of the task, by the cost at which each became applicable.
+    ordered: Vec<(u64, OpId)>,
+    relaxed_plan: Vec<OpId>,
 }
 
 impl<'a> Ff<'a> {
@@ -37,6 +40,8 @@ impl<'a> Ff<'a> {
             plan: Vec::new(),
             pending: Vec::new(),
             preferred: Vec::new(),
+            ordered: Vec::new(),
+            relaxed_plan: Vec::new(),
         }
     }
 
@@ -66,15 +71,22 @@ impl Heuristic for Ff<'_> {
         }
         self.extract_plan();
         let mut cost = 0u64;
+        self.ordered.clear();
         for &op in &self.plan {
             cost = cost.saturating_add(self.relaxed.costs[op as usize]);
             if let Some(source) = self.relaxed.ops[op as usize].source {
                 if self.task.applicable(state, source) {
                     self.preferred.push(source);
                 }
+                let trigger = self.exploration.trigger[op as usize];
+                let level = if trigger == NONE { 0 } else { self.exploration.fact_cost[trigger as usize] };
+                self.ordered.push((level, source));
             }
         }
         self.preferred.sort_unstable();
+        self.ordered.sort_unstable();
+        self.relaxed_plan.clear();
+        self.relaxed_plan.extend(self.ordered.iter().map(|&(_, op)| op));
         for &op in &self.plan {
             self.op_in_plan[op as usize] = false;
             for &f in self.relaxed.pre(op) {
@@ -88,5 +100,9 @@ impl Heuristic for Ff<'_> {
 
     fn preferred(&self) -> &[OpId] {
         &self.preferred
+    }
+
+    fn relaxed_plan(&self) -> &[OpId] {
+        &self.relaxed_plan
     }
 }

@@ -13,4 +13,10 @@ pub trait Heuristic {
     fn preferred(&self) -> &[OpId] {
         &[]
     }
+
+    /// The relaxed plan the last [`Heuristic::value`] call read, in an order its operators
+    /// may apply: by the relaxed cost at which each became applicable. Only h_FF reads one.
+    fn relaxed_plan(&self) -> &[OpId] {
+        &[]
+    }
 }
