@@ -17,6 +17,8 @@ use crate::goal::{Aim, Goal, GoalKind};
 use crate::known::CentreWorld;
 use crate::order::Order;
 use crate::plan::names;
+use crate::plan::problem::StepProblems;
+use crate::plan::step_planner::StepPlanner;
 use crate::plan::{self, Dispatcher, Facts, PlanStep, Planner};
 use crate::withheld::Withheld;
 use framescript_runtime::goals::{GoalId, Goals, State};
@@ -238,7 +240,7 @@ impl Centre {
             order: Order::none(),
             goals: Goals::new(),
             aims: Vec::new(),
-            planner: Planner::BuiltIn,
+            planner: Planner::pddl(),
             deadline: DEFAULT_DEADLINE,
             tasks: BTreeMap::new(),
             lost: HashMap::new(),
@@ -638,7 +640,9 @@ impl Centre {
         self.tasks.insert(agent, Task::new(goal));
     }
 
-    /// Plans for every task without a plan, best goals first, until the deadline.
+    /// Plans for every task without a plan, best goals first, until the deadline. Through PDDL,
+    /// the step's problems are made and grounded once for all of them; a goal the PDDL planner
+    /// has no plan for in time is planned by the built-in route search.
     fn expand(&mut self, city: &City, known: &CentreWorld, time: u32, start: Instant, report: &mut StepReport) {
         let mut todo: Vec<Unplanned> = self
             .tasks
@@ -647,12 +651,8 @@ impl Centre {
             .map(|(&agent, t)| Unplanned { rank: self.rank(t.goal), goal: t.goal, agent })
             .collect();
         todo.sort_unstable();
+        let mut jobs: Vec<(GoalId, u32, Goal)> = Vec::with_capacity(todo.len());
         for Unplanned { goal, agent, .. } in todo {
-            let left = self.deadline.saturating_sub(start.elapsed());
-            if left.is_zero() {
-                report.late = true;
-                break;
-            }
             let Some(task) = self.tasks.get(&agent) else { continue };
             if task.failures >= MAX_REPLANS {
                 let last = task.last_failure.clone();
@@ -669,62 +669,109 @@ impl Centre {
                 self.withheld.give_up(time, known, aim.kind, instance.unwrap_or_default(), aim.target);
                 continue;
             }
-            let aim = self.aims[goal.0 as usize];
-            let target = aim.goal(known);
-            let planner = match &self.planner {
-                Planner::External(e) => {
-                    Planner::External(crate::plan::external::External { timeout: e.timeout.min(left), ..e.clone() })
-                }
-                p => p.clone(),
-            };
-            // The built-in planner needs no PDDL problem; an external one is given it.
+            jobs.push((goal, agent, self.aims[goal.0 as usize].goal(known)));
+        }
+        if jobs.is_empty() {
+            return;
+        }
+        let planner = self.planner.clone();
+        let domain = planner.domain().clone();
+        // Through PDDL: every job's problem at once, grounded once.
+        let problems = match &planner {
+            Planner::Pddl(d) => {
+                let goals: Vec<(u32, Goal)> = jobs.iter().map(|(_, a, g)| (*a, g.clone())).collect();
+                Some(StepProblems::new(city, d, known, Some(&self.blocked), &goals, time))
+            }
+            _ => None,
+        };
+        let mut step_planner = match (&planner, &problems) {
+            (Planner::Pddl(d), Some(p)) => Some(StepPlanner::new(d, p)),
+            _ => None,
+        };
+        for (i, (goal, agent, target)) in jobs.into_iter().enumerate() {
+            let left = self.deadline.saturating_sub(start.elapsed());
+            if left.is_zero() {
+                report.late = true;
+                break;
+            }
+            if !self.tasks.contains_key(&agent) {
+                continue;
+            }
             let reach = self.reach.get_or_insert_with(|| route::Reach::new(city, &self.blocked));
             let roads = route::KnownRoads { blocked: &self.blocked, reach };
             let built_in = || plan::plan_knowing(city, known, roads, agent, &target);
-            let mut expansion = match &planner {
-                Planner::BuiltIn => built_in(),
-                external => plan::expand(city, known, agent, &target, external).map(|e| e.plan),
+            let mut expansion = match (&planner, step_planner.as_mut()) {
+                (Planner::Pddl(_), Some(Ok(p))) => {
+                    let me = names::agent_name(known_kind(known, agent), agent);
+                    p.plan(i, &me, Instant::now() + left)
+                }
+                (Planner::Pddl(_), Some(Err(e))) => Err(e.clone()),
+                (Planner::External(e), _) => {
+                    let external = Planner::External(crate::plan::external::External {
+                        timeout: e.timeout.min(left),
+                        ..e.clone()
+                    });
+                    plan::expand(city, known, agent, &target, &external).map(|e| e.plan)
+                }
+                _ => built_in(),
             };
             if matches!(expansion, Err(plan::PlanError::Timeout { .. })) {
                 // No plan in time: the built-in planner's is the best found so far.
                 report.late = true;
                 expansion = built_in();
             }
-            let replan = task.failures > 0;
-            match expansion {
-                Ok(plan) => {
-                    let steps: Vec<String> = plan.iter().map(|s| s.to_string()).collect();
-                    let why = if replan { "planned again after its plan failed" } else { "planned" };
-                    let kept = self.goals.expand(time, goal, steps, why);
-                    let kept = kept.and_then(|_| self.goals.commit(time, goal, "its agent takes the plan"));
-                    debug_assert!(kept.is_ok(), "{kept:?}");
-                    match Dispatcher::new(city, agent, &plan) {
-                        Ok(d) => {
-                            report.expansions += 1;
-                            report.replans += usize::from(replan);
-                            if let Some(t) = self.tasks.get_mut(&agent) {
-                                t.dispatcher = Some(d);
-                                t.waiting = 0;
-                            }
+            self.take_expansion(city, &domain, time, goal, agent, known, expansion, report);
+        }
+    }
+
+    /// Commits the goal to its plan and gives the agent its dispatcher, or says why there is
+    /// none.
+    #[allow(clippy::too_many_arguments)]
+    fn take_expansion(
+        &mut self,
+        city: &City,
+        domain: &plan::RescueDomain,
+        time: u32,
+        goal: GoalId,
+        agent: u32,
+        known: &CentreWorld,
+        expansion: Result<Vec<plan::PlanStep>, plan::PlanError>,
+        report: &mut StepReport,
+    ) {
+        let replan = self.tasks.get(&agent).is_some_and(|t| t.failures > 0);
+        match expansion {
+            Ok(plan) => {
+                let steps: Vec<String> = plan.iter().map(|s| s.to_string()).collect();
+                let why = if replan { "planned again after its plan failed" } else { "planned" };
+                let kept = self.goals.expand(time, goal, steps, why);
+                let kept = kept.and_then(|_| self.goals.commit(time, goal, "its agent takes the plan"));
+                debug_assert!(kept.is_ok(), "{kept:?}");
+                match Dispatcher::in_domain(city, domain, agent, &plan) {
+                    Ok(d) => {
+                        report.expansions += 1;
+                        report.replans += usize::from(replan);
+                        if let Some(t) = self.tasks.get_mut(&agent) {
+                            t.dispatcher = Some(d);
+                            t.waiting = 0;
                         }
-                        Err(e) => self.fail_plan(agent, PlanFailure { cause: Failure::NoPlan, why: e.to_string() }),
                     }
+                    Err(e) => self.fail_plan(agent, PlanFailure { cause: Failure::NoPlan, why: e.to_string() }),
                 }
-                Err(plan::PlanError::NoPath { to, .. }) => {
-                    let _ =
-                        self.goals.defer(time, goal, &format!("a path to {to} opens (the roads known blocked change)"));
-                    self.tasks.remove(&agent);
-                }
-                Err(e @ (plan::PlanError::UnknownAgent(_) | plan::PlanError::AgentCannotAct { .. })) => {
-                    let _ = self.goals.lose_agent(
-                        time,
-                        &names::agent_name(known_kind(known, agent), agent),
-                        &e.to_string(),
-                    );
-                    self.tasks.remove(&agent);
-                }
-                Err(e) => self.fail_plan(agent, PlanFailure { cause: Failure::NoPlan, why: e.to_string() }),
             }
+            Err(plan::PlanError::NoPath { to, .. }) => {
+                let _ = self.goals.defer(time, goal, &format!("a path to {to} opens (the roads known blocked change)"));
+                self.tasks.remove(&agent);
+            }
+            Err(plan::PlanError::Unsolvable) => {
+                let _ = self.goals.defer(time, goal, "the PDDL planner finds a plan (the roads known blocked change)");
+                self.tasks.remove(&agent);
+            }
+            Err(e @ (plan::PlanError::UnknownAgent(_) | plan::PlanError::AgentCannotAct { .. })) => {
+                let _ =
+                    self.goals.lose_agent(time, &names::agent_name(known_kind(known, agent), agent), &e.to_string());
+                self.tasks.remove(&agent);
+            }
+            Err(e) => self.fail_plan(agent, PlanFailure { cause: Failure::NoPlan, why: e.to_string() }),
         }
     }
 

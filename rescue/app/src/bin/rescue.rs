@@ -84,6 +84,10 @@ struct PlanArgs {
     /// Give up after this many milliseconds.
     #[arg(long)]
     timeout: Option<u64>,
+    /// With gbfs and ff: apply each relaxed plan as far as it applies (a lookahead, as YAHSP
+    /// does), as the centre plans.
+    #[arg(long)]
+    lookahead: bool,
 }
 
 /// Whose bytes a radio channel's bandwidth limits.
@@ -224,8 +228,15 @@ struct RunArgs {
     #[arg(long)]
     plot: Option<PathBuf>,
     /// An external planner, run with each goal's domain and problem files.
-    #[arg(long)]
+    #[arg(long, conflicts_with_all = ["domain", "route_search"])]
     planner: Option<String>,
+    /// The PDDL rescue domain to plan with instead of the shipped one
+    /// (rescue/centre/domain/rescue.pddl).
+    #[arg(long, conflicts_with = "route_search")]
+    domain: Option<PathBuf>,
+    /// Expand goals with the route search written for this domain instead of the PDDL planner.
+    #[arg(long)]
+    route_search: bool,
     /// The centre's deadline per step, ms.
     #[arg(long, default_value_t = 1000)]
     deadline_ms: u64,
@@ -412,6 +423,7 @@ fn plan(args: PlanArgs) -> ExitCode {
         algorithm,
         heuristic,
         timeout: args.timeout.map(std::time::Duration::from_millis),
+        lookahead: args.lookahead,
     };
     let (ending, printed) = rescue::pddl_plan::plan(&request);
     eprint!("{}", printed.err);
@@ -815,13 +827,18 @@ fn run(args: RunArgs) -> Result<(), String> {
     if let Some(drop) = args.drop.filter(|d| !(0.0..=1.0).contains(d)) {
         return Err(format!("--drop takes a share from 0 to 1, not {drop}"));
     }
-    let planner = match args.planner {
-        Some(command) => planner::Planner::External(external::External {
+    let planner = match (args.planner, args.domain, args.route_search) {
+        (Some(command), _, _) => planner::Planner::External(external::External {
             command,
             dir: std::env::temp_dir().join(format!("rescue-run-{}", std::process::id())),
             timeout: external::DEFAULT_TIMEOUT,
         }),
-        None => planner::Planner::BuiltIn,
+        (None, Some(path), _) => {
+            let domain = planner::RescueDomain::read(&path).map_err(|e| e.rendered.trim_end().to_string())?;
+            planner::Planner::Pddl(std::sync::Arc::new(domain))
+        }
+        (None, None, true) => planner::Planner::BuiltIn,
+        (None, None, false) => planner::Planner::pddl(),
     };
     let deadline = std::time::Duration::from_millis(args.deadline_ms);
     let options =

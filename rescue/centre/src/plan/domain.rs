@@ -88,6 +88,13 @@ pub struct RescueDomain {
     kinds: HashMap<String, StepKind>,
 }
 
+/// Two domains are the same when their texts are.
+impl PartialEq for RescueDomain {
+    fn eq(&self, other: &RescueDomain) -> bool {
+        self.text == other.text
+    }
+}
+
 /// Why a domain cannot be planned with: its diagnostics, rendered.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{rendered}")]

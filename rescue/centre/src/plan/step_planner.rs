@@ -8,7 +8,7 @@ use super::domain::RescueDomain;
 use super::problem::StepProblems;
 use super::step::{PlanError, PlanStep};
 use pddl_planner::ground::{self, GroundStats, Shared};
-use pddl_planner::search::{self, Algorithm, HeuristicKind, Options, Outcome};
+use pddl_planner::search::{self, Algorithm, HeuristicKind, Options, Outcome, Stats};
 use pddl_planner::validate::{self, Validator};
 use std::time::Instant;
 
@@ -21,6 +21,8 @@ pub struct StepPlanner<'a> {
     shared: Shared,
     validator: Validator<'a>,
     pub grounded: GroundStats,
+    /// What the last search did.
+    pub searched: Stats,
 }
 
 impl<'a> StepPlanner<'a> {
@@ -31,7 +33,7 @@ impl<'a> StepPlanner<'a> {
         let (shared, grounded) = ground::ground_shared(&domain.ast, &problems.common, &variants)
             .map_err(|e| PlanError::Ground(e.to_string()))?;
         let validator = Validator::new(&domain.ast, &problems.common);
-        Ok(StepPlanner { problems, shared, validator, grounded })
+        Ok(StepPlanner { problems, shared, validator, grounded, searched: Stats::default() })
     }
 
     /// The plan of variant `i`, its steps named with `me` first; by `deadline` or out of time.
@@ -43,8 +45,14 @@ impl<'a> StepPlanner<'a> {
         };
         let start = Instant::now();
         let task = self.shared.task(&variant.init, &variant.goal).map_err(|e| PlanError::Ground(e.to_string()))?;
-        let options = Options { algorithm: Algorithm::Gbfs, heuristic: HeuristicKind::Ff, deadline: Some(deadline) };
+        let options = Options {
+            algorithm: Algorithm::Gbfs,
+            heuristic: HeuristicKind::Ff,
+            deadline: Some(deadline),
+            lookahead: true,
+        };
         let searched = search::search(task, &options).map_err(|e| PlanError::Ground(e.to_string()))?;
+        self.searched = searched.stats;
         let ops = match searched.outcome {
             Outcome::Plan(ops) => ops,
             Outcome::Unsolvable => return Err(PlanError::Unsolvable),
