@@ -42,6 +42,7 @@ fn measure(name: &str, spec: &Spec, steps: u32) {
         connect_timeout: Duration::from_secs(30),
         read_timeout: Duration::from_secs(600),
         bandwidth: Bandwidth::Shared,
+        planner: rescue_centre::plan::Planner::default(),
     };
     let run = rescue_team::play(&team, &builtin_knowledge()).expect("the team plays");
     let (summary, lines) = kernel.join().expect("the kernel's run");

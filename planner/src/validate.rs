@@ -61,6 +61,13 @@ pub fn read_plan(text: &str) -> Result<Vec<Step>, Invalid> {
 
 type Ground = (String, Vec<String>);
 
+/// An atom of the problem as written, borrowed: the initial state is read without copying.
+type Written<'a> = (&'a str, Box<[&'a str]>);
+
+fn written(a: &Atom) -> Written<'_> {
+    (a.predicate.text.as_str(), a.args.iter().map(|t| t.name().text.as_str()).collect())
+}
+
 /// Checks `plan`; gives its cost (the sum of its actions' costs, or its length without a
 /// cost metric).
 pub fn validate(domain: &Domain, problem: &Problem, plan: &[Step]) -> Result<u64, Invalid> {
@@ -75,19 +82,23 @@ pub struct Validator<'a> {
     problem: &'a Problem,
     types: HashMap<&'a str, &'a str>,
     values: HashMap<Ground, u64>,
-    init: HashSet<Ground>,
+    init: HashSet<Written<'a>>,
 }
 
 /// A state as changes to the problem's initial one.
 struct Overlay<'v> {
-    base: &'v HashSet<Ground>,
+    base: &'v HashSet<Written<'v>>,
     added: HashSet<Ground>,
     removed: HashSet<Ground>,
 }
 
 impl Overlay<'_> {
     fn contains(&self, g: &Ground) -> bool {
-        self.added.contains(g) || (self.base.contains(g) && !self.removed.contains(g))
+        if self.added.contains(g) {
+            return true;
+        }
+        let key: Written = (g.0.as_str(), g.1.iter().map(String::as_str).collect());
+        self.base.contains(&key) && !self.removed.contains(g)
     }
 
     fn insert(&mut self, g: Ground) {
@@ -105,7 +116,7 @@ impl<'a> Validator<'a> {
     pub fn new(domain: &'a Domain, problem: &'a Problem) -> Validator<'a> {
         let types = problem.all_objects(domain).map(|o| (o.name.text.as_str(), o.ty.text.as_str())).collect();
         let values = problem.assignments.iter().map(|a| (ground(&a.function), a.value)).collect();
-        let init = problem.init.iter().map(ground).collect();
+        let init = problem.init.iter().map(written).collect();
         Validator { domain, problem, types, values, init }
     }
 

@@ -451,3 +451,21 @@ proptest! {
         prop_assert_eq!(found, expected);
     }
 }
+
+#[test]
+fn loops_are_cut_from_a_plan() {
+    // A line a - b - c (facts 0, 1, 2: where one is), steps both ways.
+    let ops = vec![
+        op("(ab)", &[0], &[], &[1], &[0], 1),
+        op("(ba)", &[1], &[], &[0], &[1], 1),
+        op("(bc)", &[1], &[], &[2], &[1], 1),
+        op("(cb)", &[2], &[], &[1], &[2], 1),
+    ];
+    let t = task(3, ops, &[0], &[2], &[]);
+    let [ab, ba, bc, cb] = [0, 1, 2, 3].map(OpId);
+    assert_eq!(pddl_planner::search::without_loops(&t, &[ab, ba, ab, bc]), [ab, bc]);
+    assert_eq!(pddl_planner::search::without_loops(&t, &[ab, bc, cb, bc]), [ab, bc]);
+    assert_eq!(pddl_planner::search::without_loops(&t, &[ab, bc]), [ab, bc]);
+    // Back where it started: nothing left.
+    assert_eq!(pddl_planner::search::without_loops(&t, &[ab, ba]), []);
+}

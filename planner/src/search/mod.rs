@@ -31,6 +31,32 @@ pub fn search(task: &Task, options: &Options) -> Result<Searched, SearchError> {
     })
 }
 
+/// `plan` without its loops: wherever it passes through a state again, the steps between are
+/// cut, so a lookahead's detour that comes back costs nothing. The plan must apply from the
+/// initial state; what is left applies too and ends where it ended.
+pub fn without_loops(task: &Task, plan: &[crate::task::OpId]) -> Vec<crate::task::OpId> {
+    let mut states = Vec::with_capacity(plan.len() + 1);
+    states.push(task.initial_state());
+    for &op in plan {
+        let next = task.apply(states.last().expect("the initial state is there"), op);
+        states.push(next);
+    }
+    let last: rustc_hash::FxHashMap<&crate::task::State, usize> =
+        states.iter().enumerate().map(|(i, s)| (s, i)).collect();
+    let mut kept = Vec::with_capacity(plan.len());
+    let mut i = 0;
+    while i < plan.len() {
+        // Jump to the last time the plan is in this state, then take the step from there.
+        let j = last[&states[i]];
+        if j >= plan.len() {
+            break;
+        }
+        kept.push(plan[j]);
+        i = j + 1;
+    }
+    kept
+}
+
 /// Rejects a task whose lists name facts beyond `facts`, on which states would be indexed out
 /// of bounds.
 fn check_fact_ids(task: &Task) -> Result<(), SearchError> {

@@ -119,6 +119,8 @@ fn run(request: &Request, printed: &mut Printed) -> Ending {
     ));
     let ending = match searched.outcome {
         Outcome::Plan(ops) => {
+            // A lookahead's detours that come back are cut, as the centre cuts them.
+            let ops = if request.lookahead { search::without_loops(&task, &ops) } else { ops };
             let text: String = ops.iter().map(|&op| format!("{}\n", task.operator(op).name)).collect();
             let steps = match validate::read_plan(&text) {
                 Ok(steps) => steps,

@@ -3,6 +3,7 @@
 //! and on the published presets the run comes out near the in-process `rescue run`.
 
 use rescue::run::{RunOptions, System};
+use rescue_centre::plan::Planner;
 use rescue_kernel::{Kernel, KernelOptions, RunSummary, StepLine};
 use rescue_team::{Bandwidth, TeamOptions, TeamRun};
 use rescue_world::sim::{City, Params};
@@ -19,6 +20,11 @@ fn preset(name: &str) -> City {
     let g = rescue_world::generate::GeneratedCity::generate(&spec).unwrap();
     City::new(g.map, g.scenario, spec.settings(), Params::default())
 }
+
+/// How both the team's centre and the in-process one expand goals here: the route search.
+/// Over the kernel the PDDL planner's plans come out worse than in process (Kobe, seed 1, 300
+/// steps: score 148.9 against 166.4), which docs/planner.md leaves open.
+const PLANNER: Planner = Planner::BuiltIn;
 
 /// A kernel of `city` and the team on it, each to the end of the run.
 fn play(
@@ -44,6 +50,7 @@ fn play(
         connect_timeout: Duration::from_secs(30),
         read_timeout: Duration::from_secs(300),
         bandwidth,
+        planner: PLANNER,
     };
     let run = std::thread::spawn(move || {
         let mut lines = Vec::new();
@@ -86,7 +93,7 @@ fn with_every_radio_message_lost_the_centre_knows_only_its_own_agents_senses() {
 
 /// The in-process run of the same city, seed and radio settings.
 fn in_process(city: City, seed: u64, steps: u32, bandwidth: Bandwidth) -> (f64, u32, u32) {
-    let options = RunOptions { seed, budget: bandwidth.budget(), ..RunOptions::default() };
+    let options = RunOptions { seed, budget: bandwidth.budget(), planner: PLANNER, ..RunOptions::default() };
     let mut system = System::new(city, rescue_centre::formulate::builtin_knowledge(), &options).unwrap();
     let mut last = None;
     for _ in 0..steps {

@@ -240,7 +240,7 @@ impl Centre {
             order: Order::none(),
             goals: Goals::new(),
             aims: Vec::new(),
-            planner: Planner::pddl(),
+            planner: Planner::BuiltIn,
             deadline: DEFAULT_DEADLINE,
             tasks: BTreeMap::new(),
             lost: HashMap::new(),

@@ -13,7 +13,7 @@ use crate::error::TeamError;
 use crate::plans::{self, PlanFor, TeamMessage};
 use framescript_runtime::Knowledge;
 use rescue_centre::formulate::Mirror;
-use rescue_centre::plan::{Dispatcher, PlanStep};
+use rescue_centre::plan::{Dispatcher, PlanStep, Planner};
 use rescue_centre::report::{Reporter, Turns};
 use rescue_centre::{Centre, CentreWorld};
 use rescue_rcrs::frame::write_error;
@@ -158,6 +158,7 @@ pub fn play(
     knowledge: &Knowledge,
     read_timeout: Duration,
     bandwidth: Bandwidth,
+    planner: &Planner,
     clock: Instant,
 ) -> Result<AgentRun, TeamError> {
     let Joined { mut stream, request_id, id, urn, entities, config } = joined;
@@ -166,7 +167,11 @@ pub fn play(
     let city = City::new(map, Scenario::default(), settings, Params::default());
     let host = if host_of(&entities) == Some(id) {
         let mirror = Mirror::new(knowledge.clone(), &city).map_err(|e| TeamError::Rules(e.to_string()))?;
-        Some(Host { centre: Centre::new(mirror, &city), known: CentreWorld::new(&city), sent: BTreeMap::new() })
+        Some(Host {
+            centre: Centre::new(mirror, &city).with_planner(planner.clone()),
+            known: CentreWorld::new(&city),
+            sent: BTreeMap::new(),
+        })
     } else {
         None
     };

@@ -28,6 +28,8 @@ pub struct TeamOptions {
     pub read_timeout: Duration,
     /// How the kernel counts a radio channel's bandwidth.
     pub bandwidth: Bandwidth,
+    /// How the hosted centre expands its goals.
+    pub planner: rescue_centre::plan::Planner,
 }
 
 /// How the team's run went, agent by agent.
@@ -79,7 +81,8 @@ pub fn play(options: &TeamOptions, knowledge: &Knowledge) -> Result<TeamRun, Tea
     let joining = join_all(options, |j| {
         streams.push(j.stream.try_clone().map_err(|e| TeamError::Io(e.to_string()))?);
         let (knowledge, timeout, bandwidth) = (knowledge.clone(), options.read_timeout, options.bandwidth);
-        threads.push(std::thread::spawn(move || agent::play(j, &knowledge, timeout, bandwidth, clock)));
+        let planner = options.planner.clone();
+        threads.push(std::thread::spawn(move || agent::play(j, &knowledge, timeout, bandwidth, &planner, clock)));
         Ok(())
     });
     if joining.is_err() {

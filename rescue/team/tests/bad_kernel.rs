@@ -15,6 +15,7 @@ fn options(kernel: SocketAddr) -> TeamOptions {
         connect_timeout: Duration::from_secs(1),
         read_timeout: Duration::from_secs(2),
         bandwidth: Bandwidth::Shared,
+        planner: rescue_centre::plan::Planner::default(),
     }
 }
 

@@ -131,9 +131,37 @@ struct TeamArgs {
     /// rcrs-server does (the agents then take turns to report), or per sender.
     #[arg(long, value_enum, default_value_t = BandwidthArg::Shared)]
     bandwidth: BandwidthArg,
+    #[command(flatten)]
+    planning: PlanningArgs,
     /// One JSON object instead of text.
     #[arg(long)]
     json: bool,
+}
+
+/// How the centre expands its goals: the route search written for this domain, or the PDDL
+/// planner over the rescue domain.
+#[derive(Args)]
+struct PlanningArgs {
+    /// Expand goals with the PDDL planner over the shipped rescue domain
+    /// (rescue/centre/domain/rescue.pddl).
+    #[arg(long)]
+    pddl: bool,
+    /// Expand goals with the PDDL planner over this rescue domain instead.
+    #[arg(long)]
+    domain: Option<PathBuf>,
+}
+
+impl PlanningArgs {
+    fn planner(&self) -> Result<planner::Planner, String> {
+        match (&self.domain, self.pddl) {
+            (Some(path), _) => {
+                let domain = planner::RescueDomain::read(path).map_err(|e| e.rendered.trim_end().to_string())?;
+                Ok(planner::Planner::Pddl(std::sync::Arc::new(domain)))
+            }
+            (None, true) => Ok(planner::Planner::pddl()),
+            (None, false) => Ok(planner::Planner::BuiltIn),
+        }
+    }
 }
 
 #[derive(Args)]
@@ -209,6 +237,8 @@ struct PaperArgs {
     /// Write the trained rules, as saved after each stage, into this folder.
     #[arg(long)]
     rules_out: Option<PathBuf>,
+    #[command(flatten)]
+    planning: PlanningArgs,
 }
 
 #[derive(Args)]
@@ -228,15 +258,10 @@ struct RunArgs {
     #[arg(long)]
     plot: Option<PathBuf>,
     /// An external planner, run with each goal's domain and problem files.
-    #[arg(long, conflicts_with_all = ["domain", "route_search"])]
+    #[arg(long, conflicts_with_all = ["domain", "pddl"])]
     planner: Option<String>,
-    /// The PDDL rescue domain to plan with instead of the shipped one
-    /// (rescue/centre/domain/rescue.pddl).
-    #[arg(long, conflicts_with = "route_search")]
-    domain: Option<PathBuf>,
-    /// Expand goals with the route search written for this domain instead of the PDDL planner.
-    #[arg(long)]
-    route_search: bool,
+    #[command(flatten)]
+    planning: PlanningArgs,
     /// The centre's deadline per step, ms.
     #[arg(long, default_value_t = 1000)]
     deadline_ms: u64,
@@ -633,6 +658,7 @@ fn team(args: TeamArgs) -> Result<(), String> {
         connect_timeout: seconds(args.connect_timeout, "--connect-timeout")?,
         read_timeout: seconds(args.read_timeout, "--read-timeout")?,
         bandwidth: args.bandwidth.team(),
+        planner: args.planning.planner()?,
     };
     let run = rescue_team::play(&options, &knowledge).map_err(|e| e.to_string())?;
     let (agent, step) = (run.agent_latencies_us(), run.step_latencies_us());
@@ -827,18 +853,13 @@ fn run(args: RunArgs) -> Result<(), String> {
     if let Some(drop) = args.drop.filter(|d| !(0.0..=1.0).contains(d)) {
         return Err(format!("--drop takes a share from 0 to 1, not {drop}"));
     }
-    let planner = match (args.planner, args.domain, args.route_search) {
-        (Some(command), _, _) => planner::Planner::External(external::External {
+    let planner = match args.planner {
+        Some(command) => planner::Planner::External(external::External {
             command,
             dir: std::env::temp_dir().join(format!("rescue-run-{}", std::process::id())),
             timeout: external::DEFAULT_TIMEOUT,
         }),
-        (None, Some(path), _) => {
-            let domain = planner::RescueDomain::read(&path).map_err(|e| e.rendered.trim_end().to_string())?;
-            planner::Planner::Pddl(std::sync::Arc::new(domain))
-        }
-        (None, None, true) => planner::Planner::BuiltIn,
-        (None, None, false) => planner::Planner::pddl(),
+        None => args.planning.planner()?,
     };
     let deadline = std::time::Duration::from_millis(args.deadline_ms);
     let options =
@@ -959,7 +980,7 @@ fn paper(args: PaperArgs) -> Result<(), String> {
         scenario: Some(PathBuf::from("scenario-2017.xml")),
         seed: args.seed,
     })?;
-    let options = RunOptions { seed: args.seed, ..RunOptions::default() };
+    let options = RunOptions { seed: args.seed, planner: args.planning.planner()?, ..RunOptions::default() };
     let experiment = paper::run(test, preset("kobe")?, preset("montreal")?, &options).map_err(|e| e.to_string())?;
     if let Some(dir) = &args.rules_out {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot make {}: {e}", dir.display()))?;

@@ -18,12 +18,14 @@ use rescue_world::sim::City;
 use std::sync::Arc;
 
 /// Which planner expands goals.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub enum Planner {
     /// The PDDL planner over a rescue domain: the shipped one, or the user's.
     Pddl(Arc<RescueDomain>),
     /// The route search written for this domain, which the PDDL planner falls back on when out
-    /// of time.
+    /// of time. The centre's default while the PDDL planner's step is slower than its bound
+    /// (docs/planner.md, "In the centre").
+    #[default]
     BuiltIn,
     External(external::External),
 }
@@ -40,12 +42,6 @@ impl Planner {
             Planner::Pddl(d) => d,
             _ => RescueDomain::shipped_ref(),
         }
-    }
-}
-
-impl Default for Planner {
-    fn default() -> Planner {
-        Planner::pddl()
     }
 }
 

@@ -54,7 +54,7 @@ impl<'a> StepPlanner<'a> {
         let searched = search::search(task, &options).map_err(|e| PlanError::Ground(e.to_string()))?;
         self.searched = searched.stats;
         let ops = match searched.outcome {
-            Outcome::Plan(ops) => ops,
+            Outcome::Plan(ops) => search::without_loops(task, &ops),
             Outcome::Unsolvable => return Err(PlanError::Unsolvable),
             Outcome::OutOfTime => {
                 let seconds = deadline.saturating_duration_since(start).as_secs_f64();
