@@ -330,3 +330,41 @@ fn a_goal_whose_plans_keep_failing_is_not_formulated_again_in_a_loop() {
     assert!(scouts.len() >= 3, "{failed:?}");
     assert!(scouts.iter().all(|&(_, n)| n == 1), "scout goals failed more than once: {scouts:?}");
 }
+
+/// The centre through the PDDL planner, over the shipped domain and over one whose `unload`
+/// has lost its refuge precondition: the same goals get other plans, and the ambulances set
+/// civilians down where they dug them out.
+#[test]
+fn a_changed_domain_changes_the_plans_the_centre_dispatches() {
+    use rescue_centre::plan::domain::{RescueDomain, SHIPPED};
+    let anywhere = SHIPPED.replace("(and (at ?x) (carrying ?c) (is-refuge ?x))", "(and (at ?x) (carrying ?c))");
+    let plans = |domain: RescueDomain| {
+        let options = RunOptions { planner: Planner::Pddl(std::sync::Arc::new(domain)), ..RunOptions::default() };
+        let mut s = system(kobe_city(), &options);
+        let lines = run(&mut s, 60);
+        let rescues: Vec<Vec<String>> = s
+            .centre
+            .goals()
+            .all()
+            .iter()
+            .filter(|g| g.kind == "rescue" && g.plan.iter().any(|p| p.starts_with("(unload")))
+            .map(|g| g.plan.clone())
+            .collect();
+        let commands: Vec<_> = lines.iter().map(|l| format!("{:?}", l.centre.commands)).collect();
+        (rescues, commands)
+    };
+    let (shipped, shipped_commands) = plans(RescueDomain::shipped());
+    let (changed, changed_commands) = plans(RescueDomain::parse("anywhere.pddl", &anywhere).unwrap());
+    assert!(!shipped.is_empty() && !changed.is_empty());
+    // Over the shipped domain the civilian is carried away from where it was loaded; over the
+    // changed one it is set down there.
+    let area = |step: &str| step.trim_end_matches(')').rsplit(' ').next().unwrap_or_default().to_string();
+    let set_down_where_loaded = |plan: &Vec<String>| {
+        let load = plan.iter().find(|s| s.starts_with("(load")).map(|s| area(s));
+        let unload = plan.iter().find(|s| s.starts_with("(unload")).map(|s| area(s));
+        load.is_some() && load == unload
+    };
+    assert!(!shipped.iter().any(set_down_where_loaded), "{shipped:?}");
+    assert!(changed.iter().any(set_down_where_loaded), "{changed:?}");
+    assert_ne!(shipped_commands, changed_commands);
+}

@@ -73,6 +73,18 @@ fn a_file_that_is_not_there_or_options_that_do_not_go_together_exit_2() {
     let (code, _, err) = rescue(&["plan", &domain, &problem, "--search", "astar", "--heuristic", "ff"]);
     assert_eq!(code, 2);
     assert!(err.contains("admissible heuristic"), "{err}");
+    let (code, _, err) = rescue(&["plan", &domain, &problem, "--search", "astar", "--lookahead"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("a lookahead applies h_FF's relaxed plans"), "{err}");
+}
+
+#[test]
+fn a_lookahead_plan_is_valid_too() {
+    let (domain, problem) = benchmark("logistics", "task05.pddl");
+    let (code, out, err) = rescue(&["plan", &domain, &problem, "--lookahead"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains(", valid"), "{err}");
+    assert!(out.lines().last().is_some_and(|l| l.starts_with("; cost = ")), "{out}");
 }
 
 #[test]

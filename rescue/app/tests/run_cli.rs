@@ -366,3 +366,24 @@ fn train_refuses_a_knowledge_base_that_does_not_check() {
     assert!(stderr.contains(&format!("{}:3:", kb.display())), "{stderr}");
     assert_eq!(std::fs::read_to_string(&kb).unwrap(), "building ako object with\n    goal:\n        range [none\n");
 }
+
+#[test]
+fn run_plans_through_pddl_and_refuses_a_domain_it_cannot_carry_out() {
+    let (code, out, err) = rescue(&["run", TEST_DIR, "--steps", "8", "--pddl"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    assert!(out.lines().any(|l| l.starts_with("score")), "{out}");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("dance.pddl");
+    let dance = rescue_centre::plan::domain::SHIPPED.replace(
+        "  (:action rescue",
+        "  (:action dance\n    :parameters (?x - area)\n    :precondition (at ?x)\n    :effect (open ?x))\n\n  (:action rescue",
+    );
+    std::fs::write(&path, dance).unwrap();
+    let (code, out, err) = rescue(&["run", TEST_DIR, "--steps", "8", "--domain", path.to_str().unwrap()]);
+    assert_eq!((code, out.as_str()), (1, ""));
+    assert!(err.contains("[R0104] Error: `dance` adds nothing the centre can carry out"), "{err}");
+    assert!(err.contains("dance.pddl:52:"), "{err}");
+    let (code, _, err) = rescue(&["run", TEST_DIR, "--domain", "/nonexistent/rescue.pddl"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("cannot read /nonexistent/rescue.pddl"), "{err}");
+}
