@@ -18,7 +18,7 @@ use crate::known::CentreWorld;
 use crate::order::Order;
 use crate::plan::names;
 use crate::plan::problem::StepProblems;
-use crate::plan::step_planner::StepPlanner;
+use crate::plan::step_planner::{StepGrounding, StepPlanner};
 use crate::plan::{self, Dispatcher, Facts, PlanStep, Planner};
 use crate::withheld::Withheld;
 use framescript_runtime::goals::{GoalId, Goals, State};
@@ -229,6 +229,9 @@ pub struct Centre {
     /// Who reaches where through the roads known passable; worked out again when they change.
     reach: Option<route::Reach>,
     late_steps: u32,
+    /// The last step's PDDL grounding, with its time: the re-expansion of the plans that fail
+    /// in dispatch plans over it.
+    grounding: Option<(u32, StepGrounding)>,
 }
 
 impl Centre {
@@ -248,6 +251,7 @@ impl Centre {
             blocked: vec![false; city.map.areas().len()],
             reach: None,
             late_steps: 0,
+            grounding: None,
         };
         centre.rules_changed();
         centre
@@ -676,19 +680,18 @@ impl Centre {
         }
         let planner = self.planner.clone();
         let domain = planner.domain().clone();
-        // Through PDDL: every job's problem at once, grounded once.
-        let problems = match &planner {
-            Planner::Pddl(d) => {
-                let goals: Vec<(u32, Goal)> = jobs.iter().map(|(_, a, g)| (*a, g.clone())).collect();
-                Some(StepProblems::new(city, d, known, Some(&self.blocked), &goals, time))
-            }
+        // Through PDDL: the problems of every agent with a goal at once, grounded once a step,
+        // so that plans failing in dispatch are planned again over the same grounding.
+        let mut grounding = match &planner {
+            Planner::Pddl(d) => Some(self.step_grounding(city, d, known, time, &jobs)),
             _ => None,
         };
-        let mut step_planner = match (&planner, &problems) {
-            (Planner::Pddl(d), Some(p)) => Some(StepPlanner::new(d, p)),
+        let mut step_planner = match (&planner, grounding.as_mut()) {
+            (Planner::Pddl(d), Some(Ok(g))) => Some(Ok(StepPlanner::new(d, g))),
+            (Planner::Pddl(_), Some(Err(e))) => Some(Err(e.clone())),
             _ => None,
         };
-        for (i, (goal, agent, target)) in jobs.into_iter().enumerate() {
+        for (goal, agent, target) in jobs {
             let left = self.deadline.saturating_sub(start.elapsed());
             if left.is_zero() {
                 report.late = true;
@@ -703,7 +706,10 @@ impl Centre {
             let mut expansion = match (&planner, step_planner.as_mut()) {
                 (Planner::Pddl(_), Some(Ok(p))) => {
                     let me = names::agent_name(known_kind(known, agent), agent);
-                    p.plan(i, &me, Instant::now() + left)
+                    match p.variant_of(agent, &target) {
+                        Some(i) => p.plan(i, &me, Instant::now() + left),
+                        None => Err(plan::PlanError::Ground(format!("agent {agent} was not grounded for"))),
+                    }
                 }
                 (Planner::Pddl(_), Some(Err(e))) => Err(e.clone()),
                 (Planner::External(e), _) => {
@@ -722,6 +728,35 @@ impl Centre {
             }
             self.take_expansion(city, &domain, time, goal, agent, known, expansion, report);
         }
+        drop(step_planner);
+        if let Some(Ok(g)) = grounding {
+            self.grounding = Some((time, g));
+        }
+    }
+
+    /// The step's grounding: the one made earlier this step when it has every job's problem,
+    /// else the problems of every agent with a goal (the jobs among them), grounded.
+    fn step_grounding(
+        &mut self,
+        city: &City,
+        domain: &plan::RescueDomain,
+        known: &CentreWorld,
+        time: u32,
+        jobs: &[(GoalId, u32, Goal)],
+    ) -> Result<StepGrounding, plan::PlanError> {
+        if let Some((at, g)) = self.grounding.take() {
+            if at == time && jobs.iter().all(|(_, a, t)| g.problems.goals.contains(&(*a, t.clone()))) {
+                return Ok(g);
+            }
+        }
+        let mut goals: Vec<(u32, Goal)> = jobs.iter().map(|(_, a, g)| (*a, g.clone())).collect();
+        for (&agent, task) in &self.tasks {
+            let target = self.aims[task.goal.0 as usize].goal(known);
+            if !goals.iter().any(|(a, _)| *a == agent) {
+                goals.push((agent, target));
+            }
+        }
+        StepGrounding::new(domain, StepProblems::new(city, domain, known, Some(&self.blocked), &goals, time))
     }
 
     /// Commits the goal to its plan and gives the agent its dispatcher, or says why there is

@@ -9,7 +9,7 @@ use planner_support::*;
 use rescue_centre::goal::Goal;
 use rescue_centre::plan::domain::{RescueDomain, StepKind, SHIPPED};
 use rescue_centre::plan::problem::StepProblems;
-use rescue_centre::plan::step_planner::StepPlanner;
+use rescue_centre::plan::step_planner::{StepGrounding, StepPlanner};
 use rescue_centre::plan::{self, names, PlanError, PlanStep};
 use rescue_world::sim::Simulation;
 use std::time::{Duration, Instant};
@@ -18,7 +18,8 @@ fn plan_all(sim: &Simulation, domain: &RescueDomain, goals: &[(u32, Goal)]) -> V
     let city = sim.city();
     let centre = omniscient(city, sim.world());
     let problems = StepProblems::new(city, domain, &centre, None, goals, sim.world().time);
-    let mut planner = StepPlanner::new(domain, &problems).unwrap();
+    let mut grounding = StepGrounding::new(domain, problems).unwrap();
+    let mut planner = StepPlanner::new(domain, &mut grounding);
     goals
         .iter()
         .enumerate()

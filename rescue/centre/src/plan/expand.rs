@@ -10,7 +10,7 @@ use super::names;
 use super::pddl::{self, Problem};
 use super::problem::StepProblems;
 use super::step::{PlanError, PlanStep};
-use super::step_planner::StepPlanner;
+use super::step_planner::{StepGrounding, StepPlanner};
 use super::validate::validate;
 use crate::goal::Goal;
 use crate::known::CentreWorld;
@@ -69,7 +69,8 @@ fn pddl_expand(
     if let Some(Err(e)) = problems.variants.first() {
         return Err(e.clone());
     }
-    let mut planner = StepPlanner::new(domain, &problems)?;
+    let mut grounding = StepGrounding::new(domain, problems)?;
+    let mut planner = StepPlanner::new(domain, &mut grounding);
     let kind = centre.agent(agent).map(|k| k.value.kind).ok_or(PlanError::UnknownAgent(agent))?;
     let plan = planner.plan(0, &names::agent_name(kind, agent), std::time::Instant::now() + PDDL_SEARCH_LIMIT)?;
     let (s, _, areas) = built_in(city, centre, None, agent, goal)?;

@@ -44,6 +44,8 @@ pub struct Variant {
 /// The problems of one step: the common part, and each agent's.
 #[derive(Debug, Clone)]
 pub struct StepProblems {
+    /// The agents and goals they were made for, in order.
+    pub goals: Vec<(u32, Goal)>,
     pub common: Problem,
     /// In the order of the situations they were made from; `Err` for a goal the domain cannot
     /// state.
@@ -68,7 +70,7 @@ impl StepProblems {
         let w = Writer { city, domain };
         let common = w.common(&ok, time);
         let variants = situations.into_iter().map(|s| s.and_then(|s| w.variant(&s))).collect();
-        StepProblems { common, variants }
+        StepProblems { goals: goals.to_vec(), common, variants }
     }
 
     /// Variant `i` as a problem of its own, as a planner would be given it.

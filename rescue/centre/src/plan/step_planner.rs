@@ -15,25 +15,46 @@ use std::time::Instant;
 /// What the planner is called in errors.
 const PLANNER: &str = "pddl-planner";
 
-/// The step's problems, grounded, ready to plan for each agent.
+/// A step's problems grounded once for all their variants.
+pub struct StepGrounding {
+    pub problems: StepProblems,
+    shared: Shared,
+    pub grounded: GroundStats,
+}
+
+impl StepGrounding {
+    pub fn new(domain: &RescueDomain, problems: StepProblems) -> Result<StepGrounding, PlanError> {
+        let variants: Vec<&[pddl_planner::ast::Atom]> =
+            problems.variants.iter().flatten().map(|v| v.init.as_slice()).collect();
+        let (shared, grounded) = ground::ground_shared(&domain.ast, &problems.common, &variants)
+            .map_err(|e| PlanError::Ground(e.to_string()))?;
+        Ok(StepGrounding { problems, shared, grounded })
+    }
+}
+
+/// A step's grounding, ready to plan for each agent.
 pub struct StepPlanner<'a> {
     problems: &'a StepProblems,
-    shared: Shared,
+    shared: &'a mut Shared,
     validator: Validator<'a>,
-    pub grounded: GroundStats,
     /// What the last search did.
     pub searched: Stats,
 }
 
 impl<'a> StepPlanner<'a> {
-    /// Grounds the step's problems once for all their variants.
-    pub fn new(domain: &'a RescueDomain, problems: &'a StepProblems) -> Result<StepPlanner<'a>, PlanError> {
-        let variants: Vec<&[pddl_planner::ast::Atom]> =
-            problems.variants.iter().flatten().map(|v| v.init.as_slice()).collect();
-        let (shared, grounded) = ground::ground_shared(&domain.ast, &problems.common, &variants)
-            .map_err(|e| PlanError::Ground(e.to_string()))?;
-        let validator = Validator::new(&domain.ast, &problems.common);
-        Ok(StepPlanner { problems, shared, validator, grounded, searched: Stats::default() })
+    pub fn new(domain: &'a RescueDomain, grounding: &'a mut StepGrounding) -> StepPlanner<'a> {
+        let validator = Validator::new(&domain.ast, &grounding.problems.common);
+        StepPlanner {
+            problems: &grounding.problems,
+            shared: &mut grounding.shared,
+            validator,
+            searched: Stats::default(),
+        }
+    }
+
+    /// The variant of `agent` pursuing `goal`, if the step's problems have it.
+    pub fn variant_of(&self, agent: u32, goal: &crate::goal::Goal) -> Option<usize> {
+        self.problems.goals.iter().position(|(a, g)| *a == agent && g == goal)
     }
 
     /// The plan of variant `i`, its steps named with `me` first; by `deadline` or out of time.
