@@ -232,8 +232,21 @@ impl<'a> Grounder<'a> {
                 fluent[p as usize] = true;
             }
         }
-        let of_type = |ty: &str| -> Vec<Obj> {
-            all.iter().enumerate().filter(|(_, o)| domain.is_a(&o.ty.text, ty)).map(|(i, _)| i as Obj).collect()
+        // Each type's objects, found once: objects are many, types few.
+        let mut by_type: HashMap<String, Vec<Obj>> = HashMap::default();
+        let mut of_type = |ty: &str| -> Vec<Obj> {
+            if let Some(list) = by_type.get(ty) {
+                return list.clone();
+            }
+            let mut is: HashMap<&str, bool> = HashMap::default();
+            let list: Vec<Obj> = all
+                .iter()
+                .enumerate()
+                .filter(|(_, o)| *is.entry(o.ty.text.as_str()).or_insert_with(|| domain.is_a(&o.ty.text, ty)))
+                .map(|(i, _)| i as Obj)
+                .collect();
+            by_type.insert(ty.to_string(), list.clone());
+            list
         };
         let mut g = Grounder {
             problem,
@@ -509,7 +522,7 @@ impl<'a> Grounder<'a> {
     }
 
     /// Whether an atom is a fact of the task: of a fluent predicate, or varying.
-    fn is_fact(&self, key: &Key) -> bool {
+    fn is_fact(&self, key: &[u32]) -> bool {
         self.fluent[key[0] as usize] || self.varying.contains(key)
     }
 
@@ -519,17 +532,22 @@ impl<'a> Grounder<'a> {
         let stats = GroundStats { reached: self.reached.len(), instances: self.instances.len() };
         let mut facts: Vec<String> = Vec::new();
         let mut ids: HashMap<Key, FactId> = HashMap::default();
-        let mut fact = |key: &Key, facts: &mut Vec<String>| -> FactId {
-            *ids.entry(key.clone()).or_insert_with(|| {
-                facts.push(self.atom_name(key));
-                FactId(facts.len() as u32 - 1)
-            })
+        let mut fact = |key: &[u32], facts: &mut Vec<String>| -> FactId {
+            if let Some(&f) = ids.get(key) {
+                return f;
+            }
+            facts.push(self.atom_name(key));
+            let f = FactId(facts.len() as u32 - 1);
+            ids.insert(key.into(), f);
+            f
         };
         // Facts numbered in the order they were reached.
         for key in self.queue.iter().filter(|k| self.is_fact(k)) {
             fact(key, &mut facts);
         }
         let mut operators = Vec::with_capacity(self.instances.len());
+        // One key at a time, looked up without allocating.
+        let mut key: Vec<u32> = Vec::new();
         for (s, args) in &self.instances {
             let schema = &self.schemas[*s];
             let cost = match (&schema.cost, self.problem.minimize_cost) {
@@ -542,32 +560,31 @@ impl<'a> Grounder<'a> {
                     None => continue,
                 },
             };
-            let sorted = |mut v: Vec<FactId>| {
-                v.sort_unstable();
-                v.dedup();
-                v
+            let mut list = |atoms: &[SchemaAtom], keep: &dyn Fn(&[u32]) -> bool, facts: &mut Vec<String>| {
+                let mut out = Vec::with_capacity(atoms.len());
+                for a in atoms {
+                    fill_key(&mut key, a, args);
+                    if keep(&key) {
+                        out.push(fact(&key, facts));
+                    }
+                }
+                out.sort_unstable();
+                out.dedup();
+                out
             };
-            let keys = |atoms: &[SchemaAtom]| -> Vec<Key> { atoms.iter().map(|a| ground_key(a, args)).collect() };
-            let pre = keys(&schema.positive).into_iter().filter(|k| self.is_fact(k));
-            let pre: Vec<FactId> = pre.map(|k| fact(&k, &mut facts)).collect();
-            let pre_false = keys(&schema.negative).into_iter().filter(|k| self.reached.contains(k) && self.is_fact(k));
-            let pre_false: Vec<FactId> = pre_false.map(|k| fact(&k, &mut facts)).collect();
-            let add: Vec<FactId> = keys(&schema.add).iter().map(|k| fact(k, &mut facts)).collect();
-            let del = keys(&schema.del).into_iter().filter(|k| self.reached.contains(k));
-            let del: Vec<FactId> = del.map(|k| fact(&k, &mut facts)).collect();
-            let arg_names: Vec<&str> = args.iter().map(|&o| self.objects[o as usize].as_str()).collect();
-            let name = match arg_names.is_empty() {
-                true => format!("({})", schema.name),
-                false => format!("({} {})", schema.name, arg_names.join(" ")),
-            };
-            operators.push(Operator {
-                name,
-                pre: sorted(pre),
-                pre_false: sorted(pre_false),
-                add: sorted(add),
-                del: sorted(del),
-                cost,
-            });
+            let pre = list(&schema.positive, &|k| self.is_fact(k), &mut facts);
+            let pre_false = list(&schema.negative, &|k| self.reached.contains(k) && self.is_fact(k), &mut facts);
+            let add = list(&schema.add, &|_| true, &mut facts);
+            let del = list(&schema.del, &|k| self.reached.contains(k), &mut facts);
+            let mut name = String::with_capacity(schema.name.len() + 12 * args.len() + 2);
+            name.push('(');
+            name.push_str(&schema.name);
+            for &o in args.iter() {
+                name.push(' ');
+                name.push_str(&self.objects[o as usize]);
+            }
+            name.push(')');
+            operators.push(Operator { name, pre, pre_false, add, del, cost });
         }
         let mut common_init: Vec<FactId> =
             common.iter().filter(|k| self.fluent[k[0] as usize]).map(|k| fact(k, &mut facts)).collect();
@@ -597,7 +614,7 @@ impl<'a> Grounder<'a> {
         Ok(key.into_boxed_slice())
     }
 
-    fn atom_name(&self, key: &Key) -> String {
+    fn atom_name(&self, key: &[u32]) -> String {
         let mut s = format!("({}", self.predicates[key[0] as usize]);
         for &o in &key[1..] {
             s.push(' ');
@@ -630,6 +647,16 @@ fn bind(schema: &Schema, atom: &SchemaAtom, tuple: &[Obj], binding: &mut [Option
         }
     }
     true
+}
+
+/// [`ground_key`] into a buffer.
+fn fill_key(key: &mut Vec<u32>, atom: &SchemaAtom, args: &[Obj]) {
+    key.clear();
+    key.push(atom.pred);
+    key.extend(atom.args.iter().map(|s| match *s {
+        Slot::Object(o) => o,
+        Slot::Param(i) => args[i],
+    }));
 }
 
 fn ground_key(atom: &SchemaAtom, args: &[Obj]) -> Key {
