@@ -22,8 +22,8 @@ fn preset(name: &str) -> City {
 }
 
 /// How both the team's centre and the in-process one expand goals here: the route search.
-/// Over the kernel the PDDL planner's plans come out worse than in process (Kobe, seed 1, 300
-/// steps: score 148.9 against 166.4), which docs/planner.md leaves open.
+/// Over the kernel the PDDL planner's plans came out about 10% worse in score than in process
+/// when tried, which docs/planner.md leaves open.
 const PLANNER: Planner = Planner::BuiltIn;
 
 /// A kernel of `city` and the team on it, each to the end of the run.
