@@ -1,9 +1,12 @@
 //! Planning: a goal of the centre expanded into a plan of ground PDDL actions for one agent,
 //! and the plan carried out. From the bottom up: the domain's object names ([`names`]), a plan's
 //! vocabulary ([`step`]), what the planner takes from the centre's world ([`situation`]), the
-//! built-in planner ([`built_in`]), the PDDL domain and problems ([`pddl`]), an external PDDL
-//! planner ([`external`]), the validator ([`validate`]), expansion by either planner
-//! ([`expand`]), and a plan carried out step by step ([`dispatch`]).
+//! rescue domain and how its actions are carried out ([`domain`]), a step's problems over the
+//! whole known road graph ([`problem`]), the step's plans through the PDDL planner
+//! ([`step_planner`]), the route search ([`built_in`]), the corridor problems an external
+//! planner is given ([`pddl`]), an external PDDL planner ([`external`]), the validator of those
+//! ([`validate`]), expansion by any planner ([`expand`]), and a plan carried out step by step
+//! ([`dispatch`]).
 
 pub mod built_in;
 pub mod dispatch;
