@@ -678,8 +678,9 @@ impl Centre {
         if jobs.is_empty() {
             return;
         }
+        // A clone of the planner is an `Arc`'s for PDDL; the domain is borrowed from it, not copied.
         let planner = self.planner.clone();
-        let domain = planner.domain().clone();
+        let domain = planner.domain();
         // Through PDDL: the problems of every agent with a goal at once, grounded once a step,
         // so that plans failing in dispatch are planned again over the same grounding.
         let mut grounding = match &planner {
@@ -726,7 +727,7 @@ impl Centre {
                 report.late = true;
                 expansion = built_in();
             }
-            self.take_expansion(city, &domain, time, goal, agent, known, expansion, report);
+            self.take_expansion(city, domain, time, goal, agent, known, expansion, report);
         }
         drop(step_planner);
         if let Some(Ok(g)) = grounding {
