@@ -442,6 +442,28 @@ proptest! {
     }
 
     #[test]
+    fn a_relaxation_given_a_new_goal_is_the_one_built_for_it(
+        first in random_task(), goals in prop::collection::vec(prop::collection::vec(0u32..6, 0..4), 1..4),
+    ) {
+        let kinds = [HeuristicKind::Ff, HeuristicKind::Add, HeuristicKind::Max, HeuristicKind::LmCut];
+        let mut relaxed = heuristic::RelaxedTask::new(&first);
+        for goal in goals {
+            let mut task = first.clone();
+            task.goal = goal.into_iter().map(FactId).collect();
+            relaxed.set_goal(&task.goal);
+            for kind in kinds {
+                let (mut lent, mut built) = (heuristic::create_over(&task, kind, &relaxed), heuristic::create(&task, kind));
+                for bits in 0..64 {
+                    let state = state_of(task.facts.len(), bits);
+                    prop_assert_eq!(lent.value(&state), built.value(&state), "{:?} in {:06b}", kind, bits);
+                    prop_assert_eq!(lent.preferred(), built.preferred());
+                    prop_assert_eq!(lent.relaxed_plan(), built.relaxed_plan());
+                }
+            }
+        }
+    }
+
+    #[test]
     fn the_successor_generator_finds_exactly_the_applicable_operators(task in random_task(), bits in 0u32..64) {
         let state = state_of(task.facts.len(), bits);
         let mut found = Vec::new();

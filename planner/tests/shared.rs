@@ -1,10 +1,11 @@
 //! A grounding shared by variants of one problem: each variant's task finds plans of the same
 //! optimal cost as the variant grounded on its own, the plans validate against the variant as
-//! written and as a variant of the common problem, and an atom not grounded for is refused.
+//! written and as a variant of the common problem, an atom not grounded for is refused, and one
+//! search preparation serves every variant as if each had been prepared alone.
 
 use pddl_planner::ast::{Atom, Literal, Problem};
 use pddl_planner::ground::{self, GroundError};
-use pddl_planner::search::{search, Algorithm, HeuristicKind, Options, Outcome};
+use pddl_planner::search::{search, Algorithm, HeuristicKind, Options, Outcome, Prepared};
 use pddl_planner::task::Task;
 use pddl_planner::validate::{self, Step};
 
@@ -185,4 +186,40 @@ fn without_variants_it_is_the_problem_grounded() {
     let (mut shared, _) = ground::ground_shared(&domain, &common, &[]).unwrap();
     let task = shared.task(&[], &common.goal).unwrap();
     assert_eq!(task, &alone);
+}
+
+#[test]
+fn one_preparation_serves_every_variant() {
+    let (domain, common) = read(&problem_text());
+    let variants = variants();
+    let own: Vec<(Vec<Atom>, Vec<Literal>)> = variants.iter().map(|v| parts(&v.atoms_text(), &v.goal_text())).collect();
+    let atoms: Vec<&[Atom]> = own.iter().map(|(a, _)| a.as_slice()).collect();
+    let (mut shared, _) = ground::ground_shared(&domain, &common, &atoms).unwrap();
+    let searches = [
+        (Algorithm::Gbfs, HeuristicKind::Ff, false),
+        (Algorithm::Gbfs, HeuristicKind::Ff, true),
+        (Algorithm::Gbfs, HeuristicKind::Add, false),
+        (Algorithm::Astar, HeuristicKind::Max, false),
+        (Algorithm::Astar, HeuristicKind::LmCut, false),
+        (Algorithm::Astar, HeuristicKind::Blind, false),
+    ];
+    for (algorithm, heuristic, lookahead) in searches {
+        let options = Options { algorithm, heuristic, deadline: None, lookahead };
+        let mut prepared = Prepared::new(shared.current()).unwrap();
+        // Twice round, so that each variant follows another's goal.
+        for (i, (atoms, goal)) in own.iter().chain(&own).enumerate() {
+            let task = shared.task(atoms, goal).unwrap();
+            let alone = search(task, &options).unwrap();
+            assert_eq!(prepared.search(task, &options).unwrap(), alone, "{options:?}, variant {i}");
+        }
+    }
+    // A goal that cannot hold adds a fact to the task, and the preparation follows.
+    let v = &own[0];
+    let impossible = parts("", &format!("(at {}) (fast)", cell(4, 4))).1;
+    let mut prepared = Prepared::new(shared.task(&v.0, &v.1).unwrap()).unwrap();
+    let options = Options::new(Algorithm::Gbfs, HeuristicKind::Ff);
+    let task = shared.task(&v.0, &impossible).unwrap();
+    assert_eq!(prepared.search(task, &options).unwrap().outcome, Outcome::Unsolvable);
+    let task = shared.task(&v.0, &v.1).unwrap();
+    assert_eq!(prepared.search(task, &options).unwrap(), search(task, &options).unwrap());
 }

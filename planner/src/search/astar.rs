@@ -15,14 +15,24 @@ use crate::task::Task;
 /// A state's h when it is a dead end.
 const DEAD_END: u64 = u64::MAX;
 
-pub fn search(task: &Task, heuristic: &mut dyn Heuristic, deadline: Option<Instant>) -> Searched {
+pub fn search(
+    task: &Task,
+    successors: &SuccessorGenerator,
+    heuristic: &mut dyn Heuristic,
+    deadline: Option<Instant>,
+) -> Searched {
     let mut stats = Stats::default();
-    let outcome = run(task, heuristic, deadline, &mut stats);
+    let outcome = run(task, successors, heuristic, deadline, &mut stats);
     Searched { outcome, stats }
 }
 
-fn run(task: &Task, heuristic: &mut dyn Heuristic, deadline: Option<Instant>, stats: &mut Stats) -> Outcome {
-    let successors = SuccessorGenerator::new(task);
+fn run(
+    task: &Task,
+    successors: &SuccessorGenerator,
+    heuristic: &mut dyn Heuristic,
+    deadline: Option<Instant>,
+    stats: &mut Stats,
+) -> Outcome {
     let mut space = SearchSpace::new();
     // By state id: the cheapest g found so far, and h.
     let mut g = Vec::new();

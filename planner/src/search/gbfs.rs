@@ -53,20 +53,26 @@ impl Alternation {
     }
 }
 
-pub fn search(task: &Task, heuristic: &mut dyn Heuristic, deadline: Option<Instant>, lookahead: bool) -> Searched {
+pub fn search(
+    task: &Task,
+    successors: &SuccessorGenerator,
+    heuristic: &mut dyn Heuristic,
+    deadline: Option<Instant>,
+    lookahead: bool,
+) -> Searched {
     let mut stats = Stats::default();
-    let outcome = run(task, heuristic, deadline, lookahead, &mut stats);
+    let outcome = run(task, successors, heuristic, deadline, lookahead, &mut stats);
     Searched { outcome, stats }
 }
 
 fn run(
     task: &Task,
+    successors: &SuccessorGenerator,
     heuristic: &mut dyn Heuristic,
     deadline: Option<Instant>,
     lookahead: bool,
     stats: &mut Stats,
 ) -> Outcome {
-    let successors = SuccessorGenerator::new(task);
     // A state is in the space once taken from the open lists: the space is the closed set.
     let mut space = SearchSpace::new();
     let mut open = Alternation::new();

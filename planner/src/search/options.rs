@@ -31,6 +31,11 @@ impl HeuristicKind {
     pub fn is_admissible(self) -> bool {
         matches!(self, HeuristicKind::Max | HeuristicKind::LmCut | HeuristicKind::Blind)
     }
+
+    /// Whether it is computed on the delete relaxation (all but `Blind`).
+    pub fn is_relaxed(self) -> bool {
+        self != HeuristicKind::Blind
+    }
 }
 
 /// How to search.

@@ -2,6 +2,8 @@
 //! it with an operator costing its own cost plus the sum of its preconditions'. Informative but
 //! not admissible, as it counts operators shared by several facts more than once.
 
+use std::borrow::Cow;
+
 use super::exploration::{Combine, Exploration, INFINITE};
 use super::interface::Heuristic;
 use super::relaxed::RelaxedTask;
@@ -9,20 +11,24 @@ use crate::task::{State, Task};
 
 /// The additive heuristic for one task.
 #[derive(Debug, Clone)]
-pub struct Additive {
-    relaxed: RelaxedTask,
+pub struct Additive<'a> {
+    relaxed: Cow<'a, RelaxedTask>,
     exploration: Exploration,
 }
 
-impl Additive {
-    pub fn new(task: &Task) -> Additive {
-        let relaxed = RelaxedTask::new(task);
+impl<'a> Additive<'a> {
+    pub fn new(task: &Task) -> Additive<'a> {
+        Self::over(Cow::Owned(RelaxedTask::new(task)))
+    }
+
+    /// Over a relaxation built already, of the task to evaluate.
+    pub fn over(relaxed: Cow<'a, RelaxedTask>) -> Additive<'a> {
         let exploration = Exploration::new(&relaxed);
         Additive { relaxed, exploration }
     }
 }
 
-impl Heuristic for Additive {
+impl Heuristic for Additive<'_> {
     fn value(&mut self, state: &State) -> Option<u64> {
         self.exploration.run(&self.relaxed, state, &self.relaxed.costs, Combine::Sum, true);
         Some(self.exploration.fact_cost[self.relaxed.goal as usize]).filter(|&h| h != INFINITE)

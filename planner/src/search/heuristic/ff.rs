@@ -2,6 +2,8 @@
 //! operator counted once however many facts it supports. The plan's operators that apply in
 //! the state are its preferred operators: the likely first steps.
 
+use std::borrow::Cow;
+
 use super::exploration::{Combine, Exploration, INFINITE, NONE};
 use super::interface::Heuristic;
 use super::relaxed::{Index, RelaxedTask};
@@ -11,7 +13,7 @@ use crate::task::{OpId, State, Task};
 #[derive(Debug, Clone)]
 pub struct Ff<'a> {
     task: &'a Task,
-    relaxed: RelaxedTask,
+    relaxed: Cow<'a, RelaxedTask>,
     exploration: Exploration,
     /// Which facts and relaxed operators the plan being read back has met; cleared after (the
     /// facts met are the goal and the plan's operators' preconditions).
@@ -29,7 +31,11 @@ pub struct Ff<'a> {
 
 impl<'a> Ff<'a> {
     pub fn new(task: &'a Task) -> Ff<'a> {
-        let relaxed = RelaxedTask::new(task);
+        Self::over(task, Cow::Owned(RelaxedTask::new(task)))
+    }
+
+    /// Over a relaxation of `task` built already.
+    pub fn over(task: &'a Task, relaxed: Cow<'a, RelaxedTask>) -> Ff<'a> {
         let exploration = Exploration::new(&relaxed);
         Ff {
             task,

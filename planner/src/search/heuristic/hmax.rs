@@ -3,6 +3,8 @@
 //! Admissible, since any plan must reach every goal fact, and every fact through a chain of
 //! operators at least that costly.
 
+use std::borrow::Cow;
+
 use super::exploration::{Combine, Exploration, INFINITE};
 use super::interface::Heuristic;
 use super::relaxed::RelaxedTask;
@@ -10,20 +12,24 @@ use crate::task::{State, Task};
 
 /// The max heuristic for one task.
 #[derive(Debug, Clone)]
-pub struct Max {
-    relaxed: RelaxedTask,
+pub struct Max<'a> {
+    relaxed: Cow<'a, RelaxedTask>,
     exploration: Exploration,
 }
 
-impl Max {
-    pub fn new(task: &Task) -> Max {
-        let relaxed = RelaxedTask::new(task);
+impl<'a> Max<'a> {
+    pub fn new(task: &Task) -> Max<'a> {
+        Self::over(Cow::Owned(RelaxedTask::new(task)))
+    }
+
+    /// Over a relaxation built already, of the task to evaluate.
+    pub fn over(relaxed: Cow<'a, RelaxedTask>) -> Max<'a> {
         let exploration = Exploration::new(&relaxed);
         Max { relaxed, exploration }
     }
 }
 
-impl Heuristic for Max {
+impl Heuristic for Max<'_> {
     fn value(&mut self, state: &State) -> Option<u64> {
         self.exploration.run(&self.relaxed, state, &self.relaxed.costs, Combine::Max, true);
         Some(self.exploration.fact_cost[self.relaxed.goal as usize]).filter(|&h| h != INFINITE)

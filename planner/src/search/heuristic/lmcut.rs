@@ -7,6 +7,8 @@
 //! take that much off each of its operators; until h_max of the goal is 0. Admissible, and at
 //! least h_max, which is the first cut's cost or more.
 
+use std::borrow::Cow;
+
 use super::exploration::{Combine, Exploration, INFINITE, NONE};
 use super::interface::Heuristic;
 use super::relaxed::{Index, RelaxedTask};
@@ -25,8 +27,8 @@ enum Zone {
 
 /// The LM-cut heuristic for one task.
 #[derive(Debug, Clone)]
-pub struct LmCut {
-    relaxed: RelaxedTask,
+pub struct LmCut<'a> {
+    relaxed: Cow<'a, RelaxedTask>,
     exploration: Exploration,
     /// The operators' costs left after the cuts so far.
     costs: Vec<u64>,
@@ -36,9 +38,13 @@ pub struct LmCut {
     cut: Vec<Index>,
 }
 
-impl LmCut {
-    pub fn new(task: &Task) -> LmCut {
-        let relaxed = RelaxedTask::new(task);
+impl<'a> LmCut<'a> {
+    pub fn new(task: &Task) -> LmCut<'a> {
+        Self::over(Cow::Owned(RelaxedTask::new(task)))
+    }
+
+    /// Over a relaxation built already, of the task to evaluate.
+    pub fn over(relaxed: Cow<'a, RelaxedTask>) -> LmCut<'a> {
         LmCut {
             exploration: Exploration::new(&relaxed),
             costs: relaxed.costs.clone(),
@@ -103,7 +109,7 @@ impl LmCut {
     }
 }
 
-impl Heuristic for LmCut {
+impl Heuristic for LmCut<'_> {
     fn value(&mut self, state: &State) -> Option<u64> {
         self.costs.copy_from_slice(&self.relaxed.costs);
         let mut h_max = self.h_max(state);

@@ -1,7 +1,8 @@
 //! Heuristics: estimates of the cost from a state to the goal, all computed on the delete
 //! relaxation of the task (negative preconditions and delete effects ignored), which keeps
 //! h_max and LM-cut admissible. Each is a struct built once per task that reuses its buffers
-//! across states.
+//! across states; the relaxation itself ([`RelaxedTask`]) may be built once for tasks that
+//! share their operators, and lent.
 
 mod additive;
 mod blind;
@@ -18,9 +19,11 @@ pub use ff::Ff;
 pub use hmax::Max;
 pub use interface::Heuristic;
 pub use lmcut::LmCut;
+pub use relaxed::RelaxedTask;
 
 use super::options::HeuristicKind;
 use crate::task::{State, Task};
+use std::borrow::Cow;
 
 /// The heuristic of that kind for `task`.
 pub fn create(task: &Task, kind: HeuristicKind) -> Box<dyn Heuristic + '_> {
@@ -29,6 +32,19 @@ pub fn create(task: &Task, kind: HeuristicKind) -> Box<dyn Heuristic + '_> {
         HeuristicKind::Add => Box::new(Additive::new(task)),
         HeuristicKind::Max => Box::new(Max::new(task)),
         HeuristicKind::LmCut => Box::new(LmCut::new(task)),
+        HeuristicKind::Blind => Box::new(Blind::new(task)),
+    }
+}
+
+/// The heuristic of that kind for `task`, over `relaxed`, the relaxation of `task` (with its
+/// goal).
+pub fn create_over<'a>(task: &'a Task, kind: HeuristicKind, relaxed: &'a RelaxedTask) -> Box<dyn Heuristic + 'a> {
+    let relaxed = Cow::Borrowed(relaxed);
+    match kind {
+        HeuristicKind::Ff => Box::new(Ff::over(task, relaxed)),
+        HeuristicKind::Add => Box::new(Additive::over(relaxed)),
+        HeuristicKind::Max => Box::new(Max::over(relaxed)),
+        HeuristicKind::LmCut => Box::new(LmCut::over(relaxed)),
         HeuristicKind::Blind => Box::new(Blind::new(task)),
     }
 }

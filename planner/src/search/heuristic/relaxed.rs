@@ -6,6 +6,11 @@
 //! operator that has none (so that every operator is triggered by some fact), and `goal`, the
 //! sole effect of an artificial goal operator of cost 0 whose preconditions are the goal's
 //! facts (so that a goal is one fact, and LM-cut's justification graph has one target).
+//!
+//! The goal operator is last, its preconditions are at the end of the flat list, and each
+//! fact's list of the operators it is a precondition of keeps a spare place at its end: so
+//! [`RelaxedTask::set_goal`] changes the goal without building the rest again, and tasks that
+//! share their operators (a shared grounding's variants) share one relaxation.
 
 use crate::task::{FactId, OpId, Task};
 
@@ -26,8 +31,12 @@ pub struct RelaxedTask {
     pub costs: Vec<u64>,
     pre: Vec<Index>,
     add: Vec<Index>,
-    /// `pre_of[pre_of_starts[f]..pre_of_starts[f + 1]]`: the operators with `f` as precondition.
+    /// `pre_of[pre_of_starts[f]..][..pre_of_lens[f]]`: the operators with `f` as precondition,
+    /// the goal operator last when `f` is one of its preconditions. There is room for it in
+    /// every fact's list: `pre_of_starts[f + 1] - pre_of_starts[f]` is one more than the
+    /// operators other than the goal's.
     pre_of_starts: Vec<usize>,
+    pre_of_lens: Vec<u32>,
     pre_of: Vec<Index>,
     /// Likewise the operators with `f` as effect.
     achievers_starts: Vec<usize>,
@@ -57,24 +66,64 @@ impl RelaxedTask {
             pre: Vec::new(),
             add: Vec::new(),
             pre_of_starts: Vec::new(),
+            pre_of_lens: Vec::new(),
             pre_of: Vec::new(),
             achievers_starts: Vec::new(),
             achievers: Vec::new(),
         };
+        let (mut pre, mut add) = (Vec::new(), Vec::new());
         for (i, o) in task.operators.iter().enumerate() {
             if !o.add.is_empty() {
-                relaxed.push_op(&set(&o.pre), &set(&o.add), o.cost, Some(OpId(index(i))));
+                set_into(&o.pre, &mut pre);
+                set_into(&o.add, &mut add);
+                relaxed.push_op(&pre, &add, o.cost, Some(OpId(index(i))));
             }
         }
-        relaxed.push_op(&set(&task.goal), &[goal], 0, None);
-        let (pre_of_starts, pre_of) = invert(relaxed.facts, relaxed.ops.iter().map(|o| &relaxed.pre[o.pre.0..o.pre.1]));
-        let (achievers_starts, achievers) =
-            invert(relaxed.facts, relaxed.ops.iter().map(|o| &relaxed.add[o.add.0..o.add.1]));
+        let (pre_of_starts, pre_of) =
+            invert(relaxed.facts, relaxed.ops.iter().map(|o| &relaxed.pre[o.pre.0..o.pre.1]), 1);
+        relaxed.pre_of_lens = pre_of_starts.windows(2).map(|w| (w[1] - w[0] - 1) as u32).collect();
         relaxed.pre_of_starts = pre_of_starts;
         relaxed.pre_of = pre_of;
+        // The goal operator, its preconditions set below.
+        relaxed.push_op(&[always], &[goal], 0, None);
+        let (achievers_starts, achievers) =
+            invert(relaxed.facts, relaxed.ops.iter().map(|o| &relaxed.add[o.add.0..o.add.1]), 0);
         relaxed.achievers_starts = achievers_starts;
         relaxed.achievers = achievers;
+        relaxed.pre_of_lens[always as usize] += 1;
+        relaxed.pre_of[relaxed.pre_of_starts[always as usize + 1] - 1] = relaxed.goal_op();
+        relaxed.set_goal(&task.goal);
         relaxed
+    }
+
+    /// Makes `goal`, facts of the task, the goal, in time linear in the old goal and the new.
+    pub fn set_goal(&mut self, goal: &[FactId]) {
+        let op = self.goal_op();
+        let (start, end) = self.ops[op as usize].pre;
+        for i in start..end {
+            let f = self.pre[i] as usize;
+            self.pre_of_lens[f] -= 1;
+            debug_assert_eq!(self.pre_of[self.pre_of_starts[f] + self.pre_of_lens[f] as usize], op);
+        }
+        let mut facts = Vec::with_capacity(goal.len());
+        set_into(goal, &mut facts);
+        self.pre.truncate(start);
+        if facts.is_empty() {
+            self.pre.push(self.always);
+        } else {
+            self.pre.extend_from_slice(&facts);
+        }
+        self.ops[op as usize].pre = (start, self.pre.len());
+        for i in start..self.pre.len() {
+            let f = self.pre[i] as usize;
+            self.pre_of[self.pre_of_starts[f] + self.pre_of_lens[f] as usize] = op;
+            self.pre_of_lens[f] += 1;
+        }
+    }
+
+    /// The artificial goal operator: the last.
+    pub fn goal_op(&self) -> Index {
+        index(self.ops.len() - 1)
     }
 
     fn push_op(&mut self, pre: &[Index], add: &[Index], cost: u64, source: Option<OpId>) {
@@ -103,7 +152,8 @@ impl RelaxedTask {
 
     /// The operators with `fact` as a precondition.
     pub fn pre_of(&self, fact: Index) -> &[Index] {
-        &self.pre_of[self.pre_of_starts[fact as usize]..self.pre_of_starts[fact as usize + 1]]
+        let start = self.pre_of_starts[fact as usize];
+        &self.pre_of[start..start + self.pre_of_lens[fact as usize] as usize]
     }
 
     /// The operators with `fact` as an effect.
@@ -119,17 +169,24 @@ fn index(i: usize) -> Index {
 
 /// The facts as relaxed indices, sorted and without repeats (which the explorations' counts of
 /// unsatisfied preconditions rely on), whether or not the task kept its lists so.
-fn set(facts: &[FactId]) -> Vec<Index> {
-    let mut set: Vec<Index> = facts.iter().map(|f| f.0).collect();
+fn set_into(facts: &[FactId], set: &mut Vec<Index>) {
+    set.clear();
+    set.extend(facts.iter().map(|f| f.0));
     set.sort_unstable();
     set.dedup();
-    set
 }
 
 /// From each operator's list of facts, each fact's list of operators, as start offsets and
-/// one flat list.
-fn invert<'a>(facts: usize, lists: impl Iterator<Item = &'a [Index]> + Clone) -> (Vec<usize>, Vec<Index>) {
+/// one flat list, with `spare` unused places at the end of each fact's list.
+fn invert<'a>(
+    facts: usize,
+    lists: impl Iterator<Item = &'a [Index]> + Clone,
+    spare: usize,
+) -> (Vec<usize>, Vec<Index>) {
     let mut starts = vec![0usize; facts + 1];
+    for s in &mut starts[1..] {
+        *s = spare;
+    }
     for list in lists.clone() {
         for &f in list {
             starts[f as usize + 1] += 1;

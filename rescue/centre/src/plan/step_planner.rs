@@ -1,5 +1,5 @@
-//! A step's plans through PDDL: the step's problems ([`StepProblems`]) grounded once, each
-//! agent's plan searched (lazy greedy best-first search with h_FF and preferred operators)
+//! A step's plans through PDDL: the step's problems ([`StepProblems`]) grounded once and the
+//! search prepared once over that grounding's operators, each agent's plan searched (lazy greedy best-first search with h_FF and preferred operators)
 //! until a deadline, checked by the validator against the agent's problem as written, and
 //! written as plan steps with the agent first, as the dispatcher and the goals' histories name
 //! them.
@@ -8,7 +8,7 @@ use super::domain::RescueDomain;
 use super::problem::StepProblems;
 use super::step::{PlanError, PlanStep};
 use pddl_planner::ground::{self, GroundStats, Shared};
-use pddl_planner::search::{self, Algorithm, HeuristicKind, Options, Outcome, Stats};
+use pddl_planner::search::{self, Algorithm, HeuristicKind, Options, Outcome, Prepared, Stats};
 use pddl_planner::validate::{self, Validator};
 use std::time::Instant;
 
@@ -36,6 +36,8 @@ impl StepGrounding {
 pub struct StepPlanner<'a> {
     problems: &'a StepProblems,
     shared: &'a mut Shared,
+    /// Made at the first plan, for the operators every variant shares.
+    prepared: Option<Prepared>,
     validator: Validator<'a>,
     /// What the last search did.
     pub searched: Stats,
@@ -47,6 +49,7 @@ impl<'a> StepPlanner<'a> {
         StepPlanner {
             problems: &grounding.problems,
             shared: &mut grounding.shared,
+            prepared: None,
             validator,
             searched: Stats::default(),
         }
@@ -72,7 +75,11 @@ impl<'a> StepPlanner<'a> {
             deadline: Some(deadline),
             lookahead: true,
         };
-        let searched = search::search(task, &options).map_err(|e| PlanError::Ground(e.to_string()))?;
+        let prepared = match &mut self.prepared {
+            Some(p) => p,
+            None => self.prepared.insert(Prepared::new(task).map_err(|e| PlanError::Ground(e.to_string()))?),
+        };
+        let searched = prepared.search(task, &options).map_err(|e| PlanError::Ground(e.to_string()))?;
         self.searched = searched.stats;
         let ops = match searched.outcome {
             Outcome::Plan(ops) => search::without_loops(task, &ops),

@@ -1,0 +1,72 @@
+//! What a search builds from a task's operators before it starts (the successor generator and
+//! the delete relaxation), kept for the next search of a task with the same operators. The
+//! variants of a shared grounding ([`crate::ground::Shared`]) differ only in their initial
+//! states and goals, and a planner searching for each in turn builds these once.
+
+use super::heuristic::{self, RelaxedTask};
+use super::options::{Algorithm, Options};
+use super::outcome::{SearchError, Searched};
+use super::successors::SuccessorGenerator;
+use super::{astar, gbfs};
+use crate::task::{FactId, Task};
+
+/// The successor generator and delete relaxation of a task's operators.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    facts: usize,
+    operators: usize,
+    successors: SuccessorGenerator,
+    /// Built when a heuristic first needs it.
+    relaxed: Option<RelaxedTask>,
+}
+
+impl Prepared {
+    /// Prepares the search of `task`, or says why its operators cannot be searched.
+    pub fn new(task: &Task) -> Result<Prepared, SearchError> {
+        let lists = task.operators.iter().flat_map(|o| [&o.pre, &o.pre_false, &o.add, &o.del]);
+        check_fact_ids(task.facts.len(), lists.flatten().copied())?;
+        Ok(Prepared {
+            facts: task.facts.len(),
+            operators: task.operators.len(),
+            successors: SuccessorGenerator::new(task),
+            relaxed: None,
+        })
+    }
+
+    /// Searches `task` for a plan as `options` ask. `task` must have the operators of the task
+    /// this was prepared for (its initial state and goal may differ); one with other numbers
+    /// of facts or operators is prepared afresh.
+    pub fn search(&mut self, task: &Task, options: &Options) -> Result<Searched, SearchError> {
+        if options.algorithm == Algorithm::Astar && !options.heuristic.is_admissible() {
+            return Err(SearchError::InadmissibleHeuristic(options.heuristic));
+        }
+        if task.facts.len() != self.facts || task.operators.len() != self.operators {
+            *self = Prepared::new(task)?;
+        }
+        check_fact_ids(task.facts.len(), task.init.iter().chain(&task.goal).chain(&task.goal_false).copied())?;
+        let mut h = if options.heuristic.is_relaxed() {
+            let relaxed = match &mut self.relaxed {
+                Some(r) => {
+                    r.set_goal(&task.goal);
+                    r
+                }
+                None => self.relaxed.insert(RelaxedTask::new(task)),
+            };
+            heuristic::create_over(task, options.heuristic, relaxed)
+        } else {
+            heuristic::create(task, options.heuristic)
+        };
+        Ok(match options.algorithm {
+            Algorithm::Gbfs => gbfs::search(task, &self.successors, h.as_mut(), options.deadline, options.lookahead),
+            Algorithm::Astar => astar::search(task, &self.successors, h.as_mut(), options.deadline),
+        })
+    }
+}
+
+/// Rejects facts beyond the task's `facts`, on which states would be indexed out of bounds.
+fn check_fact_ids(facts: usize, mut ids: impl Iterator<Item = FactId>) -> Result<(), SearchError> {
+    match ids.find(|f| f.index() >= facts) {
+        Some(fact) => Err(SearchError::FactOutOfRange { fact, facts }),
+        None => Ok(()),
+    }
+}
