@@ -4,8 +4,9 @@
 //! (negative ones and equalities included), its effects apply (deletes, then adds) and it costs
 //! what the metric says; at the end the goal holds.
 
-use crate::ast::{Atom, Cost, Domain, Literal, Problem, Term};
+use crate::ast::{Atom, Cost, Domain, Literal, Problem, Term, Typed};
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
+use std::borrow::Cow;
 use std::fmt;
 
 /// A step of a plan as text: `(action arg ...)`, in lower case.
@@ -61,13 +62,6 @@ pub fn read_plan(text: &str) -> Result<Vec<Step>, Invalid> {
 
 type Ground = (String, Vec<String>);
 
-/// An atom of the problem as written, borrowed: the initial state is read without copying.
-type Written<'a> = (&'a str, Box<[&'a str]>);
-
-fn written(a: &Atom) -> Written<'_> {
-    (a.predicate.text.as_str(), a.args.iter().map(|t| t.name().text.as_str()).collect())
-}
-
 /// Checks `plan`; gives its cost (the sum of its actions' costs, or its length without a
 /// cost metric).
 pub fn validate(domain: &Domain, problem: &Problem, plan: &[Step]) -> Result<u64, Invalid> {
@@ -76,18 +70,52 @@ pub fn validate(domain: &Domain, problem: &Problem, plan: &[Step]) -> Result<u64
 
 /// A problem made ready for checking many plans, each of a variant of it whose initial state
 /// adds atoms of its own and whose goal is its own (as [`crate::ground::ground_shared`] plans
-/// them): the problem's initial state is read once.
+/// them): the problem's initial state is read once ([`ReadProblem`], which validators may
+/// share). Objects and atoms added for a while ([`Validator::with_additions`], as
+/// [`crate::ground::Shared::extend_with`] grounds them) are read once too.
 pub struct Validator<'a> {
     domain: &'a Domain,
-    problem: &'a Problem,
-    types: HashMap<&'a str, &'a str>,
+    problem: Cow<'a, ReadProblem>,
+    added: Option<Layer>,
+}
+
+/// A problem's objects, initial atoms, numeric values and metric, read for validation.
+#[derive(Debug, Clone)]
+pub struct ReadProblem {
+    minimize_cost: bool,
     values: HashMap<Ground, u64>,
-    init: HashSet<Written<'a>>,
+    layer: Layer,
+}
+
+impl ReadProblem {
+    pub fn new(domain: &Domain, problem: &Problem) -> ReadProblem {
+        ReadProblem {
+            minimize_cost: problem.minimize_cost,
+            values: problem.assignments.iter().map(|a| (ground(&a.function), a.value)).collect(),
+            layer: Layer::new(problem.all_objects(domain), &problem.init),
+        }
+    }
+}
+
+/// Objects with their types, and initial atoms.
+#[derive(Debug, Clone)]
+struct Layer {
+    types: HashMap<String, String>,
+    init: HashSet<Ground>,
+}
+
+impl Layer {
+    fn new<'t>(objects: impl Iterator<Item = &'t Typed>, init: &[Atom]) -> Layer {
+        Layer {
+            types: objects.map(|o| (o.name.text.clone(), o.ty.text.clone())).collect(),
+            init: init.iter().map(ground).collect(),
+        }
+    }
 }
 
 /// A state as changes to the problem's initial one.
 struct Overlay<'v> {
-    base: &'v HashSet<Written<'v>>,
+    base: &'v [&'v Layer],
     added: HashSet<Ground>,
     removed: HashSet<Ground>,
 }
@@ -97,8 +125,7 @@ impl Overlay<'_> {
         if self.added.contains(g) {
             return true;
         }
-        let key: Written = (g.0.as_str(), g.1.iter().map(String::as_str).collect());
-        self.base.contains(&key) && !self.removed.contains(g)
+        self.base.iter().any(|l| l.init.contains(g)) && !self.removed.contains(g)
     }
 
     fn insert(&mut self, g: Ground) {
@@ -113,19 +140,33 @@ impl Overlay<'_> {
 }
 
 impl<'a> Validator<'a> {
-    pub fn new(domain: &'a Domain, problem: &'a Problem) -> Validator<'a> {
-        let types = problem.all_objects(domain).map(|o| (o.name.text.as_str(), o.ty.text.as_str())).collect();
-        let values = problem.assignments.iter().map(|a| (ground(&a.function), a.value)).collect();
-        let init = problem.init.iter().map(written).collect();
-        Validator { domain, problem, types, values, init }
+    pub fn new(domain: &'a Domain, problem: &Problem) -> Validator<'a> {
+        Validator { domain, problem: Cow::Owned(ReadProblem::new(domain, problem)), added: None }
+    }
+
+    /// A validator of a problem read already, of `domain`.
+    pub fn over(domain: &'a Domain, problem: &'a ReadProblem) -> Validator<'a> {
+        Validator { domain, problem: Cow::Borrowed(problem), added: None }
+    }
+
+    /// The problem with `objects` and `init` added (in place of any added before), read once
+    /// for the plans checked after.
+    pub fn with_additions(mut self, objects: &[Typed], init: &[Atom]) -> Validator<'a> {
+        self.added = Some(Layer::new(objects.iter(), init));
+        self
     }
 
     /// Checks `plan` from the problem's initial state with `extra` added, to `goal`; gives its
     /// cost.
     pub fn validate_variant(&self, extra: &[Atom], goal: &[Literal], plan: &[Step]) -> Result<u64, Invalid> {
-        let (domain, problem) = (self.domain, self.problem);
+        let layers: Vec<&Layer> = std::iter::once(&self.problem.layer).chain(&self.added).collect();
+        self.check(&layers, extra, goal, plan)
+    }
+
+    fn check(&self, layers: &[&Layer], extra: &[Atom], goal: &[Literal], plan: &[Step]) -> Result<u64, Invalid> {
+        let (domain, problem) = (self.domain, &self.problem);
         let mut state =
-            Overlay { base: &self.init, added: extra.iter().map(ground).collect(), removed: HashSet::default() };
+            Overlay { base: layers, added: extra.iter().map(ground).collect(), removed: HashSet::default() };
         let mut cost = 0;
         for (index, step) in plan.iter().enumerate() {
             let fail = |reason: String| Invalid::Step { index, step: step.clone(), reason };
@@ -135,7 +176,10 @@ impl<'a> Validator<'a> {
             }
             let mut binding: HashMap<&str, &str> = HashMap::default();
             for (p, a) in action.params.iter().zip(&step.args) {
-                let ty = self.types.get(a.as_str()).ok_or_else(|| fail(format!("there is no object {a}")))?;
+                let ty = layers
+                    .iter()
+                    .find_map(|l| l.types.get(a))
+                    .ok_or_else(|| fail(format!("there is no object {a}")))?;
                 if !domain.is_a(ty, &p.ty.text) {
                     return Err(fail(format!("{a} is a {ty}, and {} is a {}", p.name.text, p.ty.text)));
                 }
@@ -159,7 +203,7 @@ impl<'a> Validator<'a> {
                 (Some(Cost::Number(n, _)), true) => *n,
                 (Some(Cost::Function(f)), true) => {
                     let key = bound(f);
-                    *self.values.get(&key).ok_or_else(|| fail(format!("its cost ({} ...) has no value", key.0)))?
+                    *problem.values.get(&key).ok_or_else(|| fail(format!("its cost ({} ...) has no value", key.0)))?
                 }
             };
             for a in &action.del {

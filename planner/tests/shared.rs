@@ -223,3 +223,211 @@ fn one_preparation_serves_every_variant() {
     let task = shared.task(&v.0, &v.1).unwrap();
     assert_eq!(prepared.search(task, &options).unwrap(), search(task, &options).unwrap());
 }
+
+/// The walker's domain with a move that needs no door but may not enter where a key lies (a
+/// negative precondition on a fluent atom), for the extension tests.
+fn sneaking_domain() -> String {
+    DOMAIN.strip_suffix(')').expect("the domain ends its define").to_string()
+        + "
+  (:action sneak :parameters (?x ?y - cell)
+    :precondition (and (at ?x) (link ?x ?y) (not (key-at ?y)))
+    :effect (and (at ?y) (not (at ?x)))))"
+}
+
+/// A square world of `side` cells a side: its links, doors open but for `closed`, keys and
+/// pits; as the common part of a problem whose goal is the far corner.
+fn world(side: usize, closed: &[(usize, usize)], keys: &[(usize, usize)], pits: &[(usize, usize)]) -> String {
+    let mut objects = String::new();
+    let mut init = String::new();
+    for x in 0..side {
+        for y in 0..side {
+            objects.push_str(&format!(" {}", cell(x, y)));
+            if !closed.contains(&(x, y)) {
+                init.push_str(&format!(" (open {})", cell(x, y)));
+            }
+            for (dx, dy) in [(1, 0), (0, 1), (-1, 0), (0, -1)] {
+                let (a, b) = (x as i64 + dx, y as i64 + dy);
+                if (0..side as i64).contains(&a) && (0..side as i64).contains(&b) {
+                    init.push_str(&format!(" (link {} {})", cell(x, y), cell(a as usize, b as usize)));
+                }
+            }
+        }
+    }
+    for &(x, y) in keys {
+        init.push_str(&format!(" (key-at {})", cell(x, y)));
+    }
+    for &(x, y) in pits {
+        init.push_str(&format!(" (pit {})", cell(x, y)));
+    }
+    let corner = cell(side - 1, side - 1);
+    format!(
+        "(define (problem walk-1) (:domain walk) (:objects{objects} - cell) (:init{init}) (:goal (and (at {corner}))))"
+    )
+}
+
+/// A walker's own part in a world: where it starts, whether it is fast, whether the goal
+/// wants the key; its atoms, its goal, and the world with them as one problem.
+struct Walker {
+    start: (usize, usize),
+    fast: bool,
+    key: bool,
+}
+
+impl Walker {
+    fn parts(&self, domain: &str, world: &str, side: usize) -> (Vec<Atom>, Vec<Literal>, Problem) {
+        let mut atoms = format!("(at {})", cell(self.start.0, self.start.1));
+        if self.fast {
+            atoms.push_str(" (fast)");
+        }
+        let corner = cell(side - 1, side - 1);
+        let goal = format!("(at {corner}){}", if self.key { " (has-key)" } else { "" });
+        let alone = world
+            .replace("(:init", &format!("(:init {atoms}"))
+            .replace(&format!("(:goal (and (at {corner})))"), &format!("(:goal (and {goal}))"));
+        let (_, alone) = read_with(domain, &alone);
+        let own = alone.init[..if self.fast { 2 } else { 1 }].to_vec();
+        (own, alone.goal.clone(), alone)
+    }
+}
+
+fn read_with(domain: &str, problem: &str) -> (pddl_planner::ast::Domain, Problem) {
+    let r = pddl_planner::read(domain, problem);
+    assert!(r.diagnostics.iter().all(|(_, d)| !d.is_error()), "{:?}", r.diagnostics);
+    (r.domain.unwrap(), r.problem.unwrap())
+}
+
+fn walkers() -> Vec<Walker> {
+    vec![
+        Walker { start: (0, 0), fast: false, key: false },
+        Walker { start: (0, 1), fast: false, key: true },
+        Walker { start: (2, 0), fast: true, key: true },
+    ]
+}
+
+/// Each operator of `fresh` is in `extended` by name, with the same preconditions and adds
+/// and, of negative preconditions and deletes, at least the same: the others only atoms that
+/// `fresh` never reached. Facts compare by name, as the tasks number them differently.
+fn assert_covers(extended: &Task, fresh: &Task) {
+    let names = |t: &Task, fs: &[pddl_planner::task::FactId]| -> Vec<String> {
+        let mut v: Vec<String> = fs.iter().map(|f| t.facts[f.index()].clone()).collect();
+        v.sort();
+        v
+    };
+    let by_name: std::collections::HashMap<&str, &pddl_planner::task::Operator> =
+        extended.operators.iter().map(|o| (o.name.as_str(), o)).collect();
+    let reached: std::collections::HashSet<&String> = fresh.facts.iter().collect();
+    for o in &fresh.operators {
+        let e = by_name.get(o.name.as_str()).unwrap_or_else(|| panic!("{} is missing", o.name));
+        assert_eq!(names(extended, &e.pre), names(fresh, &o.pre), "{}", o.name);
+        assert_eq!(names(extended, &e.add), names(fresh, &o.add), "{}", o.name);
+        for (ours, theirs) in [(&e.pre_false, &o.pre_false), (&e.del, &o.del)] {
+            let (ours, theirs) = (names(extended, ours), names(fresh, theirs));
+            for f in &theirs {
+                assert!(ours.contains(f), "{}: {f} is missing", o.name);
+            }
+            for f in ours.iter().filter(|f| !theirs.contains(f)) {
+                assert!(!reached.contains(f), "{}: {f} is extra, and reachable", o.name);
+            }
+        }
+    }
+    assert_eq!(names(extended, &extended.init), names(fresh, &fresh.init));
+}
+
+/// `problem`'s objects and initial atoms that `base` does not have, compared as text.
+fn additions(base: &Problem, problem: &Problem) -> (Vec<pddl_planner::ast::Typed>, Vec<Atom>) {
+    let objects: Vec<&str> = base.objects.iter().map(|o| o.name.text.as_str()).collect();
+    let init: std::collections::HashSet<String> = base.init.iter().map(Atom::to_string).collect();
+    (
+        problem.objects.iter().filter(|o| !objects.contains(&o.name.text.as_str())).cloned().collect(),
+        problem.init.iter().filter(|a| !init.contains(&a.to_string())).cloned().collect(),
+    )
+}
+
+/// The part of the walkers' worlds that stays: the cells of a side of 4, their links, a pit.
+fn unchanging() -> String {
+    let full = world(4, &[], &[], &[(2, 2)]);
+    let opens: Vec<String> = (0..4).flat_map(|x| (0..4).map(move |y| format!(" (open {})", cell(x, y)))).collect();
+    opens.iter().fold(full, |text, open| text.replacen(open, "", 1))
+}
+
+#[test]
+fn a_grounding_extended_to_a_larger_world_plans_as_if_grounded_afresh() {
+    let domain_text = sneaking_domain();
+    let (domain, base) = read_with(&domain_text, &unchanging());
+    let before = world(4, &[(1, 1)], &[(3, 0)], &[(2, 2)]);
+    // More cells, another key (which old moves may no longer sneak onto), and a door that
+    // was open now closed.
+    let after = world(5, &[(2, 1)], &[(3, 0), (0, 3)], &[(2, 2)]);
+    let (_, first) = read_with(&domain_text, &before);
+    let (_, second) = read_with(&domain_text, &after);
+    let first_parts: Vec<_> = walkers().iter().map(|w| w.parts(&domain_text, &before, 4)).collect();
+    let atoms: Vec<&[Atom]> = first_parts.iter().map(|(a, _, _)| a.as_slice()).collect();
+    let (objects, init) = additions(&base, &first);
+    let (mut shared, _) = ground::ground_shared_keeping(&domain, &base, &[], &["open"]).unwrap();
+    shared.extend_with(&domain, &objects, &init, &atoms).unwrap();
+    // Without the doors kept as facts, the closed door is refused.
+    let (mut strict, _) = ground::ground_shared(&domain, &base, &[]).unwrap();
+    strict.extend_with(&domain, &objects, &init, &atoms).unwrap();
+    let second_parts: Vec<_> = walkers().iter().map(|w| w.parts(&domain_text, &after, 5)).collect();
+    let atoms: Vec<&[Atom]> = second_parts.iter().map(|(a, _, _)| a.as_slice()).collect();
+    let (objects, init) = additions(&base, &second);
+    assert_eq!(
+        strict.extend_with(&domain, &objects, &init, &atoms).unwrap_err(),
+        GroundError::NotExtensible(format!("the static atom (open {}) no longer holds", cell(2, 1)))
+    );
+    shared.extend_with(&domain, &objects, &init, &atoms).unwrap();
+    let (mut fresh, _) = ground::ground_shared_keeping(&domain, &second, &atoms, &["open"]).unwrap();
+    let read = validate::ReadProblem::new(&domain, &base);
+    for (i, (atoms, goal, alone_problem)) in second_parts.iter().enumerate() {
+        let (alone, _) = ground::ground(&domain, alone_problem).unwrap();
+        assert_covers(shared.task(atoms, goal).unwrap(), fresh.task(atoms, goal).unwrap());
+        let task = shared.task(atoms, goal).unwrap();
+        match (optimal(task), optimal(&alone)) {
+            (Outcome::Plan(p), Outcome::Plan(q)) => {
+                assert_eq!(task.cost(&p), alone.cost(&q), "walker {i}");
+                let plan = steps(task, &p);
+                assert_eq!(validate::validate(&domain, alone_problem, &plan), Ok(alone.cost(&q)), "walker {i}");
+                // Checked as a variant of the problem with the additions, the same.
+                let added = validate::Validator::over(&domain, &read).with_additions(&objects, &init);
+                assert_eq!(added.validate_variant(atoms, goal, &plan), Ok(alone.cost(&q)), "walker {i}");
+            }
+            (a, b) => panic!("walker {i}: {a:?} against {b:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_grounding_is_not_extended_where_it_would_be_wrong_and_stays_as_it_was() {
+    let domain_text = sneaking_domain();
+    let (domain, base) = read_with(&domain_text, &unchanging());
+    let before = world(5, &[], &[(3, 0)], &[(2, 2)]);
+    let (_, first) = read_with(&domain_text, &before);
+    let parts: Vec<_> = walkers().iter().map(|w| w.parts(&domain_text, &before, 5)).collect();
+    let atoms: Vec<&[Atom]> = parts.iter().map(|(a, _, _)| a.as_slice()).collect();
+    let (mut shared, _) = ground::ground_shared_keeping(&domain, &base, &[], &["open"]).unwrap();
+    let (objects, init) = additions(&base, &first);
+    shared.extend_with(&domain, &objects, &init, &atoms).unwrap();
+    let task = shared.task(&parts[1].0, &parts[1].1).unwrap().clone();
+    let refused = [
+        // The added cells' links gone.
+        (
+            world(4, &[], &[(3, 0)], &[(2, 2)]),
+            format!("the static atom (link {} {}) no longer holds", cell(0, 3), cell(0, 4)),
+        ),
+        // A new static atom that a precondition negates: moves onto it were grounded.
+        (
+            world(5, &[], &[(3, 0)], &[(2, 2), (1, 2)]),
+            format!("the new static atom (pit {}) is on a predicate an action's precondition negates", cell(1, 2)),
+        ),
+    ];
+    for (text, why) in refused {
+        let (_, problem) = read_with(&domain_text, &text);
+        let (objects, init) = additions(&base, &problem);
+        let refused = shared.extend_with(&domain, &objects, &init, &atoms).unwrap_err();
+        assert_eq!(refused, GroundError::NotExtensible(why));
+        assert_eq!(shared.task(&parts[1].0, &parts[1].1).unwrap(), &task);
+    }
+    // The same additions again change nothing.
+    shared.extend_with(&domain, &objects, &init, &atoms).unwrap();
+    assert_eq!(shared.task(&parts[1].0, &parts[1].1).unwrap(), &task);
+}

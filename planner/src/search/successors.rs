@@ -17,15 +17,22 @@ pub struct SuccessorGenerator {
 impl SuccessorGenerator {
     /// Indexes each operator under the precondition fewest operators have: a fact specific to
     /// few operators (a ball's position rather than a free gripper) tends to rule out the most.
+    /// A fact that some operator adds or deletes comes before one none does, whatever their
+    /// uses: one no operator changes (a door kept as a fact) holds in every state of the
+    /// search or in none, and rules out nothing in a state where it holds.
     pub fn new(task: &Task) -> SuccessorGenerator {
         let facts = task.facts.len();
         let mut uses = vec![0usize; facts];
+        let mut changed = vec![false; facts];
         for o in &task.operators {
             for f in &o.pre {
                 uses[f.index()] += 1;
             }
+            for f in o.add.iter().chain(&o.del) {
+                changed[f.index()] = true;
+            }
         }
-        let key = |pre: &[FactId]| pre.iter().copied().min_by_key(|f| (uses[f.index()], *f));
+        let key = |pre: &[FactId]| pre.iter().copied().min_by_key(|f| (!changed[f.index()], uses[f.index()], *f));
         let mut starts = vec![0usize; facts + 1];
         let mut unconditioned = Vec::new();
         for (i, o) in task.operators.iter().enumerate() {

@@ -26,6 +26,7 @@ use framescript_runtime::live::LiveError;
 use rescue_world::sim::world::{fieryness, HumanKind};
 use rescue_world::sim::{route, City, Command, Refusal, RefusalReason};
 use std::collections::{BTreeMap, HashMap, HashSet};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// Steps without a report after which an agent counts as out of contact.
@@ -229,8 +230,8 @@ pub struct Centre {
     /// Who reaches where through the roads known passable; worked out again when they change.
     reach: Option<route::Reach>,
     late_steps: u32,
-    /// The last step's PDDL grounding, with its time: the re-expansion of the plans that fail
-    /// in dispatch plans over it.
+    /// The last PDDL grounding, with the step it was made for: the re-expansion of the plans
+    /// that fail in dispatch plans over it, and the next step's grounding extends it.
     grounding: Option<(u32, StepGrounding)>,
 }
 
@@ -260,6 +261,7 @@ impl Centre {
     /// Expands goals with this planner.
     pub fn with_planner(mut self, planner: Planner) -> Centre {
         self.planner = planner;
+        self.grounding = None;
         self
     }
 
@@ -736,7 +738,8 @@ impl Centre {
     }
 
     /// The step's grounding: the one made earlier this step when it has every job's problem,
-    /// else the problems of every agent with a goal (the jobs among them), grounded.
+    /// else the problems of every agent with a goal (the jobs among them), grounded by
+    /// extending the last grounding.
     fn step_grounding(
         &mut self,
         city: &City,
@@ -745,9 +748,10 @@ impl Centre {
         time: u32,
         jobs: &[(GoalId, u32, Goal)],
     ) -> Result<StepGrounding, plan::PlanError> {
-        if let Some((at, g)) = self.grounding.take() {
-            if at == time && jobs.iter().all(|(_, a, t)| g.problems.goals.contains(&(*a, t.clone()))) {
-                return Ok(g);
+        let last = self.grounding.take();
+        if let Some((at, g)) = &last {
+            if *at == time && jobs.iter().all(|(_, a, t)| g.problems.goals.contains(&(*a, t.clone()))) {
+                return Ok(last.expect("it is there").1);
             }
         }
         let mut goals: Vec<(u32, Goal)> = jobs.iter().map(|(_, a, g)| (*a, g.clone())).collect();
@@ -757,7 +761,17 @@ impl Centre {
                 goals.push((agent, target));
             }
         }
-        StepGrounding::new(domain, StepProblems::new(city, domain, known, Some(&self.blocked), &goals, time))
+        // The last grounding's targets are kept, so that it extends to this step.
+        let earlier = last.as_ref().map(|(_, g)| g.problems.static_targets.clone()).unwrap_or_default();
+        let base = match &last {
+            Some((_, g)) => g.problems.base.clone(),
+            None => Arc::new(plan::problem::base(city, domain)),
+        };
+        let problems = StepProblems::new(city, domain, base, known, Some(&self.blocked), &goals, time, &earlier);
+        match last {
+            Some((_, g)) => g.advance(domain, problems),
+            None => StepGrounding::new(domain, problems),
+        }
     }
 
     /// Commits the goal to its plan and gives the agent its dispatcher, or says why there is

@@ -8,16 +8,26 @@ mod planner_support;
 use planner_support::*;
 use rescue_centre::goal::Goal;
 use rescue_centre::plan::domain::{RescueDomain, StepKind, SHIPPED};
-use rescue_centre::plan::problem::StepProblems;
+use rescue_centre::plan::problem::{base, StepProblems};
 use rescue_centre::plan::step_planner::{StepGrounding, StepPlanner};
 use rescue_centre::plan::{self, names, PlanError, PlanStep};
 use rescue_world::sim::Simulation;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 fn plan_all(sim: &Simulation, domain: &RescueDomain, goals: &[(u32, Goal)]) -> Vec<Result<Vec<PlanStep>, PlanError>> {
     let city = sim.city();
     let centre = omniscient(city, sim.world());
-    let problems = StepProblems::new(city, domain, &centre, None, goals, sim.world().time);
+    let problems = StepProblems::new(
+        city,
+        domain,
+        Arc::new(base(city, domain)),
+        &centre,
+        None,
+        goals,
+        sim.world().time,
+        &Default::default(),
+    );
     let mut grounding = StepGrounding::new(domain, problems).unwrap();
     let mut planner = StepPlanner::new(domain, &mut grounding);
     goals
@@ -145,4 +155,75 @@ fn a_domain_the_centre_cannot_carry_out_is_refused() {
     let broken = SHIPPED.replace("(:action move", "(:action");
     let e = RescueDomain::parse("broken.pddl", &broken).unwrap_err();
     assert!(e.rendered.contains("broken.pddl:"), "{}", e.rendered);
+}
+
+#[test]
+fn a_grounding_extended_from_step_to_step_plans_what_a_fresh_one_plans() {
+    let domain = RescueDomain::shipped_ref();
+    let mut sim = Simulation::new(test_city(), 1);
+    let mut uplink = rescue_centre::Uplink::new(sim.city(), 1);
+    let policy = rescue_world::sim::Policy;
+    let city = sim.shared_city();
+    let base = Arc::new(base(&city, domain));
+    let mut kept: Option<StepGrounding> = None;
+    let (mut extended, mut planned) = (0, 0);
+    for step in 0..24u32 {
+        let commands = policy.commands(sim.city(), sim.world());
+        sim.step(&commands);
+        uplink.step(sim.city(), sim.world());
+        if step % 3 != 2 {
+            continue;
+        }
+        // Each agent's goals in turn, one a step, so that targets come and go.
+        let mut goals: Vec<(u32, Goal)> = Vec::new();
+        let all = known_goals(&uplink.centre);
+        for (agent, _) in uplink.centre.agents() {
+            let mine: Vec<&Goal> = all.iter().filter(|(a, _)| *a == agent).map(|(_, g)| g).collect();
+            if !mine.is_empty() {
+                goals.push((agent, mine[(step as usize / 3) % mine.len()].clone()));
+            }
+        }
+        let time = sim.world().time;
+        let earlier = kept.as_ref().map(|g| g.problems.static_targets.clone()).unwrap_or_default();
+        let problems = StepProblems::new(&city, domain, base.clone(), &uplink.centre, None, &goals, time, &earlier);
+        let mut grounding = match kept.take() {
+            Some(g) => g.advance(domain, problems).unwrap(),
+            None => StepGrounding::new(domain, problems).unwrap(),
+        };
+        extended += usize::from(!grounding.fresh);
+        let alone =
+            StepProblems::new(&city, domain, base.clone(), &uplink.centre, None, &goals, time, &Default::default());
+        let mut fresh = StepGrounding::new(domain, alone).unwrap();
+        let deadline = Instant::now() + Duration::from_secs(30);
+        {
+            let problems = grounding.problems.clone();
+            let mut ours = StepPlanner::new(domain, &mut grounding);
+            let mut theirs = StepPlanner::new(domain, &mut fresh);
+            for (i, (agent, goal)) in goals.iter().enumerate() {
+                let kind = uplink.centre.agent(*agent).map(|k| k.value.kind).unwrap();
+                let me = names::agent_name(kind, *agent);
+                match (ours.plan(i, &me, deadline), theirs.plan(i, &me, deadline)) {
+                    (Ok(plan), Ok(_)) => {
+                        // Checked again on the variant as a problem of its own.
+                        let problem = problems.problem(i).unwrap();
+                        let steps: Vec<_> = plan
+                            .iter()
+                            .map(|s| pddl_planner::validate::Step {
+                                action: s.name.clone(),
+                                args: s.args[1..].to_vec(),
+                                line: 0,
+                            })
+                            .collect();
+                        let checked = pddl_planner::validate::validate(&domain.ast, &problem, &steps);
+                        assert!(checked.is_ok(), "step {step}, {goal:?}: {checked:?}\n{}", show(&plan));
+                        planned += 1;
+                    }
+                    (ours, theirs) => assert_eq!(ours.err(), theirs.err(), "step {step}, {goal:?}"),
+                }
+            }
+        }
+        kept = Some(grounding);
+    }
+    assert!(extended >= 6, "only {extended} steps extended the grounding");
+    assert!(planned >= 12, "only {planned} plans");
 }

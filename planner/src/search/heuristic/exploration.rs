@@ -40,6 +40,8 @@ pub struct Exploration {
     /// Each operator's preconditions' costs combined so far.
     accumulated: Vec<u64>,
     heap: BinaryHeap<Reverse<(u64, Index)>>,
+    /// The facts of the state being explored from, with `always`.
+    zero: Vec<Index>,
 }
 
 impl Exploration {
@@ -51,6 +53,7 @@ impl Exploration {
             unsatisfied: vec![0; relaxed.ops.len()],
             accumulated: vec![0; relaxed.ops.len()],
             heap: BinaryHeap::new(),
+            zero: Vec::new(),
         }
     }
 
@@ -65,9 +68,17 @@ impl Exploration {
             *unsatisfied = relaxed.pre(op as Index).len() as u32;
         }
         self.heap.clear();
-        self.reach(relaxed.always, 0, NONE);
-        for f in state.facts() {
-            self.reach(f.0, 0, NONE);
+        // The state's facts cost nothing and would come out of the heap first: they are taken
+        // at once, in order, which spares the heap a state of many facts.
+        self.zero.clear();
+        self.zero.push(relaxed.always);
+        self.zero.extend(state.facts().map(|f| f.0));
+        for f in &self.zero {
+            self.fact_cost[*f as usize] = 0;
+        }
+        // The goal fact is never the state's: it is reached through the heap.
+        for i in 0..self.zero.len() {
+            self.take(relaxed, costs, combine, self.zero[i], 0);
         }
         while let Some(Reverse((cost, fact))) = self.heap.pop() {
             if cost > self.fact_cost[fact as usize] {
@@ -76,19 +87,25 @@ impl Exploration {
             if stop_at_goal && fact == relaxed.goal {
                 break;
             }
-            for &op in relaxed.pre_of(fact) {
-                let o = op as usize;
-                self.accumulated[o] = match combine {
-                    Combine::Sum => add(self.accumulated[o], cost),
-                    Combine::Max => self.accumulated[o].max(cost),
-                };
-                self.unsatisfied[o] -= 1;
-                if self.unsatisfied[o] == 0 {
-                    self.trigger[o] = fact;
-                    let applied = add(self.accumulated[o], costs[o]);
-                    for &effect in relaxed.add(op) {
-                        self.reach(effect, applied, op);
-                    }
+            self.take(relaxed, costs, combine, fact, cost);
+        }
+    }
+
+    /// Takes `fact`, reached at `cost`, as its operators' precondition: those with no
+    /// precondition left fire and reach their effects.
+    fn take(&mut self, relaxed: &RelaxedTask, costs: &[u64], combine: Combine, fact: Index, cost: u64) {
+        for &op in relaxed.pre_of(fact) {
+            let o = op as usize;
+            self.accumulated[o] = match combine {
+                Combine::Sum => add(self.accumulated[o], cost),
+                Combine::Max => self.accumulated[o].max(cost),
+            };
+            self.unsatisfied[o] -= 1;
+            if self.unsatisfied[o] == 0 {
+                self.trigger[o] = fact;
+                let applied = add(self.accumulated[o], costs[o]);
+                for &effect in relaxed.add(op) {
+                    self.reach(effect, applied, op);
                 }
             }
         }

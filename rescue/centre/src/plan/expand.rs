@@ -65,7 +65,16 @@ fn pddl_expand(
     domain: &RescueDomain,
 ) -> Result<Expansion, PlanError> {
     let time = centre.agent(agent).map_or(0, |k| k.known_at);
-    let problems = StepProblems::new(city, domain, centre, None, &[(agent, goal.clone())], time);
+    let problems = StepProblems::new(
+        city,
+        domain,
+        std::sync::Arc::new(super::problem::base(city, domain)),
+        centre,
+        None,
+        &[(agent, goal.clone())],
+        time,
+        &Default::default(),
+    );
     if let Some(Err(e)) = problems.variants.first() {
         return Err(e.clone());
     }

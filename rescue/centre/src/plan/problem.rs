@@ -1,13 +1,17 @@
 //! The PDDL problems of one step, for the rescue domain ([`RescueDomain`]), from what the centre
-//! knows and never from the true world. They share one part ([`StepProblems::common`]) and
-//! differ only in their initial states and goals ([`Variant`]), so that they are grounded once.
+//! knows and never from the true world. They share one part and differ only in their initial
+//! states and goals ([`Variant`]), so that they are grounded once. The shared part is itself in
+//! two: what never changes, the same every step ([`base`], made once for a city), and what the
+//! step adds to it ([`StepProblems::objects`] and [`StepProblems::init`]).
 //!
-//! The common part is the whole known road graph and what the step's goals are about:
-//! - every area as an object (`road255`, `building300`), and every human a goal of the step is
-//!   about or an agent carries (`civilian1200`, `ambulance1302`);
-//! - `(link ?x ?y)` for every link of the map, `(open ?x)` for every area not known blocked (a
-//!   road covered at `Params::impassable_share` or more, the simulator's rule; roads never seen
-//!   count as open), `(is-refuge ?x)` and `(water-source ?x)` (refuges and hydrants);
+//! The base is the map: every area as an object (`road255`, `building300`), `(link ?x ?y)` for
+//! every link, `(is-refuge ?x)` and `(water-source ?x)` (refuges and hydrants).
+//!
+//! The step adds the roads as known and what its goals are about:
+//! - every human a goal of the step is about or an agent carries as an object
+//!   (`civilian1200`, `ambulance1302`);
+//! - `(open ?x)` for every area not known blocked (a road covered at
+//!   `Params::impassable_share` or more, the simulator's rule; roads never seen count as open);
 //! - each target as known: a human's `(human-at ?h ?x)` unless aboard, `(buried ?h)` or
 //!   `(unburied ?h)`, `(delivered ?h)` in a refuge; a road's `(debris ?r)` or `(cleared ?r)` and
 //!   `(clear-reach ?x ?r)` from it and its neighbours; a building's `(burning ?b)` or
@@ -21,6 +25,10 @@
 //! in), `(empty)` or `(carrying ?c)`, `(has-water)`.
 //!
 //! A predicate the domain does not declare is not filled in; a goal on one cannot be planned.
+//!
+//! A target's static facts (where it is reached, cleared or seen from) hold whatever becomes of
+//! it, so a step's problems may carry those of earlier steps' targets too ([`StaticTarget`]):
+//! a grounding made for the earlier steps then extends to this one.
 
 use super::domain::{nowhere, RescueDomain};
 use super::names::{agent_type, area_name, human_name};
@@ -32,6 +40,44 @@ use pddl_planner::ast::{Atom, Literal, Name, Problem, Term, Typed};
 use rescue_world::map::AreaIdx;
 use rescue_world::sim::{City, HumanKind};
 use std::collections::{BTreeMap, BTreeSet};
+use std::sync::Arc;
+
+/// The part of every step's problems that never changes: the map (see the module docs).
+pub fn base(city: &City, domain: &RescueDomain) -> Problem {
+    let w = Writer { city, domain };
+    let map = &city.map;
+    let mut objects = Vec::with_capacity(map.areas().len());
+    for ty in ["road", "building"] {
+        for (i, a) in map.areas().iter().enumerate() {
+            if (ty == "building") == a.is_building() {
+                objects.push(Typed { name: name(&w.area(AreaIdx(i as u32))), ty: name(ty) });
+            }
+        }
+    }
+    let mut init = Vec::new();
+    for i in 0..map.areas().len() {
+        let x = AreaIdx(i as u32);
+        let xn = w.area(x);
+        for &y in map.neighbours(x) {
+            init.extend(w.atom("link", &[&xn, &w.area(y)]));
+        }
+        if city.is_refuge(x) {
+            init.extend(w.atom("is-refuge", &[&xn]));
+        }
+        if city.is_refuge(x) || city.is_hydrant(x) {
+            init.extend(w.atom("water-source", &[&xn]));
+        }
+    }
+    Problem {
+        name: name("rescue"),
+        domain: name(&domain.ast.name.text),
+        objects,
+        init,
+        assignments: Vec::new(),
+        goal: Vec::new(),
+        minimize_cost: false,
+    }
+}
 
 /// One agent's part of a step's problems: its own initial atoms, and its goal.
 #[derive(Debug, Clone)]
@@ -41,44 +87,79 @@ pub struct Variant {
     pub goal: Vec<Literal>,
 }
 
+/// A target by what its static facts are about: a road to clear, a building to put out, an
+/// area to see.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum StaticTarget {
+    Road(AreaIdx),
+    Building(AreaIdx),
+    Area(AreaIdx),
+}
+
+impl StaticTarget {
+    fn of(target: &TargetState) -> Option<StaticTarget> {
+        match *target {
+            TargetState::Human { .. } => None,
+            TargetState::Road { road, .. } => Some(StaticTarget::Road(road)),
+            TargetState::Building { building, .. } => Some(StaticTarget::Building(building)),
+            TargetState::Area(a) => Some(StaticTarget::Area(a)),
+        }
+    }
+}
+
 /// The problems of one step: the common part, and each agent's.
 #[derive(Debug, Clone)]
 pub struct StepProblems {
     /// The agents and goals they were made for, in order.
     pub goals: Vec<(u32, Goal)>,
-    pub common: Problem,
+    /// The part that never changes ([`base`]), and what the step adds to it.
+    pub base: Arc<Problem>,
+    pub objects: Vec<Typed>,
+    pub init: Vec<Atom>,
+    pub time: u32,
     /// In the order of the situations they were made from; `Err` for a goal the domain cannot
     /// state.
     pub variants: Vec<Result<Variant, PlanError>>,
+    /// The targets whose static facts the common part holds: this step's, and the earlier
+    /// ones it was asked to keep.
+    pub static_targets: BTreeSet<StaticTarget>,
 }
 
 impl StepProblems {
     /// The problems of each agent pursuing its goal, from what the centre knows at `time`;
     /// `blocked`: the roads known blocked as area flags, when the caller keeps them. A variant
-    /// is an error when its agent cannot act or its goal cannot be planned for.
+    /// is an error when its agent cannot act or its goal cannot be planned for. The static
+    /// facts of the targets in `earlier` are written too. `base` is [`base`] of the city and
+    /// domain.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         city: &City,
         domain: &RescueDomain,
+        base: Arc<Problem>,
         known: &CentreWorld,
         blocked: Option<&[bool]>,
         goals: &[(u32, Goal)],
         time: u32,
+        earlier: &BTreeSet<StaticTarget>,
     ) -> StepProblems {
         let situations: Vec<Result<Situation, PlanError>> =
             goals.iter().map(|(agent, goal)| Situation::new(city, known, blocked, *agent, goal)).collect();
         let ok: Vec<&Situation> = situations.iter().flatten().collect();
         let w = Writer { city, domain };
-        let common = w.common(&ok, time);
+        let mut static_targets = earlier.clone();
+        static_targets.extend(ok.iter().filter_map(|s| StaticTarget::of(&s.target)));
+        let (objects, init) = w.additions(&ok, &static_targets);
         let variants = situations.into_iter().map(|s| s.and_then(|s| w.variant(&s))).collect();
-        StepProblems { goals: goals.to_vec(), common, variants }
+        StepProblems { goals: goals.to_vec(), base, objects, init, time, variants, static_targets }
     }
 
     /// Variant `i` as a problem of its own, as a planner would be given it.
     pub fn problem(&self, i: usize) -> Option<Problem> {
         let v = self.variants.get(i)?.as_ref().ok()?;
-        let mut p = self.common.clone();
-        p.name = name(&format!("{}-{}", p.name.text, v.agent));
-        p.init.splice(0..0, v.init.iter().cloned());
+        let mut p = (*self.base).clone();
+        p.name = name(&format!("rescue-step{}-{}", self.time, v.agent));
+        p.objects.splice(0..0, self.objects.iter().cloned());
+        p.init.splice(0..0, v.init.iter().chain(&self.init).cloned());
         p.goal = v.goal.clone();
         Some(p)
     }
@@ -107,11 +188,11 @@ impl Writer<'_> {
         area_name(self.city, a)
     }
 
-    fn common(&self, situations: &[&Situation], time: u32) -> Problem {
-        let (city, map) = (self.city, &self.city.map);
+    /// What a step adds to the base: its humans, the open areas, its targets' facts.
+    fn additions(&self, situations: &[&Situation], static_targets: &BTreeSet<StaticTarget>) -> (Vec<Typed>, Vec<Atom>) {
+        let map = &self.city.map;
         let blocked = situations.first().map(|s| &s.blocked[..]);
         let is_blocked = |a: AreaIdx| blocked.is_some_and(|b| b.get(a.index()).copied().unwrap_or(false));
-        let mut objects = Vec::with_capacity(map.areas().len() + situations.len());
         let mut humans: BTreeMap<u32, HumanKind> = BTreeMap::new();
         for s in situations {
             if let TargetState::Human { id, kind, .. } = s.target {
@@ -121,31 +202,15 @@ impl Writer<'_> {
                 humans.insert(c, HumanKind::Civilian);
             }
         }
-        for (&id, &kind) in &humans {
-            objects.push(Typed { name: name(&human_name(kind, id)), ty: name(agent_type(kind)) });
-        }
-        for ty in ["road", "building"] {
-            for (i, a) in map.areas().iter().enumerate() {
-                if (ty == "building") == a.is_building() {
-                    objects.push(Typed { name: name(&self.area(AreaIdx(i as u32))), ty: name(ty) });
-                }
-            }
-        }
+        let objects = humans
+            .iter()
+            .map(|(&id, &kind)| Typed { name: name(&human_name(kind, id)), ty: name(agent_type(kind)) })
+            .collect();
         let mut init = Vec::new();
         for i in 0..map.areas().len() {
             let x = AreaIdx(i as u32);
-            let xn = self.area(x);
             if !is_blocked(x) {
-                init.extend(self.atom("open", &[&xn]));
-            }
-            for &y in map.neighbours(x) {
-                init.extend(self.atom("link", &[&xn, &self.area(y)]));
-            }
-            if city.is_refuge(x) {
-                init.extend(self.atom("is-refuge", &[&xn]));
-            }
-            if city.is_refuge(x) || city.is_hydrant(x) {
-                init.extend(self.atom("water-source", &[&xn]));
+                init.extend(self.atom("open", &[&self.area(x)]));
             }
         }
         // Each target once, however many agents are after it.
@@ -166,21 +231,15 @@ impl Writer<'_> {
                 }
             }
         }
-        Problem {
-            name: name(&format!("rescue-step{time}")),
-            domain: name(&self.domain.ast.name.text),
-            objects,
-            init,
-            assignments: Vec::new(),
-            goal: Vec::new(),
-            minimize_cost: false,
+        for &t in static_targets {
+            init.extend(self.static_facts(t));
         }
+        (objects, init)
     }
 
-    /// What the centre knows of a target.
+    /// What the centre knows of a target, but its static facts.
     fn target_facts(&self, s: &Situation) -> Vec<Atom> {
-        let (city, map) = (self.city, &self.city.map);
-        let near = |target: AreaIdx| std::iter::once(target).chain(map.neighbours(target).iter().copied());
+        let city = self.city;
         let mut facts = Vec::new();
         match s.target {
             TargetState::Human { id, kind, area, buried, aboard } => {
@@ -194,15 +253,32 @@ impl Writer<'_> {
                 facts.extend(self.atom(if buried { "buried" } else { "unburied" }, &[&h]));
             }
             TargetState::Road { road, debris } => {
+                facts.extend(self.atom(if debris { "debris" } else { "cleared" }, &[&self.area(road)]));
+            }
+            TargetState::Building { building, burning } => {
+                facts.extend(self.atom(if burning { "burning" } else { "extinguished" }, &[&self.area(building)]));
+            }
+            TargetState::Area(_) => {}
+        }
+        facts
+    }
+
+    /// Where a target is reached from: cleared from a road and its neighbours, put out from
+    /// every area within `fire.extinguish.max-distance` that is a road or does not burn, seen
+    /// from an area and its neighbours.
+    fn static_facts(&self, target: StaticTarget) -> Vec<Atom> {
+        let (city, map) = (self.city, &self.city.map);
+        let near = |target: AreaIdx| std::iter::once(target).chain(map.neighbours(target).iter().copied());
+        let mut facts = Vec::new();
+        match target {
+            StaticTarget::Road(road) => {
                 let r = self.area(road);
-                facts.extend(self.atom(if debris { "debris" } else { "cleared" }, &[&r]));
                 for x in near(road) {
                     facts.extend(self.atom("clear-reach", &[&self.area(x), &r]));
                 }
             }
-            TargetState::Building { building, burning } => {
+            StaticTarget::Building(building) => {
                 let b = self.area(building);
-                facts.extend(self.atom(if burning { "burning" } else { "extinguished" }, &[&b]));
                 for i in 0..map.areas().len() {
                     let x = AreaIdx(i as u32);
                     if in_reach(city, x, building) {
@@ -210,7 +286,7 @@ impl Writer<'_> {
                     }
                 }
             }
-            TargetState::Area(area) => {
+            StaticTarget::Area(area) => {
                 let t = self.area(area);
                 for x in near(area) {
                     facts.extend(self.atom("in-view", &[&self.area(x), &t]));

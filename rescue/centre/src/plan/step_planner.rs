@@ -7,29 +7,74 @@
 use super::domain::RescueDomain;
 use super::problem::StepProblems;
 use super::step::{PlanError, PlanStep};
-use pddl_planner::ground::{self, GroundStats, Shared};
+use pddl_planner::ground::{self, GroundError, GroundStats, Shared};
 use pddl_planner::search::{self, Algorithm, HeuristicKind, Options, Outcome, Prepared, Stats};
-use pddl_planner::validate::{self, Validator};
+use pddl_planner::validate::{self, ReadProblem, Validator};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// What the planner is called in errors.
 const PLANNER: &str = "pddl-planner";
 
-/// A step's problems grounded once for all their variants.
+/// A step's problems grounded once for all their variants, and kept to be extended to the
+/// next step's: the map (the problems' base) is grounded once, and then what each step adds
+/// to it (its targets, the areas open) is reached on from there. The areas' `open` atoms are
+/// kept as facts, so that an area found blocked needs no new grounding.
 pub struct StepGrounding {
     pub problems: StepProblems,
     shared: Shared,
+    /// The base read for validation, once.
+    base: ReadProblem,
+    /// The grounding's counts, and whether this step's was grounded afresh.
     pub grounded: GroundStats,
+    pub fresh: bool,
 }
+
+/// The static predicates of the rescue domain whose atoms come and go between steps.
+const KEPT_AS_FACTS: &[&str] = &["open"];
 
 impl StepGrounding {
     pub fn new(domain: &RescueDomain, problems: StepProblems) -> Result<StepGrounding, PlanError> {
-        let variants: Vec<&[pddl_planner::ast::Atom]> =
-            problems.variants.iter().flatten().map(|v| v.init.as_slice()).collect();
-        let (shared, grounded) = ground::ground_shared(&domain.ast, &problems.common, &variants)
-            .map_err(|e| PlanError::Ground(e.to_string()))?;
-        Ok(StepGrounding { problems, shared, grounded })
+        let kept: Vec<&str> = KEPT_AS_FACTS.iter().copied().filter(|p| domain.declares(p)).collect();
+        let (mut shared, _) =
+            ground::ground_shared_keeping(&domain.ast, &problems.base, &[], &kept).map_err(ground_error)?;
+        let grounded = shared
+            .extend_with(&domain.ast, &problems.objects, &problems.init, &variant_atoms(&problems))
+            .map_err(ground_error)?;
+        let base = ReadProblem::new(&domain.ast, &problems.base);
+        Ok(StepGrounding { problems, shared, base, grounded, fresh: true })
     }
+
+    /// The grounding of a later step's `problems`: this one extended, or grounded afresh when
+    /// it cannot be (a target's static facts left out, another base).
+    pub fn advance(mut self, domain: &RescueDomain, problems: StepProblems) -> Result<StepGrounding, PlanError> {
+        if !Arc::ptr_eq(&self.problems.base, &problems.base) {
+            return StepGrounding::new(domain, problems);
+        }
+        let variants = variant_atoms(&problems);
+        match self.shared.extend_with(&domain.ast, &problems.objects, &problems.init, &variants) {
+            Ok(grounded) => {
+                drop(variants);
+                self.grounded = grounded;
+                self.problems = problems;
+                self.fresh = false;
+                Ok(self)
+            }
+            Err(GroundError::NotExtensible(_)) => {
+                drop(variants);
+                StepGrounding::new(domain, problems)
+            }
+            Err(e) => Err(ground_error(e)),
+        }
+    }
+}
+
+fn ground_error(e: GroundError) -> PlanError {
+    PlanError::Ground(e.to_string())
+}
+
+fn variant_atoms(problems: &StepProblems) -> Vec<&[pddl_planner::ast::Atom]> {
+    problems.variants.iter().flatten().map(|v| v.init.as_slice()).collect()
 }
 
 /// A step's grounding, ready to plan for each agent.
@@ -45,7 +90,8 @@ pub struct StepPlanner<'a> {
 
 impl<'a> StepPlanner<'a> {
     pub fn new(domain: &'a RescueDomain, grounding: &'a mut StepGrounding) -> StepPlanner<'a> {
-        let validator = Validator::new(&domain.ast, &grounding.problems.common);
+        let problems = &grounding.problems;
+        let validator = Validator::over(&domain.ast, &grounding.base).with_additions(&problems.objects, &problems.init);
         StepPlanner {
             problems: &grounding.problems,
             shared: &mut grounding.shared,

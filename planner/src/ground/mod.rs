@@ -1,0 +1,250 @@
+//! Grounding by relaxed reachability: the atoms reachable from the initial state when deletes
+//! are ignored, and every action instance whose positive preconditions are among them. It is
+//! semi-naive: each atom, when first reached, is joined with the action schemas that have a
+//! precondition on its predicate, the other preconditions looked up among the atoms reached so
+//! far through an index by predicate, argument position and object. Static predicates (in no
+//! action's effects) are evaluated here and left out of the task; so are negative preconditions
+//! on atoms that are never reached, which always hold.
+//!
+//! [`ground_shared`] grounds once for variants of a problem that differ only in their initial
+//! states (a planner asked for several agents, each from where it stands): it grounds from the
+//! union of their initial states, and keeps as facts the atoms of static predicates that some
+//! variant has and the problem does not, so that each variant's task is the shared operators
+//! with its own initial state and goal ([`Shared::task`]). An operator that no variant can apply
+//! costs only memory; a variant's search never reaches it.
+//!
+//! A shared grounding also serves the problem it was made for with other objects and atoms
+//! added ([`Shared::extend_with`]), which replace those added before: what is new is reached
+//! and the fixpoint goes on from where it stopped, so a planner called again and again on a
+//! slowly changing world (the centre, every step) grounds its unchanging part once and then
+//! only what is new. The static atoms added before must still be there; the predicates named
+//! when it was made ([`ground_shared_keeping`]) are kept as facts instead, so that their atoms
+//! may come and go.
+//!
+//! The domain and problem must have passed [`crate::check`]: names here are looked up without
+//! diagnostics, and a name that is missing makes grounding fail with [`GroundError`].
+
+mod grounder;
+
+use crate::ast::{Atom, Domain, Literal, Problem, Typed};
+use crate::task::{FactId, Task};
+use grounder::{Grounder, Key};
+use rustc_hash::FxHashSet as HashSet;
+
+/// Why a checked domain and problem could not be grounded.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum GroundError {
+    #[error("`{0}` is not declared (check the domain and problem first)")]
+    Undeclared(String),
+    /// A variant's atom that was not among those grounded for: operators it enables may be
+    /// missing.
+    #[error("the atom {0} was not among the initial atoms grounded for")]
+    NotGrounded(String),
+    /// Additions that a grounding cannot be extended with (see [`Shared::extend_with`]).
+    #[error("the grounding cannot be extended to this problem: {0}")]
+    NotExtensible(String),
+}
+
+/// The grounding's own counts, for statistics.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct GroundStats {
+    /// Atoms reached in the relaxation, static ones included.
+    pub reached: usize,
+    /// Action instances whose positive preconditions were reached.
+    pub instances: usize,
+}
+
+/// Grounds a checked domain and problem.
+pub fn ground(domain: &Domain, problem: &Problem) -> Result<(Task, GroundStats), GroundError> {
+    let (mut shared, stats) = ground_shared(domain, problem, &[])?;
+    shared.task(&[], &problem.goal)?;
+    Ok((shared.task, stats))
+}
+
+/// Grounds a checked domain and problem for every variant of it whose initial state adds the
+/// atoms of one of `variants` to the problem's (see the module docs). The atoms are of the
+/// problem's objects.
+pub fn ground_shared(
+    domain: &Domain,
+    problem: &Problem,
+    variants: &[&[Atom]],
+) -> Result<(Shared, GroundStats), GroundError> {
+    ground_shared_keeping(domain, problem, variants, &[])
+}
+
+/// [`ground_shared`], keeping the atoms of the static predicates named in `as_facts` as facts
+/// of the task, so that later additions may lack some of them ([`Shared::extend_with`]). It
+/// costs a state one bit for each.
+pub fn ground_shared_keeping(
+    domain: &Domain,
+    problem: &Problem,
+    variants: &[&[Atom]],
+    as_facts: &[&str],
+) -> Result<(Shared, GroundStats), GroundError> {
+    let mut shared = Shared {
+        grounder: Grounder::new(domain, problem, as_facts)?,
+        task: Task {
+            facts: Vec::new(),
+            operators: Vec::new(),
+            init: Vec::new(),
+            goal: Vec::new(),
+            goal_false: Vec::new(),
+        },
+        base: HashSet::default(),
+        added: HashSet::default(),
+        added_static: Vec::new(),
+        base_init: Vec::new(),
+        common_init: Vec::new(),
+        never: None,
+    };
+    let g = &mut shared.grounder;
+    let mut plan = g.plan(domain, problem.all_objects(domain), &problem.init, variants, true)?;
+    g.apply_plan(domain, &mut plan);
+    let stats = g.reach_all(&plan, &mut shared.task);
+    shared.base_init = plan.common.iter().filter_map(|k| g.fact_id(k)).collect();
+    shared.base = plan.common;
+    shared.set_init();
+    Ok((shared, stats))
+}
+
+/// A grounding shared by variants of a problem (see the module docs).
+#[derive(Debug, Clone)]
+pub struct Shared {
+    grounder: Grounder,
+    task: Task,
+    /// The problem's own initial atoms.
+    base: HashSet<Key>,
+    /// The atoms added to them ([`Shared::extend_with`]), and those of them that the operators
+    /// were grounded on, which later additions must keep.
+    added: HashSet<Key>,
+    added_static: Vec<Key>,
+    /// The initial facts of the problem, and of both.
+    base_init: Vec<FactId>,
+    common_init: Vec<FactId>,
+    /// The fact no operator adds, for a goal that cannot hold.
+    never: Option<FactId>,
+}
+
+impl Shared {
+    /// The task of the variant whose initial state adds `variant` to the problem's, with `goal`
+    /// as its goal. The operators are the same for every variant; the task is reused.
+    pub fn task(&mut self, variant: &[Atom], goal: &[Literal]) -> Result<&Task, GroundError> {
+        let g = &self.grounder;
+        let mut own: HashSet<Key> = HashSet::with_capacity_and_hasher(variant.len(), Default::default());
+        let mut init = self.common_init.clone();
+        for a in variant {
+            let key = g.key(a)?;
+            if g.is_fact(&key) {
+                match g.fact_id(&key) {
+                    Some(f) => init.push(f),
+                    None => return Err(GroundError::NotGrounded(a.to_string())),
+                }
+            } else if !self.is_common(&key) {
+                return Err(GroundError::NotGrounded(a.to_string()));
+            }
+            own.insert(key);
+        }
+        init.sort_unstable();
+        init.dedup();
+        let (mut positive, mut negative) = (Vec::new(), Vec::new());
+        let mut impossible = false;
+        for l in goal {
+            match l {
+                Literal::Holds(a) | Literal::NotHolds(a) => {
+                    let holds = matches!(l, Literal::Holds(_));
+                    let Ok(key) = g.key(a) else {
+                        impossible |= holds;
+                        continue;
+                    };
+                    if g.is_fact(&key) {
+                        match (g.fact_id(&key), holds) {
+                            (Some(f), true) => positive.push(f),
+                            (Some(f), false) => negative.push(f),
+                            // Never reached: it never holds.
+                            (None, true) => impossible = true,
+                            (None, false) => {}
+                        }
+                    } else {
+                        let initially = self.is_common(&key) || own.contains(&key);
+                        impossible |= initially != holds;
+                    }
+                }
+                Literal::Equal(x, y) => impossible |= x.name().text != y.name().text,
+                Literal::NotEqual(x, y) => impossible |= x.name().text == y.name().text,
+            }
+        }
+        if impossible {
+            let task = &mut self.task;
+            let never = *self.never.get_or_insert_with(|| {
+                task.facts.push("(the goal cannot hold)".to_string());
+                FactId(task.facts.len() as u32 - 1)
+            });
+            positive.push(never);
+        }
+        positive.sort_unstable();
+        positive.dedup();
+        negative.sort_unstable();
+        negative.dedup();
+        self.task.init = init;
+        self.task.goal = positive;
+        self.task.goal_false = negative;
+        Ok(&self.task)
+    }
+
+    /// The task as last set by [`Shared::task`].
+    pub fn current(&self) -> &Task {
+        &self.task
+    }
+
+    /// Makes this the grounding of the problem it was made for with `objects` and `init` added
+    /// (in place of what was added before), and of `variants` of that; `domain` is the domain
+    /// it was made with. Only what is new is reached. The additions must keep:
+    /// - every object they had, of the same type; new objects only where no action has a
+    ///   parameter that no positive precondition binds, which would range over them;
+    /// - every static atom they had, but those of the predicates kept as facts
+    ///   ([`ground_shared_keeping`]);
+    /// - no static atom the grounding has not reached on a predicate that some action's
+    ///   precondition negates.
+    ///
+    /// Otherwise it is [`GroundError::NotExtensible`], and the grounding is as it was. The
+    /// task keeps its facts and operators, in order, and may gain more; those that only the
+    /// earlier additions could reach cost only memory. Its variants' tasks are as if grounded
+    /// afresh, but for those. A search prepared for the task before must be prepared again.
+    pub fn extend_with(
+        &mut self,
+        domain: &Domain,
+        objects: &[Typed],
+        init: &[Atom],
+        variants: &[&[Atom]],
+    ) -> Result<GroundStats, GroundError> {
+        let g = &mut self.grounder;
+        let mut plan = g.plan(domain, objects.iter(), init, variants, false)?;
+        if let Some(k) = self.added_static.iter().find(|k| !plan.common.contains(*k) && !self.base.contains(*k)) {
+            return Err(GroundError::NotExtensible(format!("the static atom {} no longer holds", g.atom_name(k))));
+        }
+        g.apply_plan(domain, &mut plan);
+        let stats = g.reach_all(&plan, &mut self.task);
+        self.added_static =
+            plan.common_keys.iter().filter(|k| g.is_kept_static(k) && !self.base.contains(*k)).cloned().collect();
+        self.added = plan.common;
+        self.set_init();
+        Ok(stats)
+    }
+
+    /// Whether an atom is of the problem or its additions.
+    fn is_common(&self, key: &[u32]) -> bool {
+        self.base.contains(key) || self.added.contains(key)
+    }
+
+    /// The task's initial state and goal as the problem's and its additions', no goal.
+    fn set_init(&mut self) {
+        let g = &self.grounder;
+        self.common_init = self.base_init.clone();
+        self.common_init.extend(self.added.iter().filter_map(|k| g.fact_id(k)));
+        self.common_init.sort_unstable();
+        self.common_init.dedup();
+        self.task.init = self.common_init.clone();
+        self.task.goal.clear();
+        self.task.goal_false.clear();
+    }
+}
