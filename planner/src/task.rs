@@ -77,6 +77,11 @@ impl State {
         }
     }
 
+    /// The facts as bits: fact `f` is bit `f % 64` of word `f / 64`.
+    pub fn words(&self) -> &[u64] {
+        &self.words
+    }
+
     /// The facts that hold, in order.
     pub fn facts(&self) -> impl Iterator<Item = FactId> + '_ {
         self.words.iter().enumerate().flat_map(|(w, &word)| {

@@ -77,6 +77,8 @@ pub struct Validator<'a> {
     domain: &'a Domain,
     problem: Cow<'a, ReadProblem>,
     added: Option<Layer>,
+    /// The problem's atoms left out of the initial state.
+    left_out: HashSet<Ground>,
 }
 
 /// A problem's objects, initial atoms, numeric values and metric, read for validation.
@@ -94,6 +96,12 @@ impl ReadProblem {
             values: problem.assignments.iter().map(|a| (ground(&a.function), a.value)).collect(),
             layer: Layer::new(problem.all_objects(domain), &problem.init),
         }
+    }
+
+    /// Adds `objects` and `init` to the problem, as [`crate::ground::Shared::add_to_problem`].
+    pub fn add(&mut self, objects: &[Typed], init: &[Atom]) {
+        self.layer.types.extend(objects.iter().map(|o| (o.name.text.clone(), o.ty.text.clone())));
+        self.layer.init.extend(init.iter().map(ground));
     }
 }
 
@@ -141,18 +149,24 @@ impl Overlay<'_> {
 
 impl<'a> Validator<'a> {
     pub fn new(domain: &'a Domain, problem: &Problem) -> Validator<'a> {
-        Validator { domain, problem: Cow::Owned(ReadProblem::new(domain, problem)), added: None }
+        Validator {
+            domain,
+            problem: Cow::Owned(ReadProblem::new(domain, problem)),
+            added: None,
+            left_out: HashSet::default(),
+        }
     }
 
     /// A validator of a problem read already, of `domain`.
     pub fn over(domain: &'a Domain, problem: &'a ReadProblem) -> Validator<'a> {
-        Validator { domain, problem: Cow::Borrowed(problem), added: None }
+        Validator { domain, problem: Cow::Borrowed(problem), added: None, left_out: HashSet::default() }
     }
 
-    /// The problem with `objects` and `init` added (in place of any added before), read once
-    /// for the plans checked after.
-    pub fn with_additions(mut self, objects: &[Typed], init: &[Atom]) -> Validator<'a> {
+    /// The problem with `objects` and `init` added and the atoms `without` left out (in place
+    /// of any added and left out before), read once for the plans checked after.
+    pub fn with_additions(mut self, objects: &[Typed], init: &[Atom], without: &[Atom]) -> Validator<'a> {
         self.added = Some(Layer::new(objects.iter(), init));
+        self.left_out = without.iter().map(ground).collect();
         self
     }
 

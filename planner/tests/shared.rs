@@ -350,6 +350,32 @@ fn unchanging() -> String {
     opens.iter().fold(full, |text, open| text.replacen(open, "", 1))
 }
 
+/// Each walker's task in the extended grounding covers its task in the fresh one (see
+/// [`assert_covers`]), its A* plan costs what the walker's problem alone costs, and the plan
+/// validates against that problem and through `validator`.
+fn assert_plans_as_if_fresh(
+    domain: &pddl_planner::ast::Domain,
+    extended: &mut ground::Shared,
+    fresh: &mut ground::Shared,
+    walkers: &[(Vec<Atom>, Vec<Literal>, Problem)],
+    validator: &validate::Validator,
+) {
+    for (i, (atoms, goal, alone_problem)) in walkers.iter().enumerate() {
+        let (alone, _) = ground::ground(domain, alone_problem).unwrap();
+        assert_covers(extended.task(atoms, goal).unwrap(), fresh.task(atoms, goal).unwrap());
+        let task = extended.task(atoms, goal).unwrap();
+        match (optimal(task), optimal(&alone)) {
+            (Outcome::Plan(p), Outcome::Plan(q)) => {
+                assert_eq!(task.cost(&p), alone.cost(&q), "walker {i}");
+                let plan = steps(task, &p);
+                assert_eq!(validate::validate(domain, alone_problem, &plan), Ok(alone.cost(&q)), "walker {i}");
+                assert_eq!(validator.validate_variant(atoms, goal, &plan), Ok(alone.cost(&q)), "walker {i}");
+            }
+            (a, b) => panic!("walker {i}: {a:?} against {b:?}"),
+        }
+    }
+}
+
 #[test]
 fn a_grounding_extended_to_a_larger_world_plans_as_if_grounded_afresh() {
     let domain_text = sneaking_domain();
@@ -364,36 +390,22 @@ fn a_grounding_extended_to_a_larger_world_plans_as_if_grounded_afresh() {
     let atoms: Vec<&[Atom]> = first_parts.iter().map(|(a, _, _)| a.as_slice()).collect();
     let (objects, init) = additions(&base, &first);
     let (mut shared, _) = ground::ground_shared_keeping(&domain, &base, &[], &["open"]).unwrap();
-    shared.extend_with(&domain, &objects, &init, &atoms).unwrap();
+    shared.extend_with(&domain, &objects, &init, &[], &atoms).unwrap();
     // Without the doors kept as facts, the closed door is refused.
     let (mut strict, _) = ground::ground_shared(&domain, &base, &[]).unwrap();
-    strict.extend_with(&domain, &objects, &init, &atoms).unwrap();
+    strict.extend_with(&domain, &objects, &init, &[], &atoms).unwrap();
     let second_parts: Vec<_> = walkers().iter().map(|w| w.parts(&domain_text, &after, 5)).collect();
     let atoms: Vec<&[Atom]> = second_parts.iter().map(|(a, _, _)| a.as_slice()).collect();
     let (objects, init) = additions(&base, &second);
     assert_eq!(
-        strict.extend_with(&domain, &objects, &init, &atoms).unwrap_err(),
+        strict.extend_with(&domain, &objects, &init, &[], &atoms).unwrap_err(),
         GroundError::NotExtensible(format!("the static atom (open {}) no longer holds", cell(2, 1)))
     );
-    shared.extend_with(&domain, &objects, &init, &atoms).unwrap();
+    shared.extend_with(&domain, &objects, &init, &[], &atoms).unwrap();
     let (mut fresh, _) = ground::ground_shared_keeping(&domain, &second, &atoms, &["open"]).unwrap();
     let read = validate::ReadProblem::new(&domain, &base);
-    for (i, (atoms, goal, alone_problem)) in second_parts.iter().enumerate() {
-        let (alone, _) = ground::ground(&domain, alone_problem).unwrap();
-        assert_covers(shared.task(atoms, goal).unwrap(), fresh.task(atoms, goal).unwrap());
-        let task = shared.task(atoms, goal).unwrap();
-        match (optimal(task), optimal(&alone)) {
-            (Outcome::Plan(p), Outcome::Plan(q)) => {
-                assert_eq!(task.cost(&p), alone.cost(&q), "walker {i}");
-                let plan = steps(task, &p);
-                assert_eq!(validate::validate(&domain, alone_problem, &plan), Ok(alone.cost(&q)), "walker {i}");
-                // Checked as a variant of the problem with the additions, the same.
-                let added = validate::Validator::over(&domain, &read).with_additions(&objects, &init);
-                assert_eq!(added.validate_variant(atoms, goal, &plan), Ok(alone.cost(&q)), "walker {i}");
-            }
-            (a, b) => panic!("walker {i}: {a:?} against {b:?}"),
-        }
-    }
+    let validator = validate::Validator::over(&domain, &read).with_additions(&objects, &init, &[]);
+    assert_plans_as_if_fresh(&domain, &mut shared, &mut fresh, &second_parts, &validator);
 }
 
 #[test]
@@ -406,7 +418,7 @@ fn a_grounding_is_not_extended_where_it_would_be_wrong_and_stays_as_it_was() {
     let atoms: Vec<&[Atom]> = parts.iter().map(|(a, _, _)| a.as_slice()).collect();
     let (mut shared, _) = ground::ground_shared_keeping(&domain, &base, &[], &["open"]).unwrap();
     let (objects, init) = additions(&base, &first);
-    shared.extend_with(&domain, &objects, &init, &atoms).unwrap();
+    shared.extend_with(&domain, &objects, &init, &[], &atoms).unwrap();
     let task = shared.task(&parts[1].0, &parts[1].1).unwrap().clone();
     let refused = [
         // The added cells' links gone.
@@ -423,11 +435,53 @@ fn a_grounding_is_not_extended_where_it_would_be_wrong_and_stays_as_it_was() {
     for (text, why) in refused {
         let (_, problem) = read_with(&domain_text, &text);
         let (objects, init) = additions(&base, &problem);
-        let refused = shared.extend_with(&domain, &objects, &init, &atoms).unwrap_err();
+        let refused = shared.extend_with(&domain, &objects, &init, &[], &atoms).unwrap_err();
         assert_eq!(refused, GroundError::NotExtensible(why));
         assert_eq!(shared.task(&parts[1].0, &parts[1].1).unwrap(), &task);
     }
     // The same additions again change nothing.
-    shared.extend_with(&domain, &objects, &init, &atoms).unwrap();
+    shared.extend_with(&domain, &objects, &init, &[], &atoms).unwrap();
     assert_eq!(shared.task(&parts[1].0, &parts[1].1).unwrap(), &task);
+}
+
+#[test]
+fn a_problem_grown_and_with_facts_left_out_plans_as_if_grounded_afresh() {
+    let domain_text = sneaking_domain();
+    // Every door open in the problem; the closed ones are left out.
+    let (domain, base) = read_with(&domain_text, &world(4, &[], &[], &[(2, 2)]));
+    let (mut shared, _) = ground::ground_shared_keeping(&domain, &base, &[], &["open"]).unwrap();
+    let mut read = validate::ReadProblem::new(&domain, &base);
+    let atom = |text: &str| {
+        read_with(&domain_text, &world(4, &[], &[], &[]).replace("(:init", &format!("(:init {text}"))).1.init[0].clone()
+    };
+    let before = world(4, &[(1, 1)], &[(3, 0)], &[(2, 2)]);
+    let parts: Vec<_> = walkers().iter().map(|w| w.parts(&domain_text, &before, 4)).collect();
+    let atoms: Vec<&[Atom]> = parts.iter().map(|(a, _, _)| a.as_slice()).collect();
+    let closed = [atom(&format!("(open {})", cell(1, 1)))];
+    shared.extend_with(&domain, &[], &[atom(&format!("(key-at {})", cell(3, 0)))], &closed, &atoms).unwrap();
+    // A static atom cannot be left out.
+    let link = atom(&format!("(link {} {})", cell(0, 0), cell(0, 1)));
+    assert_eq!(
+        shared.extend_with(&domain, &[], &[], &[link], &atoms).unwrap_err(),
+        GroundError::NotExtensible(format!(
+            "the atom (link {} {}) left out is not a fact of the problem",
+            cell(0, 0),
+            cell(0, 1)
+        ))
+    );
+    // The world grows for good, another door closes and the first opens, another key lies.
+    let after = world(5, &[(2, 1)], &[(3, 0), (0, 3)], &[(2, 2)]);
+    let (_, second) = read_with(&domain_text, &after);
+    let (_, grown) = read_with(&domain_text, &world(5, &[], &[], &[(2, 2)]));
+    let (objects, init) = additions(&base, &grown);
+    shared.add_to_problem(&domain, &objects, &init).unwrap();
+    read.add(&objects, &init);
+    let parts: Vec<_> = walkers().iter().map(|w| w.parts(&domain_text, &after, 5)).collect();
+    let atoms: Vec<&[Atom]> = parts.iter().map(|(a, _, _)| a.as_slice()).collect();
+    let keys = [atom(&format!("(key-at {})", cell(3, 0))), atom(&format!("(key-at {})", cell(0, 3)))];
+    let closed = [atom(&format!("(open {})", cell(2, 1)))];
+    shared.extend_with(&domain, &[], &keys, &closed, &atoms).unwrap();
+    let (mut fresh, _) = ground::ground_shared_keeping(&domain, &second, &atoms, &["open"]).unwrap();
+    let validator = validate::Validator::over(&domain, &read).with_additions(&[], &keys, &closed);
+    assert_plans_as_if_fresh(&domain, &mut shared, &mut fresh, &parts, &validator);
 }

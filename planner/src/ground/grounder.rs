@@ -197,7 +197,7 @@ impl Grounder {
             for (k, atom) in s.positive.iter().enumerate() {
                 g.triggers[atom.pred as usize].push((id, k));
             }
-            g.rests.push((0..s.positive.len()).map(|k| (0..s.positive.len()).filter(|&i| i != k).collect()).collect());
+            g.rests.push((0..s.positive.len()).map(|k| join_order(&s.positive, k)).collect());
             g.schemas.push(s);
         }
         for id in 0..g.objects.len() {
@@ -661,6 +661,34 @@ impl Grounder {
         }
         Ok(())
     }
+}
+
+/// The positive preconditions other than trigger `k`, in the order to join them: each time
+/// the one whose parameters are most bound by those before (all bound is a mere lookup, one
+/// bound goes through the index), then the one with fewest parameters; so that no
+/// precondition whose arguments are all free (a scan of every atom reached of its predicate)
+/// comes before one that would have bound them.
+fn join_order(positive: &[SchemaAtom], k: usize) -> Vec<usize> {
+    let params = |a: &SchemaAtom| -> Vec<usize> {
+        a.args.iter().filter_map(|s| if let Slot::Param(i) = *s { Some(i) } else { None }).collect()
+    };
+    let mut bound: Vec<usize> = params(&positive[k]);
+    let mut left: Vec<usize> = (0..positive.len()).filter(|&i| i != k).collect();
+    let mut order = Vec::with_capacity(left.len());
+    while !left.is_empty() {
+        let rank = |&i: &usize| {
+            let p = params(&positive[i]);
+            let free = p.iter().filter(|v| !bound.contains(v)).count();
+            let some_bound = free < p.len() || p.is_empty();
+            // All bound first, then some bound, then none; fewer free parameters first.
+            (free > 0, !some_bound, free, i)
+        };
+        let at = (0..left.len()).min_by_key(|&j| rank(&left[j])).expect("not empty");
+        let next = left.remove(at);
+        bound.extend(params(&positive[next]));
+        order.push(next);
+    }
+    order
 }
 
 #[derive(Debug, Clone, Copy)]

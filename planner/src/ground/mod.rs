@@ -14,12 +14,13 @@
 //! costs only memory; a variant's search never reaches it.
 //!
 //! A shared grounding also serves the problem it was made for with other objects and atoms
-//! added ([`Shared::extend_with`]), which replace those added before: what is new is reached
-//! and the fixpoint goes on from where it stopped, so a planner called again and again on a
-//! slowly changing world (the centre, every step) grounds its unchanging part once and then
-//! only what is new. The static atoms added before must still be there; the predicates named
-//! when it was made ([`ground_shared_keeping`]) are kept as facts instead, so that their atoms
-//! may come and go.
+//! added, and some of its facts left out ([`Shared::extend_with`]), in place of those added
+//! and left out before; and the problem itself may grow ([`Shared::add_to_problem`]). What is
+//! new is reached and the fixpoint goes on from where it stopped, so a planner called again
+//! and again on a slowly changing world (the centre, every step) grounds its unchanging part
+//! once and then only what is new. The static atoms added before must still be there; the
+//! predicates named when it was made ([`ground_shared_keeping`]) are kept as facts instead, so
+//! that their atoms may come and go.
 //!
 //! The domain and problem must have passed [`crate::check`]: names here are looked up without
 //! diagnostics, and a name that is missing makes grounding fail with [`GroundError`].
@@ -93,6 +94,7 @@ pub fn ground_shared_keeping(
         base: HashSet::default(),
         added: HashSet::default(),
         added_static: Vec::new(),
+        left_out: HashSet::default(),
         base_init: Vec::new(),
         common_init: Vec::new(),
         never: None,
@@ -118,6 +120,8 @@ pub struct Shared {
     /// were grounded on, which later additions must keep.
     added: HashSet<Key>,
     added_static: Vec<Key>,
+    /// The problem's facts left out of the initial state for now.
+    left_out: HashSet<FactId>,
     /// The initial facts of the problem, and of both.
     base_init: Vec<FactId>,
     common_init: Vec<FactId>,
@@ -196,9 +200,38 @@ impl Shared {
         &self.task
     }
 
+    /// Adds `objects` and `init` to the problem this grounding was made for, for good, and
+    /// reaches what is new; `domain` is the domain it was made with. As with
+    /// [`Shared::extend_with`], new objects may not be taken by a parameter that no positive
+    /// precondition binds, and a new static atom may not be on a predicate that some action's
+    /// precondition negates; otherwise it is [`GroundError::NotExtensible`], and the grounding
+    /// is as it was.
+    pub fn add_to_problem(
+        &mut self,
+        domain: &Domain,
+        objects: &[Typed],
+        init: &[Atom],
+    ) -> Result<GroundStats, GroundError> {
+        let g = &mut self.grounder;
+        let mut plan = g.plan(domain, objects.iter(), init, &[], false)?;
+        g.apply_plan(domain, &mut plan);
+        let stats = g.reach_all(&plan, &mut self.task);
+        for k in &plan.common_keys {
+            if let Some(f) = g.fact_id(k) {
+                if !self.base.contains(k) {
+                    self.base_init.push(f);
+                }
+            }
+        }
+        self.base.extend(plan.common);
+        self.set_init();
+        Ok(stats)
+    }
+
     /// Makes this the grounding of the problem it was made for with `objects` and `init` added
-    /// (in place of what was added before), and of `variants` of that; `domain` is the domain
-    /// it was made with. Only what is new is reached. The additions must keep:
+    /// and the atoms `without` left out (in place of what was added and left out before), and
+    /// of `variants` of that; `domain` is the domain it was made with. Only what is new is
+    /// reached. The additions must keep:
     /// - every object they had, of the same type; new objects only where no action has a
     ///   parameter that no positive precondition binds, which would range over them;
     /// - every static atom they had, but those of the predicates kept as facts
@@ -206,18 +239,34 @@ impl Shared {
     /// - no static atom the grounding has not reached on a predicate that some action's
     ///   precondition negates.
     ///
-    /// Otherwise it is [`GroundError::NotExtensible`], and the grounding is as it was. The
-    /// task keeps its facts and operators, in order, and may gain more; those that only the
-    /// earlier additions could reach cost only memory. Its variants' tasks are as if grounded
-    /// afresh, but for those. A search prepared for the task before must be prepared again.
+    /// The atoms left out must be the problem's, and facts (kept as facts, or of predicates
+    /// that actions change). Otherwise it is [`GroundError::NotExtensible`], and the grounding
+    /// is as it was. The task keeps its facts and operators, in order, and may gain more; those
+    /// that only the earlier additions could reach cost only memory. Its variants' tasks are as
+    /// if grounded afresh, but for those. A search prepared for the task before must be
+    /// prepared again if it gained facts or operators.
     pub fn extend_with(
         &mut self,
         domain: &Domain,
         objects: &[Typed],
         init: &[Atom],
+        without: &[Atom],
         variants: &[&[Atom]],
     ) -> Result<GroundStats, GroundError> {
         let g = &mut self.grounder;
+        let mut left_out = HashSet::with_capacity_and_hasher(without.len(), Default::default());
+        for a in without {
+            let key = g.key(a)?;
+            match g.fact_id(&key) {
+                Some(f) if self.base.contains(&key) => {
+                    left_out.insert(f);
+                }
+                _ => {
+                    let why = format!("the atom {a} left out is not a fact of the problem");
+                    return Err(GroundError::NotExtensible(why));
+                }
+            }
+        }
         let mut plan = g.plan(domain, objects.iter(), init, variants, false)?;
         if let Some(k) = self.added_static.iter().find(|k| !plan.common.contains(*k) && !self.base.contains(*k)) {
             return Err(GroundError::NotExtensible(format!("the static atom {} no longer holds", g.atom_name(k))));
@@ -227,6 +276,7 @@ impl Shared {
         self.added_static =
             plan.common_keys.iter().filter(|k| g.is_kept_static(k) && !self.base.contains(*k)).cloned().collect();
         self.added = plan.common;
+        self.left_out = left_out;
         self.set_init();
         Ok(stats)
     }
@@ -239,7 +289,8 @@ impl Shared {
     /// The task's initial state and goal as the problem's and its additions', no goal.
     fn set_init(&mut self) {
         let g = &self.grounder;
-        self.common_init = self.base_init.clone();
+        self.common_init.clear();
+        self.common_init.extend(self.base_init.iter().filter(|f| !self.left_out.contains(f)));
         self.common_init.extend(self.added.iter().filter_map(|k| g.fact_id(k)));
         self.common_init.sort_unstable();
         self.common_init.dedup();

@@ -52,6 +52,7 @@ impl Prepared {
                 }
                 None => self.relaxed.insert(RelaxedTask::new(task)),
             };
+            relaxed.hold(&task.initial_state());
             heuristic::create_over(task, options.heuristic, relaxed)
         } else {
             heuristic::create(task, options.heuristic)

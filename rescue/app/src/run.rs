@@ -84,8 +84,9 @@ impl System {
         }
         uplink.radio.set_budget(options.budget);
         let mirror = Mirror::new(knowledge, sim.city()).map_err(RulesDoNotFit)?;
-        let centre =
-            Centre::new(mirror, sim.city()).with_planner(options.planner.clone()).with_deadline(options.deadline);
+        let centre = Centre::new(mirror, sim.city())
+            .with_planner(sim.city(), options.planner.clone())
+            .with_deadline(options.deadline);
         let civilians = sim.world().humans.iter().filter(|h| h.kind == HumanKind::Civilian).count();
         Ok(System { sim, uplink, centre, civilians })
     }

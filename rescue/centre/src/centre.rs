@@ -230,9 +230,9 @@ pub struct Centre {
     /// Who reaches where through the roads known passable; worked out again when they change.
     reach: Option<route::Reach>,
     late_steps: u32,
-    /// The last PDDL grounding, with the step it was made for: the re-expansion of the plans
-    /// that fail in dispatch plans over it, and the next step's grounding extends it.
-    grounding: Option<(u32, StepGrounding)>,
+    /// The last PDDL grounding (of the map alone before the first step): the re-expansion of
+    /// the plans that fail in dispatch plans over it, and the next step's grounding extends it.
+    grounding: Option<StepGrounding>,
 }
 
 impl Centre {
@@ -258,10 +258,14 @@ impl Centre {
         centre
     }
 
-    /// Expands goals with this planner.
-    pub fn with_planner(mut self, planner: Planner) -> Centre {
+    /// Expands goals with this planner. Through PDDL, the city's map is grounded now, before
+    /// the first step.
+    pub fn with_planner(mut self, city: &City, planner: Planner) -> Centre {
+        self.grounding = match &planner {
+            Planner::Pddl(d) => StepGrounding::for_map(d, city, Arc::new(plan::problem::base(city, d))).ok(),
+            _ => None,
+        };
         self.planner = planner;
-        self.grounding = None;
         self
     }
 
@@ -733,7 +737,7 @@ impl Centre {
         }
         drop(step_planner);
         if let Some(Ok(g)) = grounding {
-            self.grounding = Some((time, g));
+            self.grounding = Some(g);
         }
     }
 
@@ -749,9 +753,10 @@ impl Centre {
         jobs: &[(GoalId, u32, Goal)],
     ) -> Result<StepGrounding, plan::PlanError> {
         let last = self.grounding.take();
-        if let Some((at, g)) = &last {
-            if *at == time && jobs.iter().all(|(_, a, t)| g.problems.goals.contains(&(*a, t.clone()))) {
-                return Ok(last.expect("it is there").1);
+        if let Some(g) = &last {
+            let planned = |(_, a, t): &(GoalId, u32, Goal)| g.problems.goals.contains(&(*a, t.clone()));
+            if g.problems.time == time && !g.problems.goals.is_empty() && jobs.iter().all(planned) {
+                return Ok(last.expect("it is there"));
             }
         }
         let mut goals: Vec<(u32, Goal)> = jobs.iter().map(|(_, a, g)| (*a, g.clone())).collect();
@@ -762,14 +767,14 @@ impl Centre {
             }
         }
         // The last grounding's targets are kept, so that it extends to this step.
-        let earlier = last.as_ref().map(|(_, g)| g.problems.static_targets.clone()).unwrap_or_default();
+        let earlier = last.as_ref().map(|g| g.problems.statics.clone()).unwrap_or_default();
         let base = match &last {
-            Some((_, g)) => g.problems.base.clone(),
+            Some(g) => g.problems.base.clone(),
             None => Arc::new(plan::problem::base(city, domain)),
         };
         let problems = StepProblems::new(city, domain, base, known, Some(&self.blocked), &goals, time, &earlier);
         match last {
-            Some((_, g)) => g.advance(domain, problems),
+            Some(g) => g.advance(domain, problems),
             None => StepGrounding::new(domain, problems),
         }
     }

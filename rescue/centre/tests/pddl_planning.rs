@@ -184,7 +184,7 @@ fn a_grounding_extended_from_step_to_step_plans_what_a_fresh_one_plans() {
             }
         }
         let time = sim.world().time;
-        let earlier = kept.as_ref().map(|g| g.problems.static_targets.clone()).unwrap_or_default();
+        let earlier = kept.as_ref().map(|g| g.problems.statics.clone()).unwrap_or_default();
         let problems = StepProblems::new(&city, domain, base.clone(), &uplink.centre, None, &goals, time, &earlier);
         let mut grounding = match kept.take() {
             Some(g) => g.advance(domain, problems).unwrap(),

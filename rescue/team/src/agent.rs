@@ -168,7 +168,7 @@ pub fn play(
     let host = if host_of(&entities) == Some(id) {
         let mirror = Mirror::new(knowledge.clone(), &city).map_err(|e| TeamError::Rules(e.to_string()))?;
         Some(Host {
-            centre: Centre::new(mirror, &city).with_planner(planner.clone()),
+            centre: Centre::new(mirror, &city).with_planner(&city, planner.clone()),
             known: CentreWorld::new(&city),
             sent: BTreeMap::new(),
         })

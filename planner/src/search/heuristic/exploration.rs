@@ -7,7 +7,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use super::relaxed::{Index, RelaxedTask};
+use super::relaxed::{Held, Index, RelaxedTask};
 use crate::task::State;
 
 /// The cost of what the relaxation cannot reach.
@@ -40,8 +40,13 @@ pub struct Exploration {
     /// Each operator's preconditions' costs combined so far.
     accumulated: Vec<u64>,
     heap: BinaryHeap<Reverse<(u64, Index)>>,
-    /// The facts of the state being explored from, with `always`.
+    /// The facts of the state being explored from, with `always`, but the constant ones.
     zero: Vec<Index>,
+    /// The constant facts of the last state explored from, when the relaxation does not hold
+    /// them (see [`RelaxedTask::hold`]).
+    own: Option<Held>,
+    /// The operators to fire first: those whose preconditions are all constant facts.
+    ready: Vec<Index>,
 }
 
 impl Exploration {
@@ -54,27 +59,52 @@ impl Exploration {
             accumulated: vec![0; relaxed.ops.len()],
             heap: BinaryHeap::new(),
             zero: Vec::new(),
+            own: None,
+            ready: Vec::new(),
         }
     }
 
     /// Explores from `state` with operators costing `costs`. With `stop_at_goal`, stops once
     /// the goal fact's cost is known, leaving costier facts possibly unexplored.
     pub fn run(&mut self, relaxed: &RelaxedTask, state: &State, costs: &[u64], combine: Combine, stop_at_goal: bool) {
+        let bits = Held::bits_of(relaxed, state);
+        let held = match &relaxed.held {
+            Some(h) if h.bits == bits => h,
+            _ => {
+                if self.own.as_ref().is_none_or(|h| h.bits != bits) {
+                    self.own = Some(Held::new(relaxed, bits));
+                }
+                self.own.as_ref().expect("made above")
+            }
+        };
         self.fact_cost.fill(INFINITE);
         self.supporter.fill(NONE);
         self.trigger.fill(NONE);
         self.accumulated.fill(0);
-        for (op, unsatisfied) in self.unsatisfied.iter_mut().enumerate() {
-            *unsatisfied = relaxed.pre(op as Index).len() as u32;
+        self.unsatisfied.copy_from_slice(&held.unsatisfied);
+        for &f in &held.facts {
+            self.fact_cost[f as usize] = 0;
         }
+        self.ready.clear();
+        self.ready.extend_from_slice(&held.ready);
         self.heap.clear();
         // The state's facts cost nothing and would come out of the heap first: they are taken
         // at once, in order, which spares the heap a state of many facts.
         self.zero.clear();
         self.zero.push(relaxed.always);
-        self.zero.extend(state.facts().map(|f| f.0));
+        let constant = |f: usize| relaxed.constant[f / 64] >> (f % 64) & 1 == 1;
+        self.zero.extend(state.facts().map(|f| f.0).filter(|&f| !constant(f as usize)));
         for f in &self.zero {
             self.fact_cost[*f as usize] = 0;
+        }
+        // The operators whose preconditions are all constant facts of the state fire first.
+        for i in 0..self.ready.len() {
+            let op = self.ready[i];
+            self.trigger[op as usize] = relaxed.pre(op)[0];
+            let applied = add(0, costs[op as usize]);
+            for &effect in relaxed.add(op) {
+                self.reach(effect, applied, op);
+            }
         }
         // The goal fact is never the state's: it is reached through the heap.
         for i in 0..self.zero.len() {

@@ -12,7 +12,7 @@
 //! [`RelaxedTask::set_goal`] changes the goal without building the rest again, and tasks that
 //! share their operators (a shared grounding's variants) share one relaxation.
 
-use crate::task::{FactId, OpId, Task};
+use crate::task::{FactId, OpId, State, Task};
 
 /// A fact or operator of the relaxed task, by index.
 pub type Index = u32;
@@ -29,6 +29,11 @@ pub struct RelaxedTask {
     pub ops: Vec<RelaxedOp>,
     /// The operators' costs, apart so that LM-cut can work on a copy.
     pub costs: Vec<u64>,
+    /// The task's facts that no operator adds or deletes, as a state's words: each holds in
+    /// every state of a search or in none.
+    pub constant: Vec<u64>,
+    /// The constant facts of the states searched, taken (see [`RelaxedTask::hold`]).
+    pub held: Option<Held>,
     pre: Vec<Index>,
     add: Vec<Index>,
     /// `pre_of[pre_of_starts[f]..][..pre_of_lens[f]]`: the operators with `f` as precondition,
@@ -63,6 +68,8 @@ impl RelaxedTask {
             goal,
             ops: Vec::new(),
             costs: Vec::new(),
+            constant: constant_facts(task),
+            held: None,
             pre: Vec::new(),
             add: Vec::new(),
             pre_of_starts: Vec::new(),
@@ -119,6 +126,19 @@ impl RelaxedTask {
             self.pre_of[self.pre_of_starts[f] + self.pre_of_lens[f] as usize] = op;
             self.pre_of_lens[f] += 1;
         }
+        if let Some(mut held) = self.held.take() {
+            held.count_goal(self);
+            self.held = Some(held);
+        }
+    }
+
+    /// Takes the constant facts of `state` (and so of every state of a search from it) into
+    /// the counts the explorations start from, once for the search.
+    pub fn hold(&mut self, state: &State) {
+        let bits = Held::bits_of(self, state);
+        if self.held.as_ref().is_none_or(|h| h.bits != bits) {
+            self.held = Some(Held::new(self, bits));
+        }
     }
 
     /// The artificial goal operator: the last.
@@ -160,6 +180,73 @@ impl RelaxedTask {
     pub fn achievers(&self, fact: Index) -> &[Index] {
         &self.achievers[self.achievers_starts[fact as usize]..self.achievers_starts[fact as usize + 1]]
     }
+}
+
+/// The constant facts of the states of a search, and what they leave of each operator's
+/// preconditions: an exploration from a state with these constant facts starts from here.
+#[derive(Debug, Clone)]
+pub struct Held {
+    /// The constant facts that hold, as a state's words.
+    pub bits: Vec<u64>,
+    pub facts: Vec<Index>,
+    /// Each operator's preconditions not among them.
+    pub unsatisfied: Vec<u32>,
+    /// The operators with none left.
+    pub ready: Vec<Index>,
+}
+
+impl Held {
+    pub fn bits_of(relaxed: &RelaxedTask, state: &State) -> Vec<u64> {
+        state.words().iter().zip(&relaxed.constant).map(|(w, m)| w & m).collect()
+    }
+
+    pub fn new(relaxed: &RelaxedTask, bits: Vec<u64>) -> Held {
+        let mut unsatisfied: Vec<u32> =
+            (0..relaxed.ops.len()).map(|op| relaxed.pre(op as Index).len() as u32).collect();
+        let mut facts = Vec::new();
+        for (w, &word) in bits.iter().enumerate() {
+            let mut word = word;
+            while word != 0 {
+                let f = (w * 64 + word.trailing_zeros() as usize) as Index;
+                word &= word - 1;
+                facts.push(f);
+                for &op in relaxed.pre_of(f) {
+                    unsatisfied[op as usize] -= 1;
+                }
+            }
+        }
+        let ready = (0..relaxed.ops.len() as Index).filter(|&op| unsatisfied[op as usize] == 0).collect();
+        Held { bits, facts, unsatisfied, ready }
+    }
+
+    /// Counts the goal operator's preconditions again, after the goal changed.
+    fn count_goal(&mut self, relaxed: &RelaxedTask) {
+        let op = relaxed.goal_op();
+        let holds = |f: Index| (f as usize) < self.bits.len() * 64 && self.bits[f as usize / 64] >> (f % 64) & 1 == 1;
+        let left = relaxed.pre(op).iter().filter(|&&f| !holds(f)).count() as u32;
+        self.unsatisfied[op as usize] = left;
+        self.ready.retain(|&o| o != op);
+        if left == 0 {
+            self.ready.push(op);
+        }
+    }
+}
+
+/// The facts no operator of `task` adds or deletes, one bit each.
+fn constant_facts(task: &Task) -> Vec<u64> {
+    let mut words = vec![u64::MAX; task.facts.len().div_ceil(64)];
+    if let Some(last) = words.last_mut() {
+        let used = task.facts.len() % 64;
+        if used != 0 {
+            *last = (1u64 << used) - 1;
+        }
+    }
+    for o in &task.operators {
+        for f in o.add.iter().chain(&o.del) {
+            words[f.index() / 64] &= !(1u64 << (f.index() % 64));
+        }
+    }
+    words
 }
 
 /// `i` as an index into the relaxed task.

@@ -5,13 +5,12 @@
 //! step adds to it ([`StepProblems::objects`] and [`StepProblems::init`]).
 //!
 //! The base is the map: every area as an object (`road255`, `building300`), `(link ?x ?y)` for
-//! every link, `(is-refuge ?x)` and `(water-source ?x)` (refuges and hydrants).
-//!
-//! The step adds the roads as known and what its goals are about:
+//! every link, `(is-refuge ?x)` and `(water-source ?x)` (refuges and hydrants), and `(open ?x)`
+//! for every area. The step leaves out ([`StepProblems::without`]) the `(open ?x)` of the areas
+//! known blocked (a road covered at `Params::impassable_share` or more, the simulator's rule;
+//! roads never seen count as open), and adds what its goals are about:
 //! - every human a goal of the step is about or an agent carries as an object
 //!   (`civilian1200`, `ambulance1302`);
-//! - `(open ?x)` for every area not known blocked (a road covered at
-//!   `Params::impassable_share` or more, the simulator's rule; roads never seen count as open);
 //! - each target as known: a human's `(human-at ?h ?x)` unless aboard, `(buried ?h)` or
 //!   `(unburied ?h)`, `(delivered ?h)` in a refuge; a road's `(debris ?r)` or `(cleared ?r)` and
 //!   `(clear-reach ?x ?r)` from it and its neighbours; a building's `(burning ?b)` or
@@ -27,8 +26,9 @@
 //! A predicate the domain does not declare is not filled in; a goal on one cannot be planned.
 //!
 //! A target's static facts (where it is reached, cleared or seen from) hold whatever becomes of
-//! it, so a step's problems may carry those of earlier steps' targets too ([`StaticTarget`]):
-//! a grounding made for the earlier steps then extends to this one.
+//! it, so they join the base for good ([`StepProblems::statics`]), and a step's problems carry
+//! those of earlier steps' targets too ([`StaticTarget`]): a grounding made for the earlier
+//! steps then extends to this one, adding only the new targets' facts.
 
 use super::domain::{nowhere, RescueDomain};
 use super::names::{agent_type, area_name, human_name};
@@ -58,6 +58,7 @@ pub fn base(city: &City, domain: &RescueDomain) -> Problem {
     for i in 0..map.areas().len() {
         let x = AreaIdx(i as u32);
         let xn = w.area(x);
+        init.extend(w.atom("open", &[&xn]));
         for &y in map.neighbours(x) {
             init.extend(w.atom("link", &[&xn, &w.area(y)]));
         }
@@ -77,6 +78,18 @@ pub fn base(city: &City, domain: &RescueDomain) -> Problem {
         goal: Vec::new(),
         minimize_cost: false,
     }
+}
+
+/// An agent of every kind in every area, empty-handed and with water: what a grounding made
+/// before the first step reaches from, so that the step has only its targets to add.
+pub fn anywhere(city: &City, domain: &RescueDomain) -> Vec<Atom> {
+    let w = Writer { city, domain };
+    let mut atoms: Vec<Atom> =
+        ["ambulance", "brigade", "police", "empty", "has-water"].iter().filter_map(|p| w.atom(p, &[])).collect();
+    for i in 0..city.map.areas().len() {
+        atoms.extend(w.atom("at", &[&w.area(AreaIdx(i as u32))]));
+    }
+    atoms
 }
 
 /// One agent's part of a step's problems: its own initial atoms, and its goal.
@@ -112,25 +125,27 @@ impl StaticTarget {
 pub struct StepProblems {
     /// The agents and goals they were made for, in order.
     pub goals: Vec<(u32, Goal)>,
-    /// The part that never changes ([`base`]), and what the step adds to it.
+    /// The part that never changes ([`base`]); the targets' static facts, which join it for
+    /// good, and which of them are new this step; what the step adds to it, and its atoms
+    /// the step leaves out.
     pub base: Arc<Problem>,
+    pub statics: BTreeMap<StaticTarget, Arc<[Atom]>>,
+    pub new_statics: Vec<StaticTarget>,
     pub objects: Vec<Typed>,
     pub init: Vec<Atom>,
+    pub without: Vec<Atom>,
     pub time: u32,
     /// In the order of the situations they were made from; `Err` for a goal the domain cannot
     /// state.
     pub variants: Vec<Result<Variant, PlanError>>,
-    /// The targets whose static facts the common part holds: this step's, and the earlier
-    /// ones it was asked to keep.
-    pub static_targets: BTreeSet<StaticTarget>,
 }
 
 impl StepProblems {
     /// The problems of each agent pursuing its goal, from what the centre knows at `time`;
     /// `blocked`: the roads known blocked as area flags, when the caller keeps them. A variant
     /// is an error when its agent cannot act or its goal cannot be planned for. The static
-    /// facts of the targets in `earlier` are written too. `base` is [`base`] of the city and
-    /// domain.
+    /// facts of the targets in `earlier` are kept, and only the new targets' written. `base` is
+    /// [`base`] of the city and domain.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         city: &City,
@@ -140,17 +155,48 @@ impl StepProblems {
         blocked: Option<&[bool]>,
         goals: &[(u32, Goal)],
         time: u32,
-        earlier: &BTreeSet<StaticTarget>,
+        earlier: &BTreeMap<StaticTarget, Arc<[Atom]>>,
     ) -> StepProblems {
         let situations: Vec<Result<Situation, PlanError>> =
             goals.iter().map(|(agent, goal)| Situation::new(city, known, blocked, *agent, goal)).collect();
         let ok: Vec<&Situation> = situations.iter().flatten().collect();
         let w = Writer { city, domain };
-        let mut static_targets = earlier.clone();
-        static_targets.extend(ok.iter().filter_map(|s| StaticTarget::of(&s.target)));
-        let (objects, init) = w.additions(&ok, &static_targets);
+        let mut statics = earlier.clone();
+        let mut new_statics = Vec::new();
+        for t in ok.iter().filter_map(|s| StaticTarget::of(&s.target)) {
+            if let std::collections::btree_map::Entry::Vacant(e) = statics.entry(t) {
+                e.insert(w.static_facts(t).into());
+                new_statics.push(t);
+            }
+        }
+        let (objects, init, without) = w.additions(&ok);
         let variants = situations.into_iter().map(|s| s.and_then(|s| w.variant(&s))).collect();
-        StepProblems { goals: goals.to_vec(), base, objects, init, time, variants, static_targets }
+        StepProblems { goals: goals.to_vec(), base, statics, new_statics, objects, init, without, time, variants }
+    }
+
+    /// The problems of no goal: the base alone, as at the start.
+    pub fn none(base: Arc<Problem>) -> StepProblems {
+        StepProblems {
+            goals: Vec::new(),
+            base,
+            statics: BTreeMap::new(),
+            new_statics: Vec::new(),
+            objects: Vec::new(),
+            init: Vec::new(),
+            without: Vec::new(),
+            time: 0,
+            variants: Vec::new(),
+        }
+    }
+
+    /// The static facts of the targets new this step.
+    pub fn new_static_facts(&self) -> Vec<Atom> {
+        self.new_statics.iter().flat_map(|t| self.statics[t].iter().cloned()).collect()
+    }
+
+    /// The static facts of every target.
+    pub fn static_facts(&self) -> Vec<Atom> {
+        self.statics.values().flat_map(|f| f.iter().cloned()).collect()
     }
 
     /// Variant `i` as a problem of its own, as a planner would be given it.
@@ -159,7 +205,11 @@ impl StepProblems {
         let mut p = (*self.base).clone();
         p.name = name(&format!("rescue-step{}-{}", self.time, v.agent));
         p.objects.splice(0..0, self.objects.iter().cloned());
-        p.init.splice(0..0, v.init.iter().chain(&self.init).cloned());
+        let left_out: BTreeSet<String> = self.without.iter().map(Atom::to_string).collect();
+        p.init.retain(|a| !left_out.contains(&a.to_string()));
+        let mut own: Vec<Atom> = v.init.iter().chain(&self.init).cloned().collect();
+        own.extend(self.static_facts());
+        p.init.splice(0..0, own);
         p.goal = v.goal.clone();
         Some(p)
     }
@@ -188,8 +238,9 @@ impl Writer<'_> {
         area_name(self.city, a)
     }
 
-    /// What a step adds to the base: its humans, the open areas, its targets' facts.
-    fn additions(&self, situations: &[&Situation], static_targets: &BTreeSet<StaticTarget>) -> (Vec<Typed>, Vec<Atom>) {
+    /// What a step adds to the base (its humans, its targets' facts but the static ones) and
+    /// leaves out of it (the areas known blocked).
+    fn additions(&self, situations: &[&Situation]) -> (Vec<Typed>, Vec<Atom>, Vec<Atom>) {
         let map = &self.city.map;
         let blocked = situations.first().map(|s| &s.blocked[..]);
         let is_blocked = |a: AreaIdx| blocked.is_some_and(|b| b.get(a.index()).copied().unwrap_or(false));
@@ -206,13 +257,14 @@ impl Writer<'_> {
             .iter()
             .map(|(&id, &kind)| Typed { name: name(&human_name(kind, id)), ty: name(agent_type(kind)) })
             .collect();
-        let mut init = Vec::new();
+        let mut without = Vec::new();
         for i in 0..map.areas().len() {
             let x = AreaIdx(i as u32);
-            if !is_blocked(x) {
-                init.extend(self.atom("open", &[&self.area(x)]));
+            if is_blocked(x) {
+                without.extend(self.atom("open", &[&self.area(x)]));
             }
         }
+        let mut init = Vec::new();
         // Each target once, however many agents are after it.
         let mut told: BTreeSet<(u8, u32)> = BTreeSet::new();
         for s in situations {
@@ -231,10 +283,7 @@ impl Writer<'_> {
                 }
             }
         }
-        for &t in static_targets {
-            init.extend(self.static_facts(t));
-        }
-        (objects, init)
+        (objects, init, without)
     }
 
     /// What the centre knows of a target, but its static facts.

@@ -7,9 +7,11 @@
 use super::domain::RescueDomain;
 use super::problem::StepProblems;
 use super::step::{PlanError, PlanStep};
+use pddl_planner::ast::{Atom, Problem};
 use pddl_planner::ground::{self, GroundError, GroundStats, Shared};
 use pddl_planner::search::{self, Algorithm, HeuristicKind, Options, Outcome, Prepared, Stats};
 use pddl_planner::validate::{self, ReadProblem, Validator};
+use rescue_world::sim::City;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -28,6 +30,8 @@ pub struct StepGrounding {
     /// The grounding's counts, and whether this step's was grounded afresh.
     pub grounded: GroundStats,
     pub fresh: bool,
+    /// The search prepared over the grounding's operators, while they stay as they are.
+    prepared: Option<Prepared>,
 }
 
 /// The static predicates of the rescue domain whose atoms come and go between steps.
@@ -35,35 +39,58 @@ const KEPT_AS_FACTS: &[&str] = &["open"];
 
 impl StepGrounding {
     pub fn new(domain: &RescueDomain, problems: StepProblems) -> Result<StepGrounding, PlanError> {
-        let kept: Vec<&str> = KEPT_AS_FACTS.iter().copied().filter(|p| domain.declares(p)).collect();
-        let (mut shared, _) =
-            ground::ground_shared_keeping(&domain.ast, &problems.base, &[], &kept).map_err(ground_error)?;
-        let grounded = shared
-            .extend_with(&domain.ast, &problems.objects, &problems.init, &variant_atoms(&problems))
-            .map_err(ground_error)?;
-        let base = ReadProblem::new(&domain.ast, &problems.base);
-        Ok(StepGrounding { problems, shared, base, grounded, fresh: true })
+        StepGrounding::reaching(domain, problems, &[])
     }
 
-    /// The grounding of a later step's `problems`: this one extended, or grounded afresh when
-    /// it cannot be (a target's static facts left out, another base).
+    /// The map grounded before the first step, for an agent of every kind anywhere
+    /// ([`super::problem::anywhere`]): the first step's grounding then only adds its targets.
+    pub fn for_map(domain: &RescueDomain, city: &City, base: Arc<Problem>) -> Result<StepGrounding, PlanError> {
+        let anywhere = super::problem::anywhere(city, domain);
+        StepGrounding::reaching(domain, StepProblems::none(base), &anywhere)
+    }
+
+    /// `problems` grounded, from their variants' initial atoms and from `also`.
+    fn reaching(domain: &RescueDomain, problems: StepProblems, also: &[Atom]) -> Result<StepGrounding, PlanError> {
+        let kept: Vec<&str> = KEPT_AS_FACTS.iter().copied().filter(|p| domain.declares(p)).collect();
+        let (mut shared, _) =
+            ground::ground_shared_keeping(&domain.ast, &problems.base, &[also], &kept).map_err(ground_error)?;
+        let statics = problems.static_facts();
+        shared.add_to_problem(&domain.ast, &[], &statics).map_err(ground_error)?;
+        let p = &problems;
+        let grounded = shared
+            .extend_with(&domain.ast, &p.objects, &p.init, &p.without, &variant_atoms(p))
+            .map_err(ground_error)?;
+        let mut base = ReadProblem::new(&domain.ast, &problems.base);
+        base.add(&[], &statics);
+        Ok(StepGrounding { problems, shared, base, grounded, fresh: true, prepared: None })
+    }
+
+    /// The grounding of a later step's `problems`, which keep this step's targets' static
+    /// facts: this one extended, or grounded afresh when it cannot be (another base, a
+    /// domain whose static facts change).
     pub fn advance(mut self, domain: &RescueDomain, problems: StepProblems) -> Result<StepGrounding, PlanError> {
         if !Arc::ptr_eq(&self.problems.base, &problems.base) {
             return StepGrounding::new(domain, problems);
         }
-        let variants = variant_atoms(&problems);
-        match self.shared.extend_with(&domain.ast, &problems.objects, &problems.init, &variants) {
+        let statics = problems.new_static_facts();
+        let before = self.grounded;
+        let p = &problems;
+        let extended = self
+            .shared
+            .add_to_problem(&domain.ast, &[], &statics)
+            .and_then(|_| self.shared.extend_with(&domain.ast, &p.objects, &p.init, &p.without, &variant_atoms(p)));
+        match extended {
             Ok(grounded) => {
-                drop(variants);
+                self.base.add(&[], &statics);
                 self.grounded = grounded;
+                if grounded != before {
+                    self.prepared = None;
+                }
                 self.problems = problems;
                 self.fresh = false;
                 Ok(self)
             }
-            Err(GroundError::NotExtensible(_)) => {
-                drop(variants);
-                StepGrounding::new(domain, problems)
-            }
+            Err(GroundError::NotExtensible(_)) => StepGrounding::new(domain, problems),
             Err(e) => Err(ground_error(e)),
         }
     }
@@ -73,7 +100,7 @@ fn ground_error(e: GroundError) -> PlanError {
     PlanError::Ground(e.to_string())
 }
 
-fn variant_atoms(problems: &StepProblems) -> Vec<&[pddl_planner::ast::Atom]> {
+fn variant_atoms(problems: &StepProblems) -> Vec<&[Atom]> {
     problems.variants.iter().flatten().map(|v| v.init.as_slice()).collect()
 }
 
@@ -82,7 +109,7 @@ pub struct StepPlanner<'a> {
     problems: &'a StepProblems,
     shared: &'a mut Shared,
     /// Made at the first plan, for the operators every variant shares.
-    prepared: Option<Prepared>,
+    prepared: &'a mut Option<Prepared>,
     validator: Validator<'a>,
     /// What the last search did.
     pub searched: Stats,
@@ -91,11 +118,15 @@ pub struct StepPlanner<'a> {
 impl<'a> StepPlanner<'a> {
     pub fn new(domain: &'a RescueDomain, grounding: &'a mut StepGrounding) -> StepPlanner<'a> {
         let problems = &grounding.problems;
-        let validator = Validator::over(&domain.ast, &grounding.base).with_additions(&problems.objects, &problems.init);
+        let validator = Validator::over(&domain.ast, &grounding.base).with_additions(
+            &problems.objects,
+            &problems.init,
+            &problems.without,
+        );
         StepPlanner {
             problems: &grounding.problems,
             shared: &mut grounding.shared,
-            prepared: None,
+            prepared: &mut grounding.prepared,
             validator,
             searched: Stats::default(),
         }
@@ -121,7 +152,7 @@ impl<'a> StepPlanner<'a> {
             deadline: Some(deadline),
             lookahead: true,
         };
-        let prepared = match &mut self.prepared {
+        let prepared = match self.prepared {
             Some(p) => p,
             None => self.prepared.insert(Prepared::new(task).map_err(|e| PlanError::Ground(e.to_string()))?),
         };
