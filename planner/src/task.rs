@@ -82,6 +82,21 @@ impl State {
         &self.words
     }
 
+    /// The facts that hold and whose bits are set in `mask` (words as [`State::words`]), in
+    /// order: a few among many without looking at every one.
+    pub fn facts_among<'a>(&'a self, mask: &'a [u64]) -> impl Iterator<Item = FactId> + 'a {
+        self.words.iter().zip(mask).enumerate().flat_map(|(w, (&word, &m))| {
+            let mut bits = word & m;
+            std::iter::from_fn(move || {
+                (bits != 0).then(|| {
+                    let b = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    FactId((w * 64 + b) as u32)
+                })
+            })
+        })
+    }
+
     /// The facts that hold, in order.
     pub fn facts(&self) -> impl Iterator<Item = FactId> + '_ {
         self.words.iter().enumerate().flat_map(|(w, &word)| {

@@ -460,6 +460,18 @@ proptest! {
                     prop_assert_eq!(lent.relaxed_plan(), built.relaxed_plan());
                 }
             }
+            // Holding each state's constant facts in turn, as a search does, changes nothing.
+            for bits in (0..64).rev().chain(0..64) {
+                let state = state_of(task.facts.len(), bits);
+                relaxed.hold(&state);
+                let afresh = heuristic::Held::new(&relaxed, heuristic::Held::bits_of(&relaxed, &state));
+                prop_assert_eq!(relaxed.held.as_ref(), Some(&afresh));
+                for kind in kinds {
+                    let (mut lent, mut built) = (heuristic::create_over(&task, kind, &relaxed), heuristic::create(&task, kind));
+                    prop_assert_eq!(lent.value(&state), built.value(&state), "{:?} held in {:06b}", kind, bits);
+                    prop_assert_eq!(lent.relaxed_plan(), built.relaxed_plan());
+                }
+            }
         }
     }
 

@@ -135,12 +135,12 @@ impl Shared {
     pub fn task(&mut self, variant: &[Atom], goal: &[Literal]) -> Result<&Task, GroundError> {
         let g = &self.grounder;
         let mut own: HashSet<Key> = HashSet::with_capacity_and_hasher(variant.len(), Default::default());
-        let mut init = self.common_init.clone();
+        let mut facts = Vec::with_capacity(variant.len());
         for a in variant {
             let key = g.key(a)?;
             if g.is_fact(&key) {
                 match g.fact_id(&key) {
-                    Some(f) => init.push(f),
+                    Some(f) => facts.push(f),
                     None => return Err(GroundError::NotGrounded(a.to_string())),
                 }
             } else if !self.is_common(&key) {
@@ -148,8 +148,10 @@ impl Shared {
             }
             own.insert(key);
         }
-        init.sort_unstable();
-        init.dedup();
+        facts.sort_unstable();
+        facts.dedup();
+        // The problem's facts are many and sorted, the variant's few: merged, not sorted again.
+        let init = merge(&self.common_init, &facts);
         let (mut positive, mut negative) = (Vec::new(), Vec::new());
         let mut impossible = false;
         for l in goal {
@@ -298,4 +300,30 @@ impl Shared {
         self.task.goal.clear();
         self.task.goal_false.clear();
     }
+}
+
+/// Two sorted lists of facts as one, sorted, without repeats.
+fn merge(a: &[FactId], b: &[FactId]) -> Vec<FactId> {
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() && j < b.len() {
+        match a[i].cmp(&b[j]) {
+            std::cmp::Ordering::Less => {
+                out.push(a[i]);
+                i += 1;
+            }
+            std::cmp::Ordering::Greater => {
+                out.push(b[j]);
+                j += 1;
+            }
+            std::cmp::Ordering::Equal => {
+                out.push(a[i]);
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+    out.extend_from_slice(&a[i..]);
+    out.extend_from_slice(&b[j..]);
+    out
 }

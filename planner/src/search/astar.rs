@@ -10,24 +10,26 @@ use super::open_list::OpenList;
 use super::outcome::{Outcome, Searched, Stats};
 use super::space::{SearchSpace, StateId};
 use super::successors::SuccessorGenerator;
-use crate::task::Task;
+use crate::task::{State, Task};
 
 /// A state's h when it is a dead end.
 const DEAD_END: u64 = u64::MAX;
 
 pub fn search(
     task: &Task,
+    start: State,
     successors: &SuccessorGenerator,
     heuristic: &mut dyn Heuristic,
     deadline: Option<Instant>,
 ) -> Searched {
     let mut stats = Stats::default();
-    let outcome = run(task, successors, heuristic, deadline, &mut stats);
+    let outcome = run(task, start, successors, heuristic, deadline, &mut stats);
     Searched { outcome, stats }
 }
 
 fn run(
     task: &Task,
+    start: State,
     successors: &SuccessorGenerator,
     heuristic: &mut dyn Heuristic,
     deadline: Option<Instant>,
@@ -41,7 +43,7 @@ fn run(
     let mut open: OpenList<(u64, u64), (StateId, u64)> = OpenList::new();
     let mut applicable = Vec::new();
 
-    let (init, _) = space.insert(task.initial_state(), None);
+    let (init, _) = space.insert(start, None);
     stats.evaluated += 1;
     let Some(h_init) = heuristic.value(space.state(init)) else { return Outcome::Unsolvable };
     g.push(0);

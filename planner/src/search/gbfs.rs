@@ -19,7 +19,7 @@ use super::open_list::OpenList;
 use super::outcome::{Outcome, Searched, Stats};
 use super::space::{SearchSpace, StateId};
 use super::successors::SuccessorGenerator;
-use crate::task::{OpId, Task};
+use crate::task::{OpId, State, Task};
 
 /// How many more turns the preferred list gets on progress.
 const BOOST: i64 = 1000;
@@ -55,18 +55,20 @@ impl Alternation {
 
 pub fn search(
     task: &Task,
+    start: State,
     successors: &SuccessorGenerator,
     heuristic: &mut dyn Heuristic,
     deadline: Option<Instant>,
     lookahead: bool,
 ) -> Searched {
     let mut stats = Stats::default();
-    let outcome = run(task, successors, heuristic, deadline, lookahead, &mut stats);
+    let outcome = run(task, start, successors, heuristic, deadline, lookahead, &mut stats);
     Searched { outcome, stats }
 }
 
 fn run(
     task: &Task,
+    start: State,
     successors: &SuccessorGenerator,
     heuristic: &mut dyn Heuristic,
     deadline: Option<Instant>,
@@ -79,7 +81,7 @@ fn run(
     let mut best_h = u64::MAX;
     let mut applicable = Vec::new();
     let mut is_preferred = vec![false; task.operators.len()];
-    let mut next = Some(space.insert(task.initial_state(), None).0);
+    let mut next = Some(space.insert(start, None).0);
     let mut step = 0u64;
     loop {
         if out_of_time(step, deadline) {

@@ -44,6 +44,7 @@ impl Prepared {
             *self = Prepared::new(task)?;
         }
         check_fact_ids(task.facts.len(), task.init.iter().chain(&task.goal).chain(&task.goal_false).copied())?;
+        let start = task.initial_state();
         let mut h = if options.heuristic.is_relaxed() {
             let relaxed = match &mut self.relaxed {
                 Some(r) => {
@@ -52,14 +53,16 @@ impl Prepared {
                 }
                 None => self.relaxed.insert(RelaxedTask::new(task)),
             };
-            relaxed.hold(&task.initial_state());
+            relaxed.hold(&start);
             heuristic::create_over(task, options.heuristic, relaxed)
         } else {
             heuristic::create(task, options.heuristic)
         };
         Ok(match options.algorithm {
-            Algorithm::Gbfs => gbfs::search(task, &self.successors, h.as_mut(), options.deadline, options.lookahead),
-            Algorithm::Astar => astar::search(task, &self.successors, h.as_mut(), options.deadline),
+            Algorithm::Gbfs => {
+                gbfs::search(task, start, &self.successors, h.as_mut(), options.deadline, options.lookahead)
+            }
+            Algorithm::Astar => astar::search(task, start, &self.successors, h.as_mut(), options.deadline),
         })
     }
 }

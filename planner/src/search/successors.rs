@@ -12,6 +12,8 @@ pub struct SuccessorGenerator {
     by_fact: Vec<OpId>,
     /// The operators with no positive precondition, which are candidates in every state.
     unconditioned: Vec<OpId>,
+    /// The facts some operator is indexed under, as a state's words.
+    indexing: Vec<u64>,
 }
 
 impl SuccessorGenerator {
@@ -52,14 +54,20 @@ impl SuccessorGenerator {
                 filled[f.index()] += 1;
             }
         }
-        SuccessorGenerator { starts, by_fact, unconditioned }
+        let mut indexing = vec![0u64; facts.div_ceil(64)];
+        for f in 0..facts {
+            if starts[f + 1] > starts[f] {
+                indexing[f / 64] |= 1 << (f % 64);
+            }
+        }
+        SuccessorGenerator { starts, by_fact, unconditioned, indexing }
     }
 
     /// Puts into `out` the operators that apply in `state`, by increasing id.
     pub fn applicable(&self, task: &Task, state: &State, out: &mut Vec<OpId>) {
         out.clear();
         out.extend_from_slice(&self.unconditioned);
-        for f in state.facts() {
+        for f in state.facts_among(&self.indexing) {
             out.extend_from_slice(&self.by_fact[self.starts[f.index()]..self.starts[f.index() + 1]]);
         }
         out.sort_unstable();

@@ -92,8 +92,7 @@ impl Exploration {
         // at once, in order, which spares the heap a state of many facts.
         self.zero.clear();
         self.zero.push(relaxed.always);
-        let constant = |f: usize| relaxed.constant[f / 64] >> (f % 64) & 1 == 1;
-        self.zero.extend(state.facts().map(|f| f.0).filter(|&f| !constant(f as usize)));
+        self.zero.extend(state.facts_among(&relaxed.changing).map(|f| f.0));
         for f in &self.zero {
             self.fact_cost[*f as usize] = 0;
         }

@@ -19,7 +19,7 @@ pub use ff::Ff;
 pub use hmax::Max;
 pub use interface::Heuristic;
 pub use lmcut::LmCut;
-pub use relaxed::RelaxedTask;
+pub use relaxed::{Held, RelaxedTask};
 
 use super::options::HeuristicKind;
 use crate::task::{State, Task};

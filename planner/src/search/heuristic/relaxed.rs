@@ -32,6 +32,8 @@ pub struct RelaxedTask {
     /// The task's facts that no operator adds or deletes, as a state's words: each holds in
     /// every state of a search or in none.
     pub constant: Vec<u64>,
+    /// The others, as a state's words.
+    pub changing: Vec<u64>,
     /// The constant facts of the states searched, taken (see [`RelaxedTask::hold`]).
     pub held: Option<Held>,
     pre: Vec<Index>,
@@ -69,6 +71,7 @@ impl RelaxedTask {
             ops: Vec::new(),
             costs: Vec::new(),
             constant: constant_facts(task),
+            changing: Vec::new(),
             held: None,
             pre: Vec::new(),
             add: Vec::new(),
@@ -99,6 +102,13 @@ impl RelaxedTask {
         relaxed.achievers = achievers;
         relaxed.pre_of_lens[always as usize] += 1;
         relaxed.pre_of[relaxed.pre_of_starts[always as usize + 1] - 1] = relaxed.goal_op();
+        relaxed.changing = relaxed.constant.iter().map(|w| !w).collect();
+        if let Some(last) = relaxed.changing.last_mut() {
+            let used = n % 64;
+            if used != 0 {
+                *last &= (1u64 << used) - 1;
+            }
+        }
         relaxed.set_goal(&task.goal);
         relaxed
     }
@@ -136,8 +146,12 @@ impl RelaxedTask {
     /// the counts the explorations start from, once for the search.
     pub fn hold(&mut self, state: &State) {
         let bits = Held::bits_of(self, state);
-        if self.held.as_ref().is_none_or(|h| h.bits != bits) {
-            self.held = Some(Held::new(self, bits));
+        match self.held.take() {
+            Some(mut held) => {
+                held.change_to(self, bits);
+                self.held = Some(held);
+            }
+            None => self.held = Some(Held::new(self, bits)),
         }
     }
 
@@ -184,7 +198,7 @@ impl RelaxedTask {
 
 /// The constant facts of the states of a search, and what they leave of each operator's
 /// preconditions: an exploration from a state with these constant facts starts from here.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Held {
     /// The constant facts that hold, as a state's words.
     pub bits: Vec<u64>,
@@ -219,6 +233,42 @@ impl Held {
         Held { bits, facts, unsatisfied, ready }
     }
 
+    /// The same for the constant facts `bits`, changing only what the facts that differ
+    /// touch: the states of a shared grounding's variants differ in a few.
+    fn change_to(&mut self, relaxed: &RelaxedTask, bits: Vec<u64>) {
+        let mut touched = Vec::new();
+        for (w, (&old, &new)) in self.bits.iter().zip(&bits).enumerate() {
+            let mut changed = old ^ new;
+            while changed != 0 {
+                let b = changed.trailing_zeros() as usize;
+                changed &= changed - 1;
+                let f = (w * 64 + b) as Index;
+                let on = new >> b & 1 == 1;
+                for &op in relaxed.pre_of(f) {
+                    let u = &mut self.unsatisfied[op as usize];
+                    *u = if on { *u - 1 } else { *u + 1 };
+                    touched.push(op);
+                }
+            }
+        }
+        if self.bits != bits {
+            self.facts = set_bits(&bits);
+        }
+        self.bits = bits;
+        if touched.is_empty() {
+            return;
+        }
+        self.ready.retain(|&op| self.unsatisfied[op as usize] == 0);
+        touched.sort_unstable();
+        touched.dedup();
+        for op in touched {
+            if self.unsatisfied[op as usize] == 0 && !self.ready.contains(&op) {
+                self.ready.push(op);
+            }
+        }
+        self.ready.sort_unstable();
+    }
+
     /// Counts the goal operator's preconditions again, after the goal changed.
     fn count_goal(&mut self, relaxed: &RelaxedTask) {
         let op = relaxed.goal_op();
@@ -227,9 +277,23 @@ impl Held {
         self.unsatisfied[op as usize] = left;
         self.ready.retain(|&o| o != op);
         if left == 0 {
+            // The goal operator is the last.
             self.ready.push(op);
         }
     }
+}
+
+/// The facts whose bits are set, in order.
+fn set_bits(bits: &[u64]) -> Vec<Index> {
+    let mut facts = Vec::new();
+    for (w, &word) in bits.iter().enumerate() {
+        let mut word = word;
+        while word != 0 {
+            facts.push((w * 64 + word.trailing_zeros() as usize) as Index);
+            word &= word - 1;
+        }
+    }
+    facts
 }
 
 /// The facts no operator of `task` adds or deletes, one bit each.
