@@ -36,7 +36,7 @@ impl Default for RunOptions {
             drop: None,
             budget: Budget::PerSender,
             deadline: rescue_centre::centre::DEFAULT_DEADLINE,
-            planner: Planner::BuiltIn,
+            planner: Planner::default(),
         }
     }
 }

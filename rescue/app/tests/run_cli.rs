@@ -368,10 +368,15 @@ fn train_refuses_a_knowledge_base_that_does_not_check() {
 }
 
 #[test]
-fn run_plans_through_pddl_and_refuses_a_domain_it_cannot_carry_out() {
-    let (code, out, err) = rescue(&["run", TEST_DIR, "--steps", "8", "--pddl"]);
-    assert_eq!((code, err.as_str()), (0, ""));
-    assert!(out.lines().any(|l| l.starts_with("score")), "{out}");
+fn run_plans_through_pddl_or_the_route_search_and_refuses_a_domain_it_cannot_carry_out() {
+    for planner in [&[][..], &["--route-search"]] {
+        let (code, out, err) = rescue(&[&["run", TEST_DIR, "--steps", "8"][..], planner].concat());
+        assert_eq!((code, err.as_str()), (0, ""), "{planner:?}");
+        assert!(out.lines().any(|l| l.starts_with("score")), "{out}");
+    }
+    let (code, _, err) = rescue(&["run", TEST_DIR, "--route-search", "--domain", "rescue.pddl"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cannot be used with"), "{err}");
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("dance.pddl");
     let dance = rescue_centre::plan::domain::SHIPPED.replace(

@@ -142,24 +142,24 @@ struct TeamArgs {
 /// planner over the rescue domain.
 #[derive(Args)]
 struct PlanningArgs {
-    /// Expand goals with the PDDL planner over the shipped rescue domain
-    /// (rescue/centre/domain/rescue.pddl).
-    #[arg(long)]
-    pddl: bool,
-    /// Expand goals with the PDDL planner over this rescue domain instead.
+    /// Expand goals with the route search written for this domain instead of the PDDL
+    /// planner over the shipped rescue domain (rescue/centre/domain/rescue.pddl).
+    #[arg(long, conflicts_with = "domain")]
+    route_search: bool,
+    /// Expand goals with the PDDL planner over this rescue domain instead of the shipped one.
     #[arg(long)]
     domain: Option<PathBuf>,
 }
 
 impl PlanningArgs {
     fn planner(&self) -> Result<planner::Planner, String> {
-        match (&self.domain, self.pddl) {
+        match (&self.domain, self.route_search) {
             (Some(path), _) => {
                 let domain = planner::RescueDomain::read(path).map_err(|e| e.rendered.trim_end().to_string())?;
                 Ok(planner::Planner::Pddl(std::sync::Arc::new(domain)))
             }
-            (None, true) => Ok(planner::Planner::pddl()),
-            (None, false) => Ok(planner::Planner::BuiltIn),
+            (None, true) => Ok(planner::Planner::BuiltIn),
+            (None, false) => Ok(planner::Planner::pddl()),
         }
     }
 }
@@ -258,7 +258,7 @@ struct RunArgs {
     #[arg(long)]
     plot: Option<PathBuf>,
     /// An external planner, run with each goal's domain and problem files.
-    #[arg(long, conflicts_with_all = ["domain", "pddl"])]
+    #[arg(long, conflicts_with_all = ["domain", "route_search"])]
     planner: Option<String>,
     #[command(flatten)]
     planning: PlanningArgs,

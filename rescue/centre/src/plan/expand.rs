@@ -18,16 +18,21 @@ use rescue_world::sim::City;
 use std::sync::Arc;
 
 /// Which planner expands goals.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Planner {
-    /// The PDDL planner over a rescue domain: the shipped one, or the user's.
+    /// The PDDL planner over a rescue domain: the shipped one (the default), or the user's.
     Pddl(Arc<RescueDomain>),
     /// The route search written for this domain, which the PDDL planner falls back on when out
-    /// of time. The centre's default while the PDDL planner's step is slower than its bound
-    /// (docs/planner.md, "In the centre").
-    #[default]
+    /// of time.
     BuiltIn,
     External(external::External),
+}
+
+impl Default for Planner {
+    /// The PDDL planner over the shipped domain.
+    fn default() -> Planner {
+        Planner::pddl()
+    }
 }
 
 impl Planner {

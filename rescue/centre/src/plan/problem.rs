@@ -100,13 +100,11 @@ pub struct Variant {
     pub goal: Vec<Literal>,
 }
 
-/// A target by what its static facts are about: a road to clear, a building to put out, an
-/// area to see.
+/// A target by what its static facts are about: a road to clear, a building to put out.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum StaticTarget {
     Road(AreaIdx),
     Building(AreaIdx),
-    Area(AreaIdx),
 }
 
 impl StaticTarget {
@@ -115,7 +113,10 @@ impl StaticTarget {
             TargetState::Human { .. } => None,
             TargetState::Road { road, .. } => Some(StaticTarget::Road(road)),
             TargetState::Building { building, .. } => Some(StaticTarget::Building(building)),
-            TargetState::Area(a) => Some(StaticTarget::Area(a)),
+            // Where an area is seen from is written every step, not for good: `look` needs
+            // nothing else, so a grounding holding it for good would let an agent look at
+            // areas that are no step's target, and plans would depend on the steps before.
+            TargetState::Area(_) => None,
         }
     }
 }
@@ -307,14 +308,19 @@ impl Writer<'_> {
             TargetState::Building { building, burning } => {
                 facts.extend(self.atom(if burning { "burning" } else { "extinguished" }, &[&self.area(building)]));
             }
-            TargetState::Area(_) => {}
+            TargetState::Area(area) => {
+                let t = self.area(area);
+                let near = std::iter::once(area).chain(self.city.map.neighbours(area).iter().copied());
+                for x in near {
+                    facts.extend(self.atom("in-view", &[&self.area(x), &t]));
+                }
+            }
         }
         facts
     }
 
     /// Where a target is reached from: cleared from a road and its neighbours, put out from
-    /// every area within `fire.extinguish.max-distance` that is a road or does not burn, seen
-    /// from an area and its neighbours.
+    /// every area within `fire.extinguish.max-distance` that is a road or does not burn.
     fn static_facts(&self, target: StaticTarget) -> Vec<Atom> {
         let (city, map) = (self.city, &self.city.map);
         let near = |target: AreaIdx| std::iter::once(target).chain(map.neighbours(target).iter().copied());
@@ -333,12 +339,6 @@ impl Writer<'_> {
                     if in_reach(city, x, building) {
                         facts.extend(self.atom("in-reach", &[&self.area(x), &b]));
                     }
-                }
-            }
-            StaticTarget::Area(area) => {
-                let t = self.area(area);
-                for x in near(area) {
-                    facts.extend(self.atom("in-view", &[&self.area(x), &t]));
                 }
             }
         }

@@ -21,7 +21,8 @@ const PLANNER: &str = "pddl-planner";
 /// A step's problems grounded once for all their variants, and kept to be extended to the
 /// next step's: the map (the problems' base) is grounded once, and then what each step adds
 /// to it (its targets, the areas open) is reached on from there. The areas' `open` atoms are
-/// kept as facts, so that an area found blocked needs no new grounding.
+/// kept as facts, so that an area found blocked needs no new grounding, and so are the
+/// `in-view` atoms, written for each step's own targets.
 pub struct StepGrounding {
     pub problems: StepProblems,
     shared: Shared,
@@ -34,8 +35,9 @@ pub struct StepGrounding {
     prepared: Option<Prepared>,
 }
 
-/// The static predicates of the rescue domain whose atoms come and go between steps.
-const KEPT_AS_FACTS: &[&str] = &["open"];
+/// The static predicates of the rescue domain whose atoms come and go between steps: the
+/// areas not known blocked, and where the step's areas to scout are seen from.
+const KEPT_AS_FACTS: &[&str] = &["open", "in-view"];
 
 impl StepGrounding {
     pub fn new(domain: &RescueDomain, problems: StepProblems) -> Result<StepGrounding, PlanError> {
