@@ -1,11 +1,14 @@
 //! The command centre's step (formulate, evaluate, order, assign, plan, dispatch) over whole
 //! runs with the built-in rules: the test city, generated cities of the published Kobe and
-//! Montreal sizes and of 100,000 buildings. Reports the median, p99 and slowest step against
+//! Montreal sizes and of 100,000 buildings, each planned through the PDDL planner (the
+//! default) and through the route search. Reports the median, p99 and slowest step against
 //! the kernel's one second, and the median of each part; the simulator and the agents'
-//! reports, which are not the centre's work, are left out of the times.
+//! reports, which are not the centre's work, are left out of the times, and so is the setup,
+//! the PDDL planner's grounding of the map included, which is reported apart.
 
 use rescue::run::{RunOptions, StepLine, System};
 use rescue_centre::formulate::builtin_knowledge;
+use rescue_centre::plan::Planner;
 use rescue_world::generate::Spec;
 use rescue_world::sim::{City, Params};
 use std::time::Instant;
@@ -16,16 +19,23 @@ fn quantile(v: &mut [u64], q: f64) -> f64 {
 }
 
 fn measure(name: &str, city: City, steps: u32) {
+    for (planner, how) in [(Planner::default(), "pddl"), (Planner::BuiltIn, "route")] {
+        measure_with(name, how, city.clone(), steps, planner);
+    }
+}
+
+fn measure_with(name: &str, how: &str, city: City, steps: u32, planner: Planner) {
     let buildings = city.map.building_count();
     let start = Instant::now();
-    let mut system = System::new(city, builtin_knowledge(), &RunOptions::default()).expect("the rules hold the city");
+    let options = RunOptions { planner, ..RunOptions::default() };
+    let mut system = System::new(city, builtin_knowledge(), &options).expect("the rules hold the city");
     let setup = start.elapsed();
     let lines: Vec<StepLine> = (0..steps).map(|_| system.step().expect("a step")).collect();
     let mut total: Vec<u64> = lines.iter().map(|l| l.centre.micros).collect();
     let part = |f: fn(&StepLine) -> u64| quantile(&mut lines.iter().map(f).collect::<Vec<_>>(), 0.5);
     let last = lines.last().expect("steps");
     println!(
-        "{name:<9} {buildings:>7} buildings | setup {:>7.0} ms | centre step p50 {:>7.3} p99 {:>7.3} max {:>7.3} ms | parts p50: formulate {:.3}, evaluate {:.3}, assign {:.3}, expand {:.3}, dispatch {:.3} ms | {} goals, {} late",
+        "{name:<9} {how:<5} {buildings:>7} buildings | setup {:>7.0} ms | centre step p50 {:>7.3} p99 {:>7.3} max {:>7.3} ms | parts p50: formulate {:.3}, evaluate {:.3}, assign {:.3}, expand {:.3}, dispatch {:.3} ms | {} goals, {} late",
         setup.as_secs_f64() * 1e3,
         quantile(&mut total, 0.5),
         quantile(&mut total, 0.99),
