@@ -484,4 +484,9 @@ fn a_problem_grown_and_with_facts_left_out_plans_as_if_grounded_afresh() {
     let (mut fresh, _) = ground::ground_shared_keeping(&domain, &second, &atoms, &["open"]).unwrap();
     let validator = validate::Validator::over(&domain, &read).with_additions(&[], &keys, &closed);
     assert_plans_as_if_fresh(&domain, &mut shared, &mut fresh, &parts, &validator);
+    // A door both added and left out is closed, to the grounding as to the validator.
+    let both: Vec<Atom> = keys.iter().cloned().chain(closed.iter().cloned()).collect();
+    shared.extend_with(&domain, &[], &both, &closed, &atoms).unwrap();
+    let validator = validate::Validator::over(&domain, &read).with_additions(&[], &both, &closed);
+    assert_plans_as_if_fresh(&domain, &mut shared, &mut fresh, &parts, &validator);
 }

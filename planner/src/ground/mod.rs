@@ -242,7 +242,7 @@ impl Shared {
     ///   precondition negates.
     ///
     /// The atoms left out must be the problem's, and facts (kept as facts, or of predicates
-    /// that actions change). Otherwise it is [`GroundError::NotExtensible`], and the grounding
+    /// that actions change); one also added is left out. Otherwise it is [`GroundError::NotExtensible`], and the grounding
     /// is as it was. The task keeps its facts and operators, in order, and may gain more; those
     /// that only the earlier additions could reach cost only memory. Its variants' tasks are as
     /// if grounded afresh, but for those. A search prepared for the task before must be
@@ -293,7 +293,9 @@ impl Shared {
         let g = &self.grounder;
         self.common_init.clear();
         self.common_init.extend(self.base_init.iter().filter(|f| !self.left_out.contains(f)));
-        self.common_init.extend(self.added.iter().filter_map(|k| g.fact_id(k)));
+        // An atom both added and left out is left out, as the validator has it.
+        let added = self.added.iter().filter_map(|k| g.fact_id(k)).filter(|f| !self.left_out.contains(f));
+        self.common_init.extend(added);
         self.common_init.sort_unstable();
         self.common_init.dedup();
         self.task.init = self.common_init.clone();

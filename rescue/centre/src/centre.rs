@@ -237,7 +237,9 @@ pub struct Centre {
 
 impl Centre {
     /// A centre deciding with the mirror's rules; the goal order is asked of the instance
-    /// `order` when the rules have one, else no kind comes before another.
+    /// `order` when the rules have one, else no kind comes before another. It plans with the
+    /// route search until given another planner ([`Centre::with_planner`]), which for PDDL
+    /// grounds the map first.
     pub fn new(mirror: Mirror, city: &City) -> Centre {
         let mut centre = Centre {
             mirror,

@@ -1,5 +1,5 @@
 //! Goal expansion: the plan of one agent for one goal with its PDDL problem, by the PDDL planner
-//! over the rescue domain ([`Planner::Pddl`], the centre's own), the built-in route search
+//! over the rescue domain ([`Planner::Pddl`], the centre's own and the default), the route search
 //! ([`Planner::BuiltIn`]) or an external planner ([`Planner::External`]), whose plan is
 //! validated against the problem before it is used.
 

@@ -2,11 +2,11 @@
 //! and the plan carried out. From the bottom up: the domain's object names ([`names`]), a plan's
 //! vocabulary ([`step`]), what the planner takes from the centre's world ([`situation`]), the
 //! rescue domain and how its actions are carried out ([`domain`]), a step's problems over the
-//! whole known road graph ([`problem`]), the step's plans through the PDDL planner
-//! ([`step_planner`]), the route search ([`built_in`]), the corridor problems an external
-//! planner is given ([`pddl`]), an external PDDL planner ([`external`]), the validator of those
-//! ([`validate`]), expansion by any planner ([`expand`]), and a plan carried out step by step
-//! ([`dispatch`]).
+//! whole known road graph ([`problem`]), the step's plans through the PDDL planner over a
+//! grounding kept from step to step ([`step_planner`]), the route search ([`built_in`]), the
+//! corridor problems an external planner is given ([`pddl`]), an external PDDL planner
+//! ([`external`]), the validator of those ([`validate`]), expansion by any planner
+//! ([`expand`]), and a plan carried out step by step ([`dispatch`]).
 
 pub mod built_in;
 pub mod dispatch;
