@@ -2,7 +2,7 @@
 //! grounding takes: the objects, the schemas, the atoms reached and their index, the instances
 //! found, and how far the fixpoint and the task's facts and operators have got.
 
-use super::{GroundError, GroundStats};
+use super::outcome::{GroundError, GroundStats};
 use crate::ast::{Atom, Cost, Domain, Literal, Problem, Term, Typed};
 use crate::task::{FactId, Operator, Task};
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};

@@ -26,34 +26,13 @@
 //! diagnostics, and a name that is missing makes grounding fail with [`GroundError`].
 
 mod grounder;
+mod outcome;
 
 use crate::ast::{Atom, Domain, Literal, Problem, Typed};
 use crate::task::{FactId, Task};
 use grounder::{Grounder, Key};
+pub use outcome::{GroundError, GroundStats};
 use rustc_hash::FxHashSet as HashSet;
-
-/// Why a checked domain and problem could not be grounded.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum GroundError {
-    #[error("`{0}` is not declared (check the domain and problem first)")]
-    Undeclared(String),
-    /// A variant's atom that was not among those grounded for: operators it enables may be
-    /// missing.
-    #[error("the atom {0} was not among the initial atoms grounded for")]
-    NotGrounded(String),
-    /// Additions that a grounding cannot be extended with (see [`Shared::extend_with`]).
-    #[error("the grounding cannot be extended to this problem: {0}")]
-    NotExtensible(String),
-}
-
-/// The grounding's own counts, for statistics.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct GroundStats {
-    /// Atoms reached in the relaxation, static ones included.
-    pub reached: usize,
-    /// Action instances whose positive preconditions were reached.
-    pub instances: usize,
-}
 
 /// Grounds a checked domain and problem.
 pub fn ground(domain: &Domain, problem: &Problem) -> Result<(Task, GroundStats), GroundError> {
