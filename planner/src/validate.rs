@@ -124,6 +124,8 @@ impl Layer {
 /// A state as changes to the problem's initial one.
 struct Overlay<'v> {
     base: &'v [&'v Layer],
+    /// The base's atoms left out of it, whichever layer has them.
+    left_out: &'v HashSet<Ground>,
     added: HashSet<Ground>,
     removed: HashSet<Ground>,
 }
@@ -133,7 +135,7 @@ impl Overlay<'_> {
         if self.added.contains(g) {
             return true;
         }
-        self.base.iter().any(|l| l.init.contains(g)) && !self.removed.contains(g)
+        self.base.iter().any(|l| l.init.contains(g)) && !self.left_out.contains(g) && !self.removed.contains(g)
     }
 
     fn insert(&mut self, g: Ground) {
@@ -179,8 +181,12 @@ impl<'a> Validator<'a> {
 
     fn check(&self, layers: &[&Layer], extra: &[Atom], goal: &[Literal], plan: &[Step]) -> Result<u64, Invalid> {
         let (domain, problem) = (self.domain, &self.problem);
-        let mut state =
-            Overlay { base: layers, added: extra.iter().map(ground).collect(), removed: HashSet::default() };
+        let mut state = Overlay {
+            base: layers,
+            left_out: &self.left_out,
+            added: extra.iter().map(ground).collect(),
+            removed: HashSet::default(),
+        };
         let mut cost = 0;
         for (index, step) in plan.iter().enumerate() {
             let fail = |reason: String| Invalid::Step { index, step: step.clone(), reason };

@@ -1,5 +1,5 @@
 //! A grounding shared by variants of one problem: each variant's task finds plans of the same
-//! optimal cost as the variant grounded on its own, the plans validate against the variant as
+//! optimal cost as the variant grounded on its own, a variant may leave atoms out, the plans validate against the variant as
 //! written and as a variant of the common problem, an atom not grounded for is refused, and one
 //! search preparation serves every variant as if each had been prepared alone.
 
@@ -484,9 +484,48 @@ fn a_problem_grown_and_with_facts_left_out_plans_as_if_grounded_afresh() {
     let (mut fresh, _) = ground::ground_shared_keeping(&domain, &second, &atoms, &["open"]).unwrap();
     let validator = validate::Validator::over(&domain, &read).with_additions(&[], &keys, &closed);
     assert_plans_as_if_fresh(&domain, &mut shared, &mut fresh, &parts, &validator);
+    // The validator holds the closed door closed: no step leaves it.
+    let out = validate::read_plan(&format!("(step {} {})", cell(2, 1), cell(3, 1))).unwrap();
+    let start = [atom(&format!("(at {})", cell(2, 1)))];
+    let there = [Literal::Holds(atom(&format!("(at {})", cell(3, 1))))];
+    assert!(matches!(validator.validate_variant(&start, &there, &out), Err(validate::Invalid::Step { index: 0, .. })));
+    let open = validate::Validator::over(&domain, &read).with_additions(&[], &keys, &[]);
+    assert_eq!(open.validate_variant(&start, &there, &out), Ok(1));
     // A door both added and left out is closed, to the grounding as to the validator.
     let both: Vec<Atom> = keys.iter().cloned().chain(closed.iter().cloned()).collect();
     shared.extend_with(&domain, &[], &both, &closed, &atoms).unwrap();
     let validator = validate::Validator::over(&domain, &read).with_additions(&[], &both, &closed);
     assert_plans_as_if_fresh(&domain, &mut shared, &mut fresh, &parts, &validator);
+}
+
+#[test]
+fn a_variant_leaving_out_atoms_plans_without_them_and_refuses_a_static_one() {
+    let (domain, common) = read(&problem_text());
+    let v = &variants()[0];
+    let (atoms, goal) = parts(&v.atoms_text(), &v.goal_text());
+    let (mut shared, _) = ground::ground_shared(&domain, &common, &[&atoms]).unwrap();
+    let task = shared.task(&atoms, &goal).unwrap();
+    let Outcome::Plan(first) = optimal(task) else { panic!("variant 0 has a plan") };
+    let first = steps(task, &first);
+    // The cells the first way passes through, but its start: none may be left on the second.
+    let passed: Vec<String> = first.iter().skip(1).map(|s| s.args[0].clone()).collect();
+    assert!(!passed.is_empty());
+    let left_out: Vec<Atom> =
+        parts(&passed.iter().map(|c| format!("(open {c})")).collect::<String>(), &v.goal_text()).0;
+    let task = shared.task_leaving_out(&atoms, &left_out, &goal).unwrap();
+    let Outcome::Plan(second) = optimal(task) else { panic!("a way round the first one") };
+    let second = steps(task, &second);
+    for s in &second {
+        assert!(!passed.contains(&s.args[0]), "{} leaves a cell the first way passed: {second:?}", s.args[0]);
+    }
+    // It is a plan of the variant as it stands, with nothing left out.
+    let validator = validate::Validator::new(&domain, &common);
+    assert_eq!(validator.validate_variant(&atoms, &goal, &second), Ok(second.len() as u64));
+    // The task as it was, once asked for again without leaving anything out.
+    let again = shared.task(&atoms, &goal).unwrap();
+    assert!(matches!(optimal(again), Outcome::Plan(p) if p.len() == first.len()));
+    // A link is static: grounded away, it cannot be left out.
+    let link = common.init.iter().find(|a| a.predicate.text == "link").unwrap().clone();
+    let e = shared.task_leaving_out(&atoms, std::slice::from_ref(&link), &goal).unwrap_err();
+    assert_eq!(e, GroundError::NotLeftOut(link.to_string()));
 }

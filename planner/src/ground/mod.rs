@@ -112,7 +112,29 @@ impl Shared {
     /// The task of the variant whose initial state adds `variant` to the problem's, with `goal`
     /// as its goal. The operators are the same for every variant; the task is reused.
     pub fn task(&mut self, variant: &[Atom], goal: &[Literal]) -> Result<&Task, GroundError> {
+        self.task_leaving_out(variant, &[], goal)
+    }
+
+    /// As [`Shared::task`], with the atoms `left_out` taken out of this variant's initial
+    /// state: the same problem with fewer means (a road that may not be left, a refuge that
+    /// is not one), for a plan that does without them. They must be facts of the task (kept
+    /// as facts, or of predicates that actions change); a static atom grounded away cannot be
+    /// left out. One that was never reached is not there to take out.
+    pub fn task_leaving_out(
+        &mut self,
+        variant: &[Atom],
+        left_out: &[Atom],
+        goal: &[Literal],
+    ) -> Result<&Task, GroundError> {
         let g = &self.grounder;
+        let mut removed = Vec::with_capacity(left_out.len());
+        for a in left_out {
+            let key = g.key(a)?;
+            if !g.is_fact(&key) {
+                return Err(GroundError::NotLeftOut(a.to_string()));
+            }
+            removed.extend(g.fact_id(&key));
+        }
         let mut own: HashSet<Key> = HashSet::with_capacity_and_hasher(variant.len(), Default::default());
         let mut facts = Vec::with_capacity(variant.len());
         for a in variant {
@@ -130,7 +152,10 @@ impl Shared {
         facts.sort_unstable();
         facts.dedup();
         // The problem's facts are many and sorted, the variant's few: merged, not sorted again.
-        let init = merge(&self.common_init, &facts);
+        let mut init = merge(&self.common_init, &facts);
+        if !removed.is_empty() {
+            init.retain(|f| !removed.contains(f));
+        }
         let (mut positive, mut negative) = (Vec::new(), Vec::new());
         let mut impossible = false;
         for l in goal {

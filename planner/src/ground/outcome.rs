@@ -12,6 +12,10 @@ pub enum GroundError {
     /// Additions that a grounding cannot be extended with (see [`super::Shared::extend_with`]).
     #[error("the grounding cannot be extended to this problem: {0}")]
     NotExtensible(String),
+    /// An atom to leave out of a variant that is not a fact of the task: a static atom,
+    /// grounded away.
+    #[error("the atom {0} is static in this grounding and cannot be left out")]
+    NotLeftOut(String),
 }
 
 /// The grounding's own counts, for statistics.
