@@ -86,6 +86,19 @@ pub struct Transition {
     pub reason: String,
 }
 
+/// Another way to a goal than the plan its agent carries out, kept by EXPAND and COMMIT for
+/// when that plan fails: what it does differently, its plan, its cost and how long it is
+/// expected to take.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Alternative {
+    /// What it does instead: `another refuge than building_960`, `another route, ...`.
+    pub what: String,
+    pub plan: Vec<String>,
+    pub cost: u64,
+    /// Steps of the run it is expected to take.
+    pub duration: u32,
+}
+
 /// A goal: what is wanted of which entity (`rescue` of `civilian_977`), and its lifecycle.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Goal {
@@ -98,6 +111,8 @@ pub struct Goal {
     pub agent: Option<String>,
     /// The plan's steps, as the planner wrote them.
     pub plan: Vec<String>,
+    /// The other expansions kept for when the plan fails, the next one first.
+    pub alternatives: Vec<Alternative>,
     /// What a deferred goal waits for.
     pub waiting_for: Option<String>,
     pub history: Vec<Transition>,
@@ -147,6 +162,7 @@ impl Goals {
             state: State::Formulated,
             agent: None,
             plan: Vec::new(),
+            alternatives: Vec::new(),
             waiting_for: None,
             history: vec![Transition { time, from: None, to: State::Formulated, agent: None, reason: reason.into() }],
         });
@@ -200,6 +216,8 @@ impl Goals {
         // A goal that gives up its agent: preempted, deferred, back to formulated, or done.
         if matches!(to, State::Preempted | State::Deferred | State::Formulated) || to.is_final() {
             g.agent = None;
+            // Plans for an agent the goal no longer has.
+            g.alternatives.clear();
         }
         if to != State::Deferred {
             g.waiting_for = None;
@@ -220,8 +238,23 @@ impl Goals {
 
     /// Gives the goal a plan: expands it, or re-expands it after its plan failed.
     pub fn expand(&mut self, time: u32, id: GoalId, plan: Vec<String>, reason: &str) -> Result<(), GoalError> {
+        self.expand_with(time, id, plan, Vec::new(), reason)
+    }
+
+    /// Gives the goal a plan, and the other expansions to fall back on, in the order they are
+    /// to be tried.
+    pub fn expand_with(
+        &mut self,
+        time: u32,
+        id: GoalId,
+        plan: Vec<String>,
+        alternatives: Vec<Alternative>,
+        reason: &str,
+    ) -> Result<(), GoalError> {
         self.transition(time, id, State::Expanded, reason)?;
-        self.goals[id.0 as usize].plan = plan;
+        let g = &mut self.goals[id.0 as usize];
+        g.plan = plan;
+        g.alternatives = alternatives;
         Ok(())
     }
 
@@ -315,6 +348,7 @@ impl Goals {
             g.agent = last.agent;
             if replanned_later || !matches!(g.state, State::Expanded | State::Committed | State::Dispatched) {
                 g.plan.clear();
+                g.alternatives.clear();
             }
             if g.state != State::Deferred {
                 g.waiting_for = None;
@@ -328,11 +362,13 @@ impl Goals {
         }
     }
 
-    /// Gives a goal back the plan its agent carries out, as it stood before a later one
-    /// replaced it (a rewind: [`Goals::truncate`] cannot know an earlier plan).
-    pub fn restore_plan(&mut self, id: GoalId, plan: Vec<String>) {
+    /// Gives a goal back the plan its agent carries out and the alternatives kept, as they
+    /// stood before a later expansion replaced them (a rewind: [`Goals::truncate`] cannot know
+    /// earlier plans).
+    pub fn restore_plan(&mut self, id: GoalId, plan: Vec<String>, alternatives: Vec<Alternative>) {
         if let Some(g) = self.goals.get_mut(id.0 as usize) {
             g.plan = plan;
+            g.alternatives = alternatives;
         }
     }
 
@@ -349,6 +385,7 @@ impl Goals {
             let g = &mut self.goals[id.0 as usize];
             let from = g.state;
             g.agent = None;
+            g.alternatives.clear();
             g.state = State::Preempted;
             g.history.push(Transition {
                 time,
@@ -405,6 +442,36 @@ mod tests {
         assert!(goals.find("unbury", "civilian_977").is_none());
         let (again, new) = goals.formulate(20, "unbury", "civilian_977", "buried again");
         assert!(new && again != g, "a finished goal is not reopened");
+    }
+
+    #[test]
+    fn alternatives_stay_with_the_plan_and_go_with_the_agent() {
+        let mut goals = Goals::new();
+        let (g, _) = goals.formulate(0, "rescue", "civilian_1", "");
+        goals.select(0, g, "").unwrap();
+        goals.assign(0, g, "ambulance_1", "").unwrap();
+        let other = Alternative {
+            what: "another refuge than building_2".into(),
+            plan: vec!["(move a b)".into()],
+            cost: 1,
+            duration: 2,
+        };
+        goals.expand_with(0, g, vec!["(move a c)".into()], vec![other.clone()], "planned").unwrap();
+        goals.commit(0, g, "").unwrap();
+        goals.dispatch(1, g, "").unwrap();
+        assert_eq!(goals.get(g).unwrap().alternatives, std::slice::from_ref(&other));
+        // The plan failed: the next alternative is taken, and none is left.
+        goals.expand_with(3, g, other.plan.clone(), vec![], "the next alternative").unwrap();
+        assert!(goals.get(g).unwrap().alternatives.is_empty());
+        // Rewound to before: the book cannot know them, the caller gives them back.
+        goals.truncate(2);
+        let rewound = goals.get(g).unwrap();
+        assert_eq!((rewound.state, rewound.plan.len(), rewound.alternatives.len()), (State::Dispatched, 0, 0));
+        goals.restore_plan(g, vec!["(move a c)".into()], vec![other.clone()]);
+        assert_eq!(goals.get(g).unwrap().alternatives, [other]);
+        // An agent lost takes its plans with it.
+        goals.lose_agent(4, "ambulance_1", "buried");
+        assert!(goals.get(g).unwrap().alternatives.is_empty());
     }
 
     #[test]

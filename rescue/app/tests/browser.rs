@@ -298,6 +298,17 @@ async fn a_trainer_rewinds_corrects_a_buried_human_and_orders_two_goals_in_the_b
     let why = client.find(Locator::Id("goal-why")).await.unwrap().text().await.unwrap();
     let expected = format!("human_{id}'s goal is now unbury, from rule 2, {rule}, cornerstone ");
     assert!(why.starts_with(&expected), "{why}");
+    // A goal with expansions kept to fall back on shows them, a row each.
+    let kept = "const done = arguments[arguments.length - 1]; \
+        (async () => { for (const g of known.goals) { \
+          const { goal } = await api('GET', '/api/goal/' + g.id); \
+          if (goal.alternatives.length) { await showGoal(goal.id); \
+            const table = document.getElementById('goal-alternatives'); \
+            return [goal.alternatives.length, table ? table.rows.length - 1 : 0, table ? table.rows[1].cells[0].textContent : '']; } } \
+          return null; })().then(done)";
+    let kept = client.execute_async(kept, vec![]).await.unwrap();
+    let rows = kept[0].as_u64().unwrap_or_else(|| panic!("no goal has an expansion kept: {kept}"));
+    assert!(rows > 0 && kept[1] == kept[0] && kept[2].as_str().unwrap().starts_with("another "), "{kept}");
 
     // Two goals, and which comes first: a douse (or clear) goal before a rescue goal, kinds the
     // published order leaves unordered.

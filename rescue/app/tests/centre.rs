@@ -137,6 +137,36 @@ fn buried_civilians_are_dug_out_and_carried_to_refuges_before_scouting() {
     }
 }
 
+#[test]
+fn a_plan_that_fails_falls_back_on_an_expansion_kept_before_planning_again() {
+    let mut s = system(kobe_city(), &RunOptions::default());
+    let lines = run(&mut s, 300);
+    let fallbacks: usize = lines.iter().map(|l| l.centre.fallbacks).sum();
+    let replans: usize = lines.iter().map(|l| l.centre.replans).sum();
+    assert!(fallbacks > 0 && fallbacks <= replans, "{fallbacks} fallbacks of {replans} plans made again");
+    let mut seen = 0;
+    for g in s.centre.goals().all() {
+        for (i, t) in g.history.iter().enumerate() {
+            if t.reason.contains("kept to fall back on: ") {
+                assert!(t.to == State::Committed && t.reason.starts_with("commits to "), "{t:?}");
+            }
+            if !t.reason.contains(": falls back on ") {
+                continue;
+            }
+            seen += 1;
+            // After a failure, to a plan kept, checked again from where the agent got to, and
+            // committed to at once.
+            assert!(t.reason.starts_with("its plan failed (") && t.to == State::Expanded, "{t:?}");
+            assert!(t.reason.contains("another ") && t.reason.contains("checked from where the agent is now"), "{t:?}");
+            let before = &g.history[i - 1];
+            assert!(matches!(before.to, State::Committed | State::Dispatched), "goal {}: {before:?}", g.id.0);
+            let after = &g.history[i + 1];
+            assert_eq!((after.to, after.time), (State::Committed, t.time), "goal {}", g.id.0);
+        }
+    }
+    assert_eq!(seen, fallbacks, "every fallback is in a goal's history");
+}
+
 /// Harms the agent of an active goal of `kind` at step 30 and runs 40 steps more: the goal's
 /// history shows the agent lost with `why`, and the goal goes to another agent (or ends).
 fn lose_an_agent(kind: &str, harm: fn(&mut rescue_world::sim::Human), why: &str) {

@@ -608,3 +608,31 @@ async fn a_body_too_large_is_413_and_event_streams_are_limited() {
     let response = guarded(&s).oneshot(request("GET", "/api/events").body(Body::empty()).unwrap()).await.unwrap();
     assert_eq!(response.status(), StatusCode::OK);
 }
+
+#[tokio::test]
+async fn a_goal_shows_the_expansions_kept_to_fall_back_on() {
+    let s = session(rescue_centre::formulate::RULES);
+    for _ in 0..40 {
+        call(&s, "POST", "/api/control", Some(json!({ "action": "step" }))).await;
+        let (_, known) = call(&s, "GET", "/api/known", None).await;
+        for g in known["goals"].as_array().unwrap() {
+            let (_, detail) = call(&s, "GET", &format!("/api/goal/{}", g["id"]), None).await;
+            let goal = &detail["goal"];
+            let Some(first) = goal["alternatives"].as_array().and_then(|a| a.first()) else { continue };
+            let what = first["what"].as_str().unwrap();
+            assert!(what.starts_with("another "), "{first}");
+            assert!(first["cost"].as_u64().unwrap() > 0 && first["duration"].is_u64(), "{first}");
+            assert!(!first["plan"].as_array().unwrap().is_empty(), "{first}");
+            assert_ne!(first["plan"], goal["plan"], "an alternative is another plan");
+            // COMMIT said what it chose and what it kept.
+            let commit = goal["history"].as_array().unwrap().iter().rev().find(|t| t["to"] == "committed").unwrap();
+            let reason = commit["reason"].as_str().unwrap();
+            assert!(
+                reason.starts_with("commits to ") && reason.contains(&format!("kept to fall back on: {what} (")),
+                "{reason}"
+            );
+            return;
+        }
+    }
+    panic!("no goal with an expansion kept in 40 steps");
+}

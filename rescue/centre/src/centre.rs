@@ -12,10 +12,12 @@
 //! their PDDL names (`ambulance1302`).
 
 use crate::assign::{self, Candidate, WaitingGoal, AGENT_KINDS, RANKS};
+use crate::commit::{self, Weighed};
 use crate::formulate::{Formulated, Mirror};
 use crate::goal::{Aim, Goal, GoalKind};
 use crate::known::CentreWorld;
 use crate::order::Order;
+use crate::plan::alternatives::Alternative;
 use crate::plan::names;
 use crate::plan::problem::StepProblems;
 use crate::plan::step_planner::{StepGrounding, StepPlanner};
@@ -132,11 +134,14 @@ struct Task {
     last_failure: Option<PlanFailure>,
     /// Steps since the plan was carried out without its goal known to hold.
     waiting: u32,
+    /// The other expansions COMMIT kept, the next first: a failed plan falls back on them
+    /// before the goal is planned again.
+    alternatives: Vec<Weighed>,
 }
 
 impl Task {
     fn new(goal: GoalId) -> Task {
-        Task { goal, dispatcher: None, failures: 0, last_failure: None, waiting: 0 }
+        Task { goal, dispatcher: None, failures: 0, last_failure: None, waiting: 0, alternatives: Vec::new() }
     }
 }
 
@@ -160,9 +165,11 @@ pub struct StepReport {
     /// Goals given an agent this step, and of those, taken from a lower goal.
     pub assigned: usize,
     pub preempted: usize,
-    /// Plans made this step (first plans and new ones after a failure).
+    /// Plans made this step (first plans and new ones after a failure), and of the new ones,
+    /// those that fell back on an expansion kept.
     pub expansions: usize,
     pub replans: usize,
+    pub fallbacks: usize,
     /// Agents lost this step.
     pub lost: usize,
     /// Slot values the mirror wrote.
@@ -387,7 +394,8 @@ impl Centre {
         self.tasks = kept.tasks;
         for task in self.tasks.values() {
             if let Some(d) = &task.dispatcher {
-                self.goals.restore_plan(task.goal, d.plan().iter().map(|s| s.to_string()).collect());
+                let kept = task.alternatives.iter().map(Weighed::recorded).collect();
+                self.goals.restore_plan(task.goal, d.plan().iter().map(|s| s.to_string()).collect(), kept);
             }
         }
         self.lost = kept.lost;
@@ -709,15 +717,30 @@ impl Centre {
             if !self.tasks.contains_key(&agent) {
                 continue;
             }
+            // A failed plan falls back on the expansions kept, from where the agent is now.
+            let mut passed_over = String::new();
+            if let Some(Ok(p)) = step_planner.as_ref() {
+                match p.variant_of(agent, &target).map(|i| self.fall_back(city, domain, p, i, time, agent, report)) {
+                    Some(Ok(())) => continue,
+                    Some(Err(why)) => passed_over = why,
+                    None => {}
+                }
+            }
             let reach = self.reach.get_or_insert_with(|| route::Reach::new(city, &self.blocked));
             let roads = route::KnownRoads { blocked: &self.blocked, reach };
-            let built_in = || plan::plan_knowing(city, known, roads, agent, &target);
+            let built_in =
+                || plan::plan_knowing(city, known, roads, agent, &target).map(|s| vec![Alternative::first(s)]);
             let mut expansion = match (&planner, step_planner.as_mut()) {
                 (Planner::Pddl(_), Some(Ok(p))) => {
                     let me = names::agent_name(known_kind(known, agent), agent);
-                    match p.variant_of(agent, &target) {
-                        Some(i) => p.plan(i, &me, Instant::now() + left),
-                        None => Err(plan::PlanError::Ground(format!("agent {agent} was not grounded for"))),
+                    let now = Instant::now();
+                    // Alternatives while half the step is left, each searched for at most a
+                    // quarter of what is left.
+                    let others = (left >= self.deadline / 2).then_some(left / 4);
+                    match (p.variant_of(agent, &target), others) {
+                        (Some(i), Some(each)) => p.expand(domain, i, &me, now + left, each),
+                        (Some(i), None) => p.plan(i, &me, now + left).map(|s| vec![Alternative::first(s)]),
+                        (None, _) => Err(plan::PlanError::Ground(format!("agent {agent} was not grounded for"))),
                     }
                 }
                 (Planner::Pddl(_), Some(Err(e))) => Err(e.clone()),
@@ -726,7 +749,7 @@ impl Centre {
                         timeout: e.timeout.min(left),
                         ..e.clone()
                     });
-                    plan::expand(city, known, agent, &target, &external).map(|e| e.plan)
+                    plan::expand(city, known, agent, &target, &external).map(|e| vec![Alternative::first(e.plan)])
                 }
                 _ => built_in(),
             };
@@ -735,7 +758,7 @@ impl Centre {
                 report.late = true;
                 expansion = built_in();
             }
-            self.take_expansion(city, domain, time, goal, agent, known, expansion, report);
+            self.take_expansion(city, domain, time, goal, agent, known, expansion, &passed_over, report);
         }
         drop(step_planner);
         if let Some(Ok(g)) = grounding {
@@ -781,8 +804,67 @@ impl Centre {
         }
     }
 
-    /// Commits the goal to its plan and gives the agent its dispatcher, or says why there is
-    /// none.
+    /// Takes the next of the expansions kept for `agent`'s goal, variant `i` of the step's
+    /// problems, that still reaches the goal from where the agent is now: the shortest end of
+    /// it that does, checked by `planner`'s validator. Says why each one passed over does not,
+    /// when none does.
+    #[allow(clippy::too_many_arguments)]
+    fn fall_back(
+        &mut self,
+        city: &City,
+        domain: &plan::RescueDomain,
+        planner: &StepPlanner,
+        i: usize,
+        time: u32,
+        agent: u32,
+        report: &mut StepReport,
+    ) -> Result<(), String> {
+        let Some(task) = self.tasks.get_mut(&agent) else { return Err(String::new()) };
+        let failed = task.last_failure.as_ref().map_or_else(String::new, |f| f.why.clone());
+        let mut passed_over = Vec::new();
+        while !task.alternatives.is_empty() {
+            let next = task.alternatives.remove(0);
+            let what = next.alternative.variation.to_string();
+            let (from, steps) = match planner.resume(i, &next.alternative.steps) {
+                Ok(resumed) => resumed,
+                Err(why) => {
+                    passed_over.push(format!("{what} no longer holds ({why})"));
+                    continue;
+                }
+            };
+            let dispatcher = match Dispatcher::in_domain(city, domain, agent, &steps) {
+                Ok(d) => d,
+                Err(why) => {
+                    passed_over.push(format!("{what} cannot be carried out ({why})"));
+                    continue;
+                }
+            };
+            let mut why = format!("its plan failed ({failed}): falls back on {what}");
+            if from > 0 {
+                why.push_str(&format!(" from its step {} of {}", from + 1, next.alternative.steps.len()));
+            }
+            why.push_str(", checked from where the agent is now");
+            for p in &passed_over {
+                why.push_str(&format!("; {p}"));
+            }
+            let plan = steps.iter().map(PlanStep::to_string).collect();
+            let kept = task.alternatives.iter().map(Weighed::recorded).collect();
+            let taken = self.goals.expand_with(time, task.goal, plan, kept, &why);
+            let taken = taken.and_then(|_| self.goals.commit(time, task.goal, "its agent takes the plan"));
+            debug_assert!(taken.is_ok(), "{taken:?}");
+            task.dispatcher = Some(dispatcher);
+            task.waiting = 0;
+            report.expansions += 1;
+            report.replans += 1;
+            report.fallbacks += 1;
+            return Ok(());
+        }
+        Err(passed_over.join("; "))
+    }
+
+    /// Commits the goal to one of its expansions ([`commit::choose`]), keeps the others, and
+    /// gives the agent its dispatcher, or says why there is none. `passed_over`: why the
+    /// expansions kept from before did not do, if any.
     #[allow(clippy::too_many_arguments)]
     fn take_expansion(
         &mut self,
@@ -792,29 +874,40 @@ impl Centre {
         goal: GoalId,
         agent: u32,
         known: &CentreWorld,
-        expansion: Result<Vec<plan::PlanStep>, plan::PlanError>,
+        expansion: Result<Vec<Alternative>, plan::PlanError>,
+        passed_over: &str,
         report: &mut StepReport,
     ) {
         let replan = self.tasks.get(&agent).is_some_and(|t| t.failures > 0);
         match expansion {
-            Ok(plan) => {
+            Ok(alternatives) if !alternatives.is_empty() => {
+                let weighed = commit::weigh(city, domain, known, agent, alternatives);
+                let deadline = commit::deadline(known, &self.aims[goal.0 as usize].goal(known));
+                let commitment = commit::choose(weighed, deadline);
+                let plan = &commitment.chosen.alternative.steps;
                 let steps: Vec<String> = plan.iter().map(|s| s.to_string()).collect();
-                let why = if replan { "planned again after its plan failed" } else { "planned" };
-                let kept = self.goals.expand(time, goal, steps, why);
-                let kept = kept.and_then(|_| self.goals.commit(time, goal, "its agent takes the plan"));
+                let mut why = String::from(if replan { "planned again after its plan failed" } else { "planned" });
+                if !passed_over.is_empty() {
+                    why.push_str(&format!(": none of the expansions kept does: {passed_over}"));
+                }
+                let recorded = commitment.kept.iter().map(Weighed::recorded).collect();
+                let kept = self.goals.expand_with(time, goal, steps, recorded, &why);
+                let kept = kept.and_then(|_| self.goals.commit(time, goal, &commitment.reason));
                 debug_assert!(kept.is_ok(), "{kept:?}");
-                match Dispatcher::in_domain(city, domain, agent, &plan) {
+                match Dispatcher::in_domain(city, domain, agent, plan) {
                     Ok(d) => {
                         report.expansions += 1;
                         report.replans += usize::from(replan);
                         if let Some(t) = self.tasks.get_mut(&agent) {
                             t.dispatcher = Some(d);
                             t.waiting = 0;
+                            t.alternatives = commitment.kept;
                         }
                     }
                     Err(e) => self.fail_plan(agent, PlanFailure { cause: Failure::NoPlan, why: e.to_string() }),
                 }
             }
+            Ok(_) => self.fail_plan(agent, PlanFailure { cause: Failure::NoPlan, why: "no plan".into() }),
             Err(plan::PlanError::NoPath { to, .. }) => {
                 let _ = self.goals.defer(time, goal, &format!("a path to {to} opens (the roads known blocked change)"));
                 self.tasks.remove(&agent);

@@ -227,3 +227,77 @@ fn a_grounding_extended_from_step_to_step_plans_what_a_fresh_one_plans() {
     assert!(extended >= 6, "only {extended} steps extended the grounding");
     assert!(planned >= 12, "only {planned} plans");
 }
+
+#[test]
+fn expansions_vary_the_first_plan_and_one_resumes_from_where_the_agent_got_to() {
+    use rescue_centre::plan::alternatives::Variation;
+    let sim = situation();
+    let city = sim.shared_city();
+    let domain = RescueDomain::shipped_ref();
+    let goal = Goal::Rescue { human: 977, deliver: true };
+    let grounding = |sim: &Simulation| {
+        let centre = omniscient(sim.city(), sim.world());
+        let problems = StepProblems::new(
+            sim.city(),
+            domain,
+            Arc::new(base(sim.city(), domain)),
+            &centre,
+            None,
+            &[(984, goal.clone())],
+            sim.world().time,
+            &Default::default(),
+        );
+        StepGrounding::new(domain, problems).unwrap()
+    };
+    let mut g = grounding(&sim);
+    let mut planner = StepPlanner::new(domain, &mut g);
+    let long = Duration::from_secs(30);
+    let expansions = planner.expand(domain, 0, "ambulance984", Instant::now() + long, long).unwrap();
+    let variations: Vec<String> = expansions.iter().map(|e| e.variation.to_string()).collect();
+    assert_eq!(expansions[0].variation, Variation::First, "{variations:?}");
+    let refuge = |plan: &[PlanStep]| plan.iter().find(|s| s.name == "unload").map(|s| s.args[2].clone()).unwrap();
+    let first = &expansions[0].steps;
+    // Another refuge than the first plan's: the city has two.
+    let other = expansions
+        .iter()
+        .find(
+            |e| matches!(&e.variation, Variation::OtherPlace { means: "refuge", instead } if *instead == refuge(first)),
+        )
+        .unwrap_or_else(|| panic!("no other refuge: {variations:?}"));
+    assert_ne!(refuge(&other.steps), refuge(first));
+    // Another way on the longest leg (to the civilian, here), round the middle half of the
+    // areas the first way there crosses.
+    let route = expansions.iter().find(|e| matches!(e.variation, Variation::OtherRoute { .. }));
+    let route = route.unwrap_or_else(|| panic!("no other route: {variations:?} {}", show(first)));
+    let Variation::OtherRoute { to, avoided } = &route.variation else { unreachable!() };
+    assert_eq!(to, "building254");
+    let leg: Vec<&str> = first.iter().take_while(|s| s.name == "move").map(|s| s.args[2].as_str()).collect();
+    assert_eq!(leg.last(), Some(&"building254"), "{}", show(first));
+    let crossed = &leg[..leg.len() - 1];
+    let middle = &crossed[crossed.len() / 4..crossed.len() - crossed.len() / 4];
+    assert_eq!(*avoided, middle.len());
+    for s in route.steps.iter().filter(|s| s.name == "move") {
+        assert!(!middle.contains(&s.args[1].as_str()), "{} leaves {}: {}", s, s.args[1], show(&route.steps));
+    }
+    // Every expansion is a whole plan: carried out, it achieves the goal.
+    for e in &expansions {
+        assert_eq!(e.cost, e.steps.len() as u64);
+        execute_ok(&mut sim.clone(), 984, &goal, &e.steps, &e.variation.to_string());
+    }
+    // From where it stands, a plan resumes from its start; it is not one that leads elsewhere.
+    assert_eq!(planner.resume(0, first), Ok((0, first.clone())));
+    drop(planner);
+    // Two moves on, the first plan resumes from its third step.
+    let there = names::parse_area(&city, &first[1].args[2]).unwrap();
+    assert!(first[..2].iter().all(|s| s.name == "move"), "{}", show(first));
+    let moved = edit(&sim, |_, w| human(w, 984).area = there);
+    let mut g = grounding(&moved);
+    let planner = StepPlanner::new(domain, &mut g);
+    assert_eq!(planner.resume(0, first), Ok((2, first[2..].to_vec())));
+    // A plan of another agent does not resume at all.
+    let others: Vec<PlanStep> = first
+        .iter()
+        .map(|s| PlanStep::new(&s.name, [vec!["ambulance1".into()], s.args[1..].to_vec()].concat()))
+        .collect();
+    assert!(planner.resume(0, &others).is_err());
+}

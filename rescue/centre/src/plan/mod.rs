@@ -8,6 +8,7 @@
 //! ([`external`]), the validator of those ([`validate`]), expansion by any planner
 //! ([`expand`]), and a plan carried out step by step ([`dispatch`]).
 
+pub mod alternatives;
 pub mod built_in;
 pub mod dispatch;
 pub mod domain;

@@ -4,12 +4,14 @@
 //! written as plan steps with the agent first, as the dispatcher and the goals' histories name
 //! them.
 
+use super::alternatives::{self, Alternative, Variation};
 use super::domain::RescueDomain;
-use super::problem::StepProblems;
+use super::problem::{StepProblems, Variant};
 use super::step::{PlanError, PlanStep};
 use pddl_planner::ast::{Atom, Problem};
 use pddl_planner::ground::{self, GroundError, GroundStats, Shared};
 use pddl_planner::search::{self, Algorithm, HeuristicKind, Options, Outcome, Prepared, Stats};
+use pddl_planner::task::OpId;
 use pddl_planner::validate::{self, ReadProblem, Validator};
 use rescue_world::sim::City;
 use std::sync::Arc;
@@ -35,9 +37,11 @@ pub struct StepGrounding {
     prepared: Option<Prepared>,
 }
 
-/// The static predicates of the rescue domain whose atoms come and go between steps: the
-/// areas not known blocked, and where the step's areas to scout are seen from.
-const KEPT_AS_FACTS: &[&str] = &["open", "in-view"];
+/// The static predicates of the rescue domain whose atoms come and go between steps (the
+/// areas not known blocked, where the step's areas to scout are seen from), or that a
+/// variation of a plan leaves out for an agent ([`super::alternatives`]): the refuges and
+/// water sources.
+const KEPT_AS_FACTS: &[&str] = &["open", "in-view", "is-refuge", "water-source"];
 
 impl StepGrounding {
     pub fn new(domain: &RescueDomain, problems: StepProblems) -> Result<StepGrounding, PlanError> {
@@ -141,13 +145,87 @@ impl<'a> StepPlanner<'a> {
 
     /// The plan of variant `i`, its steps named with `me` first; by `deadline` or out of time.
     pub fn plan(&mut self, i: usize, me: &str, deadline: Instant) -> Result<Vec<PlanStep>, PlanError> {
-        let variant = match self.problems.variants.get(i) {
-            Some(Ok(v)) => v,
-            Some(Err(e)) => return Err(e.clone()),
-            None => return Err(PlanError::Ground(format!("the step has no problem {i}"))),
-        };
+        let variant = self.variant(i)?;
+        let ops = self.search(variant, &[], deadline)?;
+        self.checked(variant, &ops, me).map(|(steps, _)| steps)
+    }
+
+    /// The expansions of variant `i`: its plan by `deadline` first, then those of the
+    /// variations of it ([`alternatives::variations`]) that the planner finds, each searched
+    /// for at most `each` and not past `deadline`, and validated against the variant as it
+    /// stands; a variation with no plan, or with the same plan, is left out. An error only
+    /// when there is no first plan.
+    pub fn expand(
+        &mut self,
+        domain: &RescueDomain,
+        i: usize,
+        me: &str,
+        deadline: Instant,
+        each: std::time::Duration,
+    ) -> Result<Vec<Alternative>, PlanError> {
+        let variant = self.variant(i)?;
+        let ops = self.search(variant, &[], deadline)?;
+        let (first, cost) = self.checked(variant, &ops, me)?;
+        let start = variant.init.iter().find(|a| a.predicate.text == "at").and_then(|a| a.args.first());
+        let start = start.map(|t| t.name().text.clone()).unwrap_or_default();
+        let ways = alternatives::variations(domain, self.shared.current(), &ops, &start);
+        let mut out = vec![Alternative { variation: Variation::First, steps: first, cost }];
+        for way in ways {
+            let by = (Instant::now() + each).min(deadline);
+            let Ok(ops) = self.search(variant, &way.atoms, by) else { continue };
+            match self.checked(variant, &ops, me) {
+                Ok((steps, cost)) if out.iter().all(|a| a.steps != steps) => {
+                    out.push(Alternative { variation: way.variation, steps, cost })
+                }
+                _ => {}
+            }
+        }
+        Ok(out)
+    }
+
+    /// The shortest end of `plan` (steps named with the agent first) that reaches variant
+    /// `i`'s goal from its initial state, with where it starts; or why not even the whole plan
+    /// does. For a plan made at an earlier step, from where the agent is now.
+    pub fn resume(&self, i: usize, plan: &[PlanStep]) -> Result<(usize, Vec<PlanStep>), String> {
+        let variant = self.variant(i).map_err(|e| e.to_string())?;
+        if let Some(s) = plan.iter().find(|s| s.agent() != Some(variant.agent)) {
+            return Err(format!("{s} is not a step of agent {}", variant.agent));
+        }
+        let steps: Vec<validate::Step> = plan
+            .iter()
+            .enumerate()
+            .map(|(line, s)| validate::Step {
+                action: s.name.clone(),
+                args: s.args.iter().skip(1).cloned().collect(),
+                line: line + 1,
+            })
+            .collect();
+        let check = |from: usize| self.validator.validate_variant(&variant.init, &variant.goal, &steps[from..]);
+        // An empty end would mean the goal holds already: the goal's evaluation says so.
+        for from in (1..steps.len()).rev() {
+            if check(from).is_ok() {
+                return Ok((from, plan[from..].to_vec()));
+            }
+        }
+        check(0).map(|_| (0, plan.to_vec())).map_err(|e| e.to_string())
+    }
+
+    fn variant(&self, i: usize) -> Result<&'a Variant, PlanError> {
+        match self.problems.variants.get(i) {
+            Some(Ok(v)) => Ok(v),
+            Some(Err(e)) => Err(e.clone()),
+            None => Err(PlanError::Ground(format!("the step has no problem {i}"))),
+        }
+    }
+
+    /// A plan of `variant` with `left_out` taken out of its initial state, loops removed; by
+    /// `deadline` or out of time.
+    fn search(&mut self, variant: &Variant, left_out: &[Atom], deadline: Instant) -> Result<Vec<OpId>, PlanError> {
         let start = Instant::now();
-        let task = self.shared.task(&variant.init, &variant.goal).map_err(|e| PlanError::Ground(e.to_string()))?;
+        let task = self
+            .shared
+            .task_leaving_out(&variant.init, left_out, &variant.goal)
+            .map_err(|e| PlanError::Ground(e.to_string()))?;
         let options = Options {
             algorithm: Algorithm::Gbfs,
             heuristic: HeuristicKind::Ff,
@@ -160,20 +238,27 @@ impl<'a> StepPlanner<'a> {
         };
         let searched = prepared.search(task, &options).map_err(|e| PlanError::Ground(e.to_string()))?;
         self.searched = searched.stats;
-        let ops = match searched.outcome {
-            Outcome::Plan(ops) => search::without_loops(task, &ops),
-            Outcome::Unsolvable => return Err(PlanError::Unsolvable),
+        match searched.outcome {
+            Outcome::Plan(ops) => Ok(search::without_loops(task, &ops)),
+            Outcome::Unsolvable => Err(PlanError::Unsolvable),
             Outcome::OutOfTime => {
                 let seconds = deadline.saturating_duration_since(start).as_secs_f64();
-                return Err(PlanError::Timeout { command: PLANNER.into(), seconds });
+                Err(PlanError::Timeout { command: PLANNER.into(), seconds })
             }
-        };
+        }
+    }
+
+    /// The plan `ops` of the task last searched, validated against `variant` as written, its
+    /// steps named with `me` first, and its cost.
+    fn checked(&self, variant: &Variant, ops: &[OpId], me: &str) -> Result<(Vec<PlanStep>, u64), PlanError> {
+        let task = self.shared.current();
         let text: Vec<&str> = ops.iter().map(|&op| task.operator(op).name.as_str()).collect();
         let steps = validate::read_plan(&text.join("\n")).map_err(|e| PlanError::NotValid(e.to_string()))?;
-        self.validator
+        let cost = self
+            .validator
             .validate_variant(&variant.init, &variant.goal, &steps)
             .map_err(|e| PlanError::NotValid(e.to_string()))?;
-        Ok(steps
+        let steps = steps
             .into_iter()
             .map(|s| {
                 let mut args = Vec::with_capacity(s.args.len() + 1);
@@ -181,6 +266,7 @@ impl<'a> StepPlanner<'a> {
                 args.extend(s.args);
                 PlanStep { name: s.action, args }
             })
-            .collect())
+            .collect();
+        Ok((steps, cost))
     }
 }
