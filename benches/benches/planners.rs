@@ -97,10 +97,14 @@ fn ours(domain: &Path, problem: &Path, algorithm: Algorithm, heuristic: Heuristi
 }
 
 /// Runs a planner as a process in its own folder, within the limit; the plan's length read from
-/// the file it writes there.
+/// the file it writes there. The planner leads a process group of its own, killed whole at the
+/// limit: Fast Downward's driver runs the search as a child, which would outlive it and take
+/// the machine from the problems after.
 fn process(mut command: Command, dir: &Path, plan_file: &str, limit: Duration) -> Solved {
+    use std::os::unix::process::CommandExt;
     let start = Instant::now();
-    let mut child = command.current_dir(dir).stdout(Stdio::null()).stderr(Stdio::null()).spawn().ok()?;
+    let mut child =
+        command.current_dir(dir).stdout(Stdio::null()).stderr(Stdio::null()).process_group(0).spawn().ok()?;
     loop {
         if let Some(status) = child.try_wait().ok()? {
             let elapsed = start.elapsed();
@@ -112,6 +116,11 @@ fn process(mut command: Command, dir: &Path, plan_file: &str, limit: Duration) -
             return Some(Run { time: elapsed, length: steps });
         }
         if start.elapsed() > limit {
+            // The group's id is the planner's pid; never signal group 0 or 1.
+            if child.id() > 1 {
+                let group = format!("-{}", child.id());
+                let _ = Command::new("kill").args(["-s", "KILL", "--", &group]).status();
+            }
             let _ = child.kill();
             let _ = child.wait();
             return None;

@@ -2,39 +2,23 @@
 //! to the earlier; with an admissible heuristic the first goal taken is reached optimally. A
 //! state reached again more cheaply is reopened, since the heuristics need not be consistent.
 
-use std::time::Instant;
-
 use super::clock::out_of_time;
-use super::heuristic::Heuristic;
 use super::open_list::OpenList;
 use super::outcome::{Outcome, Searched, Stats};
+use super::setup::Setup;
 use super::space::{SearchSpace, StateId};
-use super::successors::SuccessorGenerator;
-use crate::task::{State, Task};
 
 /// A state's h when it is a dead end.
 const DEAD_END: u64 = u64::MAX;
 
-pub fn search(
-    task: &Task,
-    start: State,
-    successors: &SuccessorGenerator,
-    heuristic: &mut dyn Heuristic,
-    deadline: Option<Instant>,
-) -> Searched {
+pub(super) fn search(setup: Setup) -> Searched {
     let mut stats = Stats::default();
-    let outcome = run(task, start, successors, heuristic, deadline, &mut stats);
+    let outcome = run(setup, &mut stats);
     Searched { outcome, stats }
 }
 
-fn run(
-    task: &Task,
-    start: State,
-    successors: &SuccessorGenerator,
-    heuristic: &mut dyn Heuristic,
-    deadline: Option<Instant>,
-    stats: &mut Stats,
-) -> Outcome {
+fn run(setup: Setup, stats: &mut Stats) -> Outcome {
+    let Setup { task, start, successors, heuristic, deadline } = setup;
     let mut space = SearchSpace::new();
     // By state id: the cheapest g found so far, and h.
     let mut g = Vec::new();

@@ -11,15 +11,12 @@
 //! instead of one per road. The states passed through are met but not expanded: one reached
 //! again from the open lists is expanded then, so no state is lost to the search.
 
-use std::time::Instant;
-
 use super::clock::out_of_time;
-use super::heuristic::Heuristic;
 use super::open_list::OpenList;
 use super::outcome::{Outcome, Searched, Stats};
+use super::setup::Setup;
 use super::space::{SearchSpace, StateId};
-use super::successors::SuccessorGenerator;
-use crate::task::{OpId, State, Task};
+use crate::task::{OpId, Task};
 
 /// How many more turns the preferred list gets on progress.
 const BOOST: i64 = 1000;
@@ -53,28 +50,14 @@ impl Alternation {
     }
 }
 
-pub fn search(
-    task: &Task,
-    start: State,
-    successors: &SuccessorGenerator,
-    heuristic: &mut dyn Heuristic,
-    deadline: Option<Instant>,
-    lookahead: bool,
-) -> Searched {
+pub(super) fn search(setup: Setup, lookahead: bool) -> Searched {
     let mut stats = Stats::default();
-    let outcome = run(task, start, successors, heuristic, deadline, lookahead, &mut stats);
+    let outcome = run(setup, lookahead, &mut stats);
     Searched { outcome, stats }
 }
 
-fn run(
-    task: &Task,
-    start: State,
-    successors: &SuccessorGenerator,
-    heuristic: &mut dyn Heuristic,
-    deadline: Option<Instant>,
-    lookahead: bool,
-    stats: &mut Stats,
-) -> Outcome {
+fn run(setup: Setup, lookahead: bool, stats: &mut Stats) -> Outcome {
+    let Setup { task, start, successors, heuristic, deadline } = setup;
     // A state is in the space once taken from the open lists: the space is the closed set.
     let mut space = SearchSpace::new();
     let mut open = Alternation::new();

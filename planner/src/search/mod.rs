@@ -13,6 +13,7 @@ mod open_list;
 pub mod options;
 pub mod outcome;
 mod prepared;
+mod setup;
 mod space;
 pub mod successors;
 

@@ -6,6 +6,7 @@
 use super::heuristic::{self, RelaxedTask};
 use super::options::{Algorithm, Options};
 use super::outcome::{SearchError, Searched};
+use super::setup::Setup;
 use super::successors::SuccessorGenerator;
 use super::{astar, gbfs};
 use crate::task::{FactId, Task};
@@ -58,11 +59,11 @@ impl Prepared {
         } else {
             heuristic::create(task, options.heuristic)
         };
+        let setup =
+            Setup { task, start, successors: &self.successors, heuristic: h.as_mut(), deadline: options.deadline };
         Ok(match options.algorithm {
-            Algorithm::Gbfs => {
-                gbfs::search(task, start, &self.successors, h.as_mut(), options.deadline, options.lookahead)
-            }
-            Algorithm::Astar => astar::search(task, start, &self.successors, h.as_mut(), options.deadline),
+            Algorithm::Gbfs => gbfs::search(setup, options.lookahead),
+            Algorithm::Astar => astar::search(setup),
         })
     }
 }

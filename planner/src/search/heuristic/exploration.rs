@@ -67,12 +67,11 @@ impl Exploration {
     /// Explores from `state` with operators costing `costs`. With `stop_at_goal`, stops once
     /// the goal fact's cost is known, leaving costier facts possibly unexplored.
     pub fn run(&mut self, relaxed: &RelaxedTask, state: &State, costs: &[u64], combine: Combine, stop_at_goal: bool) {
-        let bits = Held::bits_of(relaxed, state);
         let held = match &relaxed.held {
-            Some(h) if h.bits == bits => h,
+            Some(h) if h.holds_in(relaxed, state) => h,
             _ => {
-                if self.own.as_ref().is_none_or(|h| h.bits != bits) {
-                    self.own = Some(Held::new(relaxed, bits));
+                if self.own.as_ref().is_none_or(|h| !h.holds_in(relaxed, state)) {
+                    self.own = Some(Held::new(relaxed, Held::bits_of(relaxed, state)));
                 }
                 self.own.as_ref().expect("made above")
             }

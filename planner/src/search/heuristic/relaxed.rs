@@ -214,19 +214,18 @@ impl Held {
         state.words().iter().zip(&relaxed.constant).map(|(w, m)| w & m).collect()
     }
 
+    /// Whether these are the constant facts of `state`, compared word by word.
+    pub fn holds_in(&self, relaxed: &RelaxedTask, state: &State) -> bool {
+        state.words().iter().zip(&relaxed.constant).zip(&self.bits).all(|((w, m), b)| w & m == *b)
+    }
+
     pub fn new(relaxed: &RelaxedTask, bits: Vec<u64>) -> Held {
         let mut unsatisfied: Vec<u32> =
             (0..relaxed.ops.len()).map(|op| relaxed.pre(op as Index).len() as u32).collect();
-        let mut facts = Vec::new();
-        for (w, &word) in bits.iter().enumerate() {
-            let mut word = word;
-            while word != 0 {
-                let f = (w * 64 + word.trailing_zeros() as usize) as Index;
-                word &= word - 1;
-                facts.push(f);
-                for &op in relaxed.pre_of(f) {
-                    unsatisfied[op as usize] -= 1;
-                }
+        let facts = set_bits(&bits);
+        for &f in &facts {
+            for &op in relaxed.pre_of(f) {
+                unsatisfied[op as usize] -= 1;
             }
         }
         let ready = (0..relaxed.ops.len() as Index).filter(|&op| unsatisfied[op as usize] == 0).collect();

@@ -29,8 +29,9 @@ use std::process::{Command, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-/// A timeout for external planners: ten kernel steps. Planners are for experiments and
-/// comparisons; the built-in planner is the one that answers within a step.
+/// A timeout for external planners: ten kernel steps. A planner run as a process, its files
+/// written and read each time, is for experiments and comparisons; the centre's own PDDL
+/// planner, over the grounding it keeps, is the one that answers within a step.
 pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(10);
 
 /// An external planner and where its files go.
