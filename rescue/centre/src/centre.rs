@@ -38,6 +38,10 @@ pub const MAX_REPLANS: u32 = 3;
 /// Steps a carried-out plan may wait for the centre's knowledge to show its goal holds before
 /// it is expanded again.
 const CONFIRM_STEPS: u32 = 3;
+/// The searches a step gives to the variations of its plans, the alternatives to fall back on:
+/// at Kobe size about 2 ms, so that the step's p99 stays within its 20 ms bound. Counted, not
+/// timed, so that a run does not depend on the machine's load.
+const VARIATIONS_PER_STEP: usize = 12;
 /// The instance the goal order is asked of.
 pub const ORDER: &str = "order";
 /// The deadline of a step by default: the kernel's think time.
@@ -708,6 +712,9 @@ impl Centre {
             (Planner::Pddl(_), Some(Err(e))) => Some(Err(e.clone())),
             _ => None,
         };
+        // The searches a step gives to the variations of its plans: the goals first in the
+        // order get them, and a step with many plans to make is not slowed by them.
+        let mut varying = VARIATIONS_PER_STEP;
         for (goal, agent, target) in jobs {
             let left = self.deadline.saturating_sub(start.elapsed());
             if left.is_zero() {
@@ -733,15 +740,16 @@ impl Centre {
             let mut expansion = match (&planner, step_planner.as_mut()) {
                 (Planner::Pddl(_), Some(Ok(p))) => {
                     let me = names::agent_name(known_kind(known, agent), agent);
-                    let now = Instant::now();
-                    // Alternatives while half the step is left, each searched for at most a
-                    // quarter of what is left.
-                    let others = (left >= self.deadline / 2).then_some(left / 4);
-                    match (p.variant_of(agent, &target), others) {
-                        (Some(i), Some(each)) => p.expand(domain, i, &me, now + left, each),
-                        (Some(i), None) => p.plan(i, &me, now + left).map(|s| vec![Alternative::first(s)]),
+                    // Variations while the step's share for them lasts and half the step is left.
+                    let others = (varying > 0 && left >= self.deadline / 2).then_some(varying);
+                    let deadline = Instant::now() + left;
+                    let expanded = match (p.variant_of(agent, &target), others) {
+                        (Some(i), Some(searches)) => p.expand(domain, i, &me, deadline, searches),
+                        (Some(i), None) => p.plan(i, &me, deadline).map(|s| vec![Alternative::first(s)]),
                         (None, _) => Err(plan::PlanError::Ground(format!("agent {agent} was not grounded for"))),
-                    }
+                    };
+                    varying = varying.saturating_sub(std::mem::take(&mut p.varied));
+                    expanded
                 }
                 (Planner::Pddl(_), Some(Err(e))) => Err(e.clone()),
                 (Planner::External(e), _) => {

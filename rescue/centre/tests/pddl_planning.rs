@@ -252,7 +252,14 @@ fn expansions_vary_the_first_plan_and_one_resumes_from_where_the_agent_got_to() 
     let mut g = grounding(&sim);
     let mut planner = StepPlanner::new(domain, &mut g);
     let long = Duration::from_secs(30);
-    let expansions = planner.expand(domain, 0, "ambulance984", Instant::now() + long, long).unwrap();
+    let deadline = Instant::now() + long;
+    // With no search to spare, the first plan alone.
+    let alone = planner.expand(domain, 0, "ambulance984", deadline, 0).unwrap();
+    assert_eq!((alone.len(), planner.varied), (1, 0));
+    let expansions = planner.expand(domain, 0, "ambulance984", deadline, 10).unwrap();
+    assert_eq!(alone[0], expansions[0]);
+    // A refuge and two legs to vary.
+    assert_eq!(planner.varied, 3);
     let variations: Vec<String> = expansions.iter().map(|e| e.variation.to_string()).collect();
     assert_eq!(expansions[0].variation, Variation::First, "{variations:?}");
     let refuge = |plan: &[PlanStep]| plan.iter().find(|s| s.name == "unload").map(|s| s.args[2].clone()).unwrap();

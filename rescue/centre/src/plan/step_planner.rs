@@ -119,6 +119,8 @@ pub struct StepPlanner<'a> {
     validator: Validator<'a>,
     /// What the last search did.
     pub searched: Stats,
+    /// How many variations the last expansion searched for.
+    pub varied: usize,
 }
 
 impl<'a> StepPlanner<'a> {
@@ -135,6 +137,7 @@ impl<'a> StepPlanner<'a> {
             prepared: &mut grounding.prepared,
             validator,
             searched: Stats::default(),
+            varied: 0,
         }
     }
 
@@ -151,18 +154,20 @@ impl<'a> StepPlanner<'a> {
     }
 
     /// The expansions of variant `i`: its plan by `deadline` first, then those of the
-    /// variations of it ([`alternatives::variations`]) that the planner finds, each searched
-    /// for at most `each` and not past `deadline`, and validated against the variant as it
-    /// stands; a variation with no plan, or with the same plan, is left out. An error only
-    /// when there is no first plan.
+    /// variations of it ([`alternatives::variations`]) that the planner finds, at most
+    /// `searches` of them searched for (not past `deadline`), each validated against the
+    /// variant as it stands; a variation with no plan, or with the same plan, is left out. An
+    /// error only when there is no first plan. [`StepPlanner::varied`] says how many were
+    /// searched for.
     pub fn expand(
         &mut self,
         domain: &RescueDomain,
         i: usize,
         me: &str,
         deadline: Instant,
-        each: std::time::Duration,
+        searches: usize,
     ) -> Result<Vec<Alternative>, PlanError> {
+        self.varied = 0;
         let variant = self.variant(i)?;
         let ops = self.search(variant, &[], deadline)?;
         let (first, cost) = self.checked(variant, &ops, me)?;
@@ -170,9 +175,9 @@ impl<'a> StepPlanner<'a> {
         let start = start.map(|t| t.name().text.clone()).unwrap_or_default();
         let ways = alternatives::variations(domain, self.shared.current(), &ops, &start);
         let mut out = vec![Alternative { variation: Variation::First, steps: first, cost }];
-        for way in ways {
-            let by = (Instant::now() + each).min(deadline);
-            let Ok(ops) = self.search(variant, &way.atoms, by) else { continue };
+        for way in ways.into_iter().take(searches) {
+            self.varied += 1;
+            let Ok(ops) = self.search(variant, &way.atoms, deadline) else { continue };
             match self.checked(variant, &ops, me) {
                 Ok((steps, cost)) if out.iter().all(|a| a.steps != steps) => {
                     out.push(Alternative { variation: way.variation, steps, cost })
