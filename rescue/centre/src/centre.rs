@@ -38,10 +38,14 @@ pub const MAX_REPLANS: u32 = 3;
 /// Steps a carried-out plan may wait for the centre's knowledge to show its goal holds before
 /// it is expanded again.
 const CONFIRM_STEPS: u32 = 3;
-/// The searches a step gives to the variations of its plans, the alternatives to fall back on:
-/// at Kobe size about 2 ms, so that the step's p99 stays within its 20 ms bound. Counted, not
-/// timed, so that a run does not depend on the machine's load.
+/// The most searches a step gives to the variations of its plans, the alternatives to fall
+/// back on: at Kobe size about 2 ms, so that the step's p99 stays within its 20 ms bound.
+/// Counted, not timed, so that a run does not depend on the machine's load.
 const VARIATIONS_PER_STEP: usize = 12;
+/// The ground operators those searches may go over, summed: a search costs about as many
+/// operators as the grounding has, so a map ten times Kobe's gets one search a step (at least
+/// one, whatever the map) and not twelve.
+const VARIATION_WORK: usize = VARIATIONS_PER_STEP * 8_000;
 /// The instance the goal order is asked of.
 pub const ORDER: &str = "order";
 /// The deadline of a step by default: the kernel's think time.
@@ -714,7 +718,10 @@ impl Centre {
         };
         // The searches a step gives to the variations of its plans: the goals first in the
         // order get them, and a step with many plans to make is not slowed by them.
-        let mut varying = VARIATIONS_PER_STEP;
+        let mut varying = match step_planner.as_ref() {
+            Some(Ok(p)) => (VARIATION_WORK / p.operators().max(1)).clamp(1, VARIATIONS_PER_STEP),
+            _ => 0,
+        };
         for (goal, agent, target) in jobs {
             let left = self.deadline.saturating_sub(start.elapsed());
             if left.is_zero() {

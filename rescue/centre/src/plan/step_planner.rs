@@ -141,6 +141,11 @@ impl<'a> StepPlanner<'a> {
         }
     }
 
+    /// The ground operators every variant's task has.
+    pub fn operators(&self) -> usize {
+        self.shared.current().operators.len()
+    }
+
     /// The variant of `agent` pursuing `goal`, if the step's problems have it.
     pub fn variant_of(&self, agent: u32, goal: &crate::goal::Goal) -> Option<usize> {
         self.problems.goals.iter().position(|(a, g)| *a == agent && g == goal)
