@@ -10,7 +10,8 @@
 //!   and A* with LM-cut, timed as a process, its translator included.
 //!
 //! `PLANNER_BENCH_LIMIT_S` sets the limit per problem (default 60), `PLANNER_BENCH_TASKS` the
-//! problems per domain (default all). pyperplan and Fast Downward are found as the tests find
+//! problems per domain (default all), `PLANNER_BENCH_SEARCH` the configurations (`gbfs` the
+//! greedy ones, `astar` the optimal ones; default both). pyperplan and Fast Downward are found as the tests find
 //! them (`PYPERPLAN`, `FAST_DOWNWARD` and `PLANNERS_PYTHON`, else the virtual environments
 //! `.ci/run` makes); a missing one is left out, with a note.
 
@@ -47,6 +48,25 @@ const CONFIGS: [(Config, &str); 5] = [
     (Config::FdLazyGbfs, "Fast Downward, lazy GBFS h_FF"),
     (Config::FdAstar, "Fast Downward, A* LM-cut"),
 ];
+
+/// The configurations a run compares: the greedy searches, the optimal ones, or both.
+#[derive(Clone, Copy)]
+enum Searches {
+    Gbfs,
+    Astar,
+    Both,
+}
+
+impl Searches {
+    fn includes(self, config: Config) -> bool {
+        let astar = matches!(config, Config::OursAstar | Config::FdAstar);
+        match self {
+            Searches::Gbfs => !astar,
+            Searches::Astar => astar,
+            Searches::Both => true,
+        }
+    }
+}
 
 struct Tools {
     pyperplan: Option<PathBuf>,
@@ -160,6 +180,12 @@ fn theirs(tools: &Tools, config: Config, domain: &Path, problem: &Path, limit: D
 fn main() {
     let limit = Duration::from_secs(env_number("PLANNER_BENCH_LIMIT_S", 60));
     let per_domain = env_number("PLANNER_BENCH_TASKS", u64::MAX) as usize;
+    let searches = match std::env::var("PLANNER_BENCH_SEARCH").as_deref() {
+        Ok("gbfs") => Searches::Gbfs,
+        Ok("astar") => Searches::Astar,
+        Ok("") | Err(_) => Searches::Both,
+        Ok(other) => panic!("PLANNER_BENCH_SEARCH is gbfs or astar, not {other}"),
+    };
     let tools = tools();
     let planning = Path::new(ROOT).join("../shared/planning");
     println!("limit {} s per problem\n", limit.as_secs());
@@ -181,6 +207,7 @@ fn main() {
         for task in &tasks {
             for (i, (config, _)) in CONFIGS.iter().enumerate() {
                 let r = match config {
+                    _ if !searches.includes(*config) => None,
                     Config::OursGbfs => Some(ours(&domain, task, Algorithm::Gbfs, HeuristicKind::Ff, limit)),
                     Config::OursAstar => Some(ours(&domain, task, Algorithm::Astar, HeuristicKind::LmCut, limit)),
                     _ => theirs(&tools, *config, &domain, task, limit),
