@@ -3,8 +3,9 @@
 //! else, in six phases:
 //!
 //! formulate ([`Mirror`]), evaluate, lose agents (no report for [`LOST_AFTER`] steps),
-//! select and assign (`assign`), expand ([`plan::expand`]), dispatch ([`Dispatcher`]; a goal
-//! fails after [`MAX_REPLANS`] failed plans in a row). `docs/centre.md` ("One step") describes
+//! select and assign (`assign`), expand ([`plan::expand`]; through PDDL with alternatives,
+//! of which [`commit`] chooses one), dispatch ([`Dispatcher`]; a failed plan falls back on the
+//! next alternative, and a goal fails after [`MAX_REPLANS`] failed plans in a row). `docs/centre.md` ("One step") describes
 //! each phase and the choices made in it, in the one place they are described.
 //!
 //! Goals are named in the [`Goals`] book by kind (`rescue`, `douse`, `clear`, `scout`) and the
