@@ -40,13 +40,15 @@ pub const MAX_REPLANS: u32 = 3;
 /// it is expanded again.
 const CONFIRM_STEPS: u32 = 3;
 /// The most searches a step gives to the variations of its plans, the alternatives to fall
-/// back on: at Kobe size about 2 ms, so that the step's p99 stays within its 20 ms bound.
-/// Counted, not timed, so that a run does not depend on the machine's load.
-const VARIATIONS_PER_STEP: usize = 12;
-/// The ground operators those searches may go over, summed: a search costs about as many
-/// operators as the grounding has, so a map ten times Kobe's gets one search a step (at least
-/// one, whatever the map) and not twelve.
-const VARIATION_WORK: usize = VARIATIONS_PER_STEP * 8_000;
+/// back on (at Kobe size about 4 ms: a variation costs about two first plans); and at least
+/// one.
+const VARIATIONS_PER_STEP: usize = 6;
+/// The ground operators a step's searches, first plans and variations, may go over, summed:
+/// a search costs about as many as the grounding has. At Kobe size (6,800) that is 29
+/// searches, so a step planning for 28 agents or more varies one plan and a step planning for
+/// 20 six, and the step's p99 stays within its 20 ms bound; a map twenty times Kobe's varies
+/// one plan a step. Counted, not timed, so that a run does not depend on the machine's load.
+const SEARCH_WORK: usize = 200_000;
 /// The instance the goal order is asked of.
 pub const ORDER: &str = "order";
 /// The deadline of a step by default: the kernel's think time.
@@ -720,7 +722,9 @@ impl Centre {
         // The searches a step gives to the variations of its plans: the goals first in the
         // order get them, and a step with many plans to make is not slowed by them.
         let mut varying = match step_planner.as_ref() {
-            Some(Ok(p)) => (VARIATION_WORK / p.operators().max(1)).clamp(1, VARIATIONS_PER_STEP),
+            Some(Ok(p)) => {
+                (SEARCH_WORK / p.operators().max(1)).saturating_sub(jobs.len()).clamp(1, VARIATIONS_PER_STEP)
+            }
             _ => 0,
         };
         for (goal, agent, target) in jobs {
