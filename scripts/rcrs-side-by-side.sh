@@ -21,7 +21,7 @@ trap 'rm -rf "$work"' EXIT
 for tool in "$rescue" "$python"; do
     [ -x "$tool" ] || { echo "not found: $tool (see the comment at the top of $0)" >&2; exit 2; }
 done
-"$rescue" paper "$shared/maps/test" --rules-out "$work/rules" > /dev/null
+"$rescue" paper "$shared/maps/test" --seeds "$seed" --rules-out "$work/rules" > /dev/null
 cp "$root/rescue/app/rules/untrained.fs" "$work/rules/untrained.fs"
 cp -r "$shared/rcrs/rcrs-core-python" "$work/client"
 
@@ -55,7 +55,7 @@ run() { # PRESET WHO
             ;;
         untrained | trained)
             local rules=$work/rules/untrained.fs
-            [ "$who" = trained ] && rules=$work/rules/after-kobe.fs
+            [ "$who" = trained ] && rules=$work/rules/3-after-montreal.fs
             "$rescue" team --port "$port" --kb "$rules" > "$out.team" 2>&1
             ;;
     esac

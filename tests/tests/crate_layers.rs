@@ -52,6 +52,12 @@ fn the_protocol_and_the_kernel_know_the_world_but_not_framescript_or_the_centre(
 }
 
 #[test]
+fn the_expert_cannot_read_the_rules() {
+    let deps = dependencies("rescue/expert");
+    assert_eq!(deps, BTreeSet::from(["serde".to_string()]), "its policy judges what the centre knows, never the rules");
+}
+
+#[test]
 fn the_centre_does_not_depend_on_the_application() {
     assert_none_of("rescue/centre", &["rescue"], "the application drives the centre, not the other way");
 }

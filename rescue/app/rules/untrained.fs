@@ -1,7 +1,6 @@
-% The rescue rules before the published experiment's training (`rescue paper`): the human
-% rule of the rescue example (docs/language.md) as its training gives it, and buildings, roads
-% and the goal order with nothing but their default rules. The scripted trainer teaches the
-% rest.
+% The rescue rules before the published experiment's training (`rescue paper`): the frames,
+% slots and goal classes of the built-in rules, every goal slot with nothing but its default
+% rule, and an empty goal order. The simulated expert teaches the rest (docs/expert.md).
 human ako object with
     type:
         range [agent, civilian]
@@ -9,15 +8,12 @@ human ako object with
         range [non_buried, buried]
     health:
         range [dead, critical, injured, healthy]
+    place:
+        range [refuge, building, road, ambulance]
     goal:
-        range [none, unbury]
+        range [none, unbury, carry]
         if_needed
             if true then none because case0
-                except
-                if this buriedness == buried then unbury because case_brigade_1
-        if_replaced rdr_frame([buriedness])
-
-case(case_brigade_1, [human], [buriedness: buried, health: injured, type: agent]);
 
 building ako object with
     scouted:
@@ -36,6 +32,8 @@ road ako object with
         range [yes, no]
     has_civilians:
         range [yes, no]
+    to_refuge:
+        range [yes, no]
     goal:
         range [none, unblock]
         if_needed
@@ -43,7 +41,9 @@ road ako object with
 
 goal ako object;
 rescueGoal ako goal;
+criticalRescueGoal ako rescueGoal;
 clearGoal ako goal;
+refugeClearGoal ako clearGoal;
 douseGoal ako goal;
 scoutGoal ako goal;
 

@@ -1,20 +1,21 @@
-//! The published experiment (Table 2 of the paper): rules trained by demonstration on a small
-//! city, then imported into larger ones.
+//! The published experiment (Table 2 of the paper), measured: rules trained by demonstration
+//! on a small city, then imported into larger ones, with the simulated expert
+//! ([`Expert`], `docs/expert.md`) watching every step of every stage.
 //!
-//! 1. **Test city**, 300 steps: the rules start untrained (`rules/untrained.fs`: the human rule
-//!    of the rescue example (`docs/language.md`), and defaults elsewhere), and the scripted trainer
-//!    ([`ScriptedTrainer::first_map`]) teaches 9.3, the first rule of 9.4 and 9.5 as the situations
-//!    arise. The city is the RCRS test map with its 2017 scenario, which has the fire and the
-//!    aftershock the training needs (the newer scenario has neither).
-//! 2. **Kobe** preset, 270 steps: the rules are saved and imported, and the trainer teaches
-//!    the second rule of 9.4 ([`ScriptedTrainer::second_map`]) and what the test city did not show.
-//! 3. **Montreal** preset, 270 steps: the rules saved after Kobe, unchanged, no trainer.
+//! 1. **Test city**, 300 steps: training starts from nothing (`rules/untrained.fs`: `if true
+//!    then none` for every goal slot and an empty goal order). The city is the RCRS test map
+//!    with its 2017 scenario, which has fires and an aftershock (the newer scenario has neither).
+//! 2. **Kobe** preset, 270 steps: the rules saved after the test city, imported.
+//! 3. **Montreal** preset, 270 steps: the rules saved after Kobe.
+//! 4. Any further stages (`--also`): the rules saved after Montreal, on other maps. The
+//!    corrections still needed there measure how far the training carries.
 //!
-//! Each stage reports the goals created beside the paper's, civilians saved, score and the
-//! centre's step times against the one-second limit.
+//! Every stage is watched, so a stage with no corrections measured none. The experiment runs
+//! once per seed; [`Experiment::table`] gives each figure's median and range over the seeds,
+//! beside the paper's goal counts, which are quoted, not reproduced.
 
+use crate::expert::{Correction, Expert, ExpertError};
 use crate::run::{RulesDoNotFit, RunOptions, StepLine, Summary, System};
-use crate::scripted_trainer::{CorrectionRefused, ScriptedTrainer, Taught};
 use framescript_runtime::knowledge::Rejected;
 use framescript_runtime::Knowledge;
 use rescue_centre::centre::CentreError;
@@ -24,19 +25,42 @@ use std::fmt::Write;
 /// The rules before training.
 pub const UNTRAINED: &str = include_str!("../rules/untrained.fs");
 
-/// Goals created and steps of the paper's Table 2: test city, Kobe, Montreal.
+/// Goals created and steps of the paper's Table 2 (quoted): test city, Kobe, Montreal.
 pub const PUBLISHED: [(&str, usize, u32); 3] = [("test city", 99, 300), ("Kobe", 1305, 270), ("Montreal", 1380, 270)];
 
-/// One stage of the experiment.
+/// Steps of a further stage.
+pub const FURTHER_STEPS: u32 = 300;
+
+/// A city to run a stage on.
+pub struct StageCity {
+    pub name: String,
+    pub city: City,
+    pub steps: u32,
+}
+
+impl StageCity {
+    /// The three cities of the paper, in its order, with its step counts.
+    pub fn published(test_city: City, kobe: City, montreal: City) -> Vec<StageCity> {
+        [test_city, kobe, montreal]
+            .into_iter()
+            .zip(PUBLISHED)
+            .map(|(city, (name, _, steps))| StageCity { name: name.to_string(), city, steps })
+            .collect()
+    }
+}
+
+/// One stage of one seed's run.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Stage {
     pub city: String,
     pub steps: u32,
-    /// The paper's goals created, for the same number of steps.
-    pub published_goals: usize,
+    /// The paper's goals created on this city, for the same number of steps (quoted).
+    pub published_goals: Option<usize>,
     pub summary: Summary,
-    /// The corrections the trainer made here.
-    pub taught: Vec<Taught>,
+    /// The corrections the expert made here.
+    pub corrections: Vec<Correction>,
+    /// Corrections the expert wanted and could not make.
+    pub set_aside: usize,
     /// The rules as saved after the stage.
     #[serde(skip)]
     pub rules: String,
@@ -44,46 +68,17 @@ pub struct Stage {
     pub lines: Vec<StepLine>,
 }
 
-/// The three stages.
+/// The stages of one seed.
 #[derive(Debug, Clone, serde::Serialize)]
-pub struct Experiment {
+pub struct SeedRun {
+    pub seed: u64,
     pub stages: Vec<Stage>,
-    /// Lessons no city showed.
-    pub untaught: Vec<String>,
 }
 
-/// Runs one stage: `steps` steps of `city` with these rules, the trainer watching after every
-/// step when there is one.
-fn stage(
-    name: &str,
-    city: City,
-    rules: &str,
-    steps: u32,
-    trainer: Option<&mut ScriptedTrainer>,
-    options: &RunOptions,
-) -> Result<Stage, PaperError> {
-    let knowledge = Knowledge::parse(&format!("the rules for {name}"), rules).map_err(Box::new)?;
-    let mut system = System::new(city, knowledge, options)?;
-    let mut lines = Vec::with_capacity(steps as usize);
-    let mut trainer = trainer;
-    let before = trainer.as_ref().map_or(0, |t| t.taught().len());
-    for _ in 0..steps {
-        let line = system.step()?;
-        if let Some(t) = trainer.as_deref_mut() {
-            t.watch(&mut system.centre, line.time)?;
-        }
-        lines.push(line);
-    }
-    let published = PUBLISHED.iter().find(|p| p.0 == name).map_or(0, |p| p.1);
-    Ok(Stage {
-        city: name.to_string(),
-        steps,
-        published_goals: published,
-        summary: Summary::of(&lines, system.civilians(), options.deadline),
-        taught: trainer.map_or_else(Vec::new, |t| t.taught()[before..].to_vec()),
-        rules: system.centre.mirror().kb().knowledge().save_text(),
-        lines,
-    })
+/// Every seed's run.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Experiment {
+    pub runs: Vec<SeedRun>,
 }
 
 /// Why a stage of the experiment could not run.
@@ -96,74 +91,175 @@ pub enum PaperError {
     #[error(transparent)]
     Step(#[from] CentreError),
     #[error(transparent)]
-    Trainer(#[from] CorrectionRefused),
+    Expert(#[from] ExpertError),
 }
 
-/// The whole experiment on these three cities.
-pub fn run(test_city: City, kobe: City, montreal: City, options: &RunOptions) -> Result<Experiment, PaperError> {
-    let mut first = ScriptedTrainer::first_map();
-    let test = stage(PUBLISHED[0].0, test_city, UNTRAINED, PUBLISHED[0].2, Some(&mut first), options)?;
-    let mut second = ScriptedTrainer::second_map(&first);
-    let k = stage(PUBLISHED[1].0, kobe, &test.rules, PUBLISHED[1].2, Some(&mut second), options)?;
-    let m = stage(PUBLISHED[2].0, montreal, &k.rules, PUBLISHED[2].2, None, options)?;
-    Ok(Experiment { untaught: second.untaught(), stages: vec![test, k, m] })
+/// Runs one stage: `steps` steps of `city` with these rules, the expert watching after every
+/// step.
+fn stage(city: StageCity, rules: &str, expert: &mut Expert, options: &RunOptions) -> Result<Stage, PaperError> {
+    let knowledge = Knowledge::parse(&format!("the rules for {}", city.name), rules).map_err(Box::new)?;
+    let mut system = System::new(city.city, knowledge, options)?;
+    let mut lines = Vec::with_capacity(city.steps as usize);
+    let (made, aside) = (expert.corrections().len(), expert.set_aside().len());
+    for _ in 0..city.steps {
+        let line = system.step()?;
+        expert.watch(&mut system.centre, &system.uplink.centre, line.time)?;
+        lines.push(line);
+    }
+    Ok(Stage {
+        published_goals: PUBLISHED.iter().find(|p| p.0 == city.name).map(|p| p.1),
+        city: city.name,
+        steps: city.steps,
+        summary: Summary::of(&lines, system.civilians(), options.deadline),
+        corrections: expert.corrections()[made..].to_vec(),
+        set_aside: expert.set_aside().len() - aside,
+        rules: system.centre.mirror().kb().knowledge().save_text(),
+        lines,
+    })
+}
+
+/// One seed: the stages in order, from the untrained rules, each stage's rules those saved
+/// after the one before, one expert watching them all.
+pub fn run(cities: Vec<StageCity>, options: &RunOptions) -> Result<SeedRun, PaperError> {
+    let mut expert = Expert::new();
+    let mut rules = UNTRAINED.to_string();
+    let mut stages = Vec::with_capacity(cities.len());
+    for city in cities {
+        let s = stage(city, &rules, &mut expert, options)?;
+        rules = s.rules.clone();
+        stages.push(s);
+    }
+    Ok(SeedRun { seed: options.seed, stages })
+}
+
+/// The median and the range of some figures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spread {
+    pub median: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Spread {
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Spread {
+        let mut v: Vec<f64> = values.into_iter().collect();
+        v.sort_by(f64::total_cmp);
+        let median = match v.len() {
+            0 => 0.0,
+            n if n % 2 == 1 => v[n / 2],
+            n => (v[n / 2 - 1] + v[n / 2]) / 2.0,
+        };
+        Spread { median, min: v.first().copied().unwrap_or(0.0), max: v.last().copied().unwrap_or(0.0) }
+    }
+
+    /// `median` alone when every seed gave it, else `median (min–max)`.
+    pub fn show(&self, decimals: usize) -> String {
+        if self.min == self.max {
+            format!("{:.*}", decimals, self.median)
+        } else {
+            format!("{:.*} ({:.*}–{:.*})", decimals, self.median, decimals, self.min, decimals, self.max)
+        }
+    }
 }
 
 impl Experiment {
-    /// The table beside the paper's, then what was taught where.
+    /// The stages' names, in order (every seed runs the same).
+    fn stage_names(&self) -> Vec<&str> {
+        self.runs.first().map_or_else(Vec::new, |r| r.stages.iter().map(|s| s.city.as_str()).collect())
+    }
+
+    /// One figure of one stage over the seeds.
+    pub fn spread(&self, stage: usize, figure: impl Fn(&Stage) -> f64) -> Spread {
+        Spread::of(self.runs.iter().filter_map(|r| r.stages.get(stage)).map(figure))
+    }
+
+    /// The table: per stage, median and range over the seeds, the paper's goals beside ours;
+    /// then the corrections by slot and conclusion, and each seed's corrections.
     pub fn table(&self) -> String {
         let mut o = String::new();
+        let seeds: Vec<String> = self.runs.iter().map(|r| r.seed.to_string()).collect();
         let _ = writeln!(
             o,
-            "{:<10} {:>5} {:>13} {:>13} {:>15} {:>15} {:>9} {:>9} {:>9} {:>9} {:>5}",
+            "measured over seeds {}: median (range); the paper's goals are quoted from its Table 2\n",
+            seeds.join(", ")
+        );
+        let _ = writeln!(
+            o,
+            "{:<12} {:>5} {:>16} {:>12} {:>16} {:>14} {:>14} {:>20} {:>9} {:>9} {:>9}",
             "city",
             "steps",
-            "goals (paper)",
-            "goals (ours)",
-            "civilians alive",
-            "civilians saved",
+            "corrections",
+            "goals paper",
+            "goals ours",
+            "alive",
+            "saved",
             "score",
             "p50 ms",
             "p99 ms",
-            "max ms",
-            "late"
+            "max ms"
         );
-        for s in &self.stages {
-            let m = &s.summary;
+        for (i, name) in self.stage_names().into_iter().enumerate() {
+            let first = &self.runs[0].stages[i];
+            let civilians = first.summary.civilians;
             let _ = writeln!(
                 o,
-                "{:<10} {:>5} {:>13} {:>13} {:>15} {:>15} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>5}",
-                s.city,
-                s.steps,
-                s.published_goals,
-                m.goals,
-                format!("{}/{}", m.civilians_alive, m.civilians),
-                format!("{}/{}", m.civilians_saved, m.civilians),
-                m.score,
-                m.step_ms_p50,
-                m.step_ms_p99,
-                m.step_ms_max,
-                m.late_steps
+                "{:<12} {:>5} {:>16} {:>12} {:>16} {:>14} {:>14} {:>20} {:>9} {:>9} {:>9}",
+                name,
+                first.steps,
+                self.spread(i, |s| s.corrections.len() as f64).show(0),
+                first.published_goals.map_or("—".to_string(), |g| g.to_string()),
+                self.spread(i, |s| s.summary.goals as f64).show(0),
+                format!("{}/{civilians}", self.spread(i, |s| f64::from(s.summary.civilians_alive)).show(0)),
+                format!("{}/{civilians}", self.spread(i, |s| f64::from(s.summary.civilians_saved)).show(0)),
+                self.spread(i, |s| s.summary.score).show(3),
+                self.spread(i, |s| s.summary.step_ms_p50).show(2),
+                self.spread(i, |s| s.summary.step_ms_p99).show(2),
+                self.spread(i, |s| s.summary.step_ms_max).show(2),
             );
         }
+        let deadline = self.runs.first().and_then(|r| r.stages.first()).map_or(1000.0, |s| s.summary.deadline_ms);
+        let late: usize = self.runs.iter().flat_map(|r| &r.stages).map(|s| s.summary.late_steps).sum();
         let _ = writeln!(
             o,
-            "\nthe limit is {:.0} ms a step; civilians saved are those alive in a refuge",
-            self.stages.first().map_or(1000.0, |s| s.summary.deadline_ms)
+            "\nthe limit is {deadline:.0} ms a step ({late} steps over it); alive and saved count civilians, saved \
+             those alive in a refuge"
         );
-        for s in &self.stages {
-            let _ = writeln!(o, "\ntaught on {}:", s.city);
-            if s.taught.is_empty() {
-                let _ = writeln!(o, "  nothing");
-            }
-            for t in &s.taught {
-                let _ = writeln!(o, "  step {:>3}: {}", t.time, t.line);
+        let _ = writeln!(o, "\ncorrections by slot and conclusion, median (range) over the seeds:");
+        let mut kinds: Vec<(String, String, String)> = Vec::new();
+        for r in &self.runs {
+            for s in &r.stages {
+                kinds.extend(crate::expert::tally(&s.corrections).into_keys());
             }
         }
-        if !self.untaught.is_empty() {
-            let _ = writeln!(o, "\nnever shown, so never taught:");
-            for u in &self.untaught {
-                let _ = writeln!(o, "  {u}");
+        kinds.sort();
+        kinds.dedup();
+        let names = self.stage_names();
+        let _ = write!(o, "  {:<32}", "");
+        for n in &names {
+            let _ = write!(o, " {n:>14}");
+        }
+        let _ = writeln!(o);
+        for k in &kinds {
+            let _ = write!(o, "  {:<32}", format!("{} {} = {}", k.0, k.1, k.2));
+            for i in 0..names.len() {
+                let n = self.spread(i, |s| crate::expert::tally(&s.corrections).get(k).copied().unwrap_or(0) as f64);
+                let _ = write!(o, " {:>14}", n.show(0));
+            }
+            let _ = writeln!(o);
+        }
+        for r in &self.runs {
+            let _ = writeln!(o, "\nseed {}:", r.seed);
+            for s in &r.stages {
+                let _ = writeln!(o, "  corrected on {}:", s.city);
+                if s.corrections.is_empty() {
+                    let _ = writeln!(o, "    nothing");
+                }
+                for c in &s.corrections {
+                    let _ = writeln!(o, "    step {:>3}: {}   ({})", c.time, c.session_line(), c.line);
+                }
+                if s.set_aside > 0 {
+                    let _ = writeln!(o, "    set aside: {} corrections it could not make", s.set_aside);
+                }
             }
         }
         o

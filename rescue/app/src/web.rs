@@ -554,17 +554,21 @@ struct OrderRequest {
 }
 
 /// Two goals, and which comes first: a correction of the goal order `before(A, B)` with the
-/// two goals' kinds as the case (`docs/language.md`, knowledge acquisition), applied like any other.
+/// two goals' classes as the case (`docs/language.md`, knowledge acquisition), applied like any other.
 async fn order(State(state): State<Shared>, Json(o): Json<OrderRequest>) -> Answer {
     use framescript_runtime::goals::GoalId;
     let mut s = lock(&state)?;
-    let kind = |s: &mut Session, id: u32| {
-        s.centre().kind_of(GoalId(id)).ok_or_else(|| Rejection(StatusCode::NOT_FOUND, format!("no goal {id}")))
+    let class = |s: &mut Session, id: u32| {
+        let system = &s.training.system;
+        system
+            .centre
+            .class_of(GoalId(id), &system.uplink.centre)
+            .ok_or_else(|| Rejection(StatusCode::NOT_FOUND, format!("no goal {id}")))
     };
-    let (first, then) = (kind(&mut s, o.first)?, kind(&mut s, o.then)?);
+    let (first, then) = (class(&mut s, o.first)?, class(&mut s, o.then)?);
     if first == then {
         return Err(bad(format!(
-            "goals {} and {} are both {} goals: the order is between kinds of goals",
+            "goals {} and {} are both {} goals: the order is between classes of goals",
             o.first,
             o.then,
             first.name()

@@ -80,13 +80,16 @@ fn the_test_city_runs_300_steps_with_the_built_in_rules() {
     let mut s = system(test_city_2017(), &RunOptions::default());
     let lines = run(&mut s, 300);
     let summary = Summary::of(&lines, s.civilians(), Duration::from_secs(1));
-    insta::assert_snapshot!(timeless(&summary), @"steps 300, goals 57, achieved 38, failed 0, dropped 15, civilians alive 5 of 5, saved 0, score 5.919");
-    // Every building is scouted, the fire is fought, the blocked roads agents stand by are cleared.
+    insta::assert_snapshot!(timeless(&summary), @"steps 300, goals 67, achieved 33, failed 0, dropped 19, civilians alive 5 of 5, saved 0, score 5.919");
+    // Buildings are searched and the blocked roads agents stand by are cleared. The published
+    // rules search a building before they fight its fire, and the test city's fire burns out
+    // unsearched: no douse goal (the simulated expert teaches the rules otherwise,
+    // docs/expert.md).
     let goals = s.centre.goals();
     let kinds = |kind: &str, state: State| goals.all().iter().filter(|g| g.kind == kind && g.state == state).count();
     assert!(kinds("scout", State::Achieved) >= 20, "{}", kinds("scout", State::Achieved));
     assert!(kinds("clear", State::Achieved) > 0);
-    assert!(goals.all().iter().any(|g| g.kind == "douse"), "the fire became a douse goal");
+    assert!(!goals.all().iter().any(|g| g.kind == "douse"), "the fire became a douse goal");
     // No command before the kernel takes them.
     let ignore = s.sim.city().settings.kernel.ignore_until;
     assert!(lines.iter().filter(|l| l.time < ignore).all(|l| l.commands == 0));

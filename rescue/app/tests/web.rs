@@ -193,10 +193,13 @@ async fn malformed_requests_get_4xx_and_change_nothing() {
     assert_eq!(call(&s, "GET", "/api/status", None).await.1["time"], 0);
 }
 
+/// Steps to wait for goals of the kinds wanted.
+const STEPS_FOR_GOALS: usize = 120;
+
 /// The first goal of each kind named, stepping until there is one of each.
 async fn goals_of(s: &Shared, kinds: &[&str]) -> Vec<u64> {
     let mut seen = std::collections::BTreeSet::new();
-    for _ in 0..40 {
+    for _ in 0..STEPS_FOR_GOALS {
         let (_, known) = call(s, "GET", "/api/known", None).await;
         let goals = known["goals"].as_array().unwrap();
         seen.extend(goals.iter().map(|g| g["kind"].to_string()));
@@ -209,12 +212,23 @@ async fn goals_of(s: &Shared, kinds: &[&str]) -> Vec<u64> {
         }
         call(s, "POST", "/api/control", Some(json!({ "action": "step" }))).await;
     }
-    panic!("no goals of each of {kinds:?} in 40 steps, only {seen:?}");
+    panic!("no goals of each of {kinds:?} in {STEPS_FOR_GOALS} steps, only {seen:?}");
+}
+
+/// The built-in rules with fires put out before buildings are searched, as the simulated expert
+/// wants (docs/expert.md): the built-in ones search the test city's burning building first.
+fn fires_first() -> String {
+    let (scout, or_else) =
+        ("                if this scouted == no then scout because building1\n", "                else\n");
+    let last = "                if this fieryness == inferno then douse because case_building_3\n";
+    let rules = rescue_centre::formulate::RULES.replacen(&format!("{scout}{or_else}"), "", 1);
+    assert!(rules.len() < rescue_centre::formulate::RULES.len() && rules.contains(last));
+    rules.replacen(last, &format!("{last}{or_else}{scout}"), 1)
 }
 
 #[tokio::test]
 async fn two_goals_are_ordered_through_knowledge_acquisition_and_the_page_is_served() {
-    let s = session(rescue_centre::formulate::RULES);
+    let s = session(&fires_first());
     let ids = goals_of(&s, &["clear", "douse", "scout"]).await;
     let (clear, douse, scout) = (ids[0], ids[1], ids[2]);
     // A goal explained: its history, and the rule that decides it with its cornerstone case.
@@ -227,17 +241,17 @@ async fn two_goals_are_ordered_through_knowledge_acquisition_and_the_page_is_ser
     assert_eq!(
         (explained["explanation"]["fired"].clone(), explained["explanation"]["cornerstone"]["name"].clone()),
         (
-            json!({ "number": 3, "rule": "if this fieryness == heating then douse because case_building_1" }),
+            json!({ "number": 2, "rule": "if this fieryness == heating then douse because case_building_1" }),
             json!("case_building_1")
         )
     );
     assert_eq!(call(&s, "GET", "/api/goal/99999", None).await.0, StatusCode::NOT_FOUND);
     let refused = [
-        (json!({ "first": clear, "then": scout }), StatusCode::CONFLICT, "clear goals already come before scout goals"),
+        (json!({ "first": clear, "then": scout }), StatusCode::CONFLICT, "refuge clear goals already come before scout goals"),
         (
             json!({ "first": scout, "then": clear }),
             StatusCode::CONFLICT,
-            "clear goals come before scout goals: the order cannot say both (change the rule that says so first)",
+            "refuge clear goals come before scout goals: the order cannot say both (change the rule that says so first)",
         ),
         (json!({ "first": 99999, "then": clear }), StatusCode::NOT_FOUND, "no goal 99999"),
     ];
@@ -248,14 +262,27 @@ async fn two_goals_are_ordered_through_knowledge_acquisition_and_the_page_is_ser
     let (code, answer) = call(&s, "POST", "/api/order", Some(json!({ "first": douse, "then": douse }))).await;
     assert_eq!(code, StatusCode::BAD_REQUEST, "{answer}");
     let before = call(&s, "GET", "/api/rules", None).await.1;
-    assert_eq!(before["before"], json!([["rescue", "scout"], ["clear", "scout"], ["douse", "scout"]]));
+    assert_eq!(
+        before["before"],
+        json!([
+            ["rescue", "scout"],
+            ["critical rescue", "scout"],
+            ["clear", "scout"],
+            ["refuge clear", "scout"],
+            ["douse", "scout"]
+        ])
+    );
 
-    // Douse goals before clear goals: the two goals' kinds are the case, picked like any other.
+    // Douse goals before clear goals: the two goals' classes are the case (the clear goal's road
+    // is on the way to a refuge), picked like any other.
     let (code, proposal) = call(&s, "POST", "/api/order", Some(json!({ "first": douse, "then": clear }))).await;
-    assert_eq!((code, proposal["order"].clone()), (StatusCode::OK, json!({ "first": "douse", "then": "clear" })));
+    assert_eq!(
+        (code, proposal["order"].clone()),
+        (StatusCode::OK, json!({ "first": "douse", "then": "refuge clear" }))
+    );
     let differences: Vec<&str> =
         proposal["differences"].as_array().unwrap().iter().map(|d| d["text"].as_str().unwrap()).collect();
-    let picks: Vec<usize> = ["GoalA == douseGoal", "GoalB == clearGoal"]
+    let picks: Vec<usize> = ["GoalA == douseGoal", "GoalB == refugeClearGoal"]
         .iter()
         .map(|p| differences.iter().position(|d| d == p).unwrap_or_else(|| panic!("{p} in {differences:?}")))
         .collect();
@@ -263,11 +290,18 @@ async fn two_goals_are_ordered_through_knowledge_acquisition_and_the_page_is_ser
         call(&s, "POST", "/api/apply", Some(json!({ "proposal": proposal["proposal"], "picks": picks }))).await;
     assert_eq!(code, StatusCode::OK, "{kept}");
     let rule = kept["rule"].as_str().unwrap().to_string();
-    assert!(rule.starts_with("if GoalA == douseGoal and GoalB == clearGoal then true because "), "{rule}");
+    assert!(rule.starts_with("if GoalA == douseGoal and GoalB == refugeClearGoal then true because "), "{rule}");
     let (_, after) = call(&s, "GET", "/api/rules", None).await;
     assert_eq!(
         after["before"],
-        json!([["rescue", "scout"], ["clear", "scout"], ["douse", "clear"], ["douse", "scout"]])
+        json!([
+            ["rescue", "scout"],
+            ["critical rescue", "scout"],
+            ["clear", "scout"],
+            ["refuge clear", "scout"],
+            ["douse", "refuge clear"],
+            ["douse", "scout"]
+        ])
     );
     let order = after["trees"].as_array().unwrap().iter().find(|t| t["slot"] == "before").unwrap();
     assert_eq!((order["frame"].clone(), order["params"].clone()), (json!("goal_order"), json!(["GoalA", "GoalB"])));

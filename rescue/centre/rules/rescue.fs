@@ -8,8 +8,10 @@ human ako object with
         range [non_buried, buried]
     health:
         range [dead, critical, injured, healthy]
+    place:
+        range [refuge, building, road, ambulance]
     goal:
-        range [none, unbury]
+        range [none, unbury, carry]
         if_needed
             if true then none because case0
                 except
@@ -48,6 +50,8 @@ road ako object with
         range [yes, no]
     has_civilians:
         range [yes, no]
+    to_refuge:
+        range [yes, no]
     goal:
         range [none, unblock]
         if_needed
@@ -62,7 +66,9 @@ case(case_road_2, [road], [requested: no, blocked: yes, has_civilians: yes]);
 
 goal ako object;
 rescueGoal ako goal;
+criticalRescueGoal ako rescueGoal;
 clearGoal ako goal;
+refugeClearGoal ako clearGoal;
 douseGoal ako goal;
 scoutGoal ako goal;
 

@@ -21,8 +21,8 @@ const CANDIDATES: usize = 4;
 /// The kinds of agents, as the assignment counts them.
 pub(crate) const AGENT_KINDS: [HumanKind; 3] =
     [HumanKind::AmbulanceTeam, HumanKind::PoliceForce, HumanKind::FireBrigade];
-/// Ranks of the goal order: one for each kind of goal.
-pub(crate) const RANKS: usize = 4;
+/// Ranks of the goal order: one for each class of goal.
+pub(crate) const RANKS: usize = crate::order::RANKS;
 /// Rounds of one assignment: an agent whose candidates all went to nearer agents looks again.
 const ROUNDS: usize = 3;
 

@@ -15,7 +15,7 @@
 use crate::assign::{self, Candidate, WaitingGoal, AGENT_KINDS, RANKS};
 use crate::commit::{self, Weighed};
 use crate::formulate::{Formulated, Mirror};
-use crate::goal::{Aim, Goal, GoalKind};
+use crate::goal::{Aim, Goal, GoalClass, GoalKind};
 use crate::known::CentreWorld;
 use crate::order::Order;
 use crate::plan::alternatives::Alternative;
@@ -81,7 +81,7 @@ fn standing(city: &City, known: &CentreWorld, aim: Aim) -> Standing {
             _ => Standing::Open,
         },
         Goal::Scout { area } => {
-            if known.building(area).is_some() || known.road(area).is_some() {
+            if known.searched(city, area) {
                 Standing::Holds
             } else {
                 Standing::Open
@@ -332,6 +332,11 @@ impl Centre {
     /// The kind of a goal formulated here.
     pub fn kind_of(&self, goal: GoalId) -> Option<GoalKind> {
         self.aims.get(goal.0 as usize).map(|a| a.kind)
+    }
+
+    /// The class of a goal formulated here, as the goal order ranks it now.
+    pub fn class_of(&self, goal: GoalId, known: &CentreWorld) -> Option<GoalClass> {
+        self.aims.get(goal.0 as usize).map(|&a| self.mirror.class_of(a, known))
     }
 
     /// The goal an agent pursues, by entity id.
@@ -598,8 +603,8 @@ impl Centre {
         }
     }
 
-    fn rank(&self, id: GoalId) -> usize {
-        self.order.rank(self.aims[id.0 as usize].kind)
+    fn rank(&self, id: GoalId, known: &CentreWorld) -> usize {
+        self.order.rank(self.mirror.class_of(self.aims[id.0 as usize], known))
     }
 
     /// Gives free agents, and agents on goals ranked below a waiting one, the nearest waiting
@@ -618,7 +623,7 @@ impl Centre {
             .filter(|g| matches!(g.state, State::Formulated | State::Preempted))
             .map(|g| {
                 let aim = self.aims[g.id.0 as usize];
-                WaitingGoal { id: g.id, kind: aim.kind, rank: self.rank(g.id), area: aim.target.area(known) }
+                WaitingGoal { id: g.id, kind: aim.kind, rank: self.rank(g.id, known), area: aim.target.area(known) }
             })
             .collect();
         if waiting.is_empty() {
@@ -646,7 +651,7 @@ impl Centre {
         let mut agents = Vec::new();
         for (id, k) in known.agents() {
             let Some(class) = AGENT_KINDS.iter().position(|&a| a == k.value.kind) else { continue };
-            let current = self.tasks.get(&id).map_or(RANKS, |t| self.rank(t.goal));
+            let current = self.tasks.get(&id).map_or(RANKS, |t| self.rank(t.goal, known));
             if !self.lost.contains_key(&id) && best_for[class] < current {
                 agents.push(Candidate { id, class, area: k.value.area, current });
             }
@@ -679,7 +684,7 @@ impl Centre {
             .tasks
             .iter()
             .filter(|(_, t)| t.dispatcher.is_none())
-            .map(|(&agent, t)| Unplanned { rank: self.rank(t.goal), goal: t.goal, agent })
+            .map(|(&agent, t)| Unplanned { rank: self.rank(t.goal, known), goal: t.goal, agent })
             .collect();
         todo.sort_unstable();
         let mut jobs: Vec<(GoalId, u32, Goal)> = Vec::with_capacity(todo.len());

@@ -4,21 +4,25 @@
 //! slots whose values changed are written, so the live knowledge base decides again only the
 //! instances whose inputs changed. Each decided conclusion other than `none` is one goal.
 //!
-//! How the centre's knowledge becomes slot values (the slots of the rescue example in `docs/language.md`):
+//! How the centre's knowledge becomes slot values (the slots of the rescue example in
+//! `docs/language.md`, and those this system adds):
 //!
 //! - a human seen or reported, `human_<id>`: `type` agent or civilian; `buriedness` buried
-//!   when above 0; `health` dead at 0 HP, critical below 3000, injured below full HP or with
-//!   damage, else healthy;
-//! - every building of the map, `building_<id>`: `scouted` yes once the centre has news of it,
-//!   else no; `fieryness` from the last report (levels 4 to 7 are `extinguished`), none while
+//!   when above 0; `health` ([`health`]) dead at 0 HP, critical below 3000, injured below full
+//!   HP or with damage, else healthy; `place` ambulance while carried, else refuge, building
+//!   or road by the area it is in;
+//! - every building of the map, `building_<id>`: `scouted` yes once it was searched (a report
+//!   came from it or from an area next to it, [`CentreWorld::searched`]), else no; `fieryness`
+//!   from the last report, from near or afar (levels 4 to 7 are `extinguished`), none while
 //!   unknown;
 //! - every road of the map, `road_<id>`: `blocked` yes while its known debris makes it
 //!   impassable, no when known passable, none while unknown; `requested` yes while an agent
 //!   reports standing on it or next to it and it is blocked; `has_civilians` yes while a
-//!   civilian in need is known on it or in a building next to it.
+//!   civilian in need is known on it or in a building next to it; `to_refuge` yes when it is
+//!   on the way to a refuge ([`refuge_approaches`]), a fact of the map.
 
-use crate::goal::{GoalKind, Target};
-use crate::known::{CentreWorld, Entity};
+use crate::goal::{Aim, GoalClass, GoalKind, Target};
+use crate::known::{CentreWorld, Entity, HumanKnown};
 use framescript::kb::Value;
 use framescript_runtime::live::{LiveError, LiveKb};
 use framescript_runtime::Knowledge;
@@ -53,19 +57,25 @@ pub struct Mirror {
     names: Vec<String>,
     /// What each instance's mirrored slots hold (see [`SLOTS`]), so that only changes are
     /// written.
-    written: Vec<[Option<&'static str>; 3]>,
+    written: Vec<[Option<&'static str>; WIDTH]>,
     /// The instance number of each human, by entity id.
     humans: HashMap<u32, usize>,
     /// The area of each building and road instance.
     areas: HashMap<String, AreaIdx>,
+    /// Per area index: a road on the way to a refuge.
+    to_refuge: Vec<bool>,
+    /// The centre's revision whose visits were mirrored last.
+    visits: u64,
 }
 
 /// The slots mirrored into each frame's instances.
-const SLOTS: [(&str, [&str; 3]); 3] = [
-    ("human", ["type", "buriedness", "health"]),
-    ("building", ["scouted", "fieryness", ""]),
-    ("road", ["blocked", "requested", "has_civilians"]),
+const SLOTS: [(&str, [&str; WIDTH]); 3] = [
+    ("human", ["type", "buriedness", "health", "place"]),
+    ("building", ["scouted", "fieryness", "", ""]),
+    ("road", ["blocked", "requested", "has_civilians", "to_refuge"]),
 ];
+/// The most slots a frame has mirrored.
+const WIDTH: usize = 4;
 const HUMAN: usize = 0;
 const BUILDING: usize = 1;
 const ROAD: usize = 2;
@@ -76,7 +86,7 @@ impl Mirror {
     pub fn new(knowledge: Knowledge, city: &City) -> Result<Mirror, LiveError> {
         let mut kb = LiveKb::new(knowledge)?;
         let n = city.map.areas().len();
-        let (mut names, mut written, mut areas) = (vec![String::new(); n], vec![[None; 3]; n], HashMap::new());
+        let (mut names, mut written, mut areas) = (vec![String::new(); n], vec![[None; WIDTH]; n], HashMap::new());
         for (idx, area, _) in city.map.buildings() {
             let name = format!("building_{}", area.id);
             kb.create(&name, &["building"], &[("scouted", atom("no"))])?;
@@ -84,13 +94,16 @@ impl Mirror {
             areas.insert(name.clone(), idx);
             names[idx.index()] = name;
         }
+        let to_refuge = refuge_approaches(city);
         for (idx, area, _) in city.map.roads() {
             let name = format!("road_{}", area.id);
-            kb.create(&name, &["road"], &[])?;
+            let on_way = yes_no(to_refuge[idx.index()]);
+            kb.create(&name, &["road"], &[("to_refuge", atom(on_way))])?;
+            written[idx.index()][3] = Some(on_way);
             areas.insert(name.clone(), idx);
             names[idx.index()] = name;
         }
-        Ok(Mirror { kb, revision: 0, names, written, humans: HashMap::new(), areas })
+        Ok(Mirror { kb, revision: 0, names, written, humans: HashMap::new(), areas, to_refuge, visits: 0 })
     }
 
     /// A mirror deciding with these rules, holding what the centre knows now.
@@ -135,20 +148,33 @@ impl Mirror {
                     let name = format!("human_{id}");
                     self.kb.create(&name, &["human"], &[])?;
                     self.names.push(name);
-                    self.written.push([None; 3]);
+                    self.written.push([None; WIDTH]);
                     self.humans.insert(id, self.names.len() - 1);
                     self.names.len() - 1
                 }
             };
-            let health = match h.hp {
-                0 => "dead",
-                hp if hp < 3000 => "critical",
-                hp if hp < rescue_world::sim::world::FULL_HP || h.damage > 0 => "injured",
-                _ => "healthy",
-            };
             let kind = if h.kind == HumanKind::Civilian { "civilian" } else { "agent" };
             let buried = if h.buriedness > 0 { "buried" } else { "non_buried" };
-            writes += self.set(i, HUMAN, [Some(kind), Some(buried), Some(health)])?;
+            let place = match h.carried_by {
+                Some(_) => "ambulance",
+                None if city.is_refuge(h.area) => "refuge",
+                None if city.map.area(h.area).is_building() => "building",
+                None => "road",
+            };
+            writes += self.set(i, HUMAN, [Some(kind), Some(buried), Some(health(&h)), Some(place)])?;
+        }
+        // A building is scouted once it was searched: a report came from it or from next to it.
+        let mut searched = Vec::new();
+        for a in centre.visits_since(self.visits) {
+            searched.push(a);
+            searched.extend(city.map.neighbours(a).iter().copied());
+        }
+        self.visits = centre.revision();
+        for a in searched {
+            if city.map.area(a).is_building() {
+                let [_, fieryness, ..] = self.written[a.index()];
+                writes += self.set(a.index(), BUILDING, [Some("yes"), fieryness, None, None])?;
+            }
         }
         for (area, level) in buildings {
             let fieryness = match level {
@@ -159,7 +185,8 @@ impl Mirror {
                 4..=7 => "extinguished",
                 _ => "burnt_out",
             };
-            writes += self.set(area.index(), BUILDING, [Some("yes"), Some(fieryness), None])?;
+            let [scouted, ..] = self.written[area.index()];
+            writes += self.set(area.index(), BUILDING, [scouted, Some(fieryness), None, None])?;
         }
         // Roads: their slots also follow humans and agents, so all are worked out again, and
         // only the changes written.
@@ -190,6 +217,7 @@ impl Mirror {
                 known[i].then(|| yes_no(blocked[i])),
                 Some(yes_no(blocked[i] && near_agents[i])),
                 Some(yes_no(near_civilians[i])),
+                Some(yes_no(self.to_refuge[i])),
             ];
             writes += self.set(i, ROAD, values)?;
         }
@@ -198,7 +226,7 @@ impl Mirror {
 
     /// Stores the mirrored slots of instance `i` (of frame `frame`, see [`SLOTS`]) that differ
     /// from what is stored; gives how many it wrote.
-    fn set(&mut self, i: usize, frame: usize, values: [Option<&'static str>; 3]) -> Result<usize, LiveError> {
+    fn set(&mut self, i: usize, frame: usize, values: [Option<&'static str>; WIDTH]) -> Result<usize, LiveError> {
         let mut writes = 0;
         for (k, value) in values.into_iter().enumerate() {
             let slot = SLOTS[frame].1[k];
@@ -244,6 +272,59 @@ impl Mirror {
         }
         Ok(out)
     }
+
+    /// The class of a goal for the goal order: `criticalRescueGoal` for a rescue of a human
+    /// known critically injured, `refugeClearGoal` for a clearing of a road on the way to a
+    /// refuge, else its kind's own.
+    pub fn class_of(&self, aim: Aim, known: &CentreWorld) -> GoalClass {
+        match (aim.kind, aim.target) {
+            (GoalKind::Rescue, Target::Human(id))
+                if known.human(id).is_some_and(|h| health(&h.value) == "critical") =>
+            {
+                GoalClass::CriticalRescue
+            }
+            (GoalKind::Clear, Target::Area(a)) if self.to_refuge.get(a.index()).copied().unwrap_or(false) => {
+                GoalClass::RefugeClear
+            }
+            (kind, _) => GoalClass::of_kind(kind),
+        }
+    }
+}
+
+/// A human's `health`: dead at 0 HP (as rounded), critical below 3000, injured below full HP
+/// or with damage, else healthy.
+pub fn health(h: &HumanKnown) -> &'static str {
+    match h.hp {
+        0 => "dead",
+        hp if hp < 3000 => "critical",
+        hp if hp < rescue_world::sim::world::FULL_HP || h.damage > 0 => "injured",
+        _ => "healthy",
+    }
+}
+
+/// How many links of road from a refuge count as on the way to it.
+pub const REFUGE_APPROACH: usize = 2;
+
+/// Per area index: the roads on the way to a refuge, those within [`REFUGE_APPROACH`] links of
+/// road of one (its entrances, and the roads into them), so that the way in and out of each
+/// refuge can be kept clear.
+pub fn refuge_approaches(city: &City) -> Vec<bool> {
+    let map = &city.map;
+    let mut on_way = vec![false; map.areas().len()];
+    let mut frontier: Vec<AreaIdx> = map.buildings().map(|(a, _, _)| a).filter(|&a| city.is_refuge(a)).collect();
+    for _ in 0..REFUGE_APPROACH {
+        let mut next = Vec::new();
+        for a in frontier {
+            for &b in map.neighbours(a) {
+                if map.area(b).is_road() && !on_way[b.index()] {
+                    on_way[b.index()] = true;
+                    next.push(b);
+                }
+            }
+        }
+        frontier = next;
+    }
+    on_way
 }
 
 fn atom(a: &str) -> Value {

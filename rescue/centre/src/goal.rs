@@ -44,7 +44,7 @@ impl GoalKind {
     /// The kind of goal a rule's conclusion on an instance of `frame` asks for, if any.
     pub fn of_conclusion(frame: &str, conclusion: &str) -> Option<GoalKind> {
         match (frame, conclusion) {
-            ("human", "unbury") => Some(GoalKind::Rescue),
+            ("human", "unbury" | "carry") => Some(GoalKind::Rescue),
             ("building", "douse") => Some(GoalKind::Douse),
             ("building", "scout") => Some(GoalKind::Scout),
             ("road", "unblock") => Some(GoalKind::Clear),
@@ -83,6 +83,101 @@ impl GoalKind {
 }
 
 impl fmt::Display for GoalKind {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The classes of goals the goal order ranks: each kind's generic frame, and the frames
+/// below them that set a goal apart by the state of its target. A goal's class is the most
+/// specific that holds of it ([`crate::formulate::Mirror::class_of`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GoalClass {
+    /// `rescueGoal`: any rescue.
+    Rescue,
+    /// `criticalRescueGoal ako rescueGoal`: the human is critically injured.
+    CriticalRescue,
+    /// `clearGoal`: any clearing.
+    Clear,
+    /// `refugeClearGoal ako clearGoal`: the road is on the way to a refuge.
+    RefugeClear,
+    /// `douseGoal`.
+    Douse,
+    /// `scoutGoal`.
+    Scout,
+}
+
+/// Every class, in a fixed order (the rows and columns of the goal order).
+pub const GOAL_CLASSES: [GoalClass; 6] = [
+    GoalClass::Rescue,
+    GoalClass::CriticalRescue,
+    GoalClass::Clear,
+    GoalClass::RefugeClear,
+    GoalClass::Douse,
+    GoalClass::Scout,
+];
+
+impl GoalClass {
+    /// The generic frame of the goal order.
+    pub fn frame(self) -> &'static str {
+        match self {
+            GoalClass::CriticalRescue => "criticalRescueGoal",
+            GoalClass::RefugeClear => "refugeClearGoal",
+            other => other.kind().frame(),
+        }
+    }
+
+    /// The class a frame name ([`GoalClass::frame`]) stands for.
+    pub fn of_frame(frame: &str) -> Option<GoalClass> {
+        GOAL_CLASSES.into_iter().find(|c| c.frame() == frame)
+    }
+
+    /// The kind of goal of this class.
+    pub fn kind(self) -> GoalKind {
+        match self {
+            GoalClass::Rescue | GoalClass::CriticalRescue => GoalKind::Rescue,
+            GoalClass::Clear | GoalClass::RefugeClear => GoalKind::Clear,
+            GoalClass::Douse => GoalKind::Douse,
+            GoalClass::Scout => GoalKind::Scout,
+        }
+    }
+
+    /// The class it is a case of, if it is not a kind's own.
+    pub fn parent(self) -> Option<GoalClass> {
+        match self {
+            GoalClass::CriticalRescue => Some(GoalClass::Rescue),
+            GoalClass::RefugeClear => Some(GoalClass::Clear),
+            _ => None,
+        }
+    }
+
+    /// The class of a kind's own frame.
+    pub fn of_kind(kind: GoalKind) -> GoalClass {
+        match kind {
+            GoalKind::Rescue => GoalClass::Rescue,
+            GoalKind::Clear => GoalClass::Clear,
+            GoalKind::Douse => GoalClass::Douse,
+            GoalKind::Scout => GoalClass::Scout,
+        }
+    }
+
+    /// Whether this class is `other` or a case of it.
+    pub fn is_a(self, other: GoalClass) -> bool {
+        self == other || self.parent() == Some(other)
+    }
+
+    /// In words, for reports: `rescue`, `critical rescue`, `clear`, `refuge clear`, ...
+    pub fn name(self) -> &'static str {
+        match self {
+            GoalClass::CriticalRescue => "critical rescue",
+            GoalClass::RefugeClear => "refuge clear",
+            other => other.kind().name(),
+        }
+    }
+}
+
+impl fmt::Display for GoalClass {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         f.write_str(self.name())
     }

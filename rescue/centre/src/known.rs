@@ -102,6 +102,10 @@ pub struct CentreWorld {
     humans: BTreeMap<u32, Known<HumanKnown>>,
     agents: BTreeMap<u32, Known<OwnState>>,
     calls: BTreeMap<u32, Known<AreaIdx>>,
+    /// Per area index: whether a report came from it.
+    visited: Vec<bool>,
+    /// The areas reports came from, each once, with the revision of the first report.
+    visits: Vec<(u64, AreaIdx)>,
     /// The latest step of anything merged.
     time: u32,
     revision: u64,
@@ -120,6 +124,8 @@ impl CentreWorld {
             humans: BTreeMap::new(),
             agents: BTreeMap::new(),
             calls: BTreeMap::new(),
+            visited: vec![false; n],
+            visits: Vec::new(),
             time: 0,
             revision: 0,
             merged: 0,
@@ -182,6 +188,12 @@ impl CentreWorld {
                 self.rejected += 1;
             }
         }
+        if let Some(v) = self.visited.get_mut(obs.from.index()) {
+            if !*v {
+                *v = true;
+                self.visits.push((self.revision, obs.from));
+            }
+        }
         if obs.from.index() < self.is_building.len() {
             for c in &obs.calls {
                 let slot = self.calls.entry(c.civilian).or_insert_with(|| stamp.of(obs.from));
@@ -232,6 +244,25 @@ impl CentreWorld {
 
     pub fn road(&self, area: AreaIdx) -> Option<&Known<RoadKnown>> {
         self.roads.get(area.index())?.as_ref()
+    }
+
+    /// Whether a report came from `area`: an agent stood there, or the centre is there.
+    pub fn visited(&self, area: AreaIdx) -> bool {
+        self.visited.get(area.index()).copied().unwrap_or(false)
+    }
+
+    /// Areas first reported from after revision `revision`.
+    pub fn visits_since(&self, revision: u64) -> impl Iterator<Item = AreaIdx> + '_ {
+        let first = self.visits.partition_point(|&(r, _)| r <= revision);
+        self.visits[first..].iter().map(|&(_, a)| a)
+    }
+
+    /// Whether `area` was searched: a report came from it or from an area next to it, so that
+    /// whoever made it could see inside (perception shows the humans of one's own area and of
+    /// its neighbours, `rescue_world::sim::perception`). An area seen only from afar is known
+    /// but not searched.
+    pub fn searched(&self, city: &City, area: AreaIdx) -> bool {
+        self.visited(area) || city.map.neighbours(area).iter().any(|&b| self.visited(b))
     }
 
     /// A human by entity id (agents too, from others' sight or their own reports).

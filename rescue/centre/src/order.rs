@@ -1,34 +1,44 @@
-//! The goal order: which kinds of goals come before which, as the `before(GoalA, GoalB)`
-//! relation of the rules says (the rescue example's goal order, `docs/language.md`). The relation is over kinds, so it is asked
-//! once for every pair and kept until the rules change. It is a partial order: kinds it does
-//! not order are equal, and selection breaks their ties by travel cost.
+//! The goal order: which classes of goals come before which, as the `before(GoalA, GoalB)`
+//! relation of the rules says (the rescue example's goal order, `docs/language.md`). A class
+//! is a goal kind's generic frame or a frame below it ([`GoalClass`]); the relation is over
+//! classes, so it is asked once for every pair and kept until the rules change. It is a partial
+//! order: classes it does not order are equal, and selection breaks their ties by travel cost.
+//!
+//! Rules written before a class existed have no frame for it: such a class is asked as its
+//! parent, so that saved knowledge keeps ordering what it ordered.
 
-use crate::goal::GoalKind;
+use crate::goal::{GoalClass, GOAL_CLASSES};
 use framescript::kb::Value;
 use framescript_runtime::live::{LiveError, LiveKb};
 
-/// Every kind, in a fixed order (the rows and columns of [`Order`]).
-pub const KINDS: [GoalKind; 4] = [GoalKind::Rescue, GoalKind::Clear, GoalKind::Douse, GoalKind::Scout];
+const N: usize = GOAL_CLASSES.len();
 
-/// `before[a][b]`: goals of kind a come before goals of kind b.
+/// `before[a][b]`: goals of class a come before goals of class b.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Order {
-    before: [[bool; 4]; 4],
+    before: [[bool; N]; N],
 }
 
-fn index(kind: GoalKind) -> usize {
-    KINDS.iter().position(|&k| k == kind).unwrap_or(0)
+fn index(class: GoalClass) -> usize {
+    GOAL_CLASSES.iter().position(|&k| k == class).unwrap_or(0)
 }
 
 impl Order {
-    /// Asks the relation `before` of the instance `order` for every pair of kinds. A pair it
+    /// Asks the relation `before` of the instance `order` for every pair of classes. A pair it
     /// gives no value for is unordered.
     pub fn ask(kb: &mut LiveKb, instance: &str) -> Result<Order, LiveError> {
-        let mut before = [[false; 4]; 4];
-        for (i, a) in KINDS.iter().enumerate() {
-            for (j, b) in KINDS.iter().enumerate() {
-                if i != j {
-                    let answer = kb.ask(instance, "before", &[a.frame(), b.frame()])?;
+        let frames = GOAL_CLASSES.map(|c| {
+            let has = |c: GoalClass| kb.knowledge().kb().frame(c.frame()).is_some();
+            match c.parent() {
+                Some(p) if !has(c) => p.frame(),
+                _ => c.frame(),
+            }
+        });
+        let mut before = [[false; N]; N];
+        for i in 0..N {
+            for j in 0..N {
+                if frames[i] != frames[j] {
+                    let answer = kb.ask(instance, "before", &[frames[i], frames[j]])?;
                     before[i][j] = answer == Some(Value::Atom("true".into()));
                 }
             }
@@ -36,26 +46,26 @@ impl Order {
         Ok(Order { before })
     }
 
-    /// No kind before another.
+    /// No class before another.
     pub fn none() -> Order {
-        Order { before: [[false; 4]; 4] }
+        Order { before: [[false; N]; N] }
     }
 
-    pub fn before(&self, a: GoalKind, b: GoalKind) -> bool {
+    pub fn before(&self, a: GoalClass, b: GoalClass) -> bool {
         self.before[index(a)][index(b)]
     }
 
-    /// How many kinds come before this one: goals of a lower rank are selected first.
-    pub fn rank(&self, kind: GoalKind) -> usize {
-        let k = index(kind);
-        (0..4).filter(|&j| self.before[j][k]).count()
+    /// How many classes come before this one: goals of a lower rank are selected first.
+    pub fn rank(&self, class: GoalClass) -> usize {
+        let k = index(class);
+        (0..N).filter(|&j| self.before[j][k]).count()
     }
 
-    /// The pairs it orders, as `a < b` lines, for reports.
-    pub fn pairs(&self) -> Vec<(GoalKind, GoalKind)> {
+    /// The pairs it orders, for reports.
+    pub fn pairs(&self) -> Vec<(GoalClass, GoalClass)> {
         let mut out = Vec::new();
-        for (i, &a) in KINDS.iter().enumerate() {
-            for (j, &b) in KINDS.iter().enumerate() {
+        for (i, &a) in GOAL_CLASSES.iter().enumerate() {
+            for (j, &b) in GOAL_CLASSES.iter().enumerate() {
                 if self.before[i][j] {
                     out.push((a, b));
                 }
@@ -65,27 +75,37 @@ impl Order {
     }
 }
 
+/// The most ranks there can be: one per class.
+pub const RANKS: usize = N;
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::formulate::RULES;
     use framescript_runtime::Knowledge;
+    use GoalClass::*;
 
     #[test]
-    fn the_built_in_order_puts_every_kind_before_scouting() {
+    fn the_built_in_order_puts_every_class_before_scouting() {
         let mut kb = LiveKb::new(Knowledge::parse("rescue.fs", RULES).unwrap()).unwrap();
         let order = Order::ask(&mut kb, "order").unwrap();
         assert_eq!(
             order.pairs(),
-            [
-                (GoalKind::Rescue, GoalKind::Scout),
-                (GoalKind::Clear, GoalKind::Scout),
-                (GoalKind::Douse, GoalKind::Scout)
-            ]
+            [(Rescue, Scout), (CriticalRescue, Scout), (Clear, Scout), (RefugeClear, Scout), (Douse, Scout)]
         );
-        assert!(!order.before(GoalKind::Rescue, GoalKind::Douse), "a partial order");
-        assert_eq!(KINDS.map(|k| order.rank(k)), [0, 0, 0, 3]);
-        assert_eq!(Order::none().rank(GoalKind::Scout), 0);
+        assert!(!order.before(Rescue, Douse), "a partial order");
+        assert!(!order.before(CriticalRescue, Rescue), "the published order does not rank the critical first");
+        assert_eq!(GOAL_CLASSES.map(|k| order.rank(k)), [0, 0, 0, 0, 0, 5]);
+        assert_eq!(Order::none().rank(Scout), 0);
+    }
+
+    #[test]
+    fn rules_without_a_class_frame_ask_it_as_its_parent() {
+        let old = RULES.replace("criticalRescueGoal ako rescueGoal;", "").replace("refugeClearGoal ako clearGoal;", "");
+        let mut kb = LiveKb::new(Knowledge::parse("old.fs", &old).unwrap()).unwrap();
+        let order = Order::ask(&mut kb, "order").unwrap();
+        assert!(order.before(CriticalRescue, Scout) && order.before(RefugeClear, Scout));
+        assert!(!order.before(CriticalRescue, Rescue) && !order.before(Rescue, CriticalRescue));
     }
 
     #[test]

@@ -53,8 +53,12 @@ fn what_agents_report_becomes_goals_and_only_changes_are_written() {
     for area in &fires {
         assert!(goals.iter().any(|g| g.kind == GoalKind::Douse && g.target == Target::Area(*area)), "{goals:?}");
     }
+    // Scouted are the buildings searched: reported from, or from next to; others seen from afar
+    // are known, not scouted.
     let scouted = 37 - kinds(&goals, GoalKind::Scout);
-    assert_eq!(scouted, uplink.centre.buildings().count(), "every building the centre knows is scouted");
+    let searched = city.map.buildings().filter(|&(a, _, _)| uplink.centre.searched(&city, a)).count();
+    assert_eq!(scouted, searched, "every building searched is scouted");
+    assert!(searched < uplink.centre.buildings().count(), "some buildings are known only from afar");
     // Nothing new: nothing written, the same goals.
     assert_eq!(mirror.update(&city, &uplink.centre).unwrap(), 0);
     assert_eq!(mirror.goals().unwrap(), goals);
@@ -83,18 +87,23 @@ fn a_blocked_road_with_civilians_beside_it_is_to_be_cleared() {
     assert!(cleared > 0, "the earthquake blocks roads near the civilians of the test city");
 }
 
-/// The built-in rules are what training gives: the outputs of the golden training replays
-/// (tests/golden/train/), so that the two cannot drift apart.
+/// The built-in rules are what training gives: the rules and cornerstone cases that the golden
+/// training replays (tests/golden/train/) end with, so that the two cannot drift apart. (The
+/// built-in frames declare more slots and goal classes than the examples of the language
+/// reference, for training beyond them.)
 #[test]
 fn the_built_in_rules_are_the_trained_examples() {
     let golden = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/golden/train");
     for name in ["human", "buildings", "roads_kobe", "goal_order"] {
         let text = std::fs::read_to_string(format!("{golden}/{name}.out.fs")).unwrap();
-        let body: Vec<&str> = text.lines().filter(|l| !l.starts_with("% LANGUAGE")).collect();
-        let body = body.join("\n");
-        assert!(
-            rescue_centre::formulate::RULES.contains(body.trim()),
-            "{name}.out.fs is not in rescue/centre/rules/rescue.fs"
-        );
+        let rules = &text[text.find("        if_needed").unwrap()..];
+        let rules = &rules[..rules.find("\n\n").unwrap_or(rules.len())];
+        let cases = text.lines().filter(|l| l.starts_with("case("));
+        for part in std::iter::once(rules).chain(cases) {
+            assert!(
+                rescue_centre::formulate::RULES.contains(part.trim_end()),
+                "{name}.out.fs: {part} is not in rescue/centre/rules/rescue.fs"
+            );
+        }
     }
 }

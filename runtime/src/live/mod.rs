@@ -564,6 +564,13 @@ impl LiveKb {
         Ok(decl.default.clone())
     }
 
+    /// The values stored in a live instance, slot by slot: what was put there, never what
+    /// its rules decide.
+    pub fn stored(&self, name: &str) -> Result<Vec<(String, Value)>, LiveError> {
+        let (t, row) = self.locate(name)?;
+        Ok(self.tables[t].values(row))
+    }
+
     /// Decides a slot for every live instance of a frame: (instance, value) in creation order.
     pub fn decide(&mut self, frame: &str, slot: &str) -> Result<Vec<(String, Option<Value>)>, LiveError> {
         let mut out: Vec<(u64, String, Option<Value>)> = Vec::new();

@@ -226,15 +226,21 @@ struct TrainArgs {
 
 #[derive(Args)]
 struct PaperArgs {
-    /// The RCRS test map directory (its 2017 scenario is read: it has the fire the training needs).
-    dir: PathBuf,
-    /// The seed of every stage.
-    #[arg(long, short = 's', default_value_t = 1)]
-    seed: u64,
+    /// The RCRS test map directory (its 2017 scenario is read: it has the fires the training
+    /// needs); `../shared/maps/test` when it is there.
+    dir: Option<PathBuf>,
+    /// The seeds to run the experiment with, each a whole run: the table gives the median and
+    /// the range.
+    #[arg(long, short = 's', value_delimiter = ',', default_values_t = [1, 2, 3])]
+    seeds: Vec<u64>,
+    /// A further stage after Montreal, with the rules trained on the first three: an RCRS map
+    /// directory, or a preset's name (a generated city). Repeatable.
+    #[arg(long, value_name = "DIR")]
+    also: Vec<String>,
     /// One JSON object instead of the table.
     #[arg(long)]
     json: bool,
-    /// Write the trained rules, as saved after each stage, into this folder.
+    /// Write the trained rules, as saved after each stage of the first seed, into this folder.
     #[arg(long)]
     rules_out: Option<PathBuf>,
     #[command(flatten)]
@@ -971,22 +977,61 @@ fn train(args: TrainArgs) -> Result<(), String> {
 }
 
 fn paper(args: PaperArgs) -> Result<(), String> {
-    use rescue::{paper, run::RunOptions};
-    let preset =
-        |name: &str| open_city(&WorldArgs { dir: None, preset: Some(name.into()), scenario: None, seed: args.seed });
-    let test = open_city(&WorldArgs {
-        dir: Some(args.dir.clone()),
-        preset: None,
-        scenario: Some(PathBuf::from("scenario-2017.xml")),
-        seed: args.seed,
-    })?;
-    let options = RunOptions { seed: args.seed, planner: args.planning.planner()?, ..RunOptions::default() };
-    let experiment = paper::run(test, preset("kobe")?, preset("montreal")?, &options).map_err(|e| e.to_string())?;
-    if let Some(dir) = &args.rules_out {
-        std::fs::create_dir_all(dir).map_err(|e| format!("cannot make {}: {e}", dir.display()))?;
-        for (stage, file) in experiment.stages.iter().zip(["after-test-city.fs", "after-kobe.fs", "after-montreal.fs"])
-        {
-            let path = dir.join(file);
+    use rescue::paper::{self, StageCity};
+    use rescue::run::RunOptions;
+    let dir = match &args.dir {
+        Some(dir) => dir.clone(),
+        None => {
+            let shared = PathBuf::from("../shared/maps/test");
+            if !shared.is_dir() {
+                return Err("rescue paper needs the RCRS test map: give its directory (the folder holding map/ and \
+                            config/, with scenario-2017.xml), or run it where ../shared/maps/test is"
+                    .into());
+            }
+            shared
+        }
+    };
+    let world = |dir: Option<PathBuf>, preset: Option<String>, scenario: Option<PathBuf>| {
+        open_city(&WorldArgs { dir, preset, scenario, seed: 1 })
+    };
+    let mut further = Vec::new();
+    for also in &args.also {
+        let path = PathBuf::from(also);
+        let city = if path.is_dir() {
+            world(Some(path), None, None)?
+        } else if rescue_world::generate::PRESETS.contains(&also.as_str()) {
+            world(None, Some(also.clone()), None)?
+        } else {
+            return Err(format!(
+                "--also {also}: neither a map directory nor a preset (known: {})",
+                rescue_world::generate::PRESETS.join(", ")
+            ));
+        };
+        further.push((also.clone(), city));
+    }
+    let mut runs = Vec::new();
+    for &seed in &args.seeds {
+        let test = world(Some(dir.clone()), None, Some(PathBuf::from("scenario-2017.xml")))?;
+        let kobe = world(None, Some("kobe".into()), None)?;
+        let montreal = world(None, Some("montreal".into()), None)?;
+        let mut cities = StageCity::published(test, kobe, montreal);
+        for (name, city) in &further {
+            cities.push(StageCity { name: name.clone(), city: city.clone(), steps: paper::FURTHER_STEPS });
+        }
+        let options = RunOptions { seed, planner: args.planning.planner()?, ..RunOptions::default() };
+        eprintln!("seed {seed}: {} stages", cities.len());
+        runs.push(paper::run(cities, &options).map_err(|e| format!("seed {seed}: {e}"))?);
+    }
+    let experiment = paper::Experiment { runs };
+    if let (Some(out), Some(first)) = (&args.rules_out, experiment.runs.first()) {
+        std::fs::create_dir_all(out).map_err(|e| format!("cannot make {}: {e}", out.display()))?;
+        for (i, stage) in first.stages.iter().enumerate() {
+            let name: String = stage
+                .city
+                .chars()
+                .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' })
+                .collect();
+            let path = out.join(format!("{}-after-{}.fs", i + 1, name.trim_matches('-')));
             std::fs::write(&path, &stage.rules).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         }
     }
