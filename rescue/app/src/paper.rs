@@ -19,7 +19,7 @@ use crate::run::{RulesDoNotFit, RunOptions, StepLine, Summary, System};
 use framescript_runtime::knowledge::Rejected;
 use framescript_runtime::Knowledge;
 use rescue_centre::centre::CentreError;
-use rescue_world::sim::City;
+use rescue_world::sim::{City, Policy, Simulation};
 use std::fmt::Write;
 
 /// The rules before training.
@@ -32,6 +32,7 @@ pub const PUBLISHED: [(&str, usize, u32); 3] = [("test city", 99, 300), ("Kobe",
 pub const FURTHER_STEPS: u32 = 300;
 
 /// A city to run a stage on.
+#[derive(Clone)]
 pub struct StageCity {
     pub name: String,
     pub city: City,
@@ -49,6 +50,36 @@ impl StageCity {
     }
 }
 
+/// How a city stands at the end of a stage's steps.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Outcome {
+    pub civilians_alive: u32,
+    pub civilians_saved: u32,
+    pub score: f64,
+}
+
+impl Outcome {
+    fn of(stats: &rescue_world::sim::Stats) -> Outcome {
+        Outcome {
+            civilians_alive: stats.civilians_alive,
+            civilians_saved: stats.civilians_in_refuges,
+            score: stats.score,
+        }
+    }
+}
+
+/// The same city, seed and steps with other teams, to tell whether the agents matter: no
+/// commands at all; the centre on the untrained rules; the centre on the rules as trained at
+/// the end of every stage, with no one correcting them; and the simulator's own policy, which
+/// sees the true world.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Teams {
+    pub idle: Outcome,
+    pub untrained: Outcome,
+    pub trained: Outcome,
+    pub all_seeing: Outcome,
+}
+
 /// One stage of one seed's run.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Stage {
@@ -61,6 +92,8 @@ pub struct Stage {
     pub corrections: Vec<Correction>,
     /// Corrections the expert wanted and could not make.
     pub set_aside: usize,
+    /// The other teams on the same city, when compared ([`compare_teams`]).
+    pub teams: Option<Teams>,
     /// The rules as saved after the stage.
     #[serde(skip)]
     pub rules: String,
@@ -113,6 +146,7 @@ fn stage(city: StageCity, rules: &str, expert: &mut Expert, options: &RunOptions
         summary: Summary::of(&lines, system.civilians(), options.deadline),
         corrections: expert.corrections()[made..].to_vec(),
         set_aside: expert.set_aside().len() - aside,
+        teams: None,
         rules: system.centre.mirror().kb().knowledge().save_text(),
         lines,
     })
@@ -131,6 +165,39 @@ pub fn run(cities: Vec<StageCity>, options: &RunOptions) -> Result<SeedRun, Pape
     }
     Ok(SeedRun { seed: options.seed, stages })
 }
+
+/// Runs the other teams ([`Teams`]) on each stage's city, with the seed's options: the
+/// trained rules are those saved after the last stage.
+pub fn compare_teams(run: &mut SeedRun, cities: Vec<StageCity>, options: &RunOptions) -> Result<(), PaperError> {
+    let trained = run.stages.last().map_or_else(|| UNTRAINED.to_string(), |s| s.rules.clone());
+    for (stage, city) in run.stages.iter_mut().zip(cities) {
+        let simulated = |commands: &dyn Fn(&Simulation) -> Vec<rescue_world::sim::Command>| {
+            let mut sim = Simulation::new(city.city.clone(), options.seed);
+            for _ in 0..city.steps {
+                let c = commands(&sim);
+                sim.step(&c);
+            }
+            Outcome::of(&sim.stats())
+        };
+        let centred = |rules: &str| -> Result<Outcome, PaperError> {
+            let knowledge = Knowledge::parse("the rules compared", rules).map_err(Box::new)?;
+            let mut system = System::new(city.city.clone(), knowledge, options)?;
+            for _ in 0..city.steps {
+                system.step()?;
+            }
+            Ok(Outcome::of(&system.sim.stats()))
+        };
+        stage.teams = Some(Teams {
+            idle: simulated(&|_| Vec::new()),
+            untrained: centred(UNTRAINED)?,
+            trained: centred(&trained)?,
+            all_seeing: simulated(&|sim| Policy.commands(sim.city(), sim.world())),
+        });
+    }
+    Ok(())
+}
+
+const NO_OUTCOME: Outcome = Outcome { civilians_alive: 0, civilians_saved: 0, score: 0.0 };
 
 /// The median and the range of some figures.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -224,6 +291,47 @@ impl Experiment {
             "\nthe limit is {deadline:.0} ms a step ({late} steps over it); alive and saved count civilians, saved \
              those alive in a refuge"
         );
+        if self.runs.iter().all(|r| r.stages.iter().all(|s| s.teams.is_some())) {
+            let _ = writeln!(
+                o,
+                "\nthe same cities with other teams: civilians alive / saved / score, median over the seeds"
+            );
+            let _ = writeln!(
+                o,
+                "{:<12} {:>22} {:>22} {:>22} {:>22} {:>22}",
+                "city", "idle", "untrained rules", "watched (above)", "trained rules", "all-seeing policy"
+            );
+            for (i, name) in self.stage_names().into_iter().enumerate() {
+                let show = |f: &dyn Fn(&Stage) -> Outcome| {
+                    let alive = self.spread(i, |s| f64::from(f(s).civilians_alive)).median;
+                    let saved = self.spread(i, |s| f64::from(f(s).civilians_saved)).median;
+                    let score = self.spread(i, |s| f(s).score).median;
+                    format!("{alive:.0} / {saved:.0} / {score:.3}")
+                };
+                let team = |pick: fn(&Teams) -> Outcome| move |s: &Stage| s.teams.map_or(NO_OUTCOME, |t| pick(&t));
+                let watched = |s: &Stage| Outcome {
+                    civilians_alive: s.summary.civilians_alive,
+                    civilians_saved: s.summary.civilians_saved,
+                    score: s.summary.score,
+                };
+                let _ = writeln!(
+                    o,
+                    "{:<12} {:>22} {:>22} {:>22} {:>22} {:>22}",
+                    name,
+                    show(&team(|t| t.idle)),
+                    show(&team(|t| t.untrained)),
+                    show(&watched),
+                    show(&team(|t| t.trained)),
+                    show(&team(|t| t.all_seeing)),
+                );
+            }
+            let _ = writeln!(
+                o,
+                "(idle: no commands; untrained: the centre on rules/untrained.fs; watched: the stage above, its \
+                 rules trained as it ran; trained: the rules saved after the last stage, with no one correcting; \
+                 all-seeing: the simulator's own policy over the true world)"
+            );
+        }
         let _ = writeln!(o, "\ncorrections by slot and conclusion, median (range) over the seeds:");
         let mut kinds: Vec<(String, String, String)> = Vec::new();
         for r in &self.runs {

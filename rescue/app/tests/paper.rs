@@ -181,3 +181,22 @@ fn training_from_nothing_reaches_rules_that_decide_the_test_city_as_the_expert_w
     assert_eq!(made.last(), Some(&0), "corrections per pass: {made:?}");
     assert!(expert.set_aside().is_empty(), "{:?}", expert.set_aside());
 }
+
+#[test]
+fn the_other_teams_run_on_the_same_city() {
+    let kobe = StageCity { name: "Kobe".into(), city: preset("kobe"), steps: 80 };
+    let options = RunOptions::default();
+    let mut run = paper::run(vec![kobe.clone()], &options).unwrap();
+    paper::compare_teams(&mut run, vec![kobe], &options).unwrap();
+    let stage = &run.stages[0];
+    let teams = stage.teams.unwrap();
+    // The untrained rules formulate nothing, so their team does what no team does.
+    assert_eq!(teams.untrained, teams.idle);
+    assert_eq!(teams.idle.civilians_saved, 0);
+    // The rules trained here, run again with no one correcting them, and the watched stage
+    // itself keep more civilians alive than no team; the all-seeing policy carries civilians to
+    // refuges.
+    assert!(teams.trained.civilians_alive > teams.idle.civilians_alive, "{teams:?}");
+    assert!(stage.summary.civilians_alive > teams.idle.civilians_alive, "{teams:?}");
+    assert!(teams.all_seeing.civilians_saved > 0, "{teams:?}");
+}

@@ -1019,8 +1019,10 @@ fn paper(args: PaperArgs) -> Result<(), String> {
             cities.push(StageCity { name: name.clone(), city: city.clone(), steps: paper::FURTHER_STEPS });
         }
         let options = RunOptions { seed, planner: args.planning.planner()?, ..RunOptions::default() };
-        eprintln!("seed {seed}: {} stages", cities.len());
-        runs.push(paper::run(cities, &options).map_err(|e| format!("seed {seed}: {e}"))?);
+        eprintln!("seed {seed}: {} stages, then the other teams on each", cities.len());
+        let mut run = paper::run(cities.clone(), &options).map_err(|e| format!("seed {seed}: {e}"))?;
+        paper::compare_teams(&mut run, cities, &options).map_err(|e| format!("seed {seed}: {e}"))?;
+        runs.push(run);
     }
     let experiment = paper::Experiment { runs };
     if let (Some(out), Some(first)) = (&args.rules_out, experiment.runs.first()) {
