@@ -4,7 +4,7 @@
 //! prints, the summary of a run, and its plot.
 
 use framescript_runtime::goals::State;
-use framescript_runtime::live::LiveError;
+use framescript_runtime::live::{Backend, LiveError};
 use framescript_runtime::Knowledge;
 use rescue_centre::centre::{Centre, CentreError, Failure, StepReport};
 use rescue_centre::formulate::Mirror;
@@ -27,6 +27,9 @@ pub struct RunOptions {
     pub budget: Budget,
     pub deadline: Duration,
     pub planner: Planner,
+    /// How the centre decides its rules: compiled (the default), or through the reference
+    /// interpreter, one changed instance at a time.
+    pub decide: Backend,
 }
 
 impl Default for RunOptions {
@@ -37,6 +40,7 @@ impl Default for RunOptions {
             budget: Budget::PerSender,
             deadline: rescue_centre::centre::DEFAULT_DEADLINE,
             planner: Planner::default(),
+            decide: Backend::Jit,
         }
     }
 }
@@ -83,7 +87,8 @@ impl System {
             uplink.radio.set_noise(Noise { drop, corrupt: 0.0 });
         }
         uplink.radio.set_budget(options.budget);
-        let mirror = Mirror::new(knowledge, sim.city()).map_err(RulesDoNotFit)?;
+        let mut mirror = Mirror::new(knowledge, sim.city()).map_err(RulesDoNotFit)?;
+        mirror.kb_mut().set_backend(options.decide);
         let centre = Centre::new(mirror, sim.city())
             .with_planner(sim.city(), options.planner.clone())
             .with_deadline(options.deadline);

@@ -278,6 +278,10 @@ struct RunArgs {
     /// together, first come first served, as rcrs-server counts it (the agents then take turns).
     #[arg(long, value_enum, default_value_t = BandwidthArg::PerSender)]
     bandwidth: BandwidthArg,
+    /// Decide the rules through the reference interpreter, one changed instance at a time, as
+    /// the published system did, instead of the compiled functions.
+    #[arg(long)]
+    interpret: bool,
 }
 
 #[derive(Args)]
@@ -868,8 +872,19 @@ fn run(args: RunArgs) -> Result<(), String> {
         None => args.planning.planner()?,
     };
     let deadline = std::time::Duration::from_millis(args.deadline_ms);
-    let options =
-        RunOptions { seed: args.world.seed, drop: args.drop, budget: args.bandwidth.budget(), deadline, planner };
+    let decide = if args.interpret {
+        framescript_runtime::live::Backend::Interpreter
+    } else {
+        framescript_runtime::live::Backend::Jit
+    };
+    let options = RunOptions {
+        seed: args.world.seed,
+        drop: args.drop,
+        budget: args.bandwidth.budget(),
+        deadline,
+        planner,
+        decide,
+    };
     let mut system = System::new(city, knowledge, &options).map_err(|e| e.to_string())?;
     let civilians = system.civilians();
     let mut text = String::new();
