@@ -27,9 +27,40 @@ pub struct RunOptions {
     pub budget: Budget,
     pub deadline: Duration,
     pub planner: Planner,
-    /// How the centre decides its rules: compiled (the default), or through the reference
-    /// interpreter, one changed instance at a time.
-    pub decide: Backend,
+    /// How the centre decides its rules.
+    pub decide: Deciding,
+}
+
+/// How the centre decides its rules each step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Deciding {
+    /// The compiled functions, deciding again only the instances whose inputs changed.
+    Compiled,
+    /// The reference interpreter, one changed instance at a time.
+    Interpreted,
+    /// The reference interpreter, every instance every step, one at a time: as the published
+    /// system asked each entity's goal anew each step.
+    InterpretedEveryStep,
+}
+
+impl Deciding {
+    pub const ALL: [Deciding; 3] = [Deciding::Compiled, Deciding::Interpreted, Deciding::InterpretedEveryStep];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Deciding::Compiled => "compiled",
+            Deciding::Interpreted => "interpreted",
+            Deciding::InterpretedEveryStep => "interpreted-every-step",
+        }
+    }
+
+    fn backend(self) -> Backend {
+        match self {
+            Deciding::Compiled => Backend::Jit,
+            Deciding::Interpreted | Deciding::InterpretedEveryStep => Backend::Interpreter,
+        }
+    }
 }
 
 impl Default for RunOptions {
@@ -40,7 +71,7 @@ impl Default for RunOptions {
             budget: Budget::PerSender,
             deadline: rescue_centre::centre::DEFAULT_DEADLINE,
             planner: Planner::default(),
-            decide: Backend::Jit,
+            decide: Deciding::Compiled,
         }
     }
 }
@@ -51,6 +82,7 @@ pub struct System {
     pub uplink: Uplink,
     pub centre: Centre,
     civilians: usize,
+    decide: Deciding,
 }
 
 /// One step of a run, as printed.
@@ -88,12 +120,12 @@ impl System {
         }
         uplink.radio.set_budget(options.budget);
         let mut mirror = Mirror::new(knowledge, sim.city()).map_err(RulesDoNotFit)?;
-        mirror.kb_mut().set_backend(options.decide);
+        mirror.kb_mut().set_backend(options.decide.backend());
         let centre = Centre::new(mirror, sim.city())
             .with_planner(sim.city(), options.planner.clone())
             .with_deadline(options.deadline);
         let civilians = sim.world().humans.iter().filter(|h| h.kind == HumanKind::Civilian).count();
-        Ok(System { sim, uplink, centre, civilians })
+        Ok(System { sim, uplink, centre, civilians, decide: options.decide })
     }
 
     /// Civilians in the world.
@@ -105,6 +137,9 @@ impl System {
     pub fn step(&mut self) -> Result<StepLine, CentreError> {
         let time = self.sim.world().time;
         self.uplink.step(self.sim.city(), self.sim.world());
+        if self.decide == Deciding::InterpretedEveryStep {
+            self.centre.mirror_mut().kb_mut().forget_decisions();
+        }
         let report = self.centre.step(self.sim.city(), &self.uplink.centre, time)?;
         let refusals = self.sim.step(&report.commands);
         self.centre.refused(time, &refusals);

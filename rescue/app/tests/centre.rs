@@ -402,27 +402,28 @@ fn a_changed_domain_changes_the_plans_the_centre_dispatches() {
     assert_ne!(shipped_commands, changed_commands);
 }
 
-/// Whatever decides the rules, the centre does the same: the compiled functions and the
-/// reference interpreter, one changed instance at a time, give the same goals, commands and
-/// outcome step by step.
+/// Whatever decides the rules, the centre does the same: the compiled functions, and the
+/// reference interpreter one changed instance at a time or every instance every step, give
+/// the same goals, commands and outcome step by step.
 #[test]
 fn the_centre_deciding_through_the_interpreter_runs_as_the_compiled_one() {
-    use framescript_runtime::live::Backend;
+    use rescue::run::Deciding;
     for (city, steps) in [(test_city_2017(), 300), (kobe_city(), 40)] {
-        let run = |decide: Backend| {
+        let run = |decide: Deciding| {
             let mut s = system(city.clone(), &RunOptions { decide, ..RunOptions::default() });
             (0..steps)
                 .map(|_| {
                     let l = s.step().expect("a step");
                     let interpreted = matches!(s.centre.mirror().kb().serving("building", "goal"), Some(Err(_)));
-                    assert_eq!(interpreted, decide == Backend::Interpreter);
+                    assert_eq!(interpreted, decide != Deciding::Compiled);
                     let commands: Vec<String> = l.centre.commands.iter().map(|c| format!("{c:?}")).collect();
                     (l.time, l.goals_total, l.achieved_total, l.failed_total, commands, l.score.to_bits())
                 })
                 .collect::<Vec<_>>()
         };
-        let compiled = run(Backend::Jit);
+        let compiled = run(Deciding::Compiled);
         assert!(compiled.last().unwrap().1 > 0);
-        assert_eq!(run(Backend::Interpreter), compiled);
+        assert_eq!(run(Deciding::Interpreted), compiled);
+        assert_eq!(run(Deciding::InterpretedEveryStep), compiled);
     }
 }

@@ -281,6 +281,12 @@ impl LiveKb {
         }
     }
 
+    /// Forgets every decided value, so that the next reads decide every instance again, as an
+    /// engine that keeps nothing between queries would.
+    pub fn forget_decisions(&mut self) {
+        self.mark_everything();
+    }
+
     fn mark_everything(&mut self) {
         self.mirror = None;
         self.reads.clear();

@@ -278,10 +278,18 @@ struct RunArgs {
     /// together, first come first served, as rcrs-server counts it (the agents then take turns).
     #[arg(long, value_enum, default_value_t = BandwidthArg::PerSender)]
     bandwidth: BandwidthArg,
-    /// Decide the rules through the reference interpreter, one changed instance at a time, as
-    /// the published system did, instead of the compiled functions.
-    #[arg(long)]
-    interpret: bool,
+    /// How the centre decides its rules: the compiled functions; the reference interpreter, one
+    /// changed instance at a time; or the interpreter on every instance every step, as the
+    /// published system asked each entity anew.
+    #[arg(long, value_enum, default_value_t = DecideArg::Compiled)]
+    decide: DecideArg,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum DecideArg {
+    Compiled,
+    Interpreted,
+    InterpretedEveryStep,
 }
 
 #[derive(Args)]
@@ -872,10 +880,10 @@ fn run(args: RunArgs) -> Result<(), String> {
         None => args.planning.planner()?,
     };
     let deadline = std::time::Duration::from_millis(args.deadline_ms);
-    let decide = if args.interpret {
-        framescript_runtime::live::Backend::Interpreter
-    } else {
-        framescript_runtime::live::Backend::Jit
+    let decide = match args.decide {
+        DecideArg::Compiled => run::Deciding::Compiled,
+        DecideArg::Interpreted => run::Deciding::Interpreted,
+        DecideArg::InterpretedEveryStep => run::Deciding::InterpretedEveryStep,
     };
     let options = RunOptions {
         seed: args.world.seed,
