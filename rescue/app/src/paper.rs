@@ -291,6 +291,13 @@ impl Experiment {
             "\nthe limit is {deadline:.0} ms a step ({late} steps over it); alive and saved count civilians, saved \
              those alive in a refuge"
         );
+        let _ = writeln!(
+            o,
+            "every figure but the paper's goals is measured in this run; they differ from the paper's because Kobe \
+             and Montreal are generated cities of the published sizes, not the real maps, run in this project's \
+             simulator, not RCRS's, and trained by a simulated expert that wants more than the published rules \
+             (docs/centre.md)"
+        );
         if self.runs.iter().all(|r| r.stages.iter().all(|s| s.teams.is_some())) {
             let _ = writeln!(
                 o,

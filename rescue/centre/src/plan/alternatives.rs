@@ -10,12 +10,13 @@
 //!   road), so a way that avoided all it crosses would seldom exist; one round its middle
 //!   does more often, and is what a road found blocked on the way needs.
 //!
-//! Each is one more search over the step's prepared grounding, so they are asked for only
-//! while the step has time. A domain without one of these predicates has no such alternative.
+//! Each is one more search over the step's prepared grounding, so a step asks for a bounded
+//! number of them (the centre's `VARIATIONS_PER_STEP`), counted rather than timed so that runs
+//! stay the same under load. A domain without one of these predicates has no such alternative.
 
-use super::domain::{nowhere, RescueDomain, StepKind};
+use super::domain::{ground_atom, RescueDomain, StepKind};
 use super::step::PlanStep;
-use pddl_planner::ast::{Atom, Name, Term};
+use pddl_planner::ast::Atom;
 use pddl_planner::task::{OpId, Task};
 use std::collections::HashSet;
 
@@ -128,10 +129,5 @@ pub fn variations(domain: &RescueDomain, task: &Task, ops: &[OpId], start: &str)
 
 /// A fact as the grounding prints it, `(open road255)`, as an atom of the problem.
 fn atom(fact: &PlanStep) -> Atom {
-    let name = |t: &str| Name::new(t, nowhere());
-    Atom {
-        predicate: name(&fact.name),
-        args: fact.args.iter().map(|a| Term::Object(name(a))).collect(),
-        span: nowhere(),
-    }
+    ground_atom(&fact.name, fact.args.iter().map(String::as_str))
 }

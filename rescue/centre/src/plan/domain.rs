@@ -9,7 +9,7 @@
 //! none of them cannot be carried out, and the domain is refused.
 
 use diagnostics::{Diagnostic, SourceFile, Span};
-use pddl_planner::ast::{self, Term};
+use pddl_planner::ast::{self, Atom, Name, Term};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -248,4 +248,14 @@ fn step_kind(a: &ast::Action) -> Result<StepKind, Box<Diagnostic>> {
 /// A span nowhere, for the atoms the centre writes.
 pub(crate) fn nowhere() -> Span {
     Span::new(0, 0)
+}
+
+/// `(predicate args...)`, a ground atom made here, with no place in any source.
+pub(crate) fn ground_atom<'a>(predicate: &str, args: impl IntoIterator<Item = &'a str>) -> Atom {
+    let name = |t: &str| Name::new(t, nowhere());
+    Atom {
+        predicate: name(predicate),
+        args: args.into_iter().map(|a| Term::Object(name(a))).collect(),
+        span: nowhere(),
+    }
 }

@@ -30,13 +30,13 @@
 //! those of earlier steps' targets too ([`StaticTarget`]): a grounding made for the earlier
 //! steps then extends to this one, adding only the new targets' facts.
 
-use super::domain::{nowhere, RescueDomain};
+use super::domain::{ground_atom, nowhere, RescueDomain};
 use super::names::{agent_type, area_name, human_name};
 use super::situation::{in_reach, Situation, TargetState};
 use super::step::PlanError;
 use crate::goal::Goal;
 use crate::known::CentreWorld;
-use pddl_planner::ast::{Atom, Literal, Name, Problem, Term, Typed};
+use pddl_planner::ast::{Atom, Literal, Name, Problem, Typed};
 use rescue_world::map::AreaIdx;
 use rescue_world::sim::{City, HumanKind};
 use std::collections::{BTreeMap, BTreeSet};
@@ -228,11 +228,7 @@ struct Writer<'a> {
 impl Writer<'_> {
     /// `(predicate args...)`, or nothing when the domain does not declare it.
     fn atom(&self, predicate: &str, args: &[&str]) -> Option<Atom> {
-        self.domain.declares(predicate).then(|| Atom {
-            predicate: name(predicate),
-            args: args.iter().map(|a| Term::Object(name(a))).collect(),
-            span: nowhere(),
-        })
+        self.domain.declares(predicate).then(|| ground_atom(predicate, args.iter().copied()))
     }
 
     fn area(&self, a: AreaIdx) -> String {
