@@ -85,6 +85,8 @@ pub struct Expert {
     set_aside: Vec<SetAside>,
     /// Instances (or class pairs) and the value wanted, set aside until the rules change.
     waiting: HashSet<(String, String)>,
+    /// Steps watched.
+    looks: usize,
 }
 
 /// A disagreement: the instance, what was decided, what is wanted and why.
@@ -106,14 +108,26 @@ impl Expert {
         &self.corrections
     }
 
+    /// Each correction set aside, once per step it was wanted and could not be made.
     pub fn set_aside(&self) -> &[SetAside] {
         &self.set_aside
+    }
+
+    /// How many steps it has watched.
+    pub fn looks(&self) -> usize {
+        self.looks
+    }
+
+    /// Starts watching another city: what it set aside on the last one was about its entities.
+    pub fn new_city(&mut self) {
+        self.waiting.clear();
     }
 
     /// Looks at the centre after a step and corrects what it finds decided wrongly, one
     /// correction at a time, each seen by the next; gives how many it made. The new rules
     /// decide from the next step on.
     pub fn watch(&mut self, centre: &mut Centre, known: &CentreWorld, time: u32) -> Result<usize, ExpertError> {
+        self.looks += 1;
         let mut made = 0;
         while made < MAX_PER_STEP {
             let Some(wrong) = self.first_wrong(centre, known) else { break };
@@ -143,7 +157,16 @@ impl Expert {
                     made += 1;
                 }
                 Err(why) => {
-                    self.set_aside.push(SetAside { time, instance: wrong.instance, wanted: key.1.clone(), why });
+                    // Tried again after a later correction the same step, it counts once.
+                    let again = self
+                        .set_aside
+                        .iter()
+                        .rev()
+                        .take_while(|s| s.time == time)
+                        .any(|s| s.instance == key.0 && s.wanted == key.1);
+                    if !again {
+                        self.set_aside.push(SetAside { time, instance: wrong.instance, wanted: key.1.clone(), why });
+                    }
                     self.waiting.insert(key);
                 }
             }

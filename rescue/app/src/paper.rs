@@ -90,6 +90,8 @@ pub struct Stage {
     pub summary: Summary,
     /// The corrections the expert made here.
     pub corrections: Vec<Correction>,
+    /// The steps the expert watched here.
+    pub watched: usize,
     /// Corrections the expert wanted and could not make.
     pub set_aside: usize,
     /// The other teams on the same city, when compared ([`compare_teams`]).
@@ -133,7 +135,8 @@ fn stage(city: StageCity, rules: &str, expert: &mut Expert, options: &RunOptions
     let knowledge = Knowledge::parse(&format!("the rules for {}", city.name), rules).map_err(Box::new)?;
     let mut system = System::new(city.city, knowledge, options)?;
     let mut lines = Vec::with_capacity(city.steps as usize);
-    let (made, aside) = (expert.corrections().len(), expert.set_aside().len());
+    let (made, aside, looked) = (expert.corrections().len(), expert.set_aside().len(), expert.looks());
+    expert.new_city();
     for _ in 0..city.steps {
         let line = system.step()?;
         expert.watch(&mut system.centre, &system.uplink.centre, line.time)?;
@@ -145,6 +148,7 @@ fn stage(city: StageCity, rules: &str, expert: &mut Expert, options: &RunOptions
         steps: city.steps,
         summary: Summary::of(&lines, system.civilians(), options.deadline),
         corrections: expert.corrections()[made..].to_vec(),
+        watched: expert.looks() - looked,
         set_aside: expert.set_aside().len() - aside,
         teams: None,
         rules: system.centre.mirror().kb().knowledge().save_text(),

@@ -416,6 +416,14 @@ fn the_centre_deciding_through_the_interpreter_runs_as_the_compiled_one() {
                     let l = s.step().expect("a step");
                     let interpreted = matches!(s.centre.mirror().kb().serving("building", "goal"), Some(Err(_)));
                     assert_eq!(interpreted, decide != Deciding::Compiled);
+                    // Every step, every building and road is decided anew, or only what changed.
+                    let decided = s.centre.mirror_mut().kb_mut().take_decided();
+                    let areas = s.sim.city().map.areas().len();
+                    if decide == Deciding::InterpretedEveryStep {
+                        assert!(decided >= areas, "step {}: {decided} decided", l.time);
+                    } else if l.time > 5 {
+                        assert!(decided < areas, "step {}: {decided} decided", l.time);
+                    }
                     let commands: Vec<String> = l.centre.commands.iter().map(|c| format!("{c:?}")).collect();
                     (l.time, l.goals_total, l.achieved_total, l.failed_total, commands, l.score.to_bits())
                 })

@@ -90,8 +90,13 @@ fn every_stage_is_watched_and_its_corrections_measured() {
         assert_eq!(m.late_steps, 0);
         assert!(m.step_ms_max < m.deadline_ms);
     }
-    // Each stage starts from the rules saved after the one before.
+    // Training starts on the test city, and each stage goes on from the rules saved after the
+    // one before: the rules after Montreal hold every rule taught on the way.
     assert!(run.stages[0].corrections.iter().any(|c| c.slot == "goal"));
+    let last = &run.stages[2].rules;
+    for c in run.stages.iter().flat_map(|s| &s.corrections) {
+        assert!(last.contains(&c.rule), "{} is not in the rules after Montreal", c.rule);
+    }
     insta::assert_snapshot!(o);
 }
 
@@ -101,10 +106,11 @@ fn the_montreal_count_comes_from_an_expert_that_is_watching() {
     let city = StageCity { name: "Montreal".into(), city: preset("montreal"), steps: 20 };
     let fresh = paper::run(vec![city], &RunOptions::default()).unwrap();
     assert!(fresh.stages[0].corrections.len() >= 4, "{:?}", fresh.stages[0].corrections);
-    // In the experiment, what Montreal needed after Kobe is what the expert did there.
-    let montreal = &experiment().stages[2];
-    assert_eq!(montreal.city, "Montreal");
-    assert!(montreal.corrections.iter().all(|c| c.time < montreal.steps));
+    // In the experiment the expert watched every step of every stage, Montreal's included.
+    for stage in &experiment().stages {
+        assert_eq!(stage.watched, stage.steps as usize, "{}", stage.city);
+    }
+    assert_eq!(experiment().stages[2].city, "Montreal");
 }
 
 /// The built-in rules with every conclusion made wrong.

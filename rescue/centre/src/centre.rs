@@ -379,10 +379,15 @@ impl Centre {
         Ok(())
     }
 
-    /// Decides with `mirror` from now on, journaling where the old one did.
+    /// Decides with `mirror` from now on, journaling where the old one did, with the same back
+    /// end.
     fn install(&mut self, mut mirror: Mirror) {
         if let Some(store) = self.mirror.kb_mut().take_store() {
             mirror.kb_mut().keep_in(store);
+        }
+        let backend = self.mirror.kb().backend();
+        if mirror.kb().backend() != backend {
+            mirror.kb_mut().set_backend(backend);
         }
         self.mirror = mirror;
         self.rules_changed();

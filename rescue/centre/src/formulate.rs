@@ -66,6 +66,9 @@ pub struct Mirror {
     to_refuge: Vec<bool>,
     /// The centre's revision whose visits were mirrored last.
     visits: u64,
+    /// Per frame of [`SLOTS`], which of its mirrored slots the rules declare: rules saved
+    /// before a slot was mirrored do without it.
+    declared: [[bool; WIDTH]; 3],
 }
 
 /// The slots mirrored into each frame's instances.
@@ -84,6 +87,11 @@ impl Mirror {
     /// A mirror deciding with these rules (the built-in [`RULES`] or a trained knowledge
     /// base), holding every building and road of the city.
     pub fn new(knowledge: Knowledge, city: &City) -> Result<Mirror, LiveError> {
+        let declared = SLOTS.map(|(frame, slots)| {
+            let kb = knowledge.kb();
+            let f = kb.frame(frame);
+            slots.map(|slot| !slot.is_empty() && f.is_some_and(|f| kb.slot(f, slot).is_some()))
+        });
         let mut kb = LiveKb::new(knowledge)?;
         let n = city.map.areas().len();
         let (mut names, mut written, mut areas) = (vec![String::new(); n], vec![[None; WIDTH]; n], HashMap::new());
@@ -97,13 +105,17 @@ impl Mirror {
         let to_refuge = refuge_approaches(city);
         for (idx, area, _) in city.map.roads() {
             let name = format!("road_{}", area.id);
-            let on_way = yes_no(to_refuge[idx.index()]);
-            kb.create(&name, &["road"], &[("to_refuge", atom(on_way))])?;
-            written[idx.index()][3] = Some(on_way);
+            if declared[ROAD][3] {
+                let on_way = yes_no(to_refuge[idx.index()]);
+                kb.create(&name, &["road"], &[("to_refuge", atom(on_way))])?;
+                written[idx.index()][3] = Some(on_way);
+            } else {
+                kb.create(&name, &["road"], &[])?;
+            }
             areas.insert(name.clone(), idx);
             names[idx.index()] = name;
         }
-        Ok(Mirror { kb, revision: 0, names, written, humans: HashMap::new(), areas, to_refuge, visits: 0 })
+        Ok(Mirror { kb, revision: 0, names, written, humans: HashMap::new(), areas, to_refuge, visits: 0, declared })
     }
 
     /// A mirror deciding with these rules, holding what the centre knows now.
@@ -230,7 +242,7 @@ impl Mirror {
         let mut writes = 0;
         for (k, value) in values.into_iter().enumerate() {
             let slot = SLOTS[frame].1[k];
-            if slot.is_empty() || self.written[i][k] == value {
+            if !self.declared[frame][k] || self.written[i][k] == value {
                 continue;
             }
             let old = std::mem::replace(&mut self.written[i][k], value);

@@ -107,3 +107,31 @@ fn the_built_in_rules_are_the_trained_examples() {
         }
     }
 }
+
+/// Rules saved before the mirror wrote a human's `place` and a road's `to_refuge`, and before
+/// the goal classes below the kinds: they load, formulate as before and order by the kinds.
+#[test]
+fn rules_saved_before_the_newer_slots_still_run() {
+    let old = rescue_centre::formulate::RULES
+        .replace("    place:\n        range [refuge, building, road, ambulance]\n", "")
+        .replace("    to_refuge:\n        range [yes, no]\n", "")
+        .replace("range [none, unbury, carry]", "range [none, unbury]")
+        .replace("criticalRescueGoal ako rescueGoal;\n", "")
+        .replace("refugeClearGoal ako clearGoal;\n", "");
+    assert!(!old.contains("    place:") && !old.contains("to_refuge") && !old.contains("criticalRescueGoal"));
+    let city = test_city(Some("scenario-2017.xml"));
+    let mut sim = Simulation::new(city, 2);
+    let shared = sim.shared_city();
+    let mut uplink = Uplink::new(&shared, 2);
+    let knowledge = framescript_runtime::Knowledge::parse("old.fs", &old).unwrap();
+    let mut mirror = Mirror::new(knowledge, &shared).expect("old rules hold the city");
+    let mut builtin = Mirror::builtin(&shared);
+    for _ in 0..10 {
+        uplink.step(&shared, sim.world());
+        mirror.update(&shared, &uplink.centre).unwrap();
+        builtin.update(&shared, &uplink.centre).unwrap();
+        assert_eq!(mirror.goals().unwrap(), builtin.goals().unwrap());
+        let commands = Policy.commands(sim.city(), sim.world());
+        sim.step(&commands);
+    }
+}

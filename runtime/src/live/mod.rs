@@ -164,6 +164,10 @@ impl LiveKb {
         self.knowledge.kb()
     }
 
+    pub fn backend(&self) -> Backend {
+        self.backend
+    }
+
     pub fn set_backend(&mut self, backend: Backend) {
         self.backend = backend;
         self.deciders = Deciders::default();
