@@ -169,6 +169,20 @@ fn paper_needs_the_test_map() {
     assert!(err.starts_with("error: ") && err.contains("/nonexistent/test-map"), "{err}");
 }
 
+#[test]
+fn paper_without_a_map_says_what_it_needs_where_the_shared_maps_are_not() {
+    let dir = std::env::temp_dir().join(format!("rescue-paper-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("here")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rescue")).arg("paper").current_dir(dir.join("here")).output().unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!((out.status.code(), out.stdout.is_empty()), (Some(1), true), "{err}");
+    assert!(
+        err.starts_with("error: rescue paper needs the RCRS test map") && err.contains("../shared/maps/test"),
+        "{err}"
+    );
+}
+
 /// One HTTP/1.1 request over a fresh connection; the answer's text up to `until` (or its end).
 fn http(address: &str, request: &str, until: &str) -> String {
     use std::io::{Read, Write};
