@@ -80,7 +80,7 @@ fn the_test_city_runs_300_steps_with_the_built_in_rules() {
     let mut s = system(test_city_2017(), &RunOptions::default());
     let lines = run(&mut s, 300);
     let summary = Summary::of(&lines, s.civilians(), Duration::from_secs(1));
-    insta::assert_snapshot!(timeless(&summary), @"steps 300, goals 67, achieved 33, failed 0, dropped 19, civilians alive 5 of 5, saved 0, score 5.919");
+    insta::assert_snapshot!(timeless(&summary), @"steps 300, goals 67, achieved 33, failed 0, dropped 19, civilians alive 4 of 5, saved 0, score 4.754");
     // Buildings are searched and the blocked roads agents stand by are cleared. The published
     // rules search a building before they fight its fire, and the test city's fire burns out
     // unsearched: no douse goal (the simulated expert teaches the rules otherwise,

@@ -205,4 +205,5 @@ fn the_other_teams_run_on_the_same_city() {
     assert!(teams.trained.civilians_alive > teams.idle.civilians_alive, "{teams:?}");
     assert!(stage.summary.civilians_alive > teams.idle.civilians_alive, "{teams:?}");
     assert!(teams.all_seeing.civilians_saved > 0, "{teams:?}");
+    assert!(teams.all_seeing.civilians_alive > teams.idle.civilians_alive, "{teams:?}");
 }

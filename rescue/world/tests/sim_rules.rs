@@ -195,11 +195,65 @@ fn an_ambulance_digs_out_loads_carries_and_unloads_into_a_refuge() {
     assert!(s.step(&[order(Action::Move { to: refuge })]).is_empty());
     assert_eq!(s.world().humans[0].area, refuge, "the civilian travels aboard");
     assert!(s.step(&[order(Action::Unload)]).is_empty());
-    let before = s.world().humans[0].damage;
+    let (hp, injury) = (s.world().humans[0].hp, s.world().humans[0].injuries[0]);
     s.step(&[]);
     let h = &s.world().humans[0];
     assert!(h.in_bed && h.carried_by.is_none());
-    assert!(h.damage < before, "a bed heals: {} then {}", before, h.damage);
+    assert_eq!(h.hp, hp, "no HP is lost in a bed");
+    // RCRS's progressInRefuge: d − k·d² − l − 2·(noise mean), with collapse k 0.00025, l 0.01.
+    let healed = injury - 0.00025 * injury * injury - 0.01 - 0.2;
+    assert!((h.injuries[0] - healed).abs() < 1e-9, "a bed heals: {injury} then {}", h.injuries[0]);
+}
+
+#[test]
+fn injuries_grow_until_a_refuge_bed_even_after_digging_out_and_a_healed_civilian_frees_the_bed() {
+    let map = street(2, 10.0, 10.0, 2.0, &[1]);
+    let (house, refuge) = (area(&map, 100), area(&map, 101));
+    // One civilian dug out in a house; five in the refuge's five beds and one waiting.
+    let scenario =
+        Scenario { civilians: vec![house, refuge, refuge, refuge, refuge, refuge, refuge], ..Scenario::default() };
+    let s = sim(map, scenario);
+    let mut world = s.world().clone();
+    world.humans[0].injuries = [0.0, 15.0, 0.0];
+    for h in &mut world.humans[1..6] {
+        h.injuries = [0.8, 0.0, 0.0];
+    }
+    world.humans[6].injuries = [20.0, 0.0, 0.0];
+    let mut s = s.with_world(world);
+    s.step(&[]);
+    let w = s.world();
+    // RCRS's misc simulator grows every damage above 0 each step by k·d² + l + the noise's
+    // mean (bury k 0.000035, l 0.01, mean 0.1), whatever became of its cause.
+    let grown = 15.0 + 0.000035 * 15.0 * 15.0 + 0.01 + 0.1;
+    assert!((w.humans[0].injuries[1] - grown).abs() < 1e-9, "{}", w.humans[0].injuries[1]);
+    assert_eq!(w.humans[0].hp, 10_000 - 15);
+    assert!(w.humans[1..6].iter().all(|h| h.in_bed && h.hp == 10_000), "no HP is lost in a bed");
+    assert!(!w.humans[6].in_bed);
+    assert_eq!(w.humans[6].hp, 10_000 - 20, "one waiting for a bed keeps losing HP");
+    s.step(&[]);
+    let w = s.world();
+    assert!(w.humans[1..6].iter().all(|h| h.damage == 0 && !h.in_bed), "healed, they free their beds");
+    assert!(w.humans[6].in_bed, "the one waiting takes a bed freed");
+}
+
+#[test]
+fn a_buried_civilian_seriously_hurt_and_left_alone_dies_at_step_172() {
+    // The figure docs/simulator.md gives: collapse serious 10, burial serious 15.
+    let map = street(1, 10.0, 10.0, 0.0, &[]);
+    let scenario = Scenario { civilians: vec![area(&map, 100)], ..Scenario::default() };
+    let s = sim(map, scenario);
+    let mut world = s.world().clone();
+    world.humans[0].buriedness = 30;
+    world.humans[0].injuries = [10.0, 15.0, 0.0];
+    let mut s = s.with_world(world);
+    let mut died = None;
+    for t in 1..=300 {
+        s.step(&[]);
+        if died.is_none() && s.world().humans[0].hp == 0 {
+            died = Some(t);
+        }
+    }
+    assert_eq!(died, Some(172));
 }
 
 #[test]

@@ -1,15 +1,17 @@
 //! Health: injuries grow, humans lose their damage in HP every step and die at 0, fire hurts
 //! those inside burning buildings, refuges heal and refill. After RCRS's misc simulator:
 //!
-//! - each cause's damage d grows by k·d² + l per step (`misc.injury.<cause>.k`, `.l`; the
-//!   configs' small noise is left out), while the cause lasts: burial damage while buried,
-//!   fire damage while the building burns (collapse injuries last until healed);
+//! - each cause's damage d, once above 0, grows by k·d² + l + n every step until the human is
+//!   in a refuge bed (`misc.injury.<cause>.k`, `.l`, and n the mean of `.noise`), whatever
+//!   became of its cause: a civilian dug out still needs a refuge. The noise's spread (sd
+//!   0.01) is left out; over 300 steps it moves a damage by about ±0.2;
 //! - a human in a building on fire gets a fire injury each step: slight while it heats,
 //!   serious while it burns, critical in an inferno (`misc.injury.fire.<severity>`, times
 //!   the agent's multiplier);
-//! - in a refuge, an agent's damage is cleared at once; a civilian takes a free bed
-//!   (`bedCapacity`) and heals, its damage halving each step; one without a bed waits, and
-//!   keeps losing HP;
+//! - in a refuge, an agent's damage is cleared at once; an injured civilian takes a free bed
+//!   (`bedCapacity`), where it loses no HP and each damage goes down by k·d² + l + 2n a step,
+//!   until all are 0 and the bed is free again; one without a bed waits, and its injuries
+//!   grow as outside;
 //! - a fire brigade in a refuge refills `fire.tank.refill_rate` per step, on a hydrant
 //!   `fire.tank.refill_hydrant_rate`, up to `fire.tank.maximum`.
 
@@ -36,36 +38,38 @@ pub fn step(city: &City, world: &mut World) {
             let severity = (level - fieryness::HEATING) as usize;
             h.injuries[Cause::Fire as usize] += misc.fire.damage[severity] * multiplier(misc.fire.multiplier, kind);
         }
-        for (cause, injury) in [(Cause::Collapse, &misc.collapse), (Cause::Bury, &misc.bury), (Cause::Fire, &misc.fire)]
-        {
-            let d = &mut h.injuries[cause as usize];
-            let lasts = match cause {
-                Cause::Collapse => true,
-                Cause::Bury => h.buriedness > 0,
-                Cause::Fire => fieryness::on_fire(level),
-            };
-            if *d > 0.0 && lasts {
-                *d += injury.k * *d * *d + injury.l;
-            }
-        }
+        let causes = [&misc.collapse, &misc.bury, &misc.fire];
         let refuge = inside.is_some() && city.is_refuge(area);
+        let hurt = h.injuries.iter().any(|d| *d > 0.0);
         if refuge && kind.is_agent() {
             h.injuries = [0.0; 3];
-        } else if refuge && h.buriedness == 0 {
-            if !h.in_bed && beds_used[area.index()] < city.beds(area) {
-                h.in_bed = true;
-                beds_used[area.index()] += 1;
-            }
-            if h.in_bed {
-                for d in &mut h.injuries {
-                    *d = if *d < 1.0 { 0.0 } else { *d / 2.0 };
+        } else if !refuge || h.buriedness > 0 {
+            h.in_bed = false;
+        } else if hurt && !h.in_bed && beds_used[area.index()] < city.beds(area) {
+            h.in_bed = true;
+            beds_used[area.index()] += 1;
+        }
+        if h.in_bed {
+            for (d, injury) in h.injuries.iter_mut().zip(causes) {
+                if *d > 0.0 {
+                    *d = (*d - injury.k * *d * *d - injury.l - 2.0 * injury.noise.0).max(0.0);
                 }
             }
+            h.damage = h.injuries.iter().sum::<f64>().round() as u32;
+            if h.damage == 0 {
+                h.injuries = [0.0; 3];
+                h.in_bed = false;
+                beds_used[area.index()] -= 1;
+            }
         } else {
-            h.in_bed = false;
+            for (d, injury) in h.injuries.iter_mut().zip(causes) {
+                if *d > 0.0 {
+                    *d += injury.k * *d * *d + injury.l + injury.noise.0;
+                }
+            }
+            h.damage = h.injuries.iter().sum::<f64>().round().min(f64::from(u32::MAX)) as u32;
+            h.hp = h.hp.saturating_sub(h.damage);
         }
-        h.damage = h.injuries.iter().sum::<f64>().round().min(f64::from(u32::MAX)) as u32;
-        h.hp = h.hp.saturating_sub(h.damage);
         if h.hp == 0 {
             // The dead stay dead: they take no more damage and free their bed.
             h.damage = 0;

@@ -1,9 +1,10 @@
 //! A simple built-in policy, so that a simulation shows rescue work without a command centre:
 //! every agent sees the whole world and goes for the nearest job of its kind along passable
-//! paths. Ambulance teams dig out the nearest civilian in need, load it and carry it to the
-//! nearest refuge (teams that meet at one civilian dig together); fire brigades pour water on
-//! the nearest fire, and refill at a refuge or hydrant when empty; police forces clear the
-//! nearest road with debris. The goal reasoner of the command centre replaces it.
+//! paths. Ambulance teams dig out the nearest buried human, agent or civilian, and carry hurt
+//! civilians to the nearest refuge (teams that meet at one victim dig together); fire brigades
+//! pour water on the nearest fire, and refill at a refuge or hydrant when empty; police forces
+//! clear the nearest blocked road, and once none is, the nearest with debris. The goal
+//! reasoner of the command centre replaces it.
 //!
 //! "Nearest" comes from one search per kind of job and step, from all the jobs outwards
 //! ([`Field`]), so the policy costs the same for 10 agents or 1,000.
@@ -29,7 +30,8 @@ struct Jobs<'c> {
     /// Civilians who need an ambulance, by area (indices into the humans, in order).
     in_need: HashMap<AreaIdx, Vec<usize>>,
     burning: Vec<AreaIdx>,
-    /// Roads with debris, in area order.
+    /// The roads to clear, in area order: the blocked ones while there are any, then those
+    /// with debris.
     debris: Vec<AreaIdx>,
     fields: [OnceCell<Field>; 5],
 }
@@ -72,9 +74,16 @@ impl Policy {
                 in_need.entry(h.area).or_default().push(i);
             }
         }
+        let blocked = world.blocked_areas(city);
+        // Debris that leaves a lane stops no one: the blocked roads come first.
+        let mut debris: Vec<AreaIdx> = world.roads_with_debris();
+        if debris.iter().any(|r| blocked[r.index()]) {
+            debris.retain(|r| blocked[r.index()]);
+        }
+        debris.sort_unstable();
         let jobs = Jobs {
             city,
-            blocked: world.blocked_areas(city),
+            blocked,
             in_need,
             burning: city
                 .buildings
@@ -83,7 +92,7 @@ impl Policy {
                 .filter(|(_, b)| fieryness::on_fire(b.fieryness))
                 .map(|(c, _)| c.area)
                 .collect(),
-            debris: world.roads_with_debris(),
+            debris,
             fields: Default::default(),
         };
         let mut out = Vec::new();
@@ -100,13 +109,13 @@ impl Policy {
     }
 }
 
-/// A civilian alive, not aboard, not in a refuge, and buried, indoors or hurt.
+/// A human an ambulance should go to: a buried one, agent or civilian, or a civilian hurt,
+/// alive, not aboard and not in a refuge. An unhurt civilian needs no one: RCRS's civilians
+/// walk to a refuge by themselves while they are neither hurt nor buried.
 fn needs_help(city: &City, h: &Human) -> bool {
-    h.kind == HumanKind::Civilian
-        && h.alive()
+    h.alive()
         && h.carried_by.is_none()
-        && !city.is_refuge(h.area)
-        && (h.buriedness > 0 || city.slot(h.area).is_some() || h.damage > 0)
+        && (h.buriedness > 0 || (h.kind == HumanKind::Civilian && h.damage > 0 && !city.is_refuge(h.area)))
 }
 
 fn ambulance(city: &City, world: &World, jobs: &Jobs, agent: &Human) -> Option<Action> {
