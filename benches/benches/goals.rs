@@ -4,10 +4,13 @@
 //! entity's goal anew. The same centre otherwise (the built-in rules, the PDDL planner), over
 //! cities from the Kobe preset's size to 100,000 buildings.
 //!
-//! For each city and way of deciding: the goals formulated per step and the goals managed
-//! (open at the end of a step), as medians over the steps; the centre's step p50, p99 and
-//! slowest; the steps over the limit. Then, for each way, the largest city whose every step
-//! kept under the limit and the goals it managed there, and their ratio to the interpreter's.
+//! For each city and way of deciding: the goals formulated per step, the goals managed (open
+//! at the end of a step) and the goals at work (given an agent and not yet ended), as medians
+//! over the steps; the plans made in the whole run; the centre's step p50, p99 and slowest;
+//! the steps over the limit. Then, for each way, the largest city whose every step kept under
+//! the limit and the goals it managed there, and their ratio to the interpreter's; and the
+//! plans each way made on the largest city, where steps run out of time, against the
+//! interpreter's: what each gets done within the deadline.
 //!
 //! `GOALS_BENCH_LARGEST` (buildings, default 100000) leaves out the larger cities;
 //! `GOALS_BENCH_STEPS` (default 30) sets the steps per run.
@@ -30,6 +33,8 @@ fn env_number(name: &str, default: u64) -> u64 {
 struct Measured {
     formulated: f64,
     managed: f64,
+    at_work: f64,
+    planned: usize,
     p50: f64,
     p99: f64,
     max: f64,
@@ -39,12 +44,14 @@ struct Measured {
 fn measure(city: &City, steps: u32, decide: Deciding) -> Measured {
     let options = RunOptions { decide, ..RunOptions::default() };
     let mut system = System::new(city.clone(), builtin_knowledge(), &options).expect("the rules hold the city");
-    let (mut formulated, mut managed, mut ms) = (Vec::new(), Vec::new(), Vec::new());
-    let mut late = 0;
+    let (mut formulated, mut managed, mut at_work, mut ms) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut late, mut planned) = (0, 0);
     for _ in 0..steps {
         let line = system.step().expect("a step");
         formulated.push(line.centre.formulated as f64);
         managed.push(system.centre.goals().open().count() as f64);
+        at_work.push(line.centre.active as f64);
+        planned += line.centre.expansions;
         ms.push(line.centre.micros as f64 / 1e3);
         late += usize::from(line.centre.micros as f64 / 1e3 > options.deadline.as_secs_f64() * 1e3);
     }
@@ -53,6 +60,8 @@ fn measure(city: &City, steps: u32, decide: Deciding) -> Measured {
     Measured {
         formulated: median(&mut formulated),
         managed: median(&mut managed),
+        at_work: median(&mut at_work),
+        planned,
         p50: at(0.5),
         p99: at(0.99),
         max: ms.last().copied().unwrap_or(0.0),
@@ -78,9 +87,20 @@ fn main() {
         cities.push((format!("{}k", buildings / 1000), spec));
     }
     println!(
-        "{:<6} {:>8} {:<23} {:>10} {:>9} {:>10} {:>10} {:>10} {:>5}",
-        "city", "buildings", "deciding", "formulated", "managed", "p50 ms", "p99 ms", "max ms", "late"
+        "{:<6} {:>8} {:<23} {:>10} {:>9} {:>7} {:>7} {:>10} {:>10} {:>10} {:>5}",
+        "city",
+        "buildings",
+        "deciding",
+        "formulated",
+        "managed",
+        "at work",
+        "planned",
+        "p50 ms",
+        "p99 ms",
+        "max ms",
+        "late"
     );
+    let mut last: Vec<(Deciding, String, usize)> = Vec::new();
     let mut kept: Vec<(Deciding, Option<(String, f64)>)> = Deciding::ALL.iter().map(|&d| (d, None)).collect();
     for (name, spec) in cities {
         let city = generated(&spec);
@@ -88,13 +108,16 @@ fn main() {
         if buildings > largest {
             break;
         }
+        last.clear();
         for (decide, best) in kept.iter_mut() {
             let m = measure(&city, steps, *decide);
             println!(
-                "{name:<6} {buildings:>8} {:<23} {:>10.0} {:>9.0} {:>10.2} {:>10.2} {:>10.2} {:>5}",
+                "{name:<6} {buildings:>8} {:<23} {:>10.0} {:>9.0} {:>7.0} {:>7} {:>10.2} {:>10.2} {:>10.2} {:>5}",
                 decide.name(),
                 m.formulated,
                 m.managed,
+                m.at_work,
+                m.planned,
                 m.p50,
                 m.p99,
                 m.max,
@@ -103,6 +126,7 @@ fn main() {
             if m.late == 0 {
                 *best = Some((name.clone(), m.managed));
             }
+            last.push((*decide, name.clone(), m.planned));
         }
     }
     println!("\nthe largest city each kept under the limit in every step, and the goals it managed there:");
@@ -118,6 +142,20 @@ fn main() {
             }
             (Some((name, managed)), None) => println!("  {:<23} {name:<6} {managed:>9.0} goals", decide.name()),
             (None, _) => println!("  {:<23} none", decide.name()),
+        }
+    }
+    let base = last.iter().find(|(d, _, _)| *d == Deciding::InterpretedEveryStep).map(|(_, _, p)| *p);
+    if let Some((_, name, _)) = last.first() {
+        println!("\nthe plans made in {steps} steps on the largest city, {name}:");
+    }
+    for (decide, _, planned) in &last {
+        match base {
+            Some(base) if base > 0 => println!(
+                "  {:<23} {planned:>7} plans, {:.1}× the interpreter's every step",
+                decide.name(),
+                *planned as f64 / base as f64
+            ),
+            _ => println!("  {:<23} {planned:>7} plans", decide.name()),
         }
     }
 }
