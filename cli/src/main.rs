@@ -151,6 +151,9 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+    /// Serve the Language Server Protocol over standard input and output, for editors: the
+    /// diagnostics of `fsc check` as you type, hover, navigation, completion and formatting.
+    Lsp,
 }
 
 /// A failure that is the user's invocation or the file system, not the program: exit 2.
@@ -163,6 +166,7 @@ fn main() -> ExitCode {
     let outcome = match cli.command {
         Command::Check { files, message_format } => check(&files, message_format),
         Command::Fmt { file, check, write } => fmt(&file, check, write),
+        Command::Lsp => lsp(),
         Command::Query { file, instance, slot, explain, json } => query(&file, &instance, &slot, explain, json),
         Command::Eval { file, frame, slot, cases, backend } => eval(&file, &frame, &slot, &cases, backend),
         Command::Demo => demo(),
@@ -268,6 +272,15 @@ fn check(files: &[PathBuf], message_format: MessageFormat) -> Outcome {
         }
     }
     Ok(ExitCode::from(u8::from(failed)))
+}
+
+fn lsp() -> Outcome {
+    match framescript_lsp::run_stdio() {
+        Ok(framescript_lsp::Ended::Cleanly) => Ok(ExitCode::SUCCESS),
+        // The protocol's exit code for `exit` without `shutdown`.
+        Ok(framescript_lsp::Ended::Abruptly) => Ok(ExitCode::from(1)),
+        Err(e) => Err(UsageError(format!("the client's connection failed: {e}"))),
+    }
 }
 
 fn fmt(path: &Path, check: bool, write: bool) -> Outcome {

@@ -58,6 +58,19 @@ fn the_expert_cannot_read_the_rules() {
 }
 
 #[test]
+fn the_language_server_serves_the_compiler_and_nothing_of_the_domain() {
+    assert_none_of(
+        "lsp",
+        &["framescript-runtime", "rescue-world", "rescue-centre", "rescue", "tokio", "clap"],
+        "the server serves the compiler's own analysis of any knowledge base, with no async runtime",
+    );
+    assert!(dependencies("lsp").contains("framescript"), "it reuses the compiler rather than parsing again");
+    for folder in ["compiler", "runtime", "stdlib"] {
+        assert_none_of(folder, &["framescript-lsp", "lsp-types", "lsp-server"], "the compiler knows no editor");
+    }
+}
+
+#[test]
 fn the_centre_does_not_depend_on_the_application() {
     assert_none_of("rescue/centre", &["rescue"], "the application drives the centre, not the other way");
 }
@@ -65,9 +78,17 @@ fn the_centre_does_not_depend_on_the_application() {
 #[test]
 fn only_the_application_depends_on_the_command_line_and_the_server() {
     let heavy = ["clap", "indicatif", "plotters", "axum", "tokio", "tokio-stream"];
-    for folder in
-        ["rescue/world", "rescue/rcrs", "rescue/kernel", "rescue/centre", "compiler", "runtime", "stdlib", "splitmix"]
-    {
+    for folder in [
+        "rescue/world",
+        "rescue/rcrs",
+        "rescue/kernel",
+        "rescue/centre",
+        "compiler",
+        "runtime",
+        "stdlib",
+        "splitmix",
+        "lsp",
+    ] {
         assert_none_of(folder, &heavy, "a library is used by more than one binary");
     }
 }

@@ -21,6 +21,9 @@ use checker::Checker;
 pub struct Checked {
     pub kb: KnowledgeBase,
     pub diagnostics: Vec<Diagnostic>,
+    /// The text parsed without errors (always, for a program checked as a tree), so that it
+    /// can be formatted.
+    pub parsed: bool,
 }
 
 impl Checked {
@@ -56,7 +59,7 @@ fn check_program(program: &Program, skip_lints: bool) -> Checked {
     let mut diagnostics = checker.diagnostics;
     diagnostics.sort_by_key(|d| (d.span.start, d.span.end, d.code));
     diagnostics.dedup();
-    Checked { kb: checker.kb, diagnostics }
+    Checked { kb: checker.kb, diagnostics, parsed: true }
 }
 
 /// Parses and checks a text: syntax errors and checker findings together.
@@ -77,6 +80,7 @@ pub fn check_source_with(src: &str, lints: Lints) -> (crate::syntax::ast::Progra
     let (program, mut syntax) = crate::syntax::parse(src);
     let skip_lints = lints == Lints::None || syntax.iter().any(Diagnostic::is_error);
     let mut checked = check_program(&program, skip_lints);
+    checked.parsed = !syntax.iter().any(Diagnostic::is_error);
     syntax.append(&mut checked.diagnostics);
     syntax.sort_by_key(|d| (d.span.start, d.span.end, d.code));
     checked.diagnostics = syntax;
