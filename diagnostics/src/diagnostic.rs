@@ -19,6 +19,14 @@ pub struct Label {
     pub message: String,
 }
 
+/// A mechanical fix: the edits that make the text what the diagnostic's help says, each a span
+/// to replace and its new text. Editors offer it as a quick fix.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Fix {
+    pub title: String,
+    pub edits: Vec<(Span, String)>,
+}
+
 /// One finding about a source text: where, what, and how to fix it when that is known.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Diagnostic {
@@ -33,6 +41,7 @@ pub struct Diagnostic {
     pub secondary: Vec<Label>,
     pub help: Option<String>,
     pub notes: Vec<String>,
+    pub fixes: Vec<Fix>,
 }
 
 impl Diagnostic {
@@ -46,6 +55,7 @@ impl Diagnostic {
             secondary: Vec::new(),
             help: None,
             notes: Vec::new(),
+            fixes: Vec::new(),
         }
     }
 
@@ -81,6 +91,21 @@ impl Diagnostic {
         if help.is_some() {
             self.help = help;
         }
+        self
+    }
+
+    /// A help line with the fix that does what it says, when there is one; else the
+    /// diagnostic as it is.
+    pub fn with_suggestion(mut self, suggestion: Option<(String, Fix)>) -> Diagnostic {
+        if let Some((help, fix)) = suggestion {
+            self.help = Some(help);
+            self.fixes.push(fix);
+        }
+        self
+    }
+
+    pub fn with_fix(mut self, fix: Fix) -> Diagnostic {
+        self.fixes.push(fix);
         self
     }
 

@@ -6,6 +6,7 @@
 //! is synchronous, with no async runtime; the framing is read here so that a malformed message
 //! gets its JSON-RPC error and the server goes on.
 
+mod actions;
 mod completion;
 mod diagnostics;
 mod document;

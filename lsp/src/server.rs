@@ -5,16 +5,16 @@
 use crate::document::Document;
 use crate::position::Encoding;
 use crate::transport::{self, Incoming};
-use crate::{completion, diagnostics, folding, formatting, hover, inlay, navigation, semantic};
+use crate::{actions, completion, diagnostics, folding, formatting, hover, inlay, navigation, semantic};
 use lsp_server::{ErrorCode, Message, Notification, Request, Response};
 use lsp_types::notification::{
     DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, DidSaveTextDocument, Exit, Notification as _,
     PublishDiagnostics,
 };
 use lsp_types::request::{
-    Completion, DocumentSymbolRequest, FoldingRangeRequest, Formatting, GotoDefinition, HoverRequest, Initialize,
-    InlayHintRequest, PrepareRenameRequest, RangeFormatting, References, Rename, Request as _,
-    SemanticTokensFullRequest, Shutdown, WorkspaceSymbolRequest,
+    CodeActionRequest, Completion, DocumentSymbolRequest, FoldingRangeRequest, Formatting, GotoDefinition,
+    HoverRequest, Initialize, InlayHintRequest, PrepareRenameRequest, RangeFormatting, References, Rename,
+    Request as _, SemanticTokensFullRequest, Shutdown, WorkspaceSymbolRequest,
 };
 use lsp_types::{
     CompletionOptions, GotoDefinitionResponse, Hover, HoverContents, HoverProviderCapability, InitializeParams,
@@ -167,6 +167,11 @@ impl Server {
                 let docs = self.documents.values().map(|(uri, doc)| (uri, doc));
                 to_value(navigation::workspace_symbols(docs, &p.query, encoding))
             }
+            CodeActionRequest::METHOD => {
+                let p: lsp_types::CodeActionParams = parse(params)?;
+                let doc = self.document(&p.text_document.uri)?;
+                to_value(actions::quick_fixes(&p.text_document.uri, doc, p.range, encoding))
+            }
             SemanticTokensFullRequest::METHOD => {
                 let p: lsp_types::SemanticTokensParams = parse(params)?;
                 let doc = self.document(&p.text_document.uri)?;
@@ -269,6 +274,12 @@ impl Server {
                 )),
                 folding_range_provider: Some(lsp_types::FoldingRangeProviderCapability::Simple(true)),
                 inlay_hint_provider: Some(OneOf::Left(true)),
+                code_action_provider: Some(lsp_types::CodeActionProviderCapability::Options(
+                    lsp_types::CodeActionOptions {
+                        code_action_kinds: Some(vec![lsp_types::CodeActionKind::QUICKFIX]),
+                        ..lsp_types::CodeActionOptions::default()
+                    },
+                )),
                 ..ServerCapabilities::default()
             },
             server_info: Some(ServerInfo { name: "fsc lsp".into(), version: Some(env!("CARGO_PKG_VERSION").into()) }),

@@ -48,3 +48,30 @@ fn there_are_at_least_25_distinct_diagnostics() {
     }
     assert!(codes.len() >= 25, "only {} distinct diagnostics: {codes:?}", codes.len());
 }
+
+/// Every fix a golden error file's diagnostics offer does what it says: applied, the
+/// diagnostic it belongs to is gone, and the fix gives a text that parses. Snapshotted as the
+/// list of fixes, so that a fix lost is seen too.
+#[test]
+fn every_fix_removes_its_diagnostic() {
+    insta::glob!("../golden/errors", "*.fs", |path| {
+        let text = std::fs::read_to_string(path).unwrap();
+        let (_, checked) = check_source(&text);
+        let mut listed = Vec::new();
+        for d in &checked.diagnostics {
+            for fix in &d.fixes {
+                let mut fixed = text.clone();
+                let mut edits = fix.edits.clone();
+                edits.sort_by_key(|(span, _)| std::cmp::Reverse(span.start));
+                for (span, new) in &edits {
+                    fixed.replace_range(span.range(), new);
+                }
+                let (_, after) = check_source(&fixed);
+                let still = after.diagnostics.iter().any(|a| a.code == d.code && a.message == d.message);
+                assert!(!still, "{}: `{}` leaves {} {}", path.display(), fix.title, d.code, d.message);
+                listed.push(format!("{} {}: {}", d.code, d.message, fix.title));
+            }
+        }
+        insta::assert_snapshot!(listed.join("\n"));
+    });
+}

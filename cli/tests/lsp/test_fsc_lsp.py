@@ -103,10 +103,35 @@ async def test_the_whole_sequence(client: LanguageClient):
     )
     assert d.range == types.Range(start=position(broken, "burried"), end=position(broken, "burried", into=7))
 
+    # Its quick fix puts the name it meant in.
+    actions = await client.text_document_code_action_async(
+        types.CodeActionParams(
+            text_document=types.TextDocumentIdentifier(uri=URI),
+            range=d.range,
+            context=types.CodeActionContext(diagnostics=[d]),
+        )
+    )
+    assert [a.title for a in actions] == ["replace `burried` with `buried`"]
+    assert apply(broken, actions[0].edit.changes[URI]) == text
+
+    # A conclusion outside its range: the nearest value, or the value added to the range.
+    outside = text.replace("unbury because case_brigade_1", "unbuyr because case_brigade_1")
+    await change_all(client, outside, 3)
+    [d] = client.diagnostics[URI]
+    assert d.code == "E0220"
+    actions = await client.text_document_code_action_async(
+        types.CodeActionParams(
+            text_document=types.TextDocumentIdentifier(uri=URI), range=d.range, context=types.CodeActionContext(diagnostics=[d])
+        )
+    )
+    assert [a.title for a in actions] == ["replace `unbuyr` with `unbury`", "add `unbuyr` to the range of slot `goal`"]
+    assert apply(outside, actions[0].edit.changes[URI]) == text
+    assert apply(outside, actions[1].edit.changes[URI]) == outside.replace("range [none, unbury]", "range [none, unbury, unbuyr]")
+
     # Mended again, with the whole text.
     client.text_document_did_change(
         types.DidChangeTextDocumentParams(
-            text_document=types.VersionedTextDocumentIdentifier(uri=URI, version=3),
+            text_document=types.VersionedTextDocumentIdentifier(uri=URI, version=4),
             content_changes=[types.TextDocumentContentChangeWholeDocument(text=text)],
         )
     )
@@ -174,21 +199,21 @@ async def test_the_whole_sequence(client: LanguageClient):
 
     # Completion: slots after `this`, values after `==`, frames after `ako`.
     probe = text.replace("if this buriedness == buried then", "if this  then", 1)
-    await change_all(client, probe, 4)
+    await change_all(client, probe, 5)
     items = await complete(client, probe, "if this  then", into=8)
     assert labels(items) == ["type", "health", "goal", "buriedness"]
     probe = text.replace("if this buriedness == buried then", "if this buriedness ==  then", 1)
-    await change_all(client, probe, 5)
+    await change_all(client, probe, 6)
     items = await complete(client, probe, "==  then", into=3)
     assert labels(items) == ["non_buried", "buried"]
     probe = text.replace("human ako person with", "human ako  with", 1)
-    await change_all(client, probe, 6)
+    await change_all(client, probe, 7)
     items = await complete(client, probe, "ako  with", into=4)
     assert set(labels(items)) >= {"object", "person", "human", "commander"}
 
     # Formatting: the edits give what `fsc fmt` prints.
     messy = text.replace("human ako person with", "human   ako   person   with").replace("    type:", "      type:", 1)
-    await change_all(client, messy, 7)
+    await change_all(client, messy, 8)
     edits = await client.text_document_formatting_async(
         types.DocumentFormattingParams(
             text_document=types.TextDocumentIdentifier(uri=URI),

@@ -19,11 +19,12 @@ impl Checker<'_> {
         if let Some(id) = self.kb.frame(&name.text) {
             return Some(id);
         }
-        let help = did_you_mean(&name.text, self.frame_names().collect::<Vec<_>>());
+        let suggestion = did_you_mean(&name.text, name.span, self.frame_names().collect::<Vec<_>>());
         self.report(
             Diagnostic::error("E0200", format!("unknown frame `{}`", name.text), name.span)
                 .with_label(format!("no generic frame of this name ({what})"))
-                .with_help_opt(help.or_else(|| Some(format!("declare it: `{} ako {ROOT_FRAME};`", name.text)))),
+                .with_help(format!("declare it: `{} ako {ROOT_FRAME};`", name.text))
+                .with_suggestion(suggestion),
         );
         None
     }
@@ -208,13 +209,12 @@ impl Checker<'_> {
         let mut seen: Vec<(&str, Span)> = Vec::new();
         for facet in &decl.facets {
             if let FacetKind::Unknown(name) = &facet.kind {
-                let help = did_you_mean(&name.text, FACET_WORDS.iter().map(|(w, _)| *w)).unwrap_or_else(|| {
-                    "facets are range, default, if_needed, cache, if_new, if_added, if_replaced, if_removed, help and multivalued; a slot declaration needs `:` after its name".to_string()
-                });
+                let suggestion = did_you_mean(&name.text, name.span, FACET_WORDS.iter().map(|(w, _)| *w));
                 self.report(
                     Diagnostic::error("E0204", format!("unknown facet `{}`", name.text), name.span)
                         .with_label("not a facet")
-                        .with_help(help),
+                        .with_help("facets are range, default, if_needed, cache, if_new, if_added, if_replaced, if_removed, help and multivalued; a slot declaration needs `:` after its name")
+                        .with_suggestion(suggestion),
                 );
                 continue;
             }
@@ -335,13 +335,15 @@ impl Checker<'_> {
             }
         };
         let Some(b) = builtin(&name.text) else {
-            let help = did_you_mean(&name.text, BUILTINS.iter().map(|b| b.name));
+            let suggestion = did_you_mean(&name.text, name.span, BUILTINS.iter().map(|b| b.name));
             self.report(
                 Diagnostic::error("E0260", format!("unknown built-in `{}`", name.text), name.span)
                     .with_label("no built-in of this name")
-                    .with_help(help.unwrap_or_else(|| {
-                        format!("the built-ins are {}", BUILTINS.iter().map(|b| b.name).collect::<Vec<_>>().join(", "))
-                    })),
+                    .with_help(format!(
+                        "the built-ins are {}",
+                        BUILTINS.iter().map(|b| b.name).collect::<Vec<_>>().join(", ")
+                    ))
+                    .with_suggestion(suggestion),
             );
             return None;
         };
@@ -388,7 +390,7 @@ impl Checker<'_> {
                 || self.own_slot_names(frame).contains(&n.text.as_str());
             if !known {
                 let names = self.own_slot_names(frame);
-                let help = did_you_mean(&n.text, names.clone());
+                let suggestion = did_you_mean(&n.text, n.span, names.clone());
                 self.report(
                     Diagnostic::error(
                         "E0261",
@@ -396,7 +398,7 @@ impl Checker<'_> {
                         n.span,
                     )
                     .with_label("unknown slot")
-                    .with_help_opt(help),
+                    .with_suggestion(suggestion),
                 );
                 continue;
             }
@@ -465,11 +467,11 @@ impl Checker<'_> {
 
     /// A value of an enumerated slot: one of its names.
     fn enum_value(&mut self, t: &Term, values: &[String], slot: &Slot, what: &str) -> Option<Value> {
-        let (message, help) = match t {
+        let (message, suggestion) = match t {
             Term::Atom(a) if values.contains(&a.text) => return Some(Value::Atom(a.text.clone())),
             Term::Atom(a) => (
                 format!("`{}` is not in the range of slot `{}`", a.text, slot.name),
-                did_you_mean(&a.text, values.iter().map(String::as_str)),
+                did_you_mean(&a.text, a.span, values.iter().map(String::as_str)),
             ),
             other => {
                 (format!("slot `{}` holds one of [{}], not {}", slot.name, values.join(", "), describe(other)), None)
@@ -478,7 +480,8 @@ impl Checker<'_> {
         self.report(
             Diagnostic::error("E0211", message, t.span())
                 .with_label(format!("{what} must be one of [{}]", values.join(", ")))
-                .with_help_opt(slot.help.clone().or(help)),
+                .with_suggestion(suggestion)
+                .with_help_opt(slot.help.clone()),
         );
         None
     }
@@ -532,14 +535,15 @@ impl Checker<'_> {
             }
             None => {
                 let names: Vec<&str> = self.kb.instance_ids.keys().map(String::as_str).collect();
-                let help = did_you_mean(&a.text, names);
+                let suggestion = did_you_mean(&a.text, a.span, names);
                 self.report(
                     Diagnostic::error("E0215", format!("no instance named `{}`", a.text), a.span)
                         .with_label(format!(
                             "slot `{}` refers to an instance of `{}`",
                             slot.name, self.kb.frames[frame].name
                         ))
-                        .with_help_opt(help.or(help_text)),
+                        .with_help_opt(help_text)
+                        .with_suggestion(suggestion),
                 );
                 None
             }

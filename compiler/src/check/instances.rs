@@ -82,7 +82,7 @@ impl Checker<'_> {
                     for &f in &instance.frames {
                         names.extend(self.kb.visible_slots(f).into_iter().map(|(_, s)| s.name.clone()));
                     }
-                    let help = did_you_mean(&key.text, names.iter().map(String::as_str));
+                    let suggestion = did_you_mean(&key.text, key.span, names.iter().map(String::as_str));
                     let frames: Vec<&str> = instance.frames.iter().map(|&f| self.kb.frames[f].name.as_str()).collect();
                     self.report(
                         Diagnostic::error(
@@ -91,7 +91,7 @@ impl Checker<'_> {
                             key.span,
                         )
                         .with_label("unknown slot")
-                        .with_help_opt(help),
+                        .with_suggestion(suggestion),
                     );
                     continue;
                 };

@@ -3,7 +3,7 @@
 
 use super::checker::Checker;
 use super::suggest::did_you_mean;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, Fix};
 use crate::format;
 use crate::kb::{self, Concl, FrameId, Operand, Range, RuleInfo, RuleSet, Value};
 use crate::span::Span;
@@ -149,13 +149,15 @@ impl Checker<'_> {
     }
 
     fn unknown_var(&mut self, v: &ast::Name, scope: &Scope) {
-        let help = did_you_mean(&v.text, scope.vars.iter().map(|v| v.name.as_str())).unwrap_or_else(|| {
-            format!("bind it with `exists FRAME({}) and ...`, or declare it as a parameter of the slot", v.text)
-        });
+        let suggestion = did_you_mean(&v.text, v.span, scope.vars.iter().map(|v| v.name.as_str()));
         self.report(
             Diagnostic::error("E0230", format!("unknown variable `{}`", v.text), v.span)
                 .with_label("not bound here")
-                .with_help(help),
+                .with_help(format!(
+                    "bind it with `exists FRAME({}) and ...`, or declare it as a parameter of the slot",
+                    v.text
+                ))
+                .with_suggestion(suggestion),
         );
     }
 
@@ -309,7 +311,7 @@ impl Checker<'_> {
                         candidates.extend(vs.iter().cloned());
                     }
                 }
-                let help = did_you_mean(&functor.text, candidates.iter().map(String::as_str));
+                let suggestion = did_you_mean(&functor.text, functor.span, candidates.iter().map(String::as_str));
                 self.report(
                     Diagnostic::error(
                         "E0231",
@@ -323,7 +325,7 @@ impl Checker<'_> {
                         "`{}` is no frame and in no range of `{}`'s slots",
                         functor.text, self.kb.frames[vf].name
                     ))
-                    .with_help_opt(help),
+                    .with_suggestion(suggestion),
                 );
                 None
             }
@@ -368,10 +370,9 @@ impl Checker<'_> {
             }
             None => {
                 let names: Vec<String> = self.kb.visible_slots(frame).iter().map(|(_, s)| s.name.clone()).collect();
-                let help = did_you_mean(&name.text, names.iter().map(String::as_str)).or_else(|| {
-                    (!names.is_empty())
-                        .then(|| format!("the slots of `{}` are {}", self.kb.frames[frame].name, names.join(", ")))
-                });
+                let suggestion = did_you_mean(&name.text, name.span, names.iter().map(String::as_str));
+                let help = (!names.is_empty())
+                    .then(|| format!("the slots of `{}` are {}", self.kb.frames[frame].name, names.join(", ")));
                 self.report(
                     Diagnostic::error(
                         "E0210",
@@ -379,7 +380,8 @@ impl Checker<'_> {
                         name.span,
                     )
                     .with_label("unknown slot")
-                    .with_help_opt(help),
+                    .with_help_opt(help)
+                    .with_suggestion(suggestion),
                 );
                 None
             }
@@ -512,11 +514,12 @@ impl Checker<'_> {
     fn sides_mismatch(&mut self, l: &Typed, r: &Typed, span: Span) -> bool {
         match (&l.ty, &r.ty) {
             (Ty::Slot { name, range: Range::Enum(values) }, Ty::Atom(a)) if !values.contains(a) => {
-                let help = did_you_mean(a, values.iter().map(String::as_str));
+                let suggestion = did_you_mean(a, r.span, values.iter().map(String::as_str));
                 self.report(
                     Diagnostic::error("E0211", format!("`{a}` is not in the range of slot `{name}`"), r.span)
                         .with_label(format!("`{name}` is one of [{}]", values.join(", ")))
-                        .with_help_opt(help.or_else(|| Some(format!("compare with one of [{}]", values.join(", "))))),
+                        .with_help(format!("compare with one of [{}]", values.join(", ")))
+                        .with_suggestion(suggestion),
                 );
                 return true;
             }
@@ -594,37 +597,66 @@ impl Checker<'_> {
                 .filter(|g| self.kb.is_a(self.kb.frame(&g.name).unwrap_or(0), frame))
                 .map(|g| g.name.clone()),
         );
-        let help = did_you_mean(&a, names.iter().map(String::as_str));
+        let suggestion = did_you_mean(&a, r.span, names.iter().map(String::as_str));
         self.report(
             Diagnostic::error("E0218", format!("`{a}` is neither an instance nor a frame"), r.span)
                 .with_label(format!("{} refers to a `{}`", what(&l.ty), self.kb.frames[frame].name))
-                .with_help_opt(help.or_else(|| {
-                    Some("compare with an instance name, or with a frame to test what the variable is".to_string())
-                })),
+                .with_help("compare with an instance name, or with a frame to test what the variable is")
+                .with_suggestion(suggestion),
         );
         None
     }
 
+    /// The span of the `[...]` of a slot's enumerated range, as written.
+    fn enum_range_span(&self, slot: &kb::Slot) -> Option<Span> {
+        self.program.items.iter().find_map(|item| match item {
+            ast::Item::Frame(f) => f.slots.iter().find(|s| s.name.span == slot.span).and_then(|s| {
+                s.facets.iter().find_map(|facet| match &facet.kind {
+                    ast::FacetKind::Range(ast::RangeSpec::Enum(_, span)) => Some(*span),
+                    _ => None,
+                })
+            }),
+            _ => None,
+        })
+    }
+
     fn conclusion(&mut self, t: &Term, slot: &kb::Slot, scope: &Scope) -> Option<Concl> {
         let range_text = slot.range.phrase(&self.kb);
-        let bad = |this: &mut Self, message: String, help: Option<String>| {
-            this.report(
-                Diagnostic::error("E0220", message, t.span())
-                    .with_label(format!("`{}` is {range_text}", slot.name))
-                    .with_help_opt(help),
-            );
+        let bad_with = |this: &mut Self, message: String, help: Option<String>, fixes: Vec<Fix>| {
+            let mut d = Diagnostic::error("E0220", message, t.span())
+                .with_label(format!("`{}` is {range_text}", slot.name))
+                .with_help_opt(help);
+            d.fixes = fixes;
+            this.report(d);
             None
         };
+        let bad = |this: &mut Self, message: String, help: Option<String>| bad_with(this, message, help, Vec::new());
         match (&slot.range, t) {
             (Range::Enum(values), Term::Atom(a) | Term::Compound { functor: a, .. }) => {
                 if !values.contains(&a.text) {
-                    let help = did_you_mean(&a.text, values.iter().map(String::as_str));
-                    return bad(
+                    let nearest = did_you_mean(&a.text, a.span, values.iter().map(String::as_str));
+                    let mut fixes = Vec::new();
+                    if let Some(span) = self.enum_range_span(slot) {
+                        // Before the closing bracket.
+                        let at = Span::new(span.end - 1, span.end - 1);
+                        let text = if values.is_empty() { a.text.clone() } else { format!(", {}", a.text) };
+                        fixes.push(Fix {
+                            title: format!("add `{}` to the range of slot `{}`", a.text, slot.name),
+                            edits: vec![(at, text)],
+                        });
+                    }
+                    let help = match nearest {
+                        Some((help, fix)) => {
+                            fixes.insert(0, fix);
+                            help
+                        }
+                        None => format!("add `{}` to the range, or conclude one of [{}]", a.text, values.join(", ")),
+                    };
+                    return bad_with(
                         self,
                         format!("conclusion `{}` is not in the range of slot `{}`", a.text, slot.name),
-                        help.or_else(|| {
-                            Some(format!("add `{}` to the range, or conclude one of [{}]", a.text, values.join(", ")))
-                        }),
+                        Some(help),
+                        fixes,
                     );
                 }
                 if let Term::Compound { args, .. } = t {

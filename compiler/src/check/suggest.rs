@@ -1,4 +1,7 @@
-//! The nearest name, for "did you mean" help lines.
+//! The nearest name, for "did you mean" help lines and the fixes that put it in.
+
+use crate::diagnostic::Fix;
+use crate::span::Span;
 
 /// The candidate closest to `name`, if it is close enough to be a plausible typo.
 pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
@@ -12,9 +15,15 @@ pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         .map(|(_, c)| c)
 }
 
-/// `help: did you mean `x`?` when a close candidate exists.
-pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
-    nearest(name, candidates).map(|c| format!("did you mean `{c}`?"))
+/// `help: did you mean `x`?` when a close candidate exists, with the fix that writes `x` over
+/// the name at `at`.
+pub fn did_you_mean<'a>(name: &str, at: Span, candidates: impl IntoIterator<Item = &'a str>) -> Option<(String, Fix)> {
+    nearest(name, candidates).map(|c| {
+        (
+            format!("did you mean `{c}`?"),
+            Fix { title: format!("replace `{name}` with `{c}`"), edits: vec![(at, c.to_string())] },
+        )
+    })
 }
 
 #[cfg(test)]
