@@ -62,7 +62,13 @@ impl Server {
             match message {
                 Message::Request(request) => {
                     let id = request.id.clone();
-                    let response = match self.request(request) {
+                    // A bug in one feature answers that request with an error; it does not take
+                    // the editor's server down.
+                    let answer = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.request(request)))
+                        .unwrap_or_else(|_| {
+                            Err((ErrorCode::InternalError, "the server failed on this request".into()))
+                        });
+                    let response = match answer {
                         Ok(value) => Response::new_ok(id, value),
                         Err((code, text)) => Response::new_err(id, code as i32, text),
                     };
@@ -72,7 +78,9 @@ impl Server {
                     return Ok(if self.shutting_down { Ended::Cleanly } else { Ended::Abruptly });
                 }
                 Message::Notification(n) => {
-                    for published in self.notification(n) {
+                    let published = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.notification(n)))
+                        .unwrap_or_default();
+                    for published in published {
                         transport::write(output, &Message::Notification(published))?;
                     }
                 }
@@ -313,4 +321,60 @@ fn to_value(v: impl serde::Serialize) -> Answer {
 
 fn publish(uri: Uri, diagnostics: Vec<lsp_types::Diagnostic>, version: Option<i32>) -> Notification {
     Notification::new(PublishDiagnostics::METHOD.to_string(), PublishDiagnosticsParams { uri, diagnostics, version })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lsp_types::{Position, TextDocumentIdentifier, TextDocumentPositionParams};
+
+    /// Every prefix of every golden file, as a file half typed, and every feature asked at
+    /// places all through it: nothing panics (a panic would be caught, so this looks at the
+    /// features directly).
+    #[test]
+    fn half_typed_files_never_break_a_feature() {
+        let golden = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/golden"));
+        let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(golden)
+            .unwrap()
+            .chain(std::fs::read_dir(golden.join("errors")).unwrap())
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "fs"))
+            .collect();
+        files.sort();
+        assert!(files.len() > 40);
+        let uri: Uri = "file:///half.fs".parse().unwrap();
+        for path in files {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let mut cut = 0;
+            while cut <= text.len() {
+                if text.is_char_boundary(cut) {
+                    let doc = Document::new(text[..cut].to_string(), 1);
+                    let _ = diagnostics::all(&uri, &doc, Encoding::Utf16);
+                    let _ = semantic::tokens(&doc, Encoding::Utf16);
+                    let _ = folding::ranges(&doc, Encoding::Utf16);
+                    let _ = navigation::document_symbols(&doc, Encoding::Utf16);
+                    let _ = formatting::format(&doc, None, Encoding::Utf16);
+                    let whole = doc.range(framescript::span::Span::new(0, cut), Encoding::Utf16);
+                    let _ = inlay::hints(&doc, whole, Encoding::Utf16);
+                    let _ = actions::quick_fixes(&uri, &doc, whole, Encoding::Utf16);
+                    for at in (0..=cut).step_by(5).filter(|&i| doc.text.is_char_boundary(i)) {
+                        let _ = hover::hover(&doc, at);
+                        let _ = completion::complete(&doc, at);
+                        let _ = navigation::definition(&uri, &doc, at, Encoding::Utf16);
+                        let _ = navigation::references(&uri, &doc, at, true, Encoding::Utf16);
+                        let _ = navigation::rename(&doc, at, "renamed", Encoding::Utf16);
+                    }
+                }
+                cut += 23;
+            }
+        }
+        // Positions far outside the text are taken to its end.
+        let mut server = Server::new();
+        server.documents.insert(uri.as_str().into(), (uri.clone(), Document::new("x ako object;".into(), 1)));
+        let p = TextDocumentPositionParams {
+            text_document: TextDocumentIdentifier { uri },
+            position: Position::new(99, 99),
+        };
+        assert_eq!(server.at(&p).map(|(_, o)| o).ok(), Some(13));
+    }
 }
