@@ -114,3 +114,35 @@ fn rule_snippet(indent: usize) -> CompletionItem {
         ..CompletionItem::default()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use framescript::syntax::ast::FacetKind;
+
+    /// The snippet, its placeholders filled with their defaults, parses as a rule with an
+    /// exception and an `else` of the rule's own chain.
+    #[test]
+    fn the_rule_snippet_lays_out_its_else_for_the_rules_chain() {
+        let snippet = rule_snippet(12).insert_text.unwrap();
+        let mut filled = String::new();
+        let mut rest = snippet.as_str();
+        while let Some(start) = rest.find("${") {
+            filled.push_str(&rest[..start]);
+            let end = start + rest[start..].find('}').unwrap();
+            let inner = &rest[start + 2..end];
+            filled.push_str(inner.split_once(':').map_or(inner, |(_, default)| default));
+            rest = &rest[end + 1..];
+        }
+        filled.push_str(rest);
+        let filled = filled.replace("conclusion", "a").replace("condition", "this s == a");
+        let text =
+            format!("x ako object with\n    s:\n        range [a, b]\n        if_needed\n            {filled}\n");
+        let (program, diagnostics) = framescript::syntax::parse(&text);
+        assert!(diagnostics.is_empty(), "{text}\n{diagnostics:?}");
+        let Item::Frame(frame) = &program.items[0] else { panic!() };
+        let FacetKind::IfNeeded(chain) = &frame.slots[0].facets[1].kind else { panic!() };
+        assert_eq!(chain.rules.len(), 2, "the rule and its else:\n{text}");
+        assert_eq!(chain.rules[0].except.as_ref().map(|e| e.rules.len()), Some(1));
+    }
+}
