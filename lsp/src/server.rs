@@ -8,8 +8,7 @@ use crate::transport::{self, Incoming};
 use crate::{actions, completion, diagnostics, folding, formatting, hover, inlay, navigation, semantic};
 use lsp_server::{ErrorCode, Message, Notification, Request, Response};
 use lsp_types::notification::{
-    DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, DidSaveTextDocument, Exit, Notification as _,
-    PublishDiagnostics,
+    DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, Exit, Notification as _, PublishDiagnostics,
 };
 use lsp_types::request::{
     CodeActionRequest, Completion, DocumentSymbolRequest, FoldingRangeRequest, Formatting, GotoDefinition,
@@ -221,7 +220,6 @@ impl Server {
                 // Clear what was shown for the file.
                 vec![publish(p.text_document.uri, Vec::new(), None)]
             }
-            DidSaveTextDocument::METHOD => Vec::new(),
             _ => Vec::new(),
         }
     }
