@@ -78,14 +78,7 @@ fn main() {
     let largest = env_number("GOALS_BENCH_LARGEST", 100_000) as usize;
     let steps = env_number("GOALS_BENCH_STEPS", 30) as u32;
     let mut cities: Vec<(String, Spec)> = vec![("kobe".into(), Spec::preset("kobe").expect("a preset"))];
-    // Roads, civilians and agents in Kobe's proportions to its buildings; fires one per 2,000.
-    for buildings in [5_000, 20_000, 50_000, 100_000] {
-        let spec = Spec {
-            fires: buildings / 2_000,
-            ..Spec::new(buildings, buildings * 21 / 10, buildings / 5, buildings / 100, 1)
-        };
-        cities.push((format!("{}k", buildings / 1000), spec));
-    }
+    cities.extend(framescript_benches::scaled_cities());
     println!(
         "{:<6} {:>8} {:<23} {:>10} {:>9} {:>7} {:>7} {:>10} {:>10} {:>10} {:>5}",
         "city",

@@ -141,6 +141,8 @@ pub struct Goals {
     goals: Vec<Goal>,
     /// The goal not yet final for each (kind, target): formulating it again finds this one.
     open: HashMap<String, HashMap<String, GoalId>>,
+    /// The goals that became final, in the order they did.
+    closed: Vec<GoalId>,
 }
 
 impl Goals {
@@ -182,6 +184,12 @@ impl Goals {
     /// The open goal of `kind` for `target`.
     pub fn find(&self, kind: &str, target: &str) -> Option<&Goal> {
         self.open.get(kind).and_then(|t| t.get(target)).and_then(|&id| self.get(id))
+    }
+
+    /// The goals that became final, in the order they did: for one who follows what changed,
+    /// those past the count it saw last.
+    pub fn closed(&self) -> &[GoalId] {
+        &self.closed
     }
 
     /// Goals not yet final.
@@ -226,6 +234,7 @@ impl Goals {
             if let Some(targets) = self.open.get_mut(&g.kind) {
                 targets.remove(&g.target);
             }
+            self.closed.push(id);
         }
         let agent = g.agent.clone();
         g.history.push(Transition { time, from: Some(from), to, agent, reason: reason.into() });
@@ -360,6 +369,10 @@ impl Goals {
         for g in self.goals.iter().filter(|g| !g.state.is_final()) {
             self.open.entry(g.kind.clone()).or_default().insert(g.target.clone(), g.id);
         }
+        let final_at = |id: &GoalId| self.goals[id.0 as usize].history.last().map_or(0, |t| t.time);
+        let mut closed: Vec<GoalId> = self.goals.iter().filter(|g| g.state.is_final()).map(|g| g.id).collect();
+        closed.sort_by_key(|id| (final_at(id), *id));
+        self.closed = closed;
     }
 
     /// Gives a goal back the plan its agent carries out and the alternatives kept, as they

@@ -252,6 +252,36 @@ fn run(kb: &mut LiveKb, op: &Op) {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, ..ProptestConfig::default() })]
 
+    /// The changes `decide_changed` shows, applied to what it showed before, give what deciding
+    /// everything gives; and it shows no instance whose value stayed as it was.
+    #[test]
+    fn the_changes_shown_add_up_to_deciding_everything(ops in prop::collection::vec(op(), 1..40)) {
+        for backend in [Backend::Jit, Backend::Interpreter] {
+            let mut kb = live(WORLD);
+            kb.set_backend(backend);
+            let mut shown: std::collections::BTreeMap<String, Value> = std::collections::BTreeMap::new();
+            for op in &ops {
+                run(&mut kb, op);
+                let mut changes = Vec::new();
+                kb.decide_changed("thing", "goal", |_, name, v| changes.push((name.to_string(), v.cloned()))).unwrap();
+                for (name, v) in changes {
+                    let before = match &v {
+                        Some(v) => shown.insert(name.clone(), v.clone()),
+                        None => shown.remove(&name),
+                    };
+                    prop_assert_ne!(before, v, "{} shown unchanged after {:?}", name, op);
+                }
+                let all: std::collections::BTreeMap<String, Value> = kb
+                    .decide("thing", "goal")
+                    .unwrap()
+                    .into_iter()
+                    .filter_map(|(n, v)| v.map(|v| (n, v)))
+                    .collect();
+                prop_assert_eq!(&shown, &all, "after {:?}", op);
+            }
+        }
+    }
+
     /// Deciding incrementally after every operation gives what deciding everything afresh
     /// gives, and what the interpreter gives.
     #[test]

@@ -435,3 +435,47 @@ fn the_centre_deciding_through_the_interpreter_runs_as_the_compiled_one() {
         assert_eq!(run(Deciding::InterpretedEveryStep), compiled);
     }
 }
+
+/// Following only what changed since the last step (the conclusions that came and went, the
+/// goals of the targets reported) gives, step by step, what looking at every conclusion and
+/// every open goal gives: the same goals, states, histories, commands and outcome.
+#[test]
+fn following_what_changed_gives_the_steps_of_looking_at_everything() {
+    let spec = rescue_world::generate::Spec { fires: 4, ..rescue_world::generate::Spec::new(3_000, 6_300, 600, 40, 2) };
+    let generated = rescue_world::generate::GeneratedCity::generate(&spec).unwrap();
+    let big = City::new(generated.map, generated.scenario, spec.settings(), Params::default());
+    for (city, steps, planner) in [
+        (test_city_2017(), 300, Planner::default()),
+        (kobe_city(), 120, Planner::default()),
+        (kobe_city(), 120, Planner::BuiltIn),
+        (big, 60, Planner::default()),
+    ] {
+        let run = |afresh: bool| {
+            // No deadline to run out of: both do all of every step's work.
+            let options =
+                RunOptions { planner: planner.clone(), deadline: Duration::from_secs(3600), ..RunOptions::default() };
+            let mut s = system(city.clone(), &options);
+            s.centre.set_every_step_afresh(afresh);
+            let lines: Vec<_> = (0..steps)
+                .map(|_| {
+                    let l = s.step().expect("a step");
+                    check(&s, &l);
+                    let c = &l.centre;
+                    let commands: Vec<String> = c.commands.iter().map(|c| format!("{c:?}")).collect();
+                    let counts =
+                        [c.formulated, c.achieved, c.dropped, c.assigned, c.preempted, c.writes, c.deferred, c.active];
+                    (l.time, l.goals_total, l.achieved_total, l.failed_total, counts, commands, l.score.to_bits())
+                })
+                .collect();
+            let book: Vec<String> = s.centre.goals().all().iter().map(|g| format!("{g:?}")).collect();
+            (lines, book)
+        };
+        let (lines, book) = run(false);
+        assert!(lines.last().unwrap().1 > 0);
+        let (lines_afresh, book_afresh) = run(true);
+        for (a, b) in lines.iter().zip(&lines_afresh) {
+            assert_eq!(a, b, "step {}", a.0);
+        }
+        assert_eq!(book, book_afresh);
+    }
+}

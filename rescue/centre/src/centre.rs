@@ -14,7 +14,7 @@
 
 use crate::assign::{self, Candidate, WaitingGoal, AGENT_KINDS, RANKS};
 use crate::commit::{self, Weighed};
-use crate::formulate::{Formulated, Mirror};
+use crate::formulate::{Changes, Mirror};
 use crate::goal::{Aim, Goal, GoalClass, GoalKind};
 use crate::known::CentreWorld;
 use crate::order::Order;
@@ -28,7 +28,7 @@ use framescript_runtime::goals::{GoalId, Goals, State};
 use framescript_runtime::live::LiveError;
 use rescue_world::sim::world::{fieryness, HumanKind};
 use rescue_world::sim::{route, City, Command, Refusal, RefusalReason};
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -251,6 +251,18 @@ pub struct Centre {
     /// The last PDDL grounding (of the map alone before the first step): the re-expansion of
     /// the plans that fail in dispatch plans over it, and the next step's grounding extends it.
     grounding: Option<StepGrounding>,
+    /// Whether every step looks at every conclusion decided and every open goal, as a centre
+    /// made afresh would, instead of only at what changed: to show that both come to the same.
+    every_step_afresh: bool,
+    /// The next step looks at everything: the mirror or the goals book was replaced.
+    afresh: bool,
+    /// How many goals had closed ([`Goals::closed`]) when the last step formulated.
+    closed_seen: usize,
+    /// Open goals the rules no longer decide, still at work: looked at every step, so that
+    /// each is dropped once its agent stops.
+    unwanted: BTreeSet<GoalId>,
+    /// Goals deferred until the roads known blocked change.
+    deferred: BTreeSet<GoalId>,
 }
 
 impl Centre {
@@ -273,6 +285,11 @@ impl Centre {
             reach: None,
             late_steps: 0,
             grounding: None,
+            every_step_afresh: false,
+            afresh: true,
+            closed_seen: 0,
+            unwanted: BTreeSet::new(),
+            deferred: BTreeSet::new(),
         };
         centre.rules_changed();
         centre
@@ -287,6 +304,12 @@ impl Centre {
         };
         self.planner = planner;
         self
+    }
+
+    /// Looks at every conclusion decided and every open goal each step, not only at what
+    /// changed (`docs/centre.md`, "Following what changed"): the same steps, slower.
+    pub fn set_every_step_afresh(&mut self, on: bool) {
+        self.every_step_afresh = on;
     }
 
     pub fn with_deadline(mut self, deadline: Duration) -> Centre {
@@ -390,6 +413,7 @@ impl Centre {
             mirror.kb_mut().set_backend(backend);
         }
         self.mirror = mirror;
+        self.afresh = true;
         self.rules_changed();
     }
 
@@ -464,11 +488,13 @@ impl Centre {
         };
         let mut report = StepReport { time, ..StepReport::default() };
         report.writes = self.mirror.update(city, known)?;
-        let decided = self.mirror.goals()?;
-        let wanted = self.formulate(known, time, &decided, &mut report);
+        let changes = self.mirror.take_changes()?;
+        let afresh = self.every_step_afresh || std::mem::take(&mut self.afresh);
+        let looked_at = self.formulate(known, time, &changes, afresh, &mut report);
         report.phases.formulate = took();
         let blocked_changed = self.note_blocked(city, known, time);
-        self.evaluate(city, known, time, &wanted, blocked_changed, &mut report);
+        let open = if afresh { self.goals.open().map(|g| g.id).collect() } else { self.to_evaluate(looked_at) };
+        self.evaluate(city, known, time, open, afresh, blocked_changed, &mut report);
         self.lose_agents(known, time, &mut report);
         report.phases.evaluate = took();
         self.assign(city, known, time, &mut report);
@@ -487,23 +513,39 @@ impl Centre {
         Ok(report)
     }
 
-    /// A goal for every decided conclusion; gives the goals decided now.
+    /// A goal for every decided conclusion not withheld that has none open. Looks at the
+    /// conclusions that may have changed since the last step (all of them `afresh`): those
+    /// that came to be decided, those withheld, and those whose goal closed since. Gives the
+    /// open goals of the conclusions it looked at and of those no longer decided, whose
+    /// standing may have changed with them.
     fn formulate(
         &mut self,
         known: &CentreWorld,
         time: u32,
-        decided: &[Formulated],
+        changes: &Changes,
+        afresh: bool,
         report: &mut StepReport,
-    ) -> HashSet<GoalId> {
-        let mut wanted = HashSet::with_capacity(decided.len());
-        self.withheld.keep_decided(time, decided);
-        for f in decided {
+    ) -> Vec<GoalId> {
+        let mirror = &self.mirror;
+        self.withheld.keep_decided(time, |kind, instance| mirror.decides(kind, instance));
+        let closed = &self.goals.closed()[self.closed_seen.min(self.goals.closed().len())..];
+        let decided = if afresh {
+            self.mirror.all_decided().cloned().collect()
+        } else {
+            let mut instances: Vec<String> = changes.appeared.iter().map(|f| f.instance.clone()).collect();
+            instances.extend(self.withheld.instances().cloned());
+            instances.extend(closed.iter().filter_map(|&id| self.goals.get(id)).map(|g| g.target.clone()));
+            self.mirror.decided_among(instances)
+        };
+        self.closed_seen = self.goals.closed().len();
+        let mut looked_at = Vec::with_capacity(decided.len());
+        for f in &decided {
             if self.withheld.withholds(time, known, f) {
                 continue;
             }
             // Found again: no reason to write.
             if let Some(g) = self.goals.find(f.kind.name(), &f.instance) {
-                wanted.insert(g.id);
+                looked_at.push(g.id);
                 continue;
             }
             let reason = format!("the rules decide {} for {}", f.kind.name(), f.instance);
@@ -512,9 +554,37 @@ impl Centre {
                 self.aims.push(Aim { kind: f.kind, target: f.target });
                 report.formulated += 1;
             }
-            wanted.insert(id);
+            looked_at.push(id);
         }
-        wanted
+        looked_at.extend(changes.gone.iter().filter_map(|f| self.goals.find(f.kind.name(), &f.instance)).map(|g| g.id));
+        looked_at
+    }
+
+    /// Whether the rules decide the conclusion of goal `id` now and it is not withheld: the
+    /// goals formulation found or made this step.
+    fn wanted(&self, id: GoalId) -> bool {
+        let kind = self.aims[id.0 as usize].kind;
+        self.goals
+            .get(id)
+            .is_some_and(|g| self.mirror.decides(kind, &g.target) && !self.withheld.holds_back(kind, &g.target))
+    }
+
+    /// The open goals whose standing may have changed since the last step: those formulation
+    /// looked at, those of targets reported or searched, those not wanted that are still at
+    /// work, and those deferred (for when the roads known blocked changed).
+    fn to_evaluate(&self, looked_at: Vec<GoalId>) -> BTreeSet<GoalId> {
+        let mut ids: BTreeSet<GoalId> = looked_at.into_iter().collect();
+        ids.extend(&self.unwanted);
+        ids.extend(&self.deferred);
+        for &target in self.mirror.updated() {
+            let Some(instance) = self.mirror.instance_of(target) else { continue };
+            for kind in GoalKind::ALL {
+                if let Some(g) = self.goals.find(kind.name(), &instance) {
+                    ids.insert(g.id);
+                }
+            }
+        }
+        ids
     }
 
     /// Updates the roads known blocked; whether they changed.
@@ -534,18 +604,32 @@ impl Centre {
         changed
     }
 
+    /// Goals achieved, failed or dropped among the open goals `open`, in the order of their
+    /// numbers; a deferred goal resumed when the roads known blocked changed. `afresh`, the
+    /// goals not wanted and deferred are found again among them.
+    #[allow(clippy::too_many_arguments)]
     fn evaluate(
         &mut self,
         city: &City,
         known: &CentreWorld,
         time: u32,
-        wanted: &HashSet<GoalId>,
+        open: BTreeSet<GoalId>,
+        afresh: bool,
         blocked_changed: bool,
         report: &mut StepReport,
     ) {
-        let open: Vec<(GoalId, State)> = self.goals.open().map(|g| (g.id, g.state)).collect();
-        for (id, state) in open {
+        if afresh {
+            self.unwanted.clear();
+            self.deferred.clear();
+        }
+        for id in open {
+            let Some(state) = self.goals.get(id).map(|g| g.state).filter(|s| !s.is_final()) else {
+                self.unwanted.remove(&id);
+                self.deferred.remove(&id);
+                continue;
+            };
             let aim = self.aims[id.0 as usize];
+            let wanted = self.wanted(id);
             let done = match standing(city, known, aim) {
                 Standing::Holds => {
                     report.achieved += 1;
@@ -559,7 +643,7 @@ impl Centre {
                     report.fail(failure);
                     self.goals.transition(time, id, State::Failed, failure.describe())
                 }
-                Standing::Open if !wanted.contains(&id) && !state.is_active() => {
+                Standing::Open if !wanted && !state.is_active() => {
                     report.dropped += 1;
                     self.goals.drop_goal(time, id, "the rules no longer decide it")
                 }
@@ -567,11 +651,16 @@ impl Centre {
                     if state == State::Deferred && blocked_changed {
                         let _ = self.goals.resume(time, id, "the roads known blocked changed");
                     }
+                    let state = self.goals.get(id).map_or(state, |g| g.state);
+                    set_membership(&mut self.unwanted, id, !wanted);
+                    set_membership(&mut self.deferred, id, state == State::Deferred);
                     continue;
                 }
             };
             debug_assert!(done.is_ok(), "{done:?}");
-            if wanted.contains(&id) {
+            self.unwanted.remove(&id);
+            self.deferred.remove(&id);
+            if wanted {
                 let target = self.goals.get(id).map(|g| g.target.clone()).unwrap_or_default();
                 self.withheld.settle(time, aim.kind, target);
             }
@@ -940,10 +1029,12 @@ impl Centre {
             Ok(_) => self.fail_plan(agent, PlanFailure { cause: Failure::NoPlan, why: "no plan".into() }),
             Err(plan::PlanError::NoPath { to, .. }) => {
                 let _ = self.goals.defer(time, goal, &format!("a path to {to} opens (the roads known blocked change)"));
+                self.deferred.insert(goal);
                 self.tasks.remove(&agent);
             }
             Err(plan::PlanError::Unsolvable) => {
                 let _ = self.goals.defer(time, goal, "the PDDL planner finds a plan (the roads known blocked change)");
+                self.deferred.insert(goal);
                 self.tasks.remove(&agent);
             }
             Err(e @ (plan::PlanError::UnknownAgent(_) | plan::PlanError::AgentCannotAct { .. })) => {
@@ -1052,6 +1143,15 @@ struct Unplanned {
 }
 
 /// An agent's kind as last reported (fire brigade when unknown: names only).
+/// Puts `id` in `set` or takes it out.
+fn set_membership(set: &mut BTreeSet<GoalId>, id: GoalId, member: bool) {
+    if member {
+        set.insert(id);
+    } else {
+        set.remove(&id);
+    }
+}
+
 fn known_kind(known: &CentreWorld, agent: u32) -> HumanKind {
     known.agent(agent).map_or(HumanKind::FireBrigade, |k| k.value.kind)
 }

@@ -29,7 +29,7 @@ use framescript_runtime::Knowledge;
 use rescue_world::map::AreaIdx;
 use rescue_world::sim::world::HumanKind;
 use rescue_world::sim::City;
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 
 /// The built-in rescue rules.
 pub const RULES: &str = include_str!("../rules/rescue.fs");
@@ -69,6 +69,34 @@ pub struct Mirror {
     /// Per frame of [`SLOTS`], which of its mirrored slots the rules declare: rules saved
     /// before a slot was mirrored do without it.
     declared: [[bool; WIDTH]; 3],
+    /// Every conclusion the rules decide now, in the order of [`Mirror::goals`].
+    decided: BTreeMap<Place, Formulated>,
+    /// The conclusions decided again since the last [`Mirror::take_changes`], with what was
+    /// decided for them before then.
+    touched: BTreeMap<Place, Option<Formulated>>,
+    /// Per area index, whether it is on or next to the area of an agent ([`NEAR_AGENT`]) and
+    /// of a civilian in need ([`NEAR_CIVILIAN`]), as last mirrored; and the areas marked so.
+    near: [Vec<bool>; 2],
+    marked: [Vec<AreaIdx>; 2],
+    /// The goals' targets whose reports came in the last update: humans, buildings and roads
+    /// reported, and areas searched (see [`Mirror::updated`]).
+    updated: Vec<Target>,
+}
+
+const NEAR_AGENT: usize = 0;
+const NEAR_CIVILIAN: usize = 1;
+
+/// Where a conclusion comes in the order goals are formulated: by frame (humans, buildings,
+/// roads, as in [`SLOTS`]), then by instance name.
+type Place = (usize, String);
+
+/// What the rules came to decide, and stopped deciding, between two calls of
+/// [`Mirror::take_changes`]; each in the order of [`Mirror::goals`]. A conclusion whose kind
+/// changed is in both.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Changes {
+    pub appeared: Vec<Formulated>,
+    pub gone: Vec<Formulated>,
 }
 
 /// The slots mirrored into each frame's instances.
@@ -115,7 +143,22 @@ impl Mirror {
             areas.insert(name.clone(), idx);
             names[idx.index()] = name;
         }
-        Ok(Mirror { kb, revision: 0, names, written, humans: HashMap::new(), areas, to_refuge, visits: 0, declared })
+        Ok(Mirror {
+            kb,
+            revision: 0,
+            names,
+            written,
+            humans: HashMap::new(),
+            areas,
+            to_refuge,
+            visits: 0,
+            declared,
+            decided: BTreeMap::new(),
+            touched: BTreeMap::new(),
+            near: [Vec::new(), Vec::new()],
+            marked: [Vec::new(), Vec::new()],
+            updated: Vec::new(),
+        })
     }
 
     /// A mirror deciding with these rules, holding what the centre knows now.
@@ -145,14 +188,20 @@ impl Mirror {
         // Humans and buildings: straight from their last reports, when they changed.
         let mut humans = Vec::new();
         let mut buildings = Vec::new();
+        let mut roads = Vec::new();
         for entity in centre.changed_since(self.revision) {
             match entity {
                 Entity::Human(id, k) => humans.push((id, k.value)),
                 Entity::Building(a, k) => buildings.push((a, k.value.fieryness)),
+                Entity::Road(a, _) => roads.push(a),
                 _ => {}
             }
         }
         self.revision = centre.revision();
+        self.updated.clear();
+        self.updated.extend(humans.iter().map(|&(id, _)| Target::Human(id)));
+        self.updated.extend(buildings.iter().map(|&(a, _)| Target::Area(a)));
+        self.updated.extend(roads.iter().map(|&a| Target::Area(a)));
         for (id, h) in humans {
             let i = match self.humans.get(&id) {
                 Some(&i) => i,
@@ -182,6 +231,7 @@ impl Mirror {
             searched.extend(city.map.neighbours(a).iter().copied());
         }
         self.visits = centre.revision();
+        self.updated.extend(searched.iter().map(|&a| Target::Area(a)));
         for a in searched {
             if city.map.area(a).is_building() {
                 let [_, fieryness, ..] = self.written[a.index()];
@@ -200,40 +250,59 @@ impl Mirror {
             let [scouted, ..] = self.written[area.index()];
             writes += self.set(area.index(), BUILDING, [scouted, Some(fieryness), None, None])?;
         }
-        // Roads: their slots also follow humans and agents, so all are worked out again, and
-        // only the changes written.
-        let n = city.map.areas().len();
-        let (mut blocked, mut known) = (vec![false; n], vec![false; n]);
-        for a in centre.blocked_roads(city) {
-            blocked[a.index()] = true;
+        // Roads: their slots also follow where agents and civilians in need are, so a road is
+        // worked out again when its own report changed or it came or ceased to be near one.
+        let first = self.near[0].is_empty();
+        if first {
+            self.near = [vec![false; city.map.areas().len()], vec![false; city.map.areas().len()]];
         }
-        for (a, _) in centre.roads() {
-            known[a.index()] = true;
-        }
+        let mut touched: Vec<AreaIdx> = if first { city.map.roads().map(|(a, _, _)| a).collect() } else { roads };
         let around = |areas: &mut dyn Iterator<Item = AreaIdx>| {
-            let mut near = vec![false; n];
+            let mut near = Vec::new();
             for a in areas {
-                near[a.index()] = true;
-                for b in city.map.neighbours(a) {
-                    near[b.index()] = true;
-                }
+                near.push(a);
+                near.extend(city.map.neighbours(a).iter().copied());
             }
             near
         };
-        let near_agents = around(&mut centre.agents().map(|(_, k)| k.value.area));
+        let agents = around(&mut centre.agents().map(|(_, k)| k.value.area));
+        touched.extend(self.mark_near(NEAR_AGENT, agents));
         let in_need = centre.civilians_in_need(city);
-        let near_civilians = around(&mut in_need.iter().filter_map(|&id| centre.human(id)).map(|k| k.value.area));
-        for (idx, _, _) in city.map.roads() {
-            let i = idx.index();
+        let civilians = around(&mut in_need.iter().filter_map(|&id| centre.human(id)).map(|k| k.value.area));
+        touched.extend(self.mark_near(NEAR_CIVILIAN, civilians));
+        touched.sort_unstable();
+        touched.dedup();
+        for a in touched {
+            if !city.map.area(a).is_road() {
+                continue;
+            }
+            let i = a.index();
+            let known = centre.road(a);
+            let blocked = known.is_some_and(|k| city.impassable(a, k.value.debris()));
             let values = [
-                known[i].then(|| yes_no(blocked[i])),
-                Some(yes_no(blocked[i] && near_agents[i])),
-                Some(yes_no(near_civilians[i])),
+                known.map(|_| yes_no(blocked)),
+                Some(yes_no(blocked && self.near[NEAR_AGENT][i])),
+                Some(yes_no(self.near[NEAR_CIVILIAN][i])),
                 Some(yes_no(self.to_refuge[i])),
             ];
             writes += self.set(i, ROAD, values)?;
         }
         Ok(writes)
+    }
+
+    /// Marks the areas of `now` as near (what `which` of [`Mirror::near`] says), and unmarks
+    /// those marked before; gives both, the areas whose mark may have changed.
+    fn mark_near(&mut self, which: usize, now: Vec<AreaIdx>) -> Vec<AreaIdx> {
+        let mut was = std::mem::take(&mut self.marked[which]);
+        for a in &was {
+            self.near[which][a.index()] = false;
+        }
+        for a in &now {
+            self.near[which][a.index()] = true;
+        }
+        was.extend_from_slice(&now);
+        self.marked[which] = now;
+        was
     }
 
     /// Stores the mirrored slots of instance `i` (of frame `frame`, see [`SLOTS`]) that differ
@@ -259,30 +328,103 @@ impl Mirror {
     /// Every goal the rules decide now, in a fixed order (humans, buildings, roads, each by
     /// instance name).
     pub fn goals(&mut self) -> Result<Vec<Formulated>, LiveError> {
-        let mut out = Vec::new();
-        for frame in ["human", "building", "road"] {
-            let mut decided: Vec<(String, GoalKind)> = Vec::new();
-            self.kb.decide_each(frame, "goal", |_, instance, value| {
-                let Some(Value::Atom(conclusion)) = value else { return };
-                let Some(kind) = GoalKind::of_conclusion(frame, conclusion) else { return };
-                decided.push((instance.to_string(), kind));
-            })?;
-            decided.sort_unstable();
-            for (instance, kind) in decided {
-                let target = match frame {
-                    "human" => match instance.strip_prefix("human_").and_then(|n| n.parse::<u32>().ok()) {
-                        Some(id) => Target::Human(id),
-                        None => continue,
-                    },
-                    _ => match self.areas.get(&instance) {
-                        Some(&a) => Target::Area(a),
-                        None => continue,
-                    },
+        self.decide()?;
+        Ok(self.decided.values().cloned().collect())
+    }
+
+    /// Decides again the instances whose inputs changed, and gives what the rules came to
+    /// decide and stopped deciding since the last call (the first call gives every goal).
+    pub fn take_changes(&mut self) -> Result<Changes, LiveError> {
+        self.decide()?;
+        let mut changes = Changes::default();
+        for (place, before) in std::mem::take(&mut self.touched) {
+            let now = self.decided.get(&place);
+            if before.as_ref() == now {
+                continue;
+            }
+            changes.gone.extend(before);
+            changes.appeared.extend(now.cloned());
+        }
+        Ok(changes)
+    }
+
+    /// The targets whose reports the last [`Mirror::update`] took in: humans, buildings and
+    /// roads reported, and areas searched (with an area visited, the areas next to it).
+    /// Nothing else that a goal's standing depends on can have changed.
+    pub fn updated(&self) -> &[Target] {
+        &self.updated
+    }
+
+    /// The instance that stands for `target`.
+    pub fn instance_of(&self, target: Target) -> Option<String> {
+        match target {
+            Target::Human(id) => Some(format!("human_{id}")),
+            Target::Area(a) => self.names.get(a.index()).filter(|n| !n.is_empty()).cloned(),
+        }
+    }
+
+    /// The conclusions decided now for these instances, in the order of [`Mirror::goals`], each
+    /// once.
+    pub fn decided_among(&self, instances: impl IntoIterator<Item = String>) -> Vec<Formulated> {
+        let mut places: Vec<Place> = instances.into_iter().map(|i| place(&i)).collect();
+        places.sort_unstable();
+        places.dedup();
+        places.iter().filter_map(|p| self.decided.get(p).cloned()).collect()
+    }
+
+    /// Every conclusion decided now, in the order of [`Mirror::goals`], as the last
+    /// [`Mirror::take_changes`] found them.
+    pub fn all_decided(&self) -> impl Iterator<Item = &Formulated> {
+        self.decided.values()
+    }
+
+    /// The goal the rules decide now for `instance`, if any.
+    pub fn decided(&self, instance: &str) -> Option<&Formulated> {
+        self.decided.get(&place(instance))
+    }
+
+    /// Whether the rules decide a goal of `kind` for `instance` now.
+    pub fn decides(&self, kind: GoalKind, instance: &str) -> bool {
+        self.decided(instance).is_some_and(|f| f.kind == kind)
+    }
+
+    /// Brings [`Mirror::goals`] up to date from the instances whose decided goal changed.
+    fn decide(&mut self) -> Result<(), LiveError> {
+        for (frame, (name, _)) in SLOTS.iter().enumerate() {
+            let mut changed: Vec<(String, Option<GoalKind>)> = Vec::new();
+            self.kb.decide_changed(name, "goal", |_, instance, value| {
+                let kind = match value {
+                    Some(Value::Atom(conclusion)) => GoalKind::of_conclusion(name, conclusion),
+                    _ => None,
                 };
-                out.push(Formulated { instance, kind, target });
+                changed.push((instance.to_string(), kind));
+            })?;
+            for (instance, kind) in changed {
+                let target = match kind.map(|_| self.target(frame, &instance)) {
+                    Some(Some(target)) => Some(target),
+                    _ => None,
+                };
+                let key = (frame, instance);
+                let now = match (kind, target) {
+                    (Some(kind), Some(target)) => Some(Formulated { instance: key.1.clone(), kind, target }),
+                    _ => None,
+                };
+                let before = match &now {
+                    Some(f) => self.decided.insert(key.clone(), f.clone()),
+                    None => self.decided.remove(&key),
+                };
+                self.touched.entry(key).or_insert(before);
             }
         }
-        Ok(out)
+        Ok(())
+    }
+
+    /// What an instance of frame `frame` (an index of [`SLOTS`]) stands for.
+    fn target(&self, frame: usize, instance: &str) -> Option<Target> {
+        if frame == HUMAN {
+            return instance.strip_prefix("human_").and_then(|n| n.parse::<u32>().ok()).map(Target::Human);
+        }
+        self.areas.get(instance).map(|&a| Target::Area(a))
     }
 
     /// The class of a goal for the goal order: `criticalRescueGoal` for a rescue of a human
@@ -301,6 +443,19 @@ impl Mirror {
             (kind, _) => GoalClass::of_kind(kind),
         }
     }
+}
+
+/// Where the conclusion for `instance` comes in the order goals are formulated: the mirror
+/// names its instances after their frames.
+fn place(instance: &str) -> Place {
+    let frame = if instance.starts_with("human_") {
+        HUMAN
+    } else if instance.starts_with("building_") {
+        BUILDING
+    } else {
+        ROAD
+    };
+    (frame, instance.to_string())
 }
 
 /// A human's `health`: dead at 0 HP (as rounded), critical below 3000, injured below full HP

@@ -27,6 +27,8 @@ pub enum GoalKind {
 pub const GOAL_KINDS: [GoalKind; 4] = [GoalKind::Rescue, GoalKind::Clear, GoalKind::Douse, GoalKind::Scout];
 
 impl GoalKind {
+    /// Every kind.
+    pub const ALL: [GoalKind; 4] = [GoalKind::Rescue, GoalKind::Douse, GoalKind::Clear, GoalKind::Scout];
     pub fn name(self) -> &'static str {
         match self {
             GoalKind::Rescue => "rescue",

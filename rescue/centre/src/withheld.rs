@@ -65,22 +65,29 @@ pub(crate) struct Withheld {
 }
 
 impl Withheld {
-    /// Forgets the conclusions the rules no longer decide.
-    pub fn keep_decided(&mut self, time: u32, decided: &[Formulated]) {
-        if self.settled.is_empty() && self.given_up.is_empty() {
-            return;
-        }
-        let decided: HashSet<(GoalKind, &str)> = decided.iter().map(|f| (f.kind, f.instance.as_str())).collect();
+    /// Forgets the conclusions the rules no longer decide (`decides` says which they do).
+    pub fn keep_decided(&mut self, time: u32, decides: impl Fn(GoalKind, &str) -> bool) {
         let mut gone = Vec::new();
         for (&kind, instances) in &self.settled {
-            gone.extend(instances.iter().filter(|i| !decided.contains(&(kind, i.as_str()))).map(|i| (kind, i.clone())));
+            gone.extend(instances.iter().filter(|i| !decides(kind, i)).map(|i| (kind, i.clone())));
         }
         for (&kind, instances) in &self.given_up {
-            gone.extend(instances.keys().filter(|i| !decided.contains(&(kind, i.as_str()))).map(|i| (kind, i.clone())));
+            gone.extend(instances.keys().filter(|i| !decides(kind, i)).map(|i| (kind, i.clone())));
         }
         for (kind, instance) in gone {
             self.apply(time, Change::Forget(kind, instance));
         }
+    }
+
+    /// The instances of every conclusion withheld.
+    pub fn instances(&self) -> impl Iterator<Item = &String> {
+        self.settled.values().flatten().chain(self.given_up.values().flat_map(|i| i.keys()))
+    }
+
+    /// Whether the conclusion is withheld now, as [`Withheld::withholds`] last found.
+    pub fn holds_back(&self, kind: GoalKind, instance: &str) -> bool {
+        self.settled.get(&kind).is_some_and(|i| i.contains(instance))
+            || self.given_up.get(&kind).is_some_and(|i| i.contains_key(instance))
     }
 
     /// Whether `f` is not to be formulated now. A goal given up whose target or roads have
@@ -192,7 +199,7 @@ mod tests {
         assert!(!w.withholds(9, &known, &f));
         // Given up, then no longer decided: forgotten.
         w.give_up(10, &known, f.kind, f.instance.clone(), f.target);
-        w.keep_decided(11, &[]);
+        w.keep_decided(11, |_, _| false);
         assert!(!w.withholds(12, &known, &f));
     }
 

@@ -84,6 +84,16 @@ pub struct LiveKb {
     /// How many row decisions were made since the last [`LiveKb::take_decided`] (to see that
     /// re-decision is incremental).
     decided: usize,
+    /// What [`LiveKb::decide_changed`] showed last, per table and slot.
+    watches: HashMap<TableSlot, Watch>,
+}
+
+/// The values of one slot over one table as [`LiveKb::decide_changed`] last showed them, and
+/// the rows that may have changed since.
+#[derive(Default)]
+struct Watch {
+    seen: Vec<Option<Value>>,
+    rows: Vec<usize>,
 }
 
 impl LiveKb {
@@ -105,6 +115,7 @@ impl LiveKb {
             log: Vec::new(),
             store: None,
             decided: 0,
+            watches: HashMap::new(),
         };
         for i in instances {
             let (t, row) = live.push(&i.name, i.frames.clone());
@@ -241,6 +252,7 @@ impl LiveKb {
                 cache.grow();
             }
         }
+        self.touch_all_watches(t, row);
         self.changed_others();
         (t, row)
     }
@@ -250,7 +262,19 @@ impl LiveKb {
         if let Some(c) = self.tables[t].column(slot) {
             self.tables[t].columns[c].set(row, value);
         }
+        if let Some(w) = self.watches.get_mut(&TableSlot::new(t, slot)) {
+            w.rows.push(row);
+        }
         self.changed(t, row, slot);
+    }
+
+    /// A row of table `t` came or went: every watch over the table looks at it again.
+    fn touch_all_watches(&mut self, t: usize, row: usize) {
+        for (TableSlot { table: wt, .. }, w) in &mut self.watches {
+            if *wt == t {
+                w.rows.push(row);
+            }
+        }
     }
 
     /// Marks the decided columns that read `slot` of this row, and those reading others.
@@ -382,6 +406,7 @@ impl LiveKb {
         let (t, row) = self.locate(name)?;
         self.tables[t].alive[row] = false;
         self.index.remove(name);
+        self.touch_all_watches(t, row);
         self.changed_others();
         Ok(())
     }
@@ -596,6 +621,32 @@ impl LiveKb {
         &mut self,
         frame: &str,
         slot: &str,
+        visit: impl FnMut(u64, &str, Option<&Value>),
+    ) -> Result<(), LiveError> {
+        self.show_decided(frame, slot, false, visit)
+    }
+
+    /// Decides a slot for the live instances of a frame, as [`LiveKb::decide_each`] does, but
+    /// shows only the instances whose value changed since the last call for the same frame and
+    /// slot (the first call shows every instance with a value): new instances, values stored
+    /// or removed, and decided values that came out otherwise. A deleted instance is shown
+    /// once, with no value. The work is in proportion to the rows decided again and stored.
+    pub fn decide_changed(
+        &mut self,
+        frame: &str,
+        slot: &str,
+        visit: impl FnMut(u64, &str, Option<&Value>),
+    ) -> Result<(), LiveError> {
+        self.show_decided(frame, slot, true, visit)
+    }
+
+    /// Shows each live instance of `frame` its value of `slot` (stored, else decided, else
+    /// the default), or `only_changed` those whose value changed since this was last asked.
+    fn show_decided(
+        &mut self,
+        frame: &str,
+        slot: &str,
+        only_changed: bool,
         mut visit: impl FnMut(u64, &str, Option<&Value>),
     ) -> Result<(), LiveError> {
         let f = self.frame_id(frame)?;
@@ -604,20 +655,40 @@ impl LiveKb {
             (0..self.tables.len()).filter(|&t| self.tables[t].frames.iter().any(|&g| kb.is_a(g, f))).collect();
         for t in tables {
             let (_, decl) = self.declared(t, frame, slot)?;
+            let key = TableSlot::new(t, slot);
+            if only_changed && !self.watches.contains_key(&key) {
+                let rows = (0..self.tables[t].len()).collect();
+                self.watches.insert(key.clone(), Watch { seen: Vec::new(), rows });
+            }
             if decl.rule.is_some() && decl.params.is_empty() {
                 self.refresh(t, slot)?;
             }
-            let decided = if decl.rule.is_some() { self.caches.get(&TableSlot::new(t, slot)) } else { None };
+            let decided = if decl.rule.is_some() { self.caches.get(&key) } else { None };
             let table = &self.tables[t];
             let column = table.column(slot).map(|c| &table.columns[c]);
-            for row in (0..table.len()).filter(|&r| table.alive[r]) {
-                let stored = column.and_then(|c| c.get(row));
-                let v = match (&stored, decided) {
-                    (Some(v), _) => Some(v),
-                    (None, Some(cache)) => cache.values[row].as_ref(),
-                    (None, None) => decl.default.as_ref(),
-                };
-                visit(table.seq[row], &table.names[row], v);
+            let value = |row: usize| match (column.and_then(|c| c.get(row)), decided) {
+                _ if !table.alive[row] => None,
+                (Some(v), _) => Some(std::borrow::Cow::Owned(v)),
+                (None, Some(cache)) => cache.values[row].as_ref().map(std::borrow::Cow::Borrowed),
+                (None, None) => decl.default.as_ref().map(std::borrow::Cow::Borrowed),
+            };
+            if !only_changed {
+                for row in (0..table.len()).filter(|&r| table.alive[r]) {
+                    visit(table.seq[row], &table.names[row], value(row).as_deref());
+                }
+                continue;
+            }
+            let watch = self.watches.get_mut(&key).expect("made above");
+            let mut rows = std::mem::take(&mut watch.rows);
+            rows.sort_unstable();
+            rows.dedup();
+            watch.seen.resize(table.len(), None);
+            for row in rows {
+                let now = value(row);
+                if watch.seen[row].as_ref() != now.as_deref() {
+                    watch.seen[row] = now.as_deref().cloned();
+                    visit(table.seq[row], &table.names[row], now.as_deref());
+                }
             }
         }
         Ok(())
@@ -762,6 +833,9 @@ impl LiveKb {
             (0..c.dirty.len()).filter(|&r| c.dirty[r] && self.tables[t].alive[r]).collect()
         };
         debug_assert_eq!(dirty.len(), values.len());
+        if let Some(w) = self.watches.get_mut(&key) {
+            w.rows.extend_from_slice(&dirty);
+        }
         let cache = self.caches.get_mut(&key).expect("made above");
         for (&r, v) in dirty.iter().zip(values) {
             cache.values[r] = v;
