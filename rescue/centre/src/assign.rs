@@ -4,8 +4,9 @@
 //! nearest agent.
 //!
 //! For each kind of agent and each rank, the pairs of (goal, agent) to weigh come from
-//! searches along the known-passable roads, from whichever side is fewer: from each goal to
-//! its nearest agents when goals are fewer, else from each agent to its nearest goals. Who can
+//! searches along the known-passable roads, from whichever side has fewer that reach the other
+//! at all: from each goal to its nearest agents when those goals are fewer, else from each
+//! agent to its nearest goals. Who can
 //! reach what is counted by component first ([`route::Reach`]), so that a search stops at its
 //! last candidate instead of exploring the city, and none starts when nothing is within reach.
 
@@ -189,8 +190,10 @@ impl Round<'_> {
                 let goal_places: Vec<AreaIdx> = goal_areas.iter().map(|&i| self.by_area[i].0).collect();
                 let agent_places: Vec<AreaIdx> = free.iter().map(|a| a.area).collect();
                 let (city, roads) = (self.city, self.roads);
-                // Searched from the fewer side; `from` then indexes goal areas or agents.
-                let from_goals = goal_areas.len() <= free.len();
+                // Searched from the side with fewer that reach the other at all: from many agents
+                // to the few goals they reach, every search would cross the city to them.
+                let reaching = |from: &[AreaIdx], to: &[AreaIdx]| reaching_count(roads.reach, from, to);
+                let from_goals = reaching(&goal_places, &agent_places) <= reaching(&agent_places, &goal_places);
                 let key = SearchKey { class, rank, from_goals };
                 let found = if from_goals {
                     nearest_pairs(city, roads, &goal_places, &agent_places, searches, key, looked_for)
@@ -211,6 +214,23 @@ impl Round<'_> {
         }
         pairs
     }
+}
+
+/// How many of `from` share a component of the known-passable roads with one of `to` (an
+/// area in none, itself blocked, counts: a search from it still meets what it stands on).
+fn reaching_count(reach: &route::Reach, from: &[AreaIdx], to: &[AreaIdx]) -> usize {
+    let mut has = vec![false; reach.count()];
+    for &a in to {
+        for &c in reach.components(a) {
+            has[c as usize] = true;
+        }
+    }
+    from.iter()
+        .filter(|&&a| {
+            let components = reach.components(a);
+            components.is_empty() || components.iter().any(|&c| has[c as usize])
+        })
+        .count()
 }
 
 /// An agent that may take a goal.

@@ -493,7 +493,10 @@ impl Centre {
         let looked_at = self.formulate(known, time, &changes, afresh, &mut report);
         report.phases.formulate = took();
         let blocked_changed = self.note_blocked(city, known, time);
-        let open = if afresh { self.goals.open().map(|g| g.id).collect() } else { self.to_evaluate(looked_at) };
+        let open = match afresh {
+            true => self.goals.open().map(|g| g.id).collect(),
+            false => self.to_evaluate(looked_at, blocked_changed),
+        };
         self.evaluate(city, known, time, open, afresh, blocked_changed, &mut report);
         self.lose_agents(known, time, &mut report);
         report.phases.evaluate = took();
@@ -571,11 +574,13 @@ impl Centre {
 
     /// The open goals whose standing may have changed since the last step: those formulation
     /// looked at, those of targets reported or searched, those not wanted that are still at
-    /// work, and those deferred (for when the roads known blocked changed).
-    fn to_evaluate(&self, looked_at: Vec<GoalId>) -> BTreeSet<GoalId> {
+    /// work, and when the roads known blocked changed, those deferred until they do.
+    fn to_evaluate(&self, looked_at: Vec<GoalId>, blocked_changed: bool) -> BTreeSet<GoalId> {
         let mut ids: BTreeSet<GoalId> = looked_at.into_iter().collect();
         ids.extend(&self.unwanted);
-        ids.extend(&self.deferred);
+        if blocked_changed {
+            ids.extend(&self.deferred);
+        }
         for &target in self.mirror.updated() {
             let Some(instance) = self.mirror.instance_of(target) else { continue };
             for kind in GoalKind::ALL {
@@ -705,8 +710,9 @@ impl Centre {
     /// goal of the best rank they can do (see the module docs).
     ///
     /// For each kind of agent and each rank, the pairs of (goal, agent) to weigh come from
-    /// searches along the known-passable roads, from whichever side is fewer: from each goal
-    /// to its nearest agents when goals are fewer, else from each agent to its nearest goals.
+    /// searches along the known-passable roads, from whichever side has fewer that reach the
+    /// other: from each goal to its nearest agents when those goals are fewer, else from each
+    /// agent to its nearest goals.
     /// Who can reach what is counted by component first ([`route::Reach`]), so that a search
     /// stops at its last candidate instead of exploring the city, and none starts when nothing
     /// is within reach. Pairs are then taken greedily by (rank, path length).

@@ -69,8 +69,10 @@ pub struct Mirror {
     /// Per frame of [`SLOTS`], which of its mirrored slots the rules declare: rules saved
     /// before a slot was mirrored do without it.
     declared: [[bool; WIDTH]; 3],
-    /// Every conclusion the rules decide now, in the order of [`Mirror::goals`].
+    /// Every conclusion the rules decide now, in the order of [`Mirror::goals`], and their
+    /// kinds by instance (to ask of one without making its place).
     decided: BTreeMap<Place, Formulated>,
+    kinds: HashMap<String, GoalKind>,
     /// The conclusions decided again since the last [`Mirror::take_changes`], with what was
     /// decided for them before then.
     touched: BTreeMap<Place, Option<Formulated>>,
@@ -154,6 +156,7 @@ impl Mirror {
             visits: 0,
             declared,
             decided: BTreeMap::new(),
+            kinds: HashMap::new(),
             touched: BTreeMap::new(),
             near: [Vec::new(), Vec::new()],
             marked: [Vec::new(), Vec::new()],
@@ -385,7 +388,7 @@ impl Mirror {
 
     /// Whether the rules decide a goal of `kind` for `instance` now.
     pub fn decides(&self, kind: GoalKind, instance: &str) -> bool {
-        self.decided(instance).is_some_and(|f| f.kind == kind)
+        self.kinds.get(instance) == Some(&kind)
     }
 
     /// Brings [`Mirror::goals`] up to date from the instances whose decided goal changed.
@@ -410,8 +413,14 @@ impl Mirror {
                     _ => None,
                 };
                 let before = match &now {
-                    Some(f) => self.decided.insert(key.clone(), f.clone()),
-                    None => self.decided.remove(&key),
+                    Some(f) => {
+                        self.kinds.insert(f.instance.clone(), f.kind);
+                        self.decided.insert(key.clone(), f.clone())
+                    }
+                    None => {
+                        self.kinds.remove(&key.1);
+                        self.decided.remove(&key)
+                    }
                 };
                 self.touched.entry(key).or_insert(before);
             }
