@@ -5,7 +5,7 @@
 use framescript_runtime::session::replay;
 use framescript_runtime::store::Store;
 use framescript_runtime::Knowledge;
-use std::io::{BufRead, BufReader};
+use framescript_testkit::crash::Watched;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::Duration;
@@ -67,36 +67,33 @@ fn a_killed_saving_process_never_loses_an_accepted_update() {
     let mut rng = splitmix::SplitMix64::new(0x9e37_79b9_7f4a_7c15);
     let mut acknowledged = 0;
     for round in 0..40 {
-        let mut child = Command::new(std::env::current_exe().unwrap())
-            .args(["--exact", "child_process_for_the_kill_test", "--nocapture", "--test-threads=1"])
-            .env("FRAMESCRIPT_STORE_CHILD", &path)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
-        let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+        let mut child = Watched::spawn(
+            Command::new(std::env::current_exe().unwrap())
+                .args(["--exact", "child_process_for_the_kill_test", "--nocapture", "--test-threads=1"])
+                .env("FRAMESCRIPT_STORE_CHILD", &path)
+                .stderr(Stdio::null()),
+            "the journaling child",
+        );
+        let mut acknowledge = |line: &str| {
+            if let Some(n) = line.strip_prefix("accepted ") {
+                acknowledged = acknowledged.max(n.trim().parse::<usize>().unwrap());
+                return true;
+            }
+            false
+        };
         let wanted = rng.below_by_modulo(6);
         let mut seen = 0;
         while seen < wanted {
-            match lines.next() {
-                Some(Ok(line)) => {
-                    if let Some(n) = line.strip_prefix("accepted ") {
-                        acknowledged = acknowledged.max(n.trim().parse::<usize>().unwrap());
-                        seen += 1;
-                    }
-                }
-                _ => break,
+            match child.line(Duration::from_secs(60), "an acknowledgement") {
+                Some(line) => seen += u64::from(acknowledge(&line)),
+                None => break,
             }
         }
         // Kill at a random moment: in an append, a save, a rename, or between them.
         std::thread::sleep(Duration::from_micros(rng.below_by_modulo(4000)));
-        child.kill().unwrap();
-        child.wait().unwrap();
         // Acknowledgements printed before the kill but not yet read count too.
-        for line in lines.map_while(Result::ok) {
-            if let Some(n) = line.strip_prefix("accepted ") {
-                acknowledged = acknowledged.max(n.trim().parse::<usize>().unwrap());
-            }
+        for line in child.kill() {
+            acknowledge(&line);
         }
         let (store, knowledge) =
             Store::open(&path).unwrap_or_else(|e| panic!("round {round}: the store does not load: {e}"));

@@ -1,8 +1,10 @@
 //! What the compiler's tests and benchmarks share: generated rule bases, random input columns
 //! and the instances they stand for, all drawn from one seeded [`SplitMix64`] so that they
-//! repeat exactly; and the measurement of decision speed built on them, which `fsc bench` and
-//! `benches/` print. The compiler library itself holds no fixtures.
+//! repeat exactly; the measurement of decision speed built on them, which `fsc bench` and
+//! `benches/` print; and what the kill tests share ([`crash`]). The compiler library itself
+//! holds no fixtures.
 
+pub mod crash;
 pub mod inputs;
 pub mod rule_bases;
 pub mod speed;

@@ -1,8 +1,9 @@
 //! `rescue run`, `rescue paper` and `rescue train` as a user runs them.
 
-use std::process::Command;
+mod support;
 
-const TEST_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/maps/test");
+use std::process::Command;
+use support::{http, Trainer, TEST_DIR};
 
 fn rescue(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_rescue")).args(args).output().unwrap();
@@ -183,101 +184,25 @@ fn paper_without_a_map_says_what_it_needs_where_the_shared_maps_are_not() {
     );
 }
 
-/// One HTTP/1.1 request over a fresh connection; the answer's text up to `until` (or its end).
-fn http(address: &str, request: &str, until: &str) -> String {
-    use std::io::{Read, Write};
-    let mut stream = std::net::TcpStream::connect(address).unwrap();
-    stream.set_read_timeout(Some(std::time::Duration::from_secs(20))).unwrap();
-    stream.write_all(request.as_bytes()).unwrap();
-    let mut got = Vec::new();
-    let mut buf = [0u8; 4096];
-    while let Ok(n) = stream.read(&mut buf) {
-        if n == 0 {
-            break;
-        }
-        got.extend_from_slice(&buf[..n]);
-        if !until.is_empty() && String::from_utf8_lossy(&got).contains(until) {
-            break;
-        }
-    }
-    String::from_utf8_lossy(&got).into_owned()
-}
-
-/// `rescue train` on the test map keeping its rules in `kb`, killed when dropped; its address
-/// and its token, from the address it prints; and what it wrote to its standard error.
-struct ScriptedTrainer(std::process::Child, String, String);
-
-impl ScriptedTrainer {
-    fn serve(kb: &std::path::Path) -> ScriptedTrainer {
-        ScriptedTrainer::serve_telling(kb, std::process::Stdio::inherit())
-    }
-
-    /// The same, with its standard error sent to `stderr`.
-    fn serve_telling(kb: &std::path::Path, stderr: std::process::Stdio) -> ScriptedTrainer {
-        use std::io::BufRead;
-        let mut child = Command::new(env!("CARGO_BIN_EXE_rescue"))
-            .args(["train", TEST_DIR, "--port", "0", "--kb"])
-            .arg(kb)
-            .stdout(std::process::Stdio::piped())
-            .stderr(stderr)
-            .spawn()
-            .unwrap();
-        let mut line = String::new();
-        std::io::BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).unwrap();
-        let url = line.trim().strip_prefix("serving the trainer's interface on http://");
-        let Some((address, token)) = url.and_then(|u| u.split_once("/?token=")) else {
-            let _ = child.kill();
-            panic!("{line}");
-        };
-        ScriptedTrainer(child, address.to_string(), token.to_string())
-    }
-
-    /// The headers of a request from a script: this server's host, its token.
-    fn headers(&self) -> String {
-        format!("Host: {}\r\nAuthorization: Bearer {}\r\n", self.1, self.2)
-    }
-
-    fn get(&self, path: &str) -> String {
-        http(&self.1, &format!("GET {path} HTTP/1.1\r\n{}Connection: close\r\n\r\n", self.headers()), "")
-    }
-
-    /// A JSON request; the answer's status line and body.
-    fn post(&self, path: &str, body: &serde_json::Value) -> (String, serde_json::Value) {
-        let body = body.to_string();
-        let request = format!(
-            "POST {path} HTTP/1.1\r\n{}Connection: close\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
-            self.headers(),
-            body.len()
-        );
-        let answer = http(&self.1, &request, "");
-        let (head, json) = answer.split_once("\r\n\r\n").unwrap_or((&answer, ""));
-        (head.lines().next().unwrap_or("").to_string(), serde_json::from_str(json).unwrap_or(serde_json::Value::Null))
-    }
-}
-
-impl Drop for ScriptedTrainer {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
 #[test]
 fn train_serves_on_loopback_and_streams_each_step() {
     let dir = tempfile::tempdir().unwrap();
     let kb = dir.path().join("trained.fs");
-    let trainer = ScriptedTrainer::serve(&kb);
-    assert!(trainer.1.starts_with("127.0.0.1:"), "{}", trainer.1);
+    let trainer = Trainer::serve(&kb);
+    assert!(trainer.address.starts_with("127.0.0.1:"), "{}", trainer.address);
     // Without its token, or for another host (DNS rebinding): 403.
-    let bare =
-        http(&trainer.1, &format!("GET /api/rules HTTP/1.1\r\nHost: {}\r\nConnection: close\r\n\r\n", trainer.1), "");
+    let bare = http(
+        &trainer.address,
+        &format!("GET /api/rules HTTP/1.1\r\nHost: {}\r\nConnection: close\r\n\r\n", trainer.address),
+        "",
+    );
     assert!(bare.starts_with("HTTP/1.1 403"), "{bare}");
-    let port = trainer.1.rsplit(':').next().unwrap();
+    let port = trainer.address.rsplit(':').next().unwrap();
     let rebound = format!(
         "GET /api/rules HTTP/1.1\r\nHost: evil.example:{port}\r\nAuthorization: Bearer {}\r\nConnection: close\r\n\r\n",
-        trainer.2
+        trainer.token
     );
-    assert!(http(&trainer.1, &rebound, "").starts_with("HTTP/1.1 403"));
+    assert!(http(&trainer.address, &rebound, "").starts_with("HTTP/1.1 403"));
     let status = trainer.get("/api/status");
     assert!(status.starts_with("HTTP/1.1 200") && status.contains(r#""running":false"#), "{status}");
     // A knowledge base that did not exist is made from the built-in rules, and kept in.
@@ -286,14 +211,15 @@ fn train_serves_on_loopback_and_streams_each_step() {
     assert_eq!(std::fs::read_to_string(&kb).unwrap(), builtin);
     let (code, _) = trainer.post("/api/control", &serde_json::json!({ "action": "start", "speed": 20 }));
     assert_eq!(code, "HTTP/1.1 200 OK");
-    let events = http(&trainer.1, &format!("GET /api/events HTTP/1.1\r\n{}\r\n", trainer.headers()), "\"goals_total\"");
+    let events =
+        http(&trainer.address, &format!("GET /api/events HTTP/1.1\r\n{}\r\n", trainer.headers()), "\"goals_total\"");
     assert!(events.contains("event: step") && events.contains("\"goals_total\""), "{events}");
 }
 
 /// The trainer's correction of building 247: scout it, as it was not scouted.
 const SCOUT_RULE: &str = "if this scouted == no then scout because building1";
 
-fn correct_building_247(trainer: &ScriptedTrainer) {
+fn correct_building_247(trainer: &Trainer) {
     let (code, proposal) =
         trainer.post("/api/correct", &serde_json::json!({ "instance": "building_247", "goal": "scout" }));
     assert_eq!(code, "HTTP/1.1 200 OK", "{proposal}");
@@ -313,14 +239,14 @@ fn train_keeps_corrections_across_a_hand_edit() {
     let kb = dir.path().join("rules.fs");
     std::fs::write(&kb, rescue::paper::UNTRAINED).unwrap();
     {
-        let trainer = ScriptedTrainer::serve(&kb);
+        let trainer = Trainer::serve(&kb);
         trainer.post("/api/control", &serde_json::json!({ "action": "step" }));
         correct_building_247(&trainer);
     }
     let edited = format!("% edited by hand\n{}", rescue::paper::UNTRAINED);
     std::fs::write(&kb, &edited).unwrap();
     let log = dir.path().join("stderr.txt");
-    let trainer = ScriptedTrainer::serve_telling(&kb, std::fs::File::create(&log).unwrap().into());
+    let trainer = Trainer::serve_telling(&kb, std::fs::File::create(&log).unwrap().into());
     let status = trainer.get("/api/status");
     let body: serde_json::Value = serde_json::from_str(status.split_once("\r\n\r\n").unwrap().1).unwrap();
     let orphan = std::path::PathBuf::from(body["orphaned"]["journal"].as_str().expect("the journal is moved aside"));
@@ -350,7 +276,7 @@ fn train_keeps_an_accepted_correction_through_a_crash() {
     std::fs::write(&kb, rescue::paper::UNTRAINED).unwrap();
     let rule = SCOUT_RULE;
     {
-        let trainer = ScriptedTrainer::serve(&kb);
+        let trainer = Trainer::serve(&kb);
         trainer.post("/api/control", &serde_json::json!({ "action": "step" }));
         let (code, proposal) =
             trainer.post("/api/correct", &serde_json::json!({ "instance": "building_247", "goal": "scout" }));
@@ -363,7 +289,7 @@ fn train_keeps_an_accepted_correction_through_a_crash() {
         // Killed without a save (SIGKILL when dropped here).
     }
     assert_eq!(std::fs::read_to_string(&kb).unwrap(), rescue::paper::UNTRAINED, "never saved");
-    let trainer = ScriptedTrainer::serve(&kb);
+    let trainer = Trainer::serve(&kb);
     let rules = trainer.get("/api/rules");
     assert!(rules.contains(rule), "the journal gave the correction back: {rules}");
     assert!(trainer.get("/api/status").contains(r#""journaled":1"#));
