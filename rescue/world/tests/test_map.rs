@@ -1,5 +1,6 @@
 //! The RCRS test map (`shared/maps/test`, read in place): the counts of the paper's Table 1, the
-//! geometry invariants a simulator relies on, the 2017 scenario and the config.
+//! geometry invariants a simulator relies on, the 2017 scenario and the config, and a digest of
+//! everything the loader gives, so that any change in what it reads shows.
 
 use rescue_world::map::{AreaIdx, BuildingKind, Material};
 use rescue_world::{load, load_with, LoadOptions, LoadedMap, MapInfo};
@@ -27,6 +28,32 @@ fn counts(loaded: &LoadedMap) -> [usize; 10] {
 }
 
 const TABLE_1: [usize; 10] = [37, 58, 315, 413, 5, 1, 1, 1, 2, 0];
+
+/// A CRC-32 of everything loaded: nodes, edges, areas, bounds, neighbours and the scenario.
+fn digest(loaded: &LoadedMap) -> u32 {
+    let map = &loaded.map;
+    let mut hasher = crc32fast::Hasher::new();
+    for part in [
+        format!("{:?}", map.nodes()),
+        format!("{:?}", map.edges()),
+        format!("{:?}", map.areas()),
+        format!("{:?}", map.bounds()),
+        format!("{:?}", map.area_indices().map(|a| map.neighbours(a)).collect::<Vec<_>>()),
+        format!("{:?}", loaded.scenario),
+    ] {
+        hasher.update(part.as_bytes());
+    }
+    hasher.finalize()
+}
+
+#[test]
+fn everything_loaded_is_as_before() {
+    // What the loader before the streaming one gave (both were run on these files and agreed):
+    // a change here is a change in what is read.
+    assert_eq!(digest(&load(test_dir()).unwrap()), 2240678857);
+    let options = LoadOptions { scenario: Some("scenario-2017.xml".into()), ..LoadOptions::default() };
+    assert_eq!(digest(&load_with(test_dir(), &options).unwrap()), 1830471114);
+}
 
 #[test]
 fn counts_from_the_parent_folder() {

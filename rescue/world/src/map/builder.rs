@@ -8,6 +8,7 @@ use super::geometry;
 use super::model::{
     AreaEdge, AreaIdx, AreaKind, Bounds, Building, Edge, EdgeIdx, GmlId, IdMap, Map, Node, NodeIdx, Point, Road,
 };
+use std::collections::hash_map::Entry;
 
 /// One side of a face as written: a GML edge walked forward (`+`) or backward (`-`), with the
 /// id of the area on its other side if it is passable.
@@ -141,25 +142,30 @@ impl MapBuilder {
             return Err(BuildError::NonFiniteNode { id });
         }
         let idx = NodeIdx(next_index(self.nodes.len()));
-        if let Some(&first) = self.node_ids.get(&id) {
-            return Err(BuildError::DuplicateNode { id, first });
+        // One look-up per piece (the entry) rather than a check then an insert: loading a large
+        // map is mostly these look-ups.
+        match self.node_ids.entry(id) {
+            Entry::Occupied(first) => Err(BuildError::DuplicateNode { id, first: *first.get() }),
+            Entry::Vacant(slot) => {
+                slot.insert(idx);
+                self.nodes.push(Node { id, x_m, y_m, pos: Point::default() });
+                Ok(idx)
+            }
         }
-        self.node_ids.insert(id, idx);
-        self.nodes.push(Node { id, x_m, y_m, pos: Point::default() });
-        Ok(idx)
     }
 
     /// Adds an edge between two nodes already added.
     pub fn add_edge(&mut self, id: GmlId, start: GmlId, end: GmlId) -> Result<EdgeIdx, BuildError> {
-        if let Some(&first) = self.edge_ids.get(&id) {
-            return Err(BuildError::DuplicateEdge { id, first });
-        }
+        let slot = match self.edge_ids.entry(id) {
+            Entry::Occupied(first) => return Err(BuildError::DuplicateEdge { id, first: *first.get() }),
+            Entry::Vacant(slot) => slot,
+        };
         let node = |node: GmlId, is_end: bool| {
             self.node_ids.get(&node).copied().ok_or(BuildError::UnknownNode { edge: id, node, is_end })
         };
         let (start, end) = (node(start, false)?, node(end, true)?);
         let idx = EdgeIdx(next_index(self.edges.len()));
-        self.edge_ids.insert(id, idx);
+        slot.insert(idx);
         self.edges.push(Edge { id, start, end });
         Ok(idx)
     }

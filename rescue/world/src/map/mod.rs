@@ -6,11 +6,15 @@ mod builder;
 pub mod geometry;
 pub mod gml;
 mod model;
+mod namespaces;
 mod placement;
 pub mod scenario;
+mod source;
 mod summary;
+mod utf8_stream;
 pub mod write;
 mod xml;
+mod xml_syntax;
 
 pub use builder::{BuildError, FaceEdge, MapBuilder};
 pub use model::{

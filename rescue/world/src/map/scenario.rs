@@ -4,13 +4,15 @@
 //! current files write it `scenario:` and older ones `rcr:`. As in the kernel (`GisScenario`),
 //! repeated fires are one fire and a later aftershock at the same time replaces an earlier one;
 //! unlike it, giving one building two different kinds is an error rather than last-wins, and an
-//! unknown element in the scenario namespace is an error rather than ignored.
+//! unknown element in the scenario namespace is an error rather than ignored. The file is read
+//! as it streams by; elements of other namespaces are skipped.
 
+use super::gml::parse_u32;
 use super::model::{AreaIdx, BuildingKind, Map};
-use super::xml::{self, Located};
-use crate::error::Result;
+use super::source::Source;
+use super::xml::{self, Walk, XmlReader};
+use crate::error::{Error, Result};
 use crate::settings::Gis;
-use roxmltree::Node;
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::path::Path;
 
@@ -41,54 +43,60 @@ pub struct Aftershock {
 /// Reads a scenario file and applies it to `map`; `gis` gives refuges' default capacities.
 /// On error the map is left unchanged.
 pub fn read_file(path: &Path, map: &mut Map, gis: &Gis) -> Result<Scenario> {
-    parse(&xml::read(path)?, path, map, gis)
+    read(Source::file(path), map, gis)
 }
 
 /// Reads scenario text (see [`read_file`]); `path` names the file in errors.
 pub fn parse(bytes: &[u8], path: &Path, map: &mut Map, gis: &Gis) -> Result<Scenario> {
-    let text = xml::decode(bytes, path)?;
-    let doc = xml::parse(text, path)?;
-    let at = Located { doc: &doc, path };
-    let root = doc.root_element();
-    if !xml::is(root, SCENARIO_NS, "scenario") {
-        let message = format!("the root element must be scenario (namespace {SCENARIO_NS})");
-        return Err(at.invalid(root, xml::written_name(root), message));
-    }
-    let mut read = Read::default();
-    for node in root.children().filter(|c| c.is_element() && c.tag_name().namespace() == Some(SCENARIO_NS)) {
-        read.entry(&Entry { at: &at, node, element: xml::written_name(node) }, map, gis)?;
-    }
+    read(Source::bytes(bytes, path), map, gis)
+}
+
+fn read(source: Source, map: &mut Map, gis: &Gis) -> Result<Scenario> {
+    let read = xml::read(source, &[SCENARIO_NS], |xml| {
+        if !xml.is(SCENARIO_NS, "scenario") {
+            let message = format!("the root element must be scenario (namespace {SCENARIO_NS})");
+            return Err(xml.source().invalid(xml.offset(), xml.written_name(), message).into());
+        }
+        let mut read = Read::default();
+        while let Some(at) = xml.child()? {
+            if xml.in_namespace(SCENARIO_NS) {
+                read.entry(&Entry { xml, at }, map, gis)?;
+            }
+            xml.skip()?;
+        }
+        Ok(read)
+    })?;
     Ok(read.apply(map))
 }
 
-/// One element of the scenario, with what its errors need.
-struct Entry<'a, 'd, 'i> {
-    at: &'a Located<'d, 'i>,
-    node: Node<'d, 'i>,
-    element: String,
+/// One element of the scenario, the reader's current one, with its offset for errors.
+struct Entry<'a, 's> {
+    xml: &'a XmlReader<'s>,
+    at: u64,
 }
 
-impl Entry<'_, '_, '_> {
+impl Entry<'_, '_> {
     fn name(&self) -> &str {
-        self.node.tag_name().name()
+        self.xml.local_name()
     }
 
     fn attribute(&self, name: &str) -> Option<&str> {
-        self.node.attribute((SCENARIO_NS, name)).or_else(|| self.node.attribute(name))
+        self.xml.attribute(Some(SCENARIO_NS), name).or_else(|| self.xml.attribute(None, name))
     }
 
     /// An attribute's non-negative integer; `default` when it is missing, if there is one.
     fn number(&self, name: &str, default: Option<u32>) -> Result<u32> {
         match (self.attribute(name), default) {
-            (Some(text), _) => xml::parse_u32(text)
-                .ok_or_else(|| self.invalid(format!("{name}={text:?} is not a non-negative integer"))),
+            (Some(text), _) => {
+                parse_u32(text).ok_or_else(|| self.invalid(format!("{name}={text:?} is not a non-negative integer")))
+            }
             (None, Some(default)) => Ok(default),
             (None, None) => Err(self.invalid(format!("missing {name}"))),
         }
     }
 
-    fn invalid(&self, message: impl Into<String>) -> crate::error::Error {
-        self.at.invalid(self.node, &self.element, message)
+    fn invalid(&self, message: impl Into<String>) -> Error {
+        self.xml.source().invalid(self.at, self.xml.written_name(), message)
     }
 }
 
@@ -98,20 +106,21 @@ struct Read {
     scenario: Scenario,
     fires: HashSet<AreaIdx>,
     aftershocks: BTreeMap<u32, f64>,
-    kinds: HashMap<AreaIdx, (BuildingKind, u32)>,
+    /// Each building's new kind and the offset of the element that gave it.
+    kinds: HashMap<AreaIdx, (BuildingKind, u64)>,
     hydrants: Vec<AreaIdx>,
 }
 
 impl Read {
-    fn entry(&mut self, e: &Entry, map: &Map, gis: &Gis) -> Result<()> {
+    fn entry(&mut self, e: &Entry, map: &Map, gis: &Gis) -> Walk<()> {
         let name = e.name();
         if name == "aftershock" {
             let time = e.number("time", None)?;
             let Some(text) = e.attribute("intensity") else {
-                return Err(e.invalid("missing intensity"));
+                return Err(e.invalid("missing intensity").into());
             };
             let Some(intensity) = text.trim().parse::<f64>().ok().filter(|v| v.is_finite()) else {
-                return Err(e.invalid(format!("intensity={text:?} is not a number")));
+                return Err(e.invalid(format!("intensity={text:?} is not a number")).into());
             };
             self.aftershocks.insert(time, intensity);
             return Ok(());
@@ -131,12 +140,14 @@ impl Read {
                 return Ok(());
             }
         };
-        if let Some(&(earlier, line)) = self.kinds.get(&area) {
+        if let Some(&(earlier, offset)) = self.kinds.get(&area) {
             if std::mem::discriminant(&earlier) != std::mem::discriminant(&kind) {
-                return Err(e.invalid(format!("building {id} is already a {} (line {line})", kind_name(earlier))));
+                let line = e.xml.source().position(offset).0;
+                let message = format!("building {id} is already a {} (line {line})", kind_name(earlier));
+                return Err(e.invalid(message).into());
             }
         }
-        self.kinds.insert(area, (kind, e.at.position(e.node).0));
+        self.kinds.insert(area, (kind, e.at));
         Ok(())
     }
 

@@ -3,9 +3,8 @@
 //!
 //! The GML has the RCRS namespaces and element structure (`rcr:map`, node, edge, building and
 //! road lists, building attributes on the `gml:Face`) but no indentation: one element of a list
-//! per line. roxmltree keeps every whitespace text node, so an indented file of 100,000
-//! buildings needs gigabytes to load; a compact one a fraction of that. Everything written is
-//! an id or a number, so nothing needs escaping and no XML library is needed.
+//! per line, which keeps a city of 100,000 buildings under 500 MB. Everything written is an id
+//! or a number, so nothing needs escaping and no XML library is needed.
 //!
 //! The config holds exactly the values [`Settings`] reads, written from a `Settings` value in
 //! this project's own words (not copied from the RCRS files): `kernel.cfg` includes the other
