@@ -68,3 +68,10 @@ fn lists_in_any_order() {
     let expected = format!("gml:Node {}: duplicate id (first defined at line", ids[0]);
     assert!(message.contains(&expected), "{message}");
 }
+
+#[test]
+fn a_byte_order_mark_is_no_column() {
+    let text = "\u{feff}<rcr:map xmlns:rcr=\"urn:roborescue:map:gml\"><oops></rcr:map>\n";
+    let message = gml::parse(text.as_bytes(), Path::new("map.gml")).unwrap_err().to_string();
+    assert_eq!(message, "map.gml:1:51: malformed XML: expected 'oops' tag, not 'rcr:map'");
+}

@@ -49,10 +49,15 @@ impl<'a> Source<'a> {
         let mut stream = stream.take(offset);
         let (mut line, mut column) = (1u64, 1u64);
         let mut chunk = vec![0; CHUNK];
+        let mut first = true;
         loop {
             match stream.read(&mut chunk) {
                 Ok(0) => break,
                 Ok(n) => {
+                    // A byte order mark is no character of the first line, as editors show it.
+                    if std::mem::take(&mut first) && chunk[..n].starts_with(b"\xef\xbb\xbf") {
+                        column = 0;
+                    }
                     for &b in &chunk[..n] {
                         if b == b'\n' {
                             line += 1;
