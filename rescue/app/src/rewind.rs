@@ -12,14 +12,14 @@ use crate::run::{StepLine, System};
 use rescue_centre::centre::{CentreError, Checkpoint};
 use rescue_centre::known::CentreWorld;
 use rescue_centre::uplink::UplinkStats;
-use rescue_world::sim::Radio;
+use rescue_world::sim::radio::RadioCheckpoint;
 
 /// The run and what is needed to go back in it.
 pub struct RewindableRun {
     pub system: System,
     /// Before step t: what the centre knew, the radio, the counts of reports, the centre's
     /// checkpoint.
-    before: Vec<(CentreWorld, Radio, UplinkStats, Checkpoint)>,
+    before: Vec<(CentreWorld, RadioCheckpoint, UplinkStats, Checkpoint)>,
 }
 
 /// Why a rewind could not be made.
@@ -50,7 +50,7 @@ impl RewindableRun {
     /// centre is as it was, so the trainer can load other rules and step again.
     pub fn step(&mut self) -> Result<StepLine, CentreError> {
         let u = &self.system.uplink;
-        let kept = (u.centre.clone(), u.radio.clone(), u.stats, self.system.centre.checkpoint());
+        let kept = (u.centre.clone(), u.radio.checkpoint(), u.stats, self.system.centre.checkpoint());
         match self.system.step() {
             Ok(line) => {
                 self.before.push(kept);
@@ -59,8 +59,10 @@ impl RewindableRun {
             Err(e) => {
                 let time = self.time();
                 let s = &mut self.system;
-                let checkpoint;
-                (s.uplink.centre, s.uplink.radio, s.uplink.stats, checkpoint) = kept;
+                let (known, radio, checkpoint);
+                (known, radio, s.uplink.stats, checkpoint) = kept;
+                s.uplink.centre = known;
+                s.uplink.radio.rewind(radio);
                 s.centre.rewind(s.sim.city(), &s.uplink.centre, time, checkpoint)?;
                 Err(e)
             }
@@ -90,7 +92,7 @@ impl RewindableRun {
         s.sim.rewind(time)?;
         self.before.truncate((time - start) as usize);
         s.uplink.centre = known;
-        s.uplink.radio = radio;
+        s.uplink.radio.rewind(radio);
         s.uplink.stats = stats;
         Ok(())
     }

@@ -210,6 +210,16 @@ pub struct Radio {
     history: Vec<(u32, RadioStats)>,
 }
 
+/// A radio as it was, to go back to ([`Radio::rewind`]): all of it but its history of steps,
+/// of which only the length is kept, since that history is the start of any later one. A run
+/// that can be rewound keeps one before every step; whole copies would make what it keeps grow
+/// with the square of the steps run.
+#[derive(Debug, Clone)]
+pub struct RadioCheckpoint {
+    radio: Radio,
+    history: usize,
+}
+
 impl Radio {
     /// The config's channels, or [`default_channels`] when it has none; noise seeded by `seed`.
     pub fn new(settings: &Settings, seed: u64) -> Radio {
@@ -422,6 +432,32 @@ impl Radio {
     /// Each delivered step's figures, in order.
     pub fn history(&self) -> &[(u32, RadioStats)] {
         &self.history
+    }
+
+    /// This radio as it is now, to go back to.
+    pub fn checkpoint(&self) -> RadioCheckpoint {
+        let radio = Radio {
+            channels: self.channels.clone(),
+            listeners: self.listeners.clone(),
+            positions: self.positions.clone(),
+            budget: self.budget,
+            used: self.used.clone(),
+            queue: self.queue.clone(),
+            rng: self.rng.clone(),
+            step: self.step,
+            total: self.total,
+            history: Vec::new(),
+        };
+        RadioCheckpoint { radio, history: self.history.len() }
+    }
+
+    /// Goes back to a checkpoint of this radio: everything as it was then, the history cut back
+    /// to then.
+    pub fn rewind(&mut self, to: RadioCheckpoint) {
+        let mut history = std::mem::take(&mut self.history);
+        history.truncate(to.history);
+        *self = to.radio;
+        self.history = history;
     }
 }
 
@@ -873,6 +909,29 @@ mod tests {
         }
         assert_eq!(Reader { bytes: &[0xFF, 0xFF, 0xFF, 0xFF, 0x1F], at: 0 }.u32(), Err(DecodeError::Overflow));
         assert_eq!(Reader { bytes: &[0x80], at: 0 }.u32(), Err(DecodeError::Truncated));
+    }
+
+    #[test]
+    fn a_checkpoint_keeps_no_history_and_rewinds_to_the_radio_as_it_was() {
+        let mut radio = Radio::with_channels(default_channels(), 7);
+        for id in [1, 2, 3] {
+            radio.place(id, Point { x: id as i32 * 1000, y: 0 });
+            radio.subscribe(id, 1).unwrap();
+        }
+        let mut kept = None;
+        for step in 1..=30 {
+            if step == 10 {
+                kept = Some((radio.checkpoint(), radio.clone()));
+            }
+            for from in [1, 2] {
+                let _ = radio.send(from, 1, &Message::Raw(vec![step as u8; 10]));
+            }
+            radio.deliver(step);
+        }
+        let (checkpoint, then) = kept.unwrap();
+        assert!(checkpoint.radio.history.is_empty() && checkpoint.history == 9);
+        radio.rewind(checkpoint);
+        assert_eq!(format!("{radio:?}"), format!("{then:?}"));
     }
 
     #[test]
