@@ -90,6 +90,11 @@ pub struct StepLine {
     pub late: usize,
     /// Other commands ignored: another agent's entity, a wrong step, before acknowledging.
     pub ignored: usize,
+    /// The entities sensed for this step, each in one of three lists: its action came in time,
+    /// it did not and its agent is still connected, or its agent disconnected without acting.
+    pub acted: Vec<EntityId>,
+    pub missing: Vec<EntityId>,
+    pub left: Vec<EntityId>,
     pub score: f64,
     pub civilians_alive: u32,
     /// Civilians alive in a refuge.
@@ -162,6 +167,9 @@ struct Collected {
     /// In order of arrival: (entity, command).
     commands: Vec<(EntityId, Act)>,
     acted: BTreeSet<EntityId>,
+    /// Entities sensed for this step, and those whose agent disconnected during it.
+    sensed: BTreeSet<EntityId>,
+    left: BTreeSet<EntityId>,
     received: usize,
     late: usize,
     ignored: usize,
@@ -278,10 +286,10 @@ impl Kernel {
     fn step(&mut self) -> StepLine {
         let time = self.sim.world().time + 1;
         let sensing = Instant::now();
+        self.collected = Some(Collected { time, ..Collected::default() });
         self.sense(time, None);
         let sensed = self.acknowledged();
         let mut work = sensing.elapsed();
-        self.collected = Some(Collected { time, ..Collected::default() });
         let end = Instant::now() + self.options.think;
         while Instant::now() < end && !self.all_acted() {
             self.pump(end);
@@ -295,6 +303,13 @@ impl Kernel {
         self.work.push((work_us, sensed));
         let agents = self.acknowledged();
         self.most_agents = self.most_agents.max(agents);
+        let connected: BTreeSet<EntityId> = self.connections.values().filter_map(Connection::entity).collect();
+        let acted: Vec<EntityId> = collected.sensed.intersection(&collected.acted).copied().collect();
+        let (missing, left) = collected
+            .sensed
+            .iter()
+            .filter(|e| !collected.acted.contains(e))
+            .partition(|e| connected.contains(e) || !collected.left.contains(e));
         StepLine {
             time,
             agents,
@@ -304,6 +319,9 @@ impl Kernel {
             refused,
             late: collected.late,
             ignored: collected.ignored,
+            acted,
+            missing,
+            left,
             score: score.total,
             civilians_alive: score.civilians_alive,
             civilians_saved: self.sim.stats().civilians_in_refuges,
@@ -350,8 +368,13 @@ impl Kernel {
                 Body::Centre(_) => ChangeSet::default(),
             };
             let sense = Message::Sense { agent: entity, time: time as i32, updates, hearing };
-            if let Err(e) = c.writer.send(&sense) {
-                failed.push((id, format!("cannot send KA_SENSE: {e}")));
+            match c.writer.send(&sense) {
+                Ok(()) => {
+                    if let Some(collected) = self.collected.as_mut() {
+                        collected.sensed.insert(entity);
+                    }
+                }
+                Err(e) => failed.push((id, format!("cannot send KA_SENSE: {e}"))),
             }
         }
         for (id, why) in failed {
@@ -620,6 +643,9 @@ impl Kernel {
         let freed = self.controlled.free(connection);
         if let Some(entity) = freed {
             self.told.remove(&entity);
+            if let Some(collected) = self.collected.as_mut() {
+                collected.left.insert(entity);
+            }
         }
         let freed = freed.map_or(String::new(), |e| format!("; entity {e} is free"));
         eprintln!("kernel: connection {connection} ({}) closed: {why}{freed}", c.peer);

@@ -2,15 +2,17 @@
 //! back, messages reach their listeners, and bad peers are logged and ignored while the run
 //! goes on.
 
-use rescue_kernel::{Kernel, KernelOptions, RunSummary, StepLine};
+use rescue_kernel::{KernelOptions, RunSummary, StepLine};
 use rescue_rcrs::frame::write_frame;
-use rescue_rcrs::{read_frame, Act, AgentCommand, EntityId, EntityUrn, Message};
+use rescue_rcrs::{Act, AgentCommand, EntityUrn, Message};
 use std::io::Write;
-use std::net::{SocketAddr, TcpStream};
+use std::net::SocketAddr;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-const TEST_CITY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/maps/test");
+mod support;
+
+use support::{recv, send, Client};
 
 /// A kernel on the test city (one fire brigade, one police force, one ambulance team) on a
 /// free port, running in the background.
@@ -18,101 +20,7 @@ fn kernel(
     steps: u32,
     configure: impl FnOnce(&mut KernelOptions),
 ) -> (SocketAddr, JoinHandle<(RunSummary, Vec<StepLine>)>) {
-    let loaded = rescue_world::load(TEST_CITY).unwrap();
-    let city = rescue_world::sim::City::from_loaded(loaded, rescue_world::sim::Params::default());
-    let config = [("kernel.agents.ignoreuntil".to_string(), "3".to_string())].into();
-    let mut options = KernelOptions::new(steps, Duration::from_secs(30));
-    options.port = 0;
-    options.step_when_ready = true;
-    options.start_after = Duration::from_secs(30);
-    configure(&mut options);
-    let k = Kernel::bind(city, config, 1, options).unwrap();
-    let addr = k.local_addr();
-    let run = std::thread::spawn(move || {
-        let mut lines = Vec::new();
-        let summary = k.run(|l| lines.push(l.clone()));
-        (summary, lines)
-    });
-    (addr, run)
-}
-
-struct Client {
-    stream: TcpStream,
-    id: EntityId,
-}
-
-impl Client {
-    fn open(addr: SocketAddr) -> TcpStream {
-        let s = TcpStream::connect(addr).unwrap();
-        s.set_read_timeout(Some(Duration::from_secs(60))).unwrap();
-        s
-    }
-
-    /// Connects, asks for an entity of `urn` and acknowledges it.
-    fn join(addr: SocketAddr, urn: EntityUrn) -> Client {
-        let mut stream = Client::open(addr);
-        send(&mut stream, &Message::Connect { request_id: 7, version: 2, name: "test".into(), requested: vec![urn] });
-        let Message::ConnectOk { request_id: 7, agent, entities, config } = recv(&mut stream) else {
-            panic!("no KA_CONNECT_OK")
-        };
-        assert!(entities.iter().any(|e| e.id == agent && e.urn == urn), "the initial world holds the agent itself");
-        assert_eq!(config.get("kernel.agents.ignoreuntil").map(String::as_str), Some("3"));
-        send(&mut stream, &Message::Acknowledge { request_id: 7, agent });
-        Client { stream, id: agent }
-    }
-
-    /// Joins as `urn` once the kernel has freed an entity of it: the kernel hears of a
-    /// disconnection on another thread than of the next connection, so it may refuse at first.
-    /// Gives the client and the connections it took.
-    fn join_once_free(addr: SocketAddr, urn: EntityUrn) -> (Client, u64) {
-        for attempt in 1..=100 {
-            let mut stream = Client::open(addr);
-            send(
-                &mut stream,
-                &Message::Connect { request_id: 7, version: 2, name: "test".into(), requested: vec![urn] },
-            );
-            match recv(&mut stream) {
-                Message::ConnectOk { request_id: 7, agent, .. } => {
-                    send(&mut stream, &Message::Acknowledge { request_id: 7, agent });
-                    return (Client { stream, id: agent }, attempt);
-                }
-                Message::ConnectError { .. } => std::thread::sleep(Duration::from_millis(50)),
-                other => panic!("not an answer to AK_CONNECT: {other:?}"),
-            }
-        }
-        panic!("the kernel never freed an entity of {urn:?}")
-    }
-
-    /// The next KA_SENSE: its time and what was heard.
-    fn sense(&mut self) -> Option<(i32, Vec<AgentCommand>)> {
-        match recv(&mut self.stream) {
-            Message::Sense { agent, time, hearing, .. } => {
-                assert_eq!(agent, self.id);
-                Some((time, hearing))
-            }
-            Message::Shutdown => None,
-            other => panic!("not a KA_SENSE: {other:?}"),
-        }
-    }
-
-    fn act(&mut self, time: i32, act: Act) {
-        send(&mut self.stream, &Message::Command(AgentCommand { agent: self.id, time, act }));
-    }
-
-    /// Rests every step until the shutdown.
-    fn rest_to_the_end(mut self) {
-        while let Some((t, _)) = self.sense() {
-            self.act(t, Act::Rest);
-        }
-    }
-}
-
-fn send(s: &mut TcpStream, m: &Message) {
-    write_frame(s, &m.encode()).unwrap();
-}
-
-fn recv(s: &mut TcpStream) -> Message {
-    Message::decode(&read_frame(s, 1 << 28).unwrap()).unwrap()
+    support::kernel(support::test_city(), steps, configure)
 }
 
 fn all_three(addr: SocketAddr) -> Vec<Client> {

@@ -630,9 +630,12 @@ fn kernel(args: KernelArgs) -> Result<(), String> {
         if json {
             println!("{}", serde_json::to_string(l).unwrap_or_default());
         } else {
+            // Which agents' actions came, and which did not: every entity sensed is accounted for.
+            let sensed = l.acted.len() + l.missing.len() + l.left.len();
             println!(
-                "step {:>3}: {} agents, {} commands received, {} applied, {} refused, {} late, {} ignored, score {:.4}, {} civilians alive, {} saved",
-                l.time, l.agents, l.received, l.applied, l.refused, l.late, l.ignored, l.score, l.civilians_alive, l.civilians_saved
+                "step {:>3}: {} agents, {} commands received, {} applied, {} refused, {} late, {} ignored, score {:.4}, {} civilians alive, {} saved; {} of {sensed} sensed acted{}{}",
+                l.time, l.agents, l.received, l.applied, l.refused, l.late, l.ignored, l.score, l.civilians_alive, l.civilians_saved,
+                l.acted.len(), listed("no action from", &l.missing), listed("left without acting", &l.left)
             );
         }
     });
@@ -653,6 +656,14 @@ fn kernel(args: KernelArgs) -> Result<(), String> {
     match record_failed {
         Some(e) => Err(format!("the record stopped: {e}")),
         None => Ok(()),
+    }
+}
+
+/// `, LABEL: A B C`, or nothing for no ids.
+fn listed(label: &str, ids: &[impl std::fmt::Display]) -> String {
+    match ids {
+        [] => String::new(),
+        _ => format!(", {label}: {}", ids.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")),
     }
 }
 
