@@ -1,4 +1,4 @@
-//! The trainer's interface over HTTP (issue 8, its server side): the run under the trainer's
+//! The trainer's interface over HTTP, its server side: the run under the trainer's
 //! control ([`RewindableRun`]) behind a JSON API, with each step sent to the browser as it happens
 //! (server-sent events). Every correction goes through the live knowledge base's knowledge
 //! acquisition; a malformed request or a refused correction gets a 4xx answer with its reason
@@ -21,7 +21,7 @@
 //! | `POST /api/save` | the rules written to the file given with `--kb` (atomically; corrections are journaled beside it as they are made); 409 without one |
 //! | `POST /api/load` `{"text": RULES, "name": NAME}` | the rules used from the next step and saved to the rules file; 400 with the diagnostics if they do not check |
 //! | `GET /` | the page |
-//! | `GET /api/events` | a stream of events: `step` with each step's line, `stopped` with why a step failed |
+//! | `GET /api/events` | a stream of events: `step` with each step's line, `stopped` with why a step failed, `lagged` with how many events a stream too slow for the run missed |
 //!
 //! Every refusal, axum's own included, is `{"error": REASON}`.
 //!
@@ -67,6 +67,9 @@ pub const DEFAULT_SPEED: f64 = 2.0;
 pub const MAX_BODY: usize = 4 << 20;
 /// Event streams open at once, at most.
 pub const MAX_EVENT_STREAMS: usize = 64;
+/// Events kept for a stream that has not read them yet; a stream further behind gets a
+/// `lagged` event with how many it missed.
+pub const EVENTS_KEPT: usize = 64;
 
 /// Who may drive the server: requests naming the address it is bound to, from its own origin,
 /// with the token of this start (see the module docs).
@@ -229,7 +232,7 @@ impl Session {
     /// centre's knowledge base), every accepted correction is journaled to it as it is made,
     /// and `POST /api/save` writes the file.
     pub fn new(training: RewindableRun) -> Shared {
-        let (events, _) = broadcast::channel(64);
+        let (events, _) = broadcast::channel(EVENTS_KEPT);
         Arc::new(Mutex::new(Session {
             training,
             running: false,
@@ -673,6 +676,7 @@ async fn events(
     State(state): State<Shared>,
 ) -> Result<Sse<impl tokio_stream::Stream<Item = Result<Event, std::convert::Infallible>>>, Rejection> {
     use std::sync::atomic::Ordering;
+    use tokio_stream::wrappers::errors::BroadcastStreamRecvError;
     use tokio_stream::StreamExt;
     let s = lock(&state)?;
     let taken =
@@ -685,10 +689,14 @@ async fn events(
     }
     let slot = StreamSlot(s.streams.clone());
     let receiver = s.events.subscribe();
-    let stream = tokio_stream::wrappers::BroadcastStream::new(receiver).filter_map(|event| event.ok()).map(move |e| {
+    let stream = tokio_stream::wrappers::BroadcastStream::new(receiver).map(move |event| {
         // The slot goes with the stream, when the client goes.
         let _ = &slot;
-        Ok(e)
+        // A client that reads slower than the run steps misses events: it is told how many,
+        // so that it asks again for what they said, instead of being left with a gap.
+        Ok(event.unwrap_or_else(|BroadcastStreamRecvError::Lagged(missed)| {
+            Event::default().event("lagged").data(missed.to_string())
+        }))
     });
     Ok(Sse::new(stream).keep_alive(KeepAlive::default()))
 }

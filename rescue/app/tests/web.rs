@@ -643,6 +643,49 @@ async fn a_body_too_large_is_413_and_event_streams_are_limited() {
     assert_eq!(response.status(), StatusCode::OK);
 }
 
+/// The events of a stream read so far: (event, data), until `until` accepts one.
+async fn read_events(body: &mut Body, until: impl Fn(&str, &str) -> bool) -> Vec<(String, String)> {
+    let (mut text, mut events) = (String::new(), Vec::new());
+    loop {
+        let frame = tokio::time::timeout(std::time::Duration::from_secs(30), body.frame()).await;
+        let frame = frame.expect("an event within 30 s").expect("the stream goes on").unwrap();
+        text.push_str(&String::from_utf8_lossy(&frame.into_data().unwrap_or_default()));
+        while let Some(end) = text.find("\n\n") {
+            let event: String = text.drain(..end + 2).collect();
+            let field = |name: &str| event.lines().find_map(|l| l.strip_prefix(name)).unwrap_or("").trim().to_string();
+            events.push((field("event:"), field("data:")));
+            let (name, data) = events.last().unwrap();
+            if until(name, data) {
+                return events;
+            }
+        }
+    }
+}
+
+#[tokio::test]
+async fn a_stream_too_slow_for_the_run_is_told_how_many_events_it_missed() {
+    let s = session(rescue_centre::formulate::RULES);
+    let response = guarded(&s).oneshot(request("GET", "/api/events").body(Body::empty()).unwrap()).await.unwrap();
+    let mut body = response.into_body();
+    // Not read while the run steps past what is kept for it.
+    let steps = rescue::web::EVENTS_KEPT + 6;
+    for _ in 0..steps {
+        assert_eq!(call(&s, "POST", "/api/control", Some(json!({ "action": "step" }))).await.0, StatusCode::OK);
+    }
+    let last = json!(steps - 1);
+    let events = read_events(&mut body, |name, data| {
+        name == "step" && serde_json::from_str::<Value>(data).unwrap()["time"] == last
+    })
+    .await;
+    assert_eq!(events[0], ("lagged".to_string(), "6".to_string()), "{events:?}");
+    let times: Vec<String> = events[1..]
+        .iter()
+        .map(|(name, data)| format!("{name} {}", serde_json::from_str::<Value>(data).unwrap()["time"]))
+        .collect();
+    let expected: Vec<String> = (6..steps).map(|t| format!("step {t}")).collect();
+    assert_eq!(times, expected);
+}
+
 #[tokio::test]
 async fn a_goal_shows_the_expansions_kept_to_fall_back_on() {
     let s = session(rescue_centre::formulate::RULES);
