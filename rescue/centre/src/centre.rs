@@ -1148,7 +1148,6 @@ struct Unplanned {
     agent: u32,
 }
 
-/// An agent's kind as last reported (fire brigade when unknown: names only).
 /// Puts `id` in `set` or takes it out.
 fn set_membership(set: &mut BTreeSet<GoalId>, id: GoalId, member: bool) {
     if member {
@@ -1158,6 +1157,7 @@ fn set_membership(set: &mut BTreeSet<GoalId>, id: GoalId, member: bool) {
     }
 }
 
+/// An agent's kind as last reported (fire brigade when unknown: names only).
 fn known_kind(known: &CentreWorld, agent: u32) -> HumanKind {
     known.agent(agent).map_or(HumanKind::FireBrigade, |k| k.value.kind)
 }

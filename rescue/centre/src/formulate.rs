@@ -255,7 +255,7 @@ impl Mirror {
         }
         // Roads: their slots also follow where agents and civilians in need are, so a road is
         // worked out again when its own report changed or it came or ceased to be near one.
-        let first = self.near[0].is_empty();
+        let first = self.near[NEAR_AGENT].is_empty();
         if first {
             self.near = [vec![false; city.map.areas().len()], vec![false; city.map.areas().len()]];
         }
@@ -379,11 +379,6 @@ impl Mirror {
     /// [`Mirror::take_changes`] found them.
     pub fn all_decided(&self) -> impl Iterator<Item = &Formulated> {
         self.decided.values()
-    }
-
-    /// The goal the rules decide now for `instance`, if any.
-    pub fn decided(&self, instance: &str) -> Option<&Formulated> {
-        self.decided.get(&place(instance))
     }
 
     /// Whether the rules decide a goal of `kind` for `instance` now.
