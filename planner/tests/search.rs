@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use pddl_planner::search::heuristic::{self, Heuristic};
 use pddl_planner::search::successors::SuccessorGenerator;
-use pddl_planner::search::{search, Algorithm, HeuristicKind, Options, Outcome, SearchError, Searched};
+use pddl_planner::search::{search, Algorithm, HeuristicKind, Options, Outcome, Prepared, SearchError, Searched};
 use pddl_planner::task::{FactId, OpId, Operator, State, Task};
 use proptest::prelude::*;
 
@@ -385,6 +385,23 @@ fn random_task() -> impl Strategy<Value = Task> {
     )
 }
 
+/// The task `task` was before it gained its operators after the first `cut` and the facts
+/// only those read: its first operators, over the facts they read and change, with its initial
+/// state and goal among those facts.
+fn prefix(task: &Task, cut: usize) -> Task {
+    let operators: Vec<Operator> = task.operators.iter().take(cut).cloned().collect();
+    let used = operators.iter().flat_map(|o| o.pre.iter().chain(&o.pre_false).chain(&o.add).chain(&o.del));
+    let facts = used.map(|f| f.index() + 1).max().unwrap_or(0);
+    let within = |list: &[FactId]| list.iter().copied().filter(|f| f.index() < facts).collect::<Vec<_>>();
+    Task {
+        facts: task.facts[..facts].to_vec(),
+        operators,
+        init: within(&task.init),
+        goal: within(&task.goal),
+        goal_false: within(&task.goal_false),
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
@@ -447,12 +464,14 @@ proptest! {
     ) {
         let kinds = [HeuristicKind::Ff, HeuristicKind::Add, HeuristicKind::Max, HeuristicKind::LmCut];
         let mut relaxed = heuristic::RelaxedTask::new(&first);
+        // Every heuristic lent here takes its buffers from those the ones before left.
+        let spare = heuristic::Spare::default();
         for goal in goals {
             let mut task = first.clone();
             task.goal = goal.into_iter().map(FactId).collect();
             relaxed.set_goal(&task.goal);
             for kind in kinds {
-                let (mut lent, mut built) = (heuristic::create_over(&task, kind, &relaxed), heuristic::create(&task, kind));
+                let (mut lent, mut built) = (heuristic::create_over(&task, kind, &relaxed, Some(&spare)), heuristic::create(&task, kind));
                 for bits in 0..64 {
                     let state = state_of(task.facts.len(), bits);
                     prop_assert_eq!(lent.value(&state), built.value(&state), "{:?} in {:06b}", kind, bits);
@@ -467,10 +486,52 @@ proptest! {
                 let afresh = heuristic::Held::new(&relaxed, heuristic::Held::bits_of(&relaxed, &state));
                 prop_assert_eq!(relaxed.held.as_ref(), Some(&afresh));
                 for kind in kinds {
-                    let (mut lent, mut built) = (heuristic::create_over(&task, kind, &relaxed), heuristic::create(&task, kind));
+                    let (mut lent, mut built) = (heuristic::create_over(&task, kind, &relaxed, Some(&spare)), heuristic::create(&task, kind));
                     prop_assert_eq!(lent.value(&state), built.value(&state), "{:?} held in {:06b}", kind, bits);
                     prop_assert_eq!(lent.relaxed_plan(), built.relaxed_plan());
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn a_preparation_grown_with_its_task_is_the_one_made_afresh(full in random_task(), cut in 0usize..=8) {
+        let before = prefix(&full, cut);
+        let kinds = [HeuristicKind::Ff, HeuristicKind::Add, HeuristicKind::Max, HeuristicKind::LmCut];
+        // The relaxation and the successor generator, grown from the smaller task.
+        let mut relaxed = heuristic::RelaxedTask::new(&before);
+        relaxed.extend(&full);
+        let mut successors = SuccessorGenerator::new(&before);
+        successors.grow(&full);
+        let fresh = SuccessorGenerator::new(&full);
+        let spare = heuristic::Spare::default();
+        for bits in 0..64 {
+            let state = state_of(full.facts.len(), bits);
+            relaxed.hold(&state);
+            for kind in kinds {
+                let (mut grown, mut built) =
+                    (heuristic::create_over(&full, kind, &relaxed, Some(&spare)), heuristic::create(&full, kind));
+                prop_assert_eq!(grown.value(&state), built.value(&state), "{:?} in {:06b}", kind, bits);
+                prop_assert_eq!(grown.preferred(), built.preferred());
+                prop_assert_eq!(grown.relaxed_plan(), built.relaxed_plan());
+            }
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            successors.applicable(&full, &state, &mut a);
+            fresh.applicable(&full, &state, &mut b);
+            prop_assert_eq!(a, b, "in {:06b}", bits);
+        }
+        // And a whole search, prepared for the smaller task first.
+        for algorithm in [Algorithm::Gbfs, Algorithm::Astar] {
+            for kind in kinds {
+                let options = Options { algorithm, heuristic: kind, deadline: None, lookahead: algorithm == Algorithm::Gbfs };
+                if algorithm == Algorithm::Astar && !kind.is_admissible() {
+                    continue;
+                }
+                let mut grown = Prepared::with_relaxation(&before).expect("a valid task");
+                grown.search(&before, &options).expect("valid options");
+                grown.extend(&full).expect("a valid task");
+                let afresh = Prepared::new(&full).expect("a valid task").search(&full, &options);
+                prop_assert_eq!(grown.search(&full, &options).expect("valid options"), afresh.expect("valid options"));
             }
         }
     }

@@ -137,14 +137,13 @@ fn look_ahead(task: &Task, space: &mut SearchSpace, from: StateId, relaxed_plan:
     let mut left: Vec<OpId> = relaxed_plan.to_vec();
     let mut at = from;
     let mut new = false;
-    let mut state = space.state(from).clone();
-    while let Some(k) = left.iter().position(|&op| task.applicable(&state, op)) {
+    while let Some(k) = left.iter().position(|&op| task.applicable(space.state(at), op)) {
         let op = left.remove(k);
-        state = task.apply(&state, op);
-        let (id, is_new) = space.insert(state.clone(), Some((at, op)));
+        let state = task.apply(space.state(at), op);
+        let (id, is_new) = space.insert(state, Some((at, op)));
         at = id;
         new = is_new;
-        if task.is_goal(&state) {
+        if task.is_goal(space.state(at)) {
             return Ahead::Goal(at);
         }
     }

@@ -1,7 +1,7 @@
 //! The search space: every state met so far, numbered in the order met, and for each the step
 //! (parent and operator) that reached it, from which a plan is read back.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 use std::rc::Rc;
 
 use crate::task::{OpId, State};
@@ -16,10 +16,12 @@ impl StateId {
     }
 }
 
-/// The states met, each stored once (shared by the lookup table and the list).
+/// The states met, each stored once (shared by the lookup table and the list). A state is a
+/// bit per fact, so a grounded city's states are tens of kilobytes: they are hashed with Fx,
+/// several times faster than the standard hasher over that many words.
 #[derive(Debug, Default)]
 pub struct SearchSpace {
-    ids: HashMap<Rc<State>, StateId>,
+    ids: FxHashMap<Rc<State>, StateId>,
     states: Vec<Rc<State>>,
     /// How each state was reached; `None` for the initial state.
     parents: Vec<Option<(StateId, OpId)>>,

@@ -14,6 +14,12 @@ pub struct SuccessorGenerator {
     unconditioned: Vec<OpId>,
     /// The facts some operator is indexed under, as a state's words.
     indexing: Vec<u64>,
+    /// Each operator's key: the precondition it is indexed under.
+    keys: Vec<Option<FactId>>,
+    /// How many operators have each fact as a precondition, and whether some operator adds or
+    /// deletes it: what the keys of operators added later are chosen by.
+    uses: Vec<u32>,
+    changed: Vec<bool>,
 }
 
 impl SuccessorGenerator {
@@ -23,24 +29,50 @@ impl SuccessorGenerator {
     /// uses: one no operator changes (a door kept as a fact) holds in every state of the
     /// search or in none, and rules out nothing in a state where it holds.
     pub fn new(task: &Task) -> SuccessorGenerator {
+        let mut g = SuccessorGenerator {
+            starts: Vec::new(),
+            by_fact: Vec::new(),
+            unconditioned: Vec::new(),
+            indexing: Vec::new(),
+            keys: Vec::new(),
+            uses: Vec::new(),
+            changed: Vec::new(),
+        };
+        g.grow(task);
+        g
+    }
+
+    /// Takes in the facts and operators `task` has beyond those this was built for. `task`
+    /// must have those first, unchanged, as a shared grounding's task keeps them when it is
+    /// extended. The operators found in a state are those a generator built afresh finds;
+    /// only the keys of the earlier operators may differ from that one's.
+    pub fn grow(&mut self, task: &Task) {
         let facts = task.facts.len();
-        let mut uses = vec![0usize; facts];
-        let mut changed = vec![false; facts];
-        for o in &task.operators {
+        let old = self.keys.len();
+        self.uses.resize(facts, 0);
+        self.changed.resize(facts, false);
+        for o in &task.operators[old..] {
             for f in &o.pre {
-                uses[f.index()] += 1;
+                self.uses[f.index()] += 1;
             }
             for f in o.add.iter().chain(&o.del) {
-                changed[f.index()] = true;
+                self.changed[f.index()] = true;
             }
         }
+        let (uses, changed) = (&self.uses, &self.changed);
         let key = |pre: &[FactId]| pre.iter().copied().min_by_key(|f| (!changed[f.index()], uses[f.index()], *f));
+        self.keys.extend(task.operators[old..].iter().map(|o| key(&o.pre)));
+        self.index(facts);
+    }
+
+    /// The index from the operators' keys.
+    fn index(&mut self, facts: usize) {
         let mut starts = vec![0usize; facts + 1];
-        let mut unconditioned = Vec::new();
-        for (i, o) in task.operators.iter().enumerate() {
-            match key(&o.pre) {
+        self.unconditioned.clear();
+        for (i, k) in self.keys.iter().enumerate() {
+            match k {
                 Some(f) => starts[f.index() + 1] += 1,
-                None => unconditioned.push(OpId(i as u32)),
+                None => self.unconditioned.push(OpId(i as u32)),
             }
         }
         for f in 0..facts {
@@ -48,8 +80,8 @@ impl SuccessorGenerator {
         }
         let mut filled = starts.clone();
         let mut by_fact = vec![OpId(0); starts[facts]];
-        for (i, o) in task.operators.iter().enumerate() {
-            if let Some(f) = key(&o.pre) {
+        for (i, k) in self.keys.iter().enumerate() {
+            if let Some(f) = k {
                 by_fact[filled[f.index()]] = OpId(i as u32);
                 filled[f.index()] += 1;
             }
@@ -60,7 +92,9 @@ impl SuccessorGenerator {
                 indexing[f / 64] |= 1 << (f % 64);
             }
         }
-        SuccessorGenerator { starts, by_fact, unconditioned, indexing }
+        self.starts = starts;
+        self.by_fact = by_fact;
+        self.indexing = indexing;
     }
 
     /// Puts into `out` the operators that apply in `state`, by increasing id.

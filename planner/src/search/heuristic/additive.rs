@@ -4,7 +4,7 @@
 
 use std::borrow::Cow;
 
-use super::exploration::{Combine, Exploration, INFINITE};
+use super::exploration::{Combine, Lent, Spare, INFINITE};
 use super::interface::Heuristic;
 use super::relaxed::RelaxedTask;
 use crate::task::{State, Task};
@@ -13,17 +13,17 @@ use crate::task::{State, Task};
 #[derive(Debug, Clone)]
 pub struct Additive<'a> {
     relaxed: Cow<'a, RelaxedTask>,
-    exploration: Exploration,
+    exploration: Lent<'a>,
 }
 
 impl<'a> Additive<'a> {
     pub fn new(task: &Task) -> Additive<'a> {
-        Self::over(Cow::Owned(RelaxedTask::new(task)))
+        Self::over(Cow::Owned(RelaxedTask::new(task)), None)
     }
 
     /// Over a relaxation built already, of the task to evaluate.
-    pub fn over(relaxed: Cow<'a, RelaxedTask>) -> Additive<'a> {
-        let exploration = Exploration::new(&relaxed);
+    pub fn over(relaxed: Cow<'a, RelaxedTask>, spare: Option<&'a Spare>) -> Additive<'a> {
+        let exploration = Lent::new(&relaxed, spare);
         Additive { relaxed, exploration }
     }
 }

@@ -4,7 +4,7 @@
 
 use std::borrow::Cow;
 
-use super::exploration::{Combine, Exploration, INFINITE, NONE};
+use super::exploration::{Combine, Lent, Spare, INFINITE, NONE};
 use super::interface::Heuristic;
 use super::relaxed::{Index, RelaxedTask};
 use crate::task::{OpId, State, Task};
@@ -14,7 +14,7 @@ use crate::task::{OpId, State, Task};
 pub struct Ff<'a> {
     task: &'a Task,
     relaxed: Cow<'a, RelaxedTask>,
-    exploration: Exploration,
+    exploration: Lent<'a>,
     /// Which facts and relaxed operators the plan being read back has met; cleared after (the
     /// facts met are the goal and the plan's operators' preconditions).
     fact_seen: Vec<bool>,
@@ -31,12 +31,12 @@ pub struct Ff<'a> {
 
 impl<'a> Ff<'a> {
     pub fn new(task: &'a Task) -> Ff<'a> {
-        Self::over(task, Cow::Owned(RelaxedTask::new(task)))
+        Self::over(task, Cow::Owned(RelaxedTask::new(task)), None)
     }
 
-    /// Over a relaxation of `task` built already.
-    pub fn over(task: &'a Task, relaxed: Cow<'a, RelaxedTask>) -> Ff<'a> {
-        let exploration = Exploration::new(&relaxed);
+    /// Over a relaxation of `task` built already, with buffers from `spare` if it has some.
+    pub fn over(task: &'a Task, relaxed: Cow<'a, RelaxedTask>, spare: Option<&'a Spare>) -> Ff<'a> {
+        let exploration = Lent::new(&relaxed, spare);
         Ff {
             task,
             fact_seen: vec![false; relaxed.facts],

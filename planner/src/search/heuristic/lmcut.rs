@@ -9,7 +9,7 @@
 
 use std::borrow::Cow;
 
-use super::exploration::{Combine, Exploration, INFINITE, NONE};
+use super::exploration::{Combine, Lent, Spare, INFINITE, NONE};
 use super::interface::Heuristic;
 use super::relaxed::{Index, RelaxedTask};
 use crate::task::{State, Task};
@@ -29,7 +29,7 @@ enum Zone {
 #[derive(Debug, Clone)]
 pub struct LmCut<'a> {
     relaxed: Cow<'a, RelaxedTask>,
-    exploration: Exploration,
+    exploration: Lent<'a>,
     /// The operators' costs left after the cuts so far.
     costs: Vec<u64>,
     zone: Vec<Zone>,
@@ -40,13 +40,13 @@ pub struct LmCut<'a> {
 
 impl<'a> LmCut<'a> {
     pub fn new(task: &Task) -> LmCut<'a> {
-        Self::over(Cow::Owned(RelaxedTask::new(task)))
+        Self::over(Cow::Owned(RelaxedTask::new(task)), None)
     }
 
     /// Over a relaxation built already, of the task to evaluate.
-    pub fn over(relaxed: Cow<'a, RelaxedTask>) -> LmCut<'a> {
+    pub fn over(relaxed: Cow<'a, RelaxedTask>, spare: Option<&'a Spare>) -> LmCut<'a> {
         LmCut {
-            exploration: Exploration::new(&relaxed),
+            exploration: Lent::new(&relaxed, spare),
             costs: relaxed.costs.clone(),
             zone: vec![Zone::Other; relaxed.facts],
             stack: Vec::new(),

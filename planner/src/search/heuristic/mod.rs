@@ -15,11 +15,12 @@ mod relaxed;
 
 pub use additive::Additive;
 pub use blind::Blind;
+pub use exploration::Spare;
 pub use ff::Ff;
 pub use hmax::Max;
 pub use interface::Heuristic;
 pub use lmcut::LmCut;
-pub use relaxed::{Held, RelaxedTask};
+pub use relaxed::{Change, Held, RelaxedTask};
 
 use super::options::HeuristicKind;
 use crate::task::{State, Task};
@@ -37,14 +38,19 @@ pub fn create(task: &Task, kind: HeuristicKind) -> Box<dyn Heuristic + '_> {
 }
 
 /// The heuristic of that kind for `task`, over `relaxed`, the relaxation of `task` (with its
-/// goal).
-pub fn create_over<'a>(task: &'a Task, kind: HeuristicKind, relaxed: &'a RelaxedTask) -> Box<dyn Heuristic + 'a> {
+/// goal), with its buffers lent by `spare` if it has some that fit.
+pub fn create_over<'a>(
+    task: &'a Task,
+    kind: HeuristicKind,
+    relaxed: &'a RelaxedTask,
+    spare: Option<&'a Spare>,
+) -> Box<dyn Heuristic + 'a> {
     let relaxed = Cow::Borrowed(relaxed);
     match kind {
-        HeuristicKind::Ff => Box::new(Ff::over(task, relaxed)),
-        HeuristicKind::Add => Box::new(Additive::over(relaxed)),
-        HeuristicKind::Max => Box::new(Max::over(relaxed)),
-        HeuristicKind::LmCut => Box::new(LmCut::over(relaxed)),
+        HeuristicKind::Ff => Box::new(Ff::over(task, relaxed, spare)),
+        HeuristicKind::Add => Box::new(Additive::over(relaxed, spare)),
+        HeuristicKind::Max => Box::new(Max::over(relaxed, spare)),
+        HeuristicKind::LmCut => Box::new(LmCut::over(relaxed, spare)),
         HeuristicKind::Blind => Box::new(Blind::new(task)),
     }
 }

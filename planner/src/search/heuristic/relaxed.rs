@@ -48,6 +48,8 @@ pub struct RelaxedTask {
     /// Likewise the operators with `f` as effect.
     achievers_starts: Vec<usize>,
     achievers: Vec<Index>,
+    /// The task's operators read so far.
+    operators: usize,
 }
 
 /// A relaxed operator: ranges into the flat lists of its [`RelaxedTask`].
@@ -61,16 +63,13 @@ pub struct RelaxedOp {
 
 impl RelaxedTask {
     pub fn new(task: &Task) -> RelaxedTask {
-        let n = task.facts.len();
-        let always = index(n);
-        let goal = index(n + 1);
         let mut relaxed = RelaxedTask {
-            facts: n + 2,
-            always,
-            goal,
+            facts: 2,
+            always: 0,
+            goal: 1,
             ops: Vec::new(),
             costs: Vec::new(),
-            constant: constant_facts(task),
+            constant: Vec::new(),
             changing: Vec::new(),
             held: None,
             pre: Vec::new(),
@@ -80,37 +79,72 @@ impl RelaxedTask {
             pre_of: Vec::new(),
             achievers_starts: Vec::new(),
             achievers: Vec::new(),
+            operators: 0,
         };
+        // The goal operator, that a grown relaxation takes off first.
+        relaxed.push_op(&[0], &[1], 0, None);
+        relaxed.grow(task);
+        relaxed.set_goal(&task.goal);
+        relaxed
+    }
+
+    /// Takes in the facts and operators `task` has beyond those this was built for, and its
+    /// goal. `task` must have those first, unchanged, as a shared grounding's task keeps them
+    /// when it is extended; the relaxation is then the one built afresh for `task`, but for
+    /// the order of each fact's operators. Only the new operators are read from `task`.
+    pub fn extend(&mut self, task: &Task) {
+        self.grow(task);
+        self.set_goal(&task.goal);
+    }
+
+    fn grow(&mut self, task: &Task) {
+        let (old_facts, old_ops, n) = (self.facts - 2, self.operators, task.facts.len());
+        // `always` and `goal` follow the task's facts: numbered again past the new ones.
+        let renumber = |i: &mut Index| {
+            if *i as usize >= old_facts {
+                *i = index(*i as usize - old_facts + n);
+            }
+        };
+        self.pre.iter_mut().for_each(renumber);
+        self.add.iter_mut().for_each(renumber);
+        self.facts = n + 2;
+        self.always = index(n);
+        self.goal = index(n + 1);
+        // The goal operator comes off the end, to be put back last; its goal is set again.
+        let goal_op = self.ops.pop().expect("a relaxation has its goal operator");
+        self.costs.pop();
+        self.pre.truncate(goal_op.pre.0);
+        self.add.truncate(goal_op.add.0);
+        self.held = None;
         let (mut pre, mut add) = (Vec::new(), Vec::new());
-        for (i, o) in task.operators.iter().enumerate() {
+        for (i, o) in task.operators.iter().enumerate().skip(old_ops) {
             if !o.add.is_empty() {
                 set_into(&o.pre, &mut pre);
                 set_into(&o.add, &mut add);
-                relaxed.push_op(&pre, &add, o.cost, Some(OpId(index(i))));
+                self.push_op(&pre, &add, o.cost, Some(OpId(index(i))));
             }
         }
-        let (pre_of_starts, pre_of) =
-            invert(relaxed.facts, relaxed.ops.iter().map(|o| &relaxed.pre[o.pre.0..o.pre.1]), 1);
-        relaxed.pre_of_lens = pre_of_starts.windows(2).map(|w| (w[1] - w[0] - 1) as u32).collect();
-        relaxed.pre_of_starts = pre_of_starts;
-        relaxed.pre_of = pre_of;
-        // The goal operator, its preconditions set below.
-        relaxed.push_op(&[always], &[goal], 0, None);
-        let (achievers_starts, achievers) =
-            invert(relaxed.facts, relaxed.ops.iter().map(|o| &relaxed.add[o.add.0..o.add.1]), 0);
-        relaxed.achievers_starts = achievers_starts;
-        relaxed.achievers = achievers;
-        relaxed.pre_of_lens[always as usize] += 1;
-        relaxed.pre_of[relaxed.pre_of_starts[always as usize + 1] - 1] = relaxed.goal_op();
-        relaxed.changing = relaxed.constant.iter().map(|w| !w).collect();
-        if let Some(last) = relaxed.changing.last_mut() {
+        self.operators = task.operators.len();
+        let (pre_of_starts, pre_of) = invert(self.facts, self.ops.iter().map(|o| &self.pre[o.pre.0..o.pre.1]), 1);
+        self.pre_of_lens = pre_of_starts.windows(2).map(|w| (w[1] - w[0] - 1) as u32).collect();
+        self.pre_of_starts = pre_of_starts;
+        self.pre_of = pre_of;
+        // The goal operator, its preconditions set by `set_goal`.
+        self.push_op(&[self.always], &[self.goal], 0, None);
+        let (achievers_starts, achievers) = invert(self.facts, self.ops.iter().map(|o| &self.add[o.add.0..o.add.1]), 0);
+        self.achievers_starts = achievers_starts;
+        self.achievers = achievers;
+        let always = self.always as usize;
+        self.pre_of_lens[always] += 1;
+        self.pre_of[self.pre_of_starts[always + 1] - 1] = self.goal_op();
+        grow_constant_facts(&mut self.constant, old_facts, old_ops, task);
+        self.changing = self.constant.iter().map(|w| !w).collect();
+        if let Some(last) = self.changing.last_mut() {
             let used = n % 64;
             if used != 0 {
                 *last &= (1u64 << used) - 1;
             }
         }
-        relaxed.set_goal(&task.goal);
-        relaxed
     }
 
     /// Makes `goal`, facts of the task, the goal, in time linear in the old goal and the new.
@@ -198,7 +232,8 @@ impl RelaxedTask {
 
 /// The constant facts of the states of a search, and what they leave of each operator's
 /// preconditions: an exploration from a state with these constant facts starts from here.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// Equal when they hold the same facts, whatever their histories.
+#[derive(Debug, Clone)]
 pub struct Held {
     /// The constant facts that hold, as a state's words.
     pub bits: Vec<u64>,
@@ -207,6 +242,40 @@ pub struct Held {
     pub unsatisfied: Vec<u32>,
     /// The operators with none left.
     pub ready: Vec<Index>,
+    /// Names these contents: no two `Held`, and no two states of one, share it.
+    pub generation: u64,
+    /// The latest changes, oldest first: the generation each started from, and the facts and
+    /// operators it changed. An exploration set up for one of those generations catches up
+    /// by setting just these again.
+    pub changes: Vec<Change>,
+}
+
+/// What one change of a [`Held`] touched.
+#[derive(Debug, Clone)]
+pub struct Change {
+    pub from: u64,
+    /// The facts that came or went.
+    pub facts: Vec<Index>,
+    /// The operators whose count of unsatisfied preconditions changed.
+    pub ops: Vec<Index>,
+}
+
+impl PartialEq for Held {
+    fn eq(&self, other: &Held) -> bool {
+        (&self.bits, &self.facts, &self.unsatisfied, &self.ready)
+            == (&other.bits, &other.facts, &other.unsatisfied, &other.ready)
+    }
+}
+
+impl Eq for Held {}
+
+/// How many changes a [`Held`] remembers: a search makes two (its goal, its constant facts).
+const CHANGES_KEPT: usize = 8;
+
+/// A generation not given before.
+fn next_generation() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 impl Held {
@@ -229,19 +298,38 @@ impl Held {
             }
         }
         let ready = (0..relaxed.ops.len() as Index).filter(|&op| unsatisfied[op as usize] == 0).collect();
-        Held { bits, facts, unsatisfied, ready }
+        Held { bits, facts, unsatisfied, ready, generation: next_generation(), changes: Vec::new() }
+    }
+
+    /// The changes since generation `from`, if it is this one's or one it remembers.
+    pub fn changes_since(&self, from: u64) -> Option<&[Change]> {
+        if from == self.generation {
+            return Some(&[]);
+        }
+        self.changes.iter().position(|c| c.from == from).map(|i| &self.changes[i..])
+    }
+
+    /// Records a change that touched `facts` and `ops`, as a new generation.
+    fn changed(&mut self, facts: Vec<Index>, ops: Vec<Index>) {
+        if self.changes.len() == CHANGES_KEPT {
+            self.changes.remove(0);
+        }
+        self.changes.push(Change { from: self.generation, facts, ops });
+        self.generation = next_generation();
     }
 
     /// The same for the constant facts `bits`, changing only what the facts that differ
     /// touch: the states of a shared grounding's variants differ in a few.
     fn change_to(&mut self, relaxed: &RelaxedTask, bits: Vec<u64>) {
         let mut touched = Vec::new();
+        let mut flipped = Vec::new();
         for (w, (&old, &new)) in self.bits.iter().zip(&bits).enumerate() {
             let mut changed = old ^ new;
             while changed != 0 {
                 let b = changed.trailing_zeros() as usize;
                 changed &= changed - 1;
                 let f = (w * 64 + b) as Index;
+                flipped.push(f);
                 let on = new >> b & 1 == 1;
                 for &op in relaxed.pre_of(f) {
                     let u = &mut self.unsatisfied[op as usize];
@@ -254,31 +342,40 @@ impl Held {
             self.facts = set_bits(&bits);
         }
         self.bits = bits;
-        if touched.is_empty() {
+        if flipped.is_empty() {
             return;
         }
-        self.ready.retain(|&op| self.unsatisfied[op as usize] == 0);
-        touched.sort_unstable();
-        touched.dedup();
-        for op in touched {
-            if self.unsatisfied[op as usize] == 0 && !self.ready.contains(&op) {
-                self.ready.push(op);
+        if !touched.is_empty() {
+            self.ready.retain(|&op| self.unsatisfied[op as usize] == 0);
+            touched.sort_unstable();
+            touched.dedup();
+            for &op in &touched {
+                if self.unsatisfied[op as usize] == 0 && !self.ready.contains(&op) {
+                    self.ready.push(op);
+                }
             }
+            self.ready.sort_unstable();
         }
-        self.ready.sort_unstable();
+        self.changed(flipped, touched);
+    }
+
+    /// Whether constant fact `f` holds.
+    pub fn holds(&self, f: Index) -> bool {
+        let f = f as usize;
+        f < self.bits.len() * 64 && self.bits[f / 64] >> (f % 64) & 1 == 1
     }
 
     /// Counts the goal operator's preconditions again, after the goal changed.
     fn count_goal(&mut self, relaxed: &RelaxedTask) {
         let op = relaxed.goal_op();
-        let holds = |f: Index| (f as usize) < self.bits.len() * 64 && self.bits[f as usize / 64] >> (f % 64) & 1 == 1;
-        let left = relaxed.pre(op).iter().filter(|&&f| !holds(f)).count() as u32;
+        let left = relaxed.pre(op).iter().filter(|&&f| !self.holds(f)).count() as u32;
         self.unsatisfied[op as usize] = left;
         self.ready.retain(|&o| o != op);
         if left == 0 {
             // The goal operator is the last.
             self.ready.push(op);
         }
+        self.changed(Vec::new(), vec![op]);
     }
 }
 
@@ -295,21 +392,19 @@ fn set_bits(bits: &[u64]) -> Vec<Index> {
     facts
 }
 
-/// The facts no operator of `task` adds or deletes, one bit each.
-fn constant_facts(task: &Task) -> Vec<u64> {
-    let mut words = vec![u64::MAX; task.facts.len().div_ceil(64)];
-    if let Some(last) = words.last_mut() {
-        let used = task.facts.len() % 64;
-        if used != 0 {
-            *last = (1u64 << used) - 1;
-        }
+/// The facts no operator of `task` adds or deletes, one bit each, from those of its first
+/// `facts` facts and `operators` operators: the facts and operators after those are taken in.
+fn grow_constant_facts(words: &mut Vec<u64>, facts: usize, operators: usize, task: &Task) {
+    let n = task.facts.len();
+    words.resize(n.div_ceil(64), 0);
+    for f in facts..n {
+        words[f / 64] |= 1 << (f % 64);
     }
-    for o in &task.operators {
+    for o in &task.operators[operators..] {
         for f in o.add.iter().chain(&o.del) {
             words[f.index() / 64] &= !(1u64 << (f.index() % 64));
         }
     }
-    words
 }
 
 /// `i` as an index into the relaxed task.

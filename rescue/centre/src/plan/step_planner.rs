@@ -33,7 +33,7 @@ pub struct StepGrounding {
     /// The grounding's counts, and whether this step's was grounded afresh.
     pub grounded: GroundStats,
     pub fresh: bool,
-    /// The search prepared over the grounding's operators, while they stay as they are.
+    /// The search prepared over the grounding's operators, extended as the grounding grows.
     prepared: Option<Prepared>,
 }
 
@@ -79,7 +79,6 @@ impl StepGrounding {
             return StepGrounding::new(domain, problems);
         }
         let statics = problems.new_static_facts();
-        let before = self.grounded;
         let p = &problems;
         let extended = self
             .shared
@@ -89,9 +88,6 @@ impl StepGrounding {
             Ok(grounded) => {
                 self.base.add(&[], &statics);
                 self.grounded = grounded;
-                if grounded != before {
-                    self.prepared = None;
-                }
                 self.problems = problems;
                 self.fresh = false;
                 Ok(self)
@@ -243,8 +239,15 @@ impl<'a> StepPlanner<'a> {
             lookahead: true,
         };
         let prepared = match self.prepared {
-            Some(p) => p,
-            None => self.prepared.insert(Prepared::new(task).map_err(|e| PlanError::Ground(e.to_string()))?),
+            // The grounding only grows: what it gained is taken in.
+            Some(p) => {
+                p.extend(task).map_err(|e| PlanError::Ground(e.to_string()))?;
+                p
+            }
+            None => {
+                let prepared = Prepared::with_relaxation(task).map_err(|e| PlanError::Ground(e.to_string()))?;
+                self.prepared.insert(prepared)
+            }
         };
         let searched = prepared.search(task, &options).map_err(|e| PlanError::Ground(e.to_string()))?;
         self.searched = searched.stats;
