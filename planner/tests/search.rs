@@ -537,6 +537,35 @@ proptest! {
     }
 
     #[test]
+    fn loops_are_cut_as_whole_states_would_cut_them(task in random_task(), picks in prop::collection::vec(0usize..8, 0..24)) {
+        // A plan that applies: at each step one of the operators that apply, as picked.
+        let (mut state, mut plan, mut states) = (task.initial_state(), Vec::new(), vec![task.initial_state()]);
+        for pick in picks {
+            let applicable: Vec<OpId> =
+                (0..task.operators.len() as u32).map(OpId).filter(|&op| task.applicable(&state, op)).collect();
+            if applicable.is_empty() {
+                break;
+            }
+            let op = applicable[pick % applicable.len()];
+            state = task.apply(&state, op);
+            plan.push(op);
+            states.push(state.clone());
+        }
+        // The same cut made with the whole states.
+        let mut expected = Vec::new();
+        let mut i = 0;
+        while i < plan.len() {
+            let j = states.iter().rposition(|s| *s == states[i]).expect("it is there");
+            if j >= plan.len() {
+                break;
+            }
+            expected.push(plan[j]);
+            i = j + 1;
+        }
+        prop_assert_eq!(pddl_planner::search::without_loops(&task, &plan), expected);
+    }
+
+    #[test]
     fn the_successor_generator_finds_exactly_the_applicable_operators(task in random_task(), bits in 0u32..64) {
         let state = state_of(task.facts.len(), bits);
         let mut found = Vec::new();

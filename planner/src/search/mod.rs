@@ -31,20 +31,45 @@ pub fn search(task: &Task, options: &Options) -> Result<Searched, SearchError> {
 /// `plan` without its loops: wherever it passes through a state again, the steps between are
 /// cut, so a lookahead's detour that comes back costs nothing. The plan must apply from the
 /// initial state; what is left applies too and ends where it ended.
+///
+/// A state along the plan is known by the facts in which it differs from the initial state:
+/// a plan changes a few facts a step, and a grounded city's states are tens of kilobytes.
 pub fn without_loops(task: &Task, plan: &[crate::task::OpId]) -> Vec<crate::task::OpId> {
-    let mut states = Vec::with_capacity(plan.len() + 1);
-    states.push(task.initial_state());
+    use crate::task::FactId;
+    use std::collections::BTreeSet;
+    let init: std::borrow::Cow<[FactId]> = if task.init.is_sorted() {
+        std::borrow::Cow::Borrowed(&task.init)
+    } else {
+        let mut sorted = task.init.clone();
+        sorted.sort_unstable();
+        std::borrow::Cow::Owned(sorted)
+    };
+    let initially = |f: FactId| init.binary_search(&f).is_ok();
+    // The facts whose values differ from the initial state's: holding now when they did not,
+    // or not when they did.
+    let mut differ: BTreeSet<FactId> = BTreeSet::new();
+    let mut states: Vec<Vec<FactId>> = Vec::with_capacity(plan.len() + 1);
+    states.push(Vec::new());
     for &op in plan {
-        let next = task.apply(states.last().expect("the initial state is there"), op);
-        states.push(next);
+        let o = task.operator(op);
+        // Deletes first, then adds, as applying does: a fact both deleted and added holds.
+        let now = |f: &FactId, differ: &BTreeSet<FactId>| initially(*f) != differ.contains(f);
+        for (f, holds) in o.del.iter().map(|f| (f, false)).chain(o.add.iter().map(|f| (f, true))) {
+            if now(f, &differ) != holds {
+                if !differ.remove(f) {
+                    differ.insert(*f);
+                }
+            }
+        }
+        states.push(differ.iter().copied().collect());
     }
-    let last: rustc_hash::FxHashMap<&crate::task::State, usize> =
-        states.iter().enumerate().map(|(i, s)| (s, i)).collect();
+    let last: rustc_hash::FxHashMap<&[FactId], usize> =
+        states.iter().enumerate().map(|(i, s)| (s.as_slice(), i)).collect();
     let mut kept = Vec::with_capacity(plan.len());
     let mut i = 0;
     while i < plan.len() {
         // Jump to the last time the plan is in this state, then take the step from there.
-        let j = last[&states[i]];
+        let j = last[states[i].as_slice()];
         if j >= plan.len() {
             break;
         }
