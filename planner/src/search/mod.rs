@@ -55,10 +55,8 @@ pub fn without_loops(task: &Task, plan: &[crate::task::OpId]) -> Vec<crate::task
         // Deletes first, then adds, as applying does: a fact both deleted and added holds.
         let now = |f: &FactId, differ: &BTreeSet<FactId>| initially(*f) != differ.contains(f);
         for (f, holds) in o.del.iter().map(|f| (f, false)).chain(o.add.iter().map(|f| (f, true))) {
-            if now(f, &differ) != holds {
-                if !differ.remove(f) {
-                    differ.insert(*f);
-                }
+            if now(f, &differ) != holds && !differ.remove(f) {
+                differ.insert(*f);
             }
         }
         states.push(differ.iter().copied().collect());
