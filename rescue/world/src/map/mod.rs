@@ -15,6 +15,7 @@ mod utf8_stream;
 pub mod write;
 mod xml;
 mod xml_syntax;
+mod xml_tokens;
 
 pub use builder::{BuildError, FaceEdge, MapBuilder};
 pub use model::{

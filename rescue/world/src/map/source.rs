@@ -29,7 +29,7 @@ impl<'a> Source<'a> {
     }
 
     /// The bytes from the start.
-    pub fn open(&self) -> Result<Box<dyn Read + 'a>> {
+    pub fn open(&self) -> Result<Box<dyn Read + Send + 'a>> {
         match self.bytes {
             Some(bytes) => Ok(Box::new(bytes)),
             None => {

@@ -1,36 +1,28 @@
-//! What the GML and scenario readers share: a streaming walk down an XML file's element tree,
-//! built on quick-xml's reader over a [`Utf8Stream`]. Elements and attributes are matched by
-//! namespace URI ([`Scopes`] resolves prefixes as the tags go by, which costs less than
-//! quick-xml's own resolver, a second pass over every tag's attributes), since files differ in
-//! prefixes and some redeclare them on every element. Only the current start tag is held, so
-//! memory does not grow with the file.
+//! What the GML and scenario readers share: a streaming walk down an XML file's element tree.
+//! Elements and attributes are matched by namespace URI, since files differ in prefixes and
+//! some redeclare them on every element. The file is checked and tokenised on a thread of its
+//! own ([`Checker`]) while the walk takes its tokens in batches; only the current start tag is
+//! held, so memory does not grow with the file.
 //!
-//! The walk is as strict as a parser that builds the whole document: one root, matching tags,
-//! declared prefixes, known entities, unique attributes, only characters XML allows, and all of
-//! the file UTF-8. Faults are noted at their byte offset and located (line, column) only when
-//! reported. A reader's own error (a bad id, say) stops its walk, but not the check of the rest
-//! of the file: a file that is not UTF-8 is reported as such first, then malformed XML, and
-//! only then what the reader found, so that the first fix asked for is the one that counts.
+//! The check is as strict as a parser that builds the whole document, and covers the whole
+//! file whatever the walk does. A reader's own error (a bad id, say) stops its walk, but not the
+//! check of the rest of the file: a file that is not UTF-8 is reported as such first, then
+//! malformed XML, and only then what the reader found, so that the first fix asked for is the
+//! one that counts.
 
-use super::namespaces::{self, Ns, Scopes};
+use super::namespaces::Ns;
 use super::source::Source;
-use super::utf8_stream::{NotUtf8, Utf8Stream};
-use super::xml_syntax;
+use super::xml_tokens::{Attribute, Batch, Checker, StartTag, Token};
 use crate::error::{Error, Result};
-use quick_xml::errors::{Error as QuickError, IllFormedError, SyntaxError};
-use quick_xml::events::{BytesStart, Event};
-use quick_xml::Reader;
-use std::io::Read;
 use std::ops::Range;
+use std::sync::mpsc::{self, Receiver, Sender};
 
-/// An attribute of the current start tag: ranges into [`Tag::text`].
-struct Attribute {
-    ns: Ns,
-    local: Range<usize>,
-    value: Range<usize>,
-}
+/// How many tokens a batch holds.
+const BATCH: usize = 4096;
+/// How many batches the checker may be ahead of the walk.
+const AHEAD: usize = 4;
 
-/// The current start tag, copied out of the parser's buffer.
+/// The current start tag, copied out of its batch.
 struct Tag {
     offset: u64,
     ns: Ns,
@@ -46,59 +38,49 @@ impl Tag {
     fn str(&self, range: &Range<usize>) -> &str {
         std::str::from_utf8(&self.text[range.clone()]).unwrap_or_default()
     }
+
+    fn copy(&mut self, start: &StartTag, batch: &Batch) {
+        self.offset = start.offset;
+        self.ns = start.ns;
+        self.text.clear();
+        self.text.extend_from_slice(&batch.bytes[start.text.clone()]);
+        self.written = start.written.clone();
+        self.local = start.local.clone();
+        self.attributes.clear();
+        self.attributes.extend_from_slice(&batch.attributes[start.attributes.clone()]);
+    }
 }
 
-/// One event of the walk.
+/// One token of the walk.
 enum Step {
     Start {
         empty: bool,
     },
     End,
-    /// Character data, or (`Char`) an entity reference and what it stands for.
-    Text,
+    /// Character data (in the batch's bytes), or (`Char`) an entity reference replaced.
+    Text(Range<usize>),
     Char(char),
     /// A comment, a processing instruction or the XML declaration.
     Other,
     Eof,
 }
 
-type Parser<'s> = Reader<Utf8Stream<Box<dyn Read + 's>>>;
-
 /// Reads one XML file; see the module documentation.
 pub(crate) struct XmlReader<'s> {
-    parser: Parser<'s>,
-    buf: Vec<u8>,
-    state: State<'s>,
-}
-
-/// Everything but the parser and its buffer, which an event borrows while it is checked.
-struct State<'s> {
     source: Source<'s>,
+    batches: Receiver<Batch>,
+    /// Where emptied batches go back to the checker.
+    spare: Sender<Batch>,
+    batch: Batch,
+    /// The next token of `batch`.
+    next: usize,
     tag: Tag,
-    /// The attributes of the tag being read.
-    spans: Vec<xml_syntax::Span>,
-    scopes: Scopes,
     /// The text of the last element read with [`XmlReader::text`].
     text: String,
     /// Open elements, the current one included.
     depth: usize,
     /// The current element was written `<a/>`: its end is still to be reported.
     empty_pending: bool,
-    root_seen: bool,
-    /// The parser's offsets leave out a byte order mark; this puts it back.
-    shift: u64,
-    /// The first fault of the XML itself, once found: nothing more is parsed after it.
-    fault: Option<Fault>,
-}
-
-/// A fault of the file rather than of what it says.
-enum Fault {
-    /// Not XML, at this offset.
-    Malformed { offset: u64, message: String },
-    /// A byte that is not UTF-8, at this offset.
-    NotUtf8(u64),
-    /// The file could not be read.
-    Io(std::io::Error),
 }
 
 /// The result of a step of a walk.
@@ -107,7 +89,7 @@ pub(crate) type Walk<T> = std::result::Result<T, Stop>;
 /// Why a walk stopped early.
 #[derive(Debug)]
 pub(crate) enum Stop {
-    /// The XML itself is broken; the fault is kept in the reader and reported by [`read`].
+    /// The XML itself is broken; the checker keeps the fault and [`read`] reports it.
     Malformed,
     /// What the file says is wrong (boxed: every step of a walk returns a `Walk`, which stays
     /// small this way).
@@ -120,65 +102,60 @@ impl From<Error> for Stop {
     }
 }
 
-/// Walks `source` with `walk`, which is handed the reader at the root element; then checks the
-/// rest of the file and reports the first fault by the order in the module documentation.
+/// Walks `source` with `walk`, which is handed the reader at the root element, while the whole
+/// file is checked; reports the first fault by the order in the module documentation.
 pub(crate) fn read<'s, T>(
     source: Source<'s>,
     namespaces: &'static [&'static str],
     walk: impl FnOnce(&mut XmlReader<'s>) -> Walk<T>,
 ) -> Result<T> {
-    let mut xml = XmlReader::open(source, namespaces)?;
-    let walked = xml.root().and_then(|()| walk(&mut xml));
-    if xml.state.fault.is_none() {
-        // Whatever the walk left, up to the end of the file, must still be XML.
-        let _ = xml.finish();
-    }
-    let stream = xml.parser.get_mut();
-    stream.drain();
-    let state = &mut xml.state;
-    if let Some(offset) = stream.invalid_at() {
-        return Err(state.malformed(offset, NotUtf8.to_string()));
-    }
-    match state.fault.take() {
-        Some(Fault::Io(source)) => Err(Error::Io { path: state.source.path.to_path_buf(), source }),
-        Some(Fault::NotUtf8(offset)) => Err(state.malformed(offset, NotUtf8.to_string())),
-        Some(Fault::Malformed { offset, message }) => Err(state.malformed(offset, message)),
-        None => match walked {
+    read_in_batches(source, namespaces, BATCH, walk)
+}
+
+/// [`read`] with batches of `batch_len` tokens.
+fn read_in_batches<'s, T>(
+    source: Source<'s>,
+    namespaces: &'static [&'static str],
+    batch_len: usize,
+    walk: impl FnOnce(&mut XmlReader<'s>) -> Walk<T>,
+) -> Result<T> {
+    let checker = Checker::open(source, namespaces)?;
+    let (full, batches) = mpsc::sync_channel(AHEAD);
+    let (spare, spares) = mpsc::channel();
+    std::thread::scope(|scope| {
+        let checking = scope.spawn(move || checker.run(batch_len, full, spares));
+        let tag = Tag { offset: 0, ns: Ns::None, text: Vec::new(), written: 0..0, local: 0..0, attributes: Vec::new() };
+        let mut xml = XmlReader {
+            source,
+            batches,
+            spare,
+            batch: Batch::default(),
+            next: 0,
+            tag,
+            text: String::new(),
+            depth: 0,
+            empty_pending: false,
+        };
+        let walked = xml.root().and_then(|()| walk(&mut xml));
+        // The checker goes on alone to the end of the file.
+        drop(xml);
+        let outcome = checking.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        if let Some(e) = outcome.error(&source) {
+            return Err(e);
+        }
+        match walked {
             Ok(value) => Ok(value),
             Err(Stop::Invalid(e)) => Err(*e),
-            // A fault is always kept before the walk is stopped for it.
-            Err(Stop::Malformed) => Err(state.source.file_error("malformed XML")),
-        },
-    }
+            // The checker stops the walk only at a fault it keeps.
+            Err(Stop::Malformed) => Err(source.file_error("malformed XML")),
+        }
+    })
 }
 
 impl<'s> XmlReader<'s> {
-    fn open(source: Source<'s>, namespaces: &'static [&'static str]) -> Result<XmlReader<'s>> {
-        let mut parser = Reader::from_reader(Utf8Stream::new(source.open()?));
-        // A comment with "--" inside is not XML.
-        parser.config_mut().check_comments = true;
-        let tag = Tag { offset: 0, ns: Ns::None, text: Vec::new(), written: 0..0, local: 0..0, attributes: Vec::new() };
-        Ok(XmlReader {
-            parser,
-            buf: Vec::with_capacity(1 << 12),
-            state: State {
-                source,
-                tag,
-                spans: Vec::new(),
-                scopes: Scopes::new(namespaces),
-                text: String::new(),
-                depth: 0,
-                empty_pending: false,
-                root_seen: false,
-                shift: 0,
-                fault: None,
-            },
-        })
-    }
-
     /// The file being read.
     pub fn source(&self) -> &Source<'s> {
-        &self.state.source
+        &self.source
     }
 
     /// Reads up to the root element's start tag, which becomes the current element.
@@ -186,12 +163,13 @@ impl<'s> XmlReader<'s> {
         loop {
             match self.step()? {
                 Step::Start { empty } => {
-                    self.state.depth = 1;
-                    self.state.empty_pending = empty;
+                    self.depth = 1;
+                    self.empty_pending = empty;
                     return Ok(());
                 }
-                Step::Text | Step::Char(_) | Step::Other => {}
-                Step::End | Step::Eof => return Err(self.state.fail(0, "the document does not have a root node")),
+                Step::Text(_) | Step::Char(_) | Step::Other => {}
+                // The checker does not pass an end without its root.
+                Step::End | Step::Eof => return Err(Stop::Malformed),
             }
         }
     }
@@ -201,29 +179,29 @@ impl<'s> XmlReader<'s> {
     /// skipped. `None` when the current element ends: its parent is current again. Returns the
     /// child's offset, to locate errors.
     pub fn child(&mut self) -> Walk<Option<u64>> {
-        if self.state.close_empty() {
+        if self.close_empty() {
             return Ok(None);
         }
         loop {
             match self.step()? {
                 Step::Start { empty } => {
-                    self.state.depth += 1;
-                    self.state.empty_pending = empty;
-                    return Ok(Some(self.state.tag.offset));
+                    self.depth += 1;
+                    self.empty_pending = empty;
+                    return Ok(Some(self.tag.offset));
                 }
                 Step::End => {
-                    self.state.depth -= 1;
+                    self.depth -= 1;
                     return Ok(None);
                 }
-                Step::Text | Step::Char(_) | Step::Other => {}
-                Step::Eof => return Err(self.unclosed()),
+                Step::Text(_) | Step::Char(_) | Step::Other => {}
+                Step::Eof => return Err(Stop::Malformed),
             }
         }
     }
 
     /// Skips the rest of the current element: its parent is current again.
     pub fn skip(&mut self) -> Walk<()> {
-        if self.state.close_empty() {
+        if self.close_empty() {
             return Ok(());
         }
         let mut nested = 0usize;
@@ -231,19 +209,19 @@ impl<'s> XmlReader<'s> {
             match self.step()? {
                 Step::Start { empty: false } => nested += 1,
                 Step::End if nested == 0 => {
-                    self.state.depth -= 1;
+                    self.depth -= 1;
                     return Ok(());
                 }
                 Step::End => nested -= 1,
-                Step::Start { empty: true } | Step::Text | Step::Char(_) | Step::Other => {}
-                Step::Eof => return Err(self.unclosed()),
+                Step::Start { empty: true } | Step::Text(_) | Step::Char(_) | Step::Other => {}
+                Step::Eof => return Err(Stop::Malformed),
             }
         }
     }
 
     /// Skips the rest of the elements open below `depth` (the root is at depth 1).
     pub fn leave_to(&mut self, depth: usize) -> Walk<()> {
-        while self.state.depth > depth {
+        while self.depth > depth {
             self.skip()?;
         }
         Ok(())
@@ -252,30 +230,18 @@ impl<'s> XmlReader<'s> {
     /// The offset of the current element's start tag, once it has been returned and before
     /// its children are read.
     pub fn offset(&self) -> u64 {
-        self.state.tag.offset
+        self.tag.offset
     }
 
     /// The text at the start of the current element (up to its first child element, comment
     /// or processing instruction), entities replaced; the rest of the element is skipped.
     pub fn text(&mut self) -> Walk<&str> {
-        self.state.text.clear();
-        if !self.state.close_empty() {
+        self.text.clear();
+        if !self.close_empty() {
             let mut leading = true;
             let mut nested = 0usize;
             loop {
-                self.buf.clear();
-                let before = self.parser.buffer_position();
-                let event = self.parser.read_event_into(&mut self.buf);
-                let state = &mut self.state;
-                if leading && nested == 0 {
-                    let text = match &event {
-                        Ok(Event::Text(t)) => t.xml10_content().ok(),
-                        Ok(Event::CData(t)) => t.xml10_content().ok(),
-                        _ => None,
-                    };
-                    state.text.push_str(text.as_deref().unwrap_or(""));
-                }
-                match state.handle(&self.parser, before, event)? {
+                match self.step()? {
                     Step::Start { empty } => {
                         leading = false;
                         if !empty {
@@ -283,86 +249,81 @@ impl<'s> XmlReader<'s> {
                         }
                     }
                     Step::End if nested == 0 => {
-                        state.depth -= 1;
+                        self.depth -= 1;
                         break;
                     }
                     Step::End => nested -= 1,
-                    Step::Char(c) if leading && nested == 0 => state.text.push(c),
-                    Step::Text | Step::Char(_) => {}
+                    Step::Text(range) if leading && nested == 0 => {
+                        self.text.push_str(std::str::from_utf8(&self.batch.bytes[range]).unwrap_or_default());
+                    }
+                    Step::Char(c) if leading && nested == 0 => self.text.push(c),
+                    Step::Text(_) | Step::Char(_) => {}
                     Step::Other => leading = false,
-                    Step::Eof => return Err(self.unclosed()),
+                    Step::Eof => return Err(Stop::Malformed),
                 }
             }
         }
-        Ok(&self.state.text)
+        Ok(&self.text)
     }
 
     /// Whether the current element is `name` in namespace `ns`.
     pub fn is(&self, ns: &str, name: &str) -> bool {
-        let tag = &self.state.tag;
+        let tag = &self.tag;
         tag.ns.is(ns) && tag.text[tag.local.clone()] == *name.as_bytes()
     }
 
     /// Whether the current element is in namespace `ns`.
     pub fn in_namespace(&self, ns: &str) -> bool {
-        self.state.tag.ns.is(ns)
+        self.tag.ns.is(ns)
     }
 
     /// The current element's name without its prefix.
     pub fn local_name(&self) -> &str {
-        self.state.tag.str(&self.state.tag.local)
+        self.tag.str(&self.tag.local)
     }
 
     /// The current element's name as written, with its prefix.
     pub fn written_name(&self) -> &str {
-        self.state.tag.str(&self.state.tag.written)
+        self.tag.str(&self.tag.written)
     }
 
     /// The value of the current element's attribute `name` in namespace `ns` (`None`: an
     /// attribute without a prefix), entities replaced and white space normalised.
     pub fn attribute(&self, ns: Option<&str>, name: &str) -> Option<&str> {
-        let tag = &self.state.tag;
+        let tag = &self.tag;
         let a = tag.attributes.iter().find(|a| {
             tag.text[a.local.clone()] == *name.as_bytes() && ns.map_or(a.ns == Ns::None, |uri| a.ns.is(uri))
         })?;
         Some(tag.str(&a.value))
     }
 
-    /// After the walk: the rest of the root element, then only comments, processing
-    /// instructions and white space.
-    fn finish(&mut self) -> Walk<()> {
-        self.leave_to(0)?;
-        loop {
-            match self.step()? {
-                Step::Eof => return Ok(()),
-                Step::Text | Step::Char(_) | Step::Other => {}
-                // `handle` rejects a second root and stray end tags before they get here.
-                Step::Start { .. } | Step::End => return Err(Stop::Malformed),
-            }
-        }
-    }
-
-    /// The offset in the file where the parser stands.
-    fn position(&self) -> u64 {
-        self.parser.buffer_position() + self.state.shift
-    }
-
-    /// Reads one event and checks it.
+    /// The next token, taking the next batch when this one is done. A start tag becomes the
+    /// current one.
     fn step(&mut self) -> Walk<Step> {
-        self.buf.clear();
-        let before = self.parser.buffer_position();
-        let event = self.parser.read_event_into(&mut self.buf);
-        self.state.handle(&self.parser, before, event)
+        if self.next == self.batch.tokens.len() {
+            let done = std::mem::take(&mut self.batch);
+            // The checker may have finished and gone: it then needs no batch back.
+            let _ = self.spare.send(done);
+            // A checker that has gone without a last token has panicked; `read` reports that.
+            self.batch = self.batches.recv().map_err(|_| Stop::Malformed)?;
+            self.next = 0;
+        }
+        let token = &self.batch.tokens[self.next];
+        self.next += 1;
+        Ok(match token {
+            Token::Start(start) => {
+                self.tag.copy(start, &self.batch);
+                Step::Start { empty: start.empty }
+            }
+            Token::End => Step::End,
+            Token::Text(range) => Step::Text(range.clone()),
+            &Token::Char(c) => Step::Char(c),
+            Token::Other => Step::Other,
+            Token::Eof => Step::Eof,
+            Token::Malformed => return Err(Stop::Malformed),
+        })
     }
 
-    /// The file ended inside the root element.
-    fn unclosed(&mut self) -> Stop {
-        let end = self.position();
-        self.state.fail(end, "the root node was opened but never closed")
-    }
-}
-
-impl State<'_> {
     /// Ends the current element if it was written `<a/>`.
     fn close_empty(&mut self) -> bool {
         if std::mem::take(&mut self.empty_pending) {
@@ -372,236 +333,83 @@ impl State<'_> {
             false
         }
     }
+}
 
-    /// Checks an event that started at the parser's offset `before`: what a document allows
-    /// where it stands.
-    fn handle(&mut self, parser: &Parser, before: u64, event: quick_xml::Result<Event<'_>>) -> Walk<Step> {
-        if before == 0 {
-            // The parser has just skipped the byte order mark, if there is one.
-            self.shift = parser.get_ref().bom_len();
-        }
-        let before = before + self.shift;
-        let event = match event {
-            Ok(event) => event,
-            Err(e) => return Err(self.parse_error(parser, e)),
-        };
-        let outside = self.depth == 0;
-        let step = match event {
-            Event::Start(_) | Event::Empty(_) if outside && self.root_seen => {
-                return Err(self.fail(before, "unknown token"));
-            }
-            Event::Start(start) => {
-                self.read_tag(before, &start, false)?;
-                Step::Start { empty: false }
-            }
-            Event::Empty(start) => {
-                self.read_tag(before, &start, true)?;
-                Step::Start { empty: true }
-            }
-            // After "<?xml".
-            Event::Decl(decl) if before <= self.shift => {
-                let content = decl.get(3..).unwrap_or_default();
-                xml_syntax::declaration(content).map_err(|(i, m)| self.fail(before + 5 + i as u64, m))?;
-                Step::Other
-            }
-            Event::PI(pi) => {
-                xml_syntax::target(&pi).map_err(|(i, m)| self.fail(before + 2 + i as u64, m))?;
-                Step::Other
-            }
-            Event::End(_) => {
-                self.scopes.close();
-                Step::End
-            }
-            Event::Text(text) if outside && !text.iter().all(|b| b.is_ascii_whitespace()) => {
-                return Err(self.fail(before, "unknown token"));
-            }
-            Event::CData(_) if outside => return Err(self.fail(before, "unknown token")),
-            Event::Text(_) | Event::CData(_) => Step::Text,
-            Event::GeneralRef(_) if outside => return Err(self.fail(before, "unknown token")),
-            Event::GeneralRef(r) => {
-                let name = r.decode().map(|n| n.into_owned()).unwrap_or_default();
-                let replaced = self.entity(&name, before)?;
-                Step::Char(replaced)
-            }
-            Event::Decl(_) if before > self.shift => return Err(self.fail(before, "unexpected XML declaration")),
-            Event::DocType(_) => return Err(self.fail(before, "XML with DTD detected")),
-            Event::Eof => Step::Eof,
-            _ => Step::Other,
-        };
-        if matches!(step, Step::Start { .. }) {
-            self.root_seen = true;
-        }
-        match parser.get_ref().forbidden() {
-            Some((at, c)) if at < parser.buffer_position() + self.shift => {
-                Err(self.fail(at, format!("a non-XML character {c:?} found")))
-            }
-            _ => Ok(step),
-        }
-    }
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
 
-    /// Copies a start tag out of the parser's buffer, resolving its names. An element written
-    /// `<a/>` ends here for the namespaces' sake: its names are resolved already.
-    fn read_tag(&mut self, offset: u64, start: &BytesStart, empty: bool) -> Walk<()> {
-        // Positions in the tag count from the character after `<`.
-        let at = |i: usize| offset + 1 + i as u64;
-        let content: &[u8] = start;
-        self.spans.clear();
-        let name_end = xml_syntax::start_tag(content, &mut self.spans).map_err(|(i, m)| self.fail(at(i), m))?;
-        let tag = &mut self.tag;
-        tag.offset = offset;
-        tag.text.clear();
-        tag.attributes.clear();
-        tag.written = push(&mut tag.text, &content[..name_end]);
-        let mut fault = None;
-        self.scopes.open();
-        let mut value = String::new();
-        // Declarations first: they hold for the element's own name and attributes.
-        for (n, span) in self.spans.iter().enumerate() {
-            let key = &content[span.name.clone()];
-            if self.spans[..n].iter().any(|earlier| content[earlier.name.clone()] == *key) {
-                let (line, column) = self.source.position(at(span.name.start));
-                let name = String::from_utf8_lossy(key);
-                let message = format!("attribute '{name}' at {line}:{column} is already defined");
-                fault = Some((at(span.name.start), message));
-                break;
+    /// Every element's name, attributes and text, as a walk down the tree sees them; an
+    /// element named `bad` is an error of the reader.
+    fn walk_all(xml: &mut XmlReader, out: &mut Vec<String>) -> Walk<()> {
+        while let Some(at) = xml.child()? {
+            let name = xml.written_name().to_string();
+            if name == "bad" {
+                return Err(xml.source().invalid(at, "bad", "a bad element").into());
             }
-            let prefix = match namespaces::split(key) {
-                (None, b"xmlns") => b"".as_slice(),
-                (Some(b"xmlns"), prefix) => prefix,
-                _ => continue,
-            };
-            value.clear();
-            let raw = std::str::from_utf8(&content[span.value.clone()]).unwrap_or_default();
-            if let Err((i, message)) = xml_syntax::normalize(raw, &mut value) {
-                fault = Some((at(span.value.start + i), message));
-                break;
-            }
-            self.scopes.declare(prefix, &value);
-        }
-        for span in &self.spans {
-            if fault.is_some() {
-                break;
-            }
-            let key = &content[span.name.clone()];
-            let (prefix, local) = namespaces::split(key);
-            if key == b"xmlns" || prefix == Some(b"xmlns") {
-                continue;
-            }
-            let Some(ns) = self.scopes.attribute(prefix) else {
-                let prefix = String::from_utf8_lossy(prefix.unwrap_or_default());
-                fault = Some((at(span.name.start), format!("an unknown namespace prefix '{prefix}'")));
-                break;
-            };
-            let local = push(&mut tag.text, local);
-            let value_start = tag.text.len();
-            if span.plain {
-                tag.text.extend_from_slice(&content[span.value.clone()]);
+            let attributes = ["a", "b"].map(|a| xml.attribute(None, a).map(str::to_string));
+            out.push(format!("{name} at {at} {attributes:?}"));
+            if name == "t" {
+                let text = xml.text()?.to_string();
+                out.push(format!("text {text:?}"));
             } else {
-                value.clear();
-                let raw = std::str::from_utf8(&content[span.value.clone()]).unwrap_or_default();
-                if let Err((i, message)) = xml_syntax::normalize(raw, &mut value) {
-                    fault = Some((at(span.value.start + i), message));
-                    break;
-                }
-                tag.text.extend_from_slice(value.as_bytes());
+                walk_all(xml, out)?;
             }
-            tag.attributes.push(Attribute { ns, local, value: value_start..tag.text.len() });
-        }
-        if let Some((at, message)) = fault {
-            return Err(self.fail(at, message));
-        }
-        let (prefix, local) = namespaces::split(&content[..name_end]);
-        let Some(ns) = self.scopes.element(prefix) else {
-            let prefix = String::from_utf8_lossy(prefix.unwrap_or_default()).into_owned();
-            return Err(self.fail(at(0), format!("an unknown namespace prefix '{prefix}'")));
-        };
-        tag.ns = ns;
-        tag.local = push(&mut tag.text, local);
-        if empty {
-            self.scopes.close();
         }
         Ok(())
     }
 
-    /// The replacement text of an entity reference `&name;` at `offset`.
-    fn entity(&mut self, name: &str, offset: u64) -> Walk<char> {
-        xml_syntax::entity(name).map_err(|message| self.fail(offset, message))
+    fn read_with(bytes: &[u8], batch_len: usize) -> std::result::Result<Vec<String>, String> {
+        let source = Source::bytes(bytes, Path::new("test.xml"));
+        read_in_batches(source, &[], batch_len, |xml| {
+            let mut out = vec![xml.written_name().to_string()];
+            walk_all(xml, &mut out).map(|()| out)
+        })
+        .map_err(|e| e.to_string())
     }
 
-    /// Notes a fault of the XML at `offset` (unless one came first) and stops the walk.
-    fn fail(&mut self, offset: u64, message: impl Into<String>) -> Stop {
-        if self.fault.is_none() {
-            self.fault = Some(Fault::Malformed { offset, message: message.into() });
-        }
-        Stop::Malformed
-    }
-
-    /// Notes what the parser could not read.
-    fn parse_error(&mut self, parser: &Parser, e: QuickError) -> Stop {
-        let stream = parser.get_ref();
-        if let Some(offset) = stream.invalid_at() {
-            self.fault = Some(Fault::NotUtf8(offset));
-            return Stop::Malformed;
-        }
-        if let QuickError::Io(io) = &e {
-            self.fault = Some(Fault::Io(std::io::Error::new(io.kind(), io.to_string())));
-            return Stop::Malformed;
-        }
-        let at = parser.error_position() + self.shift;
-        // A character XML forbids before the point of failure is the first fault.
-        if let Some((forbidden, c)) = stream.forbidden().filter(|&(f, _)| f < at) {
-            return self.fail(forbidden, format!("a non-XML character {c:?} found"));
-        }
-        let end = parser.buffer_position() + self.shift;
-        let (offset, message) = match e {
-            QuickError::Syntax(SyntaxError::InvalidBangMarkup) => (at, "unknown token".to_string()),
-            // Markup still open at the end of the file: cut there, or never closed.
-            QuickError::Syntax(kind) if self.source.any_after(at + 1, b'<') => (at, never_closed(kind)),
-            QuickError::Syntax(_) => (end, "unexpected end of stream".to_string()),
-            QuickError::IllFormed(IllFormedError::MismatchedEndTag { expected, found }) => {
-                match xml_syntax::end_tag(found.as_bytes()) {
-                    // After "</".
-                    Err((i, message)) => (at + 2 + i as u64, message),
-                    Ok(()) => (at, format!("expected '{expected}' tag, not '{found}'")),
-                }
+    /// However the tokens are cut into batches, the walk sees the same and the same error is
+    /// reported, also when the walk stops long before the checker does.
+    #[test]
+    fn batches_do_not_change_what_is_read() {
+        let body = "<e a=\"1\" b='x&amp;y'><t>1,2&lt;3</t><empty a=\"2\"/><!-- c --><t>a<i/>b</t></e>\n".repeat(20);
+        let documents = [
+            format!("<?xml version=\"1.0\"?>\n<root>{body}</root>\n"),
+            format!("\u{feff}<root>{body}</root><!-- after -->"),
+            format!("<root>{body}<bad/>{body}</root>"),
+            format!("<root>{body}<bad/>{body}</root><late/>"),
+            format!("<root>{body}<bad/>{body}</rot>"),
+            format!("<root>{body}<bad/>{body}"),
+            format!("<root>{body}<bad/>{body}</root>\u{1}"),
+            format!("<root>{body}<e c=\"1\" c=\"2\"/></root>"),
+            String::new(),
+        ];
+        for document in &documents {
+            let mut bytes = document.clone().into_bytes();
+            let whole = read_with(&bytes, BATCH);
+            for batch_len in [1, 2, 3, 17] {
+                assert_eq!(read_with(&bytes, batch_len), whole, "{document:?} in batches of {batch_len}");
             }
-            QuickError::IllFormed(IllFormedError::UnmatchedEndTag(_)) => (at, "unknown token".to_string()),
-            QuickError::IllFormed(IllFormedError::DoubleHyphenInComment) => {
-                let (line, column) = self.source.position(at);
-                (at, format!("comment at {line}:{column} contains '--'"))
-            }
-            QuickError::IllFormed(IllFormedError::UnclosedReference) => (at, "malformed entity reference".to_string()),
-            other => (at, other.to_string()),
-        };
-        self.fail(offset, message)
-    }
-
-    /// An `Error::Xml` at `offset`.
-    fn malformed(&self, offset: u64, message: String) -> Error {
-        let (line, column) = self.source.position(offset);
-        Error::Xml { path: self.source.path.to_path_buf(), line, column, message }
-    }
-}
-
-/// What is left open when markup runs on to the end of the file past other markup.
-fn never_closed(kind: SyntaxError) -> String {
-    let what = match kind {
-        SyntaxError::UnclosedComment => "this comment is",
-        SyntaxError::UnclosedCData => "this CDATA section is",
-        SyntaxError::UnclosedDoctype => "this DTD is",
-        SyntaxError::UnclosedPI => "this processing instruction is",
-        SyntaxError::UnclosedXmlDecl => "this XML declaration is",
-        SyntaxError::UnclosedSingleQuotedAttributeValue | SyntaxError::UnclosedDoubleQuotedAttributeValue => {
-            "a quoted value in this tag is"
+            // Not UTF-8 at the very end comes first, whatever came before.
+            bytes.push(0xff);
+            let not_utf8 = read_with(&bytes, 1).unwrap_err();
+            assert!(not_utf8.contains("not valid UTF-8"), "{not_utf8}");
+            assert_eq!(read_with(&bytes, BATCH).unwrap_err(), not_utf8);
         }
-        _ => "this tag is",
-    };
-    format!("{what} never closed")
-}
-
-/// Appends `bytes` and returns where they are.
-fn push(text: &mut Vec<u8>, bytes: &[u8]) -> Range<usize> {
-    let start = text.len();
-    text.extend_from_slice(bytes);
-    start..text.len()
+        assert_eq!(read_with(documents[0].as_bytes(), BATCH).map(|out| out.len()), Ok(1 + 20 * 6));
+        let errors: Vec<_> = documents[2..].iter().map(|d| read_with(d.as_bytes(), 5).unwrap_err()).collect();
+        assert_eq!(
+            errors,
+            [
+                "test.xml:21:1: bad: a bad element",
+                "test.xml:41:8: malformed XML: unknown token",
+                "test.xml:41:1: malformed XML: expected 'root' tag, not 'rot'",
+                "test.xml:41:1: malformed XML: the root node was opened but never closed",
+                "test.xml:41:8: malformed XML: unknown token",
+                "test.xml:21:10: malformed XML: attribute 'c' at 21:10 is already defined",
+                "test.xml:1:1: malformed XML: the document does not have a root node",
+            ]
+        );
+    }
 }
