@@ -5,10 +5,10 @@
 //! passable graph), in time linear in the size of the map.
 
 use super::geometry;
+use super::id_index::IdIndex;
 use super::model::{
-    AreaEdge, AreaIdx, AreaKind, Bounds, Building, Edge, EdgeIdx, GmlId, IdMap, Map, Node, NodeIdx, Point, Road,
+    AreaEdge, AreaIdx, AreaKind, Bounds, Building, Edge, EdgeIdx, GmlId, Map, Node, NodeIdx, Point, Road,
 };
-use std::collections::hash_map::Entry;
 
 /// One side of a face as written: a GML edge walked forward (`+`) or backward (`-`), with the
 /// id of the area on its other side if it is passable.
@@ -103,11 +103,11 @@ struct PendingArea {
 #[derive(Default)]
 pub struct MapBuilder {
     nodes: Vec<Node>,
-    node_ids: IdMap<NodeIdx>,
+    node_ids: IdIndex<NodeIdx>,
     edges: Vec<Edge>,
-    edge_ids: IdMap<EdgeIdx>,
+    edge_ids: IdIndex<EdgeIdx>,
     areas: Vec<PendingArea>,
-    area_ids: IdMap<AreaIdx>,
+    area_ids: IdIndex<AreaIdx>,
     building_count: usize,
     /// Nodes come in the kernel's millimetres, already shifted (a map rebuilt from what a
     /// kernel sent), rather than in the file's units.
@@ -142,30 +142,23 @@ impl MapBuilder {
             return Err(BuildError::NonFiniteNode { id });
         }
         let idx = NodeIdx(next_index(self.nodes.len()));
-        // One look-up per piece (the entry) rather than a check then an insert: loading a large
-        // map is mostly these look-ups.
-        match self.node_ids.entry(id) {
-            Entry::Occupied(first) => Err(BuildError::DuplicateNode { id, first: *first.get() }),
-            Entry::Vacant(slot) => {
-                slot.insert(idx);
-                self.nodes.push(Node { id, x_m, y_m, pos: Point::default() });
-                Ok(idx)
-            }
-        }
+        self.node_ids.insert_new(id, idx).map_err(|first| BuildError::DuplicateNode { id, first })?;
+        self.nodes.push(Node { id, x_m, y_m, pos: Point::default() });
+        Ok(idx)
     }
 
     /// Adds an edge between two nodes already added.
     pub fn add_edge(&mut self, id: GmlId, start: GmlId, end: GmlId) -> Result<EdgeIdx, BuildError> {
-        let slot = match self.edge_ids.entry(id) {
-            Entry::Occupied(first) => return Err(BuildError::DuplicateEdge { id, first: *first.get() }),
-            Entry::Vacant(slot) => slot,
-        };
+        if let Some(first) = self.edge_ids.get(id) {
+            return Err(BuildError::DuplicateEdge { id, first });
+        }
         let node = |node: GmlId, is_end: bool| {
-            self.node_ids.get(&node).copied().ok_or(BuildError::UnknownNode { edge: id, node, is_end })
+            self.node_ids.get(node).ok_or(BuildError::UnknownNode { edge: id, node, is_end })
         };
         let (start, end) = (node(start, false)?, node(end, true)?);
         let idx = EdgeIdx(next_index(self.edges.len()));
-        slot.insert(idx);
+        // Not there: checked above.
+        let _ = self.edge_ids.insert_new(id, idx);
         self.edges.push(Edge { id, start, end });
         Ok(idx)
     }
@@ -181,12 +174,12 @@ impl MapBuilder {
     }
 
     fn add_area(&mut self, id: GmlId, face: &[FaceEdge], kind: AreaKind) -> Result<AreaIdx, BuildError> {
-        if let Some(&first) = self.area_ids.get(&id) {
+        if let Some(first) = self.area_ids.get(id) {
             return Err(BuildError::DuplicateArea { id, first });
         }
         let mut sides = Vec::with_capacity(face.len());
         for (position, side) in face.iter().enumerate() {
-            let Some(&edge) = self.edge_ids.get(&side.edge) else {
+            let Some(edge) = self.edge_ids.get(side.edge) else {
                 return Err(BuildError::UnknownEdge { area: id, position, edge: side.edge });
             };
             sides.push((edge, side.forward, side.neighbour));
@@ -217,7 +210,8 @@ impl MapBuilder {
         if matches!(kind, AreaKind::Building(_)) {
             self.building_count += 1;
         }
-        self.area_ids.insert(id, idx);
+        // Not there: checked above.
+        let _ = self.area_ids.insert_new(id, idx);
         self.areas.push(PendingArea { id, kind, sides });
         Ok(idx)
     }
@@ -275,7 +269,7 @@ impl MapBuilder {
                 let neighbour = match neighbour {
                     None => None,
                     Some(nid) => {
-                        let Some(&n) = self.area_ids.get(&nid) else {
+                        let Some(n) = self.area_ids.get(nid) else {
                             return Err(BuildError::UnknownNeighbour {
                                 area: here,
                                 id: pending.id,

@@ -5,6 +5,7 @@
 mod builder;
 pub mod geometry;
 pub mod gml;
+mod id_index;
 mod model;
 mod namespaces;
 mod placement;

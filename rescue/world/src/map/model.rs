@@ -9,35 +9,10 @@
 //! A `Map` is built and checked by [`MapBuilder`](super::MapBuilder); fields are read-only
 //! outside this crate except for the per-building attributes a scenario or config may change.
 
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
+use super::id_index::IdIndex;
 
 /// A GML id (`gml:id`). Nodes, edges and areas are separate id spaces; area ids are entity ids.
 pub type GmlId = u32;
-
-/// Hash maps keyed by GML id. Std's SipHash guards against chosen keys, which local map files
-/// need not fear, and costs a noticeable part of loading a million-node map; this hasher mixes
-/// the integer with the SplitMix64 finaliser instead (still well spread for any id pattern).
-pub(crate) type IdMap<V> = HashMap<GmlId, V, BuildHasherDefault<IdHasher>>;
-
-#[derive(Default)]
-pub(crate) struct IdHasher(u64);
-
-impl Hasher for IdHasher {
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0 << 8) ^ u64::from(b) ^ (self.0 >> 56);
-        }
-    }
-
-    fn write_u32(&mut self, n: u32) {
-        self.0 = (self.0 << 32) ^ u64::from(n);
-    }
-
-    fn finish(&self) -> u64 {
-        splitmix::mix(self.0.wrapping_add(splitmix::GOLDEN_GAMMA))
-    }
-}
 
 macro_rules! index_type {
     ($(#[$doc:meta])* $name:ident) => {
@@ -265,9 +240,9 @@ pub struct Map {
     pub(crate) edges: Vec<Edge>,
     pub(crate) areas: Vec<Area>,
     pub(crate) bounds: Bounds,
-    pub(crate) node_ids: IdMap<NodeIdx>,
-    pub(crate) edge_ids: IdMap<EdgeIdx>,
-    pub(crate) area_ids: IdMap<AreaIdx>,
+    pub(crate) node_ids: IdIndex<NodeIdx>,
+    pub(crate) edge_ids: IdIndex<EdgeIdx>,
+    pub(crate) area_ids: IdIndex<AreaIdx>,
     /// Passable graph in compressed form: the neighbours of area `i` are
     /// `adjacency[offsets[i]..offsets[i + 1]]`, deduplicated, in the order of the area's sides.
     pub(crate) offsets: Vec<u32>,
@@ -332,15 +307,15 @@ impl Map {
     }
 
     pub fn node_by_id(&self, id: GmlId) -> Option<NodeIdx> {
-        self.node_ids.get(&id).copied()
+        self.node_ids.get(id)
     }
 
     pub fn edge_by_id(&self, id: GmlId) -> Option<EdgeIdx> {
-        self.edge_ids.get(&id).copied()
+        self.edge_ids.get(id)
     }
 
     pub fn area_by_id(&self, id: GmlId) -> Option<AreaIdx> {
-        self.area_ids.get(&id).copied()
+        self.area_ids.get(id)
     }
 
     /// All area indices.

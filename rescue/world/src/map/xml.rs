@@ -22,33 +22,30 @@ const BATCH: usize = 4096;
 /// How many batches the checker may be ahead of the walk.
 const AHEAD: usize = 4;
 
-/// The current start tag, copied out of its batch.
-struct Tag {
+/// The current start tag: read where it is in its batch, or kept when the batch goes back.
+struct Tag<'a> {
     offset: u64,
     ns: Ns,
     /// The name as written, its local part, and the attributes' local names and values.
-    text: Vec<u8>,
+    text: &'a [u8],
     written: Range<usize>,
     local: Range<usize>,
-    attributes: Vec<Attribute>,
+    attributes: &'a [Attribute],
 }
 
-impl Tag {
+impl<'a> Tag<'a> {
     /// Text of the tag (UTF-8: the stream checked it).
-    fn str(&self, range: &Range<usize>) -> &str {
+    fn str(&self, range: &Range<usize>) -> &'a str {
         std::str::from_utf8(&self.text[range.clone()]).unwrap_or_default()
     }
+}
 
-    fn copy(&mut self, start: &StartTag, batch: &Batch) {
-        self.offset = start.offset;
-        self.ns = start.ns;
-        self.text.clear();
-        self.text.extend_from_slice(&batch.bytes[start.text.clone()]);
-        self.written = start.written.clone();
-        self.local = start.local.clone();
-        self.attributes.clear();
-        self.attributes.extend_from_slice(&batch.attributes[start.attributes.clone()]);
-    }
+/// Where the current start tag is.
+enum Current {
+    /// The token at this position of the batch.
+    InBatch(usize),
+    /// The first token of `kept`.
+    Kept,
 }
 
 /// One token of the walk.
@@ -74,7 +71,9 @@ pub(crate) struct XmlReader<'s> {
     batch: Batch,
     /// The next token of `batch`.
     next: usize,
-    tag: Tag,
+    current: Current,
+    /// The current start tag once its batch has gone back.
+    kept: Batch,
     /// The text of the last element read with [`XmlReader::text`].
     text: String,
     /// Open elements, the current one included.
@@ -124,14 +123,14 @@ fn read_in_batches<'s, T>(
     let (spare, spares) = mpsc::channel();
     std::thread::scope(|scope| {
         let checking = scope.spawn(move || checker.run(batch_len, full, spares));
-        let tag = Tag { offset: 0, ns: Ns::None, text: Vec::new(), written: 0..0, local: 0..0, attributes: Vec::new() };
         let mut xml = XmlReader {
             source,
             batches,
             spare,
             batch: Batch::default(),
             next: 0,
-            tag,
+            current: Current::Kept,
+            kept: Batch::default(),
             text: String::new(),
             depth: 0,
             empty_pending: false,
@@ -187,7 +186,7 @@ impl<'s> XmlReader<'s> {
                 Step::Start { empty } => {
                     self.depth += 1;
                     self.empty_pending = empty;
-                    return Ok(Some(self.tag.offset));
+                    return Ok(Some(self.offset()));
                 }
                 Step::End => {
                     self.depth -= 1;
@@ -230,7 +229,7 @@ impl<'s> XmlReader<'s> {
     /// The offset of the current element's start tag, once it has been returned and before
     /// its children are read.
     pub fn offset(&self) -> u64 {
-        self.tag.offset
+        self.tag().offset
     }
 
     /// The text at the start of the current element (up to its first child element, comment
@@ -268,29 +267,31 @@ impl<'s> XmlReader<'s> {
 
     /// Whether the current element is `name` in namespace `ns`.
     pub fn is(&self, ns: &str, name: &str) -> bool {
-        let tag = &self.tag;
+        let tag = self.tag();
         tag.ns.is(ns) && tag.text[tag.local.clone()] == *name.as_bytes()
     }
 
     /// Whether the current element is in namespace `ns`.
     pub fn in_namespace(&self, ns: &str) -> bool {
-        self.tag.ns.is(ns)
+        self.tag().ns.is(ns)
     }
 
     /// The current element's name without its prefix.
     pub fn local_name(&self) -> &str {
-        self.tag.str(&self.tag.local)
+        let tag = self.tag();
+        tag.str(&tag.local)
     }
 
     /// The current element's name as written, with its prefix.
     pub fn written_name(&self) -> &str {
-        self.tag.str(&self.tag.written)
+        let tag = self.tag();
+        tag.str(&tag.written)
     }
 
     /// The value of the current element's attribute `name` in namespace `ns` (`None`: an
     /// attribute without a prefix), entities replaced and white space normalised.
     pub fn attribute(&self, ns: Option<&str>, name: &str) -> Option<&str> {
-        let tag = &self.tag;
+        let tag = self.tag();
         let a = tag.attributes.iter().find(|a| {
             tag.text[a.local.clone()] == *name.as_bytes() && ns.map_or(a.ns == Ns::None, |uri| a.ns.is(uri))
         })?;
@@ -301,6 +302,7 @@ impl<'s> XmlReader<'s> {
     /// current one.
     fn step(&mut self) -> Walk<Step> {
         if self.next == self.batch.tokens.len() {
+            self.keep_tag();
             let done = std::mem::take(&mut self.batch);
             // The checker may have finished and gone: it then needs no batch back.
             let _ = self.spare.send(done);
@@ -312,7 +314,7 @@ impl<'s> XmlReader<'s> {
         self.next += 1;
         Ok(match token {
             Token::Start(start) => {
-                self.tag.copy(start, &self.batch);
+                self.current = Current::InBatch(self.next - 1);
                 Step::Start { empty: start.empty }
             }
             Token::End => Step::End,
@@ -322,6 +324,45 @@ impl<'s> XmlReader<'s> {
             Token::Eof => Step::Eof,
             Token::Malformed => return Err(Stop::Malformed),
         })
+    }
+
+    /// The current start tag.
+    fn tag(&self) -> Tag<'_> {
+        let (batch, at) = match self.current {
+            Current::InBatch(at) => (&self.batch, at),
+            Current::Kept => (&self.kept, 0),
+        };
+        match batch.tokens.get(at) {
+            Some(Token::Start(start)) => Tag {
+                offset: start.offset,
+                ns: start.ns,
+                text: &batch.bytes[start.text.clone()],
+                written: start.written.clone(),
+                local: start.local.clone(),
+                attributes: &batch.attributes[start.attributes.clone()],
+            },
+            // Before the root, only.
+            _ => Tag { offset: 0, ns: Ns::None, text: &[], written: 0..0, local: 0..0, attributes: &[] },
+        }
+    }
+
+    /// Copies the current start tag out of the batch about to go back.
+    fn keep_tag(&mut self) {
+        if let Current::InBatch(at) = self.current {
+            self.kept.clear();
+            if let Some(Token::Start(start)) = self.batch.tokens.get(at) {
+                let bytes = &self.batch.bytes[start.text.clone()];
+                let attributes = &self.batch.attributes[start.attributes.clone()];
+                self.kept.bytes.extend_from_slice(bytes);
+                self.kept.attributes.extend_from_slice(attributes);
+                self.kept.tokens.push(Token::Start(StartTag {
+                    text: 0..bytes.len(),
+                    attributes: 0..attributes.len(),
+                    ..start.clone()
+                }));
+            }
+            self.current = Current::Kept;
+        }
     }
 
     /// Ends the current element if it was written `<a/>`.

@@ -37,6 +37,7 @@ pub(crate) enum Token {
 }
 
 /// A start tag with its names resolved.
+#[derive(Clone)]
 pub(crate) struct StartTag {
     pub offset: u64,
     pub empty: bool,
@@ -68,7 +69,7 @@ pub(crate) struct Batch {
 }
 
 impl Batch {
-    fn clear(&mut self) {
+    pub fn clear(&mut self) {
         self.tokens.clear();
         self.bytes.clear();
         self.attributes.clear();
