@@ -42,9 +42,9 @@ impl<'a> Tag<'a> {
 
 /// Where the current start tag is.
 enum Current {
-    /// The token at this position of the batch.
+    /// The batch's start tag at this position.
     InBatch(usize),
-    /// The first token of `kept`.
+    /// The start tag of `kept`.
     Kept,
 }
 
@@ -313,9 +313,9 @@ impl<'s> XmlReader<'s> {
         let token = &self.batch.tokens[self.next];
         self.next += 1;
         Ok(match token {
-            Token::Start(start) => {
-                self.current = Current::InBatch(self.next - 1);
-                Step::Start { empty: start.empty }
+            &Token::Start(at) => {
+                self.current = Current::InBatch(at);
+                Step::Start { empty: self.batch.starts[at].empty }
             }
             Token::End => Step::End,
             Token::Text(range) => Step::Text(range.clone()),
@@ -332,8 +332,8 @@ impl<'s> XmlReader<'s> {
             Current::InBatch(at) => (&self.batch, at),
             Current::Kept => (&self.kept, 0),
         };
-        match batch.tokens.get(at) {
-            Some(Token::Start(start)) => Tag {
+        match batch.starts.get(at) {
+            Some(start) => Tag {
                 offset: start.offset,
                 ns: start.ns,
                 text: &batch.bytes[start.text.clone()],
@@ -342,7 +342,7 @@ impl<'s> XmlReader<'s> {
                 attributes: &batch.attributes[start.attributes.clone()],
             },
             // Before the root, only.
-            _ => Tag { offset: 0, ns: Ns::None, text: &[], written: 0..0, local: 0..0, attributes: &[] },
+            None => Tag { offset: 0, ns: Ns::None, text: &[], written: 0..0, local: 0..0, attributes: &[] },
         }
     }
 
@@ -350,16 +350,16 @@ impl<'s> XmlReader<'s> {
     fn keep_tag(&mut self) {
         if let Current::InBatch(at) = self.current {
             self.kept.clear();
-            if let Some(Token::Start(start)) = self.batch.tokens.get(at) {
+            if let Some(start) = self.batch.starts.get(at) {
                 let bytes = &self.batch.bytes[start.text.clone()];
                 let attributes = &self.batch.attributes[start.attributes.clone()];
                 self.kept.bytes.extend_from_slice(bytes);
                 self.kept.attributes.extend_from_slice(attributes);
-                self.kept.tokens.push(Token::Start(StartTag {
+                self.kept.starts.push(StartTag {
                     text: 0..bytes.len(),
                     attributes: 0..attributes.len(),
                     ..start.clone()
-                }));
+                });
             }
             self.current = Current::Kept;
         }

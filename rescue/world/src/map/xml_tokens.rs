@@ -22,8 +22,9 @@ use std::sync::mpsc::{Receiver, SyncSender};
 
 /// One checked event. Ranges are into the batch's `bytes`.
 pub(crate) enum Token {
-    /// A start tag, or (`empty`) an element written `<a/>`.
-    Start(StartTag),
+    /// A start tag, or an element written `<a/>`: the batch's `starts[i]` (kept apart, so that
+    /// the many other tokens stay small).
+    Start(usize),
     End,
     /// Character data, line ends normalised.
     Text(Range<usize>),
@@ -42,7 +43,8 @@ pub(crate) struct StartTag {
     pub offset: u64,
     pub empty: bool,
     pub ns: Ns,
-    /// The tag's text in the batch; the ranges below and the attributes' count within it.
+    /// The tag's text in the batch's `bytes`; the ranges below and the attributes' ranges
+    /// count from its start.
     pub text: Range<usize>,
     /// The name as written, and its local part.
     pub written: Range<usize>,
@@ -64,6 +66,7 @@ pub(crate) struct Attribute {
 #[derive(Default)]
 pub(crate) struct Batch {
     pub tokens: Vec<Token>,
+    pub starts: Vec<StartTag>,
     pub bytes: Vec<u8>,
     pub attributes: Vec<Attribute>,
 }
@@ -71,6 +74,7 @@ pub(crate) struct Batch {
 impl Batch {
     pub fn clear(&mut self) {
         self.tokens.clear();
+        self.starts.clear();
         self.bytes.clear();
         self.attributes.clear();
     }
@@ -243,9 +247,15 @@ impl State<'_> {
             }
             Event::Start(start) => {
                 self.depth += 1;
-                Token::Start(self.read_tag(before, &start, false, batch)?)
+                let tag = self.read_tag(before, &start, false, batch)?;
+                batch.starts.push(tag);
+                Token::Start(batch.starts.len() - 1)
             }
-            Event::Empty(start) => Token::Start(self.read_tag(before, &start, true, batch)?),
+            Event::Empty(start) => {
+                let tag = self.read_tag(before, &start, true, batch)?;
+                batch.starts.push(tag);
+                Token::Start(batch.starts.len() - 1)
+            }
             // After "<?xml".
             Event::Decl(decl) if before <= self.shift => {
                 let content = decl.get(3..).unwrap_or_default();
