@@ -1,8 +1,8 @@
 //! What the GML and scenario readers share: a streaming walk down an XML file's element tree.
 //! Elements and attributes are matched by namespace URI, since files differ in prefixes and
 //! some redeclare them on every element. The file is checked and tokenised on a thread of its
-//! own ([`Checker`]) while the walk takes its tokens in batches; only the current start tag is
-//! held, so memory does not grow with the file.
+//! own ([`Checker`]) while the walk takes its tokens in batches; only a few batches and the
+//! current start tag are held, so memory does not grow with the file.
 //!
 //! The check is as strict as a parser that builds the whole document, and covers the whole
 //! file whatever the walk does. A reader's own error (a bad id, say) stops its walk, but not the
