@@ -5,6 +5,7 @@
 mod builder;
 pub mod geometry;
 pub mod gml;
+mod id_index;
 mod model;
 mod namespaces;
 mod placement;
@@ -15,6 +16,7 @@ mod utf8_stream;
 pub mod write;
 mod xml;
 mod xml_syntax;
+mod xml_tokens;
 
 pub use builder::{BuildError, FaceEdge, MapBuilder};
 pub use model::{
