@@ -66,9 +66,9 @@ impl Plan {
                 .inputs
                 .iter()
                 .map(|input| match &input.source {
-                    Source::Slot => {
+                    Source::Slot | Source::Of { .. } => {
                         let from_rules = decided.iter().find(|(s, _)| *s == input.slot).map(|(_, c)| c);
-                        column(rows, input, from_rules)
+                        slot_column(kb, rows, input, from_rules)
                     }
                     Source::IsA { param, frame } => Column::Codes(
                         rows.iter()
@@ -128,9 +128,10 @@ impl Plan {
         Ok(found)
     }
 
-    /// The input columns of one decision built from stated values alone.
-    pub fn columns_for(&self, decision: &Decision, rows: &[Row]) -> Vec<Column> {
-        decision.inputs.iter().map(|i| column(rows, i, None)).collect()
+    /// The input columns of one decision built from stated values alone (and, for a slot of
+    /// another instance, from what `kb`'s instances hold).
+    pub fn columns_for(&self, kb: &KnowledgeBase, decision: &Decision, rows: &[Row]) -> Vec<Column> {
+        decision.inputs.iter().map(|i| slot_column(kb, rows, i, None)).collect()
     }
 }
 
@@ -140,6 +141,40 @@ fn is_a(kb: &KnowledgeBase, v: &Value, frame: FrameId) -> bool {
         Value::Frame(name) => kb.frame(name).is_some_and(|f| kb.is_a(f, frame)),
         _ => false,
     }
+}
+
+/// The column of an input read from a slot: of `this` (stated, else decided, else the
+/// default), or of the instance its references reach.
+fn slot_column(kb: &KnowledgeBase, rows: &[Row], input: &ir::Input, from_rules: Option<&Vec<u8>>) -> Column {
+    match &input.source {
+        Source::Of { via } => {
+            let reached: Vec<Row> = rows
+                .iter()
+                .map(|row| Row { values: reached(kb, row, via, &input.slot).into_iter().collect(), args: Vec::new() })
+                .collect();
+            column(&reached, input, None)
+        }
+        _ => column(rows, input, from_rules),
+    }
+}
+
+/// The slot of the instance reached from a row through the references `via`, as a stated
+/// value of that slot: the first reference is the row's own (stated, else its default), the
+/// rest and the slot are read of the instances reached as a condition reads them.
+fn reached(kb: &KnowledgeBase, row: &Row, via: &[String], slot: &str) -> Option<(String, Value)> {
+    let interp = Interpreter::new(kb);
+    let (first, rest) = via.split_first()?;
+    let mut at = match stated(&row.values, first) {
+        Some(Value::Ref(name)) => kb.instance(name)?,
+        _ => return None,
+    };
+    for r in rest {
+        match interp.value(at, r) {
+            Some(Value::Ref(name)) => at = kb.instance(&name)?,
+            _ => return None,
+        }
+    }
+    interp.value(at, slot).map(|v| (slot.to_string(), v))
 }
 
 fn stated<'r>(row: &'r [(String, Value)], slot: &str) -> Option<&'r Value> {

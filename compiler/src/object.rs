@@ -150,11 +150,15 @@ fn header(kb: &KnowledgeBase, decisions: &[Decision], source_name: &str) -> Stri
                     d.slot,
                     k + 1
                 ),
-                (Source::Slot, ColumnKind::Code(values)) => {
-                    let codes: Vec<String> = values.iter().enumerate().map(|(i, v)| format!("{v}={i}")).collect();
-                    format!("const uint8_t *, codes {}", codes.join(" "))
+                (Source::Slot, kind) => column_type(kind),
+                (Source::Of { via }, kind) => {
+                    let mut path = input.slot.clone();
+                    for r in via.iter().skip(1).rev() {
+                        let _ = write!(path, " of {r}");
+                    }
+                    let _ = write!(path, " of this {}", via[0]);
+                    format!("{}, `{path}`: its value at the instance reached", column_type(kind))
                 }
-                (Source::Slot, ColumnKind::Number) => "const double *".to_string(),
             };
             let decided = if input.decided {
                 format!(
@@ -174,4 +178,15 @@ fn header(kb: &KnowledgeBase, decisions: &[Decision], source_name: &str) -> Stri
     }
     let _ = writeln!(h, "#ifdef __cplusplus\n}}\n#endif\n\n#endif");
     h
+}
+
+/// The C type of a slot's column, with the codes of an enumerated one.
+fn column_type(kind: &ColumnKind) -> String {
+    match kind {
+        ColumnKind::Code(values) => {
+            let codes: Vec<String> = values.iter().enumerate().map(|(i, v)| format!("{v}={i}")).collect();
+            format!("const uint8_t *, codes {}", codes.join(" "))
+        }
+        ColumnKind::Number => "const double *".to_string(),
+    }
 }

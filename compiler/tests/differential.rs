@@ -75,7 +75,7 @@ fn run(kbs: u32, cases_per_kb: usize) {
                 // The per-instance entry point agrees with the batch.
                 let single = plan.version().function("goal").unwrap();
                 if single.decision.inputs.iter().all(|i| !i.decided) {
-                    let columns = plan.columns_for(&single.decision, &rows);
+                    let columns = plan.columns_for(kb, &single.decision, &rows);
                     let refs: Vec<&framescript::jit::Column> = columns.iter().collect();
                     for (i, e) in expected.iter().enumerate().take(50) {
                         if rows[i].values.iter().any(|(s, _)| s == "goal") {

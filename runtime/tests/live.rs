@@ -178,6 +178,49 @@ fn relations_are_asked_with_their_arguments() {
     assert!(kb.get("order", "before").is_err());
 }
 
+#[test]
+fn a_slot_of_another_instance_is_read_natively_and_decided_again_when_that_instance_changes() {
+    let mut kb = live(
+        "\
+person ako object with
+    buriedness:
+        range [non_buried, buried]
+    need:
+        range [none, aid]
+        if_needed
+            if this buriedness == buried then aid because p1
+    depth:
+        range number
+        default 1
+team ako object with
+    patient:
+        range person
+    goal:
+        range [wait, dig, carry]
+        if_needed
+            if need of this patient == aid and depth of this patient < 3 then dig because t1
+            else
+            if buriedness of this patient == non_buried then carry because t2
+",
+    );
+    kb.create("p", &["person"], &[("buriedness", atom("buried"))]).unwrap();
+    kb.create("q", &["person"], &[("buriedness", atom("non_buried"))]).unwrap();
+    kb.create("a", &["team"], &[("patient", Value::Ref("p".into()))]).unwrap();
+    kb.create("b", &["team"], &[("patient", Value::Ref("q".into()))]).unwrap();
+    kb.create("c", &["team"], &[]).unwrap();
+    let goals = |kb: &mut LiveKb| kb.decide("team", "goal").unwrap().into_iter().map(|(_, v)| v).collect::<Vec<_>>();
+    assert_eq!(goals(&mut kb), [Some(atom("dig")), Some(atom("carry")), None]);
+    assert!(matches!(kb.serving("team", "goal"), Some(Ok(_))), "{:?}", kb.serving("team", "goal"));
+    // The other instance's stored, decided and default values all change what is read.
+    kb.put("p", "depth", Value::Number(5.0)).unwrap();
+    assert_eq!(goals(&mut kb), [None, Some(atom("carry")), None]);
+    kb.replace("q", "buriedness", atom("buried")).unwrap();
+    assert_eq!(goals(&mut kb), [None, Some(atom("dig")), None]);
+    kb.replace("c", "patient", Value::Ref("q".into())).unwrap();
+    kb.delete("q").unwrap();
+    assert_eq!(goals(&mut kb), [None, None, None], "a reference to no live instance reads nothing");
+}
+
 /// Operations on a world of buildings and roads with slots feeding slots.
 #[derive(Debug, Clone)]
 enum Op {
@@ -197,6 +240,8 @@ thing ako object with
         range [b0, b1]
     n:
         range number
+    next:
+        range thing
     mid:
         range [m0, m1]
         if_needed
@@ -209,26 +254,31 @@ thing ako object with
             if this mid == m1 then g1 because k3
                 except
                 if this b == b1 and this a != a2 then g2 because k4
+                else
+                if mid of this next == m0 and a of this next != a0 then g0 because k6
             else
             if exists thing(T) and b1(T) then g2 because k5
+            else
+            if n of this next > 2 or b of next of this next == b1 then g1 because k7
 ";
 
 fn op() -> impl Strategy<Value = Op> {
     prop_oneof![
         (0..12usize, 0..4usize, 0..3usize).prop_map(|(i, a, b)| Op::Create(i, a, b)),
-        (0..12usize, 0..3usize, 0..6usize).prop_map(|(i, s, v)| Op::Replace(i, s, v)),
-        (0..12usize, 0..3usize).prop_map(|(i, s)| Op::Remove(i, s)),
+        (0..12usize, 0..4usize, 0..12usize).prop_map(|(i, s, v)| Op::Replace(i, s, v)),
+        (0..12usize, 0..4usize).prop_map(|(i, s)| Op::Remove(i, s)),
         (0..12usize).prop_map(Op::Delete),
         Just(Op::Decide),
     ]
 }
 
 fn run(kb: &mut LiveKb, op: &Op) {
-    let slots = ["a", "b", "n"];
+    let slots = ["a", "b", "n", "next"];
     let value = |s: usize, v: usize| match s {
         0 => atom(["a0", "a1", "a2"][v % 3]),
         1 => atom(["b0", "b1"][v % 2]),
-        _ => Value::Number(v as f64),
+        2 => Value::Number((v % 6) as f64),
+        _ => Value::Ref(format!("t{v}")),
     };
     // Refusals (a name taken, no such instance) are part of the test: both sides see them.
     let _ = match *op {
@@ -292,6 +342,10 @@ proptest! {
         for op in &ops {
             run(&mut incremental, op);
             run(&mut interpreted, op);
+            if matches!(op, Op::Decide) {
+                // `of` and `exists` are native too (once a table is there to decide).
+                prop_assert!(!matches!(incremental.serving("thing", "goal"), Some(Err(_))), "{:?}", incremental.serving("thing", "goal"));
+            }
             let mut fresh = live(WORLD);
             for done in ops.iter().take_while(|o| !std::ptr::eq(*o, op)).chain(std::iter::once(op)) {
                 run(&mut fresh, done);

@@ -27,6 +27,12 @@ pub enum Source {
     /// 1 where `exists` [`Decision::witnesses`]`[k]` finds an instance, else 0; the same for
     /// every row of a batch, since the witness's test reads only the other instance.
     Exists(usize),
+    /// [`Input::slot`] of another instance: the one reached from `this` through the reference
+    /// slots `via`, the first read of `this` (`e of r2 of this r1` has `via` `[r1, r2]`). The
+    /// caller gathers the column: per row, the value the slot has at the instance reached
+    /// (stored, else decided by its rules, else its default), no value where a reference
+    /// leads nowhere.
+    Of { via: Vec<String> },
 }
 
 /// One input column.
@@ -36,8 +42,9 @@ pub struct Input {
     pub slot: String,
     pub source: Source,
     pub kind: ColumnKind,
-    /// The slot has rules of its own: where an instance stores no value, the caller fills the
-    /// column by deciding that slot first (its decision is in [`Decision::needs`]).
+    /// The slot of `this` has rules of its own: where an instance stores no value, the caller
+    /// fills the column by deciding that slot first (see [`super::lower_with_dependencies`]).
+    /// Never set for [`Source::Of`], whose gatherer decides the other instance's slot.
     pub decided: bool,
     /// The slot's `default`, which a read gives where nothing is stored and no rule decides:
     /// the caller fills it in (a decided slot's own decision already yields its default).

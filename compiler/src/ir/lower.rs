@@ -296,8 +296,8 @@ impl Lowering<'_> {
             kb::Cond::And(cs) => Expr::And(cs.iter().map(|c| self.expr(c)).collect::<Result<_, _>>()?),
             kb::Cond::Or(cs) => Expr::Or(cs.iter().map(|c| self.expr(c)).collect::<Result<_, _>>()?),
             kb::Cond::Cmp(l, op, r) => self.comparison(l, *op, r)?,
-            kb::Cond::InList(Operand::This(slot), values) => {
-                let input = self.input(slot)?;
+            kb::Cond::InList(o @ (Operand::This(_) | Operand::SlotOf(..)), values) => {
+                let input = self.column(o)?;
                 self.tests += 1;
                 match self.inputs[input].kind {
                     ColumnKind::Code(_) => {
@@ -317,8 +317,8 @@ impl Lowering<'_> {
                     ),
                 }
             }
-            kb::Cond::InInterval(Operand::This(slot), lo, hi) => {
-                let input = self.input(slot)?;
+            kb::Cond::InInterval(o @ (Operand::This(_) | Operand::SlotOf(..)), lo, hi) => {
+                let input = self.column(o)?;
                 self.tests += 1;
                 Expr::Test(Test::NumberIn { input, lo: *lo, hi: *hi })
             }
@@ -354,8 +354,14 @@ impl Lowering<'_> {
     fn comparison(&mut self, l: &Operand, op: CmpOp, r: &Operand) -> Result<Expr, Unsupported> {
         self.tests += 1;
         match (l, r) {
-            (Operand::This(a), Operand::This(b)) => {
-                let (a, b) = (self.input(a)?, self.input(b)?);
+            (Operand::Const(a), Operand::Const(b)) => Ok(if a.compare(op, b) { Expr::True } else { Expr::False }),
+            (o, Operand::Const(v)) | (Operand::Const(v), o) => {
+                let op = if matches!(l, Operand::Const(_)) { op.flipped() } else { op };
+                let input = self.column(o)?;
+                self.against_constant(input, op, v)
+            }
+            (a, b) => {
+                let (a, b) = (self.column(a)?, self.column(b)?);
                 match (self.inputs[a].kind.clone(), self.inputs[b].kind.clone()) {
                     (ColumnKind::Number, ColumnKind::Number) => Ok(Expr::Test(Test::NumberColumns { a, op, b })),
                     (ColumnKind::Code(va), ColumnKind::Code(vb)) => {
@@ -381,32 +387,157 @@ impl Lowering<'_> {
                     _ => Err(Unsupported("a comparison of a name with a number".into())),
                 }
             }
-            (Operand::This(slot), Operand::Const(v)) | (Operand::Const(v), Operand::This(slot)) => {
-                let op = if matches!(l, Operand::Const(_)) { op.flipped() } else { op };
-                let input = self.input(slot)?;
-                match (&self.inputs[input].kind, v) {
-                    (ColumnKind::Number, Value::Number(n)) => Ok(Expr::Test(Test::Number { input, op, value: *n })),
-                    (ColumnKind::Code(_), _) => {
-                        let Some(code) = self.code(input, v) else {
-                            // A constant outside the range never equals the slot.
-                            return Ok(match op {
-                                CmpOp::Ne => Expr::Test(Test::Present { input }),
-                                _ => Expr::False,
-                            });
-                        };
-                        match op {
-                            CmpOp::Eq => Ok(Expr::Test(Test::Code { input, negated: false, code })),
-                            CmpOp::Ne => Ok(Expr::Test(Test::Code { input, negated: true, code })),
-                            _ => Err(Unsupported("an ordering of names".into())),
-                        }
-                    }
-                    _ => Err(Unsupported("a comparison of a number with a name".into())),
-                }
-            }
-            (Operand::Const(a), Operand::Const(b)) => Ok(if a.compare(op, b) { Expr::True } else { Expr::False }),
-            _ => Err(Unsupported("a slot of another instance".into())),
         }
     }
+
+    fn against_constant(&self, input: usize, op: CmpOp, v: &Value) -> Result<Expr, Unsupported> {
+        match (&self.inputs[input].kind, v) {
+            (ColumnKind::Number, Value::Number(n)) => Ok(Expr::Test(Test::Number { input, op, value: *n })),
+            (ColumnKind::Code(_), _) => {
+                let Some(code) = self.code(input, v) else {
+                    // A constant outside the range never equals the slot.
+                    return Ok(match op {
+                        CmpOp::Ne => Expr::Test(Test::Present { input }),
+                        _ => Expr::False,
+                    });
+                };
+                match op {
+                    CmpOp::Eq => Ok(Expr::Test(Test::Code { input, negated: false, code })),
+                    CmpOp::Ne => Ok(Expr::Test(Test::Code { input, negated: true, code })),
+                    _ => Err(Unsupported("an ordering of names".into())),
+                }
+            }
+            _ => Err(Unsupported("a comparison of a number with a name".into())),
+        }
+    }
+
+    /// The input column an operand reads: a slot of `this`, or a slot of the instance a chain
+    /// of references from `this` reaches.
+    fn column(&mut self, o: &Operand) -> Result<usize, Unsupported> {
+        match o {
+            Operand::This(slot) => self.input(slot),
+            Operand::SlotOf(..) => self.input_of(o),
+            Operand::Var(_) => Err(Unsupported("a test of an `exists` variable or a parameter".into())),
+            Operand::Const(_) => Err(Unsupported("a constant where a slot is read".into())),
+        }
+    }
+
+    /// The column of `slot of ... of this r`: every reference followed is a stored, single
+    /// valued slot whose range is a frame (no rules, no default), and the slot read at its end is one column per
+    /// instance of that frame (enumerated or numeric, declared once for it and every frame
+    /// below it), decided, if by rules, by rules that read only their own instance and conclude
+    /// values of its range, so that the gatherer can decide it first without a cycle.
+    fn input_of(&mut self, o: &Operand) -> Result<usize, Unsupported> {
+        let mut path = Vec::new();
+        let mut at = o;
+        let first = loop {
+            match at {
+                Operand::SlotOf(inner, slot) => {
+                    path.push(slot.clone());
+                    at = inner;
+                }
+                Operand::This(r) => break r.clone(),
+                _ => return Err(Unsupported("a slot of an instance that `exists` or a parameter names".into())),
+            }
+        };
+        path.push(first);
+        path.reverse();
+        let slot = path.pop().expect("a slot is read");
+        let via = path;
+        let source = Source::Of { via: via.clone() };
+        if let Some(i) = self.inputs.iter().position(|c| c.slot == slot && c.source == source) {
+            return Ok(i);
+        }
+        let mut frame = self.frame;
+        for r in &via {
+            let decl = self.declared_once(frame, r)?;
+            match decl.range {
+                Range::Frame(f)
+                    if !decl.multivalued && decl.rule.is_none() && decl.default.is_none() && decl.params.is_empty() =>
+                {
+                    frame = f
+                }
+                _ => {
+                    return Err(Unsupported(format!(
+                        "`{r}` is followed as a reference but is not a stored reference to one instance"
+                    )))
+                }
+            }
+        }
+        let decl = self.declared_once(frame, &slot)?;
+        if decl.multivalued || !decl.params.is_empty() {
+            return Err(Unsupported(format!("slot `{slot}` of another instance is multivalued or a relation")));
+        }
+        let kind = match &decl.range {
+            Range::Enum(vs) if vs.len() <= MAX_CODES => ColumnKind::Code(vs.to_vec()),
+            r if r.is_numeric() => ColumnKind::Number,
+            _ => {
+                return Err(Unsupported(format!("slot `{slot}` of another instance is neither enumerated nor numeric")))
+            }
+        };
+        if let Some(rules) = &decl.rule {
+            if reads_other_instances(&rules.chain) || !concludes_values(&rules.chain) {
+                return Err(Unsupported(format!(
+                    "slot `{slot}` of another instance is decided by rules that read other instances or conclude terms"
+                )));
+            }
+        }
+        self.inputs.push(Input { slot, source, kind, decided: false, default: None });
+        Ok(self.inputs.len() - 1)
+    }
+
+    /// The declaration of `slot` for `frame`, which every frame below it inherits unchanged: an
+    /// instance reached through a reference to `frame` reads it, whatever its own frame.
+    fn declared_once(&self, frame: FrameId, slot: &str) -> Result<&'_ kb::Slot, Unsupported> {
+        let (owner, decl) = self
+            .kb
+            .slot(frame, slot)
+            .ok_or_else(|| Unsupported(format!("`{}` has no slot `{slot}`", self.kb.frames[frame].name)))?;
+        let redeclared = (0..self.kb.frames.len())
+            .any(|g| self.kb.is_a(g, frame) && self.kb.slot(g, slot).is_some_and(|(o, _)| o != owner));
+        if redeclared {
+            return Err(Unsupported(format!("slot `{slot}` is declared again below `{}`", self.kb.frames[frame].name)));
+        }
+        Ok(decl)
+    }
+}
+
+/// Whether a chain's conditions look at instances other than `this` (`exists`, a frame test of
+/// a variable, `of`, a variable's value): what any change anywhere may change.
+pub fn reads_other_instances(chain: &kb::Chain) -> bool {
+    fn operand(o: &Operand) -> bool {
+        matches!(o, Operand::SlotOf(..) | Operand::Var(_))
+    }
+    fn cond(c: &kb::Cond) -> bool {
+        match c {
+            kb::Cond::Exists(..) | kb::Cond::IsA(..) => true,
+            kb::Cond::And(cs) | kb::Cond::Or(cs) => cs.iter().any(cond),
+            kb::Cond::Not(c) => cond(c),
+            kb::Cond::Cmp(a, _, b) => operand(a) || operand(b),
+            kb::Cond::InList(o, _) | kb::Cond::InInterval(o, _, _) => operand(o),
+            kb::Cond::True | kb::Cond::False => false,
+        }
+    }
+    any_rule(chain, |r| cond(&r.cond))
+}
+
+/// Whether every conclusion of a chain is a plain value (no term, no variable).
+fn concludes_values(chain: &kb::Chain) -> bool {
+    !any_rule(chain, |r| !matches!(r.concl, Concl::Value(Value::Atom(_) | Value::Number(_))))
+}
+
+/// Whether some rule of a chain or of its exceptions passes `test`; a loop, not recursion.
+fn any_rule(chain: &kb::Chain, test: impl Fn(&kb::Rule) -> bool) -> bool {
+    let mut work = vec![chain];
+    while let Some(c) = work.pop() {
+        for r in &c.rules {
+            if test(r) {
+                return true;
+            }
+            work.extend(&r.except);
+        }
+    }
+    false
 }
 
 /// Lowers `slot` and every rule-decided slot it reads, dependencies first.

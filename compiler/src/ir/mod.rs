@@ -9,4 +9,6 @@ pub(crate) mod eval;
 mod lower;
 
 pub use decision::*;
-pub use lower::{lower, lower_with_dependencies, simplify, with_witness_tests, witness_name, Unsupported};
+pub use lower::{
+    lower, lower_with_dependencies, reads_other_instances, simplify, with_witness_tests, witness_name, Unsupported,
+};

@@ -141,36 +141,9 @@ pub fn reads(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Reads {
                 work.push(read.clone());
             }
         }
-        out.others |= reads_others(&rules.chain);
+        out.others |= ir::reads_other_instances(&rules.chain);
     }
     out
-}
-
-fn reads_others(chain: &framescript::kb::Chain) -> bool {
-    use framescript::kb::{Cond, Operand};
-    fn operand(o: &Operand) -> bool {
-        matches!(o, Operand::SlotOf(..) | Operand::Var(_))
-    }
-    fn cond(c: &Cond) -> bool {
-        match c {
-            Cond::Exists(..) | Cond::IsA(..) => true,
-            Cond::And(cs) | Cond::Or(cs) => cs.iter().any(cond),
-            Cond::Not(c) => cond(c),
-            Cond::Cmp(a, _, b) => operand(a) || operand(b),
-            Cond::InList(o, _) | Cond::InInterval(o, _, _) => operand(o),
-            Cond::True | Cond::False => false,
-        }
-    }
-    let mut work = vec![chain];
-    while let Some(c) = work.pop() {
-        for r in &c.rules {
-            if cond(&r.cond) {
-                return true;
-            }
-            work.extend(&r.except);
-        }
-    }
-    false
 }
 
 /// Chooses and builds the decider of a slot seen from a frame.
@@ -218,8 +191,8 @@ pub fn input_column(kind: &ColumnKind, rows: &[usize], value: impl Fn(usize) -> 
     }
 }
 
-/// Decides the given rows with a native decision; `column(input, rows)` builds each input of
-/// `this` over the rows, `found` names what each `exists` found.
+/// Decides the given rows with a native decision; `column(input, rows)` builds each input read
+/// from a slot (of `this`, or of the instance a reference reaches) over the rows, `found` names what each `exists` found.
 pub fn decide_native(
     native: &Native,
     rows: &[usize],
@@ -232,7 +205,7 @@ pub fn decide_native(
         .inputs
         .iter()
         .map(|input| match &input.source {
-            Source::Slot => column(input, rows),
+            Source::Slot | Source::Of { .. } => column(input, rows),
             Source::Exists(k) => Column::Codes(vec![u8::from(found[*k].is_some()); rows.len()]),
             // Relation slots are asked one pair at a time, by the interpreter.
             Source::IsA { .. } => Column::Codes(vec![0; rows.len()]),

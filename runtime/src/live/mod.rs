@@ -14,7 +14,7 @@ use decide::{
     decide_native, decider, input_column, reads, witness_rows, Cache, Decider, Deciders, FrameSlot, Reads, TableSlot,
 };
 use framescript::interp::Interpreter;
-use framescript::ir::{ColumnKind, MISSING};
+use framescript::ir::{ColumnKind, Source, MISSING};
 use framescript::jit::Column;
 use framescript::jit::Tier;
 use framescript::kb::{FrameId, Instance, KnowledgeBase, Slot, Value};
@@ -335,7 +335,15 @@ impl LiveKb {
             _ => unreachable!(),
         };
         for item in items {
-            if !decl.range.admits(self.kb(), item) {
+            // A reference names a live instance, which the knowledge's own instances need not hold.
+            let admitted = match (&decl.range, item) {
+                (framescript::kb::Range::Frame(f), Value::Ref(to)) => self
+                    .index
+                    .get(to)
+                    .is_some_and(|&(t, _)| self.tables[t].frames.iter().any(|&g| self.kb().is_a(g, *f))),
+                _ => decl.range.admits(self.kb(), item),
+            };
+            if !admitted {
                 return Err(LiveError::OutOfRange {
                     instance: name.to_string(),
                     slot: slot.to_string(),
@@ -589,14 +597,30 @@ impl LiveKb {
         if !decl.params.is_empty() {
             return Err(LiveError::Query(format!("`{slot}` is a relation: ask it with its arguments")));
         }
-        if let Some(v) = self.tables[t].get(row, slot) {
-            return Ok(Some(v));
-        }
-        if decl.rule.is_some() {
+        if decl.rule.is_some() && self.tables[t].get(row, slot).is_none() {
             self.refresh(t, slot)?;
-            return Ok(self.caches[&TableSlot::new(t, slot)].values[row].clone());
         }
-        Ok(decl.default.clone())
+        Ok(self.value_at(t, row, slot))
+    }
+
+    /// A slot's value as its decided column holds it now: stored, else decided (when its
+    /// column is fresh), else its default.
+    fn value_at(&self, t: usize, row: usize, slot: &str) -> Option<Value> {
+        self.tables[t].get(row, slot).or_else(|| {
+            let (_, decl) = self.declaration(t, slot)?;
+            match &decl.rule {
+                Some(_) => self.caches.get(&TableSlot::new(t, slot)).and_then(|c| c.values[row].clone()),
+                None => decl.default.clone(),
+            }
+        })
+    }
+
+    /// The live instance (table, row) that a row's references `via` lead to, one after another.
+    fn follow(&self, t: usize, row: usize, via: &[String]) -> Option<(usize, usize)> {
+        via.iter().try_fold((t, row), |(t, row), r| match self.tables[t].get(row, r) {
+            Some(Value::Ref(name)) => self.index.get(&name).copied(),
+            _ => None,
+        })
     }
 
     /// The values stored in a live instance, slot by slot: what was put there, never what
@@ -885,6 +909,19 @@ impl LiveKb {
                 for s in &decided_inputs {
                     self.refresh(t, s)?;
                 }
+                // A slot of other instances is decided first where the rows' references lead.
+                for input in &n.decision.inputs {
+                    let Source::Of { via } = &input.source else { continue };
+                    let mut reached: Vec<usize> =
+                        rows.iter().filter_map(|&r| self.follow(t, r, via)).map(|(to, _)| to).collect();
+                    reached.sort_unstable();
+                    reached.dedup();
+                    for to in reached {
+                        if self.declaration(to, &input.slot).is_some_and(|(_, d)| d.rule.is_some()) {
+                            self.refresh(to, &input.slot)?;
+                        }
+                    }
+                }
                 let mut found = Vec::new();
                 for k in 0..n.decision.witnesses.len() {
                     found.push(self.witness(n, k)?);
@@ -898,6 +935,10 @@ impl LiveKb {
     /// An input column over some rows: the stored codes or numbers copied as they are, and
     /// where none is stored the decided value or the default.
     fn gather(&self, t: usize, rows: &[usize], input: &framescript::ir::Input) -> Column {
+        if let Source::Of { via } = &input.source {
+            let at = |r: usize| self.follow(t, r, via).and_then(|(to, row)| self.value_at(to, row, &input.slot));
+            return input_column(&input.kind, rows, at);
+        }
         let table = &self.tables[t];
         let stored = table.column(input.slot.as_str()).map(|c| &table.columns[c]);
         let fill = |r: usize| -> Option<Value> {
