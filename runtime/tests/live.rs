@@ -221,6 +221,37 @@ team ako object with
     assert_eq!(goals(&mut kb), [None, None, None], "a reference to no live instance reads nothing");
 }
 
+#[test]
+fn a_number_decided_by_rules_feeds_the_rules_that_read_it() {
+    let mut kb = live(
+        "\
+box ako object with
+    side:
+        range number
+    size:
+        range number
+        if_needed
+            if this side > 1 then 10 because b1
+            else
+            if true then 1 because b2
+    label:
+        range [small, large]
+        if_needed
+            if this size > 5 then large because b3
+            else
+            if this size <= 5 then small because b4
+",
+    );
+    kb.create("x", &["box"], &[("side", Value::Number(2.0))]).unwrap();
+    kb.create("y", &["box"], &[("side", Value::Number(0.5))]).unwrap();
+    kb.create("z", &["box"], &[("size", Value::Number(7.0))]).unwrap();
+    for backend in [Backend::Jit, Backend::Interpreter] {
+        kb.set_backend(backend);
+        let labels: Vec<_> = kb.decide("box", "label").unwrap().into_iter().map(|(_, v)| v).collect();
+        assert_eq!(labels, [Some(atom("large")), Some(atom("small")), Some(atom("large"))], "{backend:?}");
+    }
+}
+
 /// Operations on a world of buildings and roads with slots feeding slots.
 #[derive(Debug, Clone)]
 enum Op {

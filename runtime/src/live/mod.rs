@@ -975,7 +975,12 @@ impl LiveKb {
                     Some(Value::Number(x)) => *x,
                     _ => f64::NAN,
                 };
-                Column::Numbers(rows.iter().map(|&r| if xs[r].is_nan() { default } else { xs[r] }).collect())
+                let decided = input.decided.then(|| self.caches.get(&TableSlot::new(t, &input.slot))).flatten();
+                let fill = |r: usize| match decided.and_then(|c| c.values[r].as_ref()) {
+                    Some(Value::Number(x)) => *x,
+                    _ => default,
+                };
+                Column::Numbers(rows.iter().map(|&r| if xs[r].is_nan() { fill(r) } else { xs[r] }).collect())
             }
             _ => input_column(&input.kind, rows, |r| self.read_input(t, r, input)),
         }
