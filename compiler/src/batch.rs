@@ -55,7 +55,7 @@ impl Plan {
     /// instances that `exists` looks at.
     pub fn decide(&self, kb: &KnowledgeBase, rows: &[Row]) -> Result<Vec<Option<Value>>, JitError> {
         let n = rows.len();
-        let mut decided: Vec<(String, Vec<u8>)> = Vec::new();
+        let mut decided: Vec<(String, Decided)> = Vec::new();
         let mut last = Vec::new();
         for slot in &self.order {
             let f = self.function(slot);
@@ -95,7 +95,7 @@ impl Plan {
                     None => value_of(d, code, &found_names),
                 })
                 .collect();
-            decided.push((slot.clone(), out));
+            decided.push((slot.clone(), Decided { codes: out, decision: d }));
         }
         Ok(last)
     }
@@ -145,7 +145,7 @@ fn is_a(kb: &KnowledgeBase, v: &Value, frame: FrameId) -> bool {
 
 /// The column of an input read from a slot: of `this` (stated, else decided, else the
 /// default), or of the instance its references reach.
-fn slot_column(kb: &KnowledgeBase, rows: &[Row], input: &ir::Input, from_rules: Option<&Vec<u8>>) -> Column {
+fn slot_column(kb: &KnowledgeBase, rows: &[Row], input: &ir::Input, from_rules: Option<&Decided>) -> Column {
     match &input.source {
         Source::Of { via } => {
             let reached: Vec<Row> = rows
@@ -181,9 +181,15 @@ fn stated<'r>(row: &'r [(String, Value)], slot: &str) -> Option<&'r Value> {
     row.iter().find(|(s, _)| s == slot).map(|(_, v)| v)
 }
 
-/// One input column: stated values, else the decided codes where rules decide the slot, else
+/// The output codes of a slot decided for every row, with the decision they are codes of.
+struct Decided<'d> {
+    codes: Vec<u8>,
+    decision: &'d Decision,
+}
+
+/// One input column: stated values, else the decided values where rules decide the slot, else
 /// the slot's default.
-fn column(rows: &[Row], input: &ir::Input, from_rules: Option<&Vec<u8>>) -> Column {
+fn column(rows: &[Row], input: &ir::Input, from_rules: Option<&Decided>) -> Column {
     let slot = input.slot.as_str();
     match &input.kind {
         ColumnKind::Code(values) => {
@@ -197,7 +203,7 @@ fn column(rows: &[Row], input: &ir::Input, from_rules: Option<&Vec<u8>>) -> Colu
                     .enumerate()
                     .map(|(i, row)| match stated(&row.values, slot) {
                         Some(v) => code(Some(v)),
-                        None => from_rules.map_or(default, |c| c[i]),
+                        None => from_rules.map_or(default, |d| d.codes[i]),
                     })
                     .collect(),
             )
@@ -210,9 +216,12 @@ fn column(rows: &[Row], input: &ir::Input, from_rules: Option<&Vec<u8>>) -> Colu
             let default = number(input.default.as_ref());
             Column::Numbers(
                 rows.iter()
-                    .map(|row| match stated(&row.values, slot) {
-                        Some(v) => number(Some(v)),
-                        None => default,
+                    .enumerate()
+                    .map(|(i, row)| match (stated(&row.values, slot), from_rules) {
+                        (Some(v), _) => number(Some(v)),
+                        // A decided number is a constant conclusion (what lowering lets through).
+                        (None, Some(d)) => number(value_of(d.decision, d.codes[i], &[]).as_ref()),
+                        (None, None) => default,
                     })
                     .collect(),
             )

@@ -124,13 +124,15 @@ fn header(kb: &KnowledgeBase, decisions: &[Decision], source_name: &str) -> Stri
                     TermArg::Value(v) => v.to_string(),
                 })
                 .collect();
+            let (name, text) = match &t.functor {
+                Some(functor) => (functor.as_str(), format!("{functor}({})", args.join(", "))),
+                None => ("value", args.concat()),
+            };
             let _ = writeln!(
                 h,
-                "    {} = {}, /* {}({}) */",
-                c_name(&["FS", frame, &d.slot, &t.functor, &format!("term{j}")]).to_uppercase(),
+                "    {} = {}, /* {text} */",
+                c_name(&["FS", frame, &d.slot, name, &format!("term{j}")]).to_uppercase(),
                 d.outputs.len() + j,
-                t.functor,
-                args.join(", ")
             );
         }
         let _ = writeln!(h, "}};");

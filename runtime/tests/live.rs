@@ -178,6 +178,20 @@ fn relations_are_asked_with_their_arguments() {
     assert!(kb.get("order", "before").is_err());
 }
 
+/// The goals the command centre reads every step are all decided by compiled functions.
+#[test]
+fn the_centres_rules_are_decided_natively() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../rescue/centre/rules/rescue.fs");
+    let mut kb = LiveKb::new(Knowledge::parse("rescue.fs", &std::fs::read_to_string(path).unwrap()).unwrap()).unwrap();
+    kb.create("h", &["human"], &[("buriedness", atom("buried"))]).unwrap();
+    kb.create("b", &["building"], &[("scouted", atom("no"))]).unwrap();
+    kb.create("r", &["road"], &[("blocked", atom("yes")), ("requested", atom("yes"))]).unwrap();
+    for (frame, goal) in [("human", "unbury"), ("building", "scout"), ("road", "unblock")] {
+        assert_eq!(kb.decide(frame, "goal").unwrap()[0].1, Some(atom(goal)));
+        assert!(matches!(kb.serving(frame, "goal"), Some(Ok(_))), "{frame}: {:?}", kb.serving(frame, "goal"));
+    }
+}
+
 #[test]
 fn a_slot_of_another_instance_is_read_natively_and_decided_again_when_that_instance_changes() {
     let mut kb = live(
@@ -249,6 +263,13 @@ box ako object with
         kb.set_backend(backend);
         let labels: Vec<_> = kb.decide("box", "label").unwrap().into_iter().map(|(_, v)| v).collect();
         assert_eq!(labels, [Some(atom("large")), Some(atom("small")), Some(atom("large"))], "{backend:?}");
+        let sizes: Vec<_> = kb.decide("box", "size").unwrap().into_iter().map(|(_, v)| v).collect();
+        assert_eq!(sizes, [Some(Value::Number(10.0)), Some(Value::Number(1.0)), Some(Value::Number(7.0))]);
+    }
+    kb.set_backend(Backend::Jit);
+    kb.decide("box", "label").unwrap();
+    for slot in ["size", "label"] {
+        assert!(matches!(kb.serving("box", slot), Some(Ok(_))), "{slot}: {:?}", kb.serving("box", slot));
     }
 }
 
@@ -273,6 +294,16 @@ thing ako object with
         range number
     next:
         range thing
+    pick:
+        range thing
+        if_needed
+            if exists thing(T) and b0(T) then T because k8
+    weight:
+        range number
+        if_needed
+            if this a == a0 then 2 because k9
+            else
+            if this n > 3 or this b == b1 then 0.5 because k10
     mid:
         range [m0, m1]
         if_needed
@@ -374,14 +405,18 @@ proptest! {
             run(&mut incremental, op);
             run(&mut interpreted, op);
             if matches!(op, Op::Decide) {
-                // `of` and `exists` are native too (once a table is there to decide).
-                prop_assert!(!matches!(incremental.serving("thing", "goal"), Some(Err(_))), "{:?}", incremental.serving("thing", "goal"));
+                // `of`, `exists`, numbers and instances found are native too (once a table is
+                // there to decide).
+                for slot in ["goal", "pick", "weight"] {
+                    let serving = incremental.serving("thing", slot);
+                    prop_assert!(!matches!(serving, Some(Err(_))), "{}: {:?}", slot, serving);
+                }
             }
             let mut fresh = live(WORLD);
             for done in ops.iter().take_while(|o| !std::ptr::eq(*o, op)).chain(std::iter::once(op)) {
                 run(&mut fresh, done);
             }
-            for slot in ["goal", "mid"] {
+            for slot in ["goal", "mid", "pick", "weight"] {
                 let got = incremental.decide("thing", slot).unwrap();
                 prop_assert_eq!(&got, &fresh.decide("thing", slot).unwrap(), "{} after {:?}", slot, op);
                 prop_assert_eq!(&got, &interpreted.decide("thing", slot).unwrap(), "{} after {:?}", slot, op);

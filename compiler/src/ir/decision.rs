@@ -119,8 +119,9 @@ pub struct Decision {
     pub inputs: Vec<Input>,
     /// The slot's range: output codes below its length index it.
     pub outputs: Vec<String>,
-    /// Conclusions with variables, `unbury(P)`: output code `outputs.len() + j` stands for
-    /// `terms[j]`.
+    /// Conclusions with variables (`unbury(P)`, `P`) and, for a slot whose range is not
+    /// enumerated, every value concluded (`10`, a frame's name): output code
+    /// `outputs.len() + j` stands for `terms[j]`.
     pub terms: Vec<TermOutput>,
     /// The `exists` tests whose answers (and first instance found) the rules use.
     pub witnesses: Vec<Witness>,
@@ -133,11 +134,19 @@ pub struct Decision {
     pub tests: usize,
 }
 
-/// A conclusion term: the functor (a value of the range) and its arguments.
+/// A conclusion built when it is given: a term, its functor (a value of the range) and its
+/// arguments; or, with no functor, its one argument itself.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TermOutput {
-    pub functor: String,
+    pub functor: Option<String>,
     pub args: Vec<TermArg>,
+}
+
+impl TermOutput {
+    /// Whether it is a constant value: the same for every instance, never naming one found.
+    pub fn is_constant(&self) -> bool {
+        self.functor.is_none() && self.args.iter().all(|a| matches!(a, TermArg::Value(_)))
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -174,5 +183,8 @@ pub fn value_of(d: &Decision, code: u8, found: &[Option<&str>]) -> Option<Value>
             TermArg::Witness(k) => found.get(*k).copied().flatten().map(|name| Value::Ref(name.to_string())),
         })
         .collect::<Option<Vec<_>>>()?;
-    Some(Value::Term(term.functor.clone(), args))
+    match &term.functor {
+        Some(functor) => Some(Value::Term(functor.clone(), args)),
+        None => args.into_iter().next(),
+    }
 }

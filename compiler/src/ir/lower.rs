@@ -19,6 +19,8 @@ struct Lowering<'k> {
     tests: usize,
     /// The frames of the slot's parameters (variables `0..params.len()`).
     params: Vec<FrameId>,
+    /// The slot's range is enumerated: its values are [`Lowering::outputs`].
+    enumerated: bool,
     outputs: Vec<String>,
     terms: Vec<TermOutput>,
     witnesses: Vec<Witness>,
@@ -28,19 +30,13 @@ struct Lowering<'k> {
 pub fn lower(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Decision, Unsupported> {
     let (_, decl) = kb.slot(frame, slot).ok_or_else(|| Unsupported(format!("no slot `{slot}`")))?;
     let rules = decl.rule.as_ref().ok_or_else(|| Unsupported(format!("slot `{slot}` has no rules")))?;
-    let Range::Enum(outputs) = &decl.range else {
-        return Err(Unsupported(format!("slot `{slot}` is not enumerated")));
-    };
-    if outputs.len() > MAX_CODES {
-        return Err(Unsupported(format!("slot `{slot}` has more than {MAX_CODES} values")));
-    }
-    let code_of = |v: &Value| match v {
-        Value::Atom(a) => outputs.iter().position(|o| o == a).map(|p| p as u8),
+    // An enumerated range gives the output codes; any other range's values are conclusions.
+    let outputs = match &decl.range {
+        Range::Enum(outputs) if outputs.len() > MAX_CODES => {
+            return Err(Unsupported(format!("slot `{slot}` has more than {MAX_CODES} values")))
+        }
+        Range::Enum(outputs) => Some(outputs.to_vec()),
         _ => None,
-    };
-    let default = match &decl.default {
-        Some(v) => code_of(v).ok_or_else(|| Unsupported("a default outside the range".into()))?,
-        None => MISSING,
     };
     let mut lowering = Lowering {
         kb,
@@ -48,11 +44,16 @@ pub fn lower(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Decision,
         inputs: Vec::new(),
         tests: 0,
         params: decl.params.iter().map(|(_, f)| *f).collect(),
-        outputs: outputs.to_vec(),
+        enumerated: outputs.is_some(),
+        outputs: outputs.unwrap_or_default(),
         terms: Vec::new(),
         witnesses: Vec::new(),
     };
-    let chain = simplify(lowering.chain(&rules.chain, &code_of)?);
+    let default = match &decl.default {
+        Some(v) => lowering.conclusion(v)?,
+        None => MISSING,
+    };
+    let chain = simplify(lowering.chain(&rules.chain)?);
     if lowering.outputs.len() + lowering.terms.len() > MAX_CODES {
         return Err(Unsupported("too many distinct conclusions".into()));
     }
@@ -177,6 +178,7 @@ fn witness_test(kb: &KnowledgeBase, frame: FrameId, cond: &kb::Cond) -> Result<D
         inputs: Vec::new(),
         tests: 0,
         params: Vec::new(),
+        enumerated: true,
         outputs: vec!["no".into(), "yes".into()],
         terms: Vec::new(),
         witnesses: Vec::new(),
@@ -197,18 +199,31 @@ fn witness_test(kb: &KnowledgeBase, frame: FrameId, cond: &kb::Cond) -> Result<D
 }
 
 impl Lowering<'_> {
-    fn chain(&mut self, chain: &kb::Chain, code_of: &dyn Fn(&Value) -> Option<u8>) -> Result<Chain, Unsupported> {
+    /// The output code of a value concluded (or the default).
+    fn conclusion(&mut self, v: &Value) -> Result<u8, Unsupported> {
+        if !self.enumerated {
+            return self.term_output(None, &[Concl::Value(v.clone())]);
+        }
+        match v {
+            Value::Atom(a) => self.outputs.iter().position(|o| o == a).map(|p| p as u8),
+            _ => None,
+        }
+        .ok_or_else(|| Unsupported(format!("conclusion `{v}` outside the range")))
+    }
+
+    fn chain(&mut self, chain: &kb::Chain) -> Result<Chain, Unsupported> {
         let mut rules = Vec::with_capacity(chain.rules.len());
         for rule in &chain.rules {
             // The condition first: it binds the variables the conclusion uses.
             let cond = self.expr(&rule.cond)?;
             let concl = match &rule.concl {
-                Concl::Value(v) => code_of(v).ok_or_else(|| Unsupported(format!("conclusion `{v}`")))?,
-                Concl::Term(functor, args) => self.term_output(functor, args)?,
-                Concl::Var(_) => return Err(Unsupported("a conclusion that is a variable".into())),
+                Concl::Value(v) => self.conclusion(v)?,
+                Concl::Term(functor, args) => self.term_output(Some(functor), args)?,
+                // The instance an `exists` found.
+                Concl::Var(_) => self.term_output(None, std::slice::from_ref(&rule.concl))?,
             };
             let except = match &rule.except {
-                Some(e) => Some(self.chain(e, code_of)?),
+                Some(e) => Some(self.chain(e)?),
                 None => None,
             };
             rules.push(Rule { id: rule.id, cond, concl, except });
@@ -216,7 +231,7 @@ impl Lowering<'_> {
         Ok(Chain { rules })
     }
 
-    fn term_output(&mut self, functor: &str, args: &[Concl]) -> Result<u8, Unsupported> {
+    fn term_output(&mut self, functor: Option<&str>, args: &[Concl]) -> Result<u8, Unsupported> {
         let args = args
             .iter()
             .map(|a| match a {
@@ -230,7 +245,7 @@ impl Lowering<'_> {
                 Concl::Term(..) => Err(Unsupported("a nested conclusion term".into())),
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let term = TermOutput { functor: functor.to_string(), args };
+        let term = TermOutput { functor: functor.map(str::to_string), args };
         let j = match self.terms.iter().position(|t| *t == term) {
             Some(j) => j,
             None => {
@@ -551,7 +566,7 @@ pub fn lower_with_dependencies(kb: &KnowledgeBase, frame: FrameId, slot: &str) -
         }
         let d = lower(kb, frame, &s)?;
         if expanded {
-            if s != slot && !d.terms.is_empty() {
+            if s != slot && !d.terms.iter().all(TermOutput::is_constant) {
                 return Err(Unsupported(format!("slot `{s}`, read by other rules, concludes terms")));
             }
             done.push(d);

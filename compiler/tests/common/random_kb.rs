@@ -2,8 +2,9 @@
 //! slots `e0`, `e1`, `e2`, numeric slots `n0`, `n1` (some with defaults), a slot `d0` decided by
 //! rules, and `goal` decided by rules that read all of them, with except/else chains nested up
 //! to 10 deep and `and`, `or`, `not`; with links, also a slot `link` referring to another
-//! `thing`, and `goal`'s rules read slots of the things it reaches (`e0 of this link`, `e2 of
-//! link of this link`, the decided `d0 of this link`). Shared by the JIT's differential test
+//! `thing`, a number `score` decided by rules, and `goal`'s rules read `score` and slots of
+//! the things `link` reaches (`e0 of this link`, `e2 of link of this link`, the decided `d0 of
+//! this link`). Shared by the JIT's differential test
 //! and the build script of the Rust back end's corpus (which has no links: its `goal` takes
 //! no world).
 
@@ -16,6 +17,9 @@ pub const DECIDED: (&str, &[&str]) = ("d0", &["x0", "x1", "x2"]);
 pub const GOALS: &[&str] = &["g0", "g1", "g2", "g3"];
 
 /// A slot read through `link`, in the way a leaf names it.
+/// The numbers `score`'s rules conclude.
+pub const SCORES: &[&str] = &["0", "1.5", "-2", "3"];
+
 const LINKED: &[&str] = &["e0 of this link", "d0 of this link", "e2 of link of this link", "e1 of this link"];
 
 fn linked_leaf() -> BoxedStrategy<String> {
@@ -31,6 +35,8 @@ fn linked_leaf() -> BoxedStrategy<String> {
         (-2i32..2).prop_map(|lo| format!("n0 of link of this link in {lo} .. {}", lo + 1)),
         prop::bool::ANY.prop_map(|eq| format!("this e0 {} e1 of this link", if eq { "==" } else { "!=" })),
         (0..6usize).prop_map(|op| format!("this n1 {} n0 of this link", ["==", "!=", "<", "<=", ">", ">="][op])),
+        (0..6usize, -2i32..3).prop_map(|(op, c)| format!("this score {} {c}", ["==", "!=", "<", "<=", ">", ">="][op])),
+        (0..6usize).prop_map(|op| format!("this score {} this n0", ["==", "!=", "<", "<=", ">", ">="][op])),
     ]
     .boxed()
 }
@@ -140,14 +146,14 @@ pub fn linked_knowledge_base() -> impl Strategy<Value = String> {
 
 fn knowledge_base_with(links: bool) -> impl Strategy<Value = String> {
     (
-        chain(DECIDED.1, false, false, 3),
+        (chain(DECIDED.1, false, false, 3), chain(SCORES, false, false, 2)),
         chain(GOALS, true, links, 10),
         prop::option::of(0..DECIDED.1.len()),
         prop::option::of(0..GOALS.len()),
         // Defaults of slots that no rules decide: a read gives them where nothing is stored.
         (prop::option::of(0..ENUMS[0].1.len()), prop::option::of(-2i32..3)),
     )
-        .prop_map(move |(d, g, d_default, g_default, (e_default, n_default))| {
+        .prop_map(move |((d, score), g, d_default, g_default, (e_default, n_default))| {
             let mut s = String::from("thing ako object with\n");
             for (i, (name, values)) in ENUMS.iter().enumerate() {
                 s.push_str(&format!("    {name}:\n        range [{}]\n", values.join(", ")));
@@ -163,6 +169,8 @@ fn knowledge_base_with(links: bool) -> impl Strategy<Value = String> {
             }
             if links {
                 s.push_str("    link:\n        range thing\n");
+                s.push_str("    score:\n        range number\n        if_needed\n");
+                s.push_str(&indent(&score, 12));
             }
             s.push_str(&format!("    d0:\n        range [{}]\n", DECIDED.1.join(", ")));
             if let Some(v) = d_default {
