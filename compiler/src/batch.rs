@@ -55,7 +55,7 @@ impl Plan {
     /// instances that `exists` looks at.
     pub fn decide(&self, kb: &KnowledgeBase, rows: &[Row]) -> Result<Vec<Option<Value>>, JitError> {
         let n = rows.len();
-        let mut decided: Vec<(String, Vec<u8>)> = Vec::new();
+        let mut decided: Vec<(String, Decided)> = Vec::new();
         let mut last = Vec::new();
         for slot in &self.order {
             let f = self.function(slot);
@@ -66,9 +66,9 @@ impl Plan {
                 .inputs
                 .iter()
                 .map(|input| match &input.source {
-                    Source::Slot => {
+                    Source::Slot | Source::Of { .. } => {
                         let from_rules = decided.iter().find(|(s, _)| *s == input.slot).map(|(_, c)| c);
-                        column(rows, input, from_rules)
+                        slot_column(kb, rows, input, from_rules)
                     }
                     Source::IsA { param, frame } => Column::Codes(
                         rows.iter()
@@ -95,7 +95,7 @@ impl Plan {
                     None => value_of(d, code, &found_names),
                 })
                 .collect();
-            decided.push((slot.clone(), out));
+            decided.push((slot.clone(), Decided { codes: out, decision: d }));
         }
         Ok(last)
     }
@@ -128,9 +128,10 @@ impl Plan {
         Ok(found)
     }
 
-    /// The input columns of one decision built from stated values alone.
-    pub fn columns_for(&self, decision: &Decision, rows: &[Row]) -> Vec<Column> {
-        decision.inputs.iter().map(|i| column(rows, i, None)).collect()
+    /// The input columns of one decision built from stated values alone (and, for a slot of
+    /// another instance, from what `kb`'s instances hold).
+    pub fn columns_for(&self, kb: &KnowledgeBase, decision: &Decision, rows: &[Row]) -> Vec<Column> {
+        decision.inputs.iter().map(|i| slot_column(kb, rows, i, None)).collect()
     }
 }
 
@@ -142,13 +143,53 @@ fn is_a(kb: &KnowledgeBase, v: &Value, frame: FrameId) -> bool {
     }
 }
 
+/// The column of an input read from a slot: of `this` (stated, else decided, else the
+/// default), or of the instance its references reach.
+fn slot_column(kb: &KnowledgeBase, rows: &[Row], input: &ir::Input, from_rules: Option<&Decided>) -> Column {
+    match &input.source {
+        Source::Of { via } => {
+            let reached: Vec<Row> = rows
+                .iter()
+                .map(|row| Row { values: reached(kb, row, via, &input.slot).into_iter().collect(), args: Vec::new() })
+                .collect();
+            column(&reached, input, None)
+        }
+        _ => column(rows, input, from_rules),
+    }
+}
+
+/// The slot of the instance reached from a row through the references `via`, as a stated
+/// value of that slot: the first reference is the row's own (stated, else its default), the
+/// rest and the slot are read of the instances reached as a condition reads them.
+fn reached(kb: &KnowledgeBase, row: &Row, via: &[String], slot: &str) -> Option<(String, Value)> {
+    let interp = Interpreter::new(kb);
+    let (first, rest) = via.split_first()?;
+    let mut at = match stated(&row.values, first) {
+        Some(Value::Ref(name)) => kb.instance(name)?,
+        _ => return None,
+    };
+    for r in rest {
+        match interp.value(at, r) {
+            Some(Value::Ref(name)) => at = kb.instance(&name)?,
+            _ => return None,
+        }
+    }
+    interp.value(at, slot).map(|v| (slot.to_string(), v))
+}
+
 fn stated<'r>(row: &'r [(String, Value)], slot: &str) -> Option<&'r Value> {
     row.iter().find(|(s, _)| s == slot).map(|(_, v)| v)
 }
 
-/// One input column: stated values, else the decided codes where rules decide the slot, else
+/// The output codes of a slot decided for every row, with the decision they are codes of.
+struct Decided<'d> {
+    codes: Vec<u8>,
+    decision: &'d Decision,
+}
+
+/// One input column: stated values, else the decided values where rules decide the slot, else
 /// the slot's default.
-fn column(rows: &[Row], input: &ir::Input, from_rules: Option<&Vec<u8>>) -> Column {
+fn column(rows: &[Row], input: &ir::Input, from_rules: Option<&Decided>) -> Column {
     let slot = input.slot.as_str();
     match &input.kind {
         ColumnKind::Code(values) => {
@@ -162,7 +203,7 @@ fn column(rows: &[Row], input: &ir::Input, from_rules: Option<&Vec<u8>>) -> Colu
                     .enumerate()
                     .map(|(i, row)| match stated(&row.values, slot) {
                         Some(v) => code(Some(v)),
-                        None => from_rules.map_or(default, |c| c[i]),
+                        None => from_rules.map_or(default, |d| d.codes[i]),
                     })
                     .collect(),
             )
@@ -175,9 +216,12 @@ fn column(rows: &[Row], input: &ir::Input, from_rules: Option<&Vec<u8>>) -> Colu
             let default = number(input.default.as_ref());
             Column::Numbers(
                 rows.iter()
-                    .map(|row| match stated(&row.values, slot) {
-                        Some(v) => number(Some(v)),
-                        None => default,
+                    .enumerate()
+                    .map(|(i, row)| match (stated(&row.values, slot), from_rules) {
+                        (Some(v), _) => number(Some(v)),
+                        // A decided number is a constant conclusion (what lowering lets through).
+                        (None, Some(d)) => number(value_of(d.decision, d.codes[i], &[]).as_ref()),
+                        (None, None) => default,
                     })
                     .collect(),
             )

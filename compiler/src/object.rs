@@ -124,13 +124,15 @@ fn header(kb: &KnowledgeBase, decisions: &[Decision], source_name: &str) -> Stri
                     TermArg::Value(v) => v.to_string(),
                 })
                 .collect();
+            let (name, text) = match &t.functor {
+                Some(functor) => (functor.as_str(), format!("{functor}({})", args.join(", "))),
+                None => ("value", args.concat()),
+            };
             let _ = writeln!(
                 h,
-                "    {} = {}, /* {}({}) */",
-                c_name(&["FS", frame, &d.slot, &t.functor, &format!("term{j}")]).to_uppercase(),
+                "    {} = {}, /* {text} */",
+                c_name(&["FS", frame, &d.slot, name, &format!("term{j}")]).to_uppercase(),
                 d.outputs.len() + j,
-                t.functor,
-                args.join(", ")
             );
         }
         let _ = writeln!(h, "}};");
@@ -150,11 +152,15 @@ fn header(kb: &KnowledgeBase, decisions: &[Decision], source_name: &str) -> Stri
                     d.slot,
                     k + 1
                 ),
-                (Source::Slot, ColumnKind::Code(values)) => {
-                    let codes: Vec<String> = values.iter().enumerate().map(|(i, v)| format!("{v}={i}")).collect();
-                    format!("const uint8_t *, codes {}", codes.join(" "))
+                (Source::Slot, kind) => column_type(kind),
+                (Source::Of { via }, kind) => {
+                    let mut path = input.slot.clone();
+                    for r in via.iter().skip(1).rev() {
+                        let _ = write!(path, " of {r}");
+                    }
+                    let _ = write!(path, " of this {}", via[0]);
+                    format!("{}, `{path}`: its value at the instance reached", column_type(kind))
                 }
-                (Source::Slot, ColumnKind::Number) => "const double *".to_string(),
             };
             let decided = if input.decided {
                 format!(
@@ -174,4 +180,15 @@ fn header(kb: &KnowledgeBase, decisions: &[Decision], source_name: &str) -> Stri
     }
     let _ = writeln!(h, "#ifdef __cplusplus\n}}\n#endif\n\n#endif");
     h
+}
+
+/// The C type of a slot's column, with the codes of an enumerated one.
+fn column_type(kind: &ColumnKind) -> String {
+    match kind {
+        ColumnKind::Code(values) => {
+            let codes: Vec<String> = values.iter().enumerate().map(|(i, v)| format!("{v}={i}")).collect();
+            format!("const uint8_t *, codes {}", codes.join(" "))
+        }
+        ColumnKind::Number => "const double *".to_string(),
+    }
 }

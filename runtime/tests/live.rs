@@ -178,6 +178,101 @@ fn relations_are_asked_with_their_arguments() {
     assert!(kb.get("order", "before").is_err());
 }
 
+/// The goals the command centre reads every step are all decided by compiled functions.
+#[test]
+fn the_centres_rules_are_decided_natively() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../rescue/centre/rules/rescue.fs");
+    let mut kb = LiveKb::new(Knowledge::parse("rescue.fs", &std::fs::read_to_string(path).unwrap()).unwrap()).unwrap();
+    kb.create("h", &["human"], &[("buriedness", atom("buried"))]).unwrap();
+    kb.create("b", &["building"], &[("scouted", atom("no"))]).unwrap();
+    kb.create("r", &["road"], &[("blocked", atom("yes")), ("requested", atom("yes"))]).unwrap();
+    for (frame, goal) in [("human", "unbury"), ("building", "scout"), ("road", "unblock")] {
+        assert_eq!(kb.decide(frame, "goal").unwrap()[0].1, Some(atom(goal)));
+        assert!(matches!(kb.serving(frame, "goal"), Some(Ok(_))), "{frame}: {:?}", kb.serving(frame, "goal"));
+    }
+}
+
+#[test]
+fn a_slot_of_another_instance_is_read_natively_and_decided_again_when_that_instance_changes() {
+    let mut kb = live(
+        "\
+person ako object with
+    buriedness:
+        range [non_buried, buried]
+    need:
+        range [none, aid]
+        if_needed
+            if this buriedness == buried then aid because p1
+    depth:
+        range number
+        default 1
+team ako object with
+    patient:
+        range person
+    goal:
+        range [wait, dig, carry]
+        if_needed
+            if need of this patient == aid and depth of this patient < 3 then dig because t1
+            else
+            if buriedness of this patient == non_buried then carry because t2
+",
+    );
+    kb.create("p", &["person"], &[("buriedness", atom("buried"))]).unwrap();
+    kb.create("q", &["person"], &[("buriedness", atom("non_buried"))]).unwrap();
+    kb.create("a", &["team"], &[("patient", Value::Ref("p".into()))]).unwrap();
+    kb.create("b", &["team"], &[("patient", Value::Ref("q".into()))]).unwrap();
+    kb.create("c", &["team"], &[]).unwrap();
+    let goals = |kb: &mut LiveKb| kb.decide("team", "goal").unwrap().into_iter().map(|(_, v)| v).collect::<Vec<_>>();
+    assert_eq!(goals(&mut kb), [Some(atom("dig")), Some(atom("carry")), None]);
+    assert!(matches!(kb.serving("team", "goal"), Some(Ok(_))), "{:?}", kb.serving("team", "goal"));
+    // The other instance's stored, decided and default values all change what is read.
+    kb.put("p", "depth", Value::Number(5.0)).unwrap();
+    assert_eq!(goals(&mut kb), [None, Some(atom("carry")), None]);
+    kb.replace("q", "buriedness", atom("buried")).unwrap();
+    assert_eq!(goals(&mut kb), [None, Some(atom("dig")), None]);
+    kb.replace("c", "patient", Value::Ref("q".into())).unwrap();
+    kb.delete("q").unwrap();
+    assert_eq!(goals(&mut kb), [None, None, None], "a reference to no live instance reads nothing");
+}
+
+#[test]
+fn a_number_decided_by_rules_feeds_the_rules_that_read_it() {
+    let mut kb = live(
+        "\
+box ako object with
+    side:
+        range number
+    size:
+        range number
+        if_needed
+            if this side > 1 then 10 because b1
+            else
+            if true then 1 because b2
+    label:
+        range [small, large]
+        if_needed
+            if this size > 5 then large because b3
+            else
+            if this size <= 5 then small because b4
+",
+    );
+    kb.create("x", &["box"], &[("side", Value::Number(2.0))]).unwrap();
+    kb.create("y", &["box"], &[("side", Value::Number(0.5))]).unwrap();
+    kb.create("z", &["box"], &[("size", Value::Number(7.0))]).unwrap();
+    for backend in [Backend::Jit, Backend::Interpreter] {
+        kb.set_backend(backend);
+        let labels: Vec<_> = kb.decide("box", "label").unwrap().into_iter().map(|(_, v)| v).collect();
+        assert_eq!(labels, [Some(atom("large")), Some(atom("small")), Some(atom("large"))], "{backend:?}");
+        let sizes: Vec<_> = kb.decide("box", "size").unwrap().into_iter().map(|(_, v)| v).collect();
+        assert_eq!(sizes, [Some(Value::Number(10.0)), Some(Value::Number(1.0)), Some(Value::Number(7.0))]);
+    }
+    kb.set_backend(Backend::Jit);
+    kb.decide("box", "label").unwrap();
+    for slot in ["size", "label"] {
+        assert!(matches!(kb.serving("box", slot), Some(Ok(_))), "{slot}: {:?}", kb.serving("box", slot));
+    }
+}
+
 /// Operations on a world of buildings and roads with slots feeding slots.
 #[derive(Debug, Clone)]
 enum Op {
@@ -197,6 +292,18 @@ thing ako object with
         range [b0, b1]
     n:
         range number
+    next:
+        range thing
+    pick:
+        range thing
+        if_needed
+            if exists thing(T) and b0(T) then T because k8
+    weight:
+        range number
+        if_needed
+            if this a == a0 then 2 because k9
+            else
+            if this n > 3 or this b == b1 then 0.5 because k10
     mid:
         range [m0, m1]
         if_needed
@@ -209,26 +316,31 @@ thing ako object with
             if this mid == m1 then g1 because k3
                 except
                 if this b == b1 and this a != a2 then g2 because k4
+                else
+                if mid of this next == m0 and a of this next != a0 then g0 because k6
             else
             if exists thing(T) and b1(T) then g2 because k5
+            else
+            if n of this next > 2 or b of next of this next == b1 then g1 because k7
 ";
 
 fn op() -> impl Strategy<Value = Op> {
     prop_oneof![
         (0..12usize, 0..4usize, 0..3usize).prop_map(|(i, a, b)| Op::Create(i, a, b)),
-        (0..12usize, 0..3usize, 0..6usize).prop_map(|(i, s, v)| Op::Replace(i, s, v)),
-        (0..12usize, 0..3usize).prop_map(|(i, s)| Op::Remove(i, s)),
+        (0..12usize, 0..4usize, 0..12usize).prop_map(|(i, s, v)| Op::Replace(i, s, v)),
+        (0..12usize, 0..4usize).prop_map(|(i, s)| Op::Remove(i, s)),
         (0..12usize).prop_map(Op::Delete),
         Just(Op::Decide),
     ]
 }
 
 fn run(kb: &mut LiveKb, op: &Op) {
-    let slots = ["a", "b", "n"];
+    let slots = ["a", "b", "n", "next"];
     let value = |s: usize, v: usize| match s {
         0 => atom(["a0", "a1", "a2"][v % 3]),
         1 => atom(["b0", "b1"][v % 2]),
-        _ => Value::Number(v as f64),
+        2 => Value::Number((v % 6) as f64),
+        _ => Value::Ref(format!("t{v}")),
     };
     // Refusals (a name taken, no such instance) are part of the test: both sides see them.
     let _ = match *op {
@@ -292,11 +404,19 @@ proptest! {
         for op in &ops {
             run(&mut incremental, op);
             run(&mut interpreted, op);
+            if matches!(op, Op::Decide) {
+                // `of`, `exists`, numbers and instances found are native too (once a table is
+                // there to decide).
+                for slot in ["goal", "pick", "weight"] {
+                    let serving = incremental.serving("thing", slot);
+                    prop_assert!(!matches!(serving, Some(Err(_))), "{}: {:?}", slot, serving);
+                }
+            }
             let mut fresh = live(WORLD);
             for done in ops.iter().take_while(|o| !std::ptr::eq(*o, op)).chain(std::iter::once(op)) {
                 run(&mut fresh, done);
             }
-            for slot in ["goal", "mid"] {
+            for slot in ["goal", "mid", "pick", "weight"] {
                 let got = incremental.decide("thing", slot).unwrap();
                 prop_assert_eq!(&got, &fresh.decide("thing", slot).unwrap(), "{} after {:?}", slot, op);
                 prop_assert_eq!(&got, &interpreted.decide("thing", slot).unwrap(), "{} after {:?}", slot, op);

@@ -27,6 +27,12 @@ pub enum Source {
     /// 1 where `exists` [`Decision::witnesses`]`[k]` finds an instance, else 0; the same for
     /// every row of a batch, since the witness's test reads only the other instance.
     Exists(usize),
+    /// [`Input::slot`] of another instance: the one reached from `this` through the reference
+    /// slots `via`, the first read of `this` (`e of r2 of this r1` has `via` `[r1, r2]`). The
+    /// caller gathers the column: per row, the value the slot has at the instance reached
+    /// (stored, else decided by its rules, else its default), no value where a reference
+    /// leads nowhere.
+    Of { via: Vec<String> },
 }
 
 /// One input column.
@@ -36,8 +42,9 @@ pub struct Input {
     pub slot: String,
     pub source: Source,
     pub kind: ColumnKind,
-    /// The slot has rules of its own: where an instance stores no value, the caller fills the
-    /// column by deciding that slot first (its decision is in [`Decision::needs`]).
+    /// The slot of `this` has rules of its own: where an instance stores no value, the caller
+    /// fills the column by deciding that slot first (see [`super::lower_with_dependencies`]).
+    /// Never set for [`Source::Of`], whose gatherer decides the other instance's slot.
     pub decided: bool,
     /// The slot's `default`, which a read gives where nothing is stored and no rule decides:
     /// the caller fills it in (a decided slot's own decision already yields its default).
@@ -112,8 +119,9 @@ pub struct Decision {
     pub inputs: Vec<Input>,
     /// The slot's range: output codes below its length index it.
     pub outputs: Vec<String>,
-    /// Conclusions with variables, `unbury(P)`: output code `outputs.len() + j` stands for
-    /// `terms[j]`.
+    /// Conclusions with variables (`unbury(P)`, `P`) and, for a slot whose range is not
+    /// enumerated, every value concluded (`10`, a frame's name): output code
+    /// `outputs.len() + j` stands for `terms[j]`.
     pub terms: Vec<TermOutput>,
     /// The `exists` tests whose answers (and first instance found) the rules use.
     pub witnesses: Vec<Witness>,
@@ -126,11 +134,19 @@ pub struct Decision {
     pub tests: usize,
 }
 
-/// A conclusion term: the functor (a value of the range) and its arguments.
+/// A conclusion built when it is given: a term, its functor (a value of the range) and its
+/// arguments; or, with no functor, its one argument itself.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TermOutput {
-    pub functor: String,
+    pub functor: Option<String>,
     pub args: Vec<TermArg>,
+}
+
+impl TermOutput {
+    /// Whether it is a constant value: the same for every instance, never naming one found.
+    pub fn is_constant(&self) -> bool {
+        self.functor.is_none() && self.args.iter().all(|a| matches!(a, TermArg::Value(_)))
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -167,5 +183,8 @@ pub fn value_of(d: &Decision, code: u8, found: &[Option<&str>]) -> Option<Value>
             TermArg::Witness(k) => found.get(*k).copied().flatten().map(|name| Value::Ref(name.to_string())),
         })
         .collect::<Option<Vec<_>>>()?;
-    Some(Value::Term(term.functor.clone(), args))
+    match &term.functor {
+        Some(functor) => Some(Value::Term(functor.clone(), args)),
+        None => args.into_iter().next(),
+    }
 }

@@ -19,6 +19,8 @@ struct Lowering<'k> {
     tests: usize,
     /// The frames of the slot's parameters (variables `0..params.len()`).
     params: Vec<FrameId>,
+    /// The slot's range is enumerated: its values are [`Lowering::outputs`].
+    enumerated: bool,
     outputs: Vec<String>,
     terms: Vec<TermOutput>,
     witnesses: Vec<Witness>,
@@ -28,19 +30,13 @@ struct Lowering<'k> {
 pub fn lower(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Decision, Unsupported> {
     let (_, decl) = kb.slot(frame, slot).ok_or_else(|| Unsupported(format!("no slot `{slot}`")))?;
     let rules = decl.rule.as_ref().ok_or_else(|| Unsupported(format!("slot `{slot}` has no rules")))?;
-    let Range::Enum(outputs) = &decl.range else {
-        return Err(Unsupported(format!("slot `{slot}` is not enumerated")));
-    };
-    if outputs.len() > MAX_CODES {
-        return Err(Unsupported(format!("slot `{slot}` has more than {MAX_CODES} values")));
-    }
-    let code_of = |v: &Value| match v {
-        Value::Atom(a) => outputs.iter().position(|o| o == a).map(|p| p as u8),
+    // An enumerated range gives the output codes; any other range's values are conclusions.
+    let outputs = match &decl.range {
+        Range::Enum(outputs) if outputs.len() > MAX_CODES => {
+            return Err(Unsupported(format!("slot `{slot}` has more than {MAX_CODES} values")))
+        }
+        Range::Enum(outputs) => Some(outputs.to_vec()),
         _ => None,
-    };
-    let default = match &decl.default {
-        Some(v) => code_of(v).ok_or_else(|| Unsupported("a default outside the range".into()))?,
-        None => MISSING,
     };
     let mut lowering = Lowering {
         kb,
@@ -48,11 +44,16 @@ pub fn lower(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Result<Decision,
         inputs: Vec::new(),
         tests: 0,
         params: decl.params.iter().map(|(_, f)| *f).collect(),
-        outputs: outputs.to_vec(),
+        enumerated: outputs.is_some(),
+        outputs: outputs.unwrap_or_default(),
         terms: Vec::new(),
         witnesses: Vec::new(),
     };
-    let chain = simplify(lowering.chain(&rules.chain, &code_of)?);
+    let default = match &decl.default {
+        Some(v) => lowering.conclusion(v)?,
+        None => MISSING,
+    };
+    let chain = simplify(lowering.chain(&rules.chain)?);
     if lowering.outputs.len() + lowering.terms.len() > MAX_CODES {
         return Err(Unsupported("too many distinct conclusions".into()));
     }
@@ -177,6 +178,7 @@ fn witness_test(kb: &KnowledgeBase, frame: FrameId, cond: &kb::Cond) -> Result<D
         inputs: Vec::new(),
         tests: 0,
         params: Vec::new(),
+        enumerated: true,
         outputs: vec!["no".into(), "yes".into()],
         terms: Vec::new(),
         witnesses: Vec::new(),
@@ -197,18 +199,31 @@ fn witness_test(kb: &KnowledgeBase, frame: FrameId, cond: &kb::Cond) -> Result<D
 }
 
 impl Lowering<'_> {
-    fn chain(&mut self, chain: &kb::Chain, code_of: &dyn Fn(&Value) -> Option<u8>) -> Result<Chain, Unsupported> {
+    /// The output code of a value concluded (or the default).
+    fn conclusion(&mut self, v: &Value) -> Result<u8, Unsupported> {
+        if !self.enumerated {
+            return self.term_output(None, &[Concl::Value(v.clone())]);
+        }
+        match v {
+            Value::Atom(a) => self.outputs.iter().position(|o| o == a).map(|p| p as u8),
+            _ => None,
+        }
+        .ok_or_else(|| Unsupported(format!("conclusion `{v}` outside the range")))
+    }
+
+    fn chain(&mut self, chain: &kb::Chain) -> Result<Chain, Unsupported> {
         let mut rules = Vec::with_capacity(chain.rules.len());
         for rule in &chain.rules {
             // The condition first: it binds the variables the conclusion uses.
             let cond = self.expr(&rule.cond)?;
             let concl = match &rule.concl {
-                Concl::Value(v) => code_of(v).ok_or_else(|| Unsupported(format!("conclusion `{v}`")))?,
-                Concl::Term(functor, args) => self.term_output(functor, args)?,
-                Concl::Var(_) => return Err(Unsupported("a conclusion that is a variable".into())),
+                Concl::Value(v) => self.conclusion(v)?,
+                Concl::Term(functor, args) => self.term_output(Some(functor), args)?,
+                // The instance an `exists` found.
+                Concl::Var(_) => self.term_output(None, std::slice::from_ref(&rule.concl))?,
             };
             let except = match &rule.except {
-                Some(e) => Some(self.chain(e, code_of)?),
+                Some(e) => Some(self.chain(e)?),
                 None => None,
             };
             rules.push(Rule { id: rule.id, cond, concl, except });
@@ -216,7 +231,7 @@ impl Lowering<'_> {
         Ok(Chain { rules })
     }
 
-    fn term_output(&mut self, functor: &str, args: &[Concl]) -> Result<u8, Unsupported> {
+    fn term_output(&mut self, functor: Option<&str>, args: &[Concl]) -> Result<u8, Unsupported> {
         let args = args
             .iter()
             .map(|a| match a {
@@ -230,7 +245,7 @@ impl Lowering<'_> {
                 Concl::Term(..) => Err(Unsupported("a nested conclusion term".into())),
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let term = TermOutput { functor: functor.to_string(), args };
+        let term = TermOutput { functor: functor.map(str::to_string), args };
         let j = match self.terms.iter().position(|t| *t == term) {
             Some(j) => j,
             None => {
@@ -296,8 +311,8 @@ impl Lowering<'_> {
             kb::Cond::And(cs) => Expr::And(cs.iter().map(|c| self.expr(c)).collect::<Result<_, _>>()?),
             kb::Cond::Or(cs) => Expr::Or(cs.iter().map(|c| self.expr(c)).collect::<Result<_, _>>()?),
             kb::Cond::Cmp(l, op, r) => self.comparison(l, *op, r)?,
-            kb::Cond::InList(Operand::This(slot), values) => {
-                let input = self.input(slot)?;
+            kb::Cond::InList(o @ (Operand::This(_) | Operand::SlotOf(..)), values) => {
+                let input = self.column(o)?;
                 self.tests += 1;
                 match self.inputs[input].kind {
                     ColumnKind::Code(_) => {
@@ -317,8 +332,8 @@ impl Lowering<'_> {
                     ),
                 }
             }
-            kb::Cond::InInterval(Operand::This(slot), lo, hi) => {
-                let input = self.input(slot)?;
+            kb::Cond::InInterval(o @ (Operand::This(_) | Operand::SlotOf(..)), lo, hi) => {
+                let input = self.column(o)?;
                 self.tests += 1;
                 Expr::Test(Test::NumberIn { input, lo: *lo, hi: *hi })
             }
@@ -354,8 +369,14 @@ impl Lowering<'_> {
     fn comparison(&mut self, l: &Operand, op: CmpOp, r: &Operand) -> Result<Expr, Unsupported> {
         self.tests += 1;
         match (l, r) {
-            (Operand::This(a), Operand::This(b)) => {
-                let (a, b) = (self.input(a)?, self.input(b)?);
+            (Operand::Const(a), Operand::Const(b)) => Ok(if a.compare(op, b) { Expr::True } else { Expr::False }),
+            (o, Operand::Const(v)) | (Operand::Const(v), o) => {
+                let op = if matches!(l, Operand::Const(_)) { op.flipped() } else { op };
+                let input = self.column(o)?;
+                self.against_constant(input, op, v)
+            }
+            (a, b) => {
+                let (a, b) = (self.column(a)?, self.column(b)?);
                 match (self.inputs[a].kind.clone(), self.inputs[b].kind.clone()) {
                     (ColumnKind::Number, ColumnKind::Number) => Ok(Expr::Test(Test::NumberColumns { a, op, b })),
                     (ColumnKind::Code(va), ColumnKind::Code(vb)) => {
@@ -381,32 +402,157 @@ impl Lowering<'_> {
                     _ => Err(Unsupported("a comparison of a name with a number".into())),
                 }
             }
-            (Operand::This(slot), Operand::Const(v)) | (Operand::Const(v), Operand::This(slot)) => {
-                let op = if matches!(l, Operand::Const(_)) { op.flipped() } else { op };
-                let input = self.input(slot)?;
-                match (&self.inputs[input].kind, v) {
-                    (ColumnKind::Number, Value::Number(n)) => Ok(Expr::Test(Test::Number { input, op, value: *n })),
-                    (ColumnKind::Code(_), _) => {
-                        let Some(code) = self.code(input, v) else {
-                            // A constant outside the range never equals the slot.
-                            return Ok(match op {
-                                CmpOp::Ne => Expr::Test(Test::Present { input }),
-                                _ => Expr::False,
-                            });
-                        };
-                        match op {
-                            CmpOp::Eq => Ok(Expr::Test(Test::Code { input, negated: false, code })),
-                            CmpOp::Ne => Ok(Expr::Test(Test::Code { input, negated: true, code })),
-                            _ => Err(Unsupported("an ordering of names".into())),
-                        }
-                    }
-                    _ => Err(Unsupported("a comparison of a number with a name".into())),
-                }
-            }
-            (Operand::Const(a), Operand::Const(b)) => Ok(if a.compare(op, b) { Expr::True } else { Expr::False }),
-            _ => Err(Unsupported("a slot of another instance".into())),
         }
     }
+
+    fn against_constant(&self, input: usize, op: CmpOp, v: &Value) -> Result<Expr, Unsupported> {
+        match (&self.inputs[input].kind, v) {
+            (ColumnKind::Number, Value::Number(n)) => Ok(Expr::Test(Test::Number { input, op, value: *n })),
+            (ColumnKind::Code(_), _) => {
+                let Some(code) = self.code(input, v) else {
+                    // A constant outside the range never equals the slot.
+                    return Ok(match op {
+                        CmpOp::Ne => Expr::Test(Test::Present { input }),
+                        _ => Expr::False,
+                    });
+                };
+                match op {
+                    CmpOp::Eq => Ok(Expr::Test(Test::Code { input, negated: false, code })),
+                    CmpOp::Ne => Ok(Expr::Test(Test::Code { input, negated: true, code })),
+                    _ => Err(Unsupported("an ordering of names".into())),
+                }
+            }
+            _ => Err(Unsupported("a comparison of a number with a name".into())),
+        }
+    }
+
+    /// The input column an operand reads: a slot of `this`, or a slot of the instance a chain
+    /// of references from `this` reaches.
+    fn column(&mut self, o: &Operand) -> Result<usize, Unsupported> {
+        match o {
+            Operand::This(slot) => self.input(slot),
+            Operand::SlotOf(..) => self.input_of(o),
+            Operand::Var(_) => Err(Unsupported("a test of an `exists` variable or a parameter".into())),
+            Operand::Const(_) => Err(Unsupported("a constant where a slot is read".into())),
+        }
+    }
+
+    /// The column of `slot of ... of this r`: every reference followed is a stored, single
+    /// valued slot whose range is a frame (no rules, no default), and the slot read at its end is one column per
+    /// instance of that frame (enumerated or numeric, declared once for it and every frame
+    /// below it), decided, if by rules, by rules that read only their own instance and conclude
+    /// values of its range, so that the gatherer can decide it first without a cycle.
+    fn input_of(&mut self, o: &Operand) -> Result<usize, Unsupported> {
+        let mut path = Vec::new();
+        let mut at = o;
+        let first = loop {
+            match at {
+                Operand::SlotOf(inner, slot) => {
+                    path.push(slot.clone());
+                    at = inner;
+                }
+                Operand::This(r) => break r.clone(),
+                _ => return Err(Unsupported("a slot of an instance that `exists` or a parameter names".into())),
+            }
+        };
+        path.push(first);
+        path.reverse();
+        let slot = path.pop().expect("a slot is read");
+        let via = path;
+        let source = Source::Of { via: via.clone() };
+        if let Some(i) = self.inputs.iter().position(|c| c.slot == slot && c.source == source) {
+            return Ok(i);
+        }
+        let mut frame = self.frame;
+        for r in &via {
+            let decl = self.declared_once(frame, r)?;
+            match decl.range {
+                Range::Frame(f)
+                    if !decl.multivalued && decl.rule.is_none() && decl.default.is_none() && decl.params.is_empty() =>
+                {
+                    frame = f
+                }
+                _ => {
+                    return Err(Unsupported(format!(
+                        "`{r}` is followed as a reference but is not a stored reference to one instance"
+                    )))
+                }
+            }
+        }
+        let decl = self.declared_once(frame, &slot)?;
+        if decl.multivalued || !decl.params.is_empty() {
+            return Err(Unsupported(format!("slot `{slot}` of another instance is multivalued or a relation")));
+        }
+        let kind = match &decl.range {
+            Range::Enum(vs) if vs.len() <= MAX_CODES => ColumnKind::Code(vs.to_vec()),
+            r if r.is_numeric() => ColumnKind::Number,
+            _ => {
+                return Err(Unsupported(format!("slot `{slot}` of another instance is neither enumerated nor numeric")))
+            }
+        };
+        if let Some(rules) = &decl.rule {
+            if reads_other_instances(&rules.chain) || !concludes_values(&rules.chain) {
+                return Err(Unsupported(format!(
+                    "slot `{slot}` of another instance is decided by rules that read other instances or conclude terms"
+                )));
+            }
+        }
+        self.inputs.push(Input { slot, source, kind, decided: false, default: None });
+        Ok(self.inputs.len() - 1)
+    }
+
+    /// The declaration of `slot` for `frame`, which every frame below it inherits unchanged: an
+    /// instance reached through a reference to `frame` reads it, whatever its own frame.
+    fn declared_once(&self, frame: FrameId, slot: &str) -> Result<&'_ kb::Slot, Unsupported> {
+        let (owner, decl) = self
+            .kb
+            .slot(frame, slot)
+            .ok_or_else(|| Unsupported(format!("`{}` has no slot `{slot}`", self.kb.frames[frame].name)))?;
+        let redeclared = (0..self.kb.frames.len())
+            .any(|g| self.kb.is_a(g, frame) && self.kb.slot(g, slot).is_some_and(|(o, _)| o != owner));
+        if redeclared {
+            return Err(Unsupported(format!("slot `{slot}` is declared again below `{}`", self.kb.frames[frame].name)));
+        }
+        Ok(decl)
+    }
+}
+
+/// Whether a chain's conditions look at instances other than `this` (`exists`, a frame test of
+/// a variable, `of`, a variable's value): what any change anywhere may change.
+pub fn reads_other_instances(chain: &kb::Chain) -> bool {
+    fn operand(o: &Operand) -> bool {
+        matches!(o, Operand::SlotOf(..) | Operand::Var(_))
+    }
+    fn cond(c: &kb::Cond) -> bool {
+        match c {
+            kb::Cond::Exists(..) | kb::Cond::IsA(..) => true,
+            kb::Cond::And(cs) | kb::Cond::Or(cs) => cs.iter().any(cond),
+            kb::Cond::Not(c) => cond(c),
+            kb::Cond::Cmp(a, _, b) => operand(a) || operand(b),
+            kb::Cond::InList(o, _) | kb::Cond::InInterval(o, _, _) => operand(o),
+            kb::Cond::True | kb::Cond::False => false,
+        }
+    }
+    any_rule(chain, |r| cond(&r.cond))
+}
+
+/// Whether every conclusion of a chain is a plain value (no term, no variable).
+fn concludes_values(chain: &kb::Chain) -> bool {
+    !any_rule(chain, |r| !matches!(r.concl, Concl::Value(Value::Atom(_) | Value::Number(_))))
+}
+
+/// Whether some rule of a chain or of its exceptions passes `test`; a loop, not recursion.
+fn any_rule(chain: &kb::Chain, test: impl Fn(&kb::Rule) -> bool) -> bool {
+    let mut work = vec![chain];
+    while let Some(c) = work.pop() {
+        for r in &c.rules {
+            if test(r) {
+                return true;
+            }
+            work.extend(&r.except);
+        }
+    }
+    false
 }
 
 /// Lowers `slot` and every rule-decided slot it reads, dependencies first.
@@ -420,7 +566,7 @@ pub fn lower_with_dependencies(kb: &KnowledgeBase, frame: FrameId, slot: &str) -
         }
         let d = lower(kb, frame, &s)?;
         if expanded {
-            if s != slot && !d.terms.is_empty() {
+            if s != slot && !d.terms.iter().all(TermOutput::is_constant) {
                 return Err(Unsupported(format!("slot `{s}`, read by other rules, concludes terms")));
             }
             done.push(d);
