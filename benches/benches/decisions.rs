@@ -1,9 +1,12 @@
 //! Rule evaluation per entity, compile times and scaling; figures are medians of repeated runs.
+//! The interpreters are timed on the same rows: the plain tree-walker (the yardstick), the
+//! reference interpreter's value-only path, and its explained path.
 
 use framescript::check::check_source;
 use framescript::ir::lower;
 use framescript::jit::{Options, RuleSetVersion};
-use framescript_testkit::{generated_rule_base, long_chain, measure, scaling, time};
+use framescript_benches::tree_walk;
+use framescript_testkit::{generated_rule_base, interpreter_ns, interpreter_rows, long_chain, measure, scaling, time};
 
 fn load(path: &str) -> framescript::kb::KnowledgeBase {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
@@ -15,9 +18,14 @@ fn load(path: &str) -> framescript::kb::KnowledgeBase {
 fn report(label: &str, kb: &framescript::kb::KnowledgeBase, frame: &str, slot: &str, entities: usize) {
     let f = kb.frame(frame).expect("frame");
     let r = measure(kb, f, slot, entities, 1).expect("measures");
+    // The plain tree-walker, on the rows the interpreter was measured on.
+    let rows = interpreter_rows(kb, f, slot, entities, 1).expect("measures");
+    let walk_ns = interpreter_ns(&rows, |row| {
+        std::hint::black_box(tree_walk::value(kb, row, slot, &[]));
+    });
     println!(
-        "{label:<28} {:>5} rules {:>9.3} ms compile {:>9.2} ns interp {:>7.3} ns jit batch ({:?}) {:>7.3} ns other form {:>7.3} ns per instance  jit/interp {:>6.0}x",
-        r.rules, r.compile.as_secs_f64() * 1e3, r.interp_ns, r.batch_ns, r.form, r.other_form_batch_ns, r.each_ns, r.interp_ns / r.batch_ns
+        "{label:<28} {:>5} rules {:>9.3} ms compile {:>8.2} ns tree-walk {:>8.2} ns interp ({:.2}x tree-walk) {:>8.2} ns explained {:>7.3} ns jit batch ({:?}) {:>7.3} ns other form {:>7.3} ns per instance  jit/interp {:>6.0}x",
+        r.rules, r.compile.as_secs_f64() * 1e3, walk_ns, r.interp_ns, r.interp_ns / walk_ns, r.interp_explained_ns, r.batch_ns, r.form, r.other_form_batch_ns, r.each_ns, r.interp_ns / r.batch_ns
     );
 }
 

@@ -20,3 +20,4 @@ pub fn scaled_cities() -> Vec<(String, Spec)> {
         })
         .collect()
 }
+pub mod tree_walk;

@@ -589,6 +589,7 @@ fn bench(path: &Path, frame_name: &str, slot: &str, entities: usize, scaling: bo
         r.estimates.0, r.estimates.1
     );
     println!("  interpreter      {:>10.3} ns/entity", r.interp_ns);
+    println!("  interpreter, explained {:>4.3} ns/entity (every rule tried recorded)", r.interp_explained_ns);
     println!("  jit batch        {:>10.3} ns/entity  ({:.0}x the interpreter)", r.batch_ns, r.interp_ns / r.batch_ns);
     println!("  jit batch, other form {:>5.3} ns/entity", r.other_form_batch_ns);
     println!("  jit per instance {:>10.3} ns/entity", r.each_ns);
@@ -664,13 +665,13 @@ fn demo() -> Outcome {
                                     continue;
                                 }
                                 let args = [Value::Ref(a.name.clone()), Value::Ref(b.name.clone())];
-                                if let Ok(d) = interpreter.query(instance, &slot.name, &args) {
+                                if let Ok(v) = interpreter.query_value(instance, &slot.name, &args) {
                                     println!(
                                         "{}({}, {}) = {}",
                                         slot.name,
                                         a.name,
                                         b.name,
-                                        d.value.map_or("-".into(), |v| v.to_string())
+                                        v.map_or("-".into(), |v| v.to_string())
                                     );
                                 }
                             }

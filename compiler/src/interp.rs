@@ -1,11 +1,14 @@
 //! The reference interpreter (`docs/language.md`, "Rules"): reads a slot of an instance — its stored value,
 //! else what its `if_needed` rules decide, else its `default` — and explains the answer. The
 //! rules of a chain are tried in a loop, so else chains of any length cost no stack; only except
-//! chains recurse, and the layout rule bounds their depth.
+//! chains recurse, and the layout rule bounds their depth. One evaluator serves both the
+//! explained reads, which record every rule tried, and the reads that want the value only,
+//! which record nothing and copy no value they can borrow.
 
 use crate::kb::{Chain, Concl, Cond, FrameId, Instance, KnowledgeBase, Operand, RuleSet, Value};
 use crate::syntax::ast::CmpOp;
 use serde::Serialize;
+use std::borrow::Cow;
 use std::cell::RefCell;
 use std::collections::HashMap;
 
@@ -91,6 +94,12 @@ impl<'kb> Interpreter<'kb> {
 
     /// Reads a slot of an instance, with arguments for a relation slot, and explains it.
     pub fn query(&self, this: &Instance, slot: &str, args: &[Value]) -> Result<Decision, QueryError> {
+        self.check_query(this, slot, args)?;
+        Ok(self.read(this, slot, args))
+    }
+
+    /// The errors of a query: a slot the instance does not have, or the wrong number of arguments.
+    fn check_query(&self, this: &Instance, slot: &str, args: &[Value]) -> Result<(), QueryError> {
         let Some((_, decl)) = self.kb.instance_slot(this, slot) else {
             return Err(QueryError::UnknownSlot {
                 slot: slot.to_string(),
@@ -104,15 +113,29 @@ impl<'kb> Interpreter<'kb> {
                 given: args.len(),
             });
         }
-        Ok(self.read(this, slot, args, true))
+        Ok(())
     }
 
     /// The value of a slot, as a condition reads it.
     pub fn value(&self, this: &Instance, slot: &str) -> Option<Value> {
-        self.read(this, slot, &[], false).value
+        self.read_untraced(this, slot, &[]).map(Cow::into_owned)
     }
 
-    fn read(&self, this: &Instance, slot: &str, args: &[Value], explain: bool) -> Decision {
+    /// Reads a slot as [`Interpreter::query`] does, without the trace: for every caller that
+    /// wants the value only. The value is borrowed where it is stored or a rule's constant.
+    pub fn query_value<'a>(
+        &'a self,
+        this: &'a Instance,
+        slot: &str,
+        args: &[Value],
+    ) -> Result<Option<Cow<'a, Value>>, QueryError> {
+        self.check_query(this, slot, args)?;
+        Ok(self.read_untraced(this, slot, args))
+    }
+
+    /// A slot's value with its source and, where rules were run, their trace. The asked slot
+    /// is always decided afresh, to be explained; a `cache true` slot keeps what it decided.
+    fn read(&self, this: &Instance, slot: &str, args: &[Value]) -> Decision {
         if let Some(v) = this.value(slot) {
             return Decision { value: Some(v.clone()), source: Source::Stored, trace: None };
         }
@@ -121,19 +144,9 @@ impl<'kb> Interpreter<'kb> {
         };
         let mut trace = None;
         if let Some(rules) = &decl.rule {
-            let key = (this.name.clone(), slot.to_string());
-            let cached = decl.cache && args.is_empty() && !explain;
-            if cached {
-                if let Some(v) = self.cache.borrow().get(&key) {
-                    return match v {
-                        Some(v) => Decision { value: Some(v.clone()), source: Source::Rule, trace: None },
-                        None => self.fallback(decl.default.clone(), None),
-                    };
-                }
-            }
             let (value, t) = self.decide(rules, this, args);
             if decl.cache && args.is_empty() {
-                self.cache.borrow_mut().insert(key, value.clone());
+                self.cache.borrow_mut().insert((this.name.clone(), slot.to_string()), value.clone());
             }
             if value.is_some() {
                 return Decision { value, source: Source::Rule, trace: Some(t) };
@@ -141,6 +154,27 @@ impl<'kb> Interpreter<'kb> {
             trace = Some(t);
         }
         self.fallback(decl.default.clone(), trace)
+    }
+
+    /// What [`Interpreter::read`] gives as the value, with no trace and nothing copied that
+    /// can be borrowed; a `cache true` slot is looked up and kept as there.
+    fn read_untraced<'a>(&'a self, this: &'a Instance, slot: &str, args: &[Value]) -> Option<Cow<'a, Value>> {
+        if let Some(v) = this.value(slot) {
+            return Some(Cow::Borrowed(v));
+        }
+        let (_, decl) = self.kb.instance_slot(this, slot)?;
+        let default = || decl.default.as_ref().map(Cow::Borrowed);
+        let Some(rules) = &decl.rule else { return default() };
+        if !(decl.cache && args.is_empty()) {
+            return self.run(rules, this, args, ()).0.or_else(default);
+        }
+        let key = (this.name.clone(), slot.to_string());
+        if let Some(v) = self.cache.borrow().get(&key) {
+            return v.clone().map(Cow::Owned).or_else(default);
+        }
+        let value = self.run(rules, this, args, ()).0.map(Cow::into_owned);
+        self.cache.borrow_mut().insert(key, value.clone());
+        value.map(Cow::Owned).or_else(default)
     }
 
     fn fallback(&self, default: Option<Value>, trace: Option<Trace>) -> Decision {
@@ -152,36 +186,68 @@ impl<'kb> Interpreter<'kb> {
 
     /// Runs a rule set for one instance: the conclusion (or nothing) and its trace.
     pub fn decide(&self, rules: &RuleSet, this: &Instance, args: &[Value]) -> (Option<Value>, Trace) {
-        let mut env: Vec<Option<Value>> = vec![None; rules.vars];
-        for (i, a) in args.iter().enumerate() {
-            if i < env.len() {
-                env[i] = Some(a.clone());
-            }
-        }
-        let mut run = Run { interp: self, this, env, trace: Trace::default() };
-        let value = run.chain(&rules.chain);
-        let mut trace = run.trace;
+        let (value, mut trace) = self.run(rules, this, args, Trace::default());
         trace.cornerstone = trace.fired.and_then(|r| rules.rules[r].cornerstone.clone());
-        (value, trace)
+        (value.map(Cow::into_owned), trace)
+    }
+
+    /// Runs a rule set for one instance, telling `record` each rule tried and the one fired.
+    fn run<'a, R: Record>(
+        &'a self,
+        rules: &'a RuleSet,
+        this: &'a Instance,
+        args: &[Value],
+        record: R,
+    ) -> (Option<Cow<'a, Value>>, R) {
+        let mut env: Vec<Option<Value>> = vec![None; rules.vars];
+        for (slot, a) in env.iter_mut().zip(args) {
+            *slot = Some(a.clone());
+        }
+        let mut run = Run { interp: self, this, env, record };
+        let value = run.chain(&rules.chain);
+        (value, run.record)
     }
 }
 
-struct Run<'i, 'kb> {
-    interp: &'i Interpreter<'kb>,
-    this: &'i Instance,
-    env: Vec<Option<Value>>,
-    trace: Trace,
+/// What a run keeps of the rules it tries: a [`Trace`] for explanations, nothing (`()`) when
+/// only the value is wanted, so that the same evaluator serves both at no cost to the second.
+trait Record {
+    fn tried(&mut self, rule: usize, held: bool);
+    fn fired(&mut self, rule: usize);
 }
 
-impl Run<'_, '_> {
-    fn kb(&self) -> &KnowledgeBase {
+impl Record for Trace {
+    fn tried(&mut self, rule: usize, held: bool) {
+        self.tried.push(Step { rule, held });
+    }
+
+    fn fired(&mut self, rule: usize) {
+        self.fired = Some(rule);
+    }
+}
+
+impl Record for () {
+    fn tried(&mut self, _: usize, _: bool) {}
+
+    fn fired(&mut self, _: usize) {}
+}
+
+struct Run<'a, 'kb, R> {
+    interp: &'a Interpreter<'kb>,
+    this: &'a Instance,
+    env: Vec<Option<Value>>,
+    record: R,
+}
+
+impl<'a, R: Record> Run<'a, '_, R> {
+    fn kb(&self) -> &'a KnowledgeBase {
         self.interp.kb
     }
 
-    fn chain(&mut self, chain: &Chain) -> Option<Value> {
+    fn chain(&mut self, chain: &'a Chain) -> Option<Cow<'a, Value>> {
         for rule in &chain.rules {
             let held = self.cond(&rule.cond);
-            self.trace.tried.push(crate::interp::Step { rule: rule.id, held });
+            self.record.tried(rule.id, held);
             if !held {
                 continue;
             }
@@ -190,40 +256,40 @@ impl Run<'_, '_> {
                     return Some(v);
                 }
             }
-            self.trace.fired = Some(rule.id);
+            self.record.fired(rule.id);
             return self.conclusion(&rule.concl);
         }
         None
     }
 
-    fn conclusion(&self, c: &Concl) -> Option<Value> {
+    fn conclusion(&self, c: &'a Concl) -> Option<Cow<'a, Value>> {
         match c {
-            Concl::Value(v) => Some(v.clone()),
-            Concl::Var(id) => self.env.get(*id).cloned().flatten(),
+            Concl::Value(v) => Some(Cow::Borrowed(v)),
+            Concl::Var(id) => self.env.get(*id).cloned().flatten().map(Cow::Owned),
             Concl::Term(f, args) => {
-                let args: Option<Vec<Value>> = args.iter().map(|a| self.conclusion(a)).collect();
-                Some(Value::Term(f.clone(), args?))
+                let args: Option<Vec<Value>> = args.iter().map(|a| self.conclusion(a).map(Cow::into_owned)).collect();
+                Some(Cow::Owned(Value::Term(f.clone(), args?)))
             }
         }
     }
 
-    fn instance_of(&self, v: &Value) -> Option<&Instance> {
+    fn instance_of(&self, v: &Value) -> Option<&'a Instance> {
         match v {
             Value::Ref(name) => self.kb().instance(name),
             _ => None,
         }
     }
 
-    fn operand(&self, o: &Operand) -> Option<Value> {
+    fn operand(&self, o: &'a Operand) -> Option<Cow<'a, Value>> {
         match o {
-            Operand::This(slot) => self.interp.value(self.this, slot),
+            Operand::This(slot) => self.interp.read_untraced(self.this, slot, &[]),
             Operand::SlotOf(inner, slot) => {
                 let target = self.operand(inner)?;
                 let instance = self.instance_of(&target)?;
-                self.interp.value(instance, slot)
+                self.interp.read_untraced(instance, slot, &[])
             }
-            Operand::Var(id) => self.env.get(*id).cloned().flatten(),
-            Operand::Const(v) => Some(v.clone()),
+            Operand::Var(id) => self.env.get(*id).cloned().flatten().map(Cow::Owned),
+            Operand::Const(v) => Some(Cow::Borrowed(v)),
         }
     }
 
@@ -235,7 +301,7 @@ impl Run<'_, '_> {
         }
     }
 
-    fn cond(&mut self, c: &Cond) -> bool {
+    fn cond(&mut self, c: &'a Cond) -> bool {
         match c {
             Cond::True => true,
             Cond::False => false,
@@ -249,15 +315,15 @@ impl Run<'_, '_> {
             Cond::InList(o, values) => self.operand(o).is_some_and(|v| values.iter().any(|x| v.compare(CmpOp::Eq, x))),
             Cond::InInterval(o, lo, hi) => {
                 let within = |v: &Value| matches!(v, Value::Number(n) if n >= lo && n <= hi);
-                match self.operand(o) {
+                match self.operand(o).as_deref() {
                     Some(Value::List(vs)) => vs.iter().any(within),
-                    Some(v) => within(&v),
+                    Some(v) => within(v),
                     None => false,
                 }
             }
-            Cond::IsA(var, frame) => self.env.get(*var).cloned().flatten().is_some_and(|v| self.is_a(&v, *frame)),
+            Cond::IsA(var, frame) => self.env.get(*var).and_then(Option::as_ref).is_some_and(|v| self.is_a(v, *frame)),
             Cond::Exists(frame, var, body) => {
-                let kb = self.interp.kb;
+                let kb = self.kb();
                 for instance in kb.instances.iter() {
                     if !kb.instance_is_a(instance, *frame) {
                         continue;

@@ -11,6 +11,7 @@ use framescript::kb::{FrameId, Instance, KnowledgeBase, Range, Slot, Value};
 use framescript::span::Span;
 use framescript::syntax::ast::{self, CmpOp, InstanceDecl, InstanceKind, Name, Operand, Term};
 use serde::Serialize;
+use std::borrow::Cow;
 use std::fmt;
 
 /// What is being corrected: a slot of an instance, with arguments for a relation slot.
@@ -430,10 +431,11 @@ impl Proposal {
                         continue;
                     }
                     let after_case = after.kb().case(&case.name).expect("cases are kept");
-                    let (b, a) = (old.query(case, &self.slot, &[]), new.query(after_case, &self.slot, &[]));
+                    let (b, a) = (old.query_value(case, &self.slot, &[]), new.query_value(after_case, &self.slot, &[]));
                     if let (Ok(b), Ok(a)) = (b, a) {
-                        if b.value != a.value {
-                            out.push(CaseChange { case: case.name.clone(), before: b.value, after: a.value });
+                        if b != a {
+                            let (before, after) = (b.map(Cow::into_owned), a.map(Cow::into_owned));
+                            out.push(CaseChange { case: case.name.clone(), before, after });
                         }
                     }
                 }
@@ -446,10 +448,14 @@ impl Proposal {
                 for pair in chain.map(pairs).unwrap_or_default() {
                     let text = format!("{}({})", self.slot, pair.join(", "));
                     let args: Vec<Value> = pair.into_iter().map(Value::Frame).collect();
-                    let (b, a) = (old.query(this, &self.slot, &args), new.query(this, &self.slot, &args));
+                    let (b, a) = (old.query_value(this, &self.slot, &args), new.query_value(this, &self.slot, &args));
                     if let (Ok(b), Ok(a)) = (b, a) {
-                        if b.value != a.value {
-                            out.push(CaseChange { case: text, before: b.value, after: a.value });
+                        if b != a {
+                            out.push(CaseChange {
+                                case: text,
+                                before: b.map(Cow::into_owned),
+                                after: a.map(Cow::into_owned),
+                            });
                         }
                     }
                 }

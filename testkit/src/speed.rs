@@ -5,9 +5,10 @@
 use crate::inputs::{instances, random_columns};
 use framescript::interp::Interpreter;
 use framescript::ir::lower_with_dependencies;
+use framescript::ir::Decision;
 use framescript::ir::Unsupported;
 use framescript::jit::{Column, Form, JitError, Options, RuleSetVersion};
-use framescript::kb::{FrameId, KnowledgeBase};
+use framescript::kb::{FrameId, Instance, KnowledgeBase};
 use splitmix::SplitMix64;
 use std::time::{Duration, Instant};
 
@@ -50,6 +51,9 @@ pub struct Report {
     /// Compile time of the optimised version, and of the quick one.
     pub compile: Duration,
     pub compile_quick: Duration,
+    /// The reference interpreter asked for an explanation (`query`: every rule tried is
+    /// recorded), and for the value only (`value`).
+    pub interp_explained_ns: f64,
     pub interp_ns: f64,
     pub batch_ns: f64,
     pub each_ns: f64,
@@ -86,14 +90,13 @@ pub fn measure(
     let batch = time(runs, || f.decide_batch(&refs, entities, &mut out).expect("columns fit"));
     let other_batch = time(runs, || g.decide_batch(&refs, entities, &mut out).expect("columns fit"));
     let each = time(runs, || f.decide_each(&refs, entities, &mut out).expect("columns fit"));
-    // The interpreter is measured on a sample: it is thousands of times slower.
-    let sample = entities.min(20_000);
-    let rows = instances(&target, &columns, frame, 0..sample);
+    let rows = interpreter_sample(&target, &columns, frame, entities);
     let interp = Interpreter::new(kb);
-    let interp_time = time(3, || {
-        for r in &rows {
-            std::hint::black_box(interp.value(r, slot));
-        }
+    let interp_explained = interpreter_ns(&rows, |r| {
+        std::hint::black_box(interp.query(r, slot, &[]).expect("the slot is asked rightly"));
+    });
+    let interp_time = interpreter_ns(&rows, |r| {
+        std::hint::black_box(interp.value(r, slot));
     });
     let per = |d: Duration, n: usize| d.as_secs_f64() * 1e9 / n as f64;
     Ok(Report {
@@ -105,11 +108,38 @@ pub fn measure(
         estimates: Form::estimates(&target),
         compile,
         compile_quick,
-        interp_ns: per(interp_time, sample),
+        interp_explained_ns: interp_explained,
+        interp_ns: interp_time,
         batch_ns: per(batch, entities),
         each_ns: per(each, entities),
         other_form_batch_ns: per(other_batch, entities),
     })
+}
+
+/// The rows an interpreter is measured on: the first of the random rows, as instances. An
+/// interpreter is thousands of times slower than the batch, so a sample suffices.
+pub fn interpreter_sample(target: &Decision, columns: &[Column], frame: FrameId, entities: usize) -> Vec<Instance> {
+    instances(target, columns, frame, 0..entities.min(20_000))
+}
+
+/// The same sample as [`measure`] takes for the interpreter, for other interpreters to be
+/// measured on.
+pub fn interpreter_rows(
+    kb: &KnowledgeBase,
+    frame: FrameId,
+    slot: &str,
+    entities: usize,
+    seed: u64,
+) -> Result<Vec<Instance>, MeasureError> {
+    let target = lower_with_dependencies(kb, frame, slot)?.pop().expect("the slot itself");
+    let columns = random_columns(&target, entities, &mut SplitMix64::new(seed));
+    Ok(interpreter_sample(&target, &columns, frame, entities))
+}
+
+/// Nanoseconds per row of deciding every row with `decide`, the median of three runs.
+pub fn interpreter_ns(rows: &[Instance], mut decide: impl FnMut(&Instance)) -> f64 {
+    let t = time(3, || rows.iter().for_each(&mut decide));
+    t.as_secs_f64() * 1e9 / rows.len().max(1) as f64
 }
 
 /// Nanoseconds per entity of the JIT batch at each size, for the linearity table.

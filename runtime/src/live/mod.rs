@@ -20,6 +20,7 @@ use framescript::jit::Tier;
 use framescript::kb::{FrameId, Instance, KnowledgeBase, Slot, Value};
 use framescript::span::Span;
 use framescript::syntax::ast::{DaemonKind, Term};
+use std::borrow::Cow;
 use std::collections::HashMap;
 use table::{Data, Kind, Table};
 
@@ -747,7 +748,12 @@ impl LiveKb {
 
     /// Asks a slot with arguments (a relation such as the goal order), by the interpreter.
     pub fn ask(&mut self, name: &str, slot: &str, args: &[&str]) -> Result<Option<Value>, LiveError> {
-        Ok(self.explain(name, slot, args)?.value)
+        let args = args.iter().map(|a| self.argument(a)).collect::<Result<Vec<_>, _>>()?;
+        let m = self.mirror();
+        let this = m.kb().instance(name).ok_or_else(|| LiveError::UnknownInstance(name.to_string()))?;
+        let interp = Interpreter::new(m.kb());
+        let value = interp.query_value(this, slot, &args).map_err(|e| LiveError::Query(e.to_string()))?;
+        Ok(value.map(Cow::into_owned))
     }
 
     /// Why a slot has its value: the rules tried, the rule that fired, its cornerstone case.
@@ -874,7 +880,7 @@ impl LiveKb {
                     .iter()
                     .map(|n| {
                         let i = m.kb().instance(n).expect("the mirror holds every live instance");
-                        interp.query(i, slot, &[]).ok().and_then(|d| d.value)
+                        interp.query_value(i, slot, &[]).ok().flatten().map(Cow::into_owned)
                     })
                     .collect())
             }
