@@ -1,7 +1,8 @@
 //! The JIT gives exactly the interpreter's answers: random well-typed knowledge bases
 //! (enumerated and numeric slots, missing values, except/else nested to depth 10, `and`/`or`/
 //! `not`, a slot decided by rules feeding the decided slot, slots of the other cases that a
-//! case's `link` reaches) with random cases, in both native forms. The normal suite checks over 100,000 (rule set, case) pairs; with
+//! case's `link` reaches) with random cases, in both native forms; the lowered rules walked
+//! over the same columns agree with the compiled code. The normal suite checks over 100,000 (rule set, case) pairs; with
 //! `FRAMESCRIPT_LONG=1` it checks 10^7.
 
 use framescript::batch::{Plan, Row};
@@ -88,6 +89,16 @@ fn run(kbs: u32, cases_per_kb: usize) {
                 let got = plan.decide(kb, &rows).unwrap();
                 for (i, (g, e)) in got.iter().zip(&expected).enumerate() {
                     prop_assert_eq!(g, e, "{:?} form, {:?} tier, case {:?}\n{}", form, tier, rows[i], text);
+                }
+                // The lowered rules walked over the columns (what serves a new rule while it is
+                // compiled) decide every function's rows as its compiled code does.
+                for f in plan.version().functions() {
+                    let columns = plan.columns_for(kb, &f.decision, &rows);
+                    let refs: Vec<&framescript::jit::Column> = columns.iter().collect();
+                    let (mut compiled, mut walked) = (vec![0u8; rows.len()], vec![0u8; rows.len()]);
+                    f.decide_batch(&refs, rows.len(), &mut compiled).unwrap();
+                    framescript::ir::decide_rows(&f.decision, &refs, &mut walked).unwrap();
+                    prop_assert_eq!(&walked, &compiled, "`{}` walked, {:?} form\n{}", f.decision.slot, form, text);
                 }
                 // The per-instance entry point agrees with the batch.
                 let single = plan.version().function("goal").unwrap();

@@ -4,11 +4,14 @@
 //! value). The output is the conclusion's code in the slot's range, or the default's code, or
 //! [`MISSING`].
 
+mod column;
 mod decision;
 pub(crate) mod eval;
 mod lower;
 
+pub use column::Column;
 pub use decision::*;
+pub use eval::decide_rows;
 pub use lower::{
     lower, lower_with_dependencies, reads_other_instances, simplify, with_witness_tests, witness_name, Unsupported,
 };

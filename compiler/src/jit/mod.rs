@@ -8,7 +8,8 @@ mod cost;
 mod packed;
 pub(crate) mod translate;
 
-use crate::ir::{ColumnKind, Decision, MISSING};
+pub use crate::ir::Column;
+use crate::ir::{Decision, MISSING};
 use cranelift_codegen::isa::OwnedTargetIsa;
 use cranelift_codegen::settings::{self, Configurable};
 use cranelift_codegen::Context;
@@ -82,56 +83,31 @@ type BatchFn = unsafe extern "C" fn(*const *const u8, u64, *mut u8);
 /// The per-instance entry point: input column base pointers, the instance's row.
 type SingleFn = unsafe extern "C" fn(*const *const u8, u64) -> u8;
 
-/// A column of input values for a batch.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Column {
-    /// Codes of an enumerated slot ([`MISSING`] for no value).
-    Codes(Vec<u8>),
-    /// Numbers (NaN for no value).
-    Numbers(Vec<f64>),
+/// Where a column's values start, for compiled code.
+fn base(column: &Column) -> *const u8 {
+    match column {
+        Column::Codes(v) => v.as_ptr(),
+        Column::Numbers(v) => v.as_ptr().cast(),
+    }
 }
 
-impl Column {
-    pub fn len(&self) -> usize {
-        match self {
-            Column::Codes(v) => v.len(),
-            Column::Numbers(v) => v.len(),
+/// The rows from `start` on, as one block of [`LANES`] rows padded with "no value".
+fn padded_block(column: &Column, start: usize) -> Column {
+    match column {
+        Column::Codes(v) => {
+            let mut block = vec![MISSING; LANES];
+            let rest = &v[start.min(v.len())..];
+            let n = rest.len().min(LANES);
+            block[..n].copy_from_slice(&rest[..n]);
+            Column::Codes(block)
         }
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    fn base(&self) -> *const u8 {
-        match self {
-            Column::Codes(v) => v.as_ptr(),
-            Column::Numbers(v) => v.as_ptr().cast(),
+        Column::Numbers(v) => {
+            let mut block = vec![f64::NAN; LANES];
+            let rest = &v[start.min(v.len())..];
+            let n = rest.len().min(LANES);
+            block[..n].copy_from_slice(&rest[..n]);
+            Column::Numbers(block)
         }
-    }
-
-    /// The rows from `start` on, as one block of [`LANES`] rows padded with "no value".
-    fn padded_block(&self, start: usize) -> Column {
-        match self {
-            Column::Codes(v) => {
-                let mut block = vec![MISSING; LANES];
-                let rest = &v[start.min(v.len())..];
-                let n = rest.len().min(LANES);
-                block[..n].copy_from_slice(&rest[..n]);
-                Column::Codes(block)
-            }
-            Column::Numbers(v) => {
-                let mut block = vec![f64::NAN; LANES];
-                let rest = &v[start.min(v.len())..];
-                let n = rest.len().min(LANES);
-                block[..n].copy_from_slice(&rest[..n]);
-                Column::Numbers(block)
-            }
-        }
-    }
-
-    fn fits(&self, kind: &ColumnKind) -> bool {
-        matches!((self, kind), (Column::Codes(_), ColumnKind::Code(_)) | (Column::Numbers(_), ColumnKind::Number))
     }
 }
 
@@ -156,20 +132,7 @@ pub struct Compiled {
 
 impl Compiled {
     fn check(&self, columns: &[&Column], rows: usize) -> Result<(), JitError> {
-        if columns.len() != self.decision.inputs.len() {
-            return Err(JitError::Columns(format!(
-                "`{}` reads {} columns, {} given",
-                self.decision.slot,
-                self.decision.inputs.len(),
-                columns.len()
-            )));
-        }
-        for (c, input) in columns.iter().zip(&self.decision.inputs) {
-            if !c.fits(&input.kind) || c.len() < rows {
-                return Err(JitError::Columns(format!("column `{}` has the wrong kind or too few rows", input.slot)));
-            }
-        }
-        Ok(())
+        self.decision.check_columns(columns, rows).map_err(JitError::Columns)
     }
 
     /// Decides `rows` instances; `out[i]` is the code of instance i's value ([`MISSING`] for none).
@@ -179,14 +142,14 @@ impl Compiled {
             return Err(JitError::Columns("the output is shorter than the batch".into()));
         }
         let whole = if self.form == Form::Selecting { rows / LANES * LANES } else { rows };
-        let bases: Vec<*const u8> = columns.iter().map(|c| c.base()).collect();
+        let bases: Vec<*const u8> = columns.iter().map(|c| base(c)).collect();
         // SAFETY: the columns match the inputs in kind and hold at least `rows` rows, `out` has
         // room for `rows` codes, and the code lives as long as `self` (owned by its version).
         unsafe { (self.batch)(bases.as_ptr(), whole as u64, out.as_mut_ptr()) };
         if whole < rows {
             // The last partial block of 16 rows, padded with "no value".
-            let padded: Vec<Column> = columns.iter().map(|c| c.padded_block(whole)).collect();
-            let bases: Vec<*const u8> = padded.iter().map(|c| c.base()).collect();
+            let padded: Vec<Column> = columns.iter().map(|c| padded_block(c, whole)).collect();
+            let bases: Vec<*const u8> = padded.iter().map(base).collect();
             let mut block = [MISSING; LANES];
             // SAFETY: every padded column holds exactly LANES rows, as does `block`.
             unsafe { (self.batch)(bases.as_ptr(), LANES as u64, block.as_mut_ptr()) };
@@ -202,7 +165,7 @@ impl Compiled {
     /// Decides the instance at `row`.
     pub fn decide_one(&self, columns: &[&Column], row: usize) -> Result<u8, JitError> {
         self.check(columns, row + 1)?;
-        let bases: Vec<*const u8> = columns.iter().map(|c| c.base()).collect();
+        let bases: Vec<*const u8> = columns.iter().map(|c| base(c)).collect();
         // SAFETY: as in `decide_batch`, with `row` inside every column.
         Ok(unsafe { (self.single_entry()?)(bases.as_ptr(), row as u64) })
     }
@@ -214,7 +177,7 @@ impl Compiled {
         if out.len() < rows {
             return Err(JitError::Columns("the output is shorter than the batch".into()));
         }
-        let bases: Vec<*const u8> = columns.iter().map(|c| c.base()).collect();
+        let bases: Vec<*const u8> = columns.iter().map(|c| base(c)).collect();
         let single = self.single_entry()?;
         let (bases, out) = (bases.as_ptr(), &mut out[..rows]);
         // Indexed rather than enumerated: rustc then keeps the loop's five values in

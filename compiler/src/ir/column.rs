@@ -1,0 +1,29 @@
+//! A column of input values: what every back end reads a batch from.
+
+use super::decision::ColumnKind;
+
+/// A column of input values for a batch.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Column {
+    /// Codes of an enumerated slot ([`MISSING`](super::MISSING) for no value).
+    Codes(Vec<u8>),
+    /// Numbers (NaN for no value).
+    Numbers(Vec<f64>),
+}
+
+impl Column {
+    pub fn len(&self) -> usize {
+        match self {
+            Column::Codes(v) => v.len(),
+            Column::Numbers(v) => v.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    pub(crate) fn fits(&self, kind: &ColumnKind) -> bool {
+        matches!((self, kind), (Column::Codes(_), ColumnKind::Code(_)) | (Column::Numbers(_), ColumnKind::Number))
+    }
+}
