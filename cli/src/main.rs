@@ -333,7 +333,7 @@ fn parse_slot(text: &str) -> Result<(String, Vec<String>), UsageError> {
 
 fn find_instance<'k>(kb: &'k KnowledgeBase, name: &str) -> Result<&'k Instance, UsageError> {
     kb.instance(name).or_else(|| kb.case(name)).ok_or_else(|| {
-        let names: Vec<&str> = kb.instances.iter().chain(&kb.cases).map(|i| i.name.as_str()).collect();
+        let names: Vec<&str> = kb.instances.iter().chain(kb.cases.iter()).map(|i| i.name.as_str()).collect();
         let hint = framescript::check::suggest::nearest(name, names.iter().copied())
             .map(|c| format!("; did you mean `{c}`?"))
             .unwrap_or_default();

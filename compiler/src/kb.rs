@@ -249,14 +249,16 @@ impl Instance {
 
 #[derive(Debug, Clone, Default)]
 pub struct KnowledgeBase {
-    pub frames: Vec<Frame>,
-    pub frame_ids: HashMap<String, FrameId>,
+    /// Frames, names and cases are shared too: a knowledge base seen in another world is a
+    /// few reference counts, not a copy (a trainer's correction makes two).
+    pub frames: std::sync::Arc<Vec<Frame>>,
+    pub frame_ids: std::sync::Arc<HashMap<String, FrameId>>,
     /// `frame(...)` instances in creation order; shared, so that the same rules can be seen
     /// in another world, or the same world with other rules, without copying it.
     pub instances: std::sync::Arc<Vec<Instance>>,
     pub instance_ids: std::sync::Arc<HashMap<String, InstanceId>>,
     /// `case(...)` cornerstone cases, by name.
-    pub cases: Vec<Instance>,
+    pub cases: std::sync::Arc<Vec<Instance>>,
 }
 
 impl KnowledgeBase {

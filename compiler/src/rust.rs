@@ -234,11 +234,11 @@ impl Emitter<'_> {
         let kb = self.kb;
         let mut o = String::new();
         let _ = writeln!(o, "/// An instance of any generic frame; a slice of them, in creation order, is the world that\n/// `exists` looks through.\n#[derive(Debug, Clone, PartialEq)]\npub enum Instance {{");
-        for f in &kb.frames {
+        for f in kb.frames.iter() {
             let _ = writeln!(o, "    {0}({0}),", camel(&f.name));
         }
         let _ = writeln!(o, "}}\n\nimpl Instance {{\n    pub fn frame(&self) -> Frame {{\n        match self {{");
-        for f in &kb.frames {
+        for f in kb.frames.iter() {
             let _ = writeln!(o, "            Instance::{0}(_) => Frame::{0},", camel(&f.name));
         }
         let _ = writeln!(o, "        }}\n    }}\n");
@@ -263,7 +263,7 @@ impl Emitter<'_> {
             let _ = writeln!(o, "            _ => None,\n        }}\n    }}\n");
         }
         let _ = writeln!(o, "}}\n");
-        for f in &kb.frames {
+        for f in kb.frames.iter() {
             let _ = writeln!(
                 o,
                 "impl From<{0}> for Instance {{\n    fn from(x: {0}) -> Self {{\n        Instance::{0}(x)\n    }}\n}}\n",
@@ -288,7 +288,7 @@ impl Emitter<'_> {
         let _ = writeln!(o, "/// A generic frame, as the parameters of relation slots take them.");
         let _ = writeln!(o, "#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]");
         let _ = writeln!(o, "pub enum Frame {{");
-        for f in &kb.frames {
+        for f in kb.frames.iter() {
             let _ = writeln!(o, "    {},", camel(&f.name));
         }
         let _ = writeln!(o, "}}\n");
@@ -296,14 +296,14 @@ impl Emitter<'_> {
         let _ = writeln!(o, "    /// The frame's name in FrameScript.");
         let _ = writeln!(o, "    pub fn as_str(self) -> &'static str {{");
         let _ = writeln!(o, "        match self {{");
-        for f in &kb.frames {
+        for f in kb.frames.iter() {
             let _ = writeln!(o, "            Frame::{} => {:?},", camel(&f.name), f.name);
         }
         let _ = writeln!(o, "        }}\n    }}\n");
         let _ = writeln!(o, "    /// Whether this frame is `other` or one of its descendants.");
         let _ = writeln!(o, "    pub fn is_a(self, other: Frame) -> bool {{");
         let _ = writeln!(o, "        match self {{");
-        for f in &kb.frames {
+        for f in kb.frames.iter() {
             let ancestors: Vec<String> =
                 f.ancestry.iter().map(|&a| format!("Frame::{}", camel(&kb.frames[a].name))).collect();
             let _ = writeln!(o, "            Frame::{} => matches!(other, {}),", camel(&f.name), ancestors.join(" | "));

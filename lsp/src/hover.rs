@@ -104,7 +104,7 @@ fn slot(kb: &KnowledgeBase, declared: FrameId, s: &Slot) -> String {
 
 fn value(kb: &KnowledgeBase, v: &str) -> String {
     let mut ranges = Vec::new();
-    for frame in &kb.frames {
+    for frame in kb.frames.iter() {
         for s in &frame.slots {
             if matches!(&s.range, SlotRange::Enum(vs) if vs.iter().any(|x| x == v)) {
                 ranges.push(format!("- `{}.{}`: {}", frame.name, s.name, s.range.text(kb)));

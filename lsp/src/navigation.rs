@@ -158,7 +158,7 @@ pub fn collect_rules<'a>(chain: &'a Chain, f: &mut impl FnMut(&'a framescript::s
 fn rule_texts(doc: &Document) -> HashMap<(String, String, usize), String> {
     let kb = &doc.checked.kb;
     let mut out = HashMap::new();
-    for frame in &kb.frames {
+    for frame in kb.frames.iter() {
         for slot in &frame.slots {
             for rule in slot.rule.iter().flat_map(|r| &r.rules) {
                 out.insert((frame.name.clone(), slot.name.clone(), rule.number), rule.text.clone());

@@ -426,7 +426,7 @@ impl Proposal {
         let mut out = Vec::new();
         match &self.relation {
             None => {
-                for case in &before.kb().cases {
+                for case in before.kb().cases.iter() {
                     if Some(case.name.as_str()) == new_case || before.kb().instance_slot(case, &self.slot).is_none() {
                         continue;
                     }

@@ -66,7 +66,7 @@ impl Edit {
 impl Knowledge {
     /// The knowledge with the edit made; `self` is unchanged.
     pub fn apply(&self, edit: &Edit) -> Result<Knowledge, EditError> {
-        let mut program = self.program().clone();
+        let mut program = (*self.program()).clone();
         let chain = program
             .items
             .iter_mut()

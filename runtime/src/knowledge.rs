@@ -15,7 +15,8 @@ use std::fmt;
 /// canonical text as last parsed; nodes added by edits since have none.
 #[derive(Clone)]
 pub struct Knowledge {
-    program: Program,
+    /// Shared: the same knowledge seen in another world copies neither part.
+    program: std::sync::Arc<Program>,
     kb: KnowledgeBase,
 }
 
@@ -56,7 +57,7 @@ impl Knowledge {
         if checked.has_errors() {
             return Err(Rejected { name: name.into(), text, diagnostics: checked.diagnostics });
         }
-        Ok(Knowledge { program, kb: checked.kb })
+        Ok(Knowledge { program: std::sync::Arc::new(program), kb: checked.kb })
     }
 
     /// Checks a tree made by editing checked knowledge. The tree is checked as it is, without
@@ -68,7 +69,7 @@ impl Knowledge {
         if checked.has_errors() {
             return Knowledge::from_program(name, program);
         }
-        Ok(Knowledge { program, kb: checked.kb })
+        Ok(Knowledge { program: std::sync::Arc::new(program), kb: checked.kb })
     }
 
     /// The canonical text of everything held, instances included.
@@ -120,7 +121,7 @@ impl Knowledge {
 
     /// The frames and cases, without spans: what equality of knowledge means.
     fn knowledge_only(&self) -> Program {
-        let mut program = self.program.clone();
+        let mut program = (*self.program).clone();
         program.items.retain(|i| !matches!(i, Item::Instance(d) if d.kind == InstanceKind::Frame));
         program
     }

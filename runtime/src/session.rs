@@ -194,7 +194,7 @@ pub fn parse_instance(text: &str) -> InstanceDecl {
 impl Knowledge {
     /// The world with this instance added (or replacing the instance of the same name).
     pub fn with_instance(&self, decl: InstanceDecl) -> Result<Knowledge, crate::knowledge::Rejected> {
-        let mut program = self.program().clone();
+        let mut program = (*self.program()).clone();
         program.items.retain(|i| !matches!(i, Item::Instance(d) if d.id.text == decl.id.text));
         program.items.push(Item::Instance(decl));
         Knowledge::from_program("the session's world", program)

@@ -33,7 +33,7 @@ pub struct RuleNode {
 /// The rules of every slot that has them, frame by frame in declaration order.
 pub fn rule_trees(kb: &KnowledgeBase) -> Vec<SlotRules> {
     let mut out = Vec::new();
-    for frame in &kb.frames {
+    for frame in kb.frames.iter() {
         for slot in &frame.slots {
             let Some(rules) = &slot.rule else { continue };
             out.push(SlotRules {

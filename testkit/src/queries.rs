@@ -16,7 +16,7 @@ pub struct Query<'kb> {
 /// Every slot of every instance and case, with every argument combination for relations.
 pub fn every_query(kb: &KnowledgeBase) -> Vec<Query<'_>> {
     let mut out = Vec::new();
-    for this in kb.instances.iter().chain(&kb.cases) {
+    for this in kb.instances.iter().chain(kb.cases.iter()) {
         let mut seen: Vec<&str> = Vec::new();
         for (_, slot) in this.frames.iter().flat_map(|&f| kb.visible_slots(f)) {
             if seen.contains(&slot.name.as_str()) {

@@ -8,6 +8,7 @@ use crate::span::Span;
 use crate::syntax::ast::{self, FacetKind, Item, RangeSpec, Term};
 use crate::syntax::token::FACET_WORDS;
 use framescript_stdlib::{builtin, BUILTINS, ROOT_FRAME};
+use std::sync::Arc;
 
 impl Checker<'_> {
     pub(crate) fn frame_names(&self) -> impl Iterator<Item = &str> {
@@ -30,14 +31,14 @@ impl Checker<'_> {
     }
 
     pub(crate) fn declare_frames(&mut self) {
-        self.kb.frames.push(Frame {
+        Arc::make_mut(&mut self.kb.frames).push(Frame {
             name: ROOT_FRAME.to_string(),
             parents: Vec::new(),
             slots: Vec::new(),
             ancestry: vec![0],
             span: Span::default(),
         });
-        self.kb.frame_ids.insert(ROOT_FRAME.to_string(), 0);
+        Arc::make_mut(&mut self.kb.frame_ids).insert(ROOT_FRAME.to_string(), 0);
         let program = self.program;
         let mut decls = Vec::new();
         for item in &program.items {
@@ -69,8 +70,8 @@ impl Checker<'_> {
                 continue;
             }
             let id = self.kb.frames.len();
-            self.kb.frame_ids.insert(f.name.text.clone(), id);
-            self.kb.frames.push(Frame {
+            Arc::make_mut(&mut self.kb.frame_ids).insert(f.name.text.clone(), id);
+            Arc::make_mut(&mut self.kb.frames).push(Frame {
                 name: f.name.text.clone(),
                 parents: Vec::new(),
                 slots: Vec::new(),
@@ -94,12 +95,12 @@ impl Checker<'_> {
                     }
                 }
             }
-            self.kb.frames[*id].parents = parents;
+            Arc::make_mut(&mut self.kb.frames)[*id].parents = parents;
         }
         self.break_inheritance_cycles(&decls.iter().map(|(id, f)| (*id, f.span)).collect::<Vec<_>>());
         for id in 0..self.kb.frames.len() {
             let ancestry = self.ancestry(id);
-            self.kb.frames[id].ancestry = ancestry;
+            Arc::make_mut(&mut self.kb.frames)[id].ancestry = ancestry;
         }
     }
 
@@ -125,7 +126,7 @@ impl Checker<'_> {
         // Later indices first, so earlier ones stay valid.
         cut.sort_by(|a, b| b.cmp(a));
         for (f, i) in cut {
-            self.kb.frames[f].parents.remove(i);
+            Arc::make_mut(&mut self.kb.frames)[f].parents.remove(i);
         }
     }
 
@@ -175,7 +176,7 @@ impl Checker<'_> {
                 let slot = self.slot(id, decl);
                 slots.push(slot);
             }
-            self.kb.frames[id].slots = slots;
+            Arc::make_mut(&mut self.kb.frames)[id].slots = slots;
         }
     }
 

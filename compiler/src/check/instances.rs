@@ -5,6 +5,7 @@ use super::suggest::did_you_mean;
 use crate::diagnostic::Diagnostic;
 use crate::kb::Instance;
 use crate::syntax::ast::{InstanceKind, Item};
+use std::sync::Arc;
 
 impl Checker<'_> {
     /// Names of live instances first, so values and rules may refer to any of them.
@@ -109,7 +110,7 @@ impl Checker<'_> {
                         }
                     }
                 }
-                InstanceKind::Case => self.kb.cases.push(instance),
+                InstanceKind::Case => Arc::make_mut(&mut self.kb.cases).push(instance),
             }
         }
     }

@@ -89,7 +89,7 @@ impl Checker<'_> {
                 let mut reads = scope.reads;
                 reads.sort();
                 reads.dedup();
-                self.kb.frames[frame].slots[index].rule =
+                std::sync::Arc::make_mut(&mut self.kb.frames)[frame].slots[index].rule =
                     Some(RuleSet { chain: resolved, vars: scope.next, rules: infos, reads });
             }
         }
