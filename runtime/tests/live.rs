@@ -2,8 +2,9 @@
 //! are decided again only where inputs changed (and then agree with deciding everything), and
 //! a correction that is live on the next read.
 
+use framescript::jit::Tier;
 use framescript::kb::Value;
-use framescript_runtime::live::{Backend, LiveError, LiveKb};
+use framescript_runtime::live::{Backend, LiveError, LiveKb, Serving};
 use framescript_runtime::Knowledge;
 use proptest::prelude::*;
 
@@ -155,10 +156,45 @@ fn a_correction_is_live_on_the_next_read_and_other_slots_keep_their_functions() 
     assert_eq!(kb.get("b1", "goal").unwrap(), Some(atom("scout")));
     assert_eq!(kb.get("b2", "goal").unwrap(), Some(atom("scout")), "every similar case is decided the new way");
     kb.wait_for_optimised();
-    assert_eq!(kb.serving("building", "goal"), Some(Ok(framescript::jit::Tier::Optimized)));
+    assert_eq!(kb.serving("building", "goal"), Some(Ok(Serving::Compiled(Tier::Optimized))));
     assert_eq!(kb.get("b2", "goal").unwrap(), Some(atom("scout")));
     let e = kb.explain("b2", "goal", &[]).unwrap();
     assert_eq!(e.cornerstone.unwrap().name, "building1");
+}
+
+/// A committed rule serves at once from its lowered rules, walked over the columns, while its
+/// code is built on the optimiser thread; walked and compiled, it decides as the interpreter.
+#[test]
+fn a_new_rule_is_walked_until_its_code_is_built_and_decides_alike_either_way() {
+    let world = [("unburnt", "no"), ("burning", "no"), ("burning", "yes"), ("heating", "no"), ("inferno", "yes")];
+    let make = |backend: Backend| {
+        let mut kb = LiveKb::new(golden("train/buildings.base.fs")).unwrap();
+        kb.set_backend(backend);
+        kb.set_optimise_in_background(true);
+        for (i, (fieryness, scouted)) in world.iter().enumerate() {
+            kb.create(&format!("b{i}"), &["building"], &[("scouted", atom(scouted)), ("fieryness", atom(fieryness))])
+                .unwrap();
+        }
+        assert!(kb.decide("building", "goal").unwrap().iter().all(|(_, v)| *v == Some(atom("none"))));
+        kb.wait_for_optimised();
+        let p = kb.correct("b1", "goal", &[], atom("scout")).unwrap();
+        let picks = [p.find("scouted == no").unwrap(), p.find("fieryness == burning").unwrap()];
+        let update = kb.apply(&p, &picks, Some("building1")).unwrap();
+        kb.commit(update).unwrap();
+        kb
+    };
+    let mut interpreted = make(Backend::Interpreter);
+    let expected = interpreted.decide("building", "goal").unwrap();
+    assert!(expected.iter().filter(|(_, v)| *v == Some(atom("scout"))).count() == 1, "{expected:?}");
+    let mut native = make(Backend::Jit);
+    let serving = |kb: &LiveKb| kb.serving("building", "goal");
+    assert_eq!(serving(&native), Some(Ok(Serving::Walked)));
+    assert_eq!(native.get("b1", "goal").unwrap(), Some(atom("scout")));
+    assert_eq!(native.decide("building", "goal").unwrap(), expected);
+    native.wait_for_optimised();
+    assert_eq!(serving(&native), Some(Ok(Serving::Compiled(Tier::Optimized))));
+    native.forget_decisions();
+    assert_eq!(native.decide("building", "goal").unwrap(), expected);
 }
 
 #[test]
@@ -281,6 +317,8 @@ enum Op {
     Remove(usize, usize),
     Delete(usize),
     Decide,
+    /// One instance's decided slot read alone.
+    Get(usize, usize),
 }
 
 const WORLD: &str = "\
@@ -331,10 +369,12 @@ fn op() -> impl Strategy<Value = Op> {
         (0..12usize, 0..4usize).prop_map(|(i, s)| Op::Remove(i, s)),
         (0..12usize).prop_map(Op::Delete),
         Just(Op::Decide),
+        (0..12usize, 0..4usize).prop_map(|(i, s)| Op::Get(i, s)),
     ]
 }
 
-fn run(kb: &mut LiveKb, op: &Op) {
+/// Carries out an operation; a read gives what it read.
+fn run(kb: &mut LiveKb, op: &Op) -> Option<Option<Value>> {
     let slots = ["a", "b", "n", "next"];
     let value = |s: usize, v: usize| match s {
         0 => atom(["a0", "a1", "a2"][v % 3]),
@@ -342,6 +382,9 @@ fn run(kb: &mut LiveKb, op: &Op) {
         2 => Value::Number((v % 6) as f64),
         _ => Value::Ref(format!("t{v}")),
     };
+    if let Op::Get(i, s) = *op {
+        return kb.get(&format!("t{i}"), ["goal", "mid", "pick", "weight"][s]).ok();
+    }
     // Refusals (a name taken, no such instance) are part of the test: both sides see them.
     let _ = match *op {
         Op::Create(i, a, b) => {
@@ -358,7 +401,9 @@ fn run(kb: &mut LiveKb, op: &Op) {
         Op::Remove(i, s) => kb.remove(&format!("t{i}"), slots[s], None),
         Op::Delete(i) => kb.delete(&format!("t{i}")),
         Op::Decide => kb.decide("thing", "goal").map(|_| ()),
+        Op::Get(..) => unreachable!("read above"),
     };
+    None
 }
 
 proptest! {
@@ -395,15 +440,16 @@ proptest! {
     }
 
     /// Deciding incrementally after every operation gives what deciding everything afresh
-    /// gives, and what the interpreter gives.
+    /// gives, and what the interpreter gives; so does reading one instance, which decides its
+    /// row alone.
     #[test]
     fn incremental_decisions_equal_deciding_everything(ops in prop::collection::vec(op(), 1..40)) {
         let mut incremental = live(WORLD);
         let mut interpreted = live(WORLD);
         interpreted.set_backend(Backend::Interpreter);
         for op in &ops {
-            run(&mut incremental, op);
-            run(&mut interpreted, op);
+            let read = run(&mut incremental, op);
+            prop_assert_eq!(&read, &run(&mut interpreted, op), "{:?}", op);
             if matches!(op, Op::Decide) {
                 // `of`, `exists`, numbers and instances found are native too (once a table is
                 // there to decide).

@@ -15,31 +15,53 @@ use std::sync::{LazyLock, Mutex};
 
 type Build = (Vec<Decision>, Options, Sender<Result<RuleSetVersion, JitError>>);
 
+/// Work for the optimiser thread.
+enum Job {
+    Build(Build),
+    /// Something whose freeing would only delay the caller (a replaced version's code, the
+    /// knowledge a correction replaced).
+    Free(Box<dyn Send>),
+}
+
 /// One thread that builds optimised versions in turn, so that a new rule does not pay for
 /// starting a thread.
-static OPTIMISER: LazyLock<Mutex<Sender<Build>>> = LazyLock::new(|| {
-    let (tx, rx) = channel::<Build>();
+static OPTIMISER: LazyLock<Mutex<Sender<Job>>> = LazyLock::new(|| {
+    let (tx, rx) = channel::<Job>();
     std::thread::Builder::new()
         .name("framescript-optimiser".into())
         .spawn(move || {
-            for (decisions, options, reply) in rx {
-                let _ = reply.send(RuleSetVersion::compile(decisions, options));
+            for job in rx {
+                match job {
+                    Job::Build((decisions, options, reply)) => {
+                        let _ = reply.send(RuleSetVersion::compile(decisions, options));
+                    }
+                    Job::Free(value) => drop(value),
+                }
             }
         })
         .expect("the optimiser thread starts");
     Mutex::new(tx)
 });
 
-/// Queues an optimised build; the receiver gets it when it is done.
+/// Queues a build; the receiver gets it when it is done.
 fn optimise(decisions: Vec<Decision>, options: Options) -> Receiver<Result<RuleSetVersion, JitError>> {
     let (reply, result) = channel();
-    let queued = OPTIMISER.lock().map(|tx| tx.send((decisions, options, reply)).is_ok()).unwrap_or(false);
+    let queued = OPTIMISER.lock().map(|tx| tx.send(Job::Build((decisions, options, reply))).is_ok()).unwrap_or(false);
     if !queued {
         // No optimiser thread: the quick build keeps serving.
         let (_, none) = channel();
         return none;
     }
     result
+}
+
+/// Frees a value on the optimiser thread, or here if there is none.
+pub fn free_behind<T: Send + 'static>(value: T) {
+    let job = Job::Free(Box::new(value));
+    if let Ok(tx) = OPTIMISER.lock() {
+        // A send that fails hands the job back, and it is freed here.
+        let _ = tx.send(job);
+    }
 }
 
 /// How a slot is decided.
@@ -49,12 +71,29 @@ pub enum Decider {
     Interpreted(String),
 }
 
+/// What serves a slot with a native form.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Serving {
+    /// Its lowered rules, walked over the columns: a new rule serves at once this way while its
+    /// code is built on the optimiser thread.
+    Walked,
+    /// Compiled code of this tier.
+    Compiled(Tier),
+}
+
+type Pending = Receiver<Result<RuleSetVersion, JitError>>;
+
 pub struct Native {
     pub decision: Decision,
-    pub version: Arc<RuleSetVersion>,
-    pub tier: Tier,
+    /// The decisions compiled for it: its own and the tests of its `exists`.
+    decisions: Vec<Decision>,
+    /// The compiled code serving, if any is ready.
+    version: Option<Arc<RuleSetVersion>>,
+    pub serving: Serving,
+    /// The quick build, while it runs.
+    quick: Option<Pending>,
     /// The optimised build, while it runs.
-    optimising: Option<Receiver<Result<RuleSetVersion, JitError>>>,
+    optimising: Option<Pending>,
 }
 
 impl Native {
@@ -64,28 +103,81 @@ impl Native {
         // The live tables are always decided in batches. While an optimised build follows,
         // the quick one is built in the form that compiles fastest.
         let form = background.then_some(Form::Branching);
-        let quick = RuleSetVersion::compile(all.clone(), Options { batch_only: true, form, ..Options::quick() })?;
-        let optimised = Options { batch_only: true, ..Options::default() };
-        let optimising = background.then(|| optimise(all, optimised));
-        Ok(Native { decision, version: Arc::new(quick), tier: Tier::Quick, optimising })
+        let quick = RuleSetVersion::compile(all.clone(), quick_options(form))?;
+        let optimising = background.then(|| optimise(all.clone(), optimised_options()));
+        let serving = Serving::Compiled(Tier::Quick);
+        Ok(Native { decision, decisions: all, version: Some(Arc::new(quick)), serving, quick: None, optimising })
     }
 
-    /// Swaps in the optimised version if its build has finished; `wait` waits for it.
+    /// A slot's functions built behind it: its rules are walked until the quick build, then
+    /// the optimised one, come from the optimiser thread. Nothing is compiled on the caller's
+    /// thread, so a new rule serves at once.
+    pub fn build_behind(decision: Decision) -> Native {
+        let all = with_witness_tests(decision.clone());
+        let quick = Some(optimise(all.clone(), quick_options(Some(Form::Branching))));
+        let optimising = Some(optimise(all.clone(), optimised_options()));
+        Native { decision, decisions: all, version: None, serving: Serving::Walked, quick, optimising }
+    }
+
+    /// Swaps in a build that has finished, the optimised one first; `wait` waits for the
+    /// optimised one.
     pub fn poll(&mut self, wait: bool) {
-        let Some(pending) = &self.optimising else { return };
-        let outcome = if wait { pending.recv().ok() } else { pending.try_recv().ok() };
-        match outcome {
-            Some(Ok(v)) => {
-                self.version = Arc::new(v);
-                self.tier = Tier::Optimized;
-                self.optimising = None;
-            }
-            // A failed optimised build leaves the quick one serving.
-            Some(Err(_)) => self.optimising = None,
-            None if wait => self.optimising = None,
-            None => {}
+        if let Some(v) = finished(&mut self.optimising, wait) {
+            self.version = Some(Arc::new(v));
+            self.serving = Serving::Compiled(Tier::Optimized);
+            self.quick = None;
+        } else if let Some(v) = finished(&mut self.quick, wait) {
+            self.version = Some(Arc::new(v));
+            self.serving = Serving::Compiled(Tier::Quick);
         }
     }
+
+    /// Decides `out.len()` rows of the decision named `name` (the slot, or one of its
+    /// `exists` tests) from its input columns, by whatever serves it now.
+    fn decide_rows(&self, name: &str, columns: &[&Column], out: &mut [u8]) -> Result<(), JitError> {
+        match &self.version {
+            Some(v) => v.function(name).expect("the version holds its decisions").decide_batch(columns, out.len(), out),
+            None => {
+                let d = self.named(name);
+                ir::decide_rows(d, columns, out).map_err(JitError::Columns)
+            }
+        }
+    }
+
+    /// The decision named `name`, as its functions read their columns.
+    fn named(&self, name: &str) -> &Decision {
+        self.decisions.iter().find(|d| d.slot == name).expect("built with the slot")
+    }
+}
+
+/// A build that has come back (`wait`: waited for), once. A failed build, or one that will
+/// never come, is forgotten, and what served before goes on serving.
+fn finished(pending: &mut Option<Pending>, wait: bool) -> Option<RuleSetVersion> {
+    let p = pending.as_ref()?;
+    let outcome = if wait { p.recv().ok() } else { p.try_recv().ok() };
+    match outcome {
+        Some(Ok(v)) => {
+            *pending = None;
+            Some(v)
+        }
+        Some(Err(_)) => {
+            *pending = None;
+            None
+        }
+        None if wait => {
+            *pending = None;
+            None
+        }
+        None => None,
+    }
+}
+
+fn quick_options(form: Option<Form>) -> Options {
+    Options { batch_only: true, form, ..Options::quick() }
+}
+
+fn optimised_options() -> Options {
+    Options { batch_only: true, ..Options::default() }
 }
 
 /// The decided values of one slot over one table.
@@ -146,8 +238,19 @@ pub fn reads(kb: &KnowledgeBase, frame: FrameId, slot: &str) -> Reads {
     out
 }
 
+/// How a slot's native code is built.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Building {
+    /// A quick build now, which serves from then on.
+    Quick,
+    /// A quick build now, and an optimised one on the optimiser thread.
+    QuickThenOptimised,
+    /// Both on the optimiser thread, the rules walked meanwhile ([`Native::build_behind`]).
+    Behind,
+}
+
 /// Chooses and builds the decider of a slot seen from a frame.
-pub fn decider(kb: &KnowledgeBase, frame: FrameId, slot: &str, native: bool, background: bool) -> Decider {
+pub fn decider(kb: &KnowledgeBase, frame: FrameId, slot: &str, native: bool, building: Building) -> Decider {
     if !native {
         return Decider::Interpreted("the interpreter was chosen".into());
     }
@@ -163,7 +266,12 @@ pub fn decider(kb: &KnowledgeBase, frame: FrameId, slot: &str, native: bool, bac
     {
         return Decider::Interpreted(format!("it reads the multivalued slot `{}`", i.slot));
     }
-    match Native::build(decision, background) {
+    let built = match building {
+        Building::Quick => Native::build(decision, false),
+        Building::QuickThenOptimised => Native::build(decision, true),
+        Building::Behind => Ok(Native::build_behind(decision)),
+    };
+    match built {
         Ok(n) => Decider::Native(Box::new(n)),
         Err(e) => Decider::Interpreted(e.to_string()),
     }
@@ -199,8 +307,7 @@ pub fn decide_native(
     column: impl Fn(&ir::Input, &[usize]) -> Column,
     found: &[Option<String>],
 ) -> Result<Vec<Option<Value>>, JitError> {
-    let f = native.version.function(&native.decision.slot).expect("the version holds its slot");
-    let d = &f.decision;
+    let d = native.named(&native.decision.slot);
     let columns: Vec<Column> = d
         .inputs
         .iter()
@@ -213,7 +320,7 @@ pub fn decide_native(
         .collect();
     let refs: Vec<&Column> = columns.iter().collect();
     let mut out = vec![MISSING; rows.len()];
-    f.decide_batch(&refs, rows.len(), &mut out)?;
+    native.decide_rows(&d.slot, &refs, &mut out)?;
     let names: Vec<Option<&str>> = found.iter().map(|f| f.as_deref()).collect();
     Ok(out.iter().map(|&c| value_of(d, c, &names)).collect())
 }
@@ -226,11 +333,11 @@ pub fn witness_rows(
     rows: &[usize],
     column: impl Fn(&ir::Input, &[usize]) -> Column,
 ) -> Result<Vec<bool>, JitError> {
-    let test = native.version.function(&witness_name(&native.decision.slot, k)).expect("compiled with the slot");
-    let columns: Vec<Column> = test.decision.inputs.iter().map(|i| column(i, rows)).collect();
+    let name = witness_name(&native.decision.slot, k);
+    let columns: Vec<Column> = native.named(&name).inputs.iter().map(|i| column(i, rows)).collect();
     let refs: Vec<&Column> = columns.iter().collect();
     let mut out = vec![0u8; rows.len()];
-    test.decide_batch(&refs, rows.len(), &mut out)?;
+    native.decide_rows(&name, &refs, &mut out)?;
     Ok(out.into_iter().map(|c| c == 1).collect())
 }
 

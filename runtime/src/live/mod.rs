@@ -10,13 +10,14 @@ pub mod table;
 use crate::acquire::{help_line, AcquireError, Proposal, Target, Update};
 use crate::explain::{explain, Explanation};
 use crate::knowledge::Knowledge;
+pub use decide::Serving;
 use decide::{
-    decide_native, decider, input_column, reads, witness_rows, Cache, Decider, Deciders, FrameSlot, Reads, TableSlot,
+    decide_native, decider, free_behind, input_column, reads, witness_rows, Building, Cache, Decider, Deciders,
+    FrameSlot, Reads, TableSlot,
 };
 use framescript::interp::Interpreter;
 use framescript::ir::{ColumnKind, Source, MISSING};
 use framescript::jit::Column;
-use framescript::jit::Tier;
 use framescript::kb::{FrameId, Instance, KnowledgeBase, Slot, Value};
 use framescript::span::Span;
 use framescript::syntax::ast::{DaemonKind, Term};
@@ -201,10 +202,10 @@ impl LiveKb {
     }
 
     /// The tier serving a slot seen from a frame, or why the interpreter serves it.
-    pub fn serving(&self, frame: &str, slot: &str) -> Option<Result<Tier, Interpreted>> {
+    pub fn serving(&self, frame: &str, slot: &str) -> Option<Result<Serving, Interpreted>> {
         let f = self.kb().frame(frame)?;
         match self.deciders.by_slot.get(&FrameSlot::new(f, slot))? {
-            Decider::Native(n) => Some(Ok(n.tier)),
+            Decider::Native(n) => Some(Ok(n.serving)),
             Decider::Interpreted(why) => Some(Err(Interpreted(why.clone()))),
         }
     }
@@ -599,7 +600,9 @@ impl LiveKb {
             return Err(LiveError::Query(format!("`{slot}` is a relation: ask it with its arguments")));
         }
         if decl.rule.is_some() && self.tables[t].get(row, slot).is_none() {
-            self.refresh(t, slot)?;
+            // That row alone: after a correction, the instance the trainer looks at is
+            // decided at once, and the others when they are read.
+            self.refresh_rows(t, slot, Some(row))?;
         }
         Ok(self.value_at(t, row, slot))
     }
@@ -817,51 +820,59 @@ impl LiveKb {
             store.record(&update.edit).map_err(|e| LiveError::Journal(e.to_string()))?;
         }
         let slot = update.edit.slot.clone();
-        self.knowledge = update.knowledge;
+        let replaced = std::mem::replace(&mut self.knowledge, update.knowledge);
         let keys: Vec<FrameSlot> = self.deciders.by_slot.keys().filter(|k| k.slot == slot).cloned().collect();
         for key in keys {
-            let d = decider(
-                self.knowledge.kb(),
-                key.frame,
-                &key.slot,
-                self.backend == Backend::Jit,
-                self.optimise_in_background,
-            );
-            self.deciders.by_slot.insert(key, d);
+            // A new rule serves at once, walked, while its code is built behind it.
+            let building = if self.optimise_in_background { Building::Behind } else { Building::Quick };
+            let d = decider(self.knowledge.kb(), key.frame, &key.slot, self.backend == Backend::Jit, building);
+            if let Some(old) = self.deciders.by_slot.insert(key, d) {
+                free_behind(old);
+            }
         }
         // Other slots keep their functions: they read this slot's column, not its rules.
         // The world is the same: the interpreter's view keeps its instances.
-        let mirror = self.mirror.take().map(|m| self.knowledge.in_world_of(&m));
+        let old_mirror = self.mirror.take();
+        let mirror = old_mirror.as_ref().map(|m| self.knowledge.in_world_of(m));
         self.mark_everything();
         self.mirror = mirror;
+        free_behind((replaced, old_mirror));
         Ok(())
     }
 
     /// Decides the stale rows of one decided column, after the columns it reads.
     fn refresh(&mut self, t: usize, slot: &str) -> Result<(), LiveError> {
+        self.refresh_rows(t, slot, None)
+    }
+
+    /// Decides the stale rows of one decided column, or only `only` of them if it is stale.
+    fn refresh_rows(&mut self, t: usize, slot: &str, only: Option<usize>) -> Result<(), LiveError> {
         let key = TableSlot::new(t, slot);
         let rows = self.tables[t].len();
         let cache = self.caches.entry(key.clone()).or_insert_with(|| Cache::new(rows));
-        if !cache.stale {
+        if !cache.stale || only.is_some_and(|r| !cache.dirty[r]) {
             return Ok(());
         }
         let Some((frame, decl)) = self.declaration(t, slot) else { return Ok(()) };
         let cache_values = decl.cache;
         let dkey = FrameSlot::new(frame, slot);
         if !self.deciders.by_slot.contains_key(&dkey) {
-            let d =
-                decider(self.knowledge.kb(), frame, slot, self.backend == Backend::Jit, self.optimise_in_background);
+            let building = if self.optimise_in_background { Building::QuickThenOptimised } else { Building::Quick };
+            let d = decider(self.knowledge.kb(), frame, slot, self.backend == Backend::Jit, building);
             self.deciders.by_slot.insert(dkey.clone(), d);
         }
         // Taken out while deciding, so that the columns it reads can be refreshed first.
         let mut d = self.deciders.by_slot.remove(&dkey).expect("inserted above");
-        let result = self.refresh_with(t, slot, &mut d);
+        let dirty: Vec<usize> = match only {
+            Some(r) => vec![r],
+            None => {
+                let c = &self.caches[&key];
+                (0..c.dirty.len()).filter(|&r| c.dirty[r] && self.tables[t].alive[r]).collect()
+            }
+        };
+        let result = self.refresh_with(t, slot, &dirty, &mut d);
         self.deciders.by_slot.insert(dkey, d);
         let values = result?;
-        let dirty: Vec<usize> = {
-            let c = &self.caches[&key];
-            (0..c.dirty.len()).filter(|&r| c.dirty[r] && self.tables[t].alive[r]).collect()
-        };
         debug_assert_eq!(dirty.len(), values.len());
         if let Some(w) = self.watches.get_mut(&key) {
             w.rows.extend_from_slice(&dirty);
@@ -870,8 +881,17 @@ impl LiveKb {
         for (&r, v) in dirty.iter().zip(values) {
             cache.values[r] = v;
         }
-        cache.dirty.iter_mut().for_each(|d| *d = false);
-        cache.stale = false;
+        match only {
+            Some(r) => {
+                cache.dirty[r] = false;
+                let alive = &self.tables[t].alive;
+                cache.stale = cache.dirty.iter().zip(alive).any(|(&d, &a)| d && a);
+            }
+            None => {
+                cache.dirty.iter_mut().for_each(|d| *d = false);
+                cache.stale = false;
+            }
+        }
         self.decided += dirty.len();
         if cache_values {
             // `cache true`: a decided value is stored, and stays.
@@ -888,13 +908,14 @@ impl LiveKb {
         Ok(())
     }
 
-    /// The values of the stale rows of (t, slot), in row order.
-    fn refresh_with(&mut self, t: usize, slot: &str, d: &mut Decider) -> Result<Vec<Option<Value>>, LiveError> {
-        let key = TableSlot::new(t, slot);
-        let rows: Vec<usize> = {
-            let c = &self.caches[&key];
-            (0..c.dirty.len()).filter(|&r| c.dirty[r] && self.tables[t].alive[r]).collect()
-        };
+    /// The values of (t, slot) at some rows, in their order.
+    fn refresh_with(
+        &mut self,
+        t: usize,
+        slot: &str,
+        rows: &[usize],
+        d: &mut Decider,
+    ) -> Result<Vec<Option<Value>>, LiveError> {
         match d {
             Decider::Interpreted(_) => {
                 let names: Vec<String> = rows.iter().map(|&r| self.tables[t].names[r].clone()).collect();
@@ -933,7 +954,7 @@ impl LiveKb {
                     found.push(self.witness(n, k)?);
                 }
                 let column = |input: &framescript::ir::Input, rows: &[usize]| self.gather(t, rows, input);
-                decide_native(n, &rows, column, &found).map_err(|e| LiveError::Jit(e.to_string()))
+                decide_native(n, rows, column, &found).map_err(|e| LiveError::Jit(e.to_string()))
             }
         }
     }
