@@ -1,5 +1,6 @@
 //! Update-to-live latency: a trainer's correction of a slot that has 50 rules, from the
-//! picked differences to the first read that uses the new rule. Medians of repeated runs.
+//! picked differences to the first read that uses the new rule, and until its optimised code
+//! serves. Medians of repeated runs.
 
 use framescript::kb::Value;
 use framescript_runtime::live::LiveKb;
@@ -91,7 +92,7 @@ fn main() {
     let ms = |d: Duration| d.as_secs_f64() * 1e3;
     println!("update-to-live, a slot with {rules} rules, 1001 instances (medians of 40):");
     println!("  new rule built and checked against the stored cases {:>8.3} ms", ms(median(ka)));
-    println!("  slot recompiled (quick build) and swapped in         {:>8.3} ms", ms(median(compile)));
+    println!("  committed: the slot's rules walked, its code queued {:>8.3} ms", ms(median(compile)));
     println!("  first read with the new rule (decides the instance)  {:>8.3} ms", ms(median(first_read)));
     println!("  total                                                {:>8.3} ms", ms(median(total)));
     println!("  (the optimised build, on another thread, serves after {:>6.3} ms)", ms(median(optimised)));
