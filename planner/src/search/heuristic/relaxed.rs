@@ -83,8 +83,8 @@ impl RelaxedTask {
         };
         // The goal operator, that a grown relaxation takes off first.
         relaxed.push_op(&[0], &[1], 0, None);
-        relaxed.grow(task);
-        relaxed.set_goal(&task.goal);
+        // An empty relaxation extended with the whole task.
+        relaxed.extend(task);
         relaxed
     }
 
