@@ -1,6 +1,6 @@
 //! A column of input values: what every back end reads a batch from.
 
-use super::decision::ColumnKind;
+use super::decision::{ColumnKind, Decision};
 
 /// A column of input values for a batch.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,5 +25,20 @@ impl Column {
 
     pub(crate) fn fits(&self, kind: &ColumnKind) -> bool {
         matches!((self, kind), (Column::Codes(_), ColumnKind::Code(_)) | (Column::Numbers(_), ColumnKind::Number))
+    }
+}
+
+impl Decision {
+    /// Whether these columns can be decided: one per input, of its kind, with `rows` rows.
+    pub fn check_columns(&self, columns: &[&Column], rows: usize) -> Result<(), String> {
+        if columns.len() != self.inputs.len() {
+            return Err(format!("`{}` reads {} columns, {} given", self.slot, self.inputs.len(), columns.len()));
+        }
+        for (c, input) in columns.iter().zip(&self.inputs) {
+            if !c.fits(&input.kind) || c.len() < rows {
+                return Err(format!("column `{}` has the wrong kind or too few rows", input.slot));
+            }
+        }
+        Ok(())
     }
 }

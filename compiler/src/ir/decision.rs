@@ -134,21 +134,6 @@ pub struct Decision {
     pub tests: usize,
 }
 
-impl Decision {
-    /// Whether these columns can be decided: one per input, of its kind, with `rows` rows.
-    pub fn check_columns(&self, columns: &[&super::Column], rows: usize) -> Result<(), String> {
-        if columns.len() != self.inputs.len() {
-            return Err(format!("`{}` reads {} columns, {} given", self.slot, self.inputs.len(), columns.len()));
-        }
-        for (c, input) in columns.iter().zip(&self.inputs) {
-            if !c.fits(&input.kind) || c.len() < rows {
-                return Err(format!("column `{}` has the wrong kind or too few rows", input.slot));
-            }
-        }
-        Ok(())
-    }
-}
-
 /// A conclusion built when it is given: a term, its functor (a value of the range) and its
 /// arguments; or, with no functor, its one argument itself.
 #[derive(Debug, Clone, PartialEq)]
