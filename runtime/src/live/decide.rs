@@ -155,21 +155,10 @@ impl Native {
 fn finished(pending: &mut Option<Pending>, wait: bool) -> Option<RuleSetVersion> {
     let p = pending.as_ref()?;
     let outcome = if wait { p.recv().ok() } else { p.try_recv().ok() };
-    match outcome {
-        Some(Ok(v)) => {
-            *pending = None;
-            Some(v)
-        }
-        Some(Err(_)) => {
-            *pending = None;
-            None
-        }
-        None if wait => {
-            *pending = None;
-            None
-        }
-        None => None,
+    if outcome.is_some() || wait {
+        *pending = None;
     }
+    outcome.and_then(Result::ok)
 }
 
 fn quick_options(form: Option<Form>) -> Options {

@@ -870,6 +870,13 @@ impl LiveKb {
                 (0..c.dirty.len()).filter(|&r| c.dirty[r] && self.tables[t].alive[r]).collect()
             }
         };
+        if dirty.is_empty() {
+            // Rows read one at a time since it was marked: nothing is left to decide.
+            let cache = self.caches.get_mut(&key).expect("made above");
+            cache.dirty.iter_mut().for_each(|d| *d = false);
+            cache.stale = false;
+            return Ok(());
+        }
         let result = self.refresh_with(t, slot, &dirty, &mut d);
         self.deciders.by_slot.insert(dkey, d);
         let values = result?;
@@ -882,11 +889,9 @@ impl LiveKb {
             cache.values[r] = v;
         }
         match only {
-            Some(r) => {
-                cache.dirty[r] = false;
-                let alive = &self.tables[t].alive;
-                cache.stale = cache.dirty.iter().zip(alive).any(|(&d, &a)| d && a);
-            }
+            // The column stays stale: the next read of every row finds what is left, so
+            // that reading rows one by one costs no scan each.
+            Some(r) => cache.dirty[r] = false,
             None => {
                 cache.dirty.iter_mut().for_each(|d| *d = false);
                 cache.stale = false;
