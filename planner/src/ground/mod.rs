@@ -83,6 +83,8 @@ pub fn ground_shared_keeping(
     g.apply_plan(domain, &mut plan);
     let stats = g.reach_all(&plan, &mut shared.task);
     shared.base_init = plan.common.iter().filter_map(|k| g.fact_id(k)).collect();
+    shared.base_init.sort_unstable();
+    shared.base_init.dedup();
     shared.base = plan.common;
     shared.set_init();
     Ok((shared, stats))
@@ -101,7 +103,8 @@ pub struct Shared {
     added_static: Vec<Key>,
     /// The problem's facts left out of the initial state for now.
     left_out: HashSet<FactId>,
-    /// The initial facts of the problem, and of both.
+    /// The initial facts of the problem, sorted (a large map's are many, and merged with the
+    /// few added each time), and of both.
     base_init: Vec<FactId>,
     common_init: Vec<FactId>,
     /// The fact no operator adds, for a goal that cannot hold.
@@ -222,13 +225,11 @@ impl Shared {
         let mut plan = g.plan(domain, objects.iter(), init, &[], false)?;
         g.apply_plan(domain, &mut plan);
         let stats = g.reach_all(&plan, &mut self.task);
-        for k in &plan.common_keys {
-            if let Some(f) = g.fact_id(k) {
-                if !self.base.contains(k) {
-                    self.base_init.push(f);
-                }
-            }
-        }
+        let mut fresh: Vec<FactId> =
+            plan.common_keys.iter().filter(|k| !self.base.contains(*k)).filter_map(|k| g.fact_id(k)).collect();
+        fresh.sort_unstable();
+        fresh.dedup();
+        self.base_init = merge(&self.base_init, &fresh);
         self.base.extend(plan.common);
         self.set_init();
         Ok(stats)
@@ -295,13 +296,14 @@ impl Shared {
     /// The task's initial state and goal as the problem's and its additions', no goal.
     fn set_init(&mut self) {
         let g = &self.grounder;
-        self.common_init.clear();
-        self.common_init.extend(self.base_init.iter().filter(|f| !self.left_out.contains(f)));
+        let mut added: Vec<FactId> = self.added.iter().filter_map(|k| g.fact_id(k)).collect();
+        added.sort_unstable();
+        added.dedup();
+        self.common_init = merge(&self.base_init, &added);
         // An atom both added and left out is left out, as the validator has it.
-        let added = self.added.iter().filter_map(|k| g.fact_id(k)).filter(|f| !self.left_out.contains(f));
-        self.common_init.extend(added);
-        self.common_init.sort_unstable();
-        self.common_init.dedup();
+        if !self.left_out.is_empty() {
+            self.common_init.retain(|f| !self.left_out.contains(f));
+        }
         self.task.init = self.common_init.clone();
         self.task.goal.clear();
         self.task.goal_false.clear();

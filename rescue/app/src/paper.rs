@@ -146,7 +146,7 @@ fn stage(city: StageCity, rules: &str, expert: &mut Expert, options: &RunOptions
         published_goals: PUBLISHED.iter().find(|p| p.0 == city.name).map(|p| p.1),
         city: city.name,
         steps: city.steps,
-        summary: Summary::of(&lines, system.civilians(), options.deadline),
+        summary: Summary::of(&lines, system.civilians(), options.deadline, system.planning()),
         corrections: expert.corrections()[made..].to_vec(),
         watched: expert.looks() - looked,
         set_aside: expert.set_aside().len() - aside,

@@ -26,6 +26,9 @@ pub struct RunOptions {
     /// Whose bytes a radio channel's bandwidth limits (`Budget::PerChannel`: as rcrs-server).
     pub budget: Budget,
     pub deadline: Duration,
+    /// How long each step plans; by default a part of the deadline
+    /// ([`rescue_centre::centre::PLANNING_PART_OF_DEADLINE`]).
+    pub planning: Option<Duration>,
     pub planner: Planner,
     /// How the centre decides its rules.
     pub decide: Deciding,
@@ -70,6 +73,7 @@ impl Default for RunOptions {
             drop: None,
             budget: Budget::PerSender,
             deadline: rescue_centre::centre::DEFAULT_DEADLINE,
+            planning: None,
             planner: Planner::default(),
             decide: Deciding::Compiled,
         }
@@ -121,9 +125,12 @@ impl System {
         uplink.radio.set_budget(options.budget);
         let mut mirror = Mirror::new(knowledge, sim.city()).map_err(RulesDoNotFit)?;
         mirror.kb_mut().set_backend(options.decide.backend());
-        let centre = Centre::new(mirror, sim.city())
+        let mut centre = Centre::new(mirror, sim.city())
             .with_planner(sim.city(), options.planner.clone())
             .with_deadline(options.deadline);
+        if let Some(planning) = options.planning {
+            centre = centre.with_planning(planning);
+        }
         let civilians = sim.world().humans.iter().filter(|h| h.kind == HumanKind::Civilian).count();
         Ok(System { sim, uplink, centre, civilians, decide: options.decide })
     }
@@ -131,6 +138,11 @@ impl System {
     /// Civilians in the world.
     pub fn civilians(&self) -> usize {
         self.civilians
+    }
+
+    /// How long each step plans.
+    pub fn planning(&self) -> Duration {
+        self.centre.planning()
     }
 
     /// One step: reports, the centre's step, the world's.
@@ -208,10 +220,16 @@ pub struct Summary {
     pub step_ms_max: f64,
     pub deadline_ms: f64,
     pub late_steps: usize,
+    /// How long each step plans, ms; the goals its planning time left without a
+    /// plan for a step, summed over the steps, and the plans the route search made in the
+    /// planner's stead.
+    pub planning_ms: f64,
+    pub unplanned: usize,
+    pub routed: usize,
 }
 
 impl Summary {
-    pub fn of(lines: &[StepLine], civilians: usize, deadline: Duration) -> Summary {
+    pub fn of(lines: &[StepLine], civilians: usize, deadline: Duration, planning: Duration) -> Summary {
         let mut ms: Vec<f64> = lines.iter().map(|l| l.centre.micros as f64 / 1e3).collect();
         ms.sort_by(f64::total_cmp);
         let at = |q: f64| rescue_world::stats::quantile(&ms, q).unwrap_or(0.0);
@@ -235,6 +253,9 @@ impl Summary {
             step_ms_max: ms.last().copied().unwrap_or(0.0),
             deadline_ms: deadline.as_secs_f64() * 1e3,
             late_steps: lines.iter().filter(|l| l.centre.late).count(),
+            planning_ms: planning.as_secs_f64() * 1e3,
+            unplanned: lines.iter().map(|l| l.centre.unplanned).sum(),
+            routed: lines.iter().map(|l| l.centre.routed).sum(),
         }
     }
 
@@ -258,6 +279,9 @@ impl Summary {
             ),
             ("deadline", format!("{:.0} ms", self.deadline_ms)),
             ("late steps", self.late_steps.to_string()),
+            ("planning per step", format!("{:.0} ms", self.planning_ms)),
+            ("  goals left for the next step", self.unplanned.to_string()),
+            ("  plans made by the route search in the planner's stead", self.routed.to_string()),
         ];
         rows.extend(more.map(|(k, v)| (k.to_string(), v)));
         let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);

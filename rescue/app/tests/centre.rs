@@ -79,7 +79,7 @@ fn timeless(s: &Summary) -> String {
 fn the_test_city_runs_300_steps_with_the_built_in_rules() {
     let mut s = system(test_city_2017(), &RunOptions::default());
     let lines = run(&mut s, 300);
-    let summary = Summary::of(&lines, s.civilians(), Duration::from_secs(1));
+    let summary = Summary::of(&lines, s.civilians(), Duration::from_secs(1), s.planning());
     insta::assert_snapshot!(timeless(&summary), @"steps 300, goals 67, achieved 33, failed 0, dropped 19, civilians alive 4 of 5, saved 0, score 4.754");
     // Buildings are searched and the blocked roads agents stand by are cleared. The published
     // rules search a building before they fight its fire, and the test city's fire burns out
@@ -251,16 +251,27 @@ fn script_planner(dir: &std::path::Path, script: &str) -> Planner {
     })
 }
 
+/// The planner is stopped when its part of the step's planning time is gone, and the route
+/// search plans its goal and the goals after it; the step is not late.
 #[cfg(unix)]
 #[test]
-fn a_planner_too_slow_for_the_deadline_gives_way_to_the_built_in_plan() {
+fn a_planner_too_slow_for_the_planning_time_gives_way_to_the_built_in_plan() {
     let dir = tempfile::tempdir().unwrap();
     let planner = script_planner(dir.path(), "sleep 5");
-    let options = RunOptions { deadline: Duration::from_millis(300), planner, ..RunOptions::default() };
+    let options = RunOptions {
+        deadline: Duration::from_secs(2),
+        planning: Some(Duration::from_millis(100)),
+        planner,
+        ..RunOptions::default()
+    };
     let mut s = system(test_city_2017(), &options);
     let lines = run(&mut s, 4);
     let planned: Vec<&StepLine> = lines.iter().filter(|l| l.centre.expansions > 0).collect();
-    assert!(!planned.is_empty() && planned.iter().all(|l| l.centre.late), "{lines:?}");
+    assert!(!planned.is_empty(), "{lines:?}");
+    for l in planned {
+        assert!(l.centre.routed >= l.centre.expansions, "every plan is the route search's: {l:?}");
+        assert!(!l.centre.late && l.centre.unplanned == 0, "{l:?}");
+    }
 }
 
 #[test]
@@ -350,7 +361,7 @@ fn a_goal_whose_plans_keep_failing_is_not_formulated_again_in_a_loop() {
     let options = RunOptions { deadline: Duration::from_secs(60), planner, ..RunOptions::default() };
     let mut s = system(test_city_2017(), &options);
     let lines = run(&mut s, 60);
-    let summary = Summary::of(&lines, s.civilians(), Duration::from_secs(60));
+    let summary = Summary::of(&lines, s.civilians(), Duration::from_secs(60), s.planning());
     assert!(summary.failed >= 3, "goals failed: {summary:?}");
     assert_eq!(summary.failed_by.get(&Failure::NoPlan), Some(&summary.failed), "{:?}", summary.failed_by);
     let mut failed: HashMap<(&str, &str), usize> = HashMap::new();
@@ -410,7 +421,9 @@ fn the_centre_deciding_through_the_interpreter_runs_as_the_compiled_one() {
     use rescue::run::Deciding;
     for (city, steps) in [(test_city_2017(), 300), (kobe_city(), 40)] {
         let run = |decide: Deciding| {
-            let mut s = system(city.clone(), &RunOptions { decide, ..RunOptions::default() });
+            // No planning time to run out of: the interpreter's slower steps plan as much.
+            let options = RunOptions { decide, deadline: Duration::from_secs(3600), ..RunOptions::default() };
+            let mut s = system(city.clone(), &options);
             (0..steps)
                 .map(|_| {
                     let l = s.step().expect("a step");

@@ -49,10 +49,23 @@ const VARIATIONS_PER_STEP: usize = 6;
 /// 20 six, and the step's p99 stays within its 20 ms bound; a map twenty times Kobe's varies
 /// one plan a step. Counted, not timed, so that a run does not depend on the machine's load.
 const SEARCH_WORK: usize = 200_000;
+/// The ground operators a step's first plans through PDDL may go over, summed, in the same
+/// count: the goals after those are planned by the route search. At Kobe size that is some
+/// thousand plans, and so every goal.
+const FIRST_PLAN_WORK: usize = 10_000_000;
 /// The instance the goal order is asked of.
 pub const ORDER: &str = "order";
 /// The deadline of a step by default: the kernel's think time.
 pub const DEFAULT_DEADLINE: Duration = Duration::from_secs(1);
+/// How long a step plans by default, as a part of its deadline: a fifth, 200 ms of the
+/// kernel's second. What it has not planned by then waits for the next step, so that a step
+/// with more goals to plan than time to plan them in is not late, and the steps of a large
+/// city stay well inside the second (`docs/centre.md`, "One step").
+pub const PLANNING_PART_OF_DEADLINE: u32 = 5;
+/// How much of the planning time a planner other than the route search has, in quarters:
+/// past it, the route search plans the goals left (a hundredth of a PDDL search's time at
+/// 100,000 buildings), so that a large city's agents do not wait for plans.
+const SEARCHING_PART_OF_PLANNING: u32 = 3;
 
 /// How a goal stands, as the centre knows the world.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -181,6 +194,12 @@ pub struct StepReport {
     pub expansions: usize,
     pub replans: usize,
     pub fallbacks: usize,
+    /// Goals with an agent that the step's planning time left without a plan, to be planned
+    /// next step in their order. Of the plans made through another planner, those made by the
+    /// built-in route search in its stead: the planner had none by the end of its part of the
+    /// step, or that part was gone.
+    pub unplanned: usize,
+    pub routed: usize,
     /// Agents lost this step.
     pub lost: usize,
     /// Slot values the mirror wrote.
@@ -236,6 +255,8 @@ pub struct Centre {
     aims: Vec<Aim>,
     planner: Planner,
     deadline: Duration,
+    /// How long a step plans, when not its deadline's part.
+    planning: Option<Duration>,
     tasks: BTreeMap<u32, Task>,
     /// Agents lost, by entity id, with the step they were lost at: a report made after it
     /// brings one back.
@@ -278,6 +299,7 @@ impl Centre {
             aims: Vec::new(),
             planner: Planner::BuiltIn,
             deadline: DEFAULT_DEADLINE,
+            planning: None,
             tasks: BTreeMap::new(),
             lost: HashMap::new(),
             withheld: Withheld::default(),
@@ -315,6 +337,18 @@ impl Centre {
     pub fn with_deadline(mut self, deadline: Duration) -> Centre {
         self.deadline = deadline;
         self
+    }
+
+    /// Plans for `planning` each step (at most its deadline), instead of a fifth of the
+    /// deadline.
+    pub fn with_planning(mut self, planning: Duration) -> Centre {
+        self.planning = Some(planning);
+        self
+    }
+
+    /// How long a step plans.
+    pub fn planning(&self) -> Duration {
+        self.planning.unwrap_or(self.deadline / PLANNING_PART_OF_DEADLINE).min(self.deadline)
     }
 
     /// Asks the goal order again: after the rules changed. The order is asked of the instance
@@ -502,9 +536,12 @@ impl Centre {
         report.phases.evaluate = took();
         self.assign(city, known, time, &mut report);
         report.phases.assign = took();
-        self.expand(city, known, time, start, &mut report);
+        // The step's planning time runs from here, for the expansion and for the plans that
+        // fail in dispatch.
+        let planning_start = Instant::now();
+        self.expand(city, known, time, planning_start, &mut report);
         report.phases.expand = took();
-        report.commands = self.dispatch(city, known, time, start, &mut report);
+        report.commands = self.dispatch(city, known, time, planning_start, &mut report);
         report.phases.dispatch = took();
         report.active = self.goals.open().filter(|g| g.state.is_active()).count();
         report.deferred = self.goals.count(State::Deferred);
@@ -776,9 +813,11 @@ impl Centre {
         self.tasks.insert(agent, Task::new(goal));
     }
 
-    /// Plans for every task without a plan, best goals first, until the deadline. Through PDDL,
-    /// the step's problems are made and grounded once for all of them; a goal the PDDL planner
-    /// has no plan for in time is planned by the built-in route search.
+    /// Plans for every task without a plan, best goals first, for the step's planning time
+    /// from `start`. Through PDDL, the first goals in the order (as many as a step's first
+    /// plans may cost), their problems grounded once for all of them; the route search plans
+    /// the others, and those the PDDL planner has no plan for by the end of its part of the
+    /// planning time.
     fn expand(&mut self, city: &City, known: &CentreWorld, time: u32, start: Instant, report: &mut StepReport) {
         let mut todo: Vec<Unplanned> = self
             .tasks
@@ -813,10 +852,41 @@ impl Centre {
         // A clone of the planner is an `Arc`'s for PDDL; the domain is borrowed from it, not copied.
         let planner = self.planner.clone();
         let domain = planner.domain();
-        // Through PDDL: the problems of every agent with a goal at once, grounded once a step,
-        // so that plans failing in dispatch are planned again over the same grounding.
+        // Through PDDL, the first goals in the order, as many as a step's first plans may cost
+        // (counted, not timed). The route search plans the others first, since its plans cost
+        // little and a PDDL search much: so that no agent waits on the planner's time.
+        let capacity = match (&planner, &self.grounding) {
+            (Planner::Pddl(_), Some(g)) => FIRST_PLAN_WORK / g.operators().max(1),
+            _ => usize::MAX,
+        };
+        let searched = capacity.clamp(1, jobs.len());
+        let planning = self.planning();
+        let routing = jobs.split_off(searched);
+        let count = routing.len();
+        for (n, (goal, agent, target)) in routing.into_iter().enumerate() {
+            if start.elapsed() >= planning {
+                report.unplanned += count - n;
+                break;
+            }
+            if !self.tasks.contains_key(&agent) {
+                continue;
+            }
+            let reach = self.reach.get_or_insert_with(|| route::Reach::new(city, &self.blocked));
+            let roads = route::KnownRoads { blocked: &self.blocked, reach };
+            let expansion = plan::plan_knowing(city, known, roads, agent, &target).map(|s| vec![Alternative::first(s)]);
+            report.routed += 1;
+            self.take_expansion(city, domain, time, goal, agent, known, expansion, "", report);
+        }
+        // Their problems, grounded once a step; when PDDL plans them all, with those of every
+        // agent with a goal, so that plans failing in dispatch are planned again over the same
+        // grounding.
+        if start.elapsed() >= planning {
+            report.unplanned += jobs.len();
+            return;
+        }
         let mut grounding = match &planner {
-            Planner::Pddl(d) => Some(self.step_grounding(city, d, known, time, &jobs)),
+            // With every agent's goal when PDDL could plan them all.
+            Planner::Pddl(d) => Some(self.step_grounding(city, d, known, time, &jobs, self.tasks.len() <= capacity)),
             _ => None,
         };
         let mut step_planner = match (&planner, grounding.as_mut()) {
@@ -827,15 +897,17 @@ impl Centre {
         // The searches a step gives to the variations of its plans: the goals first in the
         // order get them, and a step with many plans to make is not slowed by them.
         let mut varying = match step_planner.as_ref() {
-            Some(Ok(p)) => {
-                (SEARCH_WORK / p.operators().max(1)).saturating_sub(jobs.len()).clamp(1, VARIATIONS_PER_STEP)
-            }
+            Some(Ok(p)) => (SEARCH_WORK / p.operators().max(1)).saturating_sub(searched).clamp(1, VARIATIONS_PER_STEP),
             _ => 0,
         };
-        for (goal, agent, target) in jobs {
-            let left = self.deadline.saturating_sub(start.elapsed());
-            if left.is_zero() {
-                report.late = true;
+        let searching = planning * SEARCHING_PART_OF_PLANNING / 4;
+        let count = jobs.len();
+        for (n, (goal, agent, target)) in jobs.into_iter().enumerate() {
+            let elapsed = start.elapsed();
+            let left = searching.saturating_sub(elapsed);
+            if elapsed >= planning {
+                // The step's planning time is gone: the rest wait, in this order, for the next.
+                report.unplanned += count - n;
                 break;
             }
             if !self.tasks.contains_key(&agent) {
@@ -855,10 +927,16 @@ impl Centre {
             let built_in =
                 || plan::plan_knowing(city, known, roads, agent, &target).map(|s| vec![Alternative::first(s)]);
             let mut expansion = match (&planner, step_planner.as_mut()) {
+                // Past the planner's part of the step: the route search.
+                (Planner::Pddl(_) | Planner::External(_), _) if left.is_zero() => {
+                    report.routed += 1;
+                    built_in()
+                }
                 (Planner::Pddl(_), Some(Ok(p))) => {
                     let me = names::agent_name(known_kind(known, agent), agent);
-                    // Variations while the step's share for them lasts and half the step is left.
-                    let others = (varying > 0 && left >= self.deadline / 2).then_some(varying);
+                    // Variations while the step's share for them lasts and half its planning
+                    // time is left.
+                    let others = (varying > 0 && left >= searching / 2).then_some(varying);
                     let deadline = Instant::now() + left;
                     let expanded = match (p.variant_of(agent, &target), others) {
                         (Some(i), Some(searches)) => p.expand(domain, i, &me, deadline, searches),
@@ -879,8 +957,9 @@ impl Centre {
                 _ => built_in(),
             };
             if matches!(expansion, Err(plan::PlanError::Timeout { .. })) {
-                // No plan in time: the built-in planner's is the best found so far.
-                report.late = true;
+                // No plan in the planner's part of the step: the built-in planner's is the best
+                // found so far, and the goal does not wait for a search that may never fit.
+                report.routed += 1;
                 expansion = built_in();
             }
             self.take_expansion(city, domain, time, goal, agent, known, expansion, &passed_over, report);
@@ -892,7 +971,7 @@ impl Centre {
     }
 
     /// The step's grounding: the one made earlier this step when it has every job's problem,
-    /// else the problems of every agent with a goal (the jobs among them), grounded by
+    /// else the jobs' problems (with `others`, those of every agent with a goal), grounded by
     /// extending the last grounding.
     fn step_grounding(
         &mut self,
@@ -901,6 +980,7 @@ impl Centre {
         known: &CentreWorld,
         time: u32,
         jobs: &[(GoalId, u32, Goal)],
+        others: bool,
     ) -> Result<StepGrounding, plan::PlanError> {
         let last = self.grounding.take();
         if let Some(g) = &last {
@@ -910,7 +990,7 @@ impl Centre {
             }
         }
         let mut goals: Vec<(u32, Goal)> = jobs.iter().map(|(_, a, g)| (*a, g.clone())).collect();
-        for (&agent, task) in &self.tasks {
+        for (&agent, task) in self.tasks.iter().filter(|_| others) {
             let target = self.aims[task.goal.0 as usize].goal(known);
             if !goals.iter().any(|(a, _)| *a == agent) {
                 goals.push((agent, target));
@@ -1061,7 +1141,7 @@ impl Centre {
     }
 
     /// One command per agent with a plan; plans that fail are expanded again at once while
-    /// the deadline allows, else next step.
+    /// the step's planning time from `start` lasts, else next step.
     fn dispatch(
         &mut self,
         city: &City,
@@ -1112,8 +1192,9 @@ impl Centre {
         for (agent, failure) in failed {
             self.fail_plan(agent, failure);
         }
-        // Plan the failed ones again now, and send their first command, when time is left.
-        if start.elapsed() < self.deadline {
+        // Plan the failed ones again now, and send their first command, when planning time
+        // is left.
+        if start.elapsed() < self.planning() {
             self.expand(city, known, time, start, report);
             for (&agent, task) in self.tasks.iter_mut() {
                 if commands.iter().any(|c| c.agent == agent) {

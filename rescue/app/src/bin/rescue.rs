@@ -271,6 +271,10 @@ struct RunArgs {
     /// The centre's deadline per step, ms.
     #[arg(long, default_value_t = 1000)]
     deadline_ms: u64,
+    /// How long each step plans, ms (default: a fifth of the deadline); the goals it has not
+    /// planned by then wait for the next step.
+    #[arg(long)]
+    planning_ms: Option<u64>,
     /// Lose this share (0 to 1) of the radio messages, instead of the config's noise.
     #[arg(long)]
     drop: Option<f64>,
@@ -901,6 +905,7 @@ fn run(args: RunArgs) -> Result<(), String> {
         drop: args.drop,
         budget: args.bandwidth.budget(),
         deadline,
+        planning: args.planning_ms.map(std::time::Duration::from_millis),
         planner,
         decide,
     };
@@ -923,7 +928,7 @@ fn run(args: RunArgs) -> Result<(), String> {
         emit(&std::mem::take(&mut text))?;
         lines.push(line);
     }
-    let summary = Summary::of(&lines, civilians, deadline);
+    let summary = Summary::of(&lines, civilians, deadline, system.planning());
     if let Some(path) = &args.plot {
         let title = args
             .world

@@ -71,6 +71,11 @@ impl StepGrounding {
         Ok(StepGrounding { problems, shared, base, grounded, fresh: true, prepared: None })
     }
 
+    /// The ground operators of every variant's task.
+    pub fn operators(&self) -> usize {
+        self.shared.current().operators.len()
+    }
+
     /// The grounding of a later step's `problems`, which keep this step's targets' static
     /// facts: this one extended, or grounded afresh when it cannot be (another base, a
     /// domain whose static facts change).
