@@ -861,7 +861,15 @@ impl Centre {
         };
         let searched = capacity.clamp(1, jobs.len());
         let planning = self.planning();
-        let routing = jobs.split_off(searched);
+        let mut routing = jobs.split_off(searched);
+        // A step grounds once: when it has, its goals the grounding lacks (a plan failed in
+        // dispatch on a large city) are the route search's too.
+        if let Some(g) = self.grounding.as_ref().filter(|g| g.problems.time == time && !g.problems.goals.is_empty()) {
+            let grounded = |(_, a, t): &(GoalId, u32, Goal)| g.problems.goals.iter().any(|(b, u)| b == a && u == t);
+            let (kept, lacking): (Vec<_>, Vec<_>) = jobs.into_iter().partition(grounded);
+            jobs = kept;
+            routing.extend(lacking);
+        }
         let count = routing.len();
         for (n, (goal, agent, target)) in routing.into_iter().enumerate() {
             if start.elapsed() >= planning {
@@ -880,6 +888,9 @@ impl Centre {
         // Their problems, grounded once a step; when PDDL plans them all, with those of every
         // agent with a goal, so that plans failing in dispatch are planned again over the same
         // grounding.
+        if jobs.is_empty() {
+            return;
+        }
         if start.elapsed() >= planning {
             report.unplanned += jobs.len();
             return;
