@@ -871,20 +871,30 @@ impl Centre {
             routing.extend(lacking);
         }
         let count = routing.len();
-        self.route(city, known, time, domain, start + planning, routing, report);
-        if jobs.is_empty() {
-            return;
-        }
-        let searching = planning * SEARCHING_PART_OF_PLANNING / 4;
-        if count > 0 && start.elapsed() >= searching / 2 {
-            // Too little of the planner's part is left to ground and search in: the route
-            // search plans these too.
-            self.route(city, known, time, domain, start + planning, jobs, report);
-            return;
+        for (n, (goal, agent, target)) in routing.into_iter().enumerate() {
+            if start.elapsed() >= planning {
+                report.unplanned += count - n;
+                break;
+            }
+            if !self.tasks.contains_key(&agent) {
+                continue;
+            }
+            let reach = self.reach.get_or_insert_with(|| route::Reach::new(city, &self.blocked));
+            let roads = route::KnownRoads { blocked: &self.blocked, reach };
+            let expansion = plan::plan_knowing(city, known, roads, agent, &target).map(|s| vec![Alternative::first(s)]);
+            report.routed += 1;
+            self.take_expansion(city, domain, time, goal, agent, known, expansion, "", report);
         }
         // Their problems, grounded once a step; when PDDL plans them all, with those of every
         // agent with a goal, so that plans failing in dispatch are planned again over the same
         // grounding.
+        if jobs.is_empty() {
+            return;
+        }
+        if start.elapsed() >= planning {
+            report.unplanned += jobs.len();
+            return;
+        }
         let mut grounding = match &planner {
             // With every agent's goal when PDDL could plan them all.
             Planner::Pddl(d) => Some(self.step_grounding(city, d, known, time, &jobs, self.tasks.len() <= capacity)),
@@ -901,6 +911,7 @@ impl Centre {
             Some(Ok(p)) => (SEARCH_WORK / p.operators().max(1)).saturating_sub(searched).clamp(1, VARIATIONS_PER_STEP),
             _ => 0,
         };
+        let searching = planning * SEARCHING_PART_OF_PLANNING / 4;
         let count = jobs.len();
         for (n, (goal, agent, target)) in jobs.into_iter().enumerate() {
             let elapsed = start.elapsed();
@@ -967,36 +978,6 @@ impl Centre {
         drop(step_planner);
         if let Some(Ok(g)) = grounding {
             self.grounding = Some(g);
-        }
-    }
-
-    /// Plans `jobs` by the route search, in order, until `until`; those left wait for the next
-    /// step.
-    #[allow(clippy::too_many_arguments)]
-    fn route(
-        &mut self,
-        city: &City,
-        known: &CentreWorld,
-        time: u32,
-        domain: &plan::RescueDomain,
-        until: Instant,
-        jobs: Vec<(GoalId, u32, Goal)>,
-        report: &mut StepReport,
-    ) {
-        let count = jobs.len();
-        for (n, (goal, agent, target)) in jobs.into_iter().enumerate() {
-            if Instant::now() >= until {
-                report.unplanned += count - n;
-                break;
-            }
-            if !self.tasks.contains_key(&agent) {
-                continue;
-            }
-            let reach = self.reach.get_or_insert_with(|| route::Reach::new(city, &self.blocked));
-            let roads = route::KnownRoads { blocked: &self.blocked, reach };
-            let expansion = plan::plan_knowing(city, known, roads, agent, &target).map(|s| vec![Alternative::first(s)]);
-            report.routed += 1;
-            self.take_expansion(city, domain, time, goal, agent, known, expansion, "", report);
         }
     }
 
