@@ -865,8 +865,8 @@ impl Centre {
         // A step grounds once: when it has, its goals the grounding lacks (a plan failed in
         // dispatch on a large city) are the route search's too.
         if let Some(g) = self.grounding.as_ref().filter(|g| g.problems.time == time && !g.problems.goals.is_empty()) {
-            let grounded = |(_, a, t): &(GoalId, u32, Goal)| g.problems.goals.iter().any(|(b, u)| b == a && u == t);
-            let (kept, lacking): (Vec<_>, Vec<_>) = jobs.into_iter().partition(grounded);
+            let (kept, lacking): (Vec<_>, Vec<_>) =
+                jobs.into_iter().partition(|(_, a, t)| g.problems.have(time, *a, t));
             jobs = kept;
             routing.extend(lacking);
         }
@@ -879,15 +879,10 @@ impl Centre {
             if !self.tasks.contains_key(&agent) {
                 continue;
             }
-            let reach = self.reach.get_or_insert_with(|| route::Reach::new(city, &self.blocked));
-            let roads = route::KnownRoads { blocked: &self.blocked, reach };
-            let expansion = plan::plan_knowing(city, known, roads, agent, &target).map(|s| vec![Alternative::first(s)]);
+            let expansion = self.route_search(city, known, agent, &target);
             report.routed += 1;
             self.take_expansion(city, domain, time, goal, agent, known, expansion, "", report);
         }
-        // Their problems, grounded once a step; when PDDL plans them all, with those of every
-        // agent with a goal, so that plans failing in dispatch are planned again over the same
-        // grounding.
         if jobs.is_empty() {
             return;
         }
@@ -895,8 +890,10 @@ impl Centre {
             report.unplanned += jobs.len();
             return;
         }
+        // Their problems, grounded once a step; when PDDL could plan them all, with those of
+        // every agent with a goal, so that plans failing in dispatch are planned again over the
+        // same grounding.
         let mut grounding = match &planner {
-            // With every agent's goal when PDDL could plan them all.
             Planner::Pddl(d) => Some(self.step_grounding(city, d, known, time, &jobs, self.tasks.len() <= capacity)),
             _ => None,
         };
@@ -933,15 +930,11 @@ impl Centre {
                     None => {}
                 }
             }
-            let reach = self.reach.get_or_insert_with(|| route::Reach::new(city, &self.blocked));
-            let roads = route::KnownRoads { blocked: &self.blocked, reach };
-            let built_in =
-                || plan::plan_knowing(city, known, roads, agent, &target).map(|s| vec![Alternative::first(s)]);
             let mut expansion = match (&planner, step_planner.as_mut()) {
                 // Past the planner's part of the step: the route search.
                 (Planner::Pddl(_) | Planner::External(_), _) if left.is_zero() => {
                     report.routed += 1;
-                    built_in()
+                    self.route_search(city, known, agent, &target)
                 }
                 (Planner::Pddl(_), Some(Ok(p))) => {
                     let me = names::agent_name(known_kind(known, agent), agent);
@@ -965,13 +958,13 @@ impl Centre {
                     });
                     plan::expand(city, known, agent, &target, &external).map(|e| vec![Alternative::first(e.plan)])
                 }
-                _ => built_in(),
+                _ => self.route_search(city, known, agent, &target),
             };
             if matches!(expansion, Err(plan::PlanError::Timeout { .. })) {
                 // No plan in the planner's part of the step: the built-in planner's is the best
                 // found so far, and the goal does not wait for a search that may never fit.
                 report.routed += 1;
-                expansion = built_in();
+                expansion = self.route_search(city, known, agent, &target);
             }
             self.take_expansion(city, domain, time, goal, agent, known, expansion, &passed_over, report);
         }
@@ -979,6 +972,19 @@ impl Centre {
         if let Some(Ok(g)) = grounding {
             self.grounding = Some(g);
         }
+    }
+
+    /// `agent`'s plan for `target` by the route search, over the roads known passable.
+    fn route_search(
+        &mut self,
+        city: &City,
+        known: &CentreWorld,
+        agent: u32,
+        target: &Goal,
+    ) -> Result<Vec<Alternative>, plan::PlanError> {
+        let reach = self.reach.get_or_insert_with(|| route::Reach::new(city, &self.blocked));
+        let roads = route::KnownRoads { blocked: &self.blocked, reach };
+        plan::plan_knowing(city, known, roads, agent, target).map(|s| vec![Alternative::first(s)])
     }
 
     /// The step's grounding: the one made earlier this step when it has every job's problem,
@@ -995,8 +1001,7 @@ impl Centre {
     ) -> Result<StepGrounding, plan::PlanError> {
         let last = self.grounding.take();
         if let Some(g) = &last {
-            let planned = |(_, a, t): &(GoalId, u32, Goal)| g.problems.goals.contains(&(*a, t.clone()));
-            if g.problems.time == time && !g.problems.goals.is_empty() && jobs.iter().all(planned) {
+            if !g.problems.goals.is_empty() && jobs.iter().all(|(_, a, t)| g.problems.have(time, *a, t)) {
                 return Ok(last.expect("it is there"));
             }
         }

@@ -142,6 +142,12 @@ pub struct StepProblems {
 }
 
 impl StepProblems {
+    /// Whether these are the problems of a step at `time` that has one of `agent` pursuing
+    /// `goal`.
+    pub fn have(&self, time: u32, agent: u32, goal: &Goal) -> bool {
+        self.time == time && self.goals.iter().any(|(a, g)| *a == agent && g == goal)
+    }
+
     /// The problems of each agent pursuing its goal, from what the centre knows at `time`;
     /// `blocked`: the roads known blocked as area flags, when the caller keeps them. A variant
     /// is an error when its agent cannot act or its goal cannot be planned for. The static
