@@ -96,6 +96,9 @@ pub(super) struct Grounder {
     operator_of: Vec<Option<u32>>,
     /// How many atoms of `queue` have been made facts.
     emitted: usize,
+    /// The instances whose operators leave out an atom of their negative preconditions or
+    /// deletes because it was not reached yet, by that atom.
+    pending: HashMap<Key, Vec<u32>>,
 }
 
 impl Grounder {
@@ -148,6 +151,7 @@ impl Grounder {
             ids: HashMap::default(),
             operator_of: Vec::new(),
             emitted: 0,
+            pending: HashMap::default(),
         };
         // The domain's constants, which schemas may name.
         for c in &domain.constants {
@@ -360,7 +364,7 @@ impl Grounder {
 
     /// The task's facts for the atoms reached since, its operators for the instances found
     /// since `old_instances`; and the earlier operators' negative preconditions and deletes
-    /// again where atoms reached since `old_atoms` may be among them.
+    /// again where they wait on atoms reached since `old_atoms`.
     fn emit(&mut self, task: &mut Task, old_atoms: usize, old_instances: usize) {
         for i in self.emitted..self.queue.len() {
             if self.is_fact(&self.queue[i]) {
@@ -369,18 +373,19 @@ impl Grounder {
             }
         }
         self.emitted = self.queue.len();
-        let mut touched = vec![false; self.predicates.len()];
+        // Only the earlier operators waiting on an atom reached since change.
+        let mut waiting: Vec<u32> = Vec::new();
         for k in &self.queue[old_atoms..] {
-            touched[k[0] as usize] = true;
-        }
-        let mut key: Vec<u32> = Vec::new();
-        for i in 0..old_instances {
-            let (s, ref args) = self.instances[i];
-            let schema = &self.schemas[s];
-            let Some(op) = self.operator_of[i] else { continue };
-            if !schema.negative.iter().chain(&schema.del).any(|a| touched[a.pred as usize]) {
-                continue;
+            if let Some(list) = self.pending.remove(k) {
+                waiting.extend(list);
             }
+        }
+        waiting.sort_unstable();
+        waiting.dedup();
+        let mut key: Vec<u32> = Vec::new();
+        for i in waiting {
+            let (s, ref args) = self.instances[i as usize];
+            let Some(op) = self.operator_of[i as usize] else { continue };
             let args = args.clone();
             let pre_false = self.list(s, &args, Part::Negative, &mut key, task);
             let del = self.list(s, &args, Part::Del, &mut key, task);
@@ -409,6 +414,7 @@ impl Grounder {
             let pre_false = self.list(s, &args, Part::Negative, &mut key, task);
             let add = self.list(s, &args, Part::Add, &mut key, task);
             let del = self.list(s, &args, Part::Del, &mut key, task);
+            self.wait_for_unreached(s, &args, i as u32, &mut key);
             let schema = &self.schemas[s];
             let mut name = String::with_capacity(schema.name.len() + 12 * args.len() + 2);
             name.push('(');
@@ -420,6 +426,19 @@ impl Grounder {
             name.push(')');
             self.operator_of.push(Some(task.operators.len() as u32));
             task.operators.push(Operator { name, pre, pre_false, add, del, cost });
+        }
+    }
+
+    /// Notes instance `i` as waiting on each atom of its negative preconditions and deletes
+    /// that is not reached yet: when one is, the lists that leave it out
+    /// are made again ([`Grounder::emit`]).
+    fn wait_for_unreached(&mut self, s: usize, args: &[Obj], i: u32, key: &mut Vec<u32>) {
+        let schema = &self.schemas[s];
+        for atom in schema.negative.iter().chain(&schema.del) {
+            fill_key(key, atom, args);
+            if !self.reached.contains(key.as_slice()) {
+                self.pending.entry(key.as_slice().into()).or_default().push(i);
+            }
         }
     }
 
@@ -531,7 +550,8 @@ impl Grounder {
     fn extend(&mut self, s: usize, binding: Vec<Option<Obj>>, rest: &[usize]) {
         let mut found = Vec::new();
         let mut binding = binding;
-        self.join_into(s, &mut binding, rest, &mut found);
+        let mut rest = rest.to_vec();
+        self.join_into(s, &mut binding, &mut rest, &mut found);
         for args in found {
             let schema = &self.schemas[s];
             if !self.static_conditions(schema, &args) {
@@ -549,59 +569,92 @@ impl Grounder {
         }
     }
 
+    /// The atoms reached that may match `atom` under `binding`: through the index by its most
+    /// selective bound argument, or every atom of its predicate when none is bound. The count,
+    /// then the (position, object) of the index list, if any.
+    fn candidates(&self, atom: &SchemaAtom, binding: &[Option<Obj>]) -> (usize, Option<(u32, Obj)>) {
+        let mut best = (self.extent[atom.pred as usize].len(), None);
+        for (pos, slot) in atom.args.iter().enumerate() {
+            let o = match *slot {
+                Slot::Object(o) => o,
+                Slot::Param(i) => match binding[i] {
+                    Some(o) => o,
+                    None => continue,
+                },
+            };
+            let n = self.index.get(&(atom.pred, pos as u32, o)).map_or(0, Vec::len);
+            if best.1.is_none() || n < best.0 {
+                best = (n, Some((pos as u32, o)));
+            }
+        }
+        best
+    }
+
     /// Joins `binding` with the reached atoms of the preconditions `rest`, each tuple's
-    /// bindings undone after it.
-    fn join_into(&self, s: usize, binding: &mut Vec<Option<Obj>>, rest: &[usize], found: &mut Vec<Vec<Obj>>) {
+    /// bindings undone after it. The precondition with the fewest candidates under the
+    /// binding so far goes first (`rest` is reordered in place and restored): the order
+    /// made for the schema ([`join_order`]) breaks ties, but cannot know that, say, few
+    /// areas are refuges and every area is one an agent may be at.
+    fn join_into(&self, s: usize, binding: &mut Vec<Option<Obj>>, rest: &mut [usize], found: &mut Vec<Vec<Obj>>) {
         let schema = &self.schemas[s];
-        let Some((&k, tail)) = rest.split_first() else {
+        if rest.is_empty() {
             self.free(schema, binding.clone(), 0, found);
             return;
-        };
+        }
+        let (mut at, mut best) = (0, self.candidates(&schema.positive[rest[0]], binding));
+        for (j, &k) in rest.iter().enumerate().skip(1) {
+            let c = self.candidates(&schema.positive[k], binding);
+            if c.0 < best.0 {
+                (at, best) = (j, c);
+            }
+        }
+        if best.0 == 0 {
+            return;
+        }
+        rest.swap(0, at);
+        let k = rest[0];
+        let tail = &mut rest[1..];
         let atom = &schema.positive[k];
-        let value = |slot: &Slot, b: &[Option<Obj>]| match *slot {
-            Slot::Object(o) => Some(o),
-            Slot::Param(i) => b[i],
-        };
-        // The atom's first bound argument narrows the candidates through the index.
-        let bound = atom.args.iter().enumerate().find_map(|(pos, sl)| value(sl, binding).map(|o| (pos as u32, o)));
         let extent = &self.extent[atom.pred as usize];
-        let try_tuple = |tuple: &[Obj], binding: &mut Vec<Option<Obj>>, found: &mut Vec<Vec<Obj>>| {
-            if binding.len() > 64 {
-                // Too many parameters for the mask: bind a copy.
-                let mut b = binding.clone();
-                if bind(schema, atom, tuple, &mut b) {
-                    self.join_into(s, &mut b, tail, found);
+        let try_tuple =
+            |tuple: &[Obj], binding: &mut Vec<Option<Obj>>, found: &mut Vec<Vec<Obj>>, tail: &mut [usize]| {
+                if binding.len() > 64 {
+                    // Too many parameters for the mask: bind a copy.
+                    let mut b = binding.clone();
+                    if bind(schema, atom, tuple, &mut b) {
+                        self.join_into(s, &mut b, tail, found);
+                    }
+                    return;
                 }
-                return;
-            }
-            // The parameters this atom binds now, to unbind after.
-            let unbound: u64 = atom.args.iter().fold(0, |m, sl| match *sl {
-                Slot::Param(i) if binding[i].is_none() => m | 1 << i,
-                _ => m,
-            });
-            if bind(schema, atom, tuple, binding) {
-                self.join_into(s, binding, tail, found);
-            }
-            for (i, b) in binding.iter_mut().enumerate() {
-                if unbound >> i & 1 == 1 {
-                    *b = None;
+                // The parameters this atom binds now, to unbind after.
+                let unbound: u64 = atom.args.iter().fold(0, |m, sl| match *sl {
+                    Slot::Param(i) if binding[i].is_none() => m | 1 << i,
+                    _ => m,
+                });
+                if bind(schema, atom, tuple, binding) {
+                    self.join_into(s, binding, tail, found);
                 }
-            }
-        };
-        match bound {
+                for (i, b) in binding.iter_mut().enumerate() {
+                    if unbound >> i & 1 == 1 {
+                        *b = None;
+                    }
+                }
+            };
+        match best.1 {
             Some((pos, o)) => {
                 if let Some(list) = self.index.get(&(atom.pred, pos, o)) {
                     for &i in list {
-                        try_tuple(&extent[i as usize], binding, found);
+                        try_tuple(&extent[i as usize], binding, found, tail);
                     }
                 }
             }
             None => {
                 for tuple in extent {
-                    try_tuple(tuple, binding, found);
+                    try_tuple(tuple, binding, found, tail);
                 }
             }
         }
+        rest.swap(0, at);
     }
 
     /// Binds the parameters no precondition bound, over the objects of their types.
