@@ -12,6 +12,7 @@
 
 use crate::goal::GoalKind;
 use framescript_runtime::goals::GoalId;
+use rayon::prelude::*;
 use rescue_world::map::AreaIdx;
 use rescue_world::sim::world::HumanKind;
 use rescue_world::sim::{route, City};
@@ -268,11 +269,27 @@ struct Near {
     length: u64,
 }
 
+/// What a start of [`nearest_pairs`] wants: how many of its targets it reaches, and the
+/// nearest of them read off an earlier round's search, if that search has them.
+struct Want {
+    within: usize,
+    found: Option<Vec<(AreaIdx, u64)>>,
+}
+
+impl Want {
+    /// Whether a new search must find them.
+    fn searches(&self) -> bool {
+        self.within > 0 && self.found.is_none()
+    }
+}
+
 /// For each of `from`, its [`CANDIDATES`] nearest of `to` along the known-passable roads.
 /// Several of `to` may stand in one area.
 /// `key` names the searches in `searches`; a new
 /// search looks for `looked_for` targets (at least [`CANDIDATES`]), so that later rounds can
-/// read theirs off it.
+/// read theirs off it. The new searches run in parallel, one per start area: each depends only
+/// on its start, and their answers are read in the order of `from`, so the pairs are those of
+/// one search after another.
 fn nearest_pairs(
     city: &City,
     roads: route::KnownRoads,
@@ -299,33 +316,42 @@ fn nearest_pairs(
         head[a.index()] = j as u32;
     }
     let is_target = |a: AreaIdx| head[a.index()] != END;
-    let mut out = Vec::new();
-    for (i, &start) in from.iter().enumerate() {
+    let mut wants: Vec<Want> = Vec::with_capacity(from.len());
+    for &start in from {
         // How many areas of `to` it reaches: the search stops at the last one it wants.
         let mut within: usize = reach.components(start).iter().map(|&c| by_component[c as usize]).sum();
         if is_target(start) && reach.components(start).is_empty() {
             within += 1;
         }
-        if within == 0 {
-            continue;
-        }
         let wanted = CANDIDATES.min(within);
-        let id = (key, start);
-        let earlier: Option<Vec<(AreaIdx, u64)>> = searches.met.get(&id).and_then(|met| {
+        let earlier = searches.met.get(&(key, start)).filter(|_| within > 0).and_then(|met| {
             let still: Vec<(AreaIdx, u64)> =
                 met.targets.iter().copied().filter(|&(a, _)| is_target(a)).take(wanted).collect();
             (still.len() == wanted || met.all).then_some(still)
         });
-        let found = earlier.unwrap_or_else(|| {
-            let looked_for = looked_for.max(CANDIDATES).min(within);
-            let targets = route::nearest_k(city, blocked, start, looked_for, is_target);
-            let first = targets.iter().copied().take(wanted).collect();
-            // Fewer than looked for: it met every target it reaches.
-            let all = targets.len() < looked_for;
-            searches.met.insert(id, Met { targets, all });
-            first
-        });
-        for (area, length) in found {
+        wants.push(Want { within, found: earlier });
+    }
+    // The new searches, one per area, are independent of one another: run in parallel.
+    let mut fresh: Vec<usize> = (0..from.len()).filter(|&i| wants[i].searches()).collect();
+    fresh.sort_by_key(|&i| (from[i], i));
+    fresh.dedup_by_key(|i| from[*i]);
+    let looking_for = |i: usize| looked_for.max(CANDIDATES).min(wants[i].within);
+    let searched: Vec<Vec<(AreaIdx, u64)>> =
+        fresh.par_iter().map(|&i| route::nearest_k(city, blocked, from[i], looking_for(i), is_target)).collect();
+    for (&i, targets) in fresh.iter().zip(searched) {
+        // Fewer than looked for: it met every target it reaches.
+        let all = targets.len() < looking_for(i);
+        searches.met.insert((key, from[i]), Met { targets, all });
+    }
+    for (i, want) in wants.iter_mut().enumerate() {
+        if want.searches() {
+            let met = &searches.met[&(key, from[i])];
+            want.found = Some(met.targets.iter().copied().take(CANDIDATES.min(want.within)).collect());
+        }
+    }
+    let mut out = Vec::new();
+    for (i, want) in wants.into_iter().enumerate() {
+        for (area, length) in want.found.unwrap_or_default() {
             let mut j = head[area.index()];
             while j != END {
                 out.push(Near { from: i, to: j as usize, length });

@@ -26,9 +26,10 @@ pub struct City {
     /// For each building, the buildings its fire radiates onto, with the share of its
     /// radiation each receives.
     pub radiates_to: Vec<Vec<(BuildingSlot, f64)>>,
-    /// For each area, the length (mm) of the link to each of its neighbours, in the order of
-    /// [`Map::neighbours`].
-    link_lengths: Vec<Vec<u32>>,
+    /// Every area's neighbours with the length (mm) of the link to each, in the order of
+    /// [`Map::neighbours`] and laid out as the map's adjacency is: a search reads one run of
+    /// memory per area.
+    links: Vec<(AreaIdx, u32)>,
     pub refuges: Vec<AreaIdx>,
     pub hydrants: Vec<AreaIdx>,
     pub grid: Grid,
@@ -85,11 +86,12 @@ impl City {
         }
         let grid = Grid::new(&map, params.radiation_far.max(30_000.0) as i64);
         let radiates_to = radiation(&map, &buildings, &slot_of, &grid, &params);
-        let link_lengths = map
+        let map_ref = &map;
+        let links = map
             .area_indices()
-            .map(|a| {
-                let here = map.area(a).centroid;
-                map.neighbours(a).iter().map(|&b| distance(here, map.area(b).centroid).round() as u32).collect()
+            .flat_map(|a| {
+                let here = map_ref.area(a).centroid;
+                map_ref.neighbours(a).iter().map(move |&b| (b, distance(here, map_ref.area(b).centroid).round() as u32))
             })
             .collect();
         let refuges = map
@@ -109,7 +111,7 @@ impl City {
             buildings,
             slot_of,
             radiates_to,
-            link_lengths,
+            links,
             refuges,
             hydrants,
             grid,
@@ -151,7 +153,9 @@ impl City {
 
     /// The neighbours of an area with the lengths of the links to them, mm.
     pub fn links(&self, area: AreaIdx) -> impl Iterator<Item = (AreaIdx, u32)> + '_ {
-        self.map.neighbours(area).iter().copied().zip(self.link_lengths[area.index()].iter().copied())
+        let i = area.index();
+        let (from, to) = (self.map.offsets[i] as usize, self.map.offsets[i + 1] as usize);
+        self.links[from..to].iter().copied()
     }
 
     pub fn is_refuge(&self, area: AreaIdx) -> bool {
