@@ -135,17 +135,22 @@ impl Mirror {
         let to_refuge = refuge_approaches(city);
         for (idx, area, _) in city.map.roads() {
             let name = format!("road_{}", area.id);
-            if declared[ROAD][3] {
-                let on_way = yes_no(to_refuge[idx.index()]);
-                kb.create(&name, &["road"], &[("to_refuge", atom(on_way))])?;
-                written[idx.index()][3] = Some(on_way);
-            } else {
-                kb.create(&name, &["road"], &[])?;
+            // What a road's slots hold while nothing is known of it and no one is near it
+            // (as `update` works them out), so that the first update writes only what the
+            // first reports change.
+            let values = [None, Some("no"), Some("no"), Some(yes_no(to_refuge[idx.index()]))];
+            let mut slots = Vec::with_capacity(WIDTH);
+            for (k, value) in values.into_iter().enumerate() {
+                if let Some(v) = value.filter(|_| declared[ROAD][k]) {
+                    slots.push((SLOTS[ROAD].1[k], atom(v)));
+                    written[idx.index()][k] = Some(v);
+                }
             }
+            kb.create(&name, &["road"], &slots)?;
             areas.insert(name.clone(), idx);
             names[idx.index()] = name;
         }
-        Ok(Mirror {
+        let mut mirror = Mirror {
             kb,
             revision: 0,
             names,
@@ -161,7 +166,12 @@ impl Mirror {
             near: [Vec::new(), Vec::new()],
             marked: [Vec::new(), Vec::new()],
             updated: Vec::new(),
-        })
+        };
+        // The map's instances decided now, before the first step, as an RCRS agent prepares
+        // with the map before the kernel's first step: a large city's first step then decides
+        // only what its first reports change.
+        mirror.decide()?;
+        Ok(mirror)
     }
 
     /// A mirror deciding with these rules, holding what the centre knows now.
