@@ -26,8 +26,8 @@ pub struct RunOptions {
     /// Whose bytes a radio channel's bandwidth limits (`Budget::PerChannel`: as rcrs-server).
     pub budget: Budget,
     pub deadline: Duration,
-    /// How long each step plans; by default a part of the deadline
-    /// ([`rescue_centre::centre::PLANNING_PART_OF_DEADLINE`]).
+    /// How long each step plans; by default what is left of a part of the deadline after the
+    /// phases before the expansion ([`rescue_centre::centre::STEP_PART_OF_DEADLINE`]).
     pub planning: Option<Duration>,
     pub planner: Planner,
     /// How the centre decides its rules.
@@ -220,7 +220,7 @@ pub struct Summary {
     pub step_ms_max: f64,
     pub deadline_ms: f64,
     pub late_steps: usize,
-    /// How long each step plans, ms; the goals its planning time left without a
+    /// The most a step plans, ms; the goals its planning time left without a
     /// plan for a step, summed over the steps, and the plans the route search made in the
     /// planner's stead.
     pub planning_ms: f64,
@@ -279,7 +279,7 @@ impl Summary {
             ),
             ("deadline", format!("{:.0} ms", self.deadline_ms)),
             ("late steps", self.late_steps.to_string()),
-            ("planning per step", format!("{:.0} ms", self.planning_ms)),
+            ("planning per step, at most", format!("{:.0} ms", self.planning_ms)),
             ("  goals left for the next step", self.unplanned.to_string()),
             ("  plans made by the route search in the planner's stead", self.routed.to_string()),
         ];

@@ -57,11 +57,17 @@ const FIRST_PLAN_WORK: usize = 10_000_000;
 pub const ORDER: &str = "order";
 /// The deadline of a step by default: the kernel's think time.
 pub const DEFAULT_DEADLINE: Duration = Duration::from_secs(1);
-/// How long a step plans by default, as a part of its deadline: a fifth, 200 ms of the
-/// kernel's second. What it has not planned by then waits for the next step, so that a step
-/// with more goals to plan than time to plan them in is not late, and the steps of a large
-/// city stay well inside the second (`docs/centre.md`, "One step").
-pub const PLANNING_PART_OF_DEADLINE: u32 = 5;
+/// How much of its deadline a step aims to take by default, as a part of it: a quarter, 250
+/// ms of the kernel's second. The step plans for what is left of that after it formulated,
+/// evaluated and assigned (at least [`LEAST_PLANNING_PART_OF_DEADLINE`]); what it has not
+/// planned by then waits for the next step, so that a step with more goals to plan than time
+/// to plan them in is not late, and the steps of a large city stay well inside the second,
+/// leaving the rest of it to the agents and the radio (`docs/centre.md`, "A step plans for a
+/// bounded time").
+pub const STEP_PART_OF_DEADLINE: u32 = 4;
+/// The least time a step plans by default, as a part of its deadline: a twentieth, 50 ms of
+/// the kernel's second, however long the phases before took.
+pub const LEAST_PLANNING_PART_OF_DEADLINE: u32 = 20;
 /// How much of the planning time a planner other than the route search has, in quarters:
 /// past it, the route search plans the goals left (a hundredth of a PDDL search's time at
 /// 100,000 buildings), so that a large city's agents do not wait for plans.
@@ -255,8 +261,11 @@ pub struct Centre {
     aims: Vec<Aim>,
     planner: Planner,
     deadline: Duration,
-    /// How long a step plans, when not its deadline's part.
+    /// How long a step plans, when set rather than what is left of the step's part of its
+    /// deadline.
     planning: Option<Duration>,
+    /// How long this step plans, from the start of its expansion.
+    step_planning: Duration,
     tasks: BTreeMap<u32, Task>,
     /// Agents lost, by entity id, with the step they were lost at: a report made after it
     /// brings one back.
@@ -300,6 +309,7 @@ impl Centre {
             planner: Planner::BuiltIn,
             deadline: DEFAULT_DEADLINE,
             planning: None,
+            step_planning: DEFAULT_DEADLINE / STEP_PART_OF_DEADLINE,
             tasks: BTreeMap::new(),
             lost: HashMap::new(),
             withheld: Withheld::default(),
@@ -339,16 +349,24 @@ impl Centre {
         self
     }
 
-    /// Plans for `planning` each step (at most its deadline), instead of a fifth of the
-    /// deadline.
+    /// Plans for `planning` each step (at most its deadline), instead of what is left of the
+    /// step's part of its deadline ([`STEP_PART_OF_DEADLINE`]).
     pub fn with_planning(mut self, planning: Duration) -> Centre {
         self.planning = Some(planning);
         self
     }
 
-    /// How long a step plans.
+    /// The most a step plans: the planning time set, else the step's part of its deadline.
     pub fn planning(&self) -> Duration {
-        self.planning.unwrap_or(self.deadline / PLANNING_PART_OF_DEADLINE).min(self.deadline)
+        self.planning_after(Duration::ZERO)
+    }
+
+    /// How long a step plans whose phases before the expansion took `before`: the planning
+    /// time set, else what is left of the step's part of its deadline, and at least its least.
+    pub fn planning_after(&self, before: Duration) -> Duration {
+        let aim = self.deadline / STEP_PART_OF_DEADLINE;
+        let least = self.deadline / LEAST_PLANNING_PART_OF_DEADLINE;
+        self.planning.unwrap_or_else(|| aim.saturating_sub(before).max(least)).min(self.deadline)
     }
 
     /// Asks the goal order again: after the rules changed. The order is asked of the instance
@@ -539,6 +557,7 @@ impl Centre {
         // The step's planning time runs from here, for the expansion and for the plans that
         // fail in dispatch.
         let planning_start = Instant::now();
+        self.step_planning = self.planning_after(planning_start - start);
         self.expand(city, known, time, planning_start, &mut report);
         report.phases.expand = took();
         report.commands = self.dispatch(city, known, time, planning_start, &mut report);
@@ -860,7 +879,7 @@ impl Centre {
             _ => usize::MAX,
         };
         let searched = capacity.clamp(1, jobs.len());
-        let planning = self.planning();
+        let planning = self.step_planning;
         let mut routing = jobs.split_off(searched);
         // A step grounds once: when it has, its goals the grounding lacks (a plan failed in
         // dispatch on a large city) are the route search's too.
@@ -1210,7 +1229,7 @@ impl Centre {
         }
         // Plan the failed ones again now, and send their first command, when planning time
         // is left.
-        if start.elapsed() < self.planning() {
+        if start.elapsed() < self.step_planning {
             self.expand(city, known, time, start, report);
             for (&agent, task) in self.tasks.iter_mut() {
                 if commands.iter().any(|c| c.agent == agent) {

@@ -271,8 +271,9 @@ struct RunArgs {
     /// The centre's deadline per step, ms.
     #[arg(long, default_value_t = 1000)]
     deadline_ms: u64,
-    /// How long each step plans, ms (default: a fifth of the deadline); the goals it has not
-    /// planned by then wait for the next step.
+    /// How long each step plans, ms (default: what is left of a quarter of the deadline after
+    /// the phases before, at least a twentieth); the goals it has not planned by then wait for
+    /// the next step.
     #[arg(long)]
     planning_ms: Option<u64>,
     /// Lose this share (0 to 1) of the radio messages, instead of the config's noise.
