@@ -275,6 +275,22 @@ fn a_planner_too_slow_for_the_planning_time_gives_way_to_the_built_in_plan() {
 }
 
 #[test]
+fn with_less_than_the_least_planning_time_left_for_the_planner_the_route_search_plans_every_goal() {
+    // 60 ms to plan: the PDDL planner's part, 45 ms, is under the least planning time (50 ms
+    // of the second), less than the step's grounding and the first search's preparation,
+    // which cannot stop halfway, take on a large city.
+    let options = RunOptions { planning: Some(Duration::from_millis(60)), ..RunOptions::default() };
+    assert!(matches!(options.planner, Planner::Pddl(_)));
+    let mut s = system(test_city_2017(), &options);
+    let lines = run(&mut s, 6);
+    let planned: Vec<&StepLine> = lines.iter().filter(|l| l.centre.expansions > 0).collect();
+    assert!(!planned.is_empty(), "{lines:?}");
+    for l in planned {
+        assert!(l.centre.routed >= l.centre.expansions, "every plan is the route search's: {l:?}");
+    }
+}
+
+#[test]
 fn pyperplan_expands_the_centre_s_goals() {
     let Some(pyperplan) = pyperplan() else { return };
     let dir = tempfile::tempdir().unwrap();

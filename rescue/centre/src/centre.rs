@@ -889,20 +889,17 @@ impl Centre {
             jobs = kept;
             routing.extend(lacking);
         }
-        let count = routing.len();
-        for (n, (goal, agent, target)) in routing.into_iter().enumerate() {
-            if start.elapsed() >= planning {
-                report.unplanned += count - n;
-                break;
-            }
-            if !self.tasks.contains_key(&agent) {
-                continue;
-            }
-            let expansion = self.route_search(city, known, agent, &target);
-            report.routed += 1;
-            self.take_expansion(city, domain, time, goal, agent, known, expansion, "", report);
-        }
+        self.route_all(city, domain, known, time, routing, start, planning, report);
         if jobs.is_empty() {
+            return;
+        }
+        let searching = planning * SEARCHING_PART_OF_PLANNING / 4;
+        // The step's grounding and the first search's preparation cannot stop halfway, and on
+        // a large city take more than the least planning time: with less than that left of
+        // the planner's part, the route search plans these too.
+        let least = self.deadline / LEAST_PLANNING_PART_OF_DEADLINE;
+        if matches!(planner, Planner::Pddl(_)) && searching.saturating_sub(start.elapsed()) < least {
+            self.route_all(city, domain, known, time, jobs, start, planning, report);
             return;
         }
         if start.elapsed() >= planning {
@@ -927,7 +924,6 @@ impl Centre {
             Some(Ok(p)) => (SEARCH_WORK / p.operators().max(1)).saturating_sub(searched).clamp(1, VARIATIONS_PER_STEP),
             _ => 0,
         };
-        let searching = planning * SEARCHING_PART_OF_PLANNING / 4;
         let count = jobs.len();
         for (n, (goal, agent, target)) in jobs.into_iter().enumerate() {
             let elapsed = start.elapsed();
@@ -990,6 +986,35 @@ impl Centre {
         drop(step_planner);
         if let Some(Ok(g)) = grounding {
             self.grounding = Some(g);
+        }
+    }
+
+    /// Plans `jobs` by the route search, in order, while the step's planning time lasts; the
+    /// rest wait for the next step.
+    #[allow(clippy::too_many_arguments)]
+    fn route_all(
+        &mut self,
+        city: &City,
+        domain: &plan::RescueDomain,
+        known: &CentreWorld,
+        time: u32,
+        jobs: Vec<(GoalId, u32, Goal)>,
+        start: Instant,
+        planning: Duration,
+        report: &mut StepReport,
+    ) {
+        let count = jobs.len();
+        for (n, (goal, agent, target)) in jobs.into_iter().enumerate() {
+            if start.elapsed() >= planning {
+                report.unplanned += count - n;
+                break;
+            }
+            if !self.tasks.contains_key(&agent) {
+                continue;
+            }
+            let expansion = self.route_search(city, known, agent, &target);
+            report.routed += 1;
+            self.take_expansion(city, domain, time, goal, agent, known, expansion, "", report);
         }
     }
 
