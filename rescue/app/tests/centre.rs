@@ -265,13 +265,21 @@ fn a_planner_too_slow_for_the_planning_time_gives_way_to_the_built_in_plan() {
         ..RunOptions::default()
     };
     let mut s = system(test_city_2017(), &options);
-    let lines = run(&mut s, 4);
-    let planned: Vec<&StepLine> = lines.iter().filter(|l| l.centre.expansions > 0).collect();
-    assert!(!planned.is_empty(), "{lines:?}");
-    for l in planned {
-        assert!(l.centre.routed >= l.centre.expansions, "every plan is the route search's: {l:?}");
+    for l in steps_planned_by_the_route_search(&mut s, 4) {
         assert!(!l.centre.late && l.centre.unplanned == 0, "{l:?}");
     }
+}
+
+/// The steps of a run of `steps` that planned, each of whose plans is checked to be the
+/// route search's.
+fn steps_planned_by_the_route_search(s: &mut System, steps: u32) -> Vec<StepLine> {
+    let lines = run(s, steps);
+    let planned: Vec<StepLine> = lines.iter().filter(|l| l.centre.expansions > 0).cloned().collect();
+    assert!(!planned.is_empty(), "{lines:?}");
+    for l in &planned {
+        assert!(l.centre.routed >= l.centre.expansions, "every plan is the route search's: {l:?}");
+    }
+    planned
 }
 
 #[test]
@@ -282,12 +290,7 @@ fn with_less_than_the_least_planning_time_left_for_the_planner_the_route_search_
     let options = RunOptions { planning: Some(Duration::from_millis(60)), ..RunOptions::default() };
     assert!(matches!(options.planner, Planner::Pddl(_)));
     let mut s = system(test_city_2017(), &options);
-    let lines = run(&mut s, 6);
-    let planned: Vec<&StepLine> = lines.iter().filter(|l| l.centre.expansions > 0).collect();
-    assert!(!planned.is_empty(), "{lines:?}");
-    for l in planned {
-        assert!(l.centre.routed >= l.centre.expansions, "every plan is the route search's: {l:?}");
-    }
+    steps_planned_by_the_route_search(&mut s, 6);
 }
 
 #[test]
