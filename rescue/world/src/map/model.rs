@@ -353,9 +353,13 @@ impl Map {
 
     /// The areas reachable in one step from `area` (across its passable sides).
     pub fn neighbours(&self, area: AreaIdx) -> &[AreaIdx] {
+        &self.adjacency[self.neighbour_range(area)]
+    }
+
+    /// Where `area`'s neighbours are in the adjacency, for arrays laid out as it is.
+    pub(crate) fn neighbour_range(&self, area: AreaIdx) -> std::ops::Range<usize> {
         let i = area.index();
-        let (from, to) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
-        &self.adjacency[from..to]
+        self.offsets[i] as usize..self.offsets[i + 1] as usize
     }
 
     /// Passable links `a → b` whose reverse `b → a` is missing. Empty in every known map; the

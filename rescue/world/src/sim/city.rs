@@ -86,14 +86,11 @@ impl City {
         }
         let grid = Grid::new(&map, params.radiation_far.max(30_000.0) as i64);
         let radiates_to = radiation(&map, &buildings, &slot_of, &grid, &params);
-        let map_ref = &map;
-        let links = map
-            .area_indices()
-            .flat_map(|a| {
-                let here = map_ref.area(a).centroid;
-                map_ref.neighbours(a).iter().map(move |&b| (b, distance(here, map_ref.area(b).centroid).round() as u32))
-            })
-            .collect();
+        let mut links = Vec::new();
+        for a in map.area_indices() {
+            let here = map.area(a).centroid;
+            links.extend(map.neighbours(a).iter().map(|&b| (b, distance(here, map.area(b).centroid).round() as u32)));
+        }
         let refuges = map
             .buildings()
             .filter(|(_, _, b)| matches!(b.kind, BuildingKind::Refuge { .. }))
@@ -153,9 +150,7 @@ impl City {
 
     /// The neighbours of an area with the lengths of the links to them, mm.
     pub fn links(&self, area: AreaIdx) -> impl Iterator<Item = (AreaIdx, u32)> + '_ {
-        let i = area.index();
-        let (from, to) = (self.map.offsets[i] as usize, self.map.offsets[i + 1] as usize);
-        self.links[from..to].iter().copied()
+        self.links[self.map.neighbour_range(area)].iter().copied()
     }
 
     pub fn is_refuge(&self, area: AreaIdx) -> bool {
